@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# One test program per folder of tests/, from every .cpp in it. Tests in a `slow/` subfolder
+# go into a second program labelled `slow`, which the default run (ctest -LE slow) leaves out.
+function(grainbridge_test_folder folder)
+  set(libs ${ARGN})
+  file(GLOB fast CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  file(GLOB slow CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/slow/*.cpp)
+  if(fast)
+    add_executable(test_${folder} ${fast})
+    target_link_libraries(test_${folder} PRIVATE ${libs} GTest::gtest_main GTest::gmock)
+    target_compile_definitions(test_${folder} PRIVATE
+      GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
+    grainbridge_warnings(test_${folder})
+    gtest_discover_tests(test_${folder} PROPERTIES LABELS "${folder}" DISCOVERY_TIMEOUT 60)
+  endif()
+  if(slow)
+    add_executable(test_${folder}_slow ${slow})
+    target_link_libraries(test_${folder}_slow PRIVATE ${libs} GTest::gtest_main GTest::gmock)
+    target_compile_definitions(test_${folder}_slow PRIVATE
+      GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
+    grainbridge_warnings(test_${folder}_slow)
+    gtest_discover_tests(test_${folder}_slow PROPERTIES LABELS "slow;${folder}" DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+grainbridge_test_folder(common grainbridge_common)
+grainbridge_test_folder(dem grainbridge_dem)
+grainbridge_test_folder(coarse_grain grainbridge_coarse_grain)
+grainbridge_test_folder(continuum grainbridge_continuum)
+grainbridge_test_folder(coupling grainbridge_coupling)
+grainbridge_test_folder(stability grainbridge_coupling)
+grainbridge_test_folder(e2e grainbridge_coupling)
