@@ -1,0 +1,61 @@
+#include "dem/contact/capillary_bridge.hpp"
+
+#include <numbers>
+
+namespace grainbridge::dem {
+namespace {
+
+double liquid_volume(double r, const LiquidProperties& liquid) {
+  return liquid.volume_fraction * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+// Soulie et al. (2006) coefficients for bridge volume v_bridge, larger radius r_2 and
+// geometric-mean radius r_mean = sqrt(r_i r_j); rupture after Lian et al. (1993).
+CapillaryBridge soulie_bridge(double v_bridge, double r_2, double r_mean,
+                              const LiquidProperties& liquid) {
+  const double theta = liquid.contact_angle;
+  const double log_v = std::log(v_bridge / (r_2 * r_2 * r_2));
+  const double a = -1.1 * std::exp(-0.53 * log_v);
+  const double b = (-0.148 * log_v - 0.96) * theta * theta - 0.0082 * log_v + 0.48;
+  CapillaryBridge bridge;
+  bridge.prefactor = std::numbers::pi * liquid.surface_tension * r_mean;
+  bridge.a_over_r2 = a / r_2;
+  bridge.exp_b = std::exp(b);
+  bridge.c = 0.0018 * log_v + 0.078;
+  bridge.rupture_distance = (1.0 + theta / 2.0) * std::cbrt(v_bridge);
+  return bridge;
+}
+
+}  // namespace
+
+double CapillaryBridge::energy(double gap) const {
+  const double s = std::max(gap, 0.0);
+  const double d = rupture_distance;
+  const double pulled_apart =
+      prefactor * (c * (d - s) + exp_b * (std::exp(a_over_r2 * d) - std::exp(a_over_r2 * s)) /
+                                     a_over_r2);
+  return pulled_apart + force(0.0) * std::max(-gap, 0.0);
+}
+
+CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid) {
+  const double v_bridge = liquid.bridge_share * (liquid_volume(r_i, liquid) + liquid_volume(r_j, liquid));
+  return soulie_bridge(v_bridge, std::max(r_i, r_j), std::sqrt(r_i * r_j), liquid);
+}
+
+CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid) {
+  return soulie_bridge(liquid.bridge_share * liquid_volume(r_i, liquid), r_i, r_i, liquid);
+}
+
+double birth_distance(double r_i, double r_j, const LiquidProperties& liquid) {
+  return liquid.film_thickness_ratio * (r_i + r_j);
+}
+
+double wall_birth_distance(double r_i, const LiquidProperties& liquid) {
+  return liquid.film_thickness_ratio * r_i;
+}
+
+double max_rupture_distance(double r_max, const LiquidProperties& liquid) {
+  return form_bridge(r_max, r_max, liquid).rupture_distance;
+}
+
+}  // namespace grainbridge::dem

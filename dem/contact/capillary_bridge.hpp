@@ -1,0 +1,73 @@
+#pragma once
+// Capillary (liquid) bridge between two grains or a grain and a wall: Soulie et al. (2006) force
+// law with the paper's volume, birth and rupture rules (dem-physics.md sections 6.1 and 6.2).
+// Everything that depends on the bridge volume is computed once, when the bridge forms, and kept
+// in CapillaryBridge; force() is the only part evaluated every step.
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace grainbridge::dem {
+
+using Vec3 = Eigen::Vector3d;
+
+struct LiquidProperties {
+  double surface_tension = 0;         // N/m
+  double contact_angle = 0;           // rad
+  double volume_fraction = 0.02;      // liquid volume / grain volume
+  double bridge_share = 0.05;         // share of each partner's liquid held by one bridge
+  double film_thickness_ratio = 0.007;  // film thickness / radius
+  double viscosity = 0;               // Pa s; 0: no lubrication force
+  double min_separation_ratio = 1e-3;   // s_min / R* of the lubrication force
+};
+
+// Constants of one bridge, fixed for its life (computed once when it forms; cached in the pair
+// history).
+struct CapillaryBridge {
+  double prefactor = 0;  // pi gamma sqrt(r_i r_j) (N)
+  double a_over_r2 = 0;  // Soulie a / R_2 (1/m)
+  double exp_b = 0;      // e^b
+  double c = 0;
+  double rupture_distance = 0;  // D_rupt (m)
+
+  // Attractive magnitude (N). The gap is clamped at 0: an overlapping pair feels the contact value.
+  double force(double gap) const {
+    return prefactor * (c + exp_b * std::exp(a_over_r2 * std::max(gap, 0.0)));
+  }
+
+  // Work needed to pull the pair from `gap` to rupture (J): the integral of force() from gap to
+  // D_rupt. While overlapping the force is constant, so the overlap adds force(0) * overlap; this
+  // keeps -energy() a potential of force() over the whole life of the bridge.
+  double energy(double gap) const;
+};
+
+// V_b = share (V_liq_i + V_liq_j), R_2 = the larger radius, Soulie a, b, c.
+CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid);
+// LIGGGHTS-like wall variant of section 6.2: r_j := r_i, the wall holds no liquid,
+// V_b = share * V_liq_i.
+CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid);
+
+// Gap at or below which a bridge forms: h_i + h_j = film_thickness_ratio (r_i + r_j).
+double birth_distance(double r_i, double r_j, const LiquidProperties& liquid);
+// A dry wall has no film: only the grain's h_i.
+double wall_birth_distance(double r_i, const LiquidProperties& liquid);
+// Largest D_rupt among pairs whose radii are at most r_max (the pair r_max, r_max); the neighbour
+// cut-off must reach 2 r_max + this (section 11).
+double max_rupture_distance(double r_max, const LiquidProperties& liquid);
+
+enum class BridgeEvent { none, formed, ruptured };
+
+// The hysteresis rule of section 6.2 for one step: the new state given the old one and the gap
+// (an overlap is a negative gap).
+inline bool bridge_present_after(bool present, double gap, double birth, double rupture) {
+  return present ? gap <= rupture : gap <= birth;
+}
+
+inline BridgeEvent bridge_event(bool present_before, bool present_after) {
+  if (present_before == present_after) return BridgeEvent::none;
+  return present_after ? BridgeEvent::formed : BridgeEvent::ruptured;
+}
+
+}  // namespace grainbridge::dem
