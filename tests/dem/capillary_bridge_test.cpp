@@ -1,0 +1,286 @@
+// Capillary bridge law and bridge rules against dem-physics.md sections 6.1-6.3 and tests C-1 to
+// C-4, C-6 of section 12.4.
+#include "dem/contact/capillary_bridge.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace grainbridge::dem {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+LiquidProperties water(double contact_angle = 0.0) {
+  LiquidProperties liquid;
+  liquid.surface_tension = 0.073;
+  liquid.contact_angle = contact_angle;
+  return liquid;
+}
+
+// The document prints `significant` digits; allow half a unit of the last one.
+void expect_printed(double actual, double printed, int significant) {
+  const double last_digit =
+      std::pow(10.0, std::floor(std::log10(std::abs(printed))) - significant + 1);
+  EXPECT_NEAR(actual, printed, 0.5 * last_digit) << "printed " << printed;
+}
+
+double soulie_a(const CapillaryBridge& bridge, double r_2) { return bridge.a_over_r2 * r_2; }
+double soulie_b(const CapillaryBridge& bridge) { return std::log(bridge.exp_b); }
+
+TEST(CapillaryBridge, EqualSpheresMatchWorkedCoefficients) {
+  const auto bridge = form_bridge(1e-3, 1e-3, water());
+  expect_printed(soulie_a(bridge, 1e-3), -13.87202, 7);
+  expect_printed(soulie_b(bridge), 0.519214, 6);
+  expect_printed(bridge.c, 0.069392, 5);
+  expect_printed(bridge.rupture_distance, 0.203098e-3, 6);
+  expect_printed(birth_distance(1e-3, 1e-3, water()), 0.014e-3, 2);
+}
+
+TEST(CapillaryBridge, EqualSpheresMatchWorkedForceTable) {
+  const auto bridge = form_bridge(1e-3, 1e-3, water());
+  expect_printed(bridge.force(0.0), 4.01361e-4, 6);
+  expect_printed(bridge.force(0.014e-3), 3.33324e-4, 6);
+  expect_printed(bridge.force(0.05e-3), 2.08550e-4, 6);
+  expect_printed(bridge.force(0.1e-3), 1.12188e-4, 6);
+  expect_printed(bridge.force(bridge.rupture_distance), 3.89492e-5, 6);
+}
+
+TEST(CapillaryBridge, ForceAtContactIsPrefactorTimesCPlusExpB) {
+  const auto bridge = form_bridge(0.95e-3, 1.05e-3, water(20 * deg));
+  EXPECT_DOUBLE_EQ(bridge.force(0.0), bridge.prefactor * (bridge.c + bridge.exp_b));
+  EXPECT_DOUBLE_EQ(bridge.prefactor, std::numbers::pi * 0.073 * std::sqrt(0.95e-3 * 1.05e-3));
+}
+
+// Section 6.1 written out literally with pow, independent of the cached constants.
+double soulie_force(double r_i, double r_j, double gap, const LiquidProperties& liquid) {
+  const double r_2 = std::max(r_i, r_j);
+  const double volume = 0.001 * 4.0 / 3.0 * std::numbers::pi * (std::pow(r_i, 3) + std::pow(r_j, 3));
+  const double v_star = volume / std::pow(r_2, 3);
+  const double theta = liquid.contact_angle;
+  const double a = -1.1 * std::pow(v_star, -0.53);
+  const double b = (-0.148 * std::log(v_star) - 0.96) * theta * theta -
+                   0.0082 * std::log(v_star) + 0.48;
+  const double c = 0.0018 * std::log(v_star) + 0.078;
+  return std::numbers::pi * liquid.surface_tension * std::sqrt(r_i * r_j) *
+         (c + std::exp(a * gap / r_2 + b));
+}
+
+TEST(CapillaryBridge, CachedConstantsReproduceTheLiteralLawToRoundOff) {
+  for (double theta : {0.0, 20 * deg}) {
+    for (auto [r_i, r_j] : {std::pair{1e-3, 1e-3}, {0.95e-3, 1.05e-3}, {0.8e-3, 1.2e-3}}) {
+      const auto bridge = form_bridge(r_i, r_j, water(theta));
+      for (double gap : {0.0, 0.014e-3, 0.05e-3, 0.1e-3, 0.2e-3}) {
+        const double expected = soulie_force(r_i, r_j, gap, water(theta));
+        EXPECT_NEAR(bridge.force(gap), expected, 1e-12 * expected) << r_i << " " << gap;
+      }
+    }
+  }
+}
+
+TEST(CapillaryBridge, UnequalPairUsesLargerRadiusAndGeometricMean) {
+  const auto bridge = form_bridge(0.95e-3, 1.05e-3, water());
+  expect_printed(soulie_a(bridge, 1.05e-3), -14.93176, 7);
+  expect_printed(soulie_b(bridge), 0.520353, 6);
+  expect_printed(bridge.c, 0.069142, 5);
+  expect_printed(bridge.force(0.0), 4.01240e-4, 6);
+  expect_printed(bridge.force(0.05e-3), 2.05122e-4, 6);
+  expect_printed(bridge.rupture_distance, 0.203605e-3, 6);
+  // V_b = 8.44041e-12 m^3, so D_rupt = V_b^(1/3) at theta = 0.
+  expect_printed(std::pow(bridge.rupture_distance, 3), 8.44041e-12, 6);
+}
+
+TEST(CapillaryBridge, SwappingPartnersGivesIdenticalConstants) {
+  for (double theta : {0.0, 20 * deg}) {
+    const auto ij = form_bridge(0.95e-3, 1.05e-3, water(theta));
+    const auto ji = form_bridge(1.05e-3, 0.95e-3, water(theta));
+    EXPECT_EQ(ij.prefactor, ji.prefactor);
+    EXPECT_EQ(ij.a_over_r2, ji.a_over_r2);
+    EXPECT_EQ(ij.exp_b, ji.exp_b);
+    EXPECT_EQ(ij.c, ji.c);
+    EXPECT_EQ(ij.rupture_distance, ji.rupture_distance);
+    EXPECT_EQ(birth_distance(0.95e-3, 1.05e-3, water(theta)),
+              birth_distance(1.05e-3, 0.95e-3, water(theta)));
+  }
+}
+
+TEST(CapillaryBridge, ContactAngleWeakensBridgeAndDelaysRupture) {
+  const auto bridge = form_bridge(1e-3, 1e-3, water(20 * deg));
+  expect_printed(soulie_b(bridge), 0.488480, 6);
+  expect_printed(bridge.force(0.05e-3), 2.02720e-4, 6);
+  expect_printed(bridge.rupture_distance, 0.238546e-3, 6);
+}
+
+TEST(CapillaryBridge, ForceScalesWithSurfaceTension) {
+  auto liquid = water();
+  liquid.surface_tension = 0.146;
+  expect_printed(form_bridge(1e-3, 1e-3, liquid).force(0.0), 8.02722e-4, 6);
+}
+
+TEST(CapillaryBridge, OverlapGivesTheContactValue) {
+  const auto bridge = form_bridge(1e-3, 1e-3, water());
+  for (double overlap : {1e-12, 1e-9, 1e-6, 1e-4}) EXPECT_EQ(bridge.force(-overlap), bridge.force(0.0));
+  expect_printed(bridge.force(-1e-6), 4.0136e-4, 5);
+}
+
+TEST(CapillaryBridge, HysteresisFormsAtBirthAndBreaksAtRupture) {
+  EXPECT_FALSE(bridge_present_after(false, 2e-5, 1e-5, 2e-4));
+  EXPECT_TRUE(bridge_present_after(false, 1e-5, 1e-5, 2e-4));
+  EXPECT_TRUE(bridge_present_after(false, -1e-6, 1e-5, 2e-4));
+  EXPECT_TRUE(bridge_present_after(true, 2e-4, 1e-5, 2e-4));
+  EXPECT_FALSE(bridge_present_after(true, 2.000001e-4, 1e-5, 2e-4));
+  EXPECT_EQ(bridge_event(false, true), BridgeEvent::formed);
+  EXPECT_EQ(bridge_event(true, false), BridgeEvent::ruptured);
+  EXPECT_EQ(bridge_event(true, true), BridgeEvent::none);
+  EXPECT_EQ(bridge_event(false, false), BridgeEvent::none);
+}
+
+struct QuasiStaticSample {
+  double gap;
+  double force;
+};
+
+// Steps the gap along `gaps` through the bridge rule, forming the bridge at birth.
+std::vector<QuasiStaticSample> quasi_static(const std::vector<double>& gaps, bool& present) {
+  const auto liquid = water();
+  const double birth = birth_distance(1e-3, 1e-3, liquid);
+  const auto bridge = form_bridge(1e-3, 1e-3, liquid);
+  std::vector<QuasiStaticSample> samples;
+  for (double gap : gaps) {
+    present = bridge_present_after(present, gap, birth, bridge.rupture_distance);
+    samples.push_back({gap, present ? bridge.force(gap) : 0.0});
+  }
+  return samples;
+}
+
+std::vector<double> linear_gaps(double from, double to, double step) {
+  std::vector<double> gaps;
+  const int n = static_cast<int>(std::round(std::abs(to - from) / step));
+  for (int k = 0; k <= n; ++k) gaps.push_back(from + (to - from) * k / n);
+  return gaps;
+}
+
+TEST(CapillaryBridge, QuasiStaticApproachThenSeparationIsHysteretic) {
+  const double step = 1e-8;
+  const double slope_at_birth = 4.7;  // |dF/ds| near D_birth (N/m), bounds the sampling error
+  bool present = false;
+  const auto approach = quasi_static(linear_gaps(0.5e-3, 0.0, step), present);
+  std::size_t born = 0;
+  while (approach[born].force == 0.0) ++born;
+  EXPECT_LE(approach[born].gap, 0.014e-3);
+  EXPECT_GT(approach[born].gap, 0.014e-3 - 1.0001 * step);
+  EXPECT_NEAR(approach[born].force, 3.333e-4, 0.5e-7 + slope_at_birth * step);
+  for (std::size_t k = born; k < approach.size(); ++k) EXPECT_GT(approach[k].force, 0.0);
+
+  const auto separation = quasi_static(linear_gaps(0.0, 0.3e-3, step), present);
+  std::size_t broken = 0;
+  while (separation[broken].force > 0.0) ++broken;
+  const auto& last = separation[broken - 1];
+  EXPECT_NEAR(last.gap, 0.2031e-3, 0.5e-7);
+  EXPECT_NEAR(last.force, 3.895e-5, 0.5e-8);
+  for (std::size_t k = broken; k < separation.size(); ++k) EXPECT_EQ(separation[k].force, 0.0);
+  // Same gap, two histories: nothing on approach, the full law on separation.
+  const std::size_t at_0_1_mm = static_cast<std::size_t>(std::round(0.1e-3 / step));
+  EXPECT_EQ(approach[approach.size() - 1 - at_0_1_mm].force, 0.0);
+  expect_printed(separation[at_0_1_mm].force, 1.12188e-4, 6);
+}
+
+double simpson(const CapillaryBridge& bridge, double from, double to, int intervals) {
+  const double h = (to - from) / intervals;
+  double sum = bridge.force(from) + bridge.force(to);
+  for (int k = 1; k < intervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * bridge.force(from + k * h);
+  return sum * h / 3.0;
+}
+
+TEST(CapillaryBridge, WorkToRuptureMatchesWorkedValue) {
+  expect_printed(form_bridge(1e-3, 1e-3, water()).energy(0.0), 2.93575e-8, 6);
+}
+
+TEST(CapillaryBridge, EnergyIsTheQuadratureOfTheForceUpToRupture) {
+  for (double theta : {0.0, 20 * deg}) {
+    const auto bridge = form_bridge(0.95e-3, 1.05e-3, water(theta));
+    for (double gap : {0.0, 0.03e-3, 0.15e-3}) {
+      const double work = simpson(bridge, gap, bridge.rupture_distance, 2000);
+      EXPECT_NEAR(bridge.energy(gap), work, 1e-10 * work);
+    }
+    EXPECT_NEAR(bridge.energy(bridge.rupture_distance), 0.0, 1e-15 * bridge.energy(0.0));
+  }
+}
+
+TEST(CapillaryBridge, EnergyIsAPotentialOfTheForceAlsoWhileOverlapping) {
+  const auto bridge = form_bridge(1e-3, 1e-3, water());
+  const double h = 1e-9;
+  for (double gap : {-1e-5, -1e-7, 0.05e-3, 0.15e-3}) {
+    const double slope = (bridge.energy(gap - h) - bridge.energy(gap + h)) / (2 * h);
+    EXPECT_NEAR(slope, bridge.force(gap), 1e-6 * bridge.force(gap));
+  }
+}
+
+// C-4: a bridged pair at contact separating at relative speed v, capillary force only, relative
+// coordinate integrated with velocity Verlet. Returns true if the bridge ruptures.
+bool escapes(double relative_speed) {
+  const double r = 1e-3;
+  const double mass = 2460.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double reduced_mass = mass / 2;
+  const auto bridge = form_bridge(r, r, water());
+  const double dt = 1e-7;
+  double gap = 0.0;
+  double speed = relative_speed;
+  double acceleration = -bridge.force(gap) / reduced_mass;
+  while (speed > 0.0) {
+    speed += 0.5 * dt * acceleration;
+    gap += dt * speed;
+    if (gap > bridge.rupture_distance) return true;
+    acceleration = -bridge.force(gap) / reduced_mass;
+    speed += 0.5 * dt * acceleration;
+  }
+  return false;
+}
+
+TEST(CapillaryBridge, PairEscapesOnlyAboveTheEscapeVelocity) {
+  EXPECT_TRUE(escapes(0.12));
+  EXPECT_FALSE(escapes(0.09));
+  const double reduced_mass = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9 / 2;
+  expect_printed(reduced_mass, 5.1522e-6, 5);
+  const double escape_speed = std::sqrt(2 * form_bridge(1e-3, 1e-3, water()).energy(0.0) / reduced_mass);
+  expect_printed(escape_speed, 0.10675, 5);
+  EXPECT_TRUE(escapes(1.001 * escape_speed));
+  EXPECT_FALSE(escapes(0.999 * escape_speed));
+}
+
+TEST(CapillaryWallBridge, IsAnEqualPairHoldingOnlyTheGrainsShare) {
+  const double r = 1.02e-3;
+  auto half_share = water(20 * deg);
+  half_share.bridge_share /= 2;
+  const auto wall = form_wall_bridge(r, water(20 * deg));
+  const auto pair = form_bridge(r, r, half_share);
+  EXPECT_DOUBLE_EQ(wall.prefactor, std::numbers::pi * 0.073 * r);
+  EXPECT_DOUBLE_EQ(wall.a_over_r2, pair.a_over_r2);
+  EXPECT_DOUBLE_EQ(wall.exp_b, pair.exp_b);
+  EXPECT_DOUBLE_EQ(wall.c, pair.c);
+  EXPECT_DOUBLE_EQ(wall.rupture_distance, pair.rupture_distance);
+}
+
+TEST(CapillaryWallBridge, RupturesAtTheGrainsLiquidVolumeAndFormsAtItsFilm) {
+  const auto liquid = water();
+  const auto wall = form_wall_bridge(1e-3, liquid);
+  // V_b = 0.05 * 0.02 * (4/3) pi r^3 = 4.18879e-12 m^3 for r = 1 mm.
+  expect_printed(std::pow(wall.rupture_distance, 3), 4.18879e-12, 6);
+  EXPECT_DOUBLE_EQ(wall_birth_distance(1e-3, liquid), 0.007e-3);
+  EXPECT_NEAR(wall.energy(0.0), simpson(wall, 0.0, wall.rupture_distance, 2000), 1e-10 * wall.energy(0.0));
+}
+
+TEST(CapillaryBridge, NeighbourCutOffCoversTheLargestRupture) {
+  const auto liquid = water(20 * deg);
+  const double reach = max_rupture_distance(1.05e-3, liquid);
+  for (double r_i = 0.95e-3; r_i <= 1.05e-3; r_i += 0.01e-3)
+    for (double r_j = 0.95e-3; r_j <= 1.05e-3; r_j += 0.01e-3)
+      EXPECT_LE(form_bridge(r_i, r_j, liquid).rupture_distance, reach);
+  // Section 11: D_rupt = 0.001 (2 V)^(1/3) = 0.213 mm for 1.05 mm radii at theta = 0.
+  expect_printed(max_rupture_distance(1.05e-3, water()), 0.213e-3, 3);
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
