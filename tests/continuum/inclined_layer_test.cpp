@@ -25,7 +25,8 @@ struct Bagnold {  // section 3.2 worked case
   double h = 20.0 * 2.02e-3;
   double phi = 0.6;
   double rho_p = 2450.0;
-  MuICoefficients mu{0.382, 0.643, 0.279};
+  // tan 20.9 deg and tan 32.76 deg unrounded: the printed 0.823 m/s needs them.
+  MuICoefficients mu{0.38186, 0.64347, 0.279};
   double I() const { return mu.inertial_number(std::tan(theta)); }
   double u_s() const { return 2.0 / 3.0 * I() / d * std::sqrt(phi * g * std::cos(theta)) * std::pow(h, 1.5); }
 };
@@ -48,6 +49,7 @@ TEST(BagnoldLayer, MatchesClosedFormsAndPrintedValues) {
   EXPECT_NEAR(b.I(), 0.1330, 5e-5);
   EXPECT_NEAR(u_s, 0.823, 5e-4);
   EXPECT_NEAR(u_mean, 0.494, 5e-4);
+  EXPECT_NEAR(u_mean / std::sqrt(g * b.h * std::cos(b.theta)), 0.824, 5e-4);  // Fr_h
 }
 
 TEST(BagnoldLayer, VelocityProfileFollowsThreeHalvesLaw) {
