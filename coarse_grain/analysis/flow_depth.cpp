@@ -1,0 +1,89 @@
+#include "coarse_grain/analysis/flow_depth.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "coarse_grain/analysis/free_surface.hpp"
+#include "common/error.hpp"
+
+namespace grainbridge::coarse_grain::analysis {
+
+namespace {
+
+// Height where |eps| crosses `level` between cell rows j (value a) and j + 1 (value b).
+double crossing_height(const Grid& grid, int i, int j, double a, double b, double level) {
+  const double t = (a - level) / (a - b);
+  return grid.point(i, j).y() + t * grid.spacing[1];
+}
+
+struct ColumnRegions {
+  std::optional<double> interface, shear_band_top;
+};
+
+// Walks down from the surface: through the plug (low shear, possibly above eps_crit), into the
+// shear band, and out of the flowing layer where |eps| drops below eps_crit.
+ColumnRegions column_regions(const Grid& grid, std::span<const double> eps, int i, double surface_y,
+                             const InterfaceOptions& options, double critical) {
+  const auto rate = [&](int j) {
+    const double v = std::abs(eps[grid.index(i, j)]);
+    return std::isfinite(v) ? v : 0.0;  // no data is no flow
+  };
+  int top = static_cast<int>(std::floor((surface_y - grid.origin.y()) / grid.spacing[1] - 0.5));
+  top = std::min(top, grid.n[1] - 1);
+  int start = top;
+  while (start >= 0 && rate(start) < critical) --start;  // thin dilute skin at the surface
+  if (start < 0) return {};
+  int bottom = start;
+  double column_max = 0.0;
+  while (bottom >= 0 && rate(bottom) >= critical) column_max = std::max(column_max, rate(bottom)), --bottom;
+  ColumnRegions out;
+  if (bottom >= 0) out.interface = crossing_height(grid, i, bottom, rate(bottom), rate(bottom + 1), critical);
+  const double band_level = std::max(critical, options.shear_band_fraction * column_max);
+  for (int j = start; j > bottom; --j) {
+    if (rate(j) < band_level) continue;
+    out.shear_band_top = j == top ? grid.point(i, j).y()
+                                  : crossing_height(grid, i, j, rate(j), rate(j + 1), band_level);
+    break;
+  }
+  return out;
+}
+
+}  // namespace
+
+FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate_paper,
+                              const InterfaceOptions& options) {
+  check_plane_field(grid, shear_strain_rate_paper, "shear_strain_rate_paper");
+  if (!(options.omega > 0.0)) throw InputError("flow-solid interface: expected omega > 0 rad/s (the drum rotation rate)");
+  FlowRegions regions;
+  regions.critical_rate = options.critical_factor * options.omega;
+  for (int i = 0; i < grid.n[0]; ++i) {
+    const double x = grid.point(i, 0).x();
+    const auto surface_y = height_at(surface, x);
+    if (!surface_y) continue;
+    const auto column = column_regions(grid, shear_strain_rate_paper, i, *surface_y, options, regions.critical_rate);
+    if (column.interface) regions.interface.emplace_back(x, *column.interface);
+    if (column.shear_band_top) regions.shear_band_top.emplace_back(x, *column.shear_band_top);
+  }
+  return regions;
+}
+
+FlowDepth measure_flow_depth(const Polyline& interface, const Polyline& surface, double mean_diameter,
+                             const FlowDepthOptions& options) {
+  FlowDepth depth;
+  const double half_segment = 0.5 * options.segment_length_d * mean_diameter;
+  for (const auto& station : interface) {
+    Polyline segment;
+    for (const auto& p : interface)
+      if (std::abs(p.x() - station.x()) <= half_segment) segment.push_back(p);
+    const auto tangent = fit_line(segment);
+    if (!tangent) continue;
+    const Point2 normal = Point2(-tangent->slope, 1.0).normalized();  // points up, into the layer
+    const auto h = ray_crossing(surface, station, normal);
+    if (!h) continue;
+    depth.profile.emplace_back(station.x(), *h);
+    if (*h > depth.h_max) depth.h_max = *h, depth.x_at_h_max = station.x();
+  }
+  return depth;
+}
+
+}  // namespace grainbridge::coarse_grain::analysis

@@ -1,0 +1,32 @@
+#pragma once
+// The free surface of the bed: the solid-fraction iso-line at half the bed value
+// (upscaling.md 1.4), extracted column by column on a 2D (x, y) grid.
+#include <span>
+
+#include "coarse_grain/analysis/polyline.hpp"
+#include "coarse_grain/grid.hpp"
+
+namespace grainbridge::coarse_grain::analysis {
+
+struct FreeSurfaceOptions {
+  double level_fraction = 0.5;  // iso-line at level_fraction * bed value
+  double bed_percentile = 0.9;  // bed value = this percentile of the non-empty cells
+  std::optional<double> bed_solid_fraction;  // overrides the percentile when given
+  double max_jump_cells = 3.0;  // a step larger than this (in cells of y) between columns ends a piece
+};
+
+struct FreeSurface {
+  Polyline points;              // one point per column of the bed, increasing x
+  double bed_solid_fraction = 0.0;
+  double level = 0.0;           // the iso-value used
+};
+
+// Cells of a 2D field: values indexed [j][i] as in Grid::index. InputError on a size mismatch.
+void check_plane_field(const Grid& grid, std::span<const double> field, const char* name);
+
+double bed_solid_fraction(std::span<const double> solid_fraction, double percentile);
+
+FreeSurface extract_free_surface(const Grid& grid, std::span<const double> solid_fraction,
+                                 const FreeSurfaceOptions& options = {});
+
+}  // namespace grainbridge::coarse_grain::analysis

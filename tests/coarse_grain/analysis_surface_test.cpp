@@ -1,0 +1,158 @@
+// Free surface, angle of repose and flow depth on synthetic fields whose lines are known exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <vector>
+
+#include "coarse_grain/analysis/flow_depth.hpp"
+#include "coarse_grain/analysis/free_surface.hpp"
+#include "coarse_grain/analysis/repose_angle.hpp"
+#include "common/error.hpp"
+
+using namespace grainbridge::coarse_grain;
+using namespace grainbridge::coarse_grain::analysis;
+
+namespace {
+
+constexpr double d = 2.02e-3;     // mean diameter (m)
+constexpr double phi_bed = 0.6;
+constexpr double omega = 1.5708;  // rad/s, 15 rpm
+double rad(double deg) { return deg * std::numbers::pi / 180.0; }
+double deg(double r) { return r * 180.0 / std::numbers::pi; }
+
+Grid drum_section(double spacing = 0.5 * d) {
+  Grid g;
+  g.spacing = Vec3(spacing, spacing, 0.03);
+  g.n = {static_cast<int>(0.18 / spacing), static_cast<int>(0.18 / spacing), 1};
+  g.origin = Vec3(-0.09, -0.09, 0.0);
+  return g;
+}
+
+using Curve = std::function<double(double)>;
+
+// phi = phi_bed deep in the bed, 0 above, a linear ramp of 4 cells across the surface y = s(x):
+// the half-level crossing is exactly s(x) under linear interpolation.
+std::vector<double> bed(const Grid& g, const Curve& s) {
+  std::vector<double> phi(g.size());
+  const double ramp = 4 * g.spacing.y();
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      const auto p = g.point(i, j);
+      phi[g.index(i, j)] = phi_bed * std::clamp(0.5 - (p.y() - s(p.x())) / ramp, 0.0, 1.0);
+    }
+  return phi;
+}
+
+// |eps_dot_s| grows linearly upwards from the interface y = b(x), crossing 10 omega exactly on it.
+std::vector<double> sheared_layer(const Grid& g, const Curve& b) {
+  std::vector<double> eps(g.size());
+  const double critical = 10 * omega;
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      const auto p = g.point(i, j);
+      eps[g.index(i, j)] = -std::max(0.0, critical * (1.0 + (p.y() - b(p.x())) / (2 * d)));
+    }
+  return eps;
+}
+
+}  // namespace
+
+TEST(FreeSurface, FollowsAPlaneTiltedAtAKnownAngle) {
+  const Grid g = drum_section();
+  const Curve plane = [](double x) { return std::tan(rad(30.0)) * x; };
+  const auto surface = extract_free_surface(g, bed(g, plane));
+  EXPECT_NEAR(surface.bed_solid_fraction, phi_bed, 1e-12);
+  ASSERT_GT(surface.points.size(), 100u);
+  for (const auto& p : surface.points) EXPECT_NEAR(p.y(), plane(p.x()), 1e-9);
+}
+
+TEST(FreeSurface, IgnoresAParticleFlyingAboveTheBed) {
+  const Grid g = drum_section();
+  const Curve plane = [](double x) { return std::tan(rad(30.0)) * x; };
+  auto phi = bed(g, plane);
+  phi[g.index(g.n[0] / 2, g.n[1] - 5)] = phi_bed;  // a dense blob high in one column
+  const auto surface = extract_free_surface(g, phi);
+  ASSERT_EQ(static_cast<int>(surface.points.size()), g.n[0]);
+  for (const auto& p : surface.points) EXPECT_NEAR(p.y(), plane(p.x()), 1e-9);
+}
+
+TEST(ReposeAngle, RecoversATiltedPlaneWithinATenthOfADegree) {
+  const Grid g = drum_section();
+  for (double angle : {20.0, 30.0, 42.0}) {
+    const Curve plane = [&](double x) { return 0.01 - std::tan(rad(angle)) * x; };  // falling: either sense
+    const auto theta = measure_repose_angle(extract_free_surface(g, bed(g, plane)).points, d);
+    EXPECT_NEAR(theta.repose_angle_deg, angle, 0.1);
+    EXPECT_NEAR(theta.surface_slope_deg, angle, 0.1);
+  }
+}
+
+// s(x) = A tanh(x / L): steepest at x = 0 with slope A / L, flatter at the toe and the top. The
+// +-2.5 d window lowers the smoothed maximum by (w/L)^2 / 5 relative, 0.04 degree here.
+TEST(ReposeAngle, FindsTheMaximumSlopeOfAnSShapedSurface) {
+  const Grid g = drum_section();
+  const double A = 0.045, L = 0.06;
+  const Curve s_curve = [&](double x) { return A * std::tanh(x / L); };
+  const auto theta = measure_repose_angle(extract_free_surface(g, bed(g, s_curve)).points, d);
+  EXPECT_NEAR(theta.repose_angle_deg, deg(std::atan(A / L)), 0.1);
+  EXPECT_NEAR(theta.x_at_maximum, 0.0, d);
+  EXPECT_LT(theta.surface_slope_deg, theta.repose_angle_deg - 1.0);  // the mean is below the maximum
+}
+
+TEST(FlowDepth, EqualsTheNormalDistanceBetweenParallelLines) {
+  const Grid g = drum_section();
+  const double slope = std::tan(rad(35.0)), H = 8 * d;
+  const Curve surface_line = [&](double x) { return slope * x; };
+  const Curve interface_line = [&](double x) { return slope * x - H / std::cos(rad(35.0)); };
+  const auto surface = extract_free_surface(g, bed(g, surface_line));
+  const auto regions = find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
+  ASSERT_GT(regions.interface.size(), 50u);
+  for (const auto& p : regions.interface) EXPECT_NEAR(p.y(), interface_line(p.x()), 1e-9);
+  const auto depth = measure_flow_depth(regions.interface, surface.points, d);
+  ASSERT_GT(depth.profile.size(), 50u);
+  for (const auto& p : depth.profile) EXPECT_NEAR(p.y(), H, 0.1 * d);
+  EXPECT_NEAR(depth.h_max, H, 0.1 * d);
+}
+
+// Interface y = a x + b, surface y = c x + e: along the interface normal the surface is reached at
+// h(x) = sqrt(1 + a^2) ((c - a) x + e - b) / (1 + a c).
+TEST(FlowDepth, IsMeasuredPerpendicularToTheLocalInterface) {
+  const Grid g = drum_section();
+  const double a = std::tan(rad(25.0)), b = -0.03, c = std::tan(rad(35.0)), e = 0.0;
+  const Curve surface_line = [&](double x) { return c * x + e; };
+  const Curve interface_line = [&](double x) { return a * x + b; };
+  const auto surface = extract_free_surface(g, bed(g, surface_line));
+  const auto regions = find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
+  const auto depth = measure_flow_depth(regions.interface, surface.points, d);
+  ASSERT_GT(depth.profile.size(), 20u);
+  double h_max = 0.0;
+  for (const auto& p : depth.profile) {
+    const double expected = std::sqrt(1 + a * a) * ((c - a) * p.x() + e - b) / (1 + a * c);
+    EXPECT_NEAR(p.y(), expected, 0.1 * d);
+    h_max = std::max(h_max, expected);
+  }
+  EXPECT_NEAR(depth.h_max, h_max, 0.1 * d);
+}
+
+TEST(FlowRegions, SplitsThePlugFromTheShearBand) {
+  const Grid g = drum_section();
+  const Curve surface_line = [](double) { return 0.0; };
+  auto eps = sheared_layer(g, [](double) { return -10 * d; });
+  // A plug: the shear rate falls again within 3 d of the surface.
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i)
+      if (g.point(i, j).y() > -3 * d) eps[g.index(i, j)] = -12 * omega;
+  const auto regions = find_flow_regions(g, extract_free_surface(g, bed(g, surface_line)).points, eps, {.omega = omega});
+  ASSERT_FALSE(regions.shear_band_top.empty());
+  for (const auto& p : regions.shear_band_top) EXPECT_NEAR(p.y(), -3 * d, g.spacing.y());
+  for (const auto& p : regions.interface) EXPECT_NEAR(p.y(), -10 * d, 1e-9);
+}
+
+TEST(FlowRegions, RejectsAFieldOfTheWrongSizeAndAMissingRotationRate) {
+  const Grid g = drum_section();
+  const auto surface = extract_free_surface(g, bed(g, [](double) { return 0.0; })).points;
+  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(10), {.omega = omega}), grainbridge::InputError);
+  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(g.size()), {.omega = 0.0}), grainbridge::InputError);
+  EXPECT_THROW(extract_free_surface(g, std::vector<double>(g.size(), 0.0)), grainbridge::InputError);
+}
