@@ -1,0 +1,303 @@
+// snapshots.h5 written in HDF5 SWMR mode: the library then orders its metadata writes so that the
+// file on disk is valid at every moment, which is what makes a SIGKILL during a write harmless.
+// A frame counts once its commit step is written, after all its other data is flushed and synced.
+#include "dem/io/snapshot_writer.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "common/hdf5.hpp"
+#include "common/snapshot_layout.hpp"
+
+namespace grainbridge::dem {
+
+namespace layout = snapshot_layout;
+namespace fs = std::filesystem;
+using h5::Dims;
+using h5::Handle;
+
+namespace {
+
+constexpr hsize_t series_chunk = 1024;          // rows of the small per-frame datasets
+constexpr hsize_t contact_chunk = 16384;        // contact rows per chunk
+constexpr hsize_t max_particle_chunk = 65536;   // particles per chunk of a value dataset
+constexpr unsigned deflate_level = 1;           // fast: snapshots are written during the run
+
+Handle latest_format_fapl() {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);  // required by SWMR
+  return fapl;
+}
+
+template <class T>
+void create_series(hid_t file, const std::string& name, const Dims& inner, hsize_t chunk_rows, bool compress,
+                   T fill) {
+  Dims dims{0}, max_dims{H5S_UNLIMITED}, chunk{chunk_rows};
+  for (hsize_t n : inner) {
+    dims.push_back(n);
+    max_dims.push_back(n);
+    chunk.push_back(std::clamp<hsize_t>(n, 1, max_particle_chunk));
+  }
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), H5Sclose);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_fill_value(dcpl.id(), h5::native_type<T>(), &fill);
+  if (compress) {
+    H5Pset_shuffle(dcpl.id());
+    H5Pset_deflate(dcpl.id(), deflate_level);
+  }
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  Handle d(H5Dcreate2(file, name.c_str(), h5::native_type<T>(), space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
+           H5Dclose);
+  if (!d.valid()) throw RunError("snapshots: cannot create dataset '" + name + "'");
+}
+
+void fsync_file(hid_t file) {
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle) ::fsync(*static_cast<int*>(handle));
+}
+
+// Rows of one frame, gathered in id order.
+template <class T>
+std::vector<T> by_order(const std::vector<T>& values, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(order.size());
+  for (std::size_t i : order) out.push_back(values[i]);
+  return out;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& vectors) {
+  std::vector<double> out;
+  out.reserve(3 * vectors.size());
+  for (const Vec3& v : vectors) out.insert(out.end(), {v.x(), v.y(), v.z()});
+  return out;
+}
+
+}  // namespace
+
+struct SnapshotWriter::Impl {
+  fs::path path;
+  std::string scene_toml;
+  Handle file;
+  std::map<std::string, Handle> datasets;
+  std::size_t frames = 0;
+  hsize_t particles = 0;
+  hsize_t contact_rows = 0;
+
+  bool resuming = false;
+
+  void plan_resume(std::int64_t resume_after_step);
+  void publish(const Frame& first);
+  void copy_kept_frames(hid_t out);
+  void resize(const std::string& name, hsize_t rows);
+  void create_layout(const Frame& first);
+  hid_t dataset(const std::string& name);
+  template <class T> void append(const std::string& name, const T* data, hsize_t rows);
+  void write_particles(const Frame& frame);
+  void write_contacts(const Frame& frame);
+  void write_time_stamps(const Frame& frame, bool commit);
+  void sync();
+  void fail(const std::string& what) const { throw RunError(path.string() + ": " + what); }
+};
+
+hid_t SnapshotWriter::Impl::dataset(const std::string& name) {
+  auto it = datasets.find(name);
+  if (it == datasets.end()) {
+    Handle d(H5Dopen2(file.id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!d.valid()) fail("no dataset '" + name + "'");
+    it = datasets.emplace(name, std::move(d)).first;
+  }
+  return it->second.id();
+}
+
+template <class T>
+void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_t rows) {
+  const hid_t d = dataset(name);
+  Handle space(H5Dget_space(d), H5Sclose);
+  Dims dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.id())));
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  const hsize_t first = dims[0];
+  dims[0] = first + rows;
+  if (H5Dset_extent(d, dims.data()) < 0) fail("cannot extend '" + name + "'");
+  if (rows == 0) return;
+  Handle file_space(H5Dget_space(d), H5Sclose);
+  Dims start(dims.size(), 0), count = dims;
+  start[0] = first;
+  count[0] = rows;
+  H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+  if (H5Dwrite(d, h5::native_type<T>(), mem_space.id(), file_space.id(), H5P_DEFAULT, data) < 0)
+    fail("cannot write '" + name + "' (disk full?)");
+}
+
+void SnapshotWriter::Impl::create_layout(const Frame& first) {
+  particles = first.size();
+  const hid_t f = file.id();
+  auto add_field = [&](const std::string& field, const Dims& inner, auto fill) {
+    create_series(f, layout::value(field), inner, 1, true, fill);
+    create_series<double>(f, layout::time(field), {}, series_chunk, false, -1.0);
+    create_series<std::int64_t>(f, layout::step(field), {}, series_chunk, false, -1);
+  };
+  for (const auto& field : layout::vector_fields) add_field(field, {particles, 3}, 0.0);
+  add_field("radius", {particles}, 0.0);
+  add_field("mass", {particles}, 0.0);
+  add_field("id", {particles}, std::int64_t{-1});
+  create_series<std::int64_t>(f, layout::contact_pairs, {2}, contact_chunk, true, 0);
+  for (const auto& name : layout::contact_vectors)
+    create_series<double>(f, layout::contact_vector(name), {3}, contact_chunk, true, 0.0);
+  create_series<std::uint8_t>(f, layout::contact_bridge, {}, contact_chunk, true, 0);
+  create_series<std::int64_t>(f, layout::contact_frame_start, {}, series_chunk, false, -1);
+  create_series<std::int64_t>(f, layout::contact_frame_count, {}, series_chunk, false, -1);
+}
+
+void SnapshotWriter::Impl::sync() {
+  if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0) fail("cannot flush (disk full?)");
+  fsync_file(file.id());
+}
+
+void SnapshotWriter::Impl::write_particles(const Frame& frame) {
+  std::vector<std::size_t> order(frame.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return frame.id[a] < frame.id[b]; });
+  const std::vector<Vec3>* vectors[] = {&frame.position, &frame.velocity, &frame.angular_velocity, &frame.force};
+  for (std::size_t k = 0; k < layout::vector_fields.size(); ++k) {
+    if (vectors[k]->size() != frame.size()) fail(layout::vector_fields[k] + " has the wrong number of particles");
+    append(layout::value(layout::vector_fields[k]), flatten(by_order(*vectors[k], order)).data(), 1);
+  }
+  if (frame.radius.size() != frame.size() || frame.mass.size() != frame.size())
+    fail("radius or mass has the wrong number of particles");
+  append(layout::value("radius"), by_order(frame.radius, order).data(), 1);
+  append(layout::value("mass"), by_order(frame.mass, order).data(), 1);
+  append(layout::value("id"), by_order(frame.id, order).data(), 1);
+}
+
+void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
+  const FrameContacts& c = frame.contacts;
+  const hsize_t m = c.size();
+  if (c.branch.size() != m || c.force_normal.size() != m || c.force_tangential.size() != m || c.bridge.size() != m)
+    fail("contact arrays of different lengths");
+  std::vector<std::int64_t> pairs;
+  pairs.reserve(2 * m);
+  for (const auto& p : c.pairs) pairs.insert(pairs.end(), {p[0], p[1]});
+  append(layout::contact_pairs, pairs.data(), m);
+  append(layout::contact_vector("branch"), flatten(c.branch).data(), m);
+  append(layout::contact_vector("force_normal"), flatten(c.force_normal).data(), m);
+  append(layout::contact_vector("force_tangential"), flatten(c.force_tangential).data(), m);
+  // Dry contacts have no capillary part: stored as zeros, so the table has one shape for all runs.
+  if (!c.force_capillary.empty() && c.force_capillary.size() != m) fail("contact arrays of different lengths");
+  const std::vector<Vec3> capillary = c.force_capillary.empty() ? std::vector<Vec3>(m, Vec3::Zero()) : c.force_capillary;
+  append(layout::contact_vector("force_capillary"), flatten(capillary).data(), m);
+  append(layout::contact_bridge, c.bridge.data(), m);
+  const auto start = static_cast<std::int64_t>(contact_rows), count = static_cast<std::int64_t>(m);
+  append(layout::contact_frame_start, &start, 1);
+  append(layout::contact_frame_count, &count, 1);
+  contact_rows += m;
+}
+
+void SnapshotWriter::Impl::write_time_stamps(const Frame& frame, bool commit) {
+  auto stamp = [&](const std::string& field) {
+    append(layout::time(field), &frame.time, 1);
+    if (layout::step(field) != layout::commit_step) append(layout::step(field), &frame.step, 1);
+  };
+  if (commit) {
+    append(layout::commit_step, &frame.step, 1);
+    return;
+  }
+  for (const auto& field : layout::vector_fields) stamp(field);
+  for (const auto& field : layout::scalar_fields) stamp(field);
+}
+
+void SnapshotWriter::Impl::plan_resume(std::int64_t resume_after_step) {
+  const h5::Location existing = layout::open_snapshots(path);
+  const std::size_t committed = layout::committed_frames(existing);
+  std::size_t keep = 0;
+  if (committed > 0) {
+    const auto steps = existing.read_rows<std::int64_t>(layout::commit_step, 0, committed).data;
+    while (keep < committed && (resume_after_step < 0 || steps[keep] <= resume_after_step)) ++keep;
+  }
+  if (keep > 0) {
+    contact_rows = static_cast<hsize_t>(existing.read_rows<std::int64_t>(layout::contact_frame_start, keep - 1, 1).data[0] +
+                                        existing.read_rows<std::int64_t>(layout::contact_frame_count, keep - 1, 1).data[0]);
+    particles = existing.shape(layout::value("id")).at(1);
+  }
+  frames = keep;
+  resuming = keep > 0;
+}
+
+void SnapshotWriter::Impl::copy_kept_frames(hid_t out) {
+  // A killed writer leaves its mark in the file and HDF5 1.10 then refuses to reopen it for
+  // writing, so the kept frames are copied into the new file and the rest cut off.
+  const h5::Location existing = layout::open_snapshots(path);
+  for (const std::string& group : {std::string("/particles"), layout::contacts})
+    if (H5Ocopy(existing.id(), group.c_str(), out, group.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+      fail("cannot copy '" + group + "' for the restart");
+  for (const auto& name : layout::frame_series()) resize(name, frames);
+  for (const auto& name : layout::contact_series()) resize(name, contact_rows);
+}
+
+void SnapshotWriter::Impl::resize(const std::string& name, hsize_t rows) {
+  const hid_t d = dataset(name);
+  Handle space(H5Dget_space(d), H5Sclose);
+  Dims dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.id())));
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  dims[0] = rows;
+  if (H5Dset_extent(d, dims.data()) < 0) fail("cannot resize '" + name + "'");
+}
+
+void SnapshotWriter::Impl::publish(const Frame& first) {
+  // Everything up to the switch to SWMR happens in a temporary file: the old file (if any) stays
+  // untouched until the new one is valid and replaces it by rename.
+  const fs::path tmp = path.string() + ".tmp";
+  file = Handle(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, latest_format_fapl().id()), H5Fclose);
+  if (!file.valid()) fail("cannot create '" + tmp.string() + "' (directory missing or not writable?)");
+  if (resuming) {
+    copy_kept_frames(file.id());
+  } else {
+    create_layout(first);
+  }
+  const h5::Location root(Handle(H5Gopen2(file.id(), "/", H5P_DEFAULT), H5Gclose), tmp.string(), "/");
+  const h5::Location h5md = root.require_group(layout::h5md);
+  h5md.set_attribute("version", layout::format_version);
+  h5md.set_attribute("creator", layout::creator);
+  root.require_group(layout::parameters).set_attribute(layout::scene_attribute, scene_toml);
+  datasets.clear();  // SWMR wants the objects closed while it switches
+  if (H5Fstart_swmr_write(file.id()) < 0) fail("cannot switch to SWMR writing");
+  fsync_file(file.id());
+  fs::rename(tmp, path);
+  sync_path(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+}
+
+SnapshotWriter::SnapshotWriter(const fs::path& path, const std::string& resolved_scene_toml, bool append,
+                               std::int64_t resume_after_step)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->scene_toml = resolved_scene_toml;
+  if (append && fs::exists(path)) impl_->plan_resume(resume_after_step);
+}
+
+SnapshotWriter::~SnapshotWriter() = default;
+
+std::size_t SnapshotWriter::frames() const { return impl_->frames; }
+
+void SnapshotWriter::write(const Frame& frame) {
+  Impl& w = *impl_;
+  if (!w.file.valid()) w.publish(frame);
+  if (frame.size() != w.particles)
+    w.fail("a snapshot holds a fixed number of particles: " + std::to_string(w.particles) + " expected, " +
+           std::to_string(frame.size()) + " given");
+  w.write_particles(frame);
+  w.write_contacts(frame);
+  w.write_time_stamps(frame, false);
+  w.sync();  // everything of the frame is on disk before the commit says so
+  w.write_time_stamps(frame, true);
+  w.sync();
+  ++w.frames;
+}
+
+}  // namespace grainbridge::dem

@@ -1,0 +1,89 @@
+#include "dem/io/snapshot_writer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/snapshot_layout.hpp"
+#include "tests/dem/snapshot_test_frames.hpp"
+
+namespace grainbridge {
+namespace {
+
+namespace fs = std::filesystem;
+namespace layout = snapshot_layout;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("grainbridge_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<Frame> read_all(const fs::path& path) {
+  const h5::Location file = layout::open_snapshots(path);
+  std::vector<Frame> frames;
+  for (std::size_t f = 0; f < layout::committed_frames(file); ++f) frames.push_back(layout::read_frame(file, f));
+  return frames;
+}
+
+TEST(SnapshotWriter, FramesReadBackExactlyInIdOrderWithContacts) {
+  const fs::path path = fresh_dir("snap_roundtrip") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "name = \"t\"\n", false);
+    for (int s = 0; s < 5; ++s) writer.write(test::test_frame(10 * s, 50));
+    EXPECT_EQ(writer.frames(), 5u);
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 5u);
+  for (int s = 0; s < 5; ++s) EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(10 * s, 50))));
+}
+
+TEST(SnapshotWriter, FileHasTheDocumentedLayoutAndParameters) {
+  const fs::path path = fresh_dir("snap_layout") / "snapshots.h5";
+  { dem::SnapshotWriter(path, "name = \"layout\"\n", false).write(test::test_frame(3, 7)); }
+  const h5::File file = h5::File::open(path);  // a completed run opens without SWMR flags
+  EXPECT_EQ(file.group(layout::h5md).string_attribute("creator"), "grainbridge");
+  EXPECT_EQ(file.group(layout::parameters).string_attribute(layout::scene_attribute), "name = \"layout\"\n");
+  EXPECT_EQ(file.shape("/particles/all/position/value"), (h5::Dims{1, 7, 3}));
+  EXPECT_EQ(file.shape("/particles/all/radius/value"), (h5::Dims{1, 7}));
+  EXPECT_EQ(file.shape("/particles/all/id/step"), (h5::Dims{1}));
+  EXPECT_EQ(file.shape("/contacts/pairs"), (h5::Dims{9, 2}));
+  EXPECT_EQ(file.read<std::int64_t>("/contacts/frame_count").data, (std::vector<std::int64_t>{9}));
+}
+
+TEST(SnapshotWriter, AppendDropsFramesAfterTheRestartStep) {
+  const fs::path path = fresh_dir("snap_append") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 6; ++s) writer.write(test::test_frame(s, 20));
+  }
+  {
+    dem::SnapshotWriter writer(path, "resumed", true, 2);
+    EXPECT_EQ(writer.frames(), 3u);  // steps 0, 1, 2 kept
+    writer.write(test::test_frame(103, 20));
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(2, 20))));
+  EXPECT_TRUE(test::same_frame(frames[3], test::sorted_by_id(test::test_frame(103, 20))));
+  EXPECT_EQ(h5::File::open(path).group(layout::parameters).string_attribute(layout::scene_attribute), "resumed");
+}
+
+TEST(SnapshotWriter, DryContactsStoreZeroCapillaryForce) {
+  const fs::path path = fresh_dir("snap_dry") / "snapshots.h5";
+  { dem::SnapshotWriter(path, "", false).write(test::test_frame(4, 10, false)); }
+  const Frame read = read_all(path).at(0);
+  ASSERT_EQ(read.contacts.size(), 12u);
+  EXPECT_EQ(read.contacts.force_capillary, std::vector<Vec3>(12, Vec3::Zero()));
+}
+
+TEST(SnapshotWriter, ChangingParticleCountIsARunError) {
+  const fs::path path = fresh_dir("snap_count") / "snapshots.h5";
+  dem::SnapshotWriter writer(path, "", false);
+  writer.write(test::test_frame(0, 10));
+  EXPECT_THROW(writer.write(test::test_frame(1, 11)), RunError);
+}
+
+}  // namespace
+}  // namespace grainbridge
