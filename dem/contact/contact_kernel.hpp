@@ -1,0 +1,95 @@
+#pragma once
+// One contact, all enabled force terms, in LIGGGHTS order (dem-physics.md section 8):
+// kinematics -> normal -> cohesion -> tangential -> rolling. The enabled terms are template
+// parameters (architecture.md "Effects on demand"): a dry scene compiles without any liquid code
+// and the hot loop carries no test of effect flags.
+#include <cmath>
+
+#include "dem/contact/capillary_bridge.hpp"
+#include "dem/contact/hertz_mindlin.hpp"
+#include "dem/contact/lubrication.hpp"
+#include "dem/contact/pair_history.hpp"
+
+namespace grainbridge::dem {
+
+template <RollingModel Rolling, bool Capillary, bool Lubrication>
+struct Effects {
+  static constexpr RollingModel rolling = Rolling;
+  static constexpr bool capillary = Capillary;
+  static constexpr bool lubrication = Lubrication;
+  static constexpr bool bridges = Capillary || Lubrication;
+};
+
+struct LiquidContext {
+  LiquidProperties properties{};
+  double friction_total_weight = 1.0;  // 1: Coulomb and rolling caps use F_n total, 0: Hertz + damping only
+};
+
+struct ContactForces {
+  double normal = 0.0;     // on i along n, all normal terms, positive = repulsive (N)
+  double capillary = 0.0;  // attractive capillary magnitude contained in `normal` (N)
+  Vec3 tangential = Vec3::Zero();  // on i (N), spring/friction plus viscous
+  Vec3 torque_i = Vec3::Zero();
+  Vec3 torque_j = Vec3::Zero();
+  double elastic_energy = 0.0;  // 2/5 k_n delta^2 + 1/2 k_t |xi|^2 (J)
+  double bridge_energy = 0.0;   // capillary potential, <= 0, zero at rupture (J)
+  bool interacting = false;     // touching or bridged
+};
+
+// `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
+// returns the constants of a new bridge.
+template <class E, class FormBridge>
+inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, const ContactParameters& p,
+                                    const LiquidContext& liquid, double rolling_inertia_eff, double birth,
+                                    FormBridge&& form, double dt) {
+  ContactForces f;
+  const bool touching = k.overlap > 0.0;
+  double cohesive_normal = 0.0;
+  Vec3 viscous_tangential = Vec3::Zero();
+  if constexpr (E::bridges) {
+    const double gap = k.gap();
+    const bool present = bridge_present_after(h.bridged, gap, birth, h.bridge.rupture_distance);
+    if (present && !h.bridged) h.bridge = form();
+    h.bridged = present;
+    if (present) {
+      if constexpr (E::capillary) {
+        f.capillary = h.bridge.force(gap);
+        f.bridge_energy = -h.bridge.energy(gap);
+        cohesive_normal -= f.capillary;
+      }
+      if constexpr (E::lubrication) {
+        cohesive_normal += lubrication_normal(k.r_eff, gap, k.v_n, liquid.properties);
+        viscous_tangential = lubrication_tangential(k.r_eff, gap, k.v_tc, liquid.properties);
+      }
+    }
+    f.interacting = present;
+  }
+  if (!touching) {
+    // "Surfaces close" branch: springs are reset, only the bridge acts (section 4).
+    h.tangential.setZero();
+    h.rolling.setZero();
+    if constexpr (E::bridges) {
+      f.normal = cohesive_normal;
+      f.tangential = viscous_tangential;
+      const Vec3 n_x_f = k.n.cross(f.tangential);
+      f.torque_i = -k.c_i * n_x_f;
+      f.torque_j = -k.c_j * n_x_f;
+    }
+    return f;
+  }
+  const HertzNormal hertz = hertz_normal(k, p);
+  double cap_normal = hertz.force;
+  if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
+  const Vec3 spring = tangential_history(k, hertz, cap_normal, p.sliding_friction, dt, h.tangential);
+  const Vec3 rolling = rolling_resistance<E::rolling>(k, hertz, cap_normal, p, rolling_inertia_eff, dt, h.rolling);
+  f.normal = hertz.force + cohesive_normal;
+  f.tangential = spring + viscous_tangential;
+  const Vec3 n_x_f = k.n.cross(f.tangential);
+  f.torque_i = -k.c_i * n_x_f + rolling;
+  f.torque_j = -k.c_j * n_x_f - rolling;
+  f.elastic_energy = hertz_elastic_energy(hertz, k.overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+  f.interacting = true;
+  return f;
+}
+
+}  // namespace grainbridge::dem

@@ -1,0 +1,80 @@
+#pragma once
+// Hertz normal force with viscoelastic damping, tangential history spring with Coulomb cap and
+// EPSD/EPSD2 rolling resistance, exactly as LIGGGHTS computes them (dem-physics.md sections 3-5).
+#include <cmath>
+
+#include "dem/contact/contact_kinematics.hpp"
+#include "dem/contact/material.hpp"
+
+namespace grainbridge::dem {
+
+inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
+
+struct HertzNormal {
+  double k_n;    // (4/3) Y* sqrt(R* delta)
+  double k_t;    // 8 G* sqrt(R* delta)
+  double gamma_n;
+  double gamma_t;
+  double force;  // k_n delta - gamma_n v_n (section 3; may be slightly negative, limitForce off)
+};
+
+inline HertzNormal hertz_normal(const ContactKinematics& k, const ContactParameters& p) {
+  HertzNormal h;
+  const double a = std::sqrt(k.r_eff * k.overlap);
+  h.k_n = 4.0 / 3.0 * p.y_eff * a;
+  h.k_t = 8.0 * p.g_eff * a;
+  const double s_n = 2.0 * p.y_eff * a;
+  h.gamma_n = -2.0 * sqrt_5_6 * p.beta * std::sqrt(s_n * k.m_eff);
+  h.gamma_t = -2.0 * sqrt_5_6 * p.beta * std::sqrt(h.k_t * k.m_eff);
+  h.force = h.k_n * k.overlap - h.gamma_n * k.v_n;
+  return h;
+}
+
+inline double hertz_elastic_energy(const HertzNormal& h, double overlap) { return 0.4 * h.k_n * overlap * overlap; }
+
+// Section 4: advances the spring xi and returns the tangential force on i.
+inline Vec3 tangential_history(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
+                               double sliding_friction, double dt, Vec3& xi) {
+  xi += k.v_tc * dt;
+  xi -= xi.dot(k.n) * k.n;
+  const Vec3 elastic = -h.k_t * xi;
+  const double limit = sliding_friction * std::abs(cap_normal_force);
+  const double magnitude2 = elastic.squaredNorm();
+  if (magnitude2 > limit * limit) {
+    const Vec3 sliding = elastic * (limit / std::sqrt(magnitude2));
+    xi = -sliding / h.k_t;
+    return sliding;
+  }
+  return elastic - h.gamma_t * k.v_tc;
+}
+
+// Section 5: advances the stored rolling torque M and returns the torque on i (j gets minus it).
+template <RollingModel Model>
+inline Vec3 rolling_resistance(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
+                               const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old) {
+  if constexpr (Model == RollingModel::none) {
+    return Vec3::Zero();
+  } else {
+    const Vec3 omega_r = k.omega_rel - k.omega_rel.dot(k.n) * k.n;
+    const double r2 = k.r_eff * k.r_eff;
+    const double k_r = Model == RollingModel::epsd2 ? h.k_t * r2 : 2.25 * h.k_n * p.rolling_friction * p.rolling_friction * r2;
+    Vec3 m = m_old + k_r * omega_r * dt;
+    const double m_max = p.rolling_friction * k.r_eff * std::abs(cap_normal_force);
+    const double magnitude2 = m.squaredNorm();
+    const bool at_cap = magnitude2 > m_max * m_max;
+    if (at_cap) m *= m_max / std::sqrt(magnitude2);
+    m_old = m;
+    if constexpr (Model == RollingModel::epsd) {
+      if (!at_cap) return -(m + p.rolling_damping * 2.0 * std::sqrt(inertia_eff * k_r) * omega_r);
+    }
+    return -m;
+  }
+}
+
+// EPSD's I_r (section 5): 1.4 (I'_i I'_j)/(I'_i + I'_j) with I' = m r^2; wall: 1.4 m R*^2.
+inline double rolling_inertia(double m_i, double r_i, double m_j, double r_j) {
+  const double a = m_i * r_i * r_i, b = m_j * r_j * r_j;
+  return 1.4 * a * b / (a + b);
+}
+
+}  // namespace grainbridge::dem

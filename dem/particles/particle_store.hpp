@@ -1,0 +1,32 @@
+#pragma once
+// Struct-of-arrays particle store. Indices [0, owned) are the particles this process integrates;
+// [owned, size()) are ghosts (copies of other domains' particles: they exert forces but are never
+// integrated). Everything that must survive a re-ordering or a migration is keyed by `id`.
+#include <cstdint>
+#include <vector>
+
+#include "common/frame.hpp"
+
+namespace grainbridge::dem {
+
+struct ParticleStore {
+  std::vector<std::int64_t> id;
+  std::vector<Vec3> position;          // m
+  std::vector<Vec3> velocity;          // m/s
+  std::vector<Vec3> angular_velocity;  // rad/s
+  std::vector<Vec3> force;             // N
+  std::vector<Vec3> torque;            // N m
+  std::vector<double> radius;          // m
+  std::vector<double> mass;            // kg
+  std::vector<double> inverse_mass;    // 1/kg, 0 for a fixed particle
+  std::vector<double> inverse_inertia; // 1/(kg m^2), solid sphere I = 0.4 m r^2; 0 when fixed
+  std::vector<std::uint8_t> fixed;
+  std::size_t owned = 0;
+
+  std::size_t size() const { return id.size(); }
+  void add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r, double density, bool is_fixed);
+  double max_radius() const;
+  double min_radius() const;
+};
+
+}  // namespace grainbridge::dem

@@ -1,0 +1,307 @@
+#include "dem/scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/toml_input.hpp"
+#include "dem/scene/packing.hpp"
+
+namespace grainbridge::dem {
+
+namespace {
+
+Material parse_material(const TomlTable& t) {
+  Material m;
+  m.youngs_modulus = t.number("youngs_modulus", m.youngs_modulus, Bounds::positive());
+  m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, Bounds::open(-1.0, 0.5));
+  m.density = t.number("density", m.density, Bounds::positive());
+  m.restitution = t.number("restitution", m.restitution, Bounds::open_closed(0.0, 1.0));
+  m.sliding_friction = t.number("sliding_friction", m.sliding_friction, Bounds::non_negative());
+  m.rolling_friction = t.number("rolling_friction", m.rolling_friction, Bounds::non_negative());
+  const std::string model = t.choice("rolling_model", "epsd2", {"epsd2", "epsd", "none"});
+  m.rolling_model = model == "epsd" ? RollingModel::epsd : model == "none" ? RollingModel::none : RollingModel::epsd2;
+  m.rolling_damping = t.number("rolling_damping", m.rolling_damping, Bounds::non_negative());
+  t.finish();
+  return m;
+}
+
+void parse_particles(const TomlTable& t, Scene& s) {
+  const auto list = t.array_of_tables("list");
+  const bool generated = t.has("count");
+  if (generated == !list.empty())
+    t.fail(generated ? "list" : "count", "either 'count' (a generated packing) or [[particles.list]], not both");
+  if (generated) {
+    GeneratedPacking g;
+    g.count = t.integer("count", 0, 1, 100'000'000);
+    g.diameter = t.number("diameter", g.diameter, Bounds::positive());
+    g.size_spread = t.number("size_spread", g.size_spread, Bounds{0.0, 1.0, false, true});
+    g.seed = static_cast<std::uint64_t>(t.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    s.packing = g;
+  }
+  for (const TomlTable& p : list) {
+    ExplicitParticle e;
+    e.position = p.required_vector3("position");
+    e.velocity = p.vector3("velocity", Vec3::Zero());
+    e.angular_velocity = p.vector3("angular_velocity", Vec3::Zero());
+    e.radius = p.required_number("radius", Bounds::positive());
+    e.fixed = p.boolean("fixed", false);
+    p.finish();
+    s.particles.push_back(e);
+  }
+  t.finish();
+}
+
+LiquidSettings parse_liquid(const TomlTable& t) {
+  LiquidSettings l;
+  LiquidProperties& p = l.properties;
+  p.surface_tension = t.number("surface_tension", 0.073, Bounds::non_negative());
+  l.contact_angle_deg = t.number("contact_angle_deg", 0.0, Bounds{0.0, 90.0, false, true});
+  p.contact_angle = l.contact_angle_deg * std::numbers::pi / 180.0;
+  p.volume_fraction = t.number("volume_fraction", p.volume_fraction, Bounds::non_negative());
+  p.bridge_share = t.number("bridge_share", p.bridge_share, Bounds::closed(0.0, 1.0));
+  p.film_thickness_ratio = t.number("film_thickness_ratio", p.film_thickness_ratio, Bounds::non_negative());
+  p.viscosity = t.number("viscosity", 0.0, Bounds::non_negative());
+  p.min_separation_ratio = t.number("min_separation_ratio", p.min_separation_ratio, Bounds::positive());
+  l.friction_normal_force =
+      t.choice("friction_normal_force", "total", {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
+                                                                                    : FrictionNormalForce::total;
+  t.finish();
+  return l;
+}
+
+DrumSettings parse_drum(const TomlTable& t) {
+  DrumSettings d;
+  DrumWalls& w = d.walls;
+  w.radius = t.required_number("radius", Bounds::positive());
+  w.depth = t.required_number("depth", Bounds::positive());
+  d.speed_rpm = t.number("speed_rpm", d.speed_rpm, Bounds::any());
+  w.lifters = static_cast<int>(t.integer("lifters", 0, 0, 1000));
+  w.lifter_diameter = t.number("lifter_diameter", w.lifters > 0 ? 2.0e-3 : 0.0, Bounds::non_negative());
+  if (w.lifter_diameter >= w.radius) t.fail("lifter_diameter", "a diameter smaller than the drum radius");
+  w.end_plates = t.boolean("end_plates", true);
+  w.wall_bridges = t.boolean("wall_bridges", true);
+  w.end_plate_bridges = t.boolean("end_plate_bridges", false);
+  t.finish();
+  return d;
+}
+
+PlaneWall parse_wall(const TomlTable& t) {
+  t.choice("type", "plane", {"plane"});
+  PlaneWall w;
+  w.point = t.vector3("point", Vec3::Zero());
+  const Vec3 n = t.required_vector3("normal");
+  if (!(n.norm() > 0.0)) t.fail("normal", "a non-zero vector");
+  w.normal = n.normalized();
+  w.velocity = t.vector3("velocity", Vec3::Zero());
+  w.bridges = t.boolean("bridges", true);
+  t.finish();
+  return w;
+}
+
+void parse_time(const TomlTable& t, Scene& s) {
+  s.time.step = t.number_or_auto("step", std::nullopt, Bounds::positive());
+  s.time.rayleigh_fraction =
+      t.number("rayleigh_fraction", s.time.rayleigh_fraction, Bounds::open_closed(0.0, max_rayleigh_fraction));
+  s.time.settle = t.number("settle", s.time.settle, Bounds::non_negative());
+  s.time.duration = t.number("duration", s.time.duration, Bounds::non_negative());
+  t.finish();
+}
+
+void parse_output(const TomlTable& t, Scene& s) {
+  s.output.directory = t.string("directory", "out/" + s.name);
+  s.output.snapshot_interval = t.number("snapshot_interval", s.output.snapshot_interval, Bounds::positive());
+  s.output.vtk = t.boolean("vtk", s.output.vtk);
+  s.output.checkpoint_interval = t.number("checkpoint_interval", s.output.checkpoint_interval, Bounds::positive());
+  t.finish();
+}
+
+template <class F>
+void with_table(const TomlTable& root, std::string_view key, F&& f) {
+  if (auto t = root.table(key)) f(*t);
+}
+
+// Checks that need several tables at once.
+void check_consistency(const TomlTable& root, const Scene& s) {
+  if (s.packing && !s.drum) root.fail("particles.count", "a [drum] to fill (a generated packing needs one)");
+  if (s.packing) {
+    const std::size_t capacity = packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread)).size();
+    if (static_cast<std::size_t>(s.packing->count) > capacity)
+      root.table("particles")->fail("count", "at most " + std::to_string(capacity) +
+                                                 " particles, the most that fit without overlap inside this drum");
+  }
+  if (s.drum) {
+    const Walls walls(s.drum->walls, {});
+    for (std::size_t k = 0; k < s.particles.size(); ++k)
+      if (walls.outside(s.particles[k].position, WallState{}))
+        root.fail("particles", "particle " + std::to_string(k) + " to lie inside the drum");
+  }
+  if (s.time.step && *s.time.step > max_rayleigh_fraction * s.rayleigh_time()) {
+    std::ostringstream msg;
+    msg << "a step of at most " << max_rayleigh_fraction << " Rayleigh times (" << max_rayleigh_fraction * s.rayleigh_time()
+        << " s for the smallest particle; explicit integration of Hertz contacts is unstable beyond that), got "
+        << *s.time.step;
+    root.table("time")->fail("step", msg.str());
+  }
+}
+
+Scene parse_document(const TomlDocument& doc, const std::string& source) {
+  const TomlTable root = doc.root();
+  Scene s;
+  s.source = source;
+  s.name = root.string("name", std::filesystem::path(source).stem().string());
+  if (auto t = root.table("material")) s.material = parse_material(*t);
+  if (auto t = root.table("walls_material")) s.walls_material = parse_material(*t);
+  if (auto t = root.table("particles")) parse_particles(*t, s);
+  else root.fail("particles", "a [particles] table (a generated packing or an explicit list)");
+  with_table(root, "liquid", [&](const TomlTable& t) { s.liquid = parse_liquid(t); });
+  with_table(root, "gravity", [&](const TomlTable& t) {
+    s.gravity = t.vector3("acceleration", Vec3(0.0, -9.81, 0.0));
+    t.finish();
+  });
+  with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t); });
+  for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t));
+  with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
+  with_table(root, "guard", [&](const TomlTable& t) {
+    s.max_overlap_ratio = t.number("max_overlap_ratio", s.max_overlap_ratio, Bounds::open_closed(0.0, 1.0));
+    t.finish();
+  });
+  with_table(root, "neighbour", [&](const TomlTable& t) {
+    if (t.has("skin")) s.skin = t.number("skin", 0.0, Bounds::positive());
+    if (t.has("bin_size")) s.bin_size = t.number("bin_size", 0.0, Bounds::positive());
+    t.finish();
+  });
+  s.output.directory = "out/" + s.name;
+  with_table(root, "output", [&](const TomlTable& t) { parse_output(t, s); });
+  root.finish();
+  check_consistency(root, s);
+  return s;
+}
+
+std::string number_text(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  std::string s = out.str();
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string vector_text(const Vec3& v) {
+  return "[" + number_text(v.x()) + ", " + number_text(v.y()) + ", " + number_text(v.z()) + "]";
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+void write_material(std::ostream& out, const std::string& table, const Material& m) {
+  out << "\n[" << table << "]\n"
+      << "youngs_modulus = " << number_text(m.youngs_modulus) << "\n"
+      << "poisson_ratio = " << number_text(m.poisson_ratio) << "\n"
+      << "density = " << number_text(m.density) << "\n"
+      << "restitution = " << number_text(m.restitution) << "\n"
+      << "sliding_friction = " << number_text(m.sliding_friction) << "\n"
+      << "rolling_friction = " << number_text(m.rolling_friction) << "\n"
+      << "rolling_model = " << quoted(rolling_model_name(m.rolling_model)) << "\n"
+      << "rolling_damping = " << number_text(m.rolling_damping) << "\n";
+}
+
+void write_particles(std::ostream& out, const Scene& s) {
+  out << "\n[particles]\n";
+  if (s.packing)
+    out << "count = " << s.packing->count << "\ndiameter = " << number_text(s.packing->diameter)
+        << "\nsize_spread = " << number_text(s.packing->size_spread) << "\nseed = " << s.packing->seed << "\n";
+  for (const ExplicitParticle& p : s.particles)
+    out << "\n[[particles.list]]\nposition = " << vector_text(p.position) << "\nvelocity = " << vector_text(p.velocity)
+        << "\nangular_velocity = " << vector_text(p.angular_velocity) << "\nradius = " << number_text(p.radius)
+        << "\nfixed = " << (p.fixed ? "true" : "false") << "\n";
+}
+
+void write_liquid(std::ostream& out, const LiquidSettings& l) {
+  const LiquidProperties& p = l.properties;
+  out << "\n[liquid]\nsurface_tension = " << number_text(p.surface_tension)
+      << "\ncontact_angle_deg = " << number_text(l.contact_angle_deg)
+      << "\nvolume_fraction = " << number_text(p.volume_fraction) << "\nbridge_share = " << number_text(p.bridge_share)
+      << "\nfilm_thickness_ratio = " << number_text(p.film_thickness_ratio)
+      << "\nviscosity = " << number_text(p.viscosity) << "\nmin_separation_ratio = " << number_text(p.min_separation_ratio)
+      << "\nfriction_normal_force = "
+      << (l.friction_normal_force == FrictionNormalForce::total ? "\"total\"" : "\"contact\"") << "\n";
+}
+
+void write_drum(std::ostream& out, const DrumSettings& d) {
+  const DrumWalls& w = d.walls;
+  out << "\n[drum]\nradius = " << number_text(w.radius) << "\ndepth = " << number_text(w.depth)
+      << "\nspeed_rpm = " << number_text(d.speed_rpm) << "\nlifters = " << w.lifters
+      << "\nlifter_diameter = " << number_text(w.lifter_diameter) << "\nend_plates = " << std::boolalpha << w.end_plates
+      << "\nwall_bridges = " << w.wall_bridges << "\nend_plate_bridges = " << w.end_plate_bridges << "\n";
+}
+
+}  // namespace
+
+double Scene::mean_diameter() const {
+  if (packing) return packing->diameter;
+  double sum = 0.0;
+  for (const auto& p : particles) sum += 2.0 * p.radius;
+  return particles.empty() ? 0.0 : sum / static_cast<double>(particles.size());
+}
+
+double Scene::min_radius() const {
+  if (packing) return 0.5 * packing->diameter * (1.0 - packing->size_spread);
+  double r = std::numeric_limits<double>::infinity();
+  for (const auto& p : particles) r = std::min(r, p.radius);
+  return r;
+}
+
+double Scene::max_radius() const {
+  if (packing) return 0.5 * packing->diameter * (1.0 + packing->size_spread);
+  double r = 0.0;
+  for (const auto& p : particles) r = std::max(r, p.radius);
+  return r;
+}
+
+double Scene::drum_omega() const { return drum ? drum->speed_rpm * 2.0 * std::numbers::pi / 60.0 : 0.0; }
+double Scene::neighbour_skin() const { return skin ? *skin : 0.1 * mean_diameter(); }
+double Scene::rayleigh_time() const { return dem::rayleigh_time(min_radius(), material); }
+double Scene::time_step() const { return time.step ? *time.step : time.rayleigh_fraction * rayleigh_time(); }
+
+Scene parse_scene(const std::filesystem::path& path) {
+  return parse_document(TomlDocument::load(path), path.string());
+}
+
+Scene parse_scene_text(const std::string& text, const std::string& name) {
+  return parse_document(TomlDocument::parse(text, name), name);
+}
+
+std::string resolved_toml(const Scene& s) {
+  std::ostringstream out;
+  out << "# resolved scene: every default written out\nname = " << quoted(s.name) << "\n";
+  write_material(out, "material", s.material);
+  if (s.walls_material) write_material(out, "walls_material", *s.walls_material);
+  write_particles(out, s);
+  if (s.liquid) write_liquid(out, *s.liquid);
+  if (s.gravity != Vec3::Zero()) out << "\n[gravity]\nacceleration = " << vector_text(s.gravity) << "\n";
+  if (s.drum) write_drum(out, *s.drum);
+  for (const PlaneWall& w : s.planes)
+    out << "\n[[walls]]\ntype = \"plane\"\npoint = " << vector_text(w.point) << "\nnormal = " << vector_text(w.normal)
+        << "\nvelocity = " << vector_text(w.velocity) << "\nbridges = " << (w.bridges ? "true" : "false") << "\n";
+  out << "\n[time]\nstep = " << (s.time.step ? number_text(*s.time.step) : "\"auto\"")
+      << "\nrayleigh_fraction = " << number_text(s.time.rayleigh_fraction) << "\nsettle = " << number_text(s.time.settle)
+      << "\nduration = " << number_text(s.time.duration) << "\n";
+  out << "\n[guard]\nmax_overlap_ratio = " << number_text(s.max_overlap_ratio) << "\n";
+  out << "\n[neighbour]\nskin = " << number_text(s.neighbour_skin()) << "\n";
+  if (s.bin_size) out << "bin_size = " << number_text(*s.bin_size) << "\n";
+  out << "\n[output]\ndirectory = " << quoted(s.output.directory)
+      << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha << s.output.vtk
+      << "\ncheckpoint_interval = " << number_text(s.output.checkpoint_interval) << "\n";
+  return out.str();
+}
+
+}  // namespace grainbridge::dem

@@ -1,0 +1,95 @@
+#pragma once
+// A scene file (interfaces.md "Scene files") parsed, checked and with every default filled in.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/frame.hpp"
+#include "dem/contact/capillary_bridge.hpp"
+#include "dem/contact/material.hpp"
+#include "dem/walls/walls.hpp"
+
+namespace grainbridge::dem {
+
+struct ExplicitParticle {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+  double radius = 0.0;
+  bool fixed = false;
+};
+
+struct GeneratedPacking {
+  std::int64_t count = 0;
+  double diameter = 2.0e-3;  // m, mean
+  double size_spread = 0.05; // diameters uniform on [d(1-s), d(1+s)]
+  std::uint64_t seed = 1;
+};
+
+enum class FrictionNormalForce { contact, total };
+
+struct LiquidSettings {
+  LiquidProperties properties;  // contact angle in rad
+  double contact_angle_deg = 0.0;
+  FrictionNormalForce friction_normal_force = FrictionNormalForce::total;
+};
+
+struct DrumSettings {
+  DrumWalls walls;
+  double speed_rpm = 15.0;
+};
+
+struct TimeSettings {
+  std::optional<double> step;      // nullopt: auto
+  double rayleigh_fraction = 0.1;
+  double settle = 1.0;             // s
+  double duration = 10.0;          // s
+};
+
+struct OutputSettings {
+  std::string directory = "out";
+  double snapshot_interval = 0.02;  // s
+  bool vtk = true;
+  double checkpoint_interval = 1.0;  // s
+};
+
+struct Scene {
+  std::string name;
+  std::string source;  // the file it came from
+  Material material;
+  std::optional<Material> walls_material;
+  std::optional<GeneratedPacking> packing;
+  std::vector<ExplicitParticle> particles;
+  std::optional<LiquidSettings> liquid;
+  Vec3 gravity = Vec3::Zero();
+  std::optional<DrumSettings> drum;
+  std::vector<PlaneWall> planes;
+  TimeSettings time;
+  double max_overlap_ratio = 0.05;  // [guard]
+  std::optional<double> skin;       // [neighbour], m; nullopt: 0.1 mean diameter
+  std::optional<double> bin_size;   // [neighbour], m
+  OutputSettings output;
+
+  const Material& wall_material() const { return walls_material ? *walls_material : material; }
+  double mean_diameter() const;
+  double min_radius() const;
+  double max_radius() const;
+  double drum_omega() const;  // rad/s
+  double neighbour_skin() const;
+  double rayleigh_time() const;  // of the smallest particle
+  double time_step() const;
+  bool wet() const { return liquid.has_value(); }
+};
+
+// Parses and validates; every problem is an InputError "file:line: key 'a.b': expected ...".
+Scene parse_scene(const std::filesystem::path& path);
+Scene parse_scene_text(const std::string& text, const std::string& name);
+// The scene with every default written out (resolved.toml), parseable by parse_scene_text.
+std::string resolved_toml(const Scene& scene);
+
+// Steps above this many Rayleigh times are refused.
+inline constexpr double max_rayleigh_fraction = 0.3;
+
+}  // namespace grainbridge::dem

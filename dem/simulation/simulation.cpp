@@ -1,0 +1,396 @@
+#include "dem/simulation/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "dem/scene/packing.hpp"
+
+namespace grainbridge::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr double never = -std::numeric_limits<double>::infinity();  // birth distance of a dry surface
+
+}  // namespace
+
+void PairForces::resize(std::size_t n) {
+  force.resize(n);
+  torque_i.resize(n);
+  torque_j.resize(n);
+  normal.resize(n);
+  capillary.resize(n);
+  elastic_energy.resize(n);
+  bridge_energy.resize(n);
+  overlap_ratio.resize(n);
+  interacting.resize(n);
+}
+
+ParticleStore scene_particles(const Scene& scene) {
+  std::vector<ExplicitParticle> list = scene.particles;
+  if (scene.packing) {
+    PortableRng rng(scene.packing->seed);
+    list = generate_packing(*scene.packing, *scene.drum, rng);
+  }
+  ParticleStore p;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const ExplicitParticle& e = list[k];
+    p.add(static_cast<std::int64_t>(k), e.position, e.velocity, e.angular_velocity, e.radius, scene.material.density,
+          e.fixed);
+  }
+  return p;
+}
+
+Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOptions options)
+    : scene_(scene), p_(std::move(particles)), options_(options) {
+  walls_ = Walls(scene.drum ? std::optional<DrumWalls>(scene.drum->walls) : std::nullopt, scene.planes);
+  pair_params_ = contact_parameters(scene.material, scene.material);
+  wall_params_ = contact_parameters(scene.material, scene.wall_material());
+  dt_ = scene.time_step();
+  gravity_ = scene.gravity;
+  rolling_ = scene.material.rolling_friction > 0.0 ? scene.material.rolling_model : RollingModel::none;
+  if (scene.liquid) {
+    liquid_.properties = scene.liquid->properties;
+    liquid_.friction_total_weight = scene.liquid->friction_normal_force == FrictionNormalForce::total ? 1.0 : 0.0;
+    capillary_ = liquid_.properties.surface_tension > 0.0 || options.force_bridge_kernel;
+    lubrication_ = liquid_.properties.viscosity > 0.0 || options.force_bridge_kernel;
+  }
+  if (capillary_ || lubrication_) {
+    bridge_reach_ = max_rupture_distance(p_.max_radius(), liquid_.properties);
+    wall_bridge_reach_ = form_wall_bridge(p_.max_radius(), liquid_.properties).rupture_distance;
+  }
+  kernel_ = select_kernel(rolling_, capillary_, lubrication_);
+  slots_per_particle_ = walls_.max_touches() + 2;
+  wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
+  wall_power_.assign(p_.size(), 0.0);
+  particle_overlap_ratio_.assign(p_.size(), 0.0);
+  clock_.drum_angle = 0.0;
+  list_.build(p_, neighbour_settings());
+  (this->*kernel_)();
+  clock_.initial_energy = mechanical_energy(energy());
+}
+
+NeighbourSettings Simulation::neighbour_settings() const {
+  return {scene_.neighbour_skin(), bridge_reach_, scene_.bin_size ? *scene_.bin_size : 0.0};
+}
+
+void Simulation::rebuild_neighbours_at(const std::vector<Vec3>& build_positions) {
+  list_ = NeighbourList{};
+  list_.build(p_, build_positions, neighbour_settings());
+  buffer_.resize(list_.pairs());
+}
+
+double Simulation::drum_omega_at(double t) const { return t > scene_.time.settle ? scene_.drum_omega() : 0.0; }
+
+WallState Simulation::wall_state() const { return {clock_.drum_angle, drum_omega_at(clock_.time), clock_.time}; }
+
+Simulation::ForceKernel Simulation::select_kernel(RollingModel rolling, bool capillary, bool lubrication) {
+  auto with_rolling = [&]<RollingModel R>() -> ForceKernel {
+    if (capillary && lubrication) return &Simulation::compute_forces<Effects<R, true, true>>;
+    if (capillary) return &Simulation::compute_forces<Effects<R, true, false>>;
+    if (lubrication) return &Simulation::compute_forces<Effects<R, false, true>>;
+    return &Simulation::compute_forces<Effects<R, false, false>>;
+  };
+  switch (rolling) {
+    case RollingModel::epsd: return with_rolling.template operator()<RollingModel::epsd>();
+    case RollingModel::epsd2: return with_rolling.template operator()<RollingModel::epsd2>();
+    case RollingModel::none: break;
+  }
+  return with_rolling.template operator()<RollingModel::none>();
+}
+
+template <class E>
+void Simulation::pair_forces() {
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+  buffer_.resize(list_.pairs());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t ii = 0; ii < owned; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::size_t j = list_.partner(k);
+      const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+      PairHistory& h = list_.history(k);
+      ContactKinematics kin;
+      const bool defined = pair_kinematics(bi, bj, kin);
+      if (!defined || (!E::bridges && kin.overlap <= 0.0)) {
+        h.tangential.setZero();
+        h.rolling.setZero();
+        buffer_.interacting[k] = 0;
+        buffer_.overlap_ratio[k] = defined ? 0.0 : std::numeric_limits<double>::infinity();
+        continue;
+      }
+      const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
+      const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
+      const ContactForces f = contact_forces<E>(
+          kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, dt_);
+      buffer_.force[k] = f.normal * kin.n + f.tangential;
+      buffer_.torque_i[k] = f.torque_i;
+      buffer_.torque_j[k] = f.torque_j;
+      buffer_.normal[k] = f.normal;
+      buffer_.capillary[k] = f.capillary;
+      buffer_.elastic_energy[k] = f.elastic_energy;
+      buffer_.bridge_energy[k] = f.bridge_energy;
+      buffer_.overlap_ratio[k] = std::max(kin.overlap, 0.0) / std::min(bi.r, bj.r);
+      buffer_.interacting[k] = f.interacting ? 1 : 0;
+    }
+  }
+}
+
+template <class E>
+void Simulation::particle_forces(std::size_t i, const WallState& ws, double& overlap_ratio) {
+  Vec3 force = p_.mass[i] * gravity_;
+  Vec3 torque = Vec3::Zero();
+  double ratio = 0.0;
+  for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+    ratio = std::max(ratio, buffer_.overlap_ratio[k]);
+    if (!buffer_.interacting[k]) continue;
+    force += buffer_.force[k];
+    torque += buffer_.torque_i[k];
+  }
+  for (std::size_t r = list_.reverse_begin(i); r < list_.reverse_end(i); ++r) {
+    const std::size_t k = list_.reverse_entry(r);
+    ratio = std::max(ratio, buffer_.overlap_ratio[k]);
+    if (!buffer_.interacting[k]) continue;
+    force -= buffer_.force[k];
+    torque += buffer_.torque_j[k];
+  }
+  WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
+  std::uint32_t seen = 0;
+  double power = 0.0;
+  const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+  const double reach = E::bridges ? wall_bridge_reach_ : 0.0;
+  walls_.near(bi.x, bi.r, reach, ws, [&](const WallTouch& t) {
+    int s = 0;
+    while (s < slots_per_particle_ && slots[s].key != t.key) ++s;
+    if (s == slots_per_particle_) {
+      s = 0;
+      while (s < slots_per_particle_ && slots[s].key != 0) ++s;
+      if (s == slots_per_particle_) return;  // cannot happen: max_touches() bounds the surfaces
+      slots[s] = WallSlot{};
+      slots[s].key = t.key;
+    }
+    seen |= 1u << s;
+    WallSlot& slot = slots[s];
+    ContactKinematics kin;
+    wall_kinematics(bi, t.n, t.overlap, t.velocity, kin);
+    const double birth = (E::bridges && t.bridges) ? wall_birth_distance(bi.r, liquid_.properties) : never;
+    const ContactForces f = contact_forces<E>(
+        kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
+        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, dt_);
+    slot.frame_id = t.frame_id;
+    slot.point = t.point;
+    slot.force_normal = f.normal * kin.n;
+    slot.force_tangential = f.tangential;
+    slot.capillary = f.capillary;
+    slot.elastic_energy = f.elastic_energy;
+    slot.bridge_energy = f.bridge_energy;
+    slot.interacting = f.interacting;
+    const Vec3 on_particle = slot.force_normal + slot.force_tangential;
+    force += on_particle;
+    torque += f.torque_i;
+    power += on_particle.dot(t.velocity);
+    ratio = std::max(ratio, std::max(t.overlap, 0.0) / bi.r);
+  });
+  for (int s = 0; s < slots_per_particle_; ++s)
+    if (!(seen & (1u << s))) slots[s] = WallSlot{};
+  p_.force[i] = force;
+  p_.torque[i] = torque;
+  wall_power_[i] = power;
+  overlap_ratio = ratio;
+}
+
+template <class E>
+void Simulation::compute_forces() {
+  auto t0 = Clock::now();
+  pair_forces<E>();
+  timing_.pairs += seconds_since(t0);
+  t0 = Clock::now();
+  const WallState ws = wall_state();
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < owned; ++i)
+    particle_forces<E>(static_cast<std::size_t>(i), ws, particle_overlap_ratio_[i]);
+  timing_.walls += seconds_since(t0);
+}
+
+void Simulation::kick() {
+  const double half = 0.5 * dt_;
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < owned; ++i) {
+    p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+    p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+  }
+}
+
+void Simulation::drift() {
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < owned; ++i) p_.position[i] += dt_ * p_.velocity[i];
+}
+
+void Simulation::step() {
+  auto t0 = Clock::now();
+  kick();
+  drift();
+  clock_.time = static_cast<double>(clock_.step + 1) * dt_;
+  ++clock_.step;
+  clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
+  timing_.integration += seconds_since(t0);
+  t0 = Clock::now();
+  if (list_.needs_rebuild(p_)) list_.build(p_, neighbour_settings());
+  timing_.neighbours += seconds_since(t0);
+  (this->*kernel_)();
+  t0 = Clock::now();
+  kick();
+  double power = 0.0;
+  for (std::size_t i = 0; i < p_.owned; ++i) power += wall_power_[i];
+  clock_.wall_work += power * dt_;
+  check_stability();
+  timing_.integration += seconds_since(t0);
+}
+
+std::int64_t Simulation::advance(std::int64_t n) {
+  std::int64_t done = 0;
+  while (done < n && !instability_) {
+    step();
+    ++done;
+  }
+  return done;
+}
+
+void Simulation::check_stability() {
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+  const WallState ws = wall_state();
+  double worst_overlap = 0.0;
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst_overlap, bad)
+  for (std::int64_t i = 0; i < owned; ++i) {
+    worst_overlap = std::max(worst_overlap, particle_overlap_ratio_[i]);
+    if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite()) bad = 1;
+    else if (walls_.outside(p_.position[i], ws)) bad = 1;
+  }
+  clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst_overlap);
+  if (!bad && worst_overlap <= scene_.max_overlap_ratio) return;
+  for (std::size_t i = 0; i < p_.owned; ++i) {
+    std::string reason;
+    if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
+      reason = "non-finite position or velocity";
+    else if (walls_.outside(p_.position[i], ws))
+      reason = "left the domain";
+    else if (particle_overlap_ratio_[i] > scene_.max_overlap_ratio)
+      reason = "overlap " + std::to_string(particle_overlap_ratio_[i]) + " of the radius exceeds max_overlap_ratio " +
+               std::to_string(scene_.max_overlap_ratio) + " (time step too large or particles inserted overlapping)";
+    if (reason.empty()) continue;
+    instability_ = Instability{"particle " + std::to_string(p_.id[i]) + " " + reason + " at step " +
+                                   std::to_string(clock_.step) + ", t = " + std::to_string(clock_.time) + " s",
+                               p_.id[i], clock_.step, clock_.time};
+    return;
+  }
+}
+
+EnergyBreakdown Simulation::energy() const {
+  EnergyBreakdown e;
+  for (std::size_t i = 0; i < p_.owned; ++i) {
+    if (!p_.fixed[i]) {
+      e.kinetic_translational += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
+      e.kinetic_rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.angular_velocity[i].squaredNorm();
+    }
+    e.gravity -= p_.mass[i] * gravity_.dot(p_.position[i]);
+    const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
+    for (int s = 0; s < slots_per_particle_; ++s) {
+      e.elastic += slots[s].elastic_energy;
+      e.bridge += slots[s].bridge_energy;
+    }
+  }
+  for (std::size_t k = 0; k < buffer_.interacting.size(); ++k) {
+    if (!buffer_.interacting[k]) continue;
+    e.elastic += buffer_.elastic_energy[k];
+    e.bridge += buffer_.bridge_energy[k];
+  }
+  e.wall_work = clock_.wall_work;
+  e.dissipated = clock_.initial_energy + clock_.wall_work - mechanical_energy(e);
+  return e;
+}
+
+double Simulation::mechanical_energy(const EnergyBreakdown& e) const {
+  return e.kinetic_translational + e.kinetic_rotational + e.elastic + e.bridge + e.gravity;
+}
+
+Frame Simulation::frame() const {
+  Frame f;
+  f.time = clock_.time;
+  f.step = clock_.step;
+  f.id.assign(p_.id.begin(), p_.id.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.position.assign(p_.position.begin(), p_.position.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.velocity.assign(p_.velocity.begin(), p_.velocity.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.angular_velocity.assign(p_.angular_velocity.begin(), p_.angular_velocity.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.force.assign(p_.force.begin(), p_.force.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.radius.assign(p_.radius.begin(), p_.radius.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.mass.assign(p_.mass.begin(), p_.mass.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  FrameContacts& c = f.contacts;
+  auto add = [&](std::int64_t a, std::int64_t b, const Vec3& branch, const Vec3& fn, const Vec3& ft, const Vec3& fc,
+                 bool bridged) {
+    c.pairs.push_back({a, b});
+    c.branch.push_back(branch);
+    c.force_normal.push_back(fn);
+    c.force_tangential.push_back(ft);
+    c.force_capillary.push_back(fc);
+    c.bridge.push_back(bridged ? 1 : 0);
+  };
+  for (std::size_t i = 0; i < p_.owned; ++i) {
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      if (k >= buffer_.interacting.size() || !buffer_.interacting[k]) continue;
+      const std::size_t j = list_.partner(k);
+      const Vec3 branch = p_.position[i] - p_.position[j];
+      const Vec3 n = branch.normalized();
+      const Vec3 fn = buffer_.normal[k] * n;
+      add(p_.id[i], p_.id[j], branch, fn, buffer_.force[k] - fn, -buffer_.capillary[k] * n, list_.history(k).bridged);
+    }
+    const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
+    for (int s = 0; s < slots_per_particle_; ++s) {
+      const WallSlot& w = slots[s];
+      if (!w.interacting) continue;
+      add(p_.id[i], w.frame_id, p_.position[i] - w.point, w.force_normal, w.force_tangential,
+          (p_.position[i] - w.point).normalized() * -w.capillary, w.history.bridged);
+    }
+  }
+  return f;
+}
+
+std::vector<EffectReport> Simulation::effects() const {
+  std::vector<EffectReport> out;
+  const bool has_liquid = scene_.liquid.has_value();
+  out.push_back({"gravity", gravity_ != Vec3::Zero(),
+                 gravity_ != Vec3::Zero() ? "[gravity] acceleration is set" : "the scene has no [gravity] table"});
+  out.push_back({"drum_rotation", scene_.drum && scene_.drum_omega() != 0.0,
+                 !scene_.drum ? "the scene has no [drum] table"
+                              : scene_.drum_omega() != 0.0 ? "drum.speed_rpm is non-zero (starts after time.settle)"
+                                                           : "drum.speed_rpm = 0"});
+  out.push_back({"lifters", scene_.drum && scene_.drum->walls.lifters > 0,
+                 !scene_.drum ? "the scene has no [drum] table"
+                              : scene_.drum->walls.lifters > 0 ? "drum.lifters > 0" : "drum.lifters = 0"});
+  out.push_back({"planes", !scene_.planes.empty(),
+                 scene_.planes.empty() ? "the scene has no [[walls]]" : "the scene lists [[walls]]"});
+  out.push_back({"rolling_resistance", rolling_ != RollingModel::none,
+                 rolling_ != RollingModel::none ? "material.rolling_model = \"" + rolling_model_name(rolling_) + "\""
+                 : scene_.material.rolling_model == RollingModel::none ? "material.rolling_model = \"none\""
+                                                                       : "material.rolling_friction = 0"});
+  out.push_back({"capillary", capillary_,
+                 !has_liquid ? "the scene has no [liquid] table"
+                 : capillary_ ? "liquid.surface_tension > 0"
+                              : "liquid.surface_tension = 0"});
+  out.push_back({"lubrication", lubrication_,
+                 !has_liquid ? "the scene has no [liquid] table"
+                 : lubrication_ ? "liquid.viscosity > 0"
+                                : "liquid.viscosity = 0"});
+  return out;
+}
+
+}  // namespace grainbridge::dem
