@@ -1,0 +1,113 @@
+#include "coarse_grain/readers/dump_block.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cctype>
+
+namespace grainbridge::coarse_grain {
+
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
+  return out;
+}
+
+double parse_number(TextLines& lines, std::string_view word, const std::string& what) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), v);
+  if (ec != std::errc() || end != word.data() + word.size())
+    lines.fail(what + ": expected a number, found '" + std::string(word) + "'");
+  return v;
+}
+
+std::string expect_line(TextLines& lines, const std::string& after) {
+  std::string line;
+  if (!lines.next(line)) lines.fail("the file ends after '" + after + "' (truncated dump?)");
+  return line;
+}
+
+std::int64_t parse_count(TextLines& lines, const std::string& item) {
+  const auto words = split_words(expect_line(lines, item));
+  const double v = words.size() == 1 ? parse_number(lines, words[0], item) : -1;
+  if (v < 0 || v != static_cast<double>(static_cast<std::int64_t>(v)))
+    lines.fail(item + ": expected one non-negative integer");
+  return static_cast<std::int64_t>(v);
+}
+
+void read_box(TextLines& lines, DumpBlock& block) {
+  for (int d = 0; d < 3; ++d) {
+    const auto words = split_words(expect_line(lines, "ITEM: BOX BOUNDS"));
+    if (words.size() < 2) lines.fail("ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
+    block.box_lo[d] = parse_number(lines, words[0], "box lower bound");
+    block.box_hi[d] = parse_number(lines, words[1], "box upper bound");
+  }
+}
+
+void read_rows(TextLines& lines, DumpBlock& block) {
+  const std::size_t n = block.columns.size();
+  block.values.resize(block.rows * n);
+  std::string line;
+  for (std::size_t r = 0; r < block.rows; ++r) {
+    if (!lines.next(line))
+      lines.fail("the file ends after " + std::to_string(r) + " of " + std::to_string(block.rows) + " rows (truncated dump?)");
+    if (r == 0) block.first_row_line = lines.line_number();
+    const auto words = split_words(line);
+    if (words.size() != n)
+      lines.fail("expected " + std::to_string(n) + " columns as the header names, found " + std::to_string(words.size()));
+    for (std::size_t c = 0; c < n; ++c) block.values[r * n + c] = parse_number(lines, words[c], "column '" + block.columns[c] + "'");
+  }
+}
+
+}  // namespace
+
+bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& block) {
+  std::string line;
+  block = DumpBlock{};
+  while (true) {
+    if (!lines.next(line)) return false;
+    if (line == "ITEM: TIME") {  // LAMMPS `dump_modify time yes`
+      const auto words = split_words(expect_line(lines, line));
+      if (words.size() != 1) lines.fail("ITEM: TIME: expected one number");
+      block.time = parse_number(lines, words[0], "ITEM: TIME");
+    } else if (line == "ITEM: UNITS") {
+      expect_line(lines, line);
+    } else if (!split_words(line).empty()) {
+      break;
+    }
+  }
+  if (!line.starts_with("ITEM: TIMESTEP")) lines.fail("expected 'ITEM: TIMESTEP', found '" + line.substr(0, 40) + "'");
+  block.step = parse_count(lines, "ITEM: TIMESTEP");
+  bool have_count = false;
+  while (true) {
+    line = expect_line(lines, "ITEM: TIMESTEP");
+    if (line.starts_with("ITEM: NUMBER OF")) {
+      block.rows = static_cast<std::size_t>(parse_count(lines, line));
+      have_count = true;
+    } else if (line.starts_with("ITEM: BOX BOUNDS")) {
+      read_box(lines, block);
+    } else if (line.starts_with("ITEM: " + rows_item)) {
+      break;
+    } else {
+      lines.fail("expected 'ITEM: NUMBER OF ...', 'ITEM: BOX BOUNDS' or 'ITEM: " + rows_item + " ...', found '" +
+                 line.substr(0, 40) + "'");
+    }
+  }
+  if (!have_count) lines.fail("'ITEM: " + rows_item + "' before 'ITEM: NUMBER OF ...'");
+  block.header_line = lines.line_number();
+  const auto words = split_words(std::string_view(line).substr(6 + rows_item.size()));
+  for (auto w : words) block.columns.emplace_back(w);
+  if (block.columns.empty()) lines.fail("'ITEM: " + rows_item + "' names no columns");
+  read_rows(lines, block);
+  return true;
+}
+
+std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names) {
+  for (const auto& name : names)
+    for (std::size_t c = 0; c < block.columns.size(); ++c)
+      if (lower(block.columns[c]) == name) return c;
+  return std::nullopt;
+}
+
+}  // namespace grainbridge::coarse_grain

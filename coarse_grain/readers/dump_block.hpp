@@ -1,0 +1,32 @@
+#pragma once
+// One timestep of a LAMMPS/LIGGGHTS text dump: `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS` (or
+// ENTRIES), optional `ITEM: BOX BOUNDS`, then `ITEM: ATOMS col...` (or ENTRIES) and the rows.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coarse_grain/readers/text_lines.hpp"
+
+namespace grainbridge::coarse_grain {
+
+struct DumpBlock {
+  std::int64_t step = 0;
+  std::optional<double> time;        // s, from `ITEM: TIME` when the dump has it
+  std::vector<std::string> columns;  // as named in the header
+  std::size_t header_line = 0;       // line of the ITEM: ATOMS / ENTRIES header
+  std::size_t first_row_line = 0;
+  std::size_t rows = 0;
+  std::vector<double> values;        // rows x columns, row-major
+  std::array<double, 3> box_lo{0, 0, 0}, box_hi{1, 1, 1};
+  double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
+};
+
+// Reads the next block, false at the end of the file. `rows_item` is "ATOMS" or "ENTRIES".
+bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& block);
+
+// Index of the first of `names` among the block's columns (case-insensitive), if any.
+std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names);
+
+}  // namespace grainbridge::coarse_grain

@@ -1,0 +1,143 @@
+#include "coarse_grain/readers/pair_dump.hpp"
+
+#include <algorithm>
+
+#include "common/error.hpp"
+
+namespace grainbridge::coarse_grain {
+
+namespace {
+
+using Names = std::vector<std::string>;
+using Columns = std::optional<std::array<std::size_t, 3>>;
+
+struct PairColumns {
+  std::size_t id1, id2;
+  Columns force, normal, tangential, capillary, branch, x1, x2, contact_point;
+  std::optional<std::size_t> bridge;
+};
+
+[[noreturn]] void fail_at(const TextLines& lines, std::size_t line, const std::string& what) {
+  throw InputError(lines.file() + ":" + std::to_string(line) + ": " + what);
+}
+
+Columns triple(const DumpBlock& b, const TextLines& lines, const std::string& what, const std::array<Names, 3>& names) {
+  std::array<std::optional<std::size_t>, 3> c{find_column(b, names[0]), find_column(b, names[1]), find_column(b, names[2])};
+  if (!c[0] && !c[1] && !c[2]) return std::nullopt;
+  for (int d = 0; d < 3; ++d)
+    if (!c[d]) fail_at(lines, b.header_line, "ITEM: ENTRIES has no column '" + names[d].front() + "' of the " + what);
+  return std::array<std::size_t, 3>{*c[0], *c[1], *c[2]};
+}
+
+std::array<Names, 3> components(const std::string& a, const std::string& b) {
+  return {Names{a + "x", b + "_x"}, Names{a + "y", b + "_y"}, Names{a + "z", b + "_z"}};
+}
+
+PairColumns pair_columns(const DumpBlock& b, const TextLines& lines) {
+  const auto id1 = find_column(b, {"id1", "id_i", "patom1", "atom1"});
+  const auto id2 = find_column(b, {"id2", "id_j", "patom2", "atom2"});
+  if (!id1 || !id2) {
+    const bool unnamed = std::all_of(b.columns.begin(), b.columns.end(), [](const std::string& c) { return c.starts_with("c_") || c.starts_with("C_"); });
+    fail_at(lines, b.header_line,
+            std::string("ITEM: ENTRIES has no column 'id1' and 'id2' (the partners' ids)") +
+                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): name them with "
+                           "`dump_modify ID colname` or rewrite the header, see docs/snapshot-format.md"
+                         : ""));
+  }
+  PairColumns c{*id1, *id2, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  c.force = triple(b, lines, "force", {Names{"fx", "force_x"}, Names{"fy", "force_y"}, Names{"fz", "force_z"}});
+  c.normal = triple(b, lines, "normal force", components("fn", "force_normal"));
+  c.tangential = triple(b, lines, "tangential force", components("ft", "force_tangential"));
+  c.capillary = triple(b, lines, "capillary force", components("fc", "force_capillary"));
+  c.branch = triple(b, lines, "branch vector", {Names{"bx", "branch_x"}, Names{"by", "branch_y"}, Names{"bz", "branch_z"}});
+  c.x1 = triple(b, lines, "first position", {Names{"x1"}, Names{"y1"}, Names{"z1"}});
+  c.x2 = triple(b, lines, "second position", {Names{"x2"}, Names{"y2"}, Names{"z2"}});
+  c.contact_point = triple(b, lines, "contact point", components("cp", "contact_point"));
+  c.bridge = find_column(b, {"bridge"});
+  if (!c.force && !c.normal)
+    fail_at(lines, b.header_line, "ITEM: ENTRIES has no force columns: expected 'fx fy fz' or 'fnx fny fnz' (with 'ftx fty ftz')");
+  if (c.normal && !c.tangential && !c.force)
+    fail_at(lines, b.header_line, "ITEM: ENTRIES has 'fnx fny fnz' but neither 'ftx fty ftz' nor 'fx fy fz'");
+  return c;
+}
+
+Vec3 at3(const DumpBlock& b, std::size_t r, const std::array<std::size_t, 3>& c) {
+  return Vec3(b.at(r, c[0]), b.at(r, c[1]), b.at(r, c[2]));
+}
+
+// Position of particle `id` in the frame (ids are sorted), if present.
+const Vec3* position_of(const Frame& f, std::int64_t id) {
+  const auto it = std::lower_bound(f.id.begin(), f.id.end(), id);
+  return it != f.id.end() && *it == id ? &f.position[static_cast<std::size_t>(it - f.id.begin())] : nullptr;
+}
+
+Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Frame& f, const TextLines& lines) {
+  if (c.branch) return at3(b, r, *c.branch);
+  if (c.x1 && c.x2) return at3(b, r, *c.x1) - at3(b, r, *c.x2);
+  const auto i = static_cast<std::int64_t>(b.at(r, c.id1)), j = static_cast<std::int64_t>(b.at(r, c.id2));
+  const Vec3* xi = position_of(f, i);
+  if (!xi) fail_at(lines, b.first_row_line + r, "particle id " + std::to_string(i) + " is not in the particle dump at this TIMESTEP");
+  if (const Vec3* xj = position_of(f, j)) return *xi - *xj;
+  if (c.contact_point) return *xi - at3(b, r, *c.contact_point);
+  fail_at(lines, b.first_row_line + r, "partner id " + std::to_string(j) +
+                                           " is not a particle of this TIMESTEP and there is no contact point "
+                                           "(cpx cpy cpz) to place the wall contact");
+}
+
+FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& lines) {
+  const PairColumns c = pair_columns(b, lines);
+  FrameContacts out;
+  for (std::size_t r = 0; r < b.rows; ++r) {
+    out.pairs.push_back({static_cast<std::int64_t>(b.at(r, c.id1)), static_cast<std::int64_t>(b.at(r, c.id2))});
+    const Vec3 branch = branch_of(b, c, r, f, lines);
+    out.branch.push_back(branch);
+    Vec3 fn, ft;
+    if (c.normal) {
+      fn = at3(b, r, *c.normal);
+      ft = c.tangential ? at3(b, r, *c.tangential) : Vec3(at3(b, r, *c.force) - fn);
+    } else {
+      // Only the total force: split it along the line of centres.
+      const Vec3 total = at3(b, r, *c.force);
+      const Vec3 n = branch.norm() > 0 ? Vec3(branch.normalized()) : Vec3::Zero();
+      fn = total.dot(n) * n;
+      ft = total - fn;
+    }
+    out.force_normal.push_back(fn);
+    out.force_tangential.push_back(ft);
+    if (c.capillary) out.force_capillary.push_back(at3(b, r, *c.capillary));
+    out.bridge.push_back(c.bridge && b.at(r, *c.bridge) != 0 ? 1 : 0);
+  }
+  return out;
+}
+
+}  // namespace
+
+PairDumpCursor::PairDumpCursor(std::vector<std::filesystem::path> paths) : paths_(std::move(paths)) {
+  for (const auto& p : paths_)
+    if (!std::filesystem::is_regular_file(p)) throw InputError(p.string() + ": no such contact dump");
+}
+
+PairDumpCursor::~PairDumpCursor() = default;
+
+bool PairDumpCursor::advance() {
+  while (true) {
+    if (lines_ && read_dump_block(*lines_, "ENTRIES", block_)) return true;
+    if (next_file_ == paths_.size()) return false;
+    lines_ = std::make_unique<TextLines>(paths_[next_file_++]);
+  }
+}
+
+void PairDumpCursor::attach(Frame& frame) {
+  if (paths_.empty()) return;
+  while (!have_block_ || block_.step < frame.step) {
+    have_block_ = advance();
+    if (!have_block_) break;
+  }
+  if (!have_block_ || block_.step != frame.step)
+    throw InputError(paths_.front().string() + (paths_.size() > 1 ? " (and the other contact dumps)" : "") +
+                     ": no entries for TIMESTEP " + std::to_string(frame.step) + " of the particle dump");
+  frame.contacts = to_contacts(block_, frame, *lines_);
+  have_block_ = false;
+}
+
+}  // namespace grainbridge::coarse_grain
