@@ -1,6 +1,7 @@
 #pragma once
 // Everything a contact law needs about one pair, computed once per pair and step
 // (dem-physics.md section 1; lever arms and contact-point velocity as LIGGGHTS [L-surf]).
+#include <Eigen/Geometry>
 #include <algorithm>
 
 #include "common/frame.hpp"

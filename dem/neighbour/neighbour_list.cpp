@@ -69,7 +69,7 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
 
   std::vector<std::size_t> count(n + 1, 0);
   const auto owned = static_cast<std::int64_t>(p.owned);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i) {
     std::size_t c = 0;
     for_each_candidate(static_cast<std::size_t>(i), [&](std::uint32_t) { ++c; });
@@ -85,7 +85,7 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
   partner_.assign(offset_[n], 0);
   owner_.assign(offset_[n], 0);
   history_.assign(offset_[n], PairHistory{});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i) {
     std::size_t k = offset_[i];
     for_each_candidate(static_cast<std::size_t>(i), [&](std::uint32_t j) {
@@ -107,7 +107,7 @@ void NeighbourList::carry_history(const ParticleStore& p, const std::vector<std:
                                   const std::vector<std::uint32_t>& old_partner,
                                   const std::vector<PairHistory>& old_history) {
   const auto owned = static_cast<std::int64_t>(p.owned);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i) {
     std::size_t k = offset_[i];
     for (std::size_t q = old_offset[i]; q < old_offset[i + 1]; ++q) {
@@ -131,10 +131,10 @@ void NeighbourList::build_reverse(std::size_t n) {
 bool NeighbourList::needs_rebuild(const ParticleStore& p) const {
   if (build_position_.size() != p.size()) return true;
   const double limit = 0.25 * skin_ * skin_;
-  const auto n = static_cast<std::int64_t>(p.owned);
+  const auto owned = static_cast<std::int64_t>(p.owned);
   int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
-  for (std::int64_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : moved)
+  for (std::int64_t i = 0; i < owned; ++i)
     if ((p.position[i] - build_position_[i]).squaredNorm() > limit) moved = 1;
   return moved != 0;
 }

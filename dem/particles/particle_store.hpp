@@ -9,6 +9,9 @@
 
 namespace grainbridge::dem {
 
+// Loops over fewer particles run on one thread: thread start-up would cost more than the work.
+inline constexpr std::int64_t parallel_threshold = 512;
+
 struct ParticleStore {
   std::vector<std::int64_t> id;
   std::vector<Vec3> position;          // m

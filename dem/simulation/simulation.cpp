@@ -108,7 +108,7 @@ template <class E>
 void Simulation::pair_forces() {
   const auto owned = static_cast<std::int64_t>(p_.owned);
   buffer_.resize(list_.pairs());
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (owned > parallel_threshold)
   for (std::int64_t ii = 0; ii < owned; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
@@ -213,7 +213,7 @@ void Simulation::compute_forces() {
   t0 = Clock::now();
   const WallState ws = wall_state();
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i)
     particle_forces<E>(static_cast<std::size_t>(i), ws, particle_overlap_ratio_[i]);
   timing_.walls += seconds_since(t0);
@@ -222,7 +222,7 @@ void Simulation::compute_forces() {
 void Simulation::kick() {
   const double half = 0.5 * dt_;
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i) {
     p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
     p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
@@ -231,7 +231,7 @@ void Simulation::kick() {
 
 void Simulation::drift() {
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i) p_.position[i] += dt_ * p_.velocity[i];
 }
 
@@ -270,7 +270,7 @@ void Simulation::check_stability() {
   const WallState ws = wall_state();
   double worst_overlap = 0.0;
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst_overlap, bad)
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : worst_overlap, bad)
   for (std::int64_t i = 0; i < owned; ++i) {
     worst_overlap = std::max(worst_overlap, particle_overlap_ratio_[i]);
     if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite()) bad = 1;
