@@ -1,0 +1,135 @@
+#include "continuum/layer_physics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace grainbridge::continuum {
+namespace {
+
+constexpr double rad_to_deg = 180.0 / std::numbers::pi;
+
+void check_problem(const LayerProblem& p) {
+  if (!(p.phi_layer > 0.0 && p.phi_layer <= 1.0 && p.phi_bed > 0.0 && p.phi_bed <= 1.0))
+    throw InputError("layer: expected 0 < phi_layer, phi_bed <= 1");
+  if (!(p.theta > 0.0 && p.theta < 0.5 * std::numbers::pi)) throw InputError("theta: expected an angle in (0, 90) deg");
+  if (!(p.omega > 0.0)) throw InputError("rotation rate: expected omega > 0");
+  if (!(p.chi >= 0.0)) throw InputError("layer.chi: expected a number >= 0");
+  if (!(p.mu_w >= 0.0)) throw InputError("layer.mu_w: expected a number >= 0");
+  if (p.mu_w > 0.0 && !(p.drum_depth > 0.0)) throw InputError("drum.depth: expected a number > 0");
+  if (!(p.surface_tension >= 0.0)) throw InputError("surface tension: expected a number >= 0");
+  if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5)) throw InputError("upstream offset: expected (0, 0.5)");
+  if (p.cells < 4) throw InputError("cells: expected at least 4");
+}
+
+}  // namespace
+
+LayerPhysics::LayerPhysics(const LayerProblem& problem, double cohesion_fraction, double chi)
+    : problem_(problem), chi_(chi) {
+  check_problem(problem);
+  sigma_star_ = cohesion_fraction *
+                capillary_stress_scale(problem.surface_tension, problem.grains.diameter, problem.contact_angle);
+  rheology_ = make_rheology(problem.rheology, problem.grains, sigma_star_);
+  bed_ = {DrumGeometry::from_fill(problem.drum_radius, problem.fill_fraction), problem.omega, problem.phi_layer,
+          problem.phi_bed};
+  layer_ = std::make_unique<InclinedLayer>(*rheology_, problem.phi_layer, problem.grains.density,
+                                           problem.gravity * std::cos(problem.theta));
+}
+
+double LayerPhysics::basal_friction_for_flux(double q, double h) const {
+  if (problem_.closure == FrictionClosure::T1) return layer_->friction_for_flux(q, h);
+  // T2: the base carries the Bagnold shear rate (5/2) u_mean / h of a uniform layer (3.2).
+  return rheology_->stress_ratio_for_shear_rate(layer_->pressure(h), 2.5 * q / (h * h));
+}
+
+double LayerPhysics::momentum_flux(double s, double h) const {
+  const double q = flux(s, h);
+  return chi_ * q * q / h;
+}
+
+double LayerPhysics::source_for_flux(double q, double h) const {
+  const double g_n = problem_.gravity * std::cos(problem_.theta);
+  const double sidewall = problem_.mu_w > 0.0 ? problem_.mu_w * h / problem_.drum_depth : 0.0;
+  return g_n * h * (std::tan(problem_.theta) - basal_friction_for_flux(q, h) - sidewall);
+}
+
+double LayerPhysics::source(double s, double h) const { return source_for_flux(flux(s, h), h); }
+
+double LayerPhysics::excess_slope(double s, double h) const {
+  return source(s, h) / (problem_.gravity * std::cos(problem_.theta) * h);
+}
+
+double LayerPhysics::upper_bound(double s) const {
+  return std::max(bed_.closing_thickness(s) * (1.0 - 1e-6), 2.0 * h_min());
+}
+
+// The thinnest root of excess_slope on (h_min, closing thickness): a log-spaced scan for the first
+// sign change, then bisection with secant steps (Illinois).
+EquilibriumResult LayerPhysics::equilibrium(double s) const {
+  const double lo_bound = h_min(), hi_bound = upper_bound(s);
+  constexpr int samples = 24;
+  double h_prev = lo_bound, f_prev = excess_slope(s, lo_bound);
+  if (f_prev > 0.0) return {0.0, EquilibriumFailure::too_steep};
+  bool found = false;
+  double h_next = hi_bound, f_next = 0.0;
+  for (int k = 1; k <= samples; ++k) {
+    h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
+    f_next = excess_slope(s, h_next);
+    if (f_next >= 0.0) { found = true; break; }
+    h_prev = h_next;
+    f_prev = f_next;
+  }
+  if (!found) return {0.0, EquilibriumFailure::too_shallow};
+  double a = h_prev, fa = f_prev, b = h_next, fb = f_next;
+  int side = 0;
+  for (int k = 0; k < 200 && b - a > 1e-14 * b; ++k) {
+    const double c = (fa * b - fb * a) / (fa - fb);
+    const double fc = excess_slope(s, c);
+    if (fc == 0.0) return {c, std::nullopt};
+    if ((fc < 0.0) == (fa < 0.0)) {
+      a = c; fa = fc;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = c; fb = fc;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return {0.5 * (a + b), std::nullopt};
+}
+
+double LayerPhysics::surface_velocity(double s, double h) const {
+  const double q = flux(s, h);
+  if (problem_.closure == FrictionClosure::T2) return 5.0 / 3.0 * q / h;
+  return layer_->surface_velocity(h, basal_friction_for_flux(q, h));
+}
+
+double LayerPhysics::plug_depth(double s, double h) const {
+  return std::min(h, layer_->plug_depth(basal_friction(s, h)));
+}
+
+std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerProblem& p, double s) {
+  std::ostringstream out;
+  out << "theta = " << p.theta * rad_to_deg << " deg ";
+  if (failure == EquilibriumFailure::too_steep)
+    out << "is too steep for the rheology: even the thinnest layer at s = " << s
+        << " m slides faster than the bed feeds it (the basal friction would need mu >= mu_2 = "
+        << p.rheology.dry.mu_2 << ")";
+  else
+    out << "is too shallow for the cohesion: no layer at s = " << s
+        << " m can carry the flux from the bed (it is thinner than its cohesive plug or below the stop angle)";
+  return out.str();
+}
+
+double local_equilibrium_thickness(const LayerProblem& problem, double s) {
+  const LayerPhysics physics(problem, 1.0, 0.0);
+  const auto result = physics.equilibrium(s);
+  if (result.failure) throw RunError(equilibrium_failure_message(*result.failure, problem, s));
+  return result.h;
+}
+
+}  // namespace grainbridge::continuum

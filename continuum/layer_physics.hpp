@@ -1,0 +1,57 @@
+#pragma once
+// Pointwise terms of the drum layer equations (upscaling.md 5.2 - 5.5), shared by the SNES and TS
+// solvers. With F = chi q^2 / h and S = g h cos(theta) [tan(theta) - T_b(q, h) - mu_w h / W] the
+// steady momentum balance reads dF/ds = S, q = q(s, h) from the rigid bed.
+#include <memory>
+#include <optional>
+
+#include "continuum/drum_geometry.hpp"
+#include "continuum/drum_layer_model.hpp"
+#include "continuum/inclined_layer.hpp"
+
+namespace grainbridge::continuum {
+
+enum class EquilibriumFailure { too_steep, too_shallow };
+
+struct EquilibriumResult {
+  double h = 0.0;
+  std::optional<EquilibriumFailure> failure;
+};
+
+class LayerPhysics {
+ public:
+  // cohesion_fraction scales kappa (continuation 0 -> 1); chi as given (continuation 0 -> chi).
+  LayerPhysics(const LayerProblem& problem, double cohesion_fraction, double chi);
+
+  double flux(double s, double h) const { return bed_.layer_flux(s, h); }
+  double basal_friction_for_flux(double q, double h) const;
+  double basal_friction(double s, double h) const { return basal_friction_for_flux(flux(s, h), h); }
+  double momentum_flux(double s, double h) const;
+  double source(double s, double h) const;
+  double source_for_flux(double q, double h) const;
+  // tan theta - T_b - mu_w h / W: zero in local equilibrium.
+  double excess_slope(double s, double h) const;
+  EquilibriumResult equilibrium(double s) const;
+
+  double surface_velocity(double s, double h) const;
+  double plug_depth(double s, double h) const;
+
+  const BedKinematics& bed() const { return bed_; }
+  const LayerProblem& problem() const { return problem_; }
+  double h_min() const { return problem_.h_min_d * problem_.grains.diameter; }
+  double upper_bound(double s) const;  // just below the closing thickness (q > 0)
+  double chi() const { return chi_; }
+  double capillary_stress() const { return sigma_star_; }
+
+ private:
+  const LayerProblem& problem_;
+  double chi_;
+  double sigma_star_;
+  std::unique_ptr<Rheology> rheology_;
+  BedKinematics bed_;
+  std::unique_ptr<InclinedLayer> layer_;
+};
+
+std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerProblem& problem, double s);
+
+}  // namespace grainbridge::continuum

@@ -1,0 +1,227 @@
+#include "continuum/steady_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace grainbridge::continuum {
+namespace {
+
+bool has_cohesion(const LayerProblem& p) {
+  if (p.surface_tension <= 0.0) return false;
+  switch (p.rheology.form) {
+    case RheologyForm::cohesive_stress: return p.rheology.kappa_c > 0.0;
+    case RheologyForm::effective_pressure: return p.rheology.kappa_p > 0.0;
+    case RheologyForm::tabulated: return true;
+  }
+  return false;
+}
+
+// First station (upstream end towards the centre) where a local equilibrium exists.
+double first_equilibrium_station(const LayerPhysics& physics, double s_fail, const LayerProblem& problem) {
+  double lo = s_fail, hi = 0.0;
+  if (const auto centre = physics.equilibrium(hi); centre.failure)
+    throw RunError(equilibrium_failure_message(*centre.failure, problem, hi) +
+                   "; the layer would be thinner than its plug everywhere");
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (physics.equilibrium(mid).failure ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+std::vector<double> flat_guess(const Grid& grid) {
+  std::vector<double> h(grid.nodes());
+  for (int i = 0; i < grid.nodes(); ++i) h[i] = std::max(grid.h_lower[i], 0.5 * grid.h_upper[i]);
+  return h;
+}
+
+// Steps `value` from `from` to `to` in `steps` increments, halving an increment that fails.
+bool ramp(double from, double to, int steps, const std::function<bool(double)>& advance) {
+  const double full = (to - from) / steps;
+  double done = from, step = full;
+  while (done < to) {
+    const double next = std::min(done + step, to);
+    if (advance(next)) {
+      done = next;
+      step = std::min(2.0 * step, full);
+    } else if ((step *= 0.5) < full / 64.0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+struct Continuation {
+  const LayerProblem& problem;
+  const Grid& grid;
+  const StageFunction& stage;
+  LayerSolution& out;
+  std::vector<double> h;
+  StageResult last;
+  double failed_chi = 0.0, failed_fraction = 0.0;
+
+  bool run(double chi, double fraction, bool marched_guess = false) {
+    const LayerPhysics physics(problem, fraction, chi);
+    const auto inlet = physics.equilibrium(grid.s0);
+    StageResult result;
+    if (!inlet.failure) {
+      if (marched_guess) h = march(physics, grid, problem.scheme, inlet.h);
+      result = stage(physics, h, inlet.h);
+    }
+    out.snes_iterations += result.iterations;
+    if (inlet.failure || !result.converged) {
+      failed_chi = chi;
+      failed_fraction = fraction;
+      last.reason = inlet.failure ? "no upstream local equilibrium" : result.reason;
+      return false;
+    }
+    last = result;
+    h = result.h;
+    out.steps.push_back({chi, fraction, describe_profile(problem, grid, h).h_max, result.iterations});
+    return true;
+  }
+
+  // Local equilibrium at `fraction`, then inertia, then the rest of the cohesion.
+  bool path(double fraction, double chi_target) {
+    out.steps.clear();
+    h = problem.initial_guess == InitialGuess::flat
+            ? flat_guess(grid)
+            : local_equilibrium_profile(LayerPhysics(problem, fraction, 0.0), grid);
+    if (!run(0.0, fraction)) return false;
+    if (chi_target > 0.0 && !ramp(0.0, chi_target, 4, [&](double chi) { return run(chi, fraction); })) return false;
+    return fraction >= 1.0 || ramp(fraction, 1.0, 4, [&](double f) { return run(chi_target, f); });
+  }
+};
+
+// Root of an increasing function on [lo, hi] by bisection with secant steps (Illinois); the nearer
+// bound when f keeps one sign.
+template <class F>
+double increasing_root(F f, double lo, double hi) {
+  double fa = f(lo), fb = f(hi);
+  if (fa >= 0.0) return lo;
+  if (fb <= 0.0) return hi;
+  double a = lo, b = hi;
+  int side = 0;
+  for (int k = 0; k < 200 && b - a > 1e-15 * b; ++k) {
+    const double c = (fa * b - fb * a) / (fa - fb);
+    const double fc = f(c);
+    if (fc == 0.0) return c;
+    if (fc < 0.0) {
+      a = c; fa = fc;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = c; fb = fc;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace
+
+std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme, double h_inlet) {
+  std::vector<double> h(grid.nodes());
+  h[0] = h_inlet;
+  double F_up = physics.momentum_flux(grid.s0, h_inlet), S_up = physics.source(grid.s0, h_inlet);
+  for (int i = 1; i < grid.nodes(); ++i) {
+    const double s = grid.s(i);
+    const auto row = [&](double hi) {
+      return momentum_row(physics.momentum_flux(s, hi), F_up, physics.source(s, hi), S_up, grid.ds, scheme);
+    };
+    const double guess_lo = grid.h_lower[i], guess_hi = grid.h_upper[i];
+    h[i] = increasing_root(row, guess_lo, guess_hi);
+    F_up = physics.momentum_flux(s, h[i]);
+    S_up = physics.source(s, h[i]);
+  }
+  return h;
+}
+
+Grid make_grid(const LayerProblem& problem) {
+  const LayerPhysics target(problem, 1.0, 0.0);
+  const double L = target.bed().geometry.half_length, eps = problem.upstream_offset;
+  double s_first = -(1.0 - eps) * L;
+  const double s_last = (1.0 - eps) * L;
+  if (const auto eq = target.equilibrium(s_first); eq.failure) {
+    if (*eq.failure == EquilibriumFailure::too_steep)
+      throw RunError(equilibrium_failure_message(*eq.failure, problem, s_first));
+    s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
+  }
+  Grid grid{s_first, (s_last - s_first) / problem.cells, problem.cells, {}, {}};
+  for (int i = 0; i < grid.nodes(); ++i) {
+    grid.h_lower.push_back(target.h_min());
+    grid.h_upper.push_back(target.upper_bound(grid.s(i)));
+  }
+  return grid;
+}
+
+std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const Grid& grid) {
+  std::vector<double> h(grid.nodes());
+  for (int i = 0; i < grid.nodes(); ++i) {
+    const auto eq = physics.equilibrium(grid.s(i));
+    if (eq.failure) throw RunError(equilibrium_failure_message(*eq.failure, physics.problem(), grid.s(i)));
+    h[i] = eq.h;
+  }
+  return h;
+}
+
+LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h) {
+  const LayerPhysics physics(problem, 1.0, problem.inertia ? problem.chi : 0.0);
+  LayerSolution out;
+  out.s_start = grid.s0;
+  for (int i = 0; i < grid.nodes(); ++i) {
+    const double s = grid.s(i);
+    out.s.push_back(s);
+    out.h.push_back(h[i]);
+    out.u_mean.push_back(physics.flux(s, h[i]) / h[i]);
+    out.u_surface.push_back(physics.surface_velocity(s, h[i]));
+    out.plug_depth.push_back(physics.plug_depth(s, h[i]));
+  }
+  const auto k = static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
+  out.h_max = h[k];
+  out.s_at_h_max = grid.s(k);
+  if (k > 0 && k < grid.cells) {
+    const double curvature = h[k - 1] - 2.0 * h[k] + h[k + 1];
+    if (curvature < 0.0) {
+      const double offset = 0.5 * (h[k - 1] - h[k + 1]) / curvature;
+      out.h_max = h[k] - 0.25 * (h[k - 1] - h[k + 1]) * offset;
+      out.s_at_h_max = grid.s(k) + offset * grid.ds;
+    }
+  }
+  return out;
+}
+
+LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid, const StageFunction& stage) {
+  LayerSolution out;
+  Continuation c{problem, grid, stage, out, {}, {}};
+  const double chi_target = problem.inertia ? problem.chi : 0.0;
+  bool solved = problem.initial_guess == InitialGuess::marching && c.run(chi_target, 1.0, true);
+  if (!solved && has_cohesion(problem)) {
+    try {  // dry first where the dry layer exists at this theta, then switch cohesion on
+      solved = c.path(0.0, chi_target);
+    } catch (const RunError&) {
+      solved = false;
+    }
+  }
+  if (!solved) solved = c.path(1.0, chi_target);
+  if (!solved) {
+    std::ostringstream msg;
+    msg << "SNES did not converge at chi = " << c.failed_chi << ", cohesion fraction " << c.failed_fraction
+        << " of the target: " << c.last.reason;
+    throw RunError(msg.str());
+  }
+  LayerSolution result = describe_profile(problem, grid, c.h);
+  result.converged = true;
+  result.snes_iterations = out.snes_iterations;
+  result.residual_norm_initial = c.last.residual_norm_initial;
+  result.residual_norm_final = c.last.residual_norm_final;
+  result.converged_reason = c.last.reason;
+  result.steps = out.steps;
+  return result;
+}
+
+}  // namespace grainbridge::continuum

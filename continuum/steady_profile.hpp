@@ -1,0 +1,62 @@
+#pragma once
+// Solver-independent parts of the steady drum layer solve: the grid (where the layer can start),
+// the continuation path (local equilibrium -> inertia -> cohesion) and the reported profile.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "continuum/drum_layer_model.hpp"
+#include "continuum/layer_physics.hpp"
+
+namespace grainbridge::continuum {
+
+struct Grid {
+  double s0 = 0.0;
+  double ds = 0.0;
+  int cells = 0;
+  std::vector<double> h_lower, h_upper;  // bounds per node
+  int nodes() const { return cells + 1; }
+  double s(int i) const { return s0 + i * ds; }
+};
+
+// Nodes from s_0 = -(1 - epsilon) L to +(1 - epsilon) L. A cohesive layer may have no local
+// equilibrium near the upper end (the plug is thicker than the bed can feed); the grid then starts
+// epsilon L below the first station where one exists. RunError if none exists anywhere.
+Grid make_grid(const LayerProblem& problem);
+
+// Row i >= 1 of the discrete momentum balance (upscaling.md 6.2) from the node terms F and S,
+// signed so that it increases with its own h_i (dF/dh < 0, dS/dh > 0), as the variational
+// inequality solver expects: at a bound the row then says which way the layer wants to go.
+inline double momentum_row(double F, double F_up, double S, double S_up, double ds, SourceScheme scheme) {
+  const double source = scheme == SourceScheme::trapezoid ? 0.5 * (S + S_up) : S;
+  return source - (F - F_up) / ds;
+}
+
+// The discrete equations are lower bidiagonal and each row increases monotonically in its own h_i,
+// so marching from the upstream node solves them exactly, one bracketed scalar root per node; a
+// row without a root in the bounds (a layer that stops near the toe) takes the nearer bound.
+std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme, double h_inlet);
+
+struct StageResult {
+  bool converged = false;
+  std::string reason;
+  int iterations = 0;
+  double residual_norm_initial = 0.0;
+  double residual_norm_final = 0.0;
+  std::vector<double> h;
+};
+
+// Solves one continuation stage from `guess` with upstream value h_inlet.
+using StageFunction =
+    std::function<StageResult(const LayerPhysics& physics, const std::vector<double>& guess, double h_inlet)>;
+
+LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid, const StageFunction& stage);
+
+// The reported fields for a profile h on the grid (velocities, plug, h_max by parabolic
+// interpolation about the largest node).
+LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h);
+
+// Pointwise local-equilibrium thickness on every node (RunError naming the failing station).
+std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const Grid& grid);
+
+}  // namespace grainbridge::continuum
