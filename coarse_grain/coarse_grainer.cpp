@@ -1,0 +1,188 @@
+#include "coarse_grain/coarse_grainer.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "coarse_grain/fields/derived_fields.hpp"
+#include "common/error.hpp"
+
+namespace grainbridge::coarse_grain {
+
+namespace {
+
+constexpr std::size_t max_blocks = 16;  // merged pairwise to 8 when reached
+
+std::vector<std::string> unique(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names)
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  return out;
+}
+
+void check_grid(const Grid& grid, const Coordinates& coordinates) {
+  if (grid.resolved_dimensions != coordinates.dimension())
+    throw InputError("coarse-graining grid: resolves " + std::to_string(grid.resolved_dimensions) +
+                     " dimensions, but the coordinates '" + coordinate_name(coordinates.kind()) + "' resolve " +
+                     std::to_string(coordinates.dimension()));
+  for (int a = 0; a < 3; ++a)
+    if (grid.n[a] < 1 || !(grid.spacing[a] > 0.0)) throw InputError("coarse-graining grid: expected positive counts and spacings");
+  for (int a = coordinates.dimension(); a < 3; ++a)
+    if (grid.n[a] != 1) throw InputError("coarse-graining grid: an averaged direction must have one cell");
+}
+
+// Welford's running mean and variance, element by element.
+struct RunningVariance {
+  std::size_t count = 0;
+  std::vector<double> mean, m2;
+  void add(const std::vector<double>& x) {
+    if (count++ == 0) mean.assign(x.size(), 0.0), m2.assign(x.size(), 0.0);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double delta = x[k] - mean[k];
+      mean[k] += delta / count;
+      m2[k] += delta * (x[k] - mean[k]);
+    }
+  }
+  std::vector<double> standard_error() const {
+    std::vector<double> e(m2.size());
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] = std::sqrt(m2[k] / ((count - 1.0) * count));
+    return e;
+  }
+};
+
+}  // namespace
+
+CoarseGrainer::CoarseGrainer(CoarseGrainConfig config)
+    : config_(std::move(config)),
+      kernel_(config_.kernel, config_.width, config_.coordinates.dimension()),
+      deposition_(kernel_, config_.coordinates, config_.grid, config_.threads) {
+  check_grid(config_.grid, config_.coordinates);
+  config_.fields = unique(config_.fields);
+  check_field_names(config_.fields);
+  if (std::count(config_.fields.begin(), config_.fields.end(), "reduced_pressure") && !config_.surface_tension)
+    throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
+  needs_ = sums_needed(config_.fields.empty() ? field_names() : config_.fields);
+  block_ = Sums(needs_, config_.grid.size());
+}
+
+void CoarseGrainer::add(const Frame& frame) {
+  if (finished_) throw RunError("coarse-graining: add() after finish()");
+  deposition_.add(frame, block_);
+  if (frames_ == 0) time_first_ = frame.time;
+  time_last_ = frame.time;
+  ++frames_;
+  for (std::size_t p = 0; p < frame.size(); ++p) {
+    diameter_sum_ += 2.0 * frame.radius[p];
+    mass_sum_ += frame.mass[p];
+    volume_sum_ += 4.0 / 3.0 * std::numbers::pi * std::pow(frame.radius[p], 3);
+  }
+  particle_count_ += frame.size();
+  if (++frames_in_block_ == block_size_) close_block();
+}
+
+void CoarseGrainer::close_block() {
+  blocks_.push_back(std::move(block_));
+  block_ = Sums(needs_, config_.grid.size());
+  frames_in_block_ = 0;
+  if (blocks_.size() < max_blocks) return;
+  std::vector<Sums> merged;
+  for (std::size_t b = 0; b + 1 < blocks_.size(); b += 2) {
+    merged.push_back(std::move(blocks_[b]));
+    merged.back().add(blocks_[b + 1]);
+  }
+  blocks_ = std::move(merged);
+  block_size_ *= 2;
+}
+
+std::vector<std::string> CoarseGrainer::output_fields() const {
+  if (!config_.fields.empty()) {
+    for (const auto& n : config_.fields) {
+      if (needs_contacts(n) && !deposition_.saw_contacts())
+        throw InputError("field '" + n + "': needs contact data, and the input frames hold no contacts");
+      if (needs_capillary(n) && !deposition_.saw_capillary())
+        throw InputError("field '" + n + "': needs capillary forces, and the input frames hold none");
+    }
+    return config_.fields;
+  }
+  std::vector<std::string> names;
+  for (const auto& n : field_names()) {
+    if (needs_contacts(n) && !deposition_.saw_contacts()) continue;
+    if (needs_capillary(n) && !deposition_.saw_capillary()) continue;
+    if (n == "reduced_pressure" && !config_.surface_tension) continue;
+    names.push_back(n);
+  }
+  return names;
+}
+
+DerivationContext CoarseGrainer::context() const {
+  DerivationContext c{config_.grid, config_.coordinates, 0.0, 0.0, std::nullopt};
+  c.mean_diameter = config_.mean_diameter.value_or(particle_count_ ? diameter_sum_ / particle_count_ : 0.0);
+  c.particle_density = config_.particle_density.value_or(volume_sum_ > 0.0 ? mass_sum_ / volume_sum_ : 0.0);
+  c.surface_tension = config_.surface_tension;
+  return c;
+}
+
+Fields CoarseGrainer::finish() {
+  if (finished_) throw RunError("coarse-graining: finish() called twice");
+  if (frames_ == 0) throw RunError("coarse-graining: no frames in the time window");
+  finished_ = true;
+  const auto names = output_fields();
+  const DerivationContext ctx = context();
+  Sums total = std::move(block_);
+  for (const auto& b : blocks_) total.add(b);
+  total.scale(1.0 / frames_);
+  Fields fields;
+  fields.grid = config_.grid;
+  fields.arrays = derive_fields(total, ctx, names);
+  add_errors(fields, names, ctx);
+  set_parameters(fields, ctx);
+  return fields;
+}
+
+// Standard error of the mean of each field over the blocks of frames.
+void CoarseGrainer::add_errors(Fields& fields, const std::vector<std::string>& names,
+                               const DerivationContext& ctx) const {
+  if (blocks_.size() < 2) return;
+  std::map<std::string, RunningVariance> spread;
+  for (const auto& block : blocks_) {
+    Sums mean = block;
+    mean.scale(1.0 / block_size_);
+    for (auto& [name, array] : derive_fields(mean, ctx, names)) spread[name].add(array.values);
+  }
+  for (const auto& [name, v] : spread)
+    fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
+}
+
+void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx) const {
+  const Coordinates& c = config_.coordinates;
+  auto& p = fields.parameters;
+  p["width"] = config_.width;
+  p["cutoff"] = kernel_.reach();
+  p["mean_diameter"] = ctx.mean_diameter;
+  p["particle_density"] = ctx.particle_density;
+  if (ctx.surface_tension) {
+    p["surface_tension"] = *ctx.surface_tension;
+    p["capillary_force_scale"] = capillary_force_scale(*ctx.surface_tension, ctx.mean_diameter);
+  }
+  p["z_min"] = c.z_min();
+  p["z_max"] = c.z_max();
+  p["averaged_measure"] = c.averaged_measure();
+  p["frames"] = static_cast<double>(frames_);
+  p["blocks"] = static_cast<double>(blocks_.size() >= 2 ? blocks_.size() : 0);
+  p["time_first"] = time_first_;
+  p["time_last"] = time_last_;
+  if (c.kind() == CoordinateKind::line) {
+    p["line_origin_x"] = c.line().origin.x();
+    p["line_origin_y"] = c.line().origin.y();
+    p["line_direction_x"] = c.line().direction.x();
+    p["line_direction_y"] = c.line().direction.y();
+    p["strip_width"] = c.line().strip_width;
+  }
+  auto& l = fields.labels;
+  l["kernel"] = kernel_name(config_.kernel);
+  l["coordinates"] = coordinate_name(c.kind());
+  l["pressure_definition"] = c.kind() == CoordinateKind::xyz ? "trace/3" : "(sxx+syy)/2";
+  l["stress_convention"] = "compression-positive";
+  l["undefined_values"] = "NaN where no particle reaches (velocity) or the pressure is not positive (ratios)";
+}
+
+}  // namespace grainbridge::coarse_grain

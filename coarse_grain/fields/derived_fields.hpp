@@ -1,0 +1,42 @@
+#pragma once
+// From time-averaged primitive sums to the named fields of interfaces.md (upscaling.md 2.2, 2.5,
+// 7.1): ratios, kinetic stress, strain rate by central differences, pressure, shear stress,
+// stress ratio, inertial number, reduced pressure, granular temperature, boundary forces.
+// Stresses are compression-positive. Where the density is zero the ratios are NaN.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coarse_grain/accumulation/sums.hpp"
+#include "coarse_grain/coordinates/coordinates.hpp"
+#include "coarse_grain/fields/fields.hpp"
+
+namespace grainbridge::coarse_grain {
+
+struct DerivationContext {
+  Grid grid;
+  Coordinates coordinates;
+  double mean_diameter = 0.0;     // m
+  double particle_density = 0.0;  // kg/m^3
+  std::optional<double> surface_tension;  // N/m
+};
+
+// Every field name, in the order they are computed.
+const std::vector<std::string>& field_names();
+// Throws InputError naming an unknown field and the known ones.
+void check_field_names(const std::vector<std::string>& names);
+// The primitive sums (need:: flags) the named fields need.
+unsigned sums_needed(const std::vector<std::string>& names);
+// Fields needing contact data (stress_contact, ...) or capillary forces.
+bool needs_contacts(const std::string& name);
+bool needs_capillary(const std::string& name);
+
+// `mean` holds the sums divided by the number of frames (not yet by the averaged measure).
+std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
+                                                const std::vector<std::string>& wanted);
+
+// Capillary force scale F0 = 2 pi gamma r_p (upscaling.md 4.1, perfect wetting).
+double capillary_force_scale(double surface_tension, double mean_diameter);
+
+}  // namespace grainbridge::coarse_grain

@@ -1,0 +1,111 @@
+#include <cmath>
+
+#include "coarse_grain/fields/fields.hpp"
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "common/hdf5.hpp"
+
+namespace grainbridge::coarse_grain {
+
+namespace {
+
+const char* axis_names[] = {"x", "y", "z"};
+
+// Dataset rank without the component dimensions: [x] for a line, [y][x] in 2D, [z][y][x] in 3D.
+int spatial_rank(const Grid& grid) { return grid.resolved_dimensions; }
+
+h5::Dims spatial_dims(const Grid& grid) {
+  h5::Dims dims;
+  for (int a = spatial_rank(grid) - 1; a >= 0; --a) dims.push_back(static_cast<hsize_t>(grid.n[a]));
+  return dims;
+}
+
+std::vector<double> axis_coordinates(const Grid& grid, int axis) {
+  std::vector<double> x(grid.n[axis]);
+  for (int i = 0; i < grid.n[axis]; ++i) x[i] = grid.origin[axis] + (i + 0.5) * grid.spacing[axis];
+  return x;
+}
+
+void write_grid(const h5::Location& root, const Grid& grid) {
+  const auto g = root.create_group("grid");
+  for (int a = 0; a < spatial_rank(grid); ++a) g.write(axis_names[a], axis_coordinates(grid, a));
+  for (int a = 0; a < 3; ++a) {
+    root.set_attribute(std::string("origin_") + axis_names[a], grid.origin[a]);
+    root.set_attribute(std::string("spacing_") + axis_names[a], grid.spacing[a]);
+    root.set_attribute(std::string("n_") + axis_names[a], static_cast<std::int64_t>(grid.n[a]));
+  }
+  root.set_attribute("resolved_dimensions", static_cast<std::int64_t>(grid.resolved_dimensions));
+}
+
+void write_array(const h5::Location& root, const std::string& name, const FieldArray& array, const Grid& grid) {
+  h5::Dims dims = spatial_dims(grid);
+  if (array.components == 3) dims.push_back(3);
+  if (array.components == 9) dims.insert(dims.end(), {3, 3});
+  root.write(name, array.values.data(), dims, true);
+}
+
+Grid read_grid(const h5::Location& root) {
+  Grid grid;
+  grid.resolved_dimensions = static_cast<int>(root.int_attribute("resolved_dimensions"));
+  if (grid.resolved_dimensions < 1 || grid.resolved_dimensions > 3) root.fail("attribute 'resolved_dimensions': expected 1, 2 or 3");
+  for (int a = 0; a < 3; ++a) {
+    grid.origin[a] = root.double_attribute(std::string("origin_") + axis_names[a]);
+    grid.spacing[a] = root.double_attribute(std::string("spacing_") + axis_names[a]);
+    grid.n[a] = static_cast<int>(root.int_attribute(std::string("n_") + axis_names[a]));
+    if (grid.n[a] < 1) root.fail(std::string("attribute 'n_") + axis_names[a] + "': expected a positive count");
+  }
+  return grid;
+}
+
+FieldArray read_array(const h5::Location& root, const std::string& name, const Grid& grid) {
+  auto data = root.read<double>(name);
+  const auto rank = static_cast<std::size_t>(spatial_rank(grid));
+  const h5::Dims expected = spatial_dims(grid);
+  if (data.dims.size() < rank || !std::equal(expected.begin(), expected.end(), data.dims.begin()))
+    root.fail("dataset '" + name + "': expected leading dimensions matching the grid");
+  FieldArray array;
+  array.components = static_cast<int>(data.data.size() / grid.size());
+  if (array.components != 1 && array.components != 3 && array.components != 9)
+    root.fail("dataset '" + name + "': expected 1, 3 or 3x3 components per grid point");
+  array.values = std::move(data.data);
+  return array;
+}
+
+}  // namespace
+
+const FieldArray& Fields::at(const std::string& name) const {
+  const auto it = arrays.find(name);
+  if (it == arrays.end()) throw InputError("field '" + name + "': not present in these fields");
+  return it->second;
+}
+
+void write_fields(const Fields& fields, const std::filesystem::path& path) {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    const auto file = h5::File::create(tmp);
+    const auto root = file.create_group("fields");
+    write_grid(root, fields.grid);
+    for (const auto& [name, value] : fields.parameters) root.set_attribute(name, value);
+    for (const auto& [name, value] : fields.labels) root.set_attribute(name, value);
+    for (const auto& [name, array] : fields.arrays) write_array(root, name, array, fields.grid);
+    file.flush();
+  });
+}
+
+Fields read_fields(const std::filesystem::path& path) {
+  const auto file = h5::File::open(path);
+  if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
+  const auto root = file.group("fields");
+  Fields fields;
+  fields.grid = read_grid(root);
+  for (const auto& name : root.children()) {
+    if (name == "grid") continue;
+    fields.arrays[name] = read_array(root, name, fields.grid);
+  }
+  for (const char* name : parameter_names)
+    if (root.has_attribute(name)) fields.parameters[name] = root.double_attribute(name);
+  for (const char* name : label_names)
+    if (root.has_attribute(name)) fields.labels[name] = root.string_attribute(name);
+  return fields;
+}
+
+}  // namespace grainbridge::coarse_grain

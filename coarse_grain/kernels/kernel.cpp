@@ -1,0 +1,170 @@
+#include "coarse_grain/kernels/kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+
+namespace grainbridge::coarse_grain {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// A_D of the Gaussian cut off at 3w and renormalised to the truncated support (2.1).
+double gauss_prefactor(double w, int dimension) {
+  const double e = std::exp(-4.5);
+  const double erf3 = std::erf(3.0 / std::sqrt(2.0));
+  switch (dimension) {
+    case 1: return 1.0 / (std::sqrt(2.0 * pi) * w * erf3);
+    case 2: return 1.0 / (2.0 * pi * w * w * (1.0 - e));
+    default: return 1.0 / (std::pow(2.0 * pi, 1.5) * w * w * w * (erf3 - std::sqrt(2.0 / pi) * 3.0 * e));
+  }
+}
+
+double lucy_prefactor(double c, int dimension) {
+  switch (dimension) {
+    case 1: return 5.0 / (4.0 * c);
+    case 2: return 5.0 / (pi * c * c);
+    default: return 105.0 / (16.0 * pi * c * c * c);
+  }
+}
+
+double prefactor_for(KernelType type, double width, int dimension) {
+  switch (type) {
+    case KernelType::gauss: return gauss_prefactor(width, dimension);
+    case KernelType::lucy: return lucy_prefactor(width, dimension);
+    case KernelType::heaviside: return 1.0 / std::pow(width, dimension);
+  }
+  return 0.0;
+}
+
+// Antiderivative in v of the Lucy polynomial at rho = sqrt(t^2 + v^2) / c.
+double lucy_antiderivative(double v, double t, double c) {
+  const double t2 = t * t, v2 = v * v;
+  const double root = std::sqrt(t2 + v2);
+  double cubic = v * (2.0 * v2 + 5.0 * t2) * root / 8.0;  // integral of (t^2 + v^2)^(3/2)
+  if (t > 0.0) cubic += 3.0 * t2 * t2 / 8.0 * std::asinh(v / t);
+  const double c2 = c * c;
+  return v - 6.0 * (t2 * v + v2 * v / 3.0) / c2 + 8.0 * cubic / (c2 * c) -
+         3.0 * (t2 * t2 * v + 2.0 * t2 * v2 * v / 3.0 + v2 * v2 * v / 5.0) / (c2 * c2);
+}
+
+// Below this projected branch length (in widths) psi is the kernel at the branch midpoint: the
+// erf difference would lose digits, and the midpoint rule is exact to (length/width)^2 / 24.
+constexpr double degenerate_branch = 1e-5;
+
+}  // namespace
+
+KernelType parse_kernel_type(const std::string& name) {
+  if (name == "gauss") return KernelType::gauss;
+  if (name == "lucy") return KernelType::lucy;
+  if (name == "heaviside") return KernelType::heaviside;
+  throw InputError("kernel '" + name + "': expected gauss, lucy or heaviside");
+}
+
+std::string kernel_name(KernelType type) {
+  switch (type) {
+    case KernelType::gauss: return "gauss";
+    case KernelType::lucy: return "lucy";
+    case KernelType::heaviside: return "heaviside";
+  }
+  return "?";
+}
+
+Kernel::Kernel(KernelType type, double width, int dimension)
+    : type_(type), width_(width), dimension_(dimension) {
+  if (!(width > 0.0) || !std::isfinite(width)) throw InputError("kernel width: expected a positive length in m");
+  if (dimension < 1 || dimension > 3) throw InputError("kernel dimension: expected 1, 2 or 3");
+  prefactor_ = prefactor_for(type, width, dimension);
+  reach_ = type == KernelType::gauss ? 3.0 * width : type == KernelType::lucy ? width : 0.5 * width;
+}
+
+double Kernel::equivalent_gauss_width() const {
+  switch (type_) {
+    case KernelType::gauss: return width_;
+    case KernelType::lucy: {
+      const double per_width[] = {3.24, 3.35, 2.0 * std::sqrt(3.0)};  // c / w, section 2.1
+      return width_ / per_width[dimension_ - 1];
+    }
+    case KernelType::heaviside: return width_ / std::sqrt(12.0);
+  }
+  return width_;
+}
+
+double Kernel::value(const Eigen::Vector3d& r) const {
+  switch (type_) {
+    case KernelType::gauss: {
+      const double r2 = squared_norm(r);
+      return r2 <= reach_ * reach_ ? prefactor_ * std::exp(-r2 / (2.0 * width_ * width_)) : 0.0;
+    }
+    case KernelType::lucy: {
+      const double rho = std::sqrt(squared_norm(r)) / width_;
+      return rho < 1.0 ? prefactor_ * (1.0 + 3.0 * rho) * std::pow(1.0 - rho, 3) : 0.0;
+    }
+    case KernelType::heaviside:
+      // Half-open box, so that a particle on a bin face belongs to exactly one bin.
+      for (int k = 0; k < dimension_; ++k)
+        if (!(r[k] >= -reach_ && r[k] < reach_)) return 0.0;
+      return prefactor_;
+  }
+  return 0.0;
+}
+
+double Kernel::line_integral(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const {
+  const double length = std::sqrt(squared_norm(segment));
+  if (length < degenerate_branch * width_) return value(r - 0.5 * segment);
+  switch (type_) {
+    case KernelType::gauss: return gauss_line(r, segment, length);
+    case KernelType::lucy: return lucy_line(r, segment, length);
+    case KernelType::heaviside: return heaviside_line(r, segment);
+  }
+  return 0.0;
+}
+
+// Along the line, |r - s segment|^2 = t^2 + (v)^2 with v = s * length - a; the cut-off sphere
+// clips v to |v| <= sqrt(reach^2 - t^2), so the truncated kernel is integrated exactly.
+double Kernel::gauss_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const {
+  const Eigen::Vector3d e = segment / length;
+  const double a = dot(r, e);
+  const double t2 = std::max(0.0, squared_norm(r) - a * a);
+  const double chord2 = reach_ * reach_ - t2;
+  if (chord2 <= 0.0) return 0.0;
+  const double half_chord = std::sqrt(chord2);
+  const double v0 = std::max(-a, -half_chord), v1 = std::min(length - a, half_chord);
+  if (v1 <= v0) return 0.0;
+  const double s = std::sqrt(2.0) * width_;
+  return prefactor_ * std::exp(-t2 / (s * s)) * std::sqrt(pi / 2.0) * width_ *
+         (std::erf(v1 / s) - std::erf(v0 / s)) / length;
+}
+
+double Kernel::lucy_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const {
+  const Eigen::Vector3d e = segment / length;
+  const double a = dot(r, e);
+  const double t2 = std::max(0.0, squared_norm(r) - a * a);
+  const double chord2 = width_ * width_ - t2;
+  if (chord2 <= 0.0) return 0.0;
+  const double half_chord = std::sqrt(chord2);
+  const double v0 = std::max(-a, -half_chord), v1 = std::min(length - a, half_chord);
+  if (v1 <= v0) return 0.0;
+  const double t = std::sqrt(t2);
+  return prefactor_ * (lucy_antiderivative(v1, t, width_) - lucy_antiderivative(v0, t, width_)) / length;
+}
+
+// The share of s in [0, 1] for which r - s segment lies inside the box, axis by axis.
+double Kernel::heaviside_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const {
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < dimension_; ++k) {
+    if (segment[k] == 0.0) {
+      if (!(r[k] >= -reach_ && r[k] < reach_)) return 0.0;
+      continue;
+    }
+    const double s0 = (r[k] - reach_) / segment[k], s1 = (r[k] + reach_) / segment[k];
+    lo = std::max(lo, std::min(s0, s1));
+    hi = std::min(hi, std::max(s0, s1));
+  }
+  return hi > lo ? prefactor_ * (hi - lo) : 0.0;
+}
+
+}  // namespace grainbridge::coarse_grain
