@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <numeric>
 
@@ -58,7 +59,16 @@ void create_series(hid_t file, const std::string& name, const Dims& inner, hsize
   if (!d.valid()) throw RunError("snapshots: cannot create dataset '" + name + "'");
 }
 
+// GRAINBRIDGE_SNAPSHOT_FSYNC=0 skips the fsyncs: frames still survive a killed process (the kernel
+// holds the written pages) but not a power cut. For tests and throwaway runs on slow disks.
+bool fsync_wanted() {
+  const char* setting = std::getenv("GRAINBRIDGE_SNAPSHOT_FSYNC");
+  return !(setting && std::string(setting) == "0");
+}
+
 void fsync_file(hid_t file) {
+  static const bool wanted = fsync_wanted();
+  if (!wanted) return;
   void* handle = nullptr;
   if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle) ::fsync(*static_cast<int*>(handle));
 }
