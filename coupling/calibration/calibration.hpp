@@ -1,0 +1,82 @@
+#pragma once
+// The calibration step of the upscaling pipeline (upscaling.md 7): per case (one FIELDS.h5 at a
+// known surface tension and rotation rate) select cells, fit the dry mu(I) on the dry cases,
+// the form-A cohesion c per wet case with mu(I) held, the capillary-stress estimate of c, and
+// phi_layer, phi_bed; plus the theta-versus-C_E line when the cases' angles are known.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/calibration/cell_selection.hpp"
+#include "coupling/calibration/cohesion_fit.hpp"
+#include "coupling/calibration/fields_cells.hpp"
+#include "coupling/calibration/mu_i_fit.hpp"
+
+namespace grainbridge::calibration {
+
+struct CaseInput {
+  std::filesystem::path fields;
+  double surface_tension = 0.0;  // N/m
+  double omega_rpm = 15.0;
+  std::optional<double> theta_deg;  // dynamic angle of repose measured on this case
+};
+
+struct DrumDescription {  // the [drum] table of the rheology file
+  double radius = 0.096;
+  double depth = 0.030;
+  double fill_fraction = 0.30;
+  double lifter_diameter = 2.0e-3;
+};
+
+struct CalibrationOptions {
+  SelectionCriteria selection;          // omega, d and phi_bed are set per case
+  double wall_distance_widths = 3.0;    // cells kept > this many CG widths from the mantle
+  double contact_angle_deg = 0.0;
+  double particle_diameter = 0.0;       // 0: from the fields file
+  double particle_density = 0.0;        // 0: from the fields file
+  DrumDescription drum;
+  std::optional<MuI> held_mu_i;         // mu(I) from a rheology file when no case is dry
+};
+
+struct CaseCalibration {
+  CaseInput input;
+  SelectionReport selection;
+  std::vector<std::string> notes;
+  double particle_diameter = 0.0, particle_density = 0.0;
+  double phi_bed = 0.0, phi_layer = 0.0;
+  double stress_scale = 0.0;               // sigma* (Pa), 0 when dry
+  std::optional<CohesionFit> cohesion;     // wet cases
+  std::optional<Estimate> capillary_cohesion;
+  Cells selected;
+};
+
+struct ThetaLine {
+  double intercept_deg = 20.0;
+  double slope_deg = 3.0;
+  bool fitted = false;
+  int cases = 0;
+};
+
+struct CalibrationResult {
+  std::vector<CaseCalibration> cases;
+  std::optional<DryFit> dry;     // absent when mu(I) was held from a file
+  MuI mu_i;                      // fitted or held
+  Estimate kappa_c;              // inverse-variance mean over the wet cases (0 when all dry)
+  double phi_layer = 0.0, phi_bed = 0.0;
+  ThetaLine theta;
+  double particle_diameter = 0.0, particle_density = 0.0;
+  DrumDescription drum;
+  bool cohesive = false;
+};
+
+CalibrationResult calibrate(const std::vector<CaseInput>& cases, const CalibrationOptions& options);
+
+// theta = intercept + slope C_E by least squares over the cases with a known angle (two or more
+// distinct C_E); otherwise the defaults, marked as not fitted.
+ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& c_e_and_theta_deg);
+
+// Inverse-variance weighted mean (plain mean when some interval is zero).
+Estimate combine(const std::vector<Estimate>& estimates);
+
+}  // namespace grainbridge::calibration

@@ -1,0 +1,108 @@
+#include "coupling/calibration/calibration_output.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+
+namespace grainbridge::calibration {
+
+namespace {
+
+double or_default(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
+
+std::string interval_comment(const Estimate& e) {
+  std::ostringstream s;
+  s << std::setprecision(4) << "  # 95 % interval [" << e.value - e.half_width_95 << ", " << e.value + e.half_width_95 << "]";
+  return s.str();
+}
+
+nlohmann::json named_counts(const std::vector<std::pair<std::string, int>>& counts) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, n] : counts) j[name] = n;
+  return j;
+}
+
+nlohmann::json case_json(const CaseCalibration& c) {
+  nlohmann::json j;
+  j["fields"] = c.input.fields.string();
+  j["surface_tension"] = c.input.surface_tension;
+  j["rpm"] = c.input.omega_rpm;
+  j["cells"] = c.selection.cells;
+  j["cells_used"] = c.selection.selected;
+  j["rejected_by"] = named_counts(c.selection.rejected_by);
+  j["criteria_not_applied"] = named_counts(c.selection.not_applied);
+  j["warnings"] = c.selection.warnings;
+  j["notes"] = c.notes;
+  j["phi_bed"] = or_default(c.phi_bed, -1.0);
+  j["phi_layer"] = or_default(c.phi_layer, -1.0);
+  j["stress_scale"] = c.stress_scale;
+  if (c.cohesion) {
+    j["c"] = estimate_json(c.cohesion->c);
+    j["kappa_c"] = estimate_json(c.cohesion->kappa_c);
+    j["residual_rms_mu"] = c.cohesion->residual_rms_mu;
+  }
+  j["c_capillary"] = c.capillary_cohesion ? estimate_json(*c.capillary_cohesion) : nlohmann::json(nullptr);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json estimate_json(const Estimate& e) {
+  return {{"value", e.value}, {"interval95", {e.value - e.half_width_95, e.value + e.half_width_95}}};
+}
+
+std::string rheology_toml(const CalibrationResult& r) {
+  std::ostringstream s;
+  s << std::setprecision(6);
+  s << "# Calibrated by `grainbridge calibrate` from " << r.cases.size() << " case(s); intervals and cells per case\n"
+    << "# are in calibration.json beside this file.\n\n";
+  s << "[rheology]\nmodel = \"" << (r.cohesive ? "mu_i_cohesive" : "mu_i") << "\"\n";
+  const bool fitted = r.dry.has_value();
+  s << "mu_s = " << r.mu_i.mu_s << (fitted ? interval_comment(r.dry->mu_s) : "  # held from the given rheology file") << "\n";
+  s << "mu_2 = " << r.mu_i.mu_2 << (fitted ? interval_comment(r.dry->mu_2) : "") << "\n";
+  s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
+  s << "kappa_c = " << r.kappa_c.value << (r.cohesive ? interval_comment(r.kappa_c) : "") << "\n\n";
+  s << "[layer]\nphi_layer = " << or_default(r.phi_layer, default_phi_layer) << "\nphi_bed = " << or_default(r.phi_bed, default_phi_bed)
+    << "\nchi = " << default_chi << "  # not calibrated: default\nmu_w = " << default_mu_w
+    << "  # not calibrated: default\nclosure = \"T1\"\ninertia = true\n\n";
+  s << "[drum]\nradius = " << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
+    << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
+  s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: defaults")
+    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\n";
+  return s.str();
+}
+
+nlohmann::json calibration_json(const CalibrationResult& r) {
+  nlohmann::json j;
+  j["model"] = r.cohesive ? "mu_i_cohesive" : "mu_i";
+  if (r.dry) {
+    j["mu_s"] = estimate_json(r.dry->mu_s);
+    j["mu_2"] = estimate_json(r.dry->mu_2);
+    j["I_0"] = estimate_json(r.dry->I_0);
+    j["dry_fit"] = {{"cells", r.dry->cells}, {"residual_rms_mu", r.dry->residual_rms_mu},
+                    {"iterations", r.dry->iterations}, {"converged", r.dry->converged}};
+  } else {
+    j["mu_s"] = estimate_json({r.mu_i.mu_s, 0.0});
+    j["mu_2"] = estimate_json({r.mu_i.mu_2, 0.0});
+    j["I_0"] = estimate_json({r.mu_i.I_0, 0.0});
+    j["dry_fit"] = nullptr;
+  }
+  j["kappa_c"] = estimate_json(r.kappa_c);
+  j["phi_layer"] = or_default(r.phi_layer, default_phi_layer);
+  j["phi_bed"] = or_default(r.phi_bed, default_phi_bed);
+  j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"fitted", r.theta.fitted}};
+  j["not_calibrated"] = {"chi", "mu_w"};
+  j["cases"] = nlohmann::json::array();
+  for (const auto& c : r.cases) j["cases"].push_back(case_json(c));
+  return j;
+}
+
+void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
+                       const std::filesystem::path& json_path) {
+  write_text_atomically(rheology_path, rheology_toml(result));
+  write_text_atomically(json_path, calibration_json(result).dump(2) + "\n");
+}
+
+}  // namespace grainbridge::calibration

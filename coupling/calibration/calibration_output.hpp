@@ -1,0 +1,27 @@
+#pragma once
+// What calibration leaves behind: the rheology TOML in the layout of interfaces.md ("Rheology
+// parameters and continuum predictions"), read by `grainbridge predict --rheology`, with the 95 %
+// intervals as comments; and calibration.json with parameters, intervals and cells per case.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "coupling/calibration/calibration.hpp"
+
+namespace grainbridge::calibration {
+
+// Values that calibration does not measure yet and writes as documented defaults.
+inline constexpr double default_chi = 1.25;
+inline constexpr double default_mu_w = 0.3;
+inline constexpr double default_phi_layer = 0.55;
+inline constexpr double default_phi_bed = 0.60;
+
+std::string rheology_toml(const CalibrationResult& result);
+nlohmann::json calibration_json(const CalibrationResult& result);
+nlohmann::json estimate_json(const Estimate& e);
+
+// Writes both files atomically.
+void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
+                       const std::filesystem::path& json_path);
+
+}  // namespace grainbridge::calibration

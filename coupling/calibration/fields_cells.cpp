@@ -1,0 +1,166 @@
+#include "coupling/calibration/fields_cells.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "common/hdf5.hpp"
+
+namespace grainbridge::calibration {
+
+namespace {
+
+struct Grid2D {
+  std::vector<double> x, y;
+  std::size_t size() const { return x.size() * y.size(); }
+};
+
+// A dataset over the grid with `components` values per point (1, or 9 for a 3x3 tensor).
+std::vector<double> read_field(const h5::Location& root, const std::string& name, const Grid2D& grid, std::size_t components) {
+  if (!root.exists(name)) root.fail("dataset '" + name + "': missing, calibration needs it (coarse-grain with --fields including it)");
+  auto array = root.read<double>(name);
+  if (array.dims.size() < 2 || array.dims[0] != grid.y.size() || array.dims[1] != grid.x.size() ||
+      array.data.size() != grid.size() * components) {
+    root.fail("dataset '" + name + "': expected [ny][nx]" + std::string(components == 9 ? "[3][3]" : "") +
+              " over the xy grid (coarse-grain with --coordinates xy)");
+  }
+  return std::move(array.data);
+}
+
+std::vector<double> read_optional(const h5::Location& root, const std::string& name, const Grid2D& grid,
+                                  std::size_t components, std::vector<std::string>& notes) {
+  if (root.exists(name)) return read_field(root, name, grid, components);
+  notes.push_back("dataset '" + name + "' absent");
+  return {};
+}
+
+double attribute_or(const h5::Location& root, const std::string& name, double given) {
+  if (given > 0.0) return given;
+  if (root.has_attribute(name)) return root.double_attribute(name);
+  return 0.0;
+}
+
+PlaneStress plane(const std::vector<double>& tensor, std::size_t k) {
+  return {tensor[9 * k + 0], tensor[9 * k + 4], 0.5 * (tensor[9 * k + 1] + tensor[9 * k + 3])};
+}
+
+// gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (upscaling.md 7.1).
+double shear_rate_from_tensor(const std::vector<double>& d, std::size_t k) {
+  const double a = 0.5 * (d[9 * k + 0] - d[9 * k + 4]);
+  const double b = 0.5 * (d[9 * k + 1] + d[9 * k + 3]);
+  return 2.0 * std::hypot(a, b);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+void set_distances(Cells& cells, const std::vector<bool>& from, const std::vector<bool>& to, int nx, int ny,
+                   double CellSample::*distance) {
+  auto index = [nx](int i, int j) { return static_cast<std::size_t>(j) * nx + i; };
+  std::vector<std::size_t> boundary;  // cells of `to` with a neighbour outside `to`
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (!to[index(i, j)]) continue;
+      const bool edge = (i > 0 && !to[index(i - 1, j)]) || (i + 1 < nx && !to[index(i + 1, j)]) ||
+                        (j > 0 && !to[index(i, j - 1)]) || (j + 1 < ny && !to[index(i, j + 1)]);
+      if (edge) boundary.push_back(index(i, j));
+    }
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (!from[k]) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b : boundary) best = std::min(best, std::hypot(cells[k].x - cells[b].x, cells[k].y - cells[b].y));
+    cells[k].*distance = boundary.empty() ? unknown : best;
+  }
+}
+
+FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCellsOptions& options) {
+  const auto file = h5::File::open(path);
+  if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
+  const auto root = file.group("fields");
+  FieldsCells out;
+  Grid2D grid{root.read<double>("grid/x").data, root.read<double>("grid/y").data};
+  if (root.exists("grid/z")) root.fail("dataset 'grid/z': calibration needs xy fields (coarse-grain with --coordinates xy)");
+  out.particle_diameter = attribute_or(root, "mean_diameter", options.particle_diameter);
+  out.particle_density = attribute_or(root, "particle_density", options.particle_density);
+  out.width = attribute_or(root, "width", 0.0);
+  if (out.particle_diameter <= 0.0) throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
+  if (out.particle_density <= 0.0) throw InputError(path.string() + ": no particle_density attribute: give --density");
+
+  const auto p = read_field(root, "pressure", grid, 1);
+  const auto tau = read_field(root, "shear_stress", grid, 1);
+  const auto inertial = read_field(root, "inertial_number", grid, 1);
+  const auto eps_s = read_field(root, "shear_strain_rate_paper", grid, 1);
+  const auto phi = read_field(root, "solid_fraction", grid, 1);
+  const auto cap = read_field(root, "stress_capillary", grid, 9);
+  const auto p_err = read_optional(root, "pressure_error", grid, 1, out.notes);
+  const auto tau_err = read_optional(root, "shear_stress_error", grid, 1, out.notes);
+  const auto stress = read_optional(root, "stress", grid, 9, out.notes);
+  const auto strain_rate = read_optional(root, "strain_rate", grid, 9, out.notes);
+  if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
+
+  const std::size_t nx = grid.x.size(), ny = grid.y.size();
+  out.cells.resize(nx * ny);
+  std::vector<bool> dense(nx * ny), flowing(nx * ny), bed(nx * ny);
+  const double eps_crit = options.interface_factor * options.omega;
+  std::vector<double> bed_phi;
+  for (std::size_t k = 0; k < nx * ny; ++k) {
+    auto& c = out.cells[k];
+    c.x = grid.x[k % nx];
+    c.y = grid.y[k / nx];
+    c.pressure = p[k];
+    c.shear_stress = tau[k];
+    c.inertial_number = inertial[k];
+    c.shear_rate_paper = eps_s[k];
+    c.solid_fraction = std::isfinite(phi[k]) ? phi[k] : 0.0;
+    c.pressure_error = p_err.empty() ? unknown : p_err[k];
+    c.shear_stress_error = tau_err.empty() ? unknown : tau_err[k];
+    c.capillary = plane(cap, k);
+    c.has_capillary = std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
+    c.stress = stress.empty() ? c.capillary : plane(stress, k);
+    c.shear_rate = strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
+                                       : shear_rate_from_tensor(strain_rate, k);
+    if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
+  }
+  const double phi_max = [&] {
+    std::vector<double> v;
+    for (const auto& c : out.cells) v.push_back(c.solid_fraction);
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+  }();
+  for (std::size_t k = 0; k < nx * ny; ++k) {
+    const auto& c = out.cells[k];
+    const bool is_flowing = std::isfinite(c.shear_rate_paper) && std::abs(c.shear_rate_paper) > eps_crit;
+    if (c.solid_fraction > 0.5 * phi_max && !is_flowing) bed_phi.push_back(c.solid_fraction);
+  }
+  out.phi_bed = median(bed_phi);
+  if (!std::isfinite(out.phi_bed)) out.phi_bed = phi_max;
+  double layer_sum = 0.0;
+  int layer_n = 0;
+  for (std::size_t k = 0; k < nx * ny; ++k) {
+    const auto& c = out.cells[k];
+    dense[k] = c.solid_fraction >= 0.5 * out.phi_bed;
+    flowing[k] = dense[k] && std::isfinite(c.shear_rate_paper) && std::abs(c.shear_rate_paper) > eps_crit;
+    bed[k] = dense[k] && !flowing[k];
+    if (flowing[k]) {
+      layer_sum += c.solid_fraction;
+      ++layer_n;
+    }
+  }
+  out.phi_layer = layer_n > 0 ? layer_sum / layer_n : std::nan("");
+  std::vector<bool> empty(dense.size());
+  std::transform(dense.begin(), dense.end(), empty.begin(), [](bool d) { return !d; });
+  set_distances(out.cells, dense, empty, static_cast<int>(nx), static_cast<int>(ny), &CellSample::distance_to_surface);
+  set_distances(out.cells, flowing, bed, static_cast<int>(nx), static_cast<int>(ny), &CellSample::distance_to_interface);
+  std::erase_if(out.cells, [](const CellSample& c) {
+    return !std::isfinite(c.pressure) || !std::isfinite(c.shear_stress) || !std::isfinite(c.inertial_number) ||
+           c.solid_fraction <= 0.0;
+  });
+  return out;
+}
+
+}  // namespace grainbridge::calibration
