@@ -1,0 +1,17 @@
+// The stability scenes hold 2 to a few hundred grains. At that size each OpenMP parallel region of
+// the time step costs more than the physics, and on a loaded machine the spinning threads make
+// the runs 40x slower. Run them on one thread.
+#include <omp.h>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+class SingleThread : public testing::Environment {
+ public:
+  void SetUp() override { omp_set_num_threads(1); }
+};
+
+const auto* const single_thread = testing::AddGlobalTestEnvironment(new SingleThread);
+
+}  // namespace
