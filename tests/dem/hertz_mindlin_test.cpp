@@ -1,0 +1,225 @@
+// Contact-law unit tests for the paper's beads, dem-physics.md sections 12.2, 12.3 and 12.5.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dem_test_support.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+using namespace testing;
+
+const Material beads = material(6e10, 0.25, 2460, 0.9);
+constexpr double r1 = 1e-3;
+const double bead_mass = 2460 * 4.0 / 3.0 * std::numbers::pi * r1 * r1 * r1;
+
+double pair_contact_time(const Material& m, double approach) {
+  return hertz_impact(0.5 * r1, 0.5 * bead_mass, effective_youngs_modulus(m, m), approach).duration;
+}
+
+Impact pair_hit(const Material& m, double approach, double steps_per_contact) {
+  Simulation sim = make(pair_impact(m, r1, 0.5 * approach, pair_contact_time(m, approach) / steps_per_contact));
+  return record_impact(sim, pair_overlap);
+}
+
+TEST(HertzMindlin, StiffnessAndDampingAtOneMicronMatchK1) {
+  const ContactParameters p = contact_parameters(beads, beads);
+  EXPECT_NEAR(p.y_eff, 3.2e10, 1e-6 * 3.2e10);
+  EXPECT_NEAR(p.g_eff, 6.857143e9, 1e-6 * 6.857143e9);
+  EXPECT_NEAR(p.beta, -0.0335184, 1e-6);
+  ContactKinematics k{};
+  k.overlap = 1e-6;
+  k.r_eff = 0.5e-3;
+  k.m_eff = 0.5 * bead_mass;
+  const HertzNormal h = hertz_normal(k, p);
+  EXPECT_NEAR(h.k_n, 9.5406e5, 1e-4 * 9.5406e5);
+  EXPECT_NEAR(h.k_t, 1.2266e6, 1e-4 * 1.2266e6);
+  EXPECT_NEAR(h.gamma_n, 0.16617, 1e-4 * 0.16617);
+  EXPECT_NEAR(h.gamma_t, 0.15384, 1e-4 * 0.15384);
+  EXPECT_NEAR(h.force, 0.95406, 1e-4 * 0.95406);  // v_n = 0: elastic part only
+}
+
+struct HertzCase {
+  const char* id;
+  bool wall;
+  double approach, overlap, force, duration;
+};
+
+TEST(HertzMindlin, ElasticImpactsMatchH1ToH4) {
+  const Material elastic = material(6e10, 0.25, 2460, 1.0);
+  const HertzCase cases[] = {{"H-1", false, 0.1, 0.34020e-6, 0.18931, 10.013e-6},
+                             {"H-2", false, 1.0, 2.1465e-6, 3.0003, 6.3176e-6},
+                             {"H-3", true, 0.1, 0.39079e-6, 0.32961, 11.502e-6},
+                             {"H-4", true, 1.0, 2.4657e-6, 5.2239, 7.2570e-6}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.id);
+    const double dt = c.duration / 400.0;
+    Simulation sim = make(c.wall ? wall_impact(elastic, elastic, r1, Vec3(0, -c.approach, 0), dt)
+                                 : pair_impact(elastic, r1, 0.5 * c.approach, dt));
+    const Impact hit = c.wall ? record_impact(sim, plane_overlap) : record_impact(sim, pair_overlap);
+    EXPECT_NEAR(hit.max_overlap, c.overlap, 0.005 * c.overlap);
+    EXPECT_NEAR(hit.max_force, c.force, 0.005 * c.force);
+    EXPECT_NEAR(hit.duration, c.duration, 0.01 * c.duration);
+  }
+}
+
+TEST(HertzMindlin, RestitutionMatchesInputAtAnySpeedR1) {
+  for (double approach : {0.1, 1.0}) {
+    for (double per_contact : {50.0, 100.0, 200.0}) {
+      SCOPED_TRACE(approach);
+      SCOPED_TRACE(per_contact);
+      const Impact hit = pair_hit(beads, approach, per_contact);
+      EXPECT_NEAR(-2.0 * hit.velocity.x() / approach, 0.9, 0.001);
+    }
+  }
+  EXPECT_NEAR(pair_hit(beads, 0.1, 200).duration, 10.124e-6, 0.01 * 10.124e-6);
+  EXPECT_NEAR(pair_hit(beads, 1.0, 200).duration, 6.388e-6, 0.01 * 6.388e-6);
+}
+
+TEST(HertzMindlin, LowRestitutionReproducedR2) {
+  for (double e : {0.5, 0.2}) {
+    SCOPED_TRACE(e);
+    Material m = beads;
+    m.restitution = e;
+    EXPECT_NEAR(-2.0 * pair_hit(m, 0.1, 100).velocity.x() / 0.1, e, 0.003);
+    EXPECT_NEAR(-2.0 * pair_hit(m, 0.1, 200).velocity.x() / 0.1, e, 0.001);
+  }
+}
+
+TEST(HertzMindlin, NegativeNormalForceTailIsKeptNotClipped) {
+  // with clipping at F_n >= 0 (limitForce on) e_in = 0.5 would give 0.5503.
+  Material m = beads;
+  m.restitution = 0.5;
+  EXPECT_LT(-2.0 * pair_hit(m, 0.1, 400).velocity.x() / 0.1, 0.51);
+}
+
+TEST(VelocityVerlet, ElasticPairReboundsAtUnitRestitutionI2) {
+  const Material elastic = material(6e10, 0.25, 2460, 1.0);
+  const double e_out = -2.0 * pair_hit(elastic, 0.1, 50).velocity.x() / 0.1;
+  EXPECT_LT(std::abs(1.0 - e_out), 1e-4);
+}
+
+TEST(VelocityVerlet, FreeFallIsExactI1) {
+  // A soft, large sphere so that a coarse step is allowed; constant force is integrated exactly.
+  Scene s = bare_scene(material(1e3, 0.25, 1000, 0.9), 1e-3);
+  s.gravity = Vec3(0, -9.81, 0);
+  s.particles.push_back(sphere(Vec3::Zero(), Vec3::Zero(), 0.01));
+  Simulation sim = make(s);
+  sim.advance(1000);
+  EXPECT_NEAR(sim.time(), 1.0, 1e-12);
+  EXPECT_NEAR(sim.particles().position[0].y(), -0.5 * 9.81, 1e-12);
+  EXPECT_NEAR(sim.particles().velocity[0].y(), -9.81, 1e-12);
+}
+
+TEST(VelocityVerlet, ElasticFrictionlessImpactConservesEnergy) {
+  const Material elastic = material(6e10, 0.25, 2460, 1.0);
+  Simulation sim = make(pair_impact(elastic, r1, 0.5, pair_contact_time(elastic, 1.0) / 1000.0));
+  const double before = sim.energy().kinetic_translational;
+  double peak_elastic = 0.0;
+  record_impact(sim, [&](const Simulation& s) {
+    peak_elastic = std::max(peak_elastic, s.energy().elastic);
+    return pair_overlap(s);
+  });
+  const EnergyBreakdown after = sim.energy();
+  EXPECT_LT(std::abs(after.kinetic_translational - before) / before, 1e-6);
+  EXPECT_LT(std::abs(after.dissipated) / before, 1e-6);
+  EXPECT_NEAR(peak_elastic, before, 1e-3 * before);  // all kinetic energy stored at maximum compression
+}
+
+TEST(HertzMindlin, SphereRestsOnPlaneAtStaticOverlapS1) {
+  Scene s = bare_scene(beads, 0.1 * rayleigh_time(r1, beads));
+  s.gravity = Vec3(0, -9.81, 0);
+  s.planes.push_back(PlaneWall{});
+  s.particles.push_back(sphere(Vec3(0, r1, 0), Vec3::Zero(), r1));
+  Simulation sim = make(s);
+  sim.advance(static_cast<std::int64_t>(0.005 / sim.time_step()));
+  EXPECT_NEAR(plane_overlap(sim), 1.7772e-9, 0.001 * 1.7772e-9);
+}
+
+Scene resting_on_plane(const Material& m, const Vec3& v, const Vec3& w) {
+  const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r1 * r1 * r1;
+  const double static_overlap = std::pow(3.0 * mass * 9.81 / (4.0 * effective_youngs_modulus(m, m) * std::sqrt(r1)), 2.0 / 3.0);
+  Scene s = bare_scene(m, 0.2 * rayleigh_time(r1, m));
+  s.gravity = Vec3(0, -9.81, 0);
+  s.planes.push_back(PlaneWall{});
+  s.particles.push_back(sphere(Vec3(0, r1 - static_overlap, 0), v, r1, w));
+  return s;
+}
+
+TEST(HertzMindlin, SlidingSphereStartsRollingAtFiveSeventhsF1) {
+  const Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
+  Simulation sim = make(resting_on_plane(m, Vec3(0.1, 0, 0), Vec3::Zero()));
+  const double t_roll = 2.0 * 0.1 / (7.0 * 0.5 * 9.81);
+  EXPECT_NEAR(t_roll, 5.825e-3, 1e-6);
+  sim.advance(static_cast<std::int64_t>(0.5 * t_roll / sim.time_step()));
+  EXPECT_NEAR(sim.particles().velocity[0].x(), 0.1 - 0.5 * 9.81 * sim.time(), 0.005 * 0.1);
+  sim.advance(static_cast<std::int64_t>(t_roll / sim.time_step()));
+  const Vec3 v = sim.particles().velocity[0];
+  EXPECT_NEAR(v.x(), 0.1 * 5.0 / 7.0, 0.005 * 0.071429);
+  EXPECT_NEAR(-sim.particles().angular_velocity[0].z() * r1, v.x(), 0.005 * 0.071429);
+  const double travel_at_roll = 0.1 * t_roll - 0.25 * 9.81 * t_roll * t_roll;
+  EXPECT_NEAR(travel_at_roll, 0.4993e-3, 1e-6);
+  EXPECT_NEAR(sim.particles().position[0].x(), travel_at_roll + v.x() * (sim.time() - t_roll), 0.005 * 0.4993e-3);
+}
+
+TEST(RollingResistance, RollingSphereDeceleratesAtFiveSeventhsMuRGRR1) {
+  for (double mu_r : {0.1, 0.01}) {
+    SCOPED_TRACE(mu_r);
+    // The deceleration does not depend on the modulus: a softer bead allows a longer step.
+    const Material m = material(6e8, 0.25, 2460, 0.9, 0.5, mu_r, RollingModel::epsd2);
+    Simulation sim = make(resting_on_plane(m, Vec3(0.1, 0, 0), Vec3(0, 0, -0.1 / r1)));
+    const double deceleration = 5.0 / 7.0 * mu_r * 9.81;
+    const double window = 0.3 * 0.1 / deceleration * (mu_r > 0.05 ? 1.0 : 0.1);
+    sim.advance(static_cast<std::int64_t>(0.002 / sim.time_step()));
+    const double v0 = sim.particles().velocity[0].x(), t0 = sim.time();
+    sim.advance(static_cast<std::int64_t>(window / sim.time_step()));
+    const double measured = (v0 - sim.particles().velocity[0].x()) / (sim.time() - t0);
+    EXPECT_NEAR(measured, deceleration, 0.01 * deceleration);
+  }
+  EXPECT_NEAR(5.0 / 7.0 * 0.1 * 9.81, 0.70071, 1e-5);
+}
+
+TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
+  const Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001);
+  const ContactParameters p = contact_parameters(rough, rough);
+  ContactKinematics k{};
+  k.n = Vec3::UnitX();
+  k.overlap = 1e-6;
+  k.r_eff = 0.5e-3;
+  k.m_eff = 0.5 * bead_mass;
+  const HertzNormal h = hertz_normal(k, p);
+  const double dt = 1e-8, dtheta = 1e-9;
+  k.omega_rel = Vec3(0, dtheta / dt, 0);
+  Vec3 m_old = Vec3::Zero();
+  const Vec3 m = rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old);
+  EXPECT_NEAR(-m.y(), h.k_t * k.r_eff * k.r_eff * dtheta, 1e-12 * std::abs(m.y()));
+  EXPECT_NEAR(h.k_t * k.r_eff * k.r_eff, 0.30665, 1e-4);
+  Vec3 m_epsd = Vec3::Zero();
+  rolling_resistance<RollingModel::epsd>(k, h, h.force, p, 0.0, dt, m_epsd);
+  EXPECT_NEAR(m_epsd.y(), 2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff * dtheta, 1e-12 * m_epsd.y());
+  EXPECT_NEAR(2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff, 5.4e-7, 0.01 * 5.4e-7);
+  for (int n = 0; n < 2000; ++n) rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old);
+  EXPECT_NEAR(m_old.norm(), 0.001 * k.r_eff * h.force, 1e-12);
+  k.omega_rel = Vec3(1.0, 0, 0);  // twisting about n
+  Vec3 twist = Vec3::Zero();
+  EXPECT_EQ(rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, twist).norm(), 0.0);
+}
+
+TEST(TimeStep, RayleighTimeOfPaperBeadsT1) {
+  EXPECT_NEAR(rayleigh_time(0.95e-3, beads), 1.0416e-6, 1e-4 * 1.0416e-6);
+  EXPECT_NEAR(rayleigh_time(1.0e-3, beads), 1.0964e-6, 1e-4 * 1.0964e-6);
+}
+
+TEST(TangentialHistory, ResetsWhenTheSurfacesSeparate) {
+  Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
+  const double theta = 30.0 * std::numbers::pi / 180.0;
+  Simulation sim = make(wall_impact(m, m, r1, Vec3(std::sin(theta), -std::cos(theta), 0), 2e-8));
+  record_impact(sim, plane_overlap);
+  sim.step();
+  for (const WallSlot& s : sim.wall_slots()) EXPECT_EQ(s.history.tangential.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
