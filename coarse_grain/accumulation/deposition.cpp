@@ -30,8 +30,9 @@ Box reach_box(const Grid& grid, int dimension, const Vec3& lo, const Vec3& hi, d
       box.lo[a] = 0, box.hi[a] = grid.n[a] - 1;
       continue;
     }
-    const double first = (lo[a] - reach - grid.origin[a]) / grid.spacing[a] - 0.5;
-    const double last = (hi[a] + reach - grid.origin[a]) / grid.spacing[a] - 0.5;
+    // Slightly generous, so that a point at exactly the reach is left to the kernel to decide.
+    const double first = (lo[a] - reach - grid.origin[a]) / grid.spacing[a] - 0.5 - 1e-9;
+    const double last = (hi[a] + reach - grid.origin[a]) / grid.spacing[a] - 0.5 + 1e-9;
     box.lo[a] = std::max(0, static_cast<int>(std::ceil(std::max(first, -1.0))));
     box.hi[a] = std::min(grid.n[a] - 1, static_cast<int>(std::floor(std::min(last, double(grid.n[a])))));
   }
