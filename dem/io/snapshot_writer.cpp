@@ -67,8 +67,7 @@ bool fsync_wanted() {
 }
 
 void fsync_file(hid_t file) {
-  static const bool wanted = fsync_wanted();
-  if (!wanted) return;
+  if (!fsync_wanted()) return;
   void* handle = nullptr;
   if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle) ::fsync(*static_cast<int*>(handle));
 }
