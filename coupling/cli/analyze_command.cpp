@@ -1,13 +1,204 @@
-// Placeholder until this subcommand lands: it says so instead of pretending to work.
+// `grainbridge analyze INPUT --out analysis.json`: the paper's drum measurements on coarse-grained
+// fields (free surface, angle of repose, interface, flow depth) and, given particle frames with
+// contacts, its clusters and their power law.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "coarse_grain/analysis/drum_analysis.hpp"
+#include "coarse_grain/readers/read_frames.hpp"
+#include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "coupling/cli/commands.hpp"
+#include "coupling/dimensionless_numbers.hpp"
+#include "coupling/report/analysis_json.hpp"
+#include "coupling/report/plane_fields_file.hpp"
 
 namespace grainbridge::cli {
 
-void add_analyze_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("analyze", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw RunError("'grainbridge analyze' is not available in this build yet"); });
+namespace fs = std::filesystem;
+namespace ca = coarse_grain::analysis;
+namespace report = coupling::report;
+
+namespace {
+
+struct AnalyzeOptions {
+  fs::path input, out;
+  std::vector<fs::path> frames;
+  std::string format = "auto";
+  std::optional<double> time_from, time_to;
+  std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
+  double contact_angle_deg = 0.0;
+  ca::DrumAnalysisOptions analysis;
+  ca::ClusterOptions clusters;
+  ca::PowerLawOptions power_law;
+};
+
+// What a run directory's resolved.toml tells about the drum, for the options not given.
+void fill_from_scene(AnalyzeOptions& o, const fs::path& scene_file) {
+  toml::table scene;
+  try {
+    scene = toml::parse_file(scene_file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(scene_file.string() + ": " + std::string(e.description()));
+  }
+  const auto set = [](std::optional<double>& target, std::optional<double> value) {
+    if (!target && value) target = value;
+  };
+  set(o.omega_rpm, scene["drum"]["speed_rpm"].value<double>());
+  set(o.drum_radius, scene["drum"]["radius"].value<double>());
+  set(o.density, scene["material"]["density"].value<double>());
+  set(o.mean_diameter, scene["particles"]["diameter"].value<double>());
+  set(o.surface_tension, scene["liquid"]["surface_tension"].value<double>());
+  if (!scene["liquid"]) set(o.surface_tension, 0.0);  // no [liquid]: a dry scene
+  if (auto angle = scene["liquid"]["contact_angle_deg"].value<double>()) o.contact_angle_deg = *angle;
+}
+
+// A run directory: its fields file, its snapshots for clusters and its scene for the drum state.
+void resolve_run_directory(AnalyzeOptions& o) {
+  const fs::path dir = o.input;
+  for (const char* name : {"fields.h5", "FIELDS.h5"})
+    if (fs::exists(dir / name)) o.input = dir / name;
+  if (o.input == dir)
+    throw InputError(dir.string() + ": expected fields.h5 in the run directory; coarse-grain first: grainbridge "
+                     "coarse-grain " + (dir / "snapshots.h5").string() + " --coordinates xy --out " +
+                     (dir / "fields.h5").string());
+  if (o.frames.empty() && fs::exists(dir / "snapshots.h5")) o.frames.push_back(dir / "snapshots.h5");
+  if (fs::exists(dir / "resolved.toml")) fill_from_scene(o, dir / "resolved.toml");
+}
+
+std::optional<coupling::DrumState> drum_state(const AnalyzeOptions& o, double mean_diameter) {
+  if (!o.omega_rpm || !o.surface_tension) return std::nullopt;
+  coupling::DrumState s;
+  s.omega_rpm = *o.omega_rpm;
+  s.surface_tension = *o.surface_tension;
+  s.particle_radius = 0.5 * mean_diameter;
+  s.drum_radius = o.drum_radius.value_or(96.0 * s.particle_radius);  // the paper's drum when not given
+  s.density = o.density.value_or(s.density);
+  s.contact_angle_deg = o.contact_angle_deg;
+  return s;
+}
+
+coarse_grain::ReadOptions read_options(const AnalyzeOptions& o) {
+  coarse_grain::ReadOptions r;
+  r.format = coarse_grain::parse_dump_format(o.format);
+  r.density = o.density;
+  if (o.time_from) r.time_from = *o.time_from;
+  if (o.time_to) r.time_to = *o.time_to;
+  return r;
+}
+
+nlohmann::json analyze(AnalyzeOptions o) {
+  if (fs::is_directory(o.input)) resolve_run_directory(o);
+  if (!report::is_fields_file(o.input))
+    throw InputError(o.input.string() + ": expected a fields file (FIELDS.h5 of grainbridge coarse-grain) or a run "
+                     "directory holding one; coarse-grain snapshots or dumps first with grainbridge coarse-grain "
+                     "INPUT --coordinates xy --out FIELDS.h5, then pass the particle files with --frames for clusters");
+  const auto fields = report::read_plane_fields(o.input);
+  if (!o.mean_diameter) o.mean_diameter = fields.mean_diameter;
+  if (!o.surface_tension) o.surface_tension = fields.surface_tension;
+  if (!o.mean_diameter) throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");
+  if (!o.omega_rpm) throw InputError("--rpm: expected the drum rotation rate (rpm), needed for eps_crit = 10 omega");
+  o.analysis.interface.omega = coupling::rpm_to_rad_per_s(*o.omega_rpm);
+
+  const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate_paper,
+                                              *o.mean_diameter, o.analysis);
+  auto out = report::fields_analysis_json(result);
+  out["input"] = o.input.string();
+  out["omega_rpm"] = *o.omega_rpm;
+  if (o.surface_tension) out["surface_tension"] = *o.surface_tension;
+  auto parameters = report::parameters_json(o.analysis);
+  if (const auto state = drum_state(o, *o.mean_diameter)) {
+    out.update(report::numbers_json(coupling::dimensionless_numbers(*state), coupling::paper_lambda));
+    out["drum"] = report::drum_state_json(*state);
+  }
+  if (!o.frames.empty()) {
+    if (!o.surface_tension) throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
+    o.clusters.surface_tension = *o.surface_tension;
+    o.clusters.particle_radius = 0.5 * *o.mean_diameter;
+    const auto reading = read_options(o);
+    const auto replay = [&](const std::function<void(const Frame&)>& visit) {
+      coarse_grain::for_each_frame(o.frames, reading, visit);
+    };
+    const auto stats = ca::analyse_clusters(replay, fields.grid, result, o.clusters, o.power_law);
+    out["clusters"] = report::clusters_json(stats, *o.mean_diameter);
+    out["alpha"] = nullptr;
+    if (stats.power_law) {
+      const auto& p = *stats.power_law;
+      out["alpha"] = p.alpha;
+      out["alpha_interval"] = {p.alpha_lo, p.alpha_hi};
+      out["power_law"] = {{"alpha_error", p.alpha_error}, {"confidence", o.power_law.confidence},
+                          {"n_min", p.n_min}, {"n_max", p.n_max}, {"tail_count", p.tail_count},
+                          {"sample_count", p.sample_count}, {"ks_distance", p.ks_distance},
+                          {"method", "discrete MLE, N_min by KS distance (Clauset, Shalizi, Newman 2009)"}};
+    }
+    parameters.update({{"force_factor", o.clusters.force_factor}, {"max_angle_deg", o.clusters.max_angle_deg},
+                       {"min_points", o.clusters.min_points}, {"min_frames", o.clusters.min_frames},
+                       {"min_tail", o.power_law.min_tail}});
+  }
+  out["parameters"] = parameters;
+  return out;
+}
+
+void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
+  auto& a = o.analysis;
+  sub->add_option("--level-fraction", a.surface.level_fraction, "free surface at this share of the bed solid fraction")
+      ->capture_default_str()->check(CLI::Range(0.05, 0.95));
+  sub->add_option("--bed-percentile", a.surface.bed_percentile, "bed solid fraction = this percentile of filled cells")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--window-d", a.repose.half_window_d, "local slope fit over +- this many d")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--central-fraction", a.repose.central_fraction, "share of the surface for the mean slope")
+      ->capture_default_str()->check(CLI::Range(0.05, 1.0));
+  sub->add_option("--critical-factor", a.interface.critical_factor, "interface at |eps_dot_s| = factor * omega (rad/s)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--shear-band-fraction", a.interface.shear_band_fraction,
+                  "shear band where |eps_dot_s| >= this share of the column maximum")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--segment-d", a.depth.segment_length_d, "interface segment for the normal, in d")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  auto& c = o.clusters;
+  sub->add_option("--force-factor", c.force_factor, "cluster contacts: |F_n| >= factor * gamma * r_p")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-angle-deg", c.max_angle_deg, "cluster contacts: angle between fluctuations <= this")
+      ->capture_default_str()->check(CLI::Range(0.0, 180.0));
+  sub->add_option("--min-points", c.min_points, "DBSCAN minimum points of a core particle (itself included)")
+      ->capture_default_str()->check(CLI::Range(2, 1000));
+  sub->add_option("--min-frames", c.min_frames, "frames the local mean velocity must average")
+      ->capture_default_str()->check(CLI::Range(1, 1000000000));
+  sub->add_option("--min-tail", o.power_law.min_tail, "power law: fewest cluster sizes in the fitted tail")
+      ->capture_default_str()->check(CLI::Range(2, 1000000000));
+  sub->add_option("--confidence", o.power_law.confidence, "confidence level of the alpha interval")
+      ->capture_default_str()->check(CLI::Range(0.5, 0.999));
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  auto* sub = app.add_subcommand("analyze", "free surface, angle of repose, flow depth, clusters -> analysis.json");
+  sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy) or a run directory holding fields.h5")->required();
+  sub->add_option("--out", o->out, "analysis.json to write")->required();
+  sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
+  sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
+  sub->add_option("--from", o->time_from, "first frame time (s)");
+  sub->add_option("--to", o->time_to, "last frame time (s)");
+  sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
+  sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")->check(CLI::NonNegativeNumber);
+  sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")->check(CLI::PositiveNumber);
+  sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")->check(CLI::PositiveNumber);
+  sub->add_option("--mean-diameter", o->mean_diameter, "mean particle diameter d (m), default from the fields file")
+      ->check(CLI::PositiveNumber);
+  add_analysis_options(sub, *o);
+  sub->callback([o, &exit_code] {
+    const auto result = analyze(*o);
+    write_text_atomically(o->out, result.dump(1) + "\n");
+    exit_code = 0;
+  });
 }
 
 }  // namespace grainbridge::cli

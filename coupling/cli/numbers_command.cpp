@@ -1,13 +1,55 @@
-// Placeholder until this subcommand lands: it says so instead of pretending to work.
-#include "common/error.hpp"
+// `grainbridge numbers`: the paper's dimensionless groups for one drum state, as JSON.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
 #include "coupling/cli/commands.hpp"
+#include "coupling/dimensionless_numbers.hpp"
+#include "coupling/report/analysis_json.hpp"
 
 namespace grainbridge::cli {
 
-void add_numbers_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("numbers", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw RunError("'grainbridge numbers' is not available in this build yet"); });
+namespace {
+
+struct NumbersOptions {
+  coupling::DrumState state;
+  std::optional<double> drum_radius;
+  double lambda = coupling::paper_lambda;
+};
+
+nlohmann::json numbers_output(const NumbersOptions& o) {
+  coupling::DrumState s = o.state;
+  s.drum_radius = o.drum_radius.value_or(96.0 * s.particle_radius);  // the paper's drum: R = 96 r_p
+  auto out = coupling::report::numbers_json(coupling::dimensionless_numbers(s, o.lambda), o.lambda);
+  out["inputs"] = coupling::report::drum_state_json(s);
+  return out;
+}
+
+}  // namespace
+
+void add_numbers_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<NumbersOptions>();
+  auto* sub = app.add_subcommand("numbers", "Fr, Bo, We (SI and the paper's rpm convention) and C_E as JSON");
+  auto& s = options->state;
+  sub->add_option("--rpm", s.omega_rpm, "drum rotation rate (rpm)")->required()->check(CLI::NonNegativeNumber);
+  sub->add_option("--surface-tension", s.surface_tension, "liquid surface tension gamma (N/m), 0 = dry")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--radius", options->drum_radius, "drum inner radius R (m); default 96 r_p")->check(CLI::PositiveNumber);
+  sub->add_option("--particle-radius", s.particle_radius, "particle radius r_p (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--density", s.density, "particle density (kg/m^3)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--contact-angle-deg", s.contact_angle_deg, "liquid contact angle (degrees)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--lambda", options->lambda, "lambda in C_E = Bo^(1/2) + lambda Fr")->capture_default_str();
+  sub->callback([options, &exit_code] {
+    std::cout << numbers_output(*options).dump(2) << "\n";
+    exit_code = 0;
+  });
 }
 
 }  // namespace grainbridge::cli

@@ -1,13 +1,66 @@
-// Placeholder until this subcommand lands: it says so instead of pretending to work.
+// `grainbridge report RUNS... --out DIR`: the table across runs, the paper's fits and figures.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <vector>
+
 #include "common/error.hpp"
 #include "coupling/cli/commands.hpp"
+#include "coupling/report/figures.hpp"
+#include "coupling/report/run_report.hpp"
 
 namespace grainbridge::cli {
 
-void add_report_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("report", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw RunError("'grainbridge report' is not available in this build yet"); });
+namespace fs = std::filesystem;
+namespace report = coupling::report;
+
+namespace {
+
+struct ReportOptions {
+  std::vector<fs::path> runs;
+  fs::path out;
+  std::optional<fs::path> fields;
+  bool no_figures = false;
+};
+
+fs::path analysis_file(const fs::path& run) {
+  if (!fs::is_directory(run)) return run;
+  if (!fs::exists(run / "analysis.json"))
+    throw InputError(run.string() + ": expected analysis.json in the run directory (grainbridge analyze " + run.string() +
+                     " --out " + (run / "analysis.json").string() + ")");
+  return run / "analysis.json";
+}
+
+void make_report(const ReportOptions& o) {
+  std::vector<report::RunRecord> records;
+  for (const auto& run : o.runs) records.push_back(report::read_run_record(analysis_file(run)));
+  const auto built = report::build_report(std::move(records));
+  report::write_report(built, o.out);
+  std::cout << "wrote " << (o.out / "report.csv").string() << " and " << (o.out / "report.json").string() << "\n";
+  if (o.no_figures) return;
+  report::FigureRequest figures;
+  figures.report_json = o.out / "report.json";
+  figures.out_dir = o.out;
+  figures.fields_file = o.fields;
+  const auto problem = report::draw_figures(figures);
+  if (problem) std::cerr << "grainbridge: warning: figures skipped: " << *problem << "\n";
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ReportOptions>();
+  auto* sub = app.add_subcommand("report", "table, fits (theta vs C_E, lambda, Pearson h_max-alpha) and figures over runs");
+  sub->add_option("RUNS", o->runs, "analysis.json files or run directories holding one")->required()->check(CLI::ExistingPath);
+  sub->add_option("--out", o->out, "directory for report.csv, report.json and the PNG figures")->required();
+  sub->add_option("--fields", o->fields, "a fields file for the eps_dot_s map with surface and interface")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--no-figures", o->no_figures, "write the tables only");
+  sub->callback([o, &exit_code] {
+    make_report(*o);
+    exit_code = 0;
+  });
 }
 
 }  // namespace grainbridge::cli

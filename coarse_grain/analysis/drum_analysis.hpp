@@ -1,0 +1,51 @@
+#pragma once
+// The paper's measurements on one steady drum state: free surface, angle of repose, flow-solid
+// interface, flow depth from the coarse-grained fields, and clusters with their size distribution
+// from particle frames with contacts.
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "coarse_grain/analysis/clusters.hpp"
+#include "coarse_grain/analysis/flow_depth.hpp"
+#include "coarse_grain/analysis/free_surface.hpp"
+#include "coarse_grain/analysis/power_law.hpp"
+#include "coarse_grain/analysis/repose_angle.hpp"
+
+namespace grainbridge::coarse_grain::analysis {
+
+struct DrumAnalysisOptions {
+  FreeSurfaceOptions surface;
+  ReposeOptions repose;
+  InterfaceOptions interface;  // omega must be set
+  FlowDepthOptions depth;
+};
+
+struct DrumFieldAnalysis {
+  FreeSurface surface;
+  ReposeAngle repose;
+  FlowRegions regions;
+  FlowDepth depth;
+  double mean_diameter = 0.0;
+};
+
+DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
+                                      std::span<const double> shear_strain_rate_paper, double mean_diameter,
+                                      const DrumAnalysisOptions& options);
+
+struct ClusterStatistics {
+  std::vector<Cluster> clusters;  // over all analysed frames
+  std::vector<std::int64_t> sizes;
+  std::optional<PowerLawFit> power_law;  // absent when too few clusters to fit
+  int frames_averaged = 0;   // frames in the local mean velocity
+  int frames_searched = 0;   // frames whose contacts were clustered
+};
+
+// Two passes over the frames: the first accumulates the cell mean velocity, the second finds the
+// clusters of every frame and places them against the lines of the field analysis.
+// `for_each_frame(visit)` replays the frames each time it is called.
+ClusterStatistics analyse_clusters(const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,
+                                   const Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
+                                   const PowerLawOptions& power_law = {});
+
+}  // namespace grainbridge::coarse_grain::analysis

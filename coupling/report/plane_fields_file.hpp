@@ -1,0 +1,26 @@
+#pragma once
+// The 2D (x, y) fields the drum analysis needs, read from a FIELDS.h5 file of
+// `grainbridge coarse-grain` (layout: interfaces.md, "Coarse-graining options").
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "coarse_grain/grid.hpp"
+
+namespace grainbridge::coupling::report {
+
+struct PlaneFields {
+  coarse_grain::Grid grid;
+  std::vector<double> solid_fraction;           // [j][i]
+  std::vector<double> shear_strain_rate_paper;  // [j][i], 1/s
+  std::optional<double> mean_diameter;          // m, from the /fields attributes when present
+  std::optional<double> surface_tension;        // N/m, idem
+};
+
+// True if the file is HDF5 with a /fields group.
+bool is_fields_file(const std::filesystem::path& path);
+
+// InputError naming the file and the missing or malformed dataset (e.g. a 3D or 1D grid).
+PlaneFields read_plane_fields(const std::filesystem::path& path);
+
+}  // namespace grainbridge::coupling::report
