@@ -1,0 +1,145 @@
+// analyze -> report through the executable and the library, on a synthetic fields file whose
+// surface, interface and flow depth are known.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/hdf5.hpp"
+#include "coupling/report/plane_fields_file.hpp"
+#include "coupling/report/run_report.hpp"
+
+namespace fs = std::filesystem;
+using namespace grainbridge;
+
+namespace {
+
+constexpr double d = 2.0e-3, spacing = 1.0e-3;
+constexpr int nx = 160, ny = 160;
+const double slope_deg = 32.0, depth = 9 * d;  // interface parallel to the surface, 9 d below it
+
+struct Run {
+  std::string output;
+  int status = -1;
+};
+
+Run run(const std::string& arguments) {
+  Run out;
+  FILE* pipe = popen((std::string(GRAINBRIDGE_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) out.output += buffer.data();
+  const int status = pclose(pipe);
+  out.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+fs::path scratch(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("grainbridge_report_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+// A tilted bed (solid fraction 0.6 with a 4-cell ramp) sheared above an interface 9 d deep.
+void write_fields(const fs::path& path, bool with_shear_rate = true, double omega = 2 * std::numbers::pi * 20 / 60) {
+  std::vector<double> x(nx), y(ny), phi(nx * ny), eps(nx * ny);
+  for (int i = 0; i < nx; ++i) x[i] = -0.08 + (i + 0.5) * spacing;
+  for (int j = 0; j < ny; ++j) y[j] = -0.08 + (j + 0.5) * spacing;
+  const double t = std::tan(slope_deg * std::numbers::pi / 180.0);
+  const double drop = depth / std::cos(slope_deg * std::numbers::pi / 180.0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double s = t * x[i];
+      phi[j * nx + i] = 0.6 * std::clamp(0.5 - (y[j] - s) / (4 * spacing), 0.0, 1.0);
+      eps[j * nx + i] = std::max(0.0, 10 * omega * (1.0 + (y[j] - (s - drop)) / (2 * d)));
+    }
+  const auto file = h5::File::create(path);
+  const auto fields = file.create_group("fields");
+  fields.create_group("grid").write("x", x);
+  fields.group("grid").write("y", y);
+  fields.write("solid_fraction", phi.data(), h5::Dims{ny, nx});
+  if (with_shear_rate) fields.write("shear_strain_rate_paper", eps.data(), h5::Dims{ny, nx});
+  fields.set_attribute("mean_diameter", d);
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
+  const auto fields = scratch("tilted.h5"), out = scratch("tilted.json");
+  write_fields(fields);
+  const auto result = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(out);
+  EXPECT_NEAR(json.at("repose_angle_deg").get<double>(), slope_deg, 0.1);
+  EXPECT_NEAR(json.at("surface_slope_deg").get<double>(), slope_deg, 0.1);
+  EXPECT_NEAR(json.at("h_max").get<double>(), depth, 0.1 * d);
+  EXPECT_NEAR(json.at("h_max_d").get<double>(), depth / d, 0.1);
+  EXPECT_GT(json.at("surface").size(), 100u);
+  EXPECT_GT(json.at("interface").size(), 50u);
+  EXPECT_EQ(json.at("flow_depth").at(0).size(), 2u);
+  EXPECT_NEAR(json.at("C_E").get<double>(), 4.22, 0.02);  // d = 2 mm: r_p = 1 mm, close to the paper's 1.01 mm
+  EXPECT_FALSE(json.contains("clusters"));  // no frames given
+}
+
+TEST(AnalyzeCommand, NamesTheMissingDatasetAndTheMissingRate) {
+  const auto fields = scratch("no_shear.h5"), out = scratch("no_shear.json");
+  write_fields(fields, false);
+  const auto missing = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("shear_strain_rate_paper"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_THROW(coupling::report::read_plane_fields(fields), InputError);
+
+  const auto good = scratch("good.h5");
+  write_fields(good);
+  const auto no_rate = run("analyze " + good.string() + " --out " + out.string());
+  EXPECT_EQ(no_rate.status, 2);
+  EXPECT_NE(no_rate.output.find("--rpm"), std::string::npos) << no_rate.output;
+}
+
+TEST(ReportCommand, TabulatesRunsAndFitsThetaAgainstCE) {
+  // Three analysis files on the line theta = 20 + 3 C_E.
+  std::vector<std::string> files;
+  for (int k = 0; k < 3; ++k) {
+    const double c_e = 2.0 + k;
+    const nlohmann::json analysis = {{"repose_angle_deg", 20 + 3 * c_e}, {"h_max", 0.01 + 0.002 * k},
+                                     {"h_max_d", 5.0 + k}, {"C_E", c_e}, {"Bo", 1.0}, {"Fr", 0.1 * k},
+                                     {"omega_rpm", 15.0}, {"surface_tension", 0.073}, {"alpha", 2.0 + 0.1 * k}};
+    const auto path = scratch("run" + std::to_string(k) + ".json");
+    std::ofstream(path) << analysis.dump();
+    files.push_back(path.string());
+  }
+  const auto dir = scratch("report");
+  const auto result = run("report " + files[0] + " " + files[1] + " " + files[2] + " --out " + dir.string() + " --no-figures");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(dir / "report.json");
+  ASSERT_EQ(json.at("runs").size(), 3u);
+  const auto& line = json.at("fits").at("theta_vs_C_E");
+  EXPECT_NEAR(line.at("slope").get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(line.at("intercept").get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(json.at("fits").at("pearson_h_max_alpha").get<double>(), 1.0, 1e-9);
+  std::ifstream csv(dir / "report.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "run,omega_rpm,gamma,Fr,Bo,We,We_paper,C_E,theta,h_max,h_max_d,alpha");
+}
+
+TEST(ReportCommand, RejectsAFileThatIsNotAnAnalysis) {
+  const auto path = scratch("not_analysis.json");
+  std::ofstream(path) << R"({"h_max": 0.01})";
+  const auto result = run("report " + path.string() + " --out " + scratch("bad_report").string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("repose_angle_deg"), std::string::npos) << result.output;
+}
