@@ -1,0 +1,204 @@
+// Drum walls, neighbour list and thread-count independence (dem-physics.md 11, 12.5).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dem_test_support.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+using namespace testing;
+
+// A small drum of soft beads: long steps, a few hundred particles.
+Scene small_drum(std::int64_t count, double rpm = 30.0) {
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd2), 0.0);
+  s.time.step.reset();
+  s.time.rayleigh_fraction = 0.2;
+  s.time.settle = 0.02;
+  s.max_overlap_ratio = 0.05;
+  s.gravity = Vec3(0, -9.81, 0);
+  DrumSettings d;
+  d.walls.radius = 0.025;
+  d.walls.depth = 0.008;
+  d.walls.lifters = 6;
+  d.walls.lifter_diameter = 2e-3;
+  d.speed_rpm = rpm;
+  s.drum = d;
+  s.packing = GeneratedPacking{count, 2e-3, 0.05, 7};
+  return s;
+}
+
+// Runs long enough for the packing to land (contacts with the mantle, lifters and neighbours).
+std::vector<Vec3> positions_after(const Scene& s, std::int64_t steps, int threads) {
+  omp_set_num_threads(threads);
+  Simulation sim = make(s);
+  sim.advance(steps);
+  EXPECT_FALSE(sim.instability()) << sim.instability()->reason;
+  EXPECT_GT(sim.frame().contacts.size(), s.packing->count / 20);
+  omp_set_num_threads(omp_get_num_procs());
+  return sim.particles().position;
+}
+
+TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
+  const Scene s = small_drum(800);
+  const auto one = positions_after(s, 1600, 1);
+  const auto two = positions_after(s, 1600, 2);
+  ASSERT_EQ(one.size(), 800u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
+}
+
+TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
+  Scene a = small_drum(300);
+  Scene b = a;
+  a.skin = 0.1 * 2e-3;
+  b.skin = 0.25 * 2e-3;
+  b.bin_size = 3.3e-3;
+  const auto pa = positions_after(a, 1500, 1);
+  const auto pb = positions_after(b, 1500, 1);
+  for (std::size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << "particle " << i;
+}
+
+TEST(NeighbourList, RebuildsOnTheFirstStepBeyondHalfTheSkinN1) {
+  Scene s = bare_scene(material(6e10, 0.25, 2460, 0.9), 1e-7);
+  s.skin = 1e-4;
+  s.particles.push_back(sphere(Vec3::Zero(), Vec3(123.0, 0, 0), 1e-3));
+  s.particles.push_back(sphere(Vec3(0, 0.5, 0), Vec3::Zero(), 1e-3));
+  Simulation sim = make(s);
+  int rebuilds = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Vec3 built = sim.neighbours().build_positions()[0];
+    const std::int64_t before = sim.neighbours().builds();
+    sim.step();
+    const bool beyond = (sim.particles().position[0] - built).squaredNorm() > 0.25 * 1e-4 * 1e-4;
+    ASSERT_EQ(sim.neighbours().builds() - before, beyond ? 1 : 0) << "step " << n;
+    rebuilds += beyond;
+  }
+  EXPECT_GT(rebuilds, 10);
+}
+
+TEST(NeighbourList, CutOffCoversTheRuptureDistanceN3) {
+  Scene s = bare_scene(material(6e10, 0.25, 2460, 0.9), 1e-8);
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  s.skin = 1e-9;
+  const double r = 1.05e-3;
+  const double gap = 0.99 * max_rupture_distance(r, wet.properties);
+  s.particles.push_back(sphere(Vec3::Zero(), Vec3::Zero(), r));
+  s.particles.push_back(sphere(Vec3(2 * r + gap, 0, 0), Vec3::Zero(), r));
+  Simulation sim = make(s);
+  EXPECT_NE(sim.neighbours().find(0, 1), NeighbourList::npos);
+}
+
+TEST(NeighbourList, HistorySurvivesRebuildsKeyedByPartnerId) {
+  Scene s = small_drum(300, 0.0);
+  Simulation sim = make(s);
+  sim.advance(1500);
+  NeighbourList& list = sim.neighbours();
+  std::vector<std::pair<std::size_t, Vec3>> springs;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    for (std::size_t k = list.begin(i); k < list.end(i); ++k)
+      if (list.history(k).tangential.norm() > 0.0) springs.emplace_back(i * 100000 + list.partner(k), list.history(k).tangential);
+  ASSERT_GT(springs.size(), 10u);
+  list.build(sim.particles(), sim.neighbour_settings());
+  for (const auto& [key, xi] : springs) {
+    const std::size_t k = list.find(key / 100000, key % 100000);
+    ASSERT_NE(k, NeighbourList::npos);
+    EXPECT_EQ(list.history(k).tangential, xi);
+  }
+}
+
+TEST(Drum, GeneratedPackingHasNoOverlapAndLiesInside) {
+  Scene s = small_drum(800);
+  const ParticleStore p = scene_particles(s);
+  ASSERT_EQ(p.size(), 800u);
+  const Walls walls(s.drum->walls, {});
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_LE(p.radius[i], 1.05e-3 + 1e-15);
+    EXPECT_GE(p.radius[i], 0.95e-3 - 1e-15);
+    EXPECT_FALSE(walls.outside(p.position[i], WallState{}));
+    walls.near(p.position[i], p.radius[i], 0.0, WallState{}, [&](const WallTouch&) { ADD_FAILURE() << "wall overlap " << i; });
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      ASSERT_GT((p.position[i] - p.position[j]).norm(), p.radius[i] + p.radius[j]) << i << " " << j;
+  }
+  const ParticleStore again = scene_particles(s);
+  EXPECT_EQ(again.position, p.position);  // the seed fixes the packing
+}
+
+TEST(Drum, SphereOnRotatingMantlePicksUpTheWallSpeed) {
+  const double R = 0.05, r = 1e-3, rpm = 10.0;
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5), 0.0);
+  s.time.step.reset();
+  s.time.rayleigh_fraction = 0.2;
+  s.gravity = Vec3(0, -9.81, 0);
+  DrumSettings d;
+  d.walls.radius = R;
+  d.walls.depth = 0.01;
+  d.speed_rpm = rpm;
+  s.drum = d;
+  s.particles.push_back(sphere(Vec3(0, -(R - r), 0.005), Vec3::Zero(), r));
+  Simulation sim = make(s);
+  sim.advance(static_cast<std::int64_t>(0.05 / sim.time_step()));
+  ASSERT_FALSE(sim.instability());
+  const auto& p = sim.particles();
+  const Vec3 x = p.position[0];
+  const Vec3 outward(x.x(), x.y(), 0.0);
+  const Vec3 n = -outward.normalized();                // wall -> particle
+  const Vec3 point = R * outward.normalized() + Vec3(0, 0, x.z());
+  const Vec3 contact_velocity = p.velocity[0] + p.angular_velocity[0].cross(-r * n);
+  const double omega = rpm * 2 * std::numbers::pi / 60;
+  const Vec3 wall_velocity(-omega * point.y(), omega * point.x(), 0.0);
+  EXPECT_GT(wall_velocity.norm(), 0.05);
+  EXPECT_LT((contact_velocity - wall_velocity).norm(), 1e-3 * wall_velocity.norm());
+  EXPECT_GT(x.x(), 0.0);  // carried up on the rising (+x) side of an anticlockwise drum
+}
+
+TEST(Drum, LiftersRotateWithTheDrum) {
+  DrumWalls d;
+  d.radius = 0.05;
+  d.depth = 0.01;
+  d.lifters = 4;
+  d.lifter_diameter = 2e-3;
+  const Walls walls(d, {});
+  auto lifter_touches = [&](const Vec3& x, double angle) {
+    int hits = 0;
+    walls.near(x, 1e-3, 0.0, WallState{angle, 0.0, 0.0}, [&](const WallTouch& t) { hits += t.frame_id == wall_id::lifter; });
+    return hits;
+  };
+  // A sphere resting on the first lifter (at the bottom) in the drum's frame, carried round.
+  for (double angle : {0.0, 0.3, 1.0, 2.5}) {
+    const double phi = -0.5 * std::numbers::pi + angle;
+    const Vec3 beside(0.049 * std::cos(phi) - 1.5e-3 * std::sin(phi), 0.049 * std::sin(phi) + 1.5e-3 * std::cos(phi), 0.005);
+    EXPECT_EQ(lifter_touches(beside, angle), 1) << angle;
+    EXPECT_EQ(lifter_touches(beside, angle + 0.2), 0) << angle;
+  }
+  // and the simulation advances the angle at omega after settling
+  Scene s = small_drum(10, 60.0);
+  Simulation sim = make(s);
+  sim.advance(static_cast<std::int64_t>(0.1 / sim.time_step()));
+  EXPECT_NEAR(sim.clock().drum_angle, 2 * std::numbers::pi * (sim.time() - s.time.settle), 2 * std::numbers::pi * sim.time_step());
+}
+
+TEST(Drum, WetKernelWithoutSurfaceTensionOrViscosityGivesTheDryTrajectory) {
+  Scene dry = small_drum(300);
+  Scene wet = dry;
+  LiquidSettings liquid;
+  liquid.properties.surface_tension = 0.0;
+  liquid.properties.viscosity = 0.0;
+  wet.liquid = liquid;
+  Simulation a = make(dry);
+  Simulation b(wet, scene_particles(wet), SimulationOptions{true});
+  a.advance(1500);
+  b.advance(1500);
+  ASSERT_TRUE(b.effects()[5].on);
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    EXPECT_NEAR((a.particles().position[i] - b.particles().position[i]).norm(), 0.0, 1e-15) << i;
+    EXPECT_NEAR((a.particles().velocity[i] - b.particles().velocity[i]).norm(), 0.0, 1e-12) << i;
+  }
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
