@@ -29,7 +29,8 @@ std::string expect_line(TextLines& lines, const std::string& after) {
 }
 
 std::int64_t parse_count(TextLines& lines, const std::string& item) {
-  const auto words = split_words(expect_line(lines, item));
+  const std::string line = expect_line(lines, item);
+  const auto words = split_words(line);
   const double v = words.size() == 1 ? parse_number(lines, words[0], item) : -1;
   if (v < 0 || v != static_cast<double>(static_cast<std::int64_t>(v)))
     lines.fail(item + ": expected one non-negative integer");
@@ -38,7 +39,8 @@ std::int64_t parse_count(TextLines& lines, const std::string& item) {
 
 void read_box(TextLines& lines, DumpBlock& block) {
   for (int d = 0; d < 3; ++d) {
-    const auto words = split_words(expect_line(lines, "ITEM: BOX BOUNDS"));
+    const std::string line = expect_line(lines, "ITEM: BOX BOUNDS");
+    const auto words = split_words(line);
     if (words.size() < 2) lines.fail("ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
     block.box_lo[d] = parse_number(lines, words[0], "box lower bound");
     block.box_hi[d] = parse_number(lines, words[1], "box upper bound");
@@ -68,7 +70,8 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
   while (true) {
     if (!lines.next(line)) return false;
     if (line == "ITEM: TIME") {  // LAMMPS `dump_modify time yes`
-      const auto words = split_words(expect_line(lines, line));
+      const std::string value = expect_line(lines, line);
+      const auto words = split_words(value);
       if (words.size() != 1) lines.fail("ITEM: TIME: expected one number");
       block.time = parse_number(lines, words[0], "ITEM: TIME");
     } else if (line == "ITEM: UNITS") {

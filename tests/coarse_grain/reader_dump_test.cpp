@@ -1,0 +1,208 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "coarse_grain/readers/read_frames.hpp"
+#include "common/error.hpp"
+
+namespace grainbridge::coarse_grain {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+
+fs::path dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::temp_directory_path() / ("grainbridge_reader_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path p = dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// Columns shuffled, LAMMPS' wx names, diameter instead of radius, ids out of order.
+const std::string two_steps =
+    "ITEM: TIMESTEP\n1000\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n-1 1\n-1 1\n0 0.5\n"
+    "ITEM: ATOMS vz type fx wx id x vy z vx y wy fz wz fy diameter mass\n"
+    "0.3 1 10 4 7 0.01 0.2 0.03 0.1 0.02 5 30 6 20 0.002 4e-6\n"
+    "-0.3 1 -10 -4 2 -0.01 -0.2 -0.03 -0.1 -0.02 -5 -30 -6 -20 0.004 3e-5\n"
+    "ITEM: TIMESTEP\n2000\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp ff\n-1 1\n-1 1\n0 0.5\n"
+    "ITEM: ATOMS vz type fx wx id x vy z vx y wy fz wz fy diameter mass\n"
+    "0.5 1 1 2 9 0.5 0.25 0.125 0.75 0.375 3 4 5 6 0.001 1e-6\n";
+
+ReadOptions with_step(double dt) {
+  ReadOptions o;
+  o.time_step = dt;
+  return o;
+}
+
+TEST(DumpReader, ShuffledColumnsAndSeveralTimestepsReadInIdOrder) {
+  const auto frames = read_frames({write_file("two.dump", two_steps)}, with_step(1e-5));
+  ASSERT_EQ(frames.size(), 2u);
+  const Frame& f = frames[0];
+  EXPECT_EQ(f.step, 1000);
+  EXPECT_DOUBLE_EQ(f.time, 1000 * 1e-5);
+  ASSERT_EQ(f.id, (std::vector<std::int64_t>{2, 7}));
+  EXPECT_EQ(f.position[1], Vec3(0.01, 0.02, 0.03));
+  EXPECT_EQ(f.velocity[1], Vec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(f.angular_velocity[1], Vec3(4, 5, 6));
+  EXPECT_EQ(f.force[1], Vec3(10, 20, 30));
+  EXPECT_EQ(f.radius, (std::vector<double>{0.002, 0.001}));
+  EXPECT_EQ(f.mass, (std::vector<double>{3e-5, 4e-6}));
+  EXPECT_EQ(f.position[0], Vec3(-0.01, -0.02, -0.03));
+  EXPECT_EQ(frames[1].id, (std::vector<std::int64_t>{9}));
+  EXPECT_EQ(frames[1].velocity[0], Vec3(0.75, 0.25, 0.5));
+}
+
+TEST(DumpReader, GzipDumpReadsLikeThePlainOne) {
+  const fs::path gz = dir() / "two.dump.gz";
+  gzFile out = gzopen(gz.c_str(), "wb");
+  gzwrite(out, two_steps.data(), static_cast<unsigned>(two_steps.size()));
+  gzclose(out);
+  const auto plain = read_frames({write_file("plain.dump", two_steps)}, with_step(1e-5));
+  const auto zipped = read_frames({gz}, with_step(1e-5));
+  ASSERT_EQ(zipped.size(), 2u);
+  EXPECT_EQ(zipped[1].position, plain[1].position);
+  EXPECT_EQ(zipped[0].mass, plain[0].mass);
+}
+
+TEST(DumpReader, MassFromDensityWhenThereIsNoMassColumn) {
+  const auto path = write_file("nomass.dump",
+                               "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z vx vy vz radius\n"
+                               "1 0 0 0 0 0 0 0.001\n");
+  ReadOptions o;
+  o.density = 2500.0;
+  const auto frames = read_frames({path}, o);
+  EXPECT_DOUBLE_EQ(frames.at(0).mass.at(0), 4.0 / 3.0 * std::numbers::pi * 1e-9 * 2500.0);
+  EXPECT_EQ(frames[0].time, 5.0);  // no time step: time is the TIMESTEP number
+  EXPECT_EQ(frames[0].angular_velocity[0], Vec3::Zero());
+}
+
+TEST(DumpReader, TimeWindowSelectsFrames) {
+  ReadOptions o = with_step(1e-3);
+  o.time_from = 1.5;
+  o.time_to = 2.5;
+  const auto frames = read_frames({write_file("window.dump", two_steps)}, o);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].step, 2000);
+}
+
+TEST(DumpReader, ScaledCoordinatesUseTheBox) {
+  const auto path = write_file("scaled.dump",
+                               "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n0 2\n0 4\n"
+                               "ITEM: ATOMS id xs ys zs vx vy vz radius mass\n1 0.25 0.5 0.75 0 0 0 1e-3 1e-6\n");
+  EXPECT_EQ(read_frames({path}, {}).at(0).position[0], Vec3(-0.5, 1.0, 3.0));
+}
+
+TEST(PairDumpReader, ContactsAttachByTimestepAndTotalForceSplitsAlongTheBranch) {
+  const auto atoms = write_file("pair_atoms.dump",
+                                "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                                "1 0 0 0 0 0 0 1e-3 1e-6\n2 0.002 0 0 0 0 0 1e-3 1e-6\n"
+                                "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                                "1 0 0 0 0 0 0 1e-3 1e-6\n2 0 0.002 0 0 0 0 1e-3 1e-6\n");
+  const auto pairs = write_file("pairs.dump",
+                                "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
+                                "ITEM: ENTRIES fz id2 fx fy id1\n0 2 -3 4 1\n"
+                                "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ENTRIES\n1\n"
+                                "ITEM: ENTRIES id1 id2 fnx fny fnz ftx fty ftz cpx cpy cpz\n1 2 0 -5 0 1 0 0 0 0.001 0\n");
+  ReadOptions o;
+  o.contact_dumps = {pairs};
+  const auto frames = read_frames({atoms}, o);
+  ASSERT_EQ(frames.size(), 2u);
+  const FrameContacts& c = frames[0].contacts;
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.pairs[0], (std::array<std::int64_t, 2>{1, 2}));
+  EXPECT_EQ(c.branch[0], Vec3(-0.002, 0, 0));  // x_1 - x_2
+  EXPECT_EQ(c.force_normal[0], Vec3(-3, 0, 0));
+  EXPECT_EQ(c.force_tangential[0], Vec3(0, 4, 0));
+  EXPECT_EQ(frames[1].contacts.force_normal[0], Vec3(0, -5, 0));
+  EXPECT_EQ(frames[1].contacts.force_tangential[0], Vec3(1, 0, 0));
+}
+
+// The message names the file, the line and the column.
+void expect_input_error(const std::string& name, const std::string& text, const std::string& needle,
+                        ReadOptions options = with_step(1.0)) {
+  const auto path = write_file(name, text);
+  try {
+    read_frames({path}, options);
+    ADD_FAILURE() << "no error for " << name;
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path.string())) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(needle)) << e.what();
+  }
+}
+
+const std::string header = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n";
+
+TEST(DumpReader, MissingColumnNamesHeaderLineAndColumn) {
+  expect_input_error("novz.dump", header + "ITEM: ATOMS id x y z vx vy radius mass\n1 0 0 0 0 0 1 1\n", ":5: ITEM: ATOMS has no column 'vz'");
+  expect_input_error("noradius.dump", header + "ITEM: ATOMS id x y z vx vy vz mass\n1 0 0 0 0 0 0 1\n", ":5: ITEM: ATOMS has no column 'radius'");
+  expect_input_error("noid.dump", header + "ITEM: ATOMS x y z vx vy vz radius mass\n0 0 0 0 0 0 1 1\n", "no column 'id'");
+}
+
+TEST(DumpReader, MissingMassAndDensityIsAnError) {
+  expect_input_error("nodensity.dump", header + "ITEM: ATOMS id x y z vx vy vz radius\n1 0 0 0 0 0 0 1\n", "--density");
+}
+
+TEST(DumpReader, BadValuesNameTheRowLine) {
+  expect_input_error("nan.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 zero 0 0 0 1 1\n",
+                     ":6: column 'z': expected a number, found 'zero'");
+  expect_input_error("short.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 1 1\n",
+                     ":6: expected 9 columns");
+  expect_input_error("negative.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 -1 1\n",
+                     ":6: column 'radius': expected a positive value");
+  expect_input_error("truncated.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n", "truncated");
+  expect_input_error("duplicate.dump",
+                     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                     "1 0 0 0 0 0 0 1 1\n1 0 0 0 0 0 0 1 1\n",
+                     "duplicate id 1");
+  expect_input_error("garbage.dump", "ITEM: TIMESTEP\nabc\n", ":2: ITEM: TIMESTEP: expected a number");
+  expect_input_error("backwards.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n" + header +
+                         "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n",
+                     "does not increase");
+}
+
+TEST(DumpReader, UnknownFormatIsAnError) {
+  expect_input_error("notes.txt", "hello\n", "unknown format");
+  EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
+  EXPECT_THROW(parse_dump_format("xyz"), InputError);
+  EXPECT_EQ(parse_dump_format("lammps"), DumpFormat::lammps);
+}
+
+TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
+  const std::string atoms = header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n";
+  auto contacts_error = [&](const std::string& name, const std::string& pair_text, const std::string& needle) {
+    ReadOptions o = with_step(1.0);
+    o.contact_dumps = {write_file(name, pair_text)};
+    try {
+      read_frames({write_file(name + ".atoms", atoms)}, o);
+      ADD_FAILURE() << "no error for " << name;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name)) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr(needle)) << e.what();
+    }
+  };
+  const std::string pair_header = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n1\n";
+  contacts_error("unnamed.pairs", pair_header + "ITEM: ENTRIES c_pl[1] c_pl[2] c_pl[3]\n1 2 3\n", "colname");
+  contacts_error("noforce.pairs", pair_header + "ITEM: ENTRIES id1 id2\n1 2\n", ":5: ITEM: ENTRIES has no force columns");
+  contacts_error("halfforce.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy\n1 2 0 0\n", "no column 'fz'");
+  contacts_error("wall.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 -1 0 0 1\n", ":6: partner id -1");
+  contacts_error("otherstep.pairs", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
+                 "no entries for TIMESTEP 0");
+}
+
+}  // namespace
+}  // namespace grainbridge::coarse_grain
