@@ -56,6 +56,12 @@ inline CoarseGrainConfig config_for(const Frame& frame, CoarseGrainSettings sett
   return resolve(settings, summary);
 }
 
+inline Fields coarse_grain_frames(const std::vector<Frame>& frames, const CoarseGrainConfig& config) {
+  CoarseGrainer grainer(config);
+  for (const auto& f : frames) grainer.add(f);
+  return grainer.finish();
+}
+
 inline double grid_integral(const Fields& fields, const std::string& name, int component = 0) {
   double sum = 0.0;
   const auto& a = fields.at(name);

@@ -1,0 +1,303 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "cg_frames.hpp"
+#include "coarse_grain/fields/derived_fields.hpp"
+#include "common/error.hpp"
+#include "common/toml_input.hpp"
+
+namespace cg = grainbridge::coarse_grain;
+using namespace cg::testing;
+using grainbridge::Frame;
+using grainbridge::Vec3;
+
+namespace {
+
+constexpr double d = 1e-3;
+
+// Random packing with a contact between every pair closer than 1.1 d.
+Frame packing_with_contacts(unsigned seed) {
+  Frame f = random_frame(250, Vec3::Zero(), Vec3(12 * d, 12 * d, 4 * d), seed, d / 2);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t j = i + 1; j < f.size(); ++j) {
+      const Vec3 b = f.position[i] - f.position[j];
+      if (b.norm() < 1.1 * d)
+        add_contact(f, i, j, b, 0.01 * b.normalized(), Vec3(0.001, -0.002, 0.0005), -0.002 * b.normalized());
+    }
+  return f;
+}
+
+std::filesystem::path temp_path(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("grainbridge_cg_" + std::to_string(::getpid()) + "_" + name);
+}
+
+double mean_interior_error(const cg::Fields& fields, const std::string& name) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t g = 0; g < fields.grid.size(); ++g) {
+    const double e = fields.at(name + "_error").at(g, 0);
+    if (fields.at("density").at(g) > 0 && std::isfinite(e)) sum += e, ++n;
+  }
+  return sum / n;
+}
+
+}  // namespace
+
+TEST(CoarseGrainer, ComputesOnlyTheRequestedFields) {
+  const Frame f = packing_with_contacts(1);
+  cg::CoarseGrainSettings s;
+  s.fields = {"velocity"};
+  cg::CoarseGrainer velocity_only(config_for(f, s));
+  velocity_only.add(f);
+  const auto fields = velocity_only.finish();
+  EXPECT_EQ(velocity_only.line_integrals(), 0u);  // contact stress was not paid for
+  EXPECT_TRUE(fields.has("velocity"));
+  EXPECT_FALSE(fields.has("stress_contact"));
+  EXPECT_FALSE(fields.has("density"));
+  s.fields = {"stress_contact"};
+  cg::CoarseGrainer with_stress(config_for(f, s));
+  with_stress.add(f);
+  EXPECT_GT(with_stress.line_integrals(), 0u);
+}
+
+TEST(CoarseGrainer, ResultsDoNotDependOnTheThreadCount) {
+  const Frame f = packing_with_contacts(2);
+  cg::CoarseGrainSettings s;
+  s.threads = 1;
+  cg::CoarseGrainer one(config_for(f, s));
+  s.threads = 2;
+  cg::CoarseGrainer two(config_for(f, s));
+  one.add(f), two.add(f);
+  const auto a = one.finish(), b = two.finish();
+  ASSERT_EQ(a.arrays.size(), b.arrays.size());
+  for (const auto& [name, array] : a.arrays) {
+    const auto& other = b.at(name).values;
+    ASSERT_EQ(array.values.size(), other.size());
+    for (std::size_t k = 0; k < other.size(); ++k)
+      ASSERT_TRUE(array.values[k] == other[k] || (std::isnan(array.values[k]) && std::isnan(other[k]))) << name;
+  }
+}
+
+TEST(CoarseGrainer, AllFieldsByDefaultAndContactFieldsOnlyWithContacts) {
+  const Frame with = packing_with_contacts(3);
+  cg::CoarseGrainer grainer(config_for(with, {}));
+  grainer.add(with);
+  const auto fields = grainer.finish();
+  for (const char* name : {"density", "solid_fraction", "velocity", "stress_kinetic", "stress_contact", "stress_capillary",
+                           "stress", "strain_rate", "shear_rate", "shear_strain_rate_paper", "pressure", "shear_stress",
+                           "stress_ratio", "inertial_number", "granular_temperature", "boundary_force"})
+    EXPECT_TRUE(fields.has(name)) << name;
+  EXPECT_FALSE(fields.has("reduced_pressure"));  // no surface tension given
+  Frame without = with;
+  without.contacts = {};
+  cg::CoarseGrainer dry(config_for(without, {}));
+  dry.add(without);
+  const auto dry_fields = dry.finish();
+  EXPECT_TRUE(dry_fields.has("stress_kinetic"));
+  EXPECT_FALSE(dry_fields.has("stress_contact"));
+  cg::CoarseGrainSettings asked;
+  asked.fields = {"stress_contact"};
+  cg::CoarseGrainer strict(config_for(without, asked));
+  strict.add(without);
+  EXPECT_THROW(strict.finish(), grainbridge::InputError);
+}
+
+TEST(CoarseGrainer, UnknownFieldNamesAreInputErrors) {
+  const Frame f = packing_with_contacts(4);
+  cg::CoarseGrainSettings s;
+  s.fields = {"velocity", "presure"};
+  try {
+    cg::CoarseGrainer grainer(config_for(f, s));
+    FAIL() << "accepted an unknown field";
+  } catch (const grainbridge::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("presure"), std::string::npos);
+  }
+}
+
+// Linear shear V = (gamma y, 0, 0): D_xy = gamma / 2, gamma_dot = sqrt(2 D':D') = gamma.
+TEST(DerivedFields, SimpleShearGivesTheShearRate) {
+  const double rate = 40.0;
+  Frame f;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i) {
+        const Vec3 x((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d);
+        add_particle(f, x, d / 2, 2500, Vec3(rate * x.y(), 0, 0));
+      }
+  cg::CoarseGrainSettings s;
+  s.width_d = 0.97;  // no lattice site at exactly the cut-off
+  s.spacing_d = 0.5;
+  s.fields = {"strain_rate", "shear_rate", "shear_strain_rate_paper"};
+  const auto fields = coarse_grain_frames({f}, config_for(f, s));
+  int checked = 0;
+  for (int j = 0; j < fields.grid.n[1]; ++j)
+    for (int i = 0; i < fields.grid.n[0]; ++i) {
+      const Vec3 x = fields.grid.point(i, j);
+      if (x.x() < 5 * d || x.x() > 15 * d || x.y() < 5 * d || x.y() > 15 * d) continue;
+      const std::size_t g = fields.grid.index(i, j);
+      EXPECT_NEAR(fields.at("shear_strain_rate_paper").at(g), rate / 2, 1e-6 * rate);
+      EXPECT_NEAR(fields.at("strain_rate").at(g, 1), rate / 2, 1e-6 * rate);
+      EXPECT_NEAR(fields.at("strain_rate").at(g, 0), 0.0, 1e-6 * rate);
+      EXPECT_NEAR(fields.at("shear_rate").at(g), rate, 1e-6 * rate);
+      ++checked;
+    }
+  EXPECT_GT(checked, 100);
+}
+
+// Block averages: the standard error falls as 1 / sqrt(frames) for independent frames.
+TEST(TimeAveraging, BlockErrorsShrinkWithMoreFrames) {
+  const auto run = [](int frames) {
+    std::vector<Frame> series;
+    for (int n = 0; n < frames; ++n) series.push_back(random_frame(300, Vec3::Zero(), Vec3(10 * d, 10 * d, 4 * d), 100 + n));
+    cg::CoarseGrainSettings s;
+    s.fields = {"density", "velocity"};
+    s.width_d = 1.0;
+    cg::FrameSummary summary;
+    summary.add(series[0]);
+    summary.lo = Vec3::Zero(), summary.hi = Vec3(10 * d, 10 * d, 4 * d);
+    summary.extent_lo = summary.lo, summary.extent_hi = summary.hi;
+    return coarse_grain_frames(series, resolve(s, summary));
+  };
+  const auto few = run(16), many = run(64);
+  EXPECT_EQ(few.parameters.at("blocks"), 8);
+  EXPECT_EQ(many.parameters.at("blocks"), 8);
+  EXPECT_EQ(many.parameters.at("frames"), 64);
+  const double ratio = mean_interior_error(many, "velocity") / mean_interior_error(few, "velocity");
+  EXPECT_NEAR(ratio, 0.5, 0.15);
+}
+
+// The primitive sums are averaged, not the ratios: V = <j> / <rho> (2.5).
+TEST(TimeAveraging, VelocityIsTheRatioOfAveragedSums) {
+  Frame a, b;
+  add_particle(a, Vec3(0, 0, 0.5e-3), d / 2, 2500, Vec3(1, 0, 0));
+  add_particle(b, Vec3(0.2e-3, 0, 0.5e-3), d, 2500, Vec3(3, 0, 0));  // 8 times the mass
+  cg::CoarseGrainConfig c;
+  c.width = d;
+  c.coordinates = cg::Coordinates(cg::CoordinateKind::xy, 0, 1e-3);
+  c.grid.origin = Vec3(-0.5e-3, -0.5e-3, 0), c.grid.spacing = Vec3(1e-3, 1e-3, 1e-3), c.grid.n = {1, 1, 1};
+  c.fields = {"velocity"};
+  const auto fields = coarse_grain_frames({a, b}, c);
+  const cg::Kernel k(cg::KernelType::gauss, d, 2);
+  const double wa = a.mass[0] * k.value(Vec3::Zero()), wb = b.mass[0] * k.value(Vec3(-0.2e-3, 0, 0));
+  EXPECT_NEAR(fields.at("velocity").at(0, 0), (wa * 1 + wb * 3) / (wa + wb), 1e-12);
+}
+
+TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
+  const Frame f = packing_with_contacts(5);
+  cg::CoarseGrainSettings s;
+  s.surface_tension = 0.0365;
+  const auto fields = coarse_grain_frames({f, f}, config_for(f, s));
+  const auto path = temp_path("fields.h5");
+  cg::write_fields(fields, path);
+  const auto back = cg::read_fields(path);
+  EXPECT_EQ(back.grid.n, fields.grid.n);
+  EXPECT_EQ(back.grid.origin, fields.grid.origin);
+  EXPECT_EQ(back.grid.spacing, fields.grid.spacing);
+  EXPECT_EQ(back.grid.resolved_dimensions, 2);
+  ASSERT_EQ(back.arrays.size(), fields.arrays.size());
+  for (const auto& [name, array] : fields.arrays) {
+    ASSERT_TRUE(back.has(name)) << name;
+    EXPECT_EQ(back.at(name).components, array.components) << name;
+    for (std::size_t k = 0; k < array.values.size(); ++k)
+      ASSERT_TRUE(back.at(name).values[k] == array.values[k] || std::isnan(array.values[k])) << name;
+  }
+  EXPECT_EQ(back.parameters.at("surface_tension"), 0.0365);
+  EXPECT_EQ(back.labels.at("kernel"), "gauss");
+  EXPECT_EQ(back.labels.at("pressure_definition"), "(sxx+syy)/2");
+  const auto vti = temp_path("fields.vti");
+  cg::write_fields_vti(fields, vti);
+  EXPECT_GT(std::filesystem::file_size(vti), 1000u);
+  std::filesystem::remove(path), std::filesystem::remove(vti);
+}
+
+TEST(FieldsFile, ReadingSomethingElseIsAnInputError) {
+  const auto path = temp_path("not_fields.h5");
+  { std::ofstream(path) << "not hdf5"; }
+  EXPECT_THROW(cg::read_fields(path), grainbridge::InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(Coordinates, ThreeDimensionalFieldsGiveTheLatticePackingFraction) {
+  Frame f;
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
+  cg::CoarseGrainSettings s;
+  s.coordinates = cg::CoordinateKind::xyz;
+  s.kernel = cg::KernelType::lucy;
+  s.width_d = 2.5;
+  s.spacing_d = 1.0;
+  s.fields = {"solid_fraction"};
+  const auto fields = coarse_grain_frames({f}, config_for(f, s));
+  const std::size_t centre = fields.grid.index(fields.grid.n[0] / 2, fields.grid.n[1] / 2, fields.grid.n[2] / 2);
+  EXPECT_EQ(fields.grid.resolved_dimensions, 3);
+  EXPECT_NEAR(fields.at("solid_fraction").at(centre), std::numbers::pi / 6, 2e-3);
+}
+
+TEST(Coordinates, LineProfileAveragesAStripAcrossTheLine) {
+  Frame f;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 30; ++j)
+      for (int i = 0; i < 30; ++i) add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
+  cg::CoarseGrainSettings s;
+  s.coordinates = cg::CoordinateKind::line;
+  s.kernel = cg::KernelType::heaviside;
+  s.width_d = 1.0;
+  s.line.origin = Vec3(15 * d, 0, 0), s.line.direction = Vec3(0, 1, 0), s.line.strip_width = 6 * d;
+  s.fields = {"solid_fraction", "density"};
+  const auto fields = coarse_grain_frames({f}, config_for(f, s));
+  EXPECT_EQ(fields.grid.resolved_dimensions, 1);
+  EXPECT_EQ(fields.grid.n[1], 1);
+  // 6 columns x 4 layers of spheres per d of line, in a strip of 6 d x 4 d: pi / 6 everywhere.
+  for (int i = 0; i < fields.grid.n[0]; ++i) {
+    const double u = fields.grid.point(i, 0).x();
+    if (u > 2 * d && u < 28 * d) EXPECT_NEAR(fields.at("solid_fraction").at(i), std::numbers::pi / 6, 1e-12) << u;
+  }
+  EXPECT_NEAR(grid_integral(fields, "density"), 6 * 30 * 4 * f.mass[0], 1e-12 * f.mass[0]);
+}
+
+TEST(Settings, DefaultsFollowTheMeanDiameter) {
+  const Frame f = random_frame(50, Vec3::Zero(), Vec3(10 * d, 8 * d, 4 * d), 9, d / 2);
+  const auto config = config_for(f, {});
+  cg::FrameSummary summary;
+  summary.add(f);
+  const double mean_d = summary.mean_diameter();
+  EXPECT_DOUBLE_EQ(config.width, 0.5 * mean_d);
+  EXPECT_DOUBLE_EQ(config.grid.spacing.x(), 0.25 * mean_d);
+  EXPECT_LE(config.grid.origin.x(), summary.lo.x() - 1.5 * mean_d);  // bounding box plus the cut-off
+  EXPECT_GE(config.grid.origin.x() + config.grid.n[0] * config.grid.spacing.x(), summary.hi.x() + 1.5 * mean_d);
+  EXPECT_DOUBLE_EQ(config.coordinates.averaged_measure(), summary.extent_hi.z() - summary.extent_lo.z());
+  cg::CoarseGrainSettings core;
+  core.depth = 15 * d, core.slab = "core";
+  const auto c2 = config_for(f, core);
+  EXPECT_DOUBLE_EQ(c2.coordinates.z_min(), 2 * mean_d);
+  EXPECT_DOUBLE_EQ(c2.coordinates.z_max(), 15 * d - 2 * mean_d);
+}
+
+TEST(Settings, TomlTableIsCheckedKeyByKey) {
+  const auto doc = grainbridge::TomlDocument::parse(
+      "[coarse_grain]\nkernel = \"lucy\"\nwidth_d = 1.7\nspacing = 2.5e-4\nfields = \"density,velocity\"\n"
+      "coordinates = \"xy\"\nslab = \"core\"\ndepth = 0.03\n",
+      "cg.toml");
+  cg::CoarseGrainSettings s;
+  const auto table = doc.root().table("coarse_grain");
+  ASSERT_TRUE(table);
+  cg::read_settings(*table, s);
+  table->finish();
+  EXPECT_EQ(s.kernel, cg::KernelType::lucy);
+  EXPECT_EQ(*s.width_d, 1.7);
+  EXPECT_EQ(*s.spacing, 2.5e-4);
+  EXPECT_EQ(s.fields, (std::vector<std::string>{"density", "velocity"}));
+  EXPECT_EQ(s.slab, "core");
+  const auto bad = grainbridge::TomlDocument::parse("[coarse_grain]\nkernel = \"gaus\"\n", "bad.toml");
+  cg::CoarseGrainSettings t;
+  EXPECT_THROW(cg::read_settings(*bad.root().table("coarse_grain"), t), grainbridge::InputError);
+  const auto typo = grainbridge::TomlDocument::parse("[coarse_grain]\nwidht = 1e-3\n", "typo.toml");
+  const auto typo_table = typo.root().table("coarse_grain");
+  cg::read_settings(*typo_table, t);
+  EXPECT_THROW(typo_table->finish(), grainbridge::InputError);
+}
