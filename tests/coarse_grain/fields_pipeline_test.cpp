@@ -255,7 +255,9 @@ TEST(Coordinates, LineProfileAveragesAStripAcrossTheLine) {
   // 6 columns x 4 layers of spheres per d of line, in a strip of 6 d x 4 d: pi / 6 everywhere.
   for (int i = 0; i < fields.grid.n[0]; ++i) {
     const double u = fields.grid.point(i, 0).x();
-    if (u > 2 * d && u < 28 * d) EXPECT_NEAR(fields.at("solid_fraction").at(i), std::numbers::pi / 6, 1e-12) << u;
+    if (u > 2 * d && u < 28 * d) {
+      EXPECT_NEAR(fields.at("solid_fraction").at(i), std::numbers::pi / 6, 1e-12) << u;
+    }
   }
   EXPECT_NEAR(grid_integral(fields, "density"), 6 * 30 * 4 * f.mass[0], 1e-12 * f.mass[0]);
 }
