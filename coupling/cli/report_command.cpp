@@ -22,6 +22,7 @@ struct ReportOptions {
   fs::path out;
   std::optional<fs::path> fields;
   bool no_figures = false;
+  std::string python = "/usr/bin/python3";
 };
 
 fs::path analysis_file(const fs::path& run) {
@@ -43,6 +44,7 @@ void make_report(const ReportOptions& o) {
   figures.report_json = o.out / "report.json";
   figures.out_dir = o.out;
   figures.fields_file = o.fields;
+  figures.python = o.python;
   const auto problem = report::draw_figures(figures);
   if (problem) std::cerr << "grainbridge: warning: figures skipped: " << *problem << "\n";
 }
@@ -57,6 +59,7 @@ void add_report_command(CLI::App& app, int& exit_code) {
   sub->add_option("--fields", o->fields, "a fields file for the eps_dot_s map with surface and interface")
       ->check(CLI::ExistingFile);
   sub->add_flag("--no-figures", o->no_figures, "write the tables only");
+  sub->add_option("--python", o->python, "Python with matplotlib for the figures")->capture_default_str();
   sub->callback([o, &exit_code] {
     make_report(*o);
     exit_code = 0;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "common/error.hpp"
@@ -41,10 +42,16 @@ Run run(const std::string& arguments) {
   return out;
 }
 
+// One scratch directory per test program, removed when it ends.
+struct ScratchDirectory {
+  fs::path dir = fs::temp_directory_path() / ("grainbridge_report_test_" + std::to_string(::getpid()));
+  ScratchDirectory() { fs::create_directories(dir); }
+  ~ScratchDirectory() { fs::remove_all(dir); }
+};
+
 fs::path scratch(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("grainbridge_report_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  static ScratchDirectory scratch_directory;
+  return scratch_directory.dir / name;
 }
 
 // A tilted bed (solid fraction 0.6 with a 4-cell ramp) sheared above an interface 9 d deep.
@@ -142,4 +149,23 @@ TEST(ReportCommand, RejectsAFileThatIsNotAnAnalysis) {
   const auto result = run("report " + path.string() + " --out " + scratch("bad_report").string());
   EXPECT_EQ(result.status, 2);
   EXPECT_NE(result.output.find("repose_angle_deg"), std::string::npos) << result.output;
+}
+
+TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
+  const auto fields = scratch("figure_fields.h5"), analysis = scratch("figure_analysis.json");
+  write_fields(fields);
+  ASSERT_EQ(run("analyze " + fields.string() + " --out " + analysis.string() + " --rpm 20 --surface-tension 0.073").status, 0);
+  const auto without = scratch("report_without_python");
+  const auto skipped = run("report " + analysis.string() + " --out " + without.string() + " --python /nonexistent/python3");
+  EXPECT_EQ(skipped.status, 0) << skipped.output;
+  EXPECT_NE(skipped.output.find("figures skipped"), std::string::npos) << skipped.output;
+  EXPECT_TRUE(fs::exists(without / "report.csv"));
+
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 for the figures";
+  const auto with = scratch("report_with_figures");
+  const auto drawn = run("report " + analysis.string() + " --out " + with.string() + " --fields " + fields.string());
+  ASSERT_EQ(drawn.status, 0) << drawn.output;
+  if (drawn.output.find("figures skipped") != std::string::npos) GTEST_SKIP() << drawn.output;
+  for (const char* png : {"surface_profiles.png", "theta_vs_C_E.png", "flow_depth.png", "eps_field.png"})
+    EXPECT_TRUE(fs::exists(with / png)) << png << "\n" << drawn.output;
 }

@@ -1,0 +1,179 @@
+#!/usr/bin/python3
+"""Figures of the drum analysis across runs, mirroring Dong et al. (partially saturated drum flow).
+
+Usage: paper_figures.py REPORT.json --out DIR [--fields FIELDS.h5]
+
+REPORT.json is written by `grainbridge report`; each run's analysis.json (its `source`) gives the
+lines and cluster sizes. Every figure is skipped, with a note on stderr, when its data are absent.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def note(text):
+    print(f"paper_figures: {text}", file=sys.stderr)
+
+
+def save(fig, out_dir, name):
+    target = os.path.join(out_dir, name)
+    tmp = os.path.join(out_dir, f".{name}.tmp.png")
+    fig.savefig(tmp, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, target)  # readers see the old or the new figure, never half of one
+
+
+def label(run):
+    gamma, rpm = run.get("gamma"), run.get("omega_rpm")
+    if gamma is None or rpm is None:
+        return os.path.basename(os.path.dirname(run["source"])) or run["source"]
+    return f"γ = {gamma:g} N/m, {rpm:g} rpm"
+
+
+def load_analyses(runs):
+    analyses = []
+    for run in runs:
+        try:
+            with open(run["source"]) as f:
+                analyses.append(json.load(f))
+        except (OSError, ValueError) as e:
+            note(f"cannot read {run['source']}: {e}")
+            analyses.append({})
+    return analyses
+
+
+def lines_figure(runs, analyses, key, ylabel, name, out_dir):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    drawn = 0
+    for run, a in zip(runs, analyses):
+        pts = np.asarray(a.get(key, []), dtype=float)
+        if pts.size:
+            ax.plot(pts[:, 0] * 1e3, pts[:, 1] * 1e3, label=label(run))
+            drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return note(f"{name}: no '{key}' in the analyses")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+    if key == "surface":
+        ax.set_aspect("equal")
+    save(fig, out_dir, name)
+
+
+def scatter_figure(xs, ys, labels, xlabel, ylabel, name, out_dir, line=None, text=None):
+    pairs = [(x, y, l) for x, y, l in zip(xs, ys, labels) if x is not None and y is not None]
+    if not pairs:
+        return note(f"{name}: no runs with both values")
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for x, y, l in pairs:
+        ax.plot(x, y, "o", label=l)
+    if line:
+        x = np.linspace(min(p[0] for p in pairs), max(p[0] for p in pairs), 50)
+        ax.plot(x, line["intercept"] + line["slope"] * x, "k--",
+                label=f"θ = {line['intercept']:.2f} + {line['slope']:.2f} C_E, R² = {line['r_squared']:.3f}")
+    if text:
+        ax.text(0.05, 0.92, text, transform=ax.transAxes)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+    save(fig, out_dir, name)
+
+
+def inverse(v):
+    return None if v is None else (1.0 / v if v else math.inf)
+
+
+def cluster_figure(runs, analyses, out_dir):
+    fig, ax = plt.subplots(figsize=(5, 4))
+    drawn = 0
+    for run, a in zip(runs, analyses):
+        sizes = np.asarray(a.get("clusters", {}).get("sizes", []), dtype=int)
+        if sizes.size == 0:
+            continue
+        values, counts = np.unique(sizes, return_counts=True)
+        (points,) = ax.loglog(values, counts / sizes.size, "o", ms=3, label=label(run))
+        fit = a.get("power_law")
+        if a.get("alpha") is not None and fit:
+            n = np.arange(fit["n_min"], fit["n_max"] + 1)
+            share = fit["tail_count"] / fit["sample_count"]
+            norm = np.sum(np.arange(fit["n_min"], 100000, dtype=float) ** -a["alpha"])
+            ax.loglog(n, share * n ** -a["alpha"] / norm, "-", color=points.get_color(), lw=1,
+                      label=f"α = {a['alpha']:.2f} [{a['alpha_interval'][0]:.2f}, {a['alpha_interval'][1]:.2f}]")
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return note("cluster_sizes.png: no cluster sizes in the analyses")
+    ax.set_xlabel("cluster size N")
+    ax.set_ylabel("P(N)")
+    ax.legend(fontsize=6)
+    save(fig, out_dir, "cluster_sizes.png")
+
+
+def field_figure(fields_path, runs, analyses, out_dir):
+    try:
+        import h5py
+    except ImportError:
+        return note("eps_field.png: h5py missing")
+    with h5py.File(fields_path, "r") as f:
+        g = f["fields"]
+        x, y = g["grid/x"][:], g["grid/y"][:]
+        if "shear_strain_rate_paper" not in g:
+            return note(f"eps_field.png: {fields_path} has no shear_strain_rate_paper")
+        eps = np.abs(g["shear_strain_rate_paper"][:])
+    match = [a for a in analyses if os.path.abspath(a.get("input", "")) == os.path.abspath(fields_path)]
+    a = match[0] if match else (analyses[0] if analyses else {})
+    fig, ax = plt.subplots(figsize=(6, 5))
+    mesh = ax.pcolormesh(x * 1e3, y * 1e3, eps, shading="nearest", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="|ε̇_s| (1/s)")
+    for key, style in (("surface", "w-"), ("interface", "r-"), ("shear_band_top", "r:")):
+        pts = np.asarray(a.get(key, []), dtype=float)
+        if pts.size:
+            ax.plot(pts[:, 0] * 1e3, pts[:, 1] * 1e3, style, lw=1.2, label=key.replace("_", " "))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.legend(fontsize=7, loc="lower right")
+    save(fig, out_dir, "eps_field.png")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("report")
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--fields")
+    args = parser.parse_args()
+    with open(args.report) as f:
+        report = json.load(f)
+    runs, fits = report["runs"], report.get("fits", {})
+    analyses = load_analyses(runs)
+    labels = [label(r) for r in runs]
+    col = lambda key: [r.get(key) for r in runs]  # noqa: E731
+    lines_figure(runs, analyses, "surface", "y (mm)", "surface_profiles.png", args.out)
+    lines_figure(runs, analyses, "flow_depth", "h (mm)", "flow_depth.png", args.out)
+    scatter_figure([inverse(w) for w in col("We_paper")], col("theta"), labels, "1 / We (paper convention)",
+                   "θ (deg)", "theta_vs_inverse_We.png", args.out)
+    scatter_figure(col("C_E"), col("theta"), labels, "C_E = Bo^½ + λ Fr", "θ (deg)", "theta_vs_C_E.png", args.out,
+                   line=fits.get("theta_vs_C_E"))
+    h_max_d = col("h_max_d")
+    scatter_figure(col("We_paper"), h_max_d, labels, "We (paper convention)", "h_max / d", "h_max_vs_We.png", args.out)
+    scatter_figure(col("C_E"), h_max_d, labels, "C_E", "h_max / d", "h_max_vs_C_E.png", args.out)
+    cluster_figure(runs, analyses, args.out)
+    scatter_figure(col("We_paper"), col("alpha"), labels, "We (paper convention)", "α", "alpha_vs_We.png", args.out)
+    r = fits.get("pearson_h_max_alpha")
+    scatter_figure(col("alpha"), h_max_d, labels, "α", "h_max / d", "h_max_vs_alpha.png", args.out,
+                   text=None if r is None else f"Pearson r = {r:.2f}")
+    if args.fields:
+        field_figure(args.fields, runs, analyses, args.out)
+
+
+if __name__ == "__main__":
+    main()
