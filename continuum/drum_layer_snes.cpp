@@ -183,7 +183,8 @@ class SteadySolver {
                                        reinterpret_cast<DMDASNESFunction>(FormFunctionLocal), &ctx_));
     PetscCall(DMDASNESSetJacobianLocal(da_, reinterpret_cast<DMDASNESJacobian>(FormJacobianLocal), &ctx_));
     PetscCall(SNESSetType(snes_, SNESVINEWTONRSLS));
-    PetscCall(SNESSetTolerances(snes_, 1e-12, 1e-10, 1e-14, 50, 10000));
+    // Rows are O(1) (source scale g d); round-off in F differences grows like sqrt(N).
+    PetscCall(SNESSetTolerances(snes_, 1e-10 * std::sqrt(static_cast<double>(grid_.nodes())), 1e-10, 1e-14, 50, 10000));
     SNESLineSearch linesearch = nullptr;
     PetscCall(SNESGetLineSearch(snes_, &linesearch));
     PetscCall(SNESLineSearchSetType(linesearch, SNESLINESEARCHBT));

@@ -10,15 +10,13 @@
 namespace grainbridge::continuum {
 namespace {
 
-// 24-point Gauss-Legendre rule on [-1, 1] (positive half; the rule is symmetric).
-constexpr std::array<double, 12> gl_nodes = {
-    0.0640568928626056, 0.1911188674736163, 0.3150426796961634, 0.4337935076260451,
-    0.5454214713888396, 0.6480936519369755, 0.7401241915785544, 0.8200019859739029,
-    0.8864155270044010, 0.9382745520027328, 0.9747285559713095, 0.9951872199970213};
-constexpr std::array<double, 12> gl_weights = {
-    0.1279381953467522, 0.1258374563468283, 0.1216704729278034, 0.1155056680537256,
-    0.1074442701159656, 0.0976186521041141, 0.0861901615319533, 0.0733464814110804,
-    0.0592985849154367, 0.0442774388174196, 0.0285313886289337, 0.0123412297999871};
+// 16-point Gauss-Legendre rule on [-1, 1] (positive half; the rule is symmetric).
+constexpr std::array<double, 8> gl_nodes = {
+    0.0950125098376375, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
+    0.7554044083550030, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499};
+constexpr std::array<double, 8> gl_weights = {
+    0.1894506104550686, 0.1826034150449236, 0.1691565193950026, 0.1495959888165768,
+    0.1246289712555340, 0.0951585116824926, 0.0622535239386477, 0.0271524594117540};
 
 template <class F>
 double gauss_legendre_unit(F f) {  // integral of f(y) over y in [0, 1]
@@ -72,6 +70,21 @@ double InclinedLayer::flux_dt(double h, double t) const {
   });
 }
 
+InclinedLayer::FluxAndSlope InclinedLayer::flux_and_slope(double h, double t) const {
+  const double a = std::min(plug_depth(t), h);
+  if (!(a < h)) return {0.0, 0.0};
+  const double span = h - a;
+  double q = 0.0, dq = 0.0;
+  for (std::size_t k = 0; k < gl_nodes.size(); ++k) {
+    for (const double y : {0.5 * (1.0 - gl_nodes[k]), 0.5 * (1.0 + gl_nodes[k])}) {
+      const double z = a + span * y * y, p = pressure(z), w = gl_weights[k] * span * y * z;
+      q += w * rheology_.shear_rate(p, t * p);
+      dq += w * rheology_.shear_rate_dtau(p, t * p) * p;
+    }
+  }
+  return {q, dq};
+}
+
 double InclinedLayer::shape_factor(double h, double t) const {
   const double u_mean = flux(h, t) / h;
   const double plug = std::min(plug_depth(t), h);
@@ -89,11 +102,13 @@ double InclinedLayer::friction_for_flux(double q, double h) const {
   double lo = stop_ratio(h);
   double hi = limit_ratio(h);
   if (q <= 0.0) return lo;
-  double t = lo + 0.5 * (hi - lo);
+  // First guess: the base carries the Bagnold shear rate (5/2) q / h^2, exact for a dry layer.
+  double t = rheology_.stress_ratio_for_shear_rate(pressure(h), 2.5 * q / (h * h));
+  if (!(t > lo && t < hi)) t = lo + 0.5 * (hi - lo);
   for (int k = 0; k < 200; ++k) {
-    const double f = flux(h, t) - q;
+    const auto [flux_t, slope] = flux_and_slope(h, t);
+    const double f = flux_t - q;
     if (f > 0.0) hi = t; else lo = t;
-    const double slope = flux_dt(h, t);
     double next = (std::isfinite(f) && std::isfinite(slope) && slope > 0.0) ? t - f / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     const bool done = std::abs(next - t) <= 4e-16 * std::abs(t) || hi - lo <= 4e-16 * std::abs(hi);

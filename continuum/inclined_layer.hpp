@@ -22,6 +22,10 @@ class InclinedLayer {
   // q = integral of u over the depth = integral of zeta * shear rate (by parts), 0 for h <= zeta_p.
   double flux(double h, double stress_ratio) const;
   double flux_dt(double h, double stress_ratio) const;
+  struct FluxAndSlope {
+    double flux, flux_dt;
+  };
+  FluxAndSlope flux_and_slope(double h, double stress_ratio) const;  // both in one quadrature
   // chi = integral u^2 / (h u_mean^2).
   double shape_factor(double h, double stress_ratio) const;
 

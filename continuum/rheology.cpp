@@ -38,6 +38,9 @@ class CohesiveStress final : public Rheology {
     if (t <= mu_.mu_s) return infinity;
     return c_ / (t - mu_.mu_s);
   }
+  double stress_ratio_for_shear_rate(double p, double rate) const override {
+    return mu_.friction(rate / inertial_time_factor(p, grains_)) + c_ / p;
+  }
   std::string describe() const override {
     std::ostringstream out;
     out << "mu(I) + cohesion c = " << c_ << " Pa";
@@ -67,6 +70,10 @@ class EffectivePressure final : public Rheology {
   double yield_pressure(double t) const override {
     if (t <= mu_.mu_s) return infinity;
     return mu_.mu_s * sigma_c_ / (t - mu_.mu_s);
+  }
+  double stress_ratio_for_shear_rate(double p, double rate) const override {
+    const double p_eff = p + sigma_c_;
+    return mu_.friction(rate / inertial_time_factor(p_eff, grains_)) * p_eff / p;
   }
   std::string describe() const override {
     std::ostringstream out;

@@ -57,8 +57,8 @@ class Rheology {
   // Pressure at which yield_ratio(P) = t; yield_ratio decreases with P in every form.
   // 0 when the whole column shears, +inf when it never does.
   virtual double yield_pressure(double stress_ratio) const;
-  // Stress ratio at which the shear rate at pressure P equals shear_rate.
-  double stress_ratio_for_shear_rate(double pressure, double target_shear_rate) const;
+  // Stress ratio at which the shear rate at pressure P equals target_shear_rate (default: Newton).
+  virtual double stress_ratio_for_shear_rate(double pressure, double target_shear_rate) const;
   virtual std::string describe() const = 0;
 };
 

@@ -25,7 +25,7 @@ double first_equilibrium_station(const LayerPhysics& physics, double s_fail, con
   if (const auto centre = physics.equilibrium(hi); centre.failure)
     throw RunError(equilibrium_failure_message(*centre.failure, problem, hi) +
                    "; the layer would be thinner than its plug everywhere");
-  for (int k = 0; k < 60; ++k) {
+  for (int k = 0; k < 32; ++k) {  // to 2^-32 L, far below the grid spacing
     const double mid = 0.5 * (lo + hi);
     (physics.equilibrium(mid).failure ? lo : hi) = mid;
   }
@@ -122,6 +122,25 @@ double increasing_root(F f, double lo, double hi) {
   return 0.5 * (a + b);
 }
 
+// Secant iterations from `guess` (the upstream node: neighbours differ little); the bracketed
+// Illinois solve if they leave [lo, hi] or stall.
+template <class F>
+double increasing_root_near(F f, double lo, double hi, double guess) {
+  double x0 = std::clamp(guess, lo, hi), f0 = f(x0);
+  double x1 = std::clamp(x0 * (f0 < 0.0 ? 1.001 : 0.999), lo, hi), f1 = f(x1);
+  for (int k = 0; k < 12 && x1 != x0; ++k) {
+    if (f1 == 0.0) return x1;
+    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (!(x2 > lo && x2 < hi) || !std::isfinite(x2)) break;
+    x0 = x1;
+    f0 = f1;
+    x1 = x2;
+    f1 = f(x1);
+    if (std::abs(x1 - x0) <= 1e-14 * x1) return x1;
+  }
+  return increasing_root(f, lo, hi);
+}
+
 }  // namespace
 
 std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme, double h_inlet) {
@@ -133,8 +152,7 @@ std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceS
     const auto row = [&](double hi) {
       return momentum_row(physics.momentum_flux(s, hi), F_up, physics.source(s, hi), S_up, grid.ds, scheme);
     };
-    const double guess_lo = grid.h_lower[i], guess_hi = grid.h_upper[i];
-    h[i] = increasing_root(row, guess_lo, guess_hi);
+    h[i] = increasing_root_near(row, grid.h_lower[i], grid.h_upper[i], h[i - 1]);
     F_up = physics.momentum_flux(s, h[i]);
     S_up = physics.source(s, h[i]);
   }
@@ -163,8 +181,9 @@ std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const
   std::vector<double> h(grid.nodes());
   for (int i = 0; i < grid.nodes(); ++i) {
     const auto eq = physics.equilibrium(grid.s(i));
-    if (eq.failure) throw RunError(equilibrium_failure_message(*eq.failure, physics.problem(), grid.s(i)));
     h[i] = eq.h;
+    // Near the toe a cohesive layer can have no equilibrium: it stops (upper bound).
+    if (eq.failure) h[i] = *eq.failure == EquilibriumFailure::too_shallow ? grid.h_upper[i] : grid.h_lower[i];
   }
   return h;
 }
@@ -200,6 +219,7 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
   Continuation c{problem, grid, stage, out, {}, {}};
   const double chi_target = problem.inertia ? problem.chi : 0.0;
   bool solved = problem.initial_guess == InitialGuess::marching && c.run(chi_target, 1.0, true);
+  const StageResult direct = c.last;
   if (!solved && has_cohesion(problem)) {
     try {  // dry first where the dry layer exists at this theta, then switch cohesion on
       solved = c.path(0.0, chi_target);
@@ -212,6 +232,7 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
     std::ostringstream msg;
     msg << "SNES did not converge at chi = " << c.failed_chi << ", cohesion fraction " << c.failed_fraction
         << " of the target: " << c.last.reason;
+    if (problem.initial_guess == InitialGuess::marching) msg << " (from the marched guess: " << direct.reason << ")";
     throw RunError(msg.str());
   }
   LayerSolution result = describe_profile(problem, grid, c.h);

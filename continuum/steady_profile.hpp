@@ -56,7 +56,7 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
 // interpolation about the largest node).
 LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h);
 
-// Pointwise local-equilibrium thickness on every node (RunError naming the failing station).
+// Pointwise local-equilibrium thickness on every node; a bound where none exists (see 5.6).
 std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const Grid& grid);
 
 }  // namespace grainbridge::continuum

@@ -65,3 +65,101 @@ INSTANTIATE_TEST_SUITE_P(Table, PrototypeRegression,
 
 }  // namespace
 }  // namespace grainbridge::continuum
+
+namespace grainbridge::continuum {
+namespace {
+
+TEST(LocalEquilibrium, SnesSolutionFromAFlatGuessEqualsPointwiseSolvesAndIsSymmetric) {
+  LayerProblem p = prototype(28, 15, false);
+  p.initial_guess = InitialGuess::flat;
+  p.cells = 100;
+  const auto solution = DrumLayerModel().solve(p);
+  ASSERT_TRUE(solution.converged);
+  const std::size_t n = solution.h.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(solution.h[i] / local_equilibrium_thickness(p, solution.s[i]), 1.0, 1e-9) << "node " << i;
+    EXPECT_NEAR(solution.h[i] / solution.h[n - 1 - i], 1.0, 1e-9) << "node " << i;
+  }
+  EXPECT_NEAR(solution.s_at_h_max, 0.0, 1e-9);
+}
+
+double h_max_at(LayerProblem p, int cells) {
+  p.cells = cells;
+  return DrumLayerModel().solve(p).h_max;
+}
+
+// Observed order from three grids refined by two.
+double observed_order(double coarse, double medium, double fine) {
+  return std::log2(std::abs(coarse - medium) / std::abs(medium - fine));
+}
+
+TEST(GridConvergence, HmaxSettlesBelowHalfAPercentAndReportsTheOrder) {
+  for (const auto scheme : {SourceScheme::trapezoid, SourceScheme::implicit_euler}) {
+    LayerProblem p = prototype(28, 15, true);
+    p.scheme = scheme;
+    const double h100 = h_max_at(p, 100), h200 = h_max_at(p, 200), h400 = h_max_at(p, 400), h800 = h_max_at(p, 800);
+    const char* name = scheme == SourceScheme::trapezoid ? "trapezoid" : "implicit Euler";
+    std::cout << "D-4 " << name << ": h_max/d = " << h100 / d << ", " << h200 / d << ", " << h400 / d << ", "
+              << h800 / d << " (N = 100..800); observed order " << observed_order(h100, h200, h400) << ", "
+              << observed_order(h200, h400, h800) << "\n";
+    EXPECT_LT(std::abs(h800 / h400 - 1.0), 0.005) << name;
+    if (scheme == SourceScheme::trapezoid) EXPECT_GT(observed_order(h200, h400, h800), 1.5);
+    else EXPECT_GT(observed_order(h200, h400, h800), 0.7);
+  }
+}
+
+TEST(UpstreamCondition, OffsetOfOneOrFivePercentChangesHmaxByLessThanOnePercent) {
+  LayerProblem p = prototype(28, 15, true);
+  p.upstream_offset = 0.01;
+  const double near_end = DrumLayerModel().solve(p).h_max;
+  p.upstream_offset = 0.05;
+  const double further_in = DrumLayerModel().solve(p).h_max;
+  std::cout << "D-8 h_max/d: epsilon 0.01 -> " << near_end / d << ", 0.05 -> " << further_in / d << "\n";
+  EXPECT_LT(std::abs(further_in / near_end - 1.0), 0.01);
+}
+
+LayerProblem cohesive(double theta_deg, double gamma, double kappa_c) {
+  LayerProblem p = prototype(theta_deg, 15, true);
+  p.surface_tension = gamma;
+  p.rheology.kappa_c = kappa_c;
+  return p;
+}
+
+TEST(CohesiveLayer, ContinuationInKappaAtThirtyDegreesConvergesWithHmaxRising) {
+  LayerProblem p = cohesive(30, 0.0365, 0.3);
+  p.initial_guess = InitialGuess::local_equilibrium;  // forces the continuation path
+  const auto solution = DrumLayerModel().solve(p);
+  ASSERT_TRUE(solution.converged);
+  ASSERT_FALSE(solution.steps.empty());
+  EXPECT_DOUBLE_EQ(solution.steps.back().cohesion_fraction, 1.0);
+  double previous = 0.0;
+  for (const auto& step : solution.steps) {
+    std::cout << "D-7 step chi " << step.chi << " cohesion " << step.cohesion_fraction << ": h_max/d "
+              << step.h_max / d << " (" << step.snes_iterations << " SNES iterations)\n";
+    if (step.chi == p.chi) {
+      EXPECT_GE(step.h_max, previous * (1.0 - 1e-9));
+      previous = step.h_max;
+    }
+  }
+  EXPECT_NEAR(solution.h_max / DrumLayerModel().solve(cohesive(30, 0.0365, 0.3)).h_max, 1.0, 1e-6);
+}
+
+TEST(CohesiveLayer, HmaxRisesMonotonicallyWithKappa) {
+  double previous = 0.0;
+  for (double kappa_c = 0.0; kappa_c <= 0.3 + 1e-12; kappa_c += 0.05) {
+    const auto solution = DrumLayerModel().solve(cohesive(30, 0.0365, kappa_c));
+    EXPECT_GT(solution.h_max, previous) << "kappa_c " << kappa_c;
+    previous = solution.h_max;
+  }
+}
+
+TEST(CohesiveLayer, SanityValuesAtThirtyThreeDegrees) {
+  const double wet = DrumLayerModel().solve(cohesive(33, 0.0365, 0.3)).h_max / d;
+  const double wetter = DrumLayerModel().solve(cohesive(33, 0.146, 0.3)).h_max / d;
+  std::cout << "D-5 cohesive, theta 33 deg, 15 rpm, kappa_c 0.3: h_max/d " << wet << " (gamma 0.0365, doc ~12), "
+            << wetter << " (gamma 0.146, doc ~18)\n";
+  EXPECT_GT(wetter, wet);
+}
+
+}  // namespace
+}  // namespace grainbridge::continuum
