@@ -70,6 +70,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   wall_power_.assign(p_.size(), 0.0);
   particle_overlap_ratio_.assign(p_.size(), 0.0);
   clock_.drum_angle = 0.0;
+  if (!options.initial_forces) return;
   list_.build(p_, neighbour_settings());
   (this->*kernel_)();
   clock_.initial_energy = mechanical_energy(energy());

@@ -69,6 +69,7 @@ struct Timing {  // wall-clock seconds
 // Effect switches for tests: run the wet kernel even if the liquid terms are zero.
 struct SimulationOptions {
   bool force_bridge_kernel = false;
+  bool initial_forces = true;  // false when a checkpoint supplies forces and histories
 };
 
 struct EffectReport {

@@ -1,0 +1,77 @@
+// checkpoint.h5: a restart continues bit for bit.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
+#include "dem/io/checkpoint.hpp"
+#include "dem_test_support.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+using namespace testing;
+
+Scene rotating_drum() {
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd2), 0.0);
+  s.time.step.reset();
+  s.time.rayleigh_fraction = 0.2;
+  s.time.settle = 0.01;
+  s.max_overlap_ratio = 0.05;
+  s.gravity = Vec3(0, -9.81, 0);
+  DrumSettings d;
+  d.walls.radius = 0.02;
+  d.walls.depth = 0.006;
+  d.walls.lifters = 4;
+  d.walls.lifter_diameter = 2e-3;
+  d.speed_rpm = 40.0;
+  s.drum = d;
+  s.packing = GeneratedPacking{250, 2e-3, 0.05, 3};
+  return s;
+}
+
+std::filesystem::path temp_file(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("grainbridge_dem_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+TEST(Checkpoint, RestartContinuesBitForBit) {
+  const Scene s = rotating_drum();
+  const std::int64_t n = 2400;
+  Simulation straight = make(s);
+  straight.advance(n);
+  ASSERT_FALSE(straight.instability());
+  ASSERT_GT(straight.frame().contacts.size(), 50u);
+
+  Simulation first = make(s);
+  first.advance(n / 2);
+  const auto path = temp_file("checkpoint.h5");
+  write_checkpoint(path, first);
+  Simulation second = read_checkpoint(path, s);
+  EXPECT_EQ(second.steps(), n / 2);
+  second.advance(n - n / 2);
+
+  const ParticleStore& a = straight.particles();
+  const ParticleStore& b = second.particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << i;
+  }
+  EXPECT_EQ(straight.clock().drum_angle, second.clock().drum_angle);
+  EXPECT_EQ(straight.energy().dissipated, second.energy().dissipated);
+}
+
+TEST(Checkpoint, ForeignFileIsAnInputError) {
+  const auto path = temp_file("not_a_checkpoint.h5");
+  std::ofstream(path) << "hello";
+  EXPECT_THROW(read_checkpoint(path, rotating_drum()), InputError);
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
