@@ -96,11 +96,11 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto inertial = read_field(root, "inertial_number", grid, 1);
   const auto eps_s = read_field(root, "shear_strain_rate_paper", grid, 1);
   const auto phi = read_field(root, "solid_fraction", grid, 1);
-  const auto cap = read_field(root, "stress_capillary", grid, 9);
   const auto p_err = read_optional(root, "pressure_error", grid, 1, out.notes);
   const auto tau_err = read_optional(root, "shear_stress_error", grid, 1, out.notes);
   const auto stress = read_optional(root, "stress", grid, 9, out.notes);
   const auto strain_rate = read_optional(root, "strain_rate", grid, 9, out.notes);
+  const auto cap = read_optional(root, "stress_capillary", grid, 9, out.notes);
   if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
 
   const std::size_t nx = grid.x.size(), ny = grid.y.size();
@@ -119,8 +119,8 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.solid_fraction = std::isfinite(phi[k]) ? phi[k] : 0.0;
     c.pressure_error = p_err.empty() ? unknown : p_err[k];
     c.shear_stress_error = tau_err.empty() ? unknown : tau_err[k];
-    c.capillary = plane(cap, k);
-    c.has_capillary = std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
+    if (!cap.empty()) c.capillary = plane(cap, k);
+    c.has_capillary = !cap.empty() && std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
     c.shear_rate = strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : shear_rate_from_tensor(strain_rate, k);

@@ -1,7 +1,7 @@
 #pragma once
 // Calibration cells from a coarse-grained FIELDS.h5 (interfaces.md, "Coarse-graining options"):
 // an xy grid with pressure, shear_stress, inertial_number, shear_strain_rate_paper,
-// solid_fraction and stress_capillary (+ stress, strain_rate and _error twins when present).
+// solid_fraction (+ stress_capillary, stress, strain_rate and _error twins when present).
 // Distances to the free surface (phi = phi_bed / 2), to the flow-solid interface
 // (|eps_s| = eps_crit) and to the drum mantle are computed on the grid.
 #include <filesystem>

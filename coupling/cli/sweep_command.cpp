@@ -1,13 +1,29 @@
-// Placeholder until this subcommand lands: it says so instead of pretending to work.
+// `grainbridge sweep SPEC.toml --out DIR`: DEM, coarse-graining, analysis, calibration on the
+// train cases and the continuum prediction of every case, with a report (docs/pipeline.md).
+#include <iostream>
+#include <memory>
+
 #include "common/error.hpp"
 #include "coupling/cli/commands.hpp"
+#include "coupling/pipeline/child_process.hpp"
+#include "coupling/pipeline/pipeline_command.hpp"
+#include "coupling/pipeline/sweep.hpp"
 
 namespace grainbridge::cli {
 
-void add_sweep_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("sweep", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw RunError("'grainbridge sweep' is not available in this build yet"); });
+void add_sweep_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string spec;
+    pipeline::PipelineOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("sweep", "run a (surface tension x rpm) sweep: DEM, CG, analysis, calibration, prediction, report");
+  sub->add_option("SPEC", args->spec, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
+  pipeline::add_pipeline_options(sub, args->options, true);
+  sub->callback([args, &exit_code] {
+    auto spec = pipeline::read_sweep_spec(args->spec);
+    exit_code = pipeline::run_and_report(spec, args->options);
+  });
 }
 
 }  // namespace grainbridge::cli

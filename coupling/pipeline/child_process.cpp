@@ -1,0 +1,84 @@
+#include "coupling/pipeline/child_process.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+
+#include "common/error.hpp"
+
+extern char** environ;
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+
+std::filesystem::path pipeline_executable() {
+  if (const char* exe = std::getenv("GRAINBRIDGE_PIPELINE_EXE"); exe && *exe) return exe;
+  return fs::read_symlink("/proc/self/exe");
+}
+
+std::string command_line(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const auto& a : argv) {
+    const bool plain = !a.empty() && a.find_first_of(" \t'\"$\\") == std::string::npos;
+    line += (line.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
+  }
+  return line;
+}
+
+namespace {
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 127;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 127;
+}
+
+}  // namespace
+
+StepResult run_step(const std::vector<std::string>& argv, const fs::path& log) {
+  {
+    std::ofstream header(log, std::ios::app);
+    header << "$ " << command_line(argv) << "\n";
+  }
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunError("cannot open log file " + log.string());
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fd, STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fd, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fd);
+  StepResult result;
+  result.exit_code = spawned == 0 ? wait_for(pid) : 127;
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (spawned != 0) result.last_error = "cannot start " + argv.front();
+  else if (result.exit_code != 0) result.last_error = last_line(log);
+  return result;
+}
+
+}  // namespace grainbridge::pipeline

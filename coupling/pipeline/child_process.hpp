@@ -1,0 +1,25 @@
+#pragma once
+// Runs one pipeline step as a child process of this same program, so every step keeps its own
+// validation, outputs and exit status. Output goes to a log file; nothing is run through a shell.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace grainbridge::pipeline {
+
+struct StepResult {
+  int exit_code = 0;   // the child's status, 128 + signal when killed
+  double wall_time = 0.0;  // s
+  std::string last_error;  // last non-empty line of the log when the step failed
+};
+
+// argv[0] is the executable. stdout and stderr are appended to `log`.
+StepResult run_step(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+// The program that runs the steps: $GRAINBRIDGE_PIPELINE_EXE if set, else /proc/self/exe.
+std::filesystem::path pipeline_executable();
+
+// The command line as one readable line (for README.txt and the logs).
+std::string command_line(const std::vector<std::string>& argv);
+
+}  // namespace grainbridge::pipeline

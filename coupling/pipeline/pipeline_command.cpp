@@ -1,0 +1,56 @@
+#include "coupling/pipeline/pipeline_command.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+#include "common/error.hpp"
+#include "coupling/pipeline/child_process.hpp"
+#include "coupling/pipeline/sweep.hpp"
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+
+void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) {
+  auto* out = sub->add_option("--out", o.out, "output directory (report.json, report.csv, README.txt, cases/)");
+  if (out_required) out->required();
+  sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)");
+  sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")->check(CLI::PositiveNumber);
+  sub->add_flag("--resume", o.resume, "keep the steps whose outputs already exist in --out");
+  sub->add_option("--exe", o.executable, "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
+}
+
+std::optional<fs::path> find_case_file(const fs::path& relative) {
+  if (fs::exists(fs::current_path() / relative)) return fs::current_path() / relative;
+  std::error_code ec;
+  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int up = 0; !ec && up < 4 && !dir.empty(); ++up, dir = dir.parent_path())
+    if (fs::exists(dir / relative)) return dir / relative;
+  return std::nullopt;
+}
+
+int run_and_report(SweepSpec spec, const PipelineOptions& o) {
+  if (o.threads > 0) spec.threads = o.threads;
+  if (o.steps > 0) spec.steps = o.steps;
+  SweepRun run;
+  run.executable = o.executable.empty() ? pipeline_executable() : fs::path(o.executable);
+  if (!fs::exists(run.executable)) throw InputError("option --exe: " + run.executable.string() + " not found");
+  run.out = fs::absolute(o.out);
+  run.resume = o.resume;
+  fs::create_directories(run.out);
+  std::cout << "grainbridge " << spec.name << ": " << spec.cases.size() << " case(s) into " << run.out.string() << "\n";
+  auto outcome = run_sweep(spec, run);
+  write_report(spec, run, outcome);
+  int failed = 0;
+  for (const auto& c : outcome.cases) {
+    std::cout << "  " << std::left << std::setw(24) << c.spec.name() << " " << std::setw(5) << c.spec.role << "  " << c.status;
+    if (const auto e = c.h_max_rel_error()) std::cout << "  h_max error " << std::setprecision(3) << 100.0 * *e << " %";
+    std::cout << "\n";
+    failed += c.ok() ? 0 : 1;
+  }
+  std::cout << "rheology: " << outcome.rheology_source << " (" << outcome.calibration_status << ")\n"
+            << "results: " << (run.out / "report.json").string() << ", report.csv, README.txt (figures " << outcome.figures << ")\n";
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace grainbridge::pipeline

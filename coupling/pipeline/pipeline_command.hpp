@@ -1,0 +1,29 @@
+#pragma once
+// What `sweep` and `demo` share on the command line: options, running and the final message.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "coupling/pipeline/sweep_spec.hpp"
+
+namespace grainbridge::pipeline {
+
+struct PipelineOptions {
+  std::string out;
+  std::string executable;  // default: $GRAINBRIDGE_PIPELINE_EXE or this program
+  int threads = 0;
+  long steps = 0;          // 0: the scene's full duration
+  bool resume = false;
+};
+
+void add_pipeline_options(CLI::App* sub, PipelineOptions& options, bool out_required);
+
+// Applies the command-line overrides, runs the sweep, writes the report and prints where it is.
+// Returns the exit status: 0 when every case succeeded, 1 otherwise (the report is written anyway).
+int run_and_report(SweepSpec spec, const PipelineOptions& options);
+
+// cases/NAME found in the working directory or above the program's directory.
+std::optional<std::filesystem::path> find_case_file(const std::filesystem::path& relative);
+
+}  // namespace grainbridge::pipeline

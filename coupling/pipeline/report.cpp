@@ -1,0 +1,182 @@
+// The pipeline report (interfaces.md, "Pipeline report"): report.json, report.csv, README.txt
+// and the figures.
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "coupling/pipeline/child_process.hpp"
+#include "coupling/pipeline/sweep.hpp"
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json optional_json(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// The columns of report.csv, in the order of interfaces.md, then the diagnostics.
+const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role",
+                                          "theta_deg_dem", "h_max_dem", "h_max_continuum", "alpha", "dem_wall_time",
+                                          "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory"};
+
+json case_json(const CaseOutcome& c, const fs::path& out) {
+  return {{"surface_tension", c.spec.surface_tension},
+          {"rpm", c.spec.omega_rpm},
+          {"Fr", finite_or_null(c.numbers.Fr)},
+          {"Bo", finite_or_null(c.numbers.Bo)},
+          {"We", finite_or_null(c.numbers.We)},  // null when dry (infinite)
+          {"We_paper", finite_or_null(c.numbers.We_paper)},
+          {"C_E", finite_or_null(c.numbers.C_E)},
+          {"role", c.spec.role},
+          {"theta_deg_dem", optional_json(c.theta_deg_dem)},
+          {"h_max_dem", optional_json(c.h_max_dem)},
+          {"h_max_continuum", optional_json(c.h_max_continuum)},
+          {"alpha", optional_json(c.alpha)},
+          {"dem_wall_time", optional_json(c.dem_wall_time)},
+          {"continuum_wall_time", optional_json(c.continuum_wall_time)},
+          {"h_max_rel_error", optional_json(c.h_max_rel_error())},
+          {"converged", c.converged ? json(*c.converged) : json(nullptr)},
+          {"status", c.status},
+          {"directory", fs::relative(c.dir, out).string()}};
+}
+
+struct ErrorStats {
+  std::optional<double> mean_abs, max_abs, bias;
+  int cases = 0;
+};
+
+ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string& role) {
+  ErrorStats s;
+  double sum_abs = 0.0, sum = 0.0, max_abs = 0.0;
+  for (const auto& c : cases) {
+    const auto e = c.h_max_rel_error();
+    if (c.spec.role != role || !e) continue;
+    sum_abs += std::abs(*e);
+    sum += *e;
+    max_abs = std::max(max_abs, std::abs(*e));
+    ++s.cases;
+  }
+  if (s.cases > 0) {
+    s.mean_abs = sum_abs / s.cases;
+    s.max_abs = max_abs;
+    s.bias = sum / s.cases;
+  }
+  return s;
+}
+
+json summary_json(const SweepOutcome& o) {
+  const auto test = error_stats(o.cases, "test");
+  const auto train = error_stats(o.cases, "train");
+  int ok = 0;
+  for (const auto& c : o.cases) ok += c.ok() ? 1 : 0;
+  return {{"h_max_rel_error_test_mean", optional_json(test.mean_abs)},
+          {"h_max_rel_error_test_max", optional_json(test.max_abs)},
+          {"h_max_rel_error_test_bias", optional_json(test.bias)},
+          {"test_cases_compared", test.cases},
+          {"h_max_rel_error_train_mean", optional_json(train.mean_abs)},
+          {"h_max_rel_error_train_max", optional_json(train.max_abs)},
+          {"train_cases_compared", train.cases},
+          {"cases", o.cases.size()},
+          {"cases_ok", ok}};
+}
+
+std::string csv_cell(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string quoted = "\"";
+    for (char ch : s) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return quoted + "\"";
+  }
+  return v.dump();
+}
+
+std::string readme(const SweepSpec& spec, const SweepRun& run, const SweepOutcome& o) {
+  std::ostringstream s;
+  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  s << "grainbridge pipeline: " << spec.name << "\n" << std::string(20 + spec.name.size(), '=') << "\n\n";
+  if (!spec.description.empty()) s << spec.description << "\n\n";
+  s << "Finished " << std::put_time(std::gmtime(&now), "%Y-%m-%d %H:%M:%S UTC") << " with " << run.executable.string() << ".\n"
+    << "Base scene: " << spec.base_scene.string() << "\n"
+    << "Cases: " << o.cases.size() << " (surface tension x drum speed); each in cases/<name>/ with its scene.toml,\n"
+    << "run/ (DEM output), fields.h5 (coarse-grained), analysis.json, predict/ and logs/.\n\n"
+    << "Rheology used for the predictions: " << (o.rheology.empty() ? std::string("none") : o.rheology.string()) << " ("
+    << o.rheology_source << "; calibration " << o.calibration_status << ").\n"
+    << "Predictions take the DEM dynamic angle theta_deg_dem as input, so h_max_continuum tests the\n"
+    << "rheology and the layer model, not the angle.\n\n"
+    << "Files: report.json (cases, calibration, summary), report.csv (one row per case), figures ("
+    << o.figures << ").\nh_max_rel_error = (h_max_continuum - h_max_dem) / h_max_dem; the summary means are of |error|.\n\n"
+    << "Case status:\n";
+  for (const auto& c : o.cases) s << "  " << c.spec.name() << " [" << c.spec.role << "]: " << c.status << "\n";
+  s << "\nCommands run:\n";
+  for (const auto& c : o.commands) s << "  " << c << "\n";
+  return s.str();
+}
+
+std::optional<fs::path> figure_script() {
+  const fs::path relative = fs::path("scripts") / "figures" / "paper_figures.py";
+  if (const char* env = std::getenv("GRAINBRIDGE_FIGURES_SCRIPT"); env && fs::exists(env)) return fs::path(env);
+  std::error_code ec;
+  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int up = 0; !ec && up < 4 && !dir.empty(); ++up, dir = dir.parent_path())
+    if (fs::exists(dir / relative)) return dir / relative;
+  return std::nullopt;
+}
+
+std::string draw_figures(const SweepRun& run) {
+  const auto script = figure_script();
+  if (!script) return "skipped: scripts/figures/paper_figures.py not found (set GRAINBRIDGE_FIGURES_SCRIPT)";
+  if (!fs::exists("/usr/bin/python3")) return "skipped: /usr/bin/python3 not found";
+  const auto result = run_step({"/usr/bin/python3", script->string(), (run.out / "report.json").string(), "--out", run.out.string()},
+                               run.out / "logs" / "figures.log");
+  return result.exit_code == 0 ? "written by " + script->string() : "failed: " + result.last_error + " (logs/figures.log)";
+}
+
+}  // namespace
+
+json report_json(const SweepSpec& spec, const SweepOutcome& o) {
+  json j;
+  j["name"] = spec.name;
+  j["base_scene"] = spec.base_scene.string();
+  j["cases"] = json::array();
+  for (const auto& c : o.cases) j["cases"].push_back(case_json(c, c.dir.parent_path().parent_path()));
+  j["calibration"] = o.calibration.is_null() ? json::object() : o.calibration;
+  j["calibration"]["source"] = o.rheology_source;
+  j["calibration"]["status"] = o.calibration_status;
+  j["calibration"]["rheology_file"] = o.rheology.string();
+  j["summary"] = summary_json(o);
+  return j;
+}
+
+std::string report_csv(const SweepOutcome& o) {
+  std::ostringstream s;
+  for (std::size_t k = 0; k < columns.size(); ++k) s << (k ? "," : "") << columns[k];
+  s << "\n";
+  for (const auto& c : o.cases) {
+    const json row = case_json(c, c.dir.parent_path().parent_path());
+    for (std::size_t k = 0; k < columns.size(); ++k) s << (k ? "," : "") << csv_cell(row[columns[k]]);
+    s << "\n";
+  }
+  return s.str();
+}
+
+void write_report(const SweepSpec& spec, const SweepRun& run, SweepOutcome& o) {
+  fs::create_directories(run.out / "logs");
+  write_text_atomically(run.out / "report.json", report_json(spec, o).dump(2) + "\n");
+  write_text_atomically(run.out / "report.csv", report_csv(o));
+  o.figures = draw_figures(run);
+  write_text_atomically(run.out / "README.txt", readme(spec, run, o));
+}
+
+}  // namespace grainbridge::pipeline

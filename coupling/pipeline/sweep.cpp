@@ -1,0 +1,182 @@
+#include "coupling/pipeline/sweep.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "coupling/pipeline/child_process.hpp"
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(8) << v;
+  return s.str();
+}
+
+std::optional<json> read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// A number, or the "value" of an {value, interval} object.
+std::optional<double> number_at(const std::optional<json>& j, const char* key) {
+  if (!j || !j->contains(key)) return std::nullopt;
+  const auto& v = (*j)[key];
+  if (v.is_number()) return v.get<double>();
+  if (v.is_object() && v.contains("value") && v["value"].is_number()) return v["value"].get<double>();
+  return std::nullopt;
+}
+
+const char* fields_for(const SweepCase& c) {
+  return c.surface_tension > 0.0
+             ? "pressure,shear_stress,inertial_number,shear_strain_rate_paper,solid_fraction,stress,strain_rate,stress_capillary"
+             : "pressure,shear_stress,inertial_number,shear_strain_rate_paper,solid_fraction,stress,strain_rate";
+}
+
+class CaseRunner {
+ public:
+  CaseRunner(const SweepRun& run, CaseOutcome& outcome, std::vector<std::string>& commands)
+      : run_(run), outcome_(outcome), commands_(commands) {
+    fs::create_directories(outcome_.dir / "logs");
+  }
+
+  // Runs one step unless the case already failed (or, with resume, `product` exists).
+  bool step(const std::string& name, std::vector<std::string> args, const fs::path& product) {
+    if (!outcome_.ok()) return false;
+    args.insert(args.begin(), run_.executable.string());
+    commands_.push_back(command_line(args));
+    if (run_.resume && fs::exists(product)) return true;
+    const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
+    if (result.exit_code == 0 && fs::exists(product)) return true;
+    outcome_.status = "failed at " + name + " (exit " + std::to_string(result.exit_code) + "): " +
+                      (result.exit_code == 0 ? product.string() + " not written" : result.last_error);
+    return false;
+  }
+
+ private:
+  const SweepRun& run_;
+  CaseOutcome& outcome_;
+  std::vector<std::string>& commands_;
+};
+
+void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c, std::vector<std::string>& commands) {
+  fs::create_directories(c.dir);
+  write_text_atomically(c.dir / "scene.toml", derived_scene(spec.base_scene, c.spec));
+  CaseRunner runner(run, c, commands);
+  std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out", (c.dir / "run").string()};
+  if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
+  if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
+  runner.step("run", run_args, c.dir / "run" / "summary.json");
+  std::vector<std::string> cg{"coarse-grain", (c.dir / "run" / "snapshots.h5").string(), "--out", (c.dir / "fields.h5").string(),
+                              "--coordinates", "xy", "--fields", fields_for(c.spec)};
+  cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
+  runner.step("coarse-grain", cg, c.dir / "fields.h5");
+  std::vector<std::string> analyze{"analyze", (c.dir / "run").string(), "--out", (c.dir / "analysis.json").string(),
+                                   "--rpm", text(c.spec.omega_rpm), "--surface-tension", text(c.spec.surface_tension)};
+  analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
+  runner.step("analyze", analyze, c.dir / "analysis.json");
+  c.dem_wall_time = number_at(read_json(c.dir / "run" / "summary.json"), "wall_time");
+  const auto analysis = read_json(c.dir / "analysis.json");
+  c.theta_deg_dem = number_at(analysis, "repose_angle_deg");
+  c.h_max_dem = number_at(analysis, "h_max");
+  c.alpha = number_at(analysis, "alpha");
+  if (c.ok() && !c.analysed()) c.status = "failed at analyze: analysis.json lacks repose_angle_deg or h_max";
+}
+
+bool has_dry_train_case(const std::vector<const CaseOutcome*>& train) {
+  return std::any_of(train.begin(), train.end(), [](const CaseOutcome* c) { return c->spec.surface_tension == 0.0; });
+}
+
+void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepOutcome& out) {
+  std::vector<const CaseOutcome*> train;
+  for (const auto& c : out.cases)
+    if (c.spec.role == "train" && c.ok()) train.push_back(&c);
+  const bool calibratable = !train.empty() && (has_dry_train_case(train) || spec.rheology);
+  if (calibratable) {
+    std::vector<std::string> args{run.executable.string(), "calibrate"};
+    std::vector<std::string> gamma{"--surface-tension"}, rpm{"--rpm"}, theta{"--theta-deg"};
+    for (const auto* c : train) {
+      args.push_back((c->dir / "fields.h5").string());
+      gamma.push_back(text(c->spec.surface_tension));
+      rpm.push_back(text(c->spec.omega_rpm));
+      theta.push_back(text(*c->theta_deg_dem));
+    }
+    for (const auto* list : {&gamma, &rpm, &theta}) args.insert(args.end(), list->begin(), list->end());
+    const auto state = drum_state(spec.base_scene, train.front()->spec);
+    args.insert(args.end(), {"--drum-radius", text(state.drum_radius), "--out", (run.out / "rheology.toml").string(),
+                             "--json", (run.out / "calibration.json").string()});
+    if (!has_dry_train_case(train)) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
+    args.insert(args.end(), spec.calibrate_options.begin(), spec.calibrate_options.end());
+    out.commands.push_back(command_line(args));
+    fs::create_directories(run.out / "logs");
+    const auto result = run_step(args, run.out / "logs" / "calibrate.log");
+    if (result.exit_code == 0 && fs::exists(run.out / "rheology.toml")) {
+      out.rheology = run.out / "rheology.toml";
+      out.rheology_source = "calibrated";
+      out.calibration = read_json(run.out / "calibration.json").value_or(json::object());
+      return;
+    }
+    out.calibration_status = "failed (exit " + std::to_string(result.exit_code) + "): " + result.last_error;
+  } else {
+    out.calibration_status = train.empty() ? "no successful train case" : "no dry train case and no rheology file to hold mu(I)";
+  }
+  out.rheology = spec.rheology.value_or(fs::path());
+  out.rheology_source = spec.rheology ? "given" : "none";
+}
+
+void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, const SweepSpec& spec,
+                  std::vector<std::string>& commands) {
+  if (!c.ok()) return;
+  if (out.rheology.empty()) {
+    c.status = "not predicted: no rheology (" + out.calibration_status + ")";
+    return;
+  }
+  CaseRunner runner(run, c, commands);
+  std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", text(c.spec.omega_rpm),
+                                "--surface-tension", text(c.spec.surface_tension), "--theta-deg", text(*c.theta_deg_dem),
+                                "--out", (c.dir / "predict").string()};
+  args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
+  runner.step("predict", args, c.dir / "predict" / "prediction.json");
+  const auto prediction = read_json(c.dir / "predict" / "prediction.json");
+  c.h_max_continuum = number_at(prediction, "h_max");
+  c.continuum_wall_time = number_at(prediction, "wall_time");
+  if (prediction && prediction->contains("converged") && (*prediction)["converged"].is_boolean())
+    c.converged = (*prediction)["converged"].get<bool>();
+}
+
+}  // namespace
+
+std::optional<double> CaseOutcome::h_max_rel_error() const {
+  if (!h_max_dem || !h_max_continuum || !(*h_max_dem > 0.0)) return std::nullopt;
+  return (*h_max_continuum - *h_max_dem) / *h_max_dem;
+}
+
+SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
+  if (spec.cases.empty()) throw InputError("sweep '" + spec.name + "': no cases");
+  SweepOutcome out;
+  for (const auto& s : spec.cases) {
+    CaseOutcome c;
+    c.spec = s;
+    c.dir = run.out / "cases" / s.name();
+    c.numbers = coupling::dimensionless_numbers(drum_state(spec.base_scene, s));
+    out.cases.push_back(c);
+  }
+  for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);
+  calibrate_on_train_cases(spec, run, out);
+  for (auto& c : out.cases) predict_case(run, out, c, spec, out.commands);
+  return out;
+}
+
+}  // namespace grainbridge::pipeline

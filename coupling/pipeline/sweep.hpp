@@ -1,0 +1,51 @@
+#pragma once
+// Runs a sweep case by case through this program's own subcommands (run, coarse-grain, analyze,
+// calibrate, predict) as child processes; a failed step marks its case and the sweep goes on.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/dimensionless_numbers.hpp"
+#include "coupling/pipeline/sweep_spec.hpp"
+
+namespace grainbridge::pipeline {
+
+struct CaseOutcome {
+  SweepCase spec;
+  std::filesystem::path dir;
+  std::string status = "ok";  // or "failed at STEP (exit N): message"
+  coupling::DimensionlessNumbers numbers;
+  std::optional<double> theta_deg_dem, h_max_dem, h_max_continuum, alpha, dem_wall_time, continuum_wall_time;
+  std::optional<bool> converged;
+  bool ok() const { return status == "ok"; }
+  bool analysed() const { return theta_deg_dem.has_value() && h_max_dem.has_value(); }
+  std::optional<double> h_max_rel_error() const;  // (model - DEM) / DEM, upscaling.md E-2
+};
+
+struct SweepOutcome {
+  std::vector<CaseOutcome> cases;
+  std::filesystem::path rheology;      // the file every case was predicted with
+  std::string rheology_source;         // "calibrated" | "given" | "none"
+  nlohmann::json calibration;          // calibration.json when calibrated
+  std::string calibration_status = "ok";
+  std::vector<std::string> commands;   // every command line run, in order
+  std::string figures;                 // "written" or why not
+};
+
+struct SweepRun {
+  std::filesystem::path executable;  // pipeline_executable() by default
+  std::filesystem::path out;
+  bool resume = false;               // keep steps whose outputs exist
+};
+
+SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);
+
+// report.json, report.csv and README.txt in run.out (written atomically), then the figures.
+void write_report(const SweepSpec& spec, const SweepRun& run, SweepOutcome& outcome);
+
+nlohmann::json report_json(const SweepSpec& spec, const SweepOutcome& outcome);
+std::string report_csv(const SweepOutcome& outcome);
+
+}  // namespace grainbridge::pipeline

@@ -1,0 +1,185 @@
+#include "coupling/pipeline/sweep_spec.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/toml_input.hpp"
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+
+// Arrays of numbers are read from the raw table (TomlTable has no array accessor); the keys of
+// [grid] are therefore checked here.
+std::vector<double> number_list(const toml::table& table, const std::string& key, const std::string& where_file,
+                                bool required) {
+  const auto* node = table.get(key);
+  const std::string where = where_file + ": key 'grid." + key + "'";
+  if (!node) {
+    if (required) throw InputError(where + ": missing, expected an array of numbers");
+    return {};
+  }
+  const auto* array = node->as_array();
+  if (!array) throw InputError(where_file + ":" + std::to_string(node->source().begin.line) + ": key 'grid." + key + "': expected an array of numbers");
+  std::vector<double> out;
+  for (const auto& item : *array) {
+    const auto v = item.value<double>();
+    if (!v || !std::isfinite(*v) || *v < 0.0)
+      throw InputError(where_file + ":" + std::to_string(item.source().begin.line) + ": key 'grid." + key + "': expected non-negative numbers");
+    out.push_back(*v);
+  }
+  if (required && out.empty()) throw InputError(where + ": expected at least one value");
+  return out;
+}
+
+std::vector<double> read_grid(const toml::table& grid, const std::string& file, std::vector<double>& rpm,
+                              std::vector<double>& test_rpm, std::vector<double>& test_gamma) {
+  static const std::set<std::string> known{"surface_tension", "rpm", "test_rpm", "test_surface_tension"};
+  for (const auto& [k, node] : grid) {
+    if (!known.count(std::string(k.str())))
+      throw InputError(file + ":" + std::to_string(node.source().begin.line) + ": key 'grid." + std::string(k.str()) +
+                       "': unknown (expected surface_tension, rpm, test_rpm, test_surface_tension)");
+  }
+  rpm = number_list(grid, "rpm", file, true);
+  test_rpm = number_list(grid, "test_rpm", file, false);
+  test_gamma = number_list(grid, "test_surface_tension", file, false);
+  return number_list(grid, "surface_tension", file, true);
+}
+
+void option(std::vector<std::string>& out, const std::string& flag, const std::optional<double>& v) {
+  if (v) out.insert(out.end(), {flag, number_text(*v)});
+}
+
+std::optional<double> optional_number(const TomlTable& t, const char* key, Bounds b = Bounds::any()) {
+  if (!t.has(key)) return std::nullopt;
+  return t.number(key, 0.0, b);
+}
+
+std::vector<std::string> coarse_grain_options(const TomlTable& t) {
+  std::vector<std::string> out;
+  out.insert(out.end(), {"--kernel", t.choice("kernel", "gauss", {"gauss", "lucy", "heaviside"})});
+  option(out, "--width-d", optional_number(t, "width_d", Bounds::positive()));
+  option(out, "--spacing-d", optional_number(t, "spacing_d", Bounds::positive()));
+  option(out, "--from", optional_number(t, "from", Bounds::non_negative()));
+  option(out, "--to", optional_number(t, "to", Bounds::positive()));
+  return out;
+}
+
+std::vector<std::string> calibrate_options(const TomlTable& t) {
+  std::vector<std::string> out;
+  for (const char* key : {"interface_factor", "shear_rate_factor", "surface_distance_d", "bed_fraction",
+                          "interface_distance_d", "min_inertial_number", "max_mu_error", "wall_distance_widths"}) {
+    std::string flag = std::string("--") + key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    option(out, flag, optional_number(t, key, Bounds::positive()));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string SweepCase::name() const { return "gamma" + number_text(surface_tension) + "_rpm" + number_text(omega_rpm); }
+
+std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::vector<double>& rpm,
+                                  const std::vector<double>& test_rpm, const std::vector<double>& test_gamma) {
+  auto contains = [](const std::vector<double>& v, double x) {
+    return std::any_of(v.begin(), v.end(), [x](double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); });
+  };
+  std::vector<SweepCase> cases;
+  for (double g : gamma)
+    for (double w : rpm) cases.push_back({g, w, contains(test_rpm, w) || contains(test_gamma, g) ? "test" : "train"});
+  return cases;
+}
+
+SweepSpec read_sweep_spec(const fs::path& path) {
+  const auto doc = TomlDocument::load(path);
+  const auto root = doc.root();
+  const fs::path dir = path.parent_path();
+  SweepSpec spec;
+  spec.name = root.string("name", path.stem().string());
+  spec.description = root.string("description", "");
+  if (!root.has("base_scene")) root.fail("base_scene", "the scene file the cases derive from");
+  spec.base_scene = dir / root.string("base_scene", "");
+  if (!fs::exists(spec.base_scene)) root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
+  if (root.has("rheology")) {
+    spec.rheology = dir / root.string("rheology", "");
+    if (!fs::exists(*spec.rheology)) root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
+  }
+  const auto* grid = doc.raw().get_as<toml::table>("grid");
+  if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
+  std::vector<double> rpm, test_rpm, test_gamma;
+  const auto gamma = read_grid(*grid, path.string(), rpm, test_rpm, test_gamma);
+  spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
+  (void)root.table("grid");  // checked above
+  if (const auto run = root.table("run")) {
+    spec.threads = static_cast<int>(run->integer("threads", 0, 0, 1024));
+    if (run->has("steps")) spec.steps = run->integer("steps", 1, 1, std::numeric_limits<std::int64_t>::max());
+    run->finish();
+  }
+  if (const auto t = root.table("coarse_grain")) {
+    spec.coarse_grain_options = coarse_grain_options(*t);
+    t->finish();
+  }
+  if (const auto t = root.table("calibrate")) {
+    spec.calibrate_options = calibrate_options(*t);
+    t->finish();
+  }
+  if (const auto t = root.table("predict")) {
+    if (t->has("cells")) spec.predict_options = {"--cells", std::to_string(t->integer("cells", 200, 8, 100000))};
+    t->finish();
+  }
+  root.finish();
+  return spec;
+}
+
+std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
+  toml::table scene;
+  try {
+    scene = toml::parse_file(base_scene.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(base_scene.string() + ": " + std::string(e.description()));
+  }
+  auto* drum = scene.get_as<toml::table>("drum");
+  if (!drum) throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
+  drum->insert_or_assign("speed_rpm", c.omega_rpm);
+  if (c.surface_tension == 0.0) {
+    scene.erase("liquid");
+  } else {
+    if (!scene.get_as<toml::table>("liquid")) scene.insert("liquid", toml::table{});
+    scene.get_as<toml::table>("liquid")->insert_or_assign("surface_tension", c.surface_tension);
+  }
+  std::ostringstream out;
+  out << "# Derived by the grainbridge pipeline from " << base_scene.string() << ": [liquid].surface_tension = "
+      << number_text(c.surface_tension) << " N/m, [drum].speed_rpm = " << number_text(c.omega_rpm) << "\n"
+      << toml::toml_formatter(scene) << "\n";
+  return out.str();
+}
+
+coupling::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
+  const auto doc = TomlDocument::load(base_scene);
+  const auto& raw = doc.raw();
+  coupling::DrumState s;
+  s.omega_rpm = c.omega_rpm;
+  s.surface_tension = c.surface_tension;
+  s.drum_radius = raw["drum"]["radius"].value_or(s.drum_radius);
+  s.particle_radius = 0.5 * raw["particles"]["diameter"].value_or(2.0 * s.particle_radius);
+  s.density = raw["material"]["density"].value_or(s.density);
+  s.contact_angle_deg = raw["liquid"]["contact_angle_deg"].value_or(0.0);
+  return s;
+}
+
+}  // namespace grainbridge::pipeline

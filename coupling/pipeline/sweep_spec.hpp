@@ -1,0 +1,49 @@
+#pragma once
+// A sweep: one base scene run over a (surface_tension, rpm) grid, each case in the role "train"
+// (its fields calibrate the rheology) or "test" (predicted only). Layout in docs/pipeline.md.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/dimensionless_numbers.hpp"
+
+namespace grainbridge::pipeline {
+
+struct SweepCase {
+  double surface_tension = 0.0;  // N/m
+  double omega_rpm = 15.0;
+  std::string role = "train";   // "train" | "test"
+  std::string name() const;      // gamma0.073_rpm15
+};
+
+struct SweepSpec {
+  std::string name;
+  std::string description;
+  std::filesystem::path base_scene;
+  std::optional<std::filesystem::path> rheology;  // mu(I) source and fallback for prediction
+  std::vector<SweepCase> cases;
+  int threads = 0;                     // 0: the run's default
+  std::optional<long> steps;           // DEM steps per case (a shortened run)
+  std::vector<std::string> coarse_grain_options;  // extra options, e.g. {"--width-d", "1"}
+  std::vector<std::string> analyze_options;
+  std::vector<std::string> calibrate_options;
+  std::vector<std::string> predict_options;
+};
+
+// InputError with file, line and key on any bad entry; paths are relative to the spec file.
+SweepSpec read_sweep_spec(const std::filesystem::path& path);
+
+// The cases of a grid: every (gamma, rpm) pair; test if its rpm is in test_rpm or its gamma in
+// test_surface_tension.
+std::vector<SweepCase> grid_cases(const std::vector<double>& surface_tension, const std::vector<double>& rpm,
+                                  const std::vector<double>& test_rpm, const std::vector<double>& test_surface_tension);
+
+// The base scene with [liquid].surface_tension and [drum].speed_rpm replaced (no [liquid] when
+// gamma = 0: the case is dry), as TOML text.
+std::string derived_scene(const std::filesystem::path& base_scene, const SweepCase& c);
+
+// The drum state of a case, from the scene's [drum], [particles] and [material] tables.
+coupling::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);
+
+}  // namespace grainbridge::pipeline

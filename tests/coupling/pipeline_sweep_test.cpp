@@ -1,0 +1,214 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/toml_input.hpp"
+#include "coupling/pipeline/sweep.hpp"
+#include "coupling/pipeline/sweep_spec.hpp"
+
+using namespace grainbridge;
+using namespace grainbridge::pipeline;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag) : path(fs::temp_directory_path() / ("gb_pipeline_" + tag + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* base_scene = R"(name = "pipeline-test"
+[material]
+density = 2500.0
+[particles]
+count = 100
+diameter = 2.0e-3
+[liquid]
+surface_tension = 0.05
+volume_fraction = 0.02
+[drum]
+radius = 0.05
+depth = 0.01
+speed_rpm = 10.0
+)";
+
+// Stands in for the grainbridge program: every subcommand writes the files the pipeline reads,
+// with h_max depending on gamma so the report's errors are known; `run` fails at 25 rpm.
+// Every call is appended to calls.log.
+const char* fake_program = R"SH(#!/bin/sh
+here=$(dirname "$0")
+echo "$@" >> "$here/calls.log"
+cmd=$1; shift
+arg() { key=$1; shift; while [ $# -gt 0 ]; do [ "$1" = "$key" ] && { echo "$2"; return; }; shift; done; }
+out=$(arg --out "$@")
+case $cmd in
+  run)
+    if grep -q 'speed_rpm = 25' "$1"; then echo "run failed: unstable: overlap 30 %" >&2; exit 1; fi
+    mkdir -p "$out"; echo '{"status": "completed", "wall_time": 12.5}' > "$out/summary.json";;
+  coarse-grain) echo fields > "$out";;
+  analyze)
+    g=$(arg --surface-tension "$@")
+    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"h_max\": %g, \"alpha\": {\"value\": 2.1, \"interval\": [2.0, 2.2]}}\n", 30 + 100 * g, 0.01 + 0.1 * g }' > "$out";;
+  calibrate)
+    printf '[rheology]\nmodel = "mu_i"\n' > "$out"
+    echo '{"mu_s": {"value": 0.38, "interval95": [0.37, 0.39]}}' > "$(arg --json "$@")";;
+  predict)
+    g=$(arg --surface-tension "$@")
+    mkdir -p "$out"
+    awk -v g="$g" 'BEGIN { printf "{\"h_max\": %g, \"wall_time\": 0.02, \"converged\": true}\n", 1.1 * (0.01 + 0.1 * g) }' > "$out/prediction.json";;
+esac
+)SH";
+
+struct FakePipeline {
+  TempDir dir{"sweep"};
+  SweepSpec spec;
+  SweepRun run;
+  FakePipeline() {
+    write(dir.path / "scene.toml", base_scene);
+    write(dir.path / "fake", fake_program);
+    fs::permissions(dir.path / "fake", fs::perms::owner_all);
+    spec.name = "fake";
+    spec.base_scene = dir.path / "scene.toml";
+    spec.cases = grid_cases({0.0, 0.05}, {15.0, 20.0, 25.0}, {20.0}, {});
+    run.executable = dir.path / "fake";
+    run.out = dir.path / "out";
+  }
+};
+
+}  // namespace
+
+TEST(SweepGrid, MarksTestCasesByRpmOrSurfaceTension) {
+  const auto cases = grid_cases({0.0, 0.073}, {15.0, 20.0}, {20.0}, {0.073});
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].role, "train");  // (0, 15)
+  EXPECT_EQ(cases[1].role, "test");   // (0, 20)
+  EXPECT_EQ(cases[2].role, "test");   // (0.073, 15)
+  EXPECT_EQ(cases[2].name(), "gamma0.073_rpm15");
+}
+
+TEST(DerivedScene, ReplacesSurfaceTensionAndSpeedAndKeepsTheRest) {
+  TempDir tmp("scene");
+  write(tmp.path / "scene.toml", base_scene);
+  write(tmp.path / "wet.toml", derived_scene(tmp.path / "scene.toml", {0.146, 25.0, "train"}));
+  const auto wet = TomlDocument::load(tmp.path / "wet.toml");
+  EXPECT_DOUBLE_EQ(wet.raw()["liquid"]["surface_tension"].value_or(0.0), 0.146);
+  EXPECT_DOUBLE_EQ(wet.raw()["liquid"]["volume_fraction"].value_or(0.0), 0.02);
+  EXPECT_DOUBLE_EQ(wet.raw()["drum"]["speed_rpm"].value_or(0.0), 25.0);
+  EXPECT_DOUBLE_EQ(wet.raw()["drum"]["radius"].value_or(0.0), 0.05);
+  write(tmp.path / "dry.toml", derived_scene(tmp.path / "scene.toml", {0.0, 15.0, "train"}));
+  EXPECT_FALSE(TomlDocument::load(tmp.path / "dry.toml").raw().contains("liquid"));  // dry: no capillary code runs
+}
+
+TEST(DerivedScene, NumbersComeFromTheScene) {
+  TempDir tmp("numbers");
+  write(tmp.path / "scene.toml", base_scene);
+  const auto s = drum_state(tmp.path / "scene.toml", {0.05, 20.0, "test"});
+  EXPECT_DOUBLE_EQ(s.drum_radius, 0.05);
+  EXPECT_DOUBLE_EQ(s.particle_radius, 1.0e-3);
+  EXPECT_DOUBLE_EQ(s.density, 2500.0);
+}
+
+TEST(SweepSpecFile, ReadsTheGridAndRejectsUnknownKeys) {
+  TempDir tmp("spec");
+  write(tmp.path / "scene.toml", base_scene);
+  write(tmp.path / "spec.toml", "name = \"s\"\nbase_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\n"
+                                "rpm = [15.0, 20.0]\ntest_rpm = [20.0]\n[run]\nsteps = 100\n[coarse_grain]\nwidth_d = 1.0\n");
+  const auto spec = read_sweep_spec(tmp.path / "spec.toml");
+  EXPECT_EQ(spec.cases.size(), 4u);
+  EXPECT_EQ(*spec.steps, 100);
+  EXPECT_EQ(spec.base_scene, tmp.path / "scene.toml");
+  write(tmp.path / "typo.toml", "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpms = [15.0]\n");
+  try {
+    read_sweep_spec(tmp.path / "typo.toml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.rpms"), std::string::npos) << e.what();
+  }
+  write(tmp.path / "noscene.toml", "base_scene = \"missing.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [15.0]\n");
+  EXPECT_THROW(read_sweep_spec(tmp.path / "noscene.toml"), InputError);
+}
+
+TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
+  FakePipeline p;
+  auto outcome = run_sweep(p.spec, p.run);
+  write_report(p.spec, p.run, outcome);
+  ASSERT_EQ(outcome.cases.size(), 6u);
+  for (const auto& c : outcome.cases) {
+    if (c.spec.omega_rpm == 25.0) {
+      EXPECT_EQ(c.status, "failed at run (exit 1): run failed: unstable: overlap 30 %");
+      EXPECT_FALSE(c.h_max_continuum);
+    } else {
+      EXPECT_EQ(c.status, "ok") << c.spec.name();
+      ASSERT_TRUE(c.h_max_rel_error());
+      EXPECT_NEAR(*c.h_max_rel_error(), 0.1, 1e-9);
+    }
+  }
+  EXPECT_EQ(outcome.rheology_source, "calibrated");
+  // calibration saw exactly the successful train cases (15 rpm, both gammas)
+  const std::string calls = read(p.dir.path / "calls.log");
+  const auto calibrate = calls.substr(calls.find("calibrate"));
+  const auto line = calibrate.substr(0, calibrate.find('\n'));
+  EXPECT_NE(line.find("gamma0_rpm15/fields.h5"), std::string::npos) << line;
+  EXPECT_NE(line.find("gamma0.05_rpm15/fields.h5"), std::string::npos) << line;
+  EXPECT_EQ(line.find("rpm20"), std::string::npos) << line;
+  EXPECT_EQ(line.find("--mu-from"), std::string::npos) << line;  // a dry train case exists
+}
+
+TEST(Sweep, ReportHasTheInterfaceKeys) {
+  FakePipeline p;
+  auto outcome = run_sweep(p.spec, p.run);
+  write_report(p.spec, p.run, outcome);
+  std::ifstream in(p.run.out / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  for (const char* key : {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role", "theta_deg_dem", "h_max_dem",
+                          "h_max_continuum", "alpha", "dem_wall_time", "continuum_wall_time"})
+    EXPECT_TRUE(report["cases"][0].contains(key)) << key;
+  EXPECT_TRUE(report["cases"][0]["We"].is_null());  // dry: infinite We
+  EXPECT_DOUBLE_EQ(report["cases"][1]["theta_deg_dem"].get<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(report["cases"][1]["alpha"].get<double>(), 2.1);
+  EXPECT_DOUBLE_EQ(report["cases"][1]["dem_wall_time"].get<double>(), 12.5);
+  EXPECT_EQ(report["calibration"]["mu_s"]["interval95"].size(), 2u);
+  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
+  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_max"].get<double>(), 0.1, 1e-9);
+  EXPECT_EQ(report["summary"]["test_cases_compared"].get<int>(), 2);
+  const std::string csv = read(p.run.out / "report.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header and six cases
+  EXPECT_NE(read(p.run.out / "README.txt").find("failed at run"), std::string::npos);
+}
+
+TEST(Sweep, WithoutADryTrainCaseMuIIsHeldFromTheGivenRheology) {
+  FakePipeline p;
+  p.spec.cases = grid_cases({0.05}, {15.0, 20.0}, {20.0}, {});
+  write(p.dir.path / "given.toml", "[rheology]\nmu_s = 0.38\nmu_2 = 0.64\nI_0 = 0.279\n");
+  p.spec.rheology = p.dir.path / "given.toml";
+  auto outcome = run_sweep(p.spec, p.run);
+  EXPECT_EQ(outcome.rheology_source, "calibrated");
+  EXPECT_NE(read(p.dir.path / "calls.log").find("--mu-from " + (p.dir.path / "given.toml").string()), std::string::npos);
+}
+
+TEST(Sweep, WithoutAnyRheologyCasesAreMarkedNotPredicted) {
+  FakePipeline p;
+  p.spec.cases = grid_cases({0.05}, {15.0}, {}, {});
+  auto outcome = run_sweep(p.spec, p.run);
+  EXPECT_EQ(outcome.rheology_source, "none");
+  EXPECT_EQ(outcome.cases[0].status.rfind("not predicted", 0), 0u) << outcome.cases[0].status;
+}
