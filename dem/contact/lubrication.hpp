@@ -36,4 +36,16 @@ inline Vec3 lubrication_tangential(double r_eff, double gap, const Vec3& v_tc,
   return -lubrication_tangential_coefficient(r_eff, gap, liquid) * v_tc;
 }
 
+// Largest step at which the explicit (velocity Verlet) integration of the lubrication force stays
+// stable for a pair of reduced mass m_eff: a damper c kicks the relative velocity by the factor
+// (1 - c dt / m) per step, so dt <= 2 m / c, with c at its cap s_min. Tangentially the contact
+// points of two solid spheres respond with mass m_eff / 3.5 (translation plus both rotations).
+// The Rayleigh-time step ignores this; for viscous liquids on soft grains it is the tighter bound.
+inline double lubrication_critical_time_step(double r_eff, double m_eff, const LiquidProperties& liquid) {
+  const double s_min = liquid.min_separation_ratio * r_eff;
+  const double normal = 6.0 * std::numbers::pi * liquid.viscosity * r_eff * r_eff / s_min;
+  const double tangential = 3.5 * lubrication_tangential_coefficient(r_eff, s_min, liquid);
+  return 2.0 * m_eff / std::max(normal, tangential);
+}
+
 }  // namespace grainbridge::dem

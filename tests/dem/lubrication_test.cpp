@@ -71,5 +71,46 @@ TEST(Lubrication, VanishesForAnInviscidLiquid) {
   EXPECT_EQ(lubrication_tangential(r_eff, 10e-6, Vec3(0.1, 0, 0), dry).norm(), 0.0);
 }
 
+
+constexpr double reduced_mass = 5.1522e-6;  // two 1 mm glass beads (kg)
+
+TEST(LubricationTimeStep, WaterOnGlassBeadsIsFarFromTheBound) {
+  // m* s_min / (3 pi mu R*^2) = 1.22846e-3 s, four orders above the paper's 1e-8 s step.
+  EXPECT_NEAR(lubrication_critical_time_step(r_eff, reduced_mass, water()), 1.22846e-3, 0.5e-8);
+}
+
+TEST(LubricationTimeStep, TangentialBoundTakesOverForLargeCutOffs) {
+  auto rough = water();
+  rough.min_separation_ratio = 0.3;
+  const double s_min = 0.3 * r_eff;
+  const double tangential = 3.5 * 6 * std::numbers::pi * 8.9e-4 * r_eff * (8.0 / 15.0 * std::log(1 / 0.3) + 0.9588);
+  ASSERT_GT(tangential, 6 * std::numbers::pi * 8.9e-4 * r_eff * r_eff / s_min);
+  EXPECT_DOUBLE_EQ(lubrication_critical_time_step(r_eff, reduced_mass, rough), 2 * reduced_mass / tangential);
+}
+
+// Relative normal velocity of a pair held at s_min under the viscous force alone, after `steps`
+// of velocity Verlet. Returned is the half-step velocity, the one that moves the particles (the
+// force sees it too, as in the DEM time loop).
+double drift_speed(double dt, int steps, const LiquidProperties& liquid) {
+  const double s_min = liquid.min_separation_ratio * r_eff;
+  double v = -0.1;
+  double a = lubrication_normal(r_eff, s_min, v, liquid) / reduced_mass;
+  for (int k = 0; k < steps; ++k) {
+    v += 0.5 * dt * a;
+    if (k == steps - 1) break;
+    a = lubrication_normal(r_eff, s_min, v, liquid) / reduced_mass;
+    v += 0.5 * dt * a;
+  }
+  return std::abs(v);
+}
+
+TEST(LubricationTimeStep, VerletDampsBelowTheBoundAndBlowsUpAbove) {
+  auto glycerol = water();
+  glycerol.viscosity = 1.0;
+  const double dt = lubrication_critical_time_step(r_eff, reduced_mass, glycerol);
+  EXPECT_LT(drift_speed(0.99 * dt, 1000, glycerol), 1e-3);
+  EXPECT_GT(drift_speed(1.01 * dt, 1000, glycerol), 1.0);
+}
+
 }  // namespace
 }  // namespace grainbridge::dem

@@ -3,7 +3,10 @@
 // the instability diagnostic; none may carry NaN on silently.
 #include <cmath>
 #include <random>
+#include <numbers>
 #include <sstream>
+
+#include "dem/contact/lubrication.hpp"
 
 #include "tests/stability/stability_run.hpp"
 
@@ -109,6 +112,28 @@ TEST(WetHardCases, DensePackingStartedWithOverlapsRelaxes) {
   EXPECT_TRUE(r.completed) << r.diagnostic;
   expect_completed_or_diagnosed(r, allowed_drift);
   EXPECT_LE(r.max_overlap_ratio, 0.0401);  // overlaps only relax
+}
+
+// A viscous liquid (1 Pa s) on soft grains (E = 1e6 Pa), started in contact, i.e. at the
+// lubrication cut-off. The Rayleigh step (27 us) is 25 times the lubrication bound (1.1 us); the
+// scene therefore sets its step below the bound (see lubrication_critical_time_step).
+TEST(WetHardCases, ViscousLiquidOnSoftGrainsAtAStepBelowTheLubricationBound) {
+  Block b;
+  b.per_side = 2;
+  b.spacing = 1.9999e-3;
+  b.speed = 0.05;
+  const std::string toml = material(1e6) + lattice(b) + liquid(0.073, 1.0);
+  const auto scene = load_scene("viscous-auto-step", toml);
+  const auto& l = scene.liquid->properties;
+  const double m = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
+  const double bound = dem::lubrication_critical_time_step(0.5e-3, m / 2, l);
+  std::cout << "[stability] viscous-1-Pa-s-E-1e6: Rayleigh step " << scene.time_step() << " s, lubrication bound "
+            << bound << " s\n";
+  std::ostringstream step;
+  step << "[time]\nstep = " << 0.5 * std::min(bound, scene.time_step()) << "\n";
+  const RunReport r = run_for("viscous-1-Pa-s-E-1e6", toml + step.str(), 0.01);
+  EXPECT_TRUE(r.completed) << r.diagnostic;
+  expect_completed_or_diagnosed(r, allowed_drift);
 }
 
 TEST(WetHardCases, PackingStartedBeyondTheOverlapGuardStopsWithTheDiagnostic) {
