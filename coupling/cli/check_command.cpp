@@ -1,13 +1,47 @@
-// Placeholder until this subcommand lands: it says so instead of pretending to work.
-#include "common/error.hpp"
+// `grainbridge check SCENE`: validate a scene, print it resolved with the derived numbers.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "coupling/cli/commands.hpp"
+#include "coupling/dimensionless_numbers.hpp"
+#include "dem/scene/scene.hpp"
+#include "dem/simulation/run.hpp"
 
 namespace grainbridge::cli {
 
-void add_check_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("check", "(not available in this build yet)");
-  sub->allow_extras();
-  sub->callback([] { throw RunError("'grainbridge check' is not available in this build yet"); });
+namespace {
+
+void print_dimensionless(const dem::Scene& scene, std::ostream& out) {
+  if (!scene.drum) return;
+  coupling::DrumState s;
+  s.omega_rpm = std::abs(scene.drum->speed_rpm);
+  s.surface_tension = scene.liquid ? scene.liquid->properties.surface_tension : 0.0;
+  s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
+  s.drum_radius = scene.drum->walls.radius;
+  s.particle_radius = 0.5 * scene.mean_diameter();
+  s.density = scene.material.density;
+  if (scene.gravity.norm() > 0.0) s.gravity = scene.gravity.norm();
+  const auto n = coupling::dimensionless_numbers(s);
+  out << "Fr = " << n.Fr << "\nBo = " << n.Bo << "\nWe = " << n.We << "  # SI\nWe_paper = " << n.We_paper
+      << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + " << coupling::paper_lambda
+      << " Fr\n";
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, int& exit_code) {
+  auto scene_path = std::make_shared<std::string>();
+  auto* sub = app.add_subcommand("check", "validate a scene; print it resolved, with time step, Rayleigh time, Fr, Bo, We, C_E");
+  sub->add_option("SCENE", *scene_path, "scene file (TOML)")->required();
+  sub->callback([scene_path, &exit_code] {
+    const dem::Scene scene = dem::parse_scene(*scene_path);
+    std::cout << dem::resolved_toml(scene) << "\n";
+    dem::print_derived_numbers(scene, std::cout);
+    print_dimensionless(scene, std::cout);
+    exit_code = 0;
+  });
 }
 
 }  // namespace grainbridge::cli

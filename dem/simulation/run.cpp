@@ -1,0 +1,224 @@
+#include "dem/simulation/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "dem/io/checkpoint.hpp"
+#include "dem/io/snapshot_writer.hpp"
+#include "dem/io/vtk_writer.hpp"
+#include "dem/simulation/simulation.hpp"
+
+namespace grainbridge::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* const energy_header =
+    "time,kinetic_translational,kinetic_rotational,elastic,bridge,gravity_potential,wall_work,dissipated\n";
+
+std::string energy_row(double t, const EnergyBreakdown& e) {
+  std::ostringstream row;
+  row.precision(10);
+  row << t << ',' << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.elastic << ',' << e.bridge << ','
+      << e.gravity << ',' << e.wall_work << ',' << e.dissipated << '\n';
+  return row.str();
+}
+
+// energy.csv rows up to `until` from an earlier run (a restart continues the file).
+std::string previous_energy_rows(const std::filesystem::path& path, double until) {
+  std::ifstream in(path);
+  std::string line, rows;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const double t = std::strtod(line.c_str(), nullptr);
+    if (t <= until * (1.0 + 1e-12)) rows += line + '\n';
+  }
+  return rows;
+}
+
+std::optional<DrumGeometry> drum_geometry(const Simulation& sim) {
+  if (!sim.scene().drum) return std::nullopt;
+  const DrumWalls& w = sim.scene().drum->walls;
+  return DrumGeometry{w.radius, w.depth, w.lifters, w.lifter_diameter, sim.clock().drum_angle, w.end_plates};
+}
+
+class Progress {
+ public:
+  Progress(std::ostream& log, double end_time) : log_(log), end_(end_time), tty_(::isatty(STDERR_FILENO) != 0) {}
+  void update(const Simulation& sim, std::int64_t steps_done, Clock::time_point start) {
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < (tty_ ? 0.5 : 10.0)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double rate = steps_done / std::max(elapsed, 1e-9);
+    const double eta = (end_ - sim.time()) / sim.time_step() / std::max(rate, 1e-9);
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(4) << "t = " << sim.time() << " s of " << end_ << " s, " << std::setprecision(0)
+         << rate << " steps/s, ETA " << eta << " s";
+    if (tty_) log_ << '\r' << line.str() << "   " << std::flush;
+    else log_ << line.str() << std::endl;
+  }
+  void finish() {
+    if (tty_) log_ << std::endl;
+  }
+
+ private:
+  std::ostream& log_;
+  double end_;
+  bool tty_;
+  Clock::time_point last_ = Clock::now();
+};
+
+nlohmann::json summary_json(const Simulation& sim, const std::string& status, std::int64_t steps_done, double wall_time,
+                            int threads) {
+  nlohmann::json j;
+  j["scene"] = sim.scene().name;
+  j["status"] = status;
+  j["particles"] = sim.particles().owned;
+  j["steps"] = sim.steps();
+  j["steps_this_run"] = steps_done;
+  j["time_step"] = sim.time_step();
+  j["rayleigh_time"] = sim.scene().rayleigh_time();
+  j["simulated_time"] = sim.time();
+  j["wall_time"] = wall_time;
+  j["threads"] = threads;
+  j["particle_steps_per_second"] = wall_time > 0 ? static_cast<double>(steps_done) * sim.particles().owned / wall_time : 0.0;
+  nlohmann::json effects = nlohmann::json::array();
+  for (const EffectReport& e : sim.effects())
+    if (e.on) effects.push_back(e.name);
+  j["effects"] = effects;
+  j["max_overlap_ratio"] = sim.clock().max_overlap_ratio;
+  const Timing& t = sim.timing();
+  j["timing"] = {{"neighbours", t.neighbours}, {"pairs", t.pairs}, {"walls_and_sums", t.walls}, {"integration", t.integration}};
+  return j;
+}
+
+bool state_is_finite(const Simulation& sim) {
+  for (const Vec3& x : sim.particles().position)
+    if (!x.allFinite()) return false;
+  return true;
+}
+
+}  // namespace
+
+void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
+  const int threads = options.threads > 0 ? options.threads : omp_get_num_procs();
+  omp_set_num_threads(threads);
+  const std::filesystem::path out = options.output_directory;
+  std::filesystem::create_directories(out);
+  const std::string resolved = resolved_toml(scene);
+  write_text_atomically(out / "resolved.toml", resolved);
+
+  Simulation sim = options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
+  const bool resumed = options.restart.has_value();
+  if (options.explain)
+    for (const EffectReport& e : sim.effects()) log << e.name << ": " << (e.on ? "on" : "off") << ", " << e.reason << "\n";
+
+  const double dt = sim.time_step();
+  const double end_time = scene.time.settle + scene.time.duration;
+  const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(end_time / dt - 1e-9));
+  const std::int64_t to_run = options.steps ? *options.steps : std::max<std::int64_t>(total_steps - sim.steps(), 0);
+
+  SnapshotWriter snapshots(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
+  std::optional<VtkSeriesWriter> vtk;
+  if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
+  std::string energy = energy_header;
+  if (resumed) energy += previous_energy_rows(out / "energy.csv", sim.time());
+
+  auto write_frame = [&] {
+    const Frame f = sim.frame();
+    snapshots.write(f);
+    if (vtk) vtk->write(f, drum_geometry(sim));
+    energy += energy_row(sim.time(), sim.energy());
+    write_text_atomically(out / "energy.csv", energy);
+  };
+  auto due = [&](double interval, std::int64_t& next) {
+    const auto k = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / interval));
+    if (k < next) return false;
+    next = k + 1;
+    return true;
+  };
+  std::int64_t next_snapshot = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.snapshot_interval)) + 1;
+  std::int64_t next_checkpoint = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
+  if (!resumed) write_frame();
+
+  const auto start = Clock::now();
+  Progress progress(log, sim.time() + to_run * dt);
+  std::int64_t done = 0;
+  while (done < to_run) {
+    sim.step();
+    ++done;
+    if (sim.instability()) break;
+    const bool last = done == to_run;
+    if (due(scene.output.snapshot_interval, next_snapshot) || last) write_frame();
+    if (due(scene.output.checkpoint_interval, next_checkpoint) || last) write_checkpoint(out / "checkpoint.h5", sim);
+    progress.update(sim, done, start);
+  }
+  progress.finish();
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  if (sim.instability()) {
+    const std::string status = "stopped: " + sim.instability()->reason;
+    if (state_is_finite(sim)) write_frame();
+    write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
+    throw RunError(status + " (summary in " + (out / "summary.json").string() +
+                   "; the last good state is the previous checkpoint.h5)");
+  }
+  if (to_run == 0) write_checkpoint(out / "checkpoint.h5", sim);
+  const std::string status = sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";
+  write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
+  log << status << ": " << done << " steps, t = " << sim.time() << " s, " << wall << " s wall clock, "
+      << (wall > 0 ? done * static_cast<double>(sim.particles().owned) / wall : 0.0) << " particle-steps/s\n";
+}
+
+void print_derived_numbers(const Scene& scene, std::ostream& out) {
+  const double r_min = scene.min_radius(), r_max = scene.max_radius();
+  const Material& m = scene.material;
+  const double mass = m.density * 4.0 / 3.0 * M_PI * r_min * r_min * r_min;
+  const double y_eff = effective_youngs_modulus(m, m);
+  const std::int64_t count = scene.packing ? scene.packing->count : static_cast<std::int64_t>(scene.particles.size());
+  out << "# derived numbers\n"
+      << "particles = " << count << "\n"
+      << "radius_range = [" << r_min << ", " << r_max << "]  # m\n"
+      << "rayleigh_time = " << scene.rayleigh_time() << "  # s, smallest particle\n"
+      << "time_step = " << scene.time_step() << "  # s = " << scene.time_step() / scene.rayleigh_time()
+      << " Rayleigh times\n";
+  const double wall_speed = scene.drum ? std::abs(scene.drum_omega()) * scene.drum->walls.radius : 0.0;
+  for (double v : {0.1, 1.0, 2.0 * wall_speed}) {
+    if (v <= 0.0) continue;
+    const HertzImpact h = hertz_impact(0.5 * r_min, 0.5 * mass, y_eff, v);
+    out << "hertz_contact_time_at_" << v << "_m_per_s = " << h.duration << "  # s, " << h.duration / scene.time_step()
+        << " steps\n";
+  }
+  const double steps = (scene.time.settle + scene.time.duration) / scene.time_step();
+  out << "steps = " << std::llround(std::ceil(steps)) << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";
+  if (scene.drum) {
+    const DrumWalls& w = scene.drum->walls;
+    const double volume = [&] {
+      double v = 0.0;
+      if (scene.packing) {
+        const double d = scene.packing->diameter, s = scene.packing->size_spread;
+        v = count * M_PI / 6.0 * d * d * d * (1.0 + s * s);  // E[d^3] for d uniform on [d(1-s), d(1+s)]
+      } else {
+        for (const auto& p : scene.particles) v += 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius;
+      }
+      return v;
+    }();
+    out << "fill_solid_volume_fraction = " << volume / (M_PI * w.radius * w.radius * w.depth)
+        << "  # particle volume / drum volume (a bed at 0.6 packing fills about this / 0.6)\n"
+        << "wall_speed = " << wall_speed << "  # m/s\n";
+  }
+}
+
+}  // namespace grainbridge::dem
