@@ -1,0 +1,149 @@
+// Scene parsing: defaults, resolved.toml round trip, and malformed scenes (table-driven).
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+
+#include "common/error.hpp"
+#include "dem/scene/scene.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+const std::string base = R"(name = "base"
+
+[material]
+youngs_modulus = 1.0e7
+poisson_ratio = 0.25
+density = 2460.0
+restitution = 0.9
+rolling_model = "epsd2"
+
+[particles]
+count = 100
+diameter = 2.0e-3
+
+[gravity]
+acceleration = [0.0, -9.81, 0.0]
+
+[drum]
+radius = 0.02
+depth = 0.006
+lifters = 4
+
+[time]
+step = "auto"
+settle = 0.1
+duration = 0.1
+
+[output]
+snapshot_interval = 0.01
+)";
+
+struct Malformed {
+  const char* what;
+  const char* find;
+  const char* replace;
+  const char* expected;  // part of the message
+};
+
+const Malformed malformed[] = {
+    {"unknown top-level key", "name = \"base\"", "nmae = \"base\"", "unknown key 'nmae'"},
+    {"misspelt material key", "youngs_modulus = 1.0e7", "youngs_modulu = 1.0e7", "unknown key 'material.youngs_modulu'"},
+    {"zero restitution", "restitution = 0.9", "restitution = 0.0", "key 'material.restitution'"},
+    {"restitution above one", "restitution = 0.9", "restitution = 1.5", "key 'material.restitution'"},
+    {"Poisson ratio 0.5", "poisson_ratio = 0.25", "poisson_ratio = 0.5", "key 'material.poisson_ratio'"},
+    {"negative density", "density = 2460.0", "density = -1.0", "key 'material.density'"},
+    {"modulus as a word", "youngs_modulus = 1.0e7", "youngs_modulus = \"hard\"", "key 'material.youngs_modulus'"},
+    {"unknown rolling model", "rolling_model = \"epsd2\"", "rolling_model = \"epsd3\"", "one of"},
+    {"negative diameter", "diameter = 2.0e-3", "diameter = -2.0e-3", "key 'particles.diameter'"},
+    {"count and list", "diameter = 2.0e-3",
+     "diameter = 2.0e-3\n[[particles.list]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-3", "not both"},
+    {"negative radius in a list", "count = 100\ndiameter = 2.0e-3",
+     "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = -1e-3", "key 'particles.list[0].radius'"},
+    {"packing that cannot fit", "count = 100", "count = 100000", "at most"},
+    {"packing without a drum", "[drum]\nradius = 0.02\ndepth = 0.006\nlifters = 4", "", "needs one"},
+    {"drum without radius", "radius = 0.02\n", "", "key 'drum.radius'"},
+    {"negative lifter count", "lifters = 4", "lifters = -1", "key 'drum.lifters'"},
+    {"step above 0.3 Rayleigh times", "step = \"auto\"", "step = 1.0e-3", "Rayleigh times"},
+    {"step as a word", "step = \"auto\"", "step = \"fast\"", "\"auto\""},
+    {"rayleigh fraction too large", "step = \"auto\"", "rayleigh_fraction = 0.5", "key 'time.rayleigh_fraction'"},
+    {"zero snapshot interval", "snapshot_interval = 0.01", "snapshot_interval = 0.0", "key 'output.snapshot_interval'"},
+    {"gravity with two components", "acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -9.81]",
+     "key 'gravity.acceleration'"},
+    {"contact angle above 90 degrees", "[gravity]", "[liquid]\ncontact_angle_deg = 120.0\n[gravity]",
+     "key 'liquid.contact_angle_deg'"},
+    {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]", "one of"},
+    {"zero wall normal", "[time]", "[[walls]]\nnormal = [0.0, 0.0, 0.0]\n[time]", "key 'walls[0].normal'"},
+    {"unknown wall type", "[time]", "[[walls]]\ntype = \"sphere\"\nnormal = [0.0, 1.0, 0.0]\n[time]",
+     "key 'walls[0].type'"},
+    {"negative skin", "[time]", "[neighbour]\nskin = -1e-4\n[time]", "key 'neighbour.skin'"},
+    {"zero overlap guard", "[time]", "[guard]\nmax_overlap_ratio = 0.0\n[time]", "key 'guard.max_overlap_ratio'"},
+    {"particle outside the drum", "count = 100\ndiameter = 2.0e-3",
+     "[[particles.list]]\nposition = [0.5, 0.0, 0.003]\nradius = 1e-3", "inside the drum"},
+    {"no particles", "[particles]\ncount = 100\ndiameter = 2.0e-3", "", "key 'particles'"},
+    {"not TOML", "[material]", "[material", "not valid TOML"},
+};
+
+std::string variant(const Malformed& m) {
+  std::string text = base;
+  const auto at = text.find(m.find);
+  EXPECT_NE(at, std::string::npos) << m.what;
+  return text.replace(at, std::string(m.find).size(), m.replace);
+}
+
+TEST(SceneParsing, MalformedScenesNameFileLineKeyAndExpectation) {
+  EXPECT_GE(std::size(malformed), 15u);
+  for (const Malformed& m : malformed) {
+    SCOPED_TRACE(m.what);
+    try {
+      parse_scene_text(variant(m), "scene.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(m.expected), std::string::npos) << msg;
+      EXPECT_TRUE(std::regex_search(msg, std::regex("^scene\\.toml:[0-9]+: "))) << msg;
+    }
+  }
+}
+
+TEST(SceneParsing, BaseSceneIsValidWithDocumentedDefaults) {
+  const Scene s = parse_scene_text(base, "scene.toml");
+  EXPECT_EQ(s.name, "base");
+  EXPECT_EQ(s.material.rolling_model, RollingModel::epsd2);
+  EXPECT_DOUBLE_EQ(s.material.sliding_friction, 0.5);
+  EXPECT_DOUBLE_EQ(s.packing->size_spread, 0.05);
+  EXPECT_EQ(s.packing->seed, 1u);
+  EXPECT_TRUE(s.drum->walls.end_plates);
+  EXPECT_DOUBLE_EQ(s.drum->speed_rpm, 15.0);
+  EXPECT_DOUBLE_EQ(s.time_step(), 0.1 * s.rayleigh_time());
+  EXPECT_DOUBLE_EQ(s.rayleigh_time(), rayleigh_time(0.95e-3, s.material));
+  EXPECT_DOUBLE_EQ(s.neighbour_skin(), 0.2e-3);
+  EXPECT_DOUBLE_EQ(s.max_overlap_ratio, 0.05);
+  EXPECT_EQ(s.output.directory, "out/base");
+  EXPECT_FALSE(s.wet());
+}
+
+TEST(SceneParsing, LiquidTableDefaults) {
+  std::string text = base;
+  text.replace(text.find("[gravity]"), 9, "[liquid]\n[gravity]");
+  const Scene s = parse_scene_text(text, "scene.toml");
+  ASSERT_TRUE(s.wet());
+  EXPECT_DOUBLE_EQ(s.liquid->properties.surface_tension, 0.073);
+  EXPECT_DOUBLE_EQ(s.liquid->properties.min_separation_ratio, 1e-3);
+  EXPECT_EQ(s.liquid->friction_normal_force, FrictionNormalForce::total);
+  EXPECT_TRUE(s.drum->walls.wall_bridges);
+  EXPECT_FALSE(s.drum->walls.end_plate_bridges);
+}
+
+TEST(SceneParsing, ResolvedSceneParsesBackToItself) {
+  std::string text = base;
+  text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 0.1\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n[gravity]");
+  const std::string once = resolved_toml(parse_scene_text(text, "scene.toml"));
+  const std::string twice = resolved_toml(parse_scene_text(once, "resolved.toml"));
+  EXPECT_EQ(once, twice);
+  EXPECT_NE(once.find("surface_tension = 0.10000000000000001"), std::string::npos) << once;
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
