@@ -91,8 +91,9 @@ Estimate combine(const std::vector<Estimate>& estimates) {
   return {sum / sum_w, 1.0 / std::sqrt(sum_w)};
 }
 
-ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& points) {
-  ThetaLine line;
+ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& points, ThetaLine fallback) {
+  ThetaLine line = fallback;
+  line.fitted = false;
   line.cases = static_cast<int>(points.size());
   if (points.size() < 2) return line;
   double mx = 0.0, my = 0.0;
@@ -138,7 +139,8 @@ CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const Calibrat
   result.kappa_c = combine(kappas);
   result.phi_bed = mean_of(result.cases, &CaseCalibration::phi_bed);
   result.phi_layer = mean_of(result.cases, &CaseCalibration::phi_layer);
-  result.theta = fit_theta_line(angles);
+  result.theta = fit_theta_line(angles, options.unmeasured.theta);
+  result.unmeasured = options.unmeasured;
   result.particle_diameter = result.cases.front().particle_diameter;
   result.particle_density = result.cases.front().particle_density;
   result.drum = options.drum;

@@ -29,6 +29,21 @@ struct DrumDescription {  // the [drum] table of the rheology file
   double lifter_diameter = 2.0e-3;
 };
 
+struct ThetaLine {
+  double intercept_deg = 20.0;
+  double slope_deg = 3.0;
+  bool fitted = false;
+  int cases = 0;
+};
+
+// What calibration does not measure (yet): written as given, from --mu-from's file or defaults.
+struct Unmeasured {
+  double chi = 1.25;
+  double mu_w = 0.3;
+  ThetaLine theta;  // used when fewer than two cases give an angle
+  std::string source = "defaults";
+};
+
 struct CalibrationOptions {
   SelectionCriteria selection;          // omega, d and phi_bed are set per case
   double wall_distance_widths = 3.0;    // cells kept > this many CG widths from the mantle
@@ -37,6 +52,7 @@ struct CalibrationOptions {
   double particle_density = 0.0;        // 0: from the fields file
   DrumDescription drum;
   std::optional<MuI> held_mu_i;         // mu(I) from a rheology file when no case is dry
+  Unmeasured unmeasured;
 };
 
 struct CaseCalibration {
@@ -51,13 +67,6 @@ struct CaseCalibration {
   Cells selected;
 };
 
-struct ThetaLine {
-  double intercept_deg = 20.0;
-  double slope_deg = 3.0;
-  bool fitted = false;
-  int cases = 0;
-};
-
 struct CalibrationResult {
   std::vector<CaseCalibration> cases;
   std::optional<DryFit> dry;     // absent when mu(I) was held from a file
@@ -65,6 +74,7 @@ struct CalibrationResult {
   Estimate kappa_c;              // inverse-variance mean over the wet cases (0 when all dry)
   double phi_layer = 0.0, phi_bed = 0.0;
   ThetaLine theta;
+  Unmeasured unmeasured;
   double particle_diameter = 0.0, particle_density = 0.0;
   DrumDescription drum;
   bool cohesive = false;
@@ -73,8 +83,8 @@ struct CalibrationResult {
 CalibrationResult calibrate(const std::vector<CaseInput>& cases, const CalibrationOptions& options);
 
 // theta = intercept + slope C_E by least squares over the cases with a known angle (two or more
-// distinct C_E); otherwise the defaults, marked as not fitted.
-ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& c_e_and_theta_deg);
+// distinct C_E); otherwise `fallback`, marked as not fitted.
+ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& c_e_and_theta_deg, ThetaLine fallback = {});
 
 // Inverse-variance weighted mean (plain mean when some interval is zero).
 Estimate combine(const std::vector<Estimate>& estimates);

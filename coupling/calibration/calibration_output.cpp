@@ -65,11 +65,11 @@ std::string rheology_toml(const CalibrationResult& r) {
   s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
   s << "kappa_c = " << r.kappa_c.value << (r.cohesive ? interval_comment(r.kappa_c) : "") << "\n\n";
   s << "[layer]\nphi_layer = " << or_default(r.phi_layer, default_phi_layer) << "\nphi_bed = " << or_default(r.phi_bed, default_phi_bed)
-    << "\nchi = " << default_chi << "  # not calibrated: default\nmu_w = " << default_mu_w
-    << "  # not calibrated: default\nclosure = \"T1\"\ninertia = true\n\n";
+    << "\nchi = " << r.unmeasured.chi << "  # not calibrated: " << r.unmeasured.source << "\nmu_w = " << r.unmeasured.mu_w
+    << "  # not calibrated: " << r.unmeasured.source << "\nclosure = \"T1\"\ninertia = true\n\n";
   s << "[drum]\nradius = " << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
     << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
-  s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: defaults")
+  s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: " + r.unmeasured.source)
     << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\n";
   return s.str();
 }
@@ -93,7 +93,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   j["phi_layer"] = or_default(r.phi_layer, default_phi_layer);
   j["phi_bed"] = or_default(r.phi_bed, default_phi_bed);
   j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"fitted", r.theta.fitted}};
-  j["not_calibrated"] = {"chi", "mu_w"};
+  j["not_calibrated"] = {{"chi", r.unmeasured.chi}, {"mu_w", r.unmeasured.mu_w}, {"source", r.unmeasured.source}};
   j["cases"] = nlohmann::json::array();
   for (const auto& c : r.cases) j["cases"].push_back(case_json(c));
   return j;

@@ -10,9 +10,7 @@
 
 namespace grainbridge::calibration {
 
-// Values that calibration does not measure yet and writes as documented defaults.
-inline constexpr double default_chi = 1.25;
-inline constexpr double default_mu_w = 0.3;
+// Written when no flowing or bed cells were found.
 inline constexpr double default_phi_layer = 0.55;
 inline constexpr double default_phi_bed = 0.60;
 

@@ -39,12 +39,24 @@ double surface_tension_from_file(const std::string& path) {
   throw InputError(path + ": no surface_tension attribute: give --surface-tension");
 }
 
-cal::MuI mu_i_from_rheology_file(const std::string& path) {
+// mu(I) to hold, and the values calibration does not measure, from a rheology file.
+void hold_from_rheology_file(const std::string& path, cal::CalibrationOptions& o) {
   const auto doc = TomlDocument::load(path);
-  const auto rheology = doc.root().table("rheology");
+  const auto root = doc.root();
+  const auto rheology = root.table("rheology");
   if (!rheology) throw InputError(path + ": table [rheology]: expected mu_s, mu_2, I_0");
-  return {rheology->required_number("mu_s", Bounds::positive()), rheology->required_number("mu_2", Bounds::positive()),
-          rheology->required_number("I_0", Bounds::positive())};
+  o.held_mu_i = cal::MuI{rheology->required_number("mu_s", Bounds::positive()), rheology->required_number("mu_2", Bounds::positive()),
+                         rheology->required_number("I_0", Bounds::positive())};
+  auto& u = o.unmeasured;
+  if (const auto layer = root.table("layer")) {
+    u.chi = layer->number("chi", u.chi, Bounds::positive());
+    u.mu_w = layer->number("mu_w", u.mu_w, Bounds::non_negative());
+  }
+  if (const auto theta = root.table("theta")) {
+    u.theta.intercept_deg = theta->number("intercept_deg", u.theta.intercept_deg);
+    u.theta.slope_deg = theta->number("slope_deg", u.theta.slope_deg);
+  }
+  u.source = "from " + path;
 }
 
 std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
@@ -115,7 +127,7 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
   add_options(sub, *args);
   sub->callback([args] {
     auto& a = *args;
-    if (!a.mu_from.empty()) a.options.held_mu_i = mu_i_from_rheology_file(a.mu_from);
+    if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
     const auto result = cal::calibrate(case_inputs(a), a.options);
     const std::filesystem::path out(a.out);
     const std::filesystem::path json = a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);

@@ -14,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path default_rheology() {
-  for (const char* name : {"default.toml", "glass_beads.toml", "paper.toml"})
+  for (const char* name : {"default.toml", "jop_glass_beads.toml"})
     if (auto p = pipeline::find_case_file(fs::path("cases") / "rheology" / name)) return *p;
   throw InputError("no default rheology found in cases/rheology/: give --rheology FILE");
 }

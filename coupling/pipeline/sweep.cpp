@@ -114,10 +114,11 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
       theta.push_back(text(*c->theta_deg_dem));
     }
     for (const auto* list : {&gamma, &rpm, &theta}) args.insert(args.end(), list->begin(), list->end());
-    const auto state = drum_state(spec.base_scene, train.front()->spec);
-    args.insert(args.end(), {"--drum-radius", text(state.drum_radius), "--out", (run.out / "rheology.toml").string(),
-                             "--json", (run.out / "calibration.json").string()});
-    if (!has_dry_train_case(train)) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
+    const auto drum = drum_description(spec.base_scene);
+    args.insert(args.end(), {"--drum-radius", text(drum.radius), "--drum-depth", text(drum.depth), "--fill-fraction",
+                             text(drum.fill_fraction), "--lifter-diameter", text(drum.lifter_diameter), "--out",
+                             (run.out / "rheology.toml").string(), "--json", (run.out / "calibration.json").string()});
+    if (spec.rheology) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
     args.insert(args.end(), spec.calibrate_options.begin(), spec.calibrate_options.end());
     out.commands.push_back(command_line(args));
     fs::create_directories(run.out / "logs");

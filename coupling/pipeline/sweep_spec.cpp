@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -180,6 +181,23 @@ coupling::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
   s.density = raw["material"]["density"].value_or(s.density);
   s.contact_angle_deg = raw["liquid"]["contact_angle_deg"].value_or(0.0);
   return s;
+}
+
+calibration::DrumDescription drum_description(const fs::path& base_scene) {
+  const auto doc = TomlDocument::load(base_scene);
+  const auto& raw = doc.raw();
+  calibration::DrumDescription d;
+  d.radius = raw["drum"]["radius"].value_or(d.radius);
+  d.depth = raw["drum"]["depth"].value_or(d.depth);
+  d.lifter_diameter = raw["drum"]["lifters"].value_or(0) > 0 ? raw["drum"]["lifter_diameter"].value_or(d.lifter_diameter) : 0.0;
+  const double count = raw["particles"]["count"].value_or(0.0);
+  const double diameter = raw["particles"]["diameter"].value_or(2.0e-3);
+  constexpr double bulk_solid_fraction = 0.6;
+  if (count > 0.0) {
+    const double solid = count * std::numbers::pi * diameter * diameter * diameter / 6.0;
+    d.fill_fraction = solid / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
+  }
+  return d;
 }
 
 }  // namespace grainbridge::pipeline

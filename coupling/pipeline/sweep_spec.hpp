@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/calibration/calibration.hpp"
 #include "coupling/dimensionless_numbers.hpp"
 
 namespace grainbridge::pipeline {
@@ -45,5 +46,9 @@ std::string derived_scene(const std::filesystem::path& base_scene, const SweepCa
 
 // The drum state of a case, from the scene's [drum], [particles] and [material] tables.
 coupling::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);
+
+// The drum of the scene for the rheology file: radius, depth, lifters, and the fill fraction as
+// bulk volume (particle volume / 0.6) over the drum volume.
+calibration::DrumDescription drum_description(const std::filesystem::path& base_scene);
 
 }  // namespace grainbridge::pipeline

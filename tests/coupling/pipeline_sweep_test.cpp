@@ -212,3 +212,14 @@ TEST(Sweep, WithoutAnyRheologyCasesAreMarkedNotPredicted) {
   EXPECT_EQ(outcome.rheology_source, "none");
   EXPECT_EQ(outcome.cases[0].status.rfind("not predicted", 0), 0u) << outcome.cases[0].status;
 }
+
+TEST(DerivedScene, DrumDescriptionGivesTheBulkFillFraction) {
+  TempDir tmp("drum");
+  write(tmp.path / "scene.toml", base_scene);
+  const auto d = drum_description(tmp.path / "scene.toml");
+  EXPECT_DOUBLE_EQ(d.radius, 0.05);
+  EXPECT_DOUBLE_EQ(d.depth, 0.01);
+  EXPECT_DOUBLE_EQ(d.lifter_diameter, 0.0);  // no lifters in the scene
+  // 100 beads of 2 mm: 4.18879e-7 m^3 solid, / 0.6 bulk, / (pi 0.05^2 0.01) drum
+  EXPECT_NEAR(d.fill_fraction, 100 * 4.18879e-9 / 0.6 / (3.14159265 * 0.05 * 0.05 * 0.01), 1e-6);
+}
