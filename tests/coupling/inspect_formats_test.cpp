@@ -1,0 +1,163 @@
+// The three ways a frame reaches coarse-graining (our snapshot, a LIGGGHTS dump with a pair dump)
+// agree, and `grainbridge inspect` reports what each file holds.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "coarse_grain/readers/read_frames.hpp"
+#include "common/hdf5.hpp"
+#include "dem/io/snapshot_writer.hpp"
+#include "tests/dem/snapshot_test_frames.hpp"
+
+namespace grainbridge {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+
+fs::path dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::temp_directory_path() / ("grainbridge_inspect_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string g17(double v) {
+  char s[40];
+  std::snprintf(s, sizeof s, "%.17g", v);
+  return s;
+}
+
+std::string row(std::initializer_list<double> values) {
+  std::string line;
+  for (double v : values) line += (line.empty() ? "" : " ") + g17(v);
+  return line + "\n";
+}
+
+// The frame as LIGGGHTS `dump custom` (columns in LIGGGHTS' usual order) and `dump local` files.
+void write_liggghts(const Frame& f, const fs::path& atoms, const fs::path& pairs) {
+  std::ofstream a(atoms);
+  a << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ATOMS\n" << f.size()
+    << "\nITEM: BOX BOUNDS ff ff ff\n-2 2\n-2 2\n-2 2\n"
+       "ITEM: ATOMS id type x y z vx vy vz fx fy fz omegax omegay omegaz radius mass\n";
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Vec3 &x = f.position[i], &v = f.velocity[i], &F = f.force[i], &w = f.angular_velocity[i];
+    a << row({double(f.id[i]), 1, x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), F.x(), F.y(), F.z(), w.x(), w.y(), w.z(),
+              f.radius[i], f.mass[i]});
+  }
+  std::ofstream p(pairs);
+  const FrameContacts& c = f.contacts;
+  p << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ENTRIES\n" << c.size()
+    << "\nITEM: ENTRIES id1 id2 bx by bz fnx fny fnz ftx fty ftz fcx fcy fcz bridge\n";
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const Vec3 &b = c.branch[k], &n = c.force_normal[k], &t = c.force_tangential[k], &q = c.force_capillary[k];
+    p << row({double(c.pairs[k][0]), double(c.pairs[k][1]), b.x(), b.y(), b.z(), n.x(), n.y(), n.z(), t.x(), t.y(),
+              t.z(), q.x(), q.y(), q.z(), double(c.bridge[k])});
+  }
+}
+
+TEST(Readers, SnapshotAndLiggghtsDumpOfOneFrameReadBackIdentical) {
+  const Frame frame = test::test_frame(6, 40);  // step 6: 18 contacts, ids listed in reverse
+  const fs::path snapshot = dir() / "same.h5", atoms = dir() / "same.dump", pairs = dir() / "same.pairs";
+  { dem::SnapshotWriter(snapshot, "", false).write(frame); }
+  write_liggghts(frame, atoms, pairs);
+  coarse_grain::ReadOptions from_dump;
+  from_dump.time_step = 1e-5;  // test_frame: time = 1e-5 * step
+  from_dump.contact_dumps = {pairs};
+  const auto a = coarse_grain::read_frames({snapshot}, {});
+  const auto b = coarse_grain::read_frames({atoms}, from_dump);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_TRUE(test::same_frame(a[0], test::sorted_by_id(frame)));
+  EXPECT_EQ(b[0].time, 6 * 1e-5);
+  Frame b_same_time = b[0];
+  b_same_time.time = a[0].time;  // 6 * 1e-5 and 1e-5 * 6 may differ in the last bit
+  EXPECT_TRUE(test::same_frame(a[0], b_same_time));
+}
+
+TEST(Readers, SnapshotTimeWindowAndFormatOption) {
+  const fs::path snapshot = dir() / "window.h5";
+  {
+    dem::SnapshotWriter writer(snapshot, "", false);
+    for (int s = 0; s < 5; ++s) writer.write(test::test_frame(1000 * s, 4));  // t = 0, 0.01, ... 0.04 s
+  }
+  coarse_grain::ReadOptions o;
+  o.format = coarse_grain::DumpFormat::grainbridge;
+  o.time_from = 0.015;
+  o.time_to = 0.035;
+  const auto frames = coarse_grain::read_frames({snapshot}, o);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].step, 2000);
+  EXPECT_EQ(frames[1].step, 3000);
+}
+
+struct Output {
+  int status;
+  std::string text;
+};
+
+Output inspect(const fs::path& file) {
+  const std::string command = std::string(GRAINBRIDGE_BINARY) + " inspect '" + file.string() + "' 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  Output out{-1, ""};
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out.text += buffer;
+  const int status = ::pclose(pipe);
+  out.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+TEST(Inspect, SnapshotSummaryNamesFramesParticlesTimesAndDatasets) {
+  const fs::path snapshot = dir() / "inspect.h5";
+  {
+    dem::SnapshotWriter writer(snapshot, "name = \"x\"\n", false);
+    for (int s = 1; s <= 3; ++s) writer.write(test::test_frame(s, 12));
+  }
+  const Output out = inspect(snapshot);
+  EXPECT_EQ(out.status, 0) << out.text;
+  EXPECT_THAT(out.text, HasSubstr("kind: grainbridge snapshots"));
+  EXPECT_THAT(out.text, HasSubstr("frames: 3\n"));
+  EXPECT_THAT(out.text, HasSubstr("particles: 12\n"));
+  EXPECT_THAT(out.text, HasSubstr("steps: 1 .. 3\n"));
+  EXPECT_THAT(out.text, HasSubstr("contacts per frame: 3 .. 9\n"));
+  EXPECT_THAT(out.text, HasSubstr("value [3][12][3]"));
+  EXPECT_THAT(out.text, HasSubstr("pairs [18][2]"));
+}
+
+TEST(Inspect, DumpSummaryAndGenericHdf5) {
+  const Frame frame = test::test_frame(6, 40);
+  write_liggghts(frame, dir() / "i.dump", dir() / "i.pairs");
+  Output out = inspect(dir() / "i.dump");
+  EXPECT_EQ(out.status, 0) << out.text;
+  EXPECT_THAT(out.text, HasSubstr("particle dump (dump custom)\nframes: 1\nparticles: 40\nsteps: 6 .. 6"));
+  out = inspect(dir() / "i.pairs");
+  EXPECT_THAT(out.text, HasSubstr("pair dump (dump local)\nframes: 1\nentries: 18\n"));
+
+  const fs::path other = dir() / "checkpoint.h5";
+  {
+    const h5::File f = h5::File::create(other);
+    f.create_group("state").set_attribute("time", 2.5);
+    f.write("state/x", std::vector<double>{1, 2, 3});
+  }
+  out = inspect(other);
+  EXPECT_EQ(out.status, 0) << out.text;
+  EXPECT_THAT(out.text, HasSubstr("checkpoint"));
+  EXPECT_THAT(out.text, HasSubstr("state/\n    @time = 2.5\n    x [3]\n"));
+}
+
+TEST(Inspect, MissingOrForeignFileExitsWithStatus2) {
+  EXPECT_EQ(inspect(dir() / "absent.h5").status, 2);
+  std::ofstream(dir() / "notes.txt") << "hello\n";
+  const Output out = inspect(dir() / "notes.txt");
+  EXPECT_EQ(out.status, 2);
+  EXPECT_THAT(out.text, HasSubstr("notes.txt"));
+}
+
+}  // namespace
+}  // namespace grainbridge
