@@ -144,7 +144,7 @@ void Simulation::pair_forces() {
 }
 
 template <class E>
-void Simulation::particle_forces(std::size_t i, const WallState& ws, double& overlap_ratio) {
+void Simulation::particle_forces(std::size_t i, const WallFrame& wf, double& overlap_ratio) {
   Vec3 force = p_.mass[i] * gravity_;
   Vec3 torque = Vec3::Zero();
   double ratio = 0.0;
@@ -166,7 +166,7 @@ void Simulation::particle_forces(std::size_t i, const WallState& ws, double& ove
   double power = 0.0;
   const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
   const double reach = E::bridges ? wall_bridge_reach_ : 0.0;
-  walls_.near(bi.x, bi.r, reach, ws, [&](const WallTouch& t) {
+  walls_.near(bi.x, bi.r, reach, wf, [&](const WallTouch& t) {
     int s = 0;
     while (s < slots_per_particle_ && slots[s].key != t.key) ++s;
     if (s == slots_per_particle_) {
@@ -212,11 +212,11 @@ void Simulation::compute_forces() {
   pair_forces<E>();
   timing_.pairs += seconds_since(t0);
   t0 = Clock::now();
-  const WallState ws = wall_state();
+  const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
 #pragma omp parallel for schedule(static) if (owned > parallel_threshold)
   for (std::int64_t i = 0; i < owned; ++i)
-    particle_forces<E>(static_cast<std::size_t>(i), ws, particle_overlap_ratio_[i]);
+    particle_forces<E>(static_cast<std::size_t>(i), wf, particle_overlap_ratio_[i]);
   timing_.walls += seconds_since(t0);
 }
 

@@ -124,7 +124,7 @@ class Simulation {
  private:
   template <class E> void compute_forces();
   template <class E> void pair_forces();
-  template <class E> void particle_forces(std::size_t i, const WallState& ws, double& overlap_ratio);
+  template <class E> void particle_forces(std::size_t i, const WallFrame& wf, double& overlap_ratio);
   using ForceKernel = void (Simulation::*)();
   static ForceKernel select_kernel(RollingModel rolling, bool capillary, bool lubrication);
   void kick();

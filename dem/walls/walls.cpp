@@ -12,6 +12,15 @@ Walls::Walls(std::optional<DrumWalls> drum, std::vector<PlaneWall> planes)
       lifter_base_angle_.push_back(-0.5 * std::numbers::pi + 2.0 * std::numbers::pi * k / drum_->lifters);
 }
 
+WallFrame Walls::frame(const WallState& s) const {
+  WallFrame f{s, {}, {}};
+  for (double base : lifter_base_angle_) {
+    f.lifter_x.push_back(drum_->radius * std::cos(base + s.drum_angle));
+    f.lifter_y.push_back(drum_->radius * std::sin(base + s.drum_angle));
+  }
+  return f;
+}
+
 bool Walls::outside(const Vec3& x, const WallState& s) const {
   if (drum_) {
     if (std::hypot(x.x(), x.y()) > drum_->radius) return true;

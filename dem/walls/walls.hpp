@@ -3,7 +3,10 @@
 // plates at z = 0 and z = depth, lifters = cylindrical bulges whose axes lie on the mantle) and
 // moving planes for verification scenes. All walls rotate or move kinematically; their surface
 // velocity at the contact point enters the contact law.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -47,6 +50,12 @@ struct WallState {
   double time = 0.0;        // s (planes move as point + velocity t)
 };
 
+// Wall positions at one instant, computed once per step (lifter axes).
+struct WallFrame {
+  WallState state;
+  std::vector<double> lifter_x, lifter_y;
+};
+
 class Walls {
  public:
   Walls() = default;
@@ -55,7 +64,12 @@ class Walls {
   // Calls visit(touch) for every surface with overlap > -reach (a particle can feel a bridge from
   // a surface it does not touch).
   template <class Visit>
-  void near(const Vec3& x, double r, double reach, const WallState& s, Visit&& visit) const;
+  void near(const Vec3& x, double r, double reach, const WallFrame& f, Visit&& visit) const;
+  template <class Visit>
+  void near(const Vec3& x, double r, double reach, const WallState& s, Visit&& visit) const {
+    near(x, r, reach, frame(s), visit);
+  }
+  WallFrame frame(const WallState& s) const;
 
   // Centre outside the region the walls enclose (the instability guard): the drum interior or
   // the inner side of every plane.
@@ -75,7 +89,8 @@ class Walls {
 inline Vec3 drum_surface_velocity(double omega, const Vec3& p) { return Vec3(-omega * p.y(), omega * p.x(), 0.0); }
 
 template <class Visit>
-void Walls::near(const Vec3& x, double r, double reach, const WallState& s, Visit&& visit) const {
+void Walls::near(const Vec3& x, double r, double reach, const WallFrame& f, Visit&& visit) const {
+  const WallState& s = f.state;
   if (drum_) {
     const DrumWalls& d = *drum_;
     const double rho = std::hypot(x.x(), x.y());
@@ -90,9 +105,15 @@ void Walls::near(const Vec3& x, double r, double reach, const WallState& s, Visi
     }
     const double lifter_r = 0.5 * d.lifter_diameter;
     if (d.lifters > 0 && rho > d.radius - lifter_r - r - reach) {
-      for (int k = 0; k < d.lifters; ++k) {
-        const double phi = lifter_base_angle_[k] + s.drum_angle;
-        const Vec3 axis(d.radius * std::cos(phi), d.radius * std::sin(phi), x.z());
+      // Only the lifter nearest in angle and its two neighbours can be within reach.
+      const double spacing = 2.0 * std::numbers::pi / d.lifters;
+      const double phi = std::atan2(x.y(), x.x()) - lifter_base_angle_[0] - s.drum_angle;
+      const auto nearest = static_cast<long>(std::floor(phi / spacing + 0.5));
+      const int candidates = std::min(d.lifters, 3);
+      for (int c = 0; c < candidates; ++c) {
+        const long m = nearest + (c == 0 ? 0 : c == 1 ? -1 : 1);
+        const int k = static_cast<int>(((m % d.lifters) + d.lifters) % d.lifters);
+        const Vec3 axis(f.lifter_x[k], f.lifter_y[k], x.z());
         const Vec3 diff = x - axis;
         const double dist = diff.norm();
         const double overlap = lifter_r + r - dist;

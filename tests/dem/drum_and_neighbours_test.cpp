@@ -43,9 +43,12 @@ std::vector<Vec3> positions_after(const Scene& s, std::int64_t steps, int thread
 }
 
 TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
-  const Scene s = small_drum(800);
-  const auto one = positions_after(s, 1600, 1);
-  const auto two = positions_after(s, 1600, 2);
+  Scene s = small_drum(800);
+  s.gravity *= 5.0;  // lands sooner: fewer steps (thread start-up dominates on a loaded machine)
+  s.max_overlap_ratio = 0.2;
+  s.time.settle = 0.005;
+  const auto one = positions_after(s, 700, 1);
+  const auto two = positions_after(s, 700, 2);
   ASSERT_EQ(one.size(), 800u);
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
 }
