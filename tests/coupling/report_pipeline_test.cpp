@@ -15,6 +15,7 @@
 
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
+#include "dem/io/snapshot_writer.hpp"
 #include "coupling/report/plane_fields_file.hpp"
 #include "coupling/report/run_report.hpp"
 
@@ -168,4 +169,71 @@ TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
   if (drawn.output.find("figures skipped") != std::string::npos) GTEST_SKIP() << drawn.output;
   for (const char* png : {"surface_profiles.png", "theta_vs_C_E.png", "flow_depth.png", "eps_field.png"})
     EXPECT_TRUE(fs::exists(with / png)) << png << "\n" << drawn.output;
+}
+
+namespace {
+
+// 99 frames of steady flow without contacts, then one frame where chains of particles with
+// strong contacts move with a common fluctuation: the planted clusters.
+void write_snapshots(const fs::path& path, const std::vector<int>& chain_sizes) {
+  const Vec3 flow(0.05, 0.02, 0.0);
+  const double t = std::tan(slope_deg * std::numbers::pi / 180.0);
+  Frame frame;
+  for (std::size_t c = 0; c < chain_sizes.size(); ++c)
+    for (int k = 0; k < chain_sizes[c]; ++k) {
+      const double x = -0.06 + 0.005 * static_cast<double>(c) + 0.0004 * k;
+      frame.id.push_back(static_cast<std::int64_t>(frame.id.size()));
+      frame.position.push_back(Vec3(x, t * x - 3 * d, 0.01));
+      frame.velocity.push_back(flow);
+      frame.angular_velocity.push_back(Vec3::Zero());
+      frame.force.push_back(Vec3::Zero());
+      frame.radius.push_back(0.5 * d);
+      frame.mass.push_back(1e-5);
+    }
+  dem::SnapshotWriter writer(path, "", false);
+  for (int step = 0; step < 99; ++step) {
+    frame.step = step, frame.time = 1e-3 * step;
+    writer.write(frame);
+  }
+  std::int64_t first = 0;
+  for (std::size_t c = 0; c < chain_sizes.size(); ++c) {
+    const double angle = 2.0 * static_cast<double>(c);  // radians: neighbouring chains differ
+    for (int k = 0; k < chain_sizes[c]; ++k) {
+      frame.velocity[first + k] = flow + 0.05 * Vec3(std::cos(angle), std::sin(angle), 0.0);
+      if (k == 0) continue;
+      frame.contacts.pairs.push_back({first + k - 1, first + k});
+      frame.contacts.branch.push_back(Vec3(-0.0004, 0.0, 0.0));
+      frame.contacts.force_normal.push_back(Vec3(0.0, 20 * 0.073 * 0.5 * d, 0.0));  // 20 gamma r_p
+      frame.contacts.force_tangential.push_back(Vec3::Zero());
+      frame.contacts.force_capillary.push_back(Vec3::Zero());
+      frame.contacts.bridge.push_back(1);
+    }
+    first += chain_sizes[c];
+  }
+  frame.step = 99, frame.time = 0.099;
+  writer.write(frame);
+}
+
+}  // namespace
+
+TEST(AnalyzeCommand, FindsThePlantedClustersInSnapshotsAndFitsTheirSizes) {
+  const std::vector<int> planted{2, 2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 5, 6, 8, 11};
+  const auto fields = scratch("cluster_fields.h5"), snapshots = scratch("snapshots.h5"), out = scratch("clusters.json");
+  write_fields(fields);
+  write_snapshots(snapshots, planted);
+  const auto result = run("analyze " + fields.string() + " --out " + out.string() +
+                          " --rpm 20 --surface-tension 0.073 --frames " + snapshots.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(out);
+  auto sizes = json.at("clusters").at("sizes").get<std::vector<int>>();
+  std::sort(sizes.begin(), sizes.end());
+  EXPECT_EQ(sizes, planted);
+  EXPECT_EQ(json.at("clusters").at("frames_averaged").get<int>(), 100);
+  EXPECT_NEAR(json.at("clusters").at("mean_depth_below_surface").get<double>(), 3 * d, 1e-9);
+  // |eps| is largest at the surface in these fields, so there is no plug: the shear band (above half
+  // the column maximum) reaches the surface and holds every cluster.
+  EXPECT_EQ(json.at("clusters").at("in_shear_band_fraction").get<double>(), 1.0);
+  ASSERT_FALSE(json.at("alpha").is_null());
+  EXPECT_LT(json.at("alpha_interval").at(0).get<double>(), json.at("alpha").get<double>());
+  EXPECT_GT(json.at("alpha_interval").at(1).get<double>(), json.at("alpha").get<double>());
 }
