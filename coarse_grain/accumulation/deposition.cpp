@@ -97,6 +97,7 @@ Boundary boundary_of_wall(std::int64_t partner) {
 struct ContactSource {
   Vec3 start, segment;
   Matrix3 stress, capillary_stress;
+  LineSegment line;  // prepared by deposit_arms
 };
 struct BoundarySource {
   Vec3 point;  // resolved contact point
@@ -140,17 +141,18 @@ void check_frame(const Frame& f) {
                      ": expected branch, normal and tangential force for every contact");
 }
 
-std::uint64_t deposit_arms(const std::vector<ContactSource>& arms, const Kernel& kernel, const Grid& grid,
+std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kernel, const Grid& grid,
                            int threads, Sums& sums) {
   const int dim = kernel.dimension();
   std::vector<Box> boxes(arms.size());
   for (std::size_t s = 0; s < arms.size(); ++s) {
+    arms[s].line = kernel.prepare(arms[s].segment);
     const Vec3 end = arms[s].start + arms[s].segment;
     boxes[s] = reach_box(grid, dim, arms[s].start.cwiseMin(end), arms[s].start.cwiseMax(end), kernel.reach());
   }
   return scatter(grid, boxes, threads, [&](std::uint32_t s, int i, int j, int k) {
     const ContactSource& arm = arms[s];
-    const double psi = kernel.line_integral(resolved_point(grid, dim, i, j, k) - arm.start, arm.segment);
+    const double psi = kernel.line_integral(resolved_point(grid, dim, i, j, k) - arm.start, arm.line);
     if (psi == 0.0) return;
     const std::size_t g = grid.index(i, j, k);
     if (!sums.contact.empty()) add_tensor(&sums.contact[9 * g], arm.stress, psi);
@@ -216,7 +218,7 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)
       arms.push_back({coordinates_.resolve_point(frame.position[p]), -coordinates_.resolve_vector(arm),
-                      f * arm.transpose(), f_cap * arm.transpose()});
+                      f * arm.transpose(), f_cap * arm.transpose(), {}});
   };
   const auto add_boundary = [&](const Vec3& point, const Vec3& f, Boundary b) {
     if (boundaries) forces.push_back({coordinates_.resolve_point(point), f, b});

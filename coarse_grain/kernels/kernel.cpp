@@ -112,22 +112,30 @@ double Kernel::value(const Eigen::Vector3d& r) const {
   return 0.0;
 }
 
-double Kernel::line_integral(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const {
-  const double length = std::sqrt(squared_norm(segment));
-  if (length < degenerate_branch * width_) return value(r - 0.5 * segment);
+LineSegment Kernel::prepare(const Eigen::Vector3d& segment) const {
+  LineSegment line;
+  line.segment = segment;
+  for (int k = dimension_; k < 3; ++k) line.segment[k] = 0.0;
+  line.length = std::sqrt(squared_norm(line.segment));
+  line.degenerate = line.length < degenerate_branch * width_;
+  if (!line.degenerate) line.unit = line.segment / line.length;
+  return line;
+}
+
+double Kernel::line_integral(const Eigen::Vector3d& r, const LineSegment& line) const {
+  if (line.degenerate) return value(r - 0.5 * line.segment);
   switch (type_) {
-    case KernelType::gauss: return gauss_line(r, segment, length);
-    case KernelType::lucy: return lucy_line(r, segment, length);
-    case KernelType::heaviside: return heaviside_line(r, segment);
+    case KernelType::gauss: return gauss_line(r, line);
+    case KernelType::lucy: return lucy_line(r, line);
+    case KernelType::heaviside: return heaviside_line(r, line.segment);
   }
   return 0.0;
 }
 
 // Along the line, |r - s segment|^2 = t^2 + (v)^2 with v = s * length - a; the cut-off sphere
 // clips v to |v| <= sqrt(reach^2 - t^2), so the truncated kernel is integrated exactly.
-double Kernel::gauss_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const {
-  const Eigen::Vector3d e = segment / length;
-  const double a = dot(r, e);
+double Kernel::gauss_line(const Eigen::Vector3d& r, const LineSegment& line) const {
+  const double a = dot(r, line.unit), length = line.length;
   const double t2 = std::max(0.0, squared_norm(r) - a * a);
   const double chord2 = reach_ * reach_ - t2;
   if (chord2 <= 0.0) return 0.0;
@@ -139,9 +147,8 @@ double Kernel::gauss_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segme
          (std::erf(v1 / s) - std::erf(v0 / s)) / length;
 }
 
-double Kernel::lucy_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const {
-  const Eigen::Vector3d e = segment / length;
-  const double a = dot(r, e);
+double Kernel::lucy_line(const Eigen::Vector3d& r, const LineSegment& line) const {
+  const double a = dot(r, line.unit), length = line.length;
   const double t2 = std::max(0.0, squared_norm(r) - a * a);
   const double chord2 = width_ * width_ - t2;
   if (chord2 <= 0.0) return 0.0;

@@ -12,6 +12,14 @@ enum class KernelType { gauss, lucy, heaviside };
 KernelType parse_kernel_type(const std::string& name);  // "gauss" | "lucy" | "heaviside"
 std::string kernel_name(KernelType type);
 
+// A branch line prepared once for many CG points: its resolved direction and length.
+struct LineSegment {
+  Eigen::Vector3d segment = Eigen::Vector3d::Zero();
+  Eigen::Vector3d unit = Eigen::Vector3d::Zero();
+  double length = 0.0;
+  bool degenerate = true;  // no resolved extent: psi is phi at the midpoint
+};
+
 class Kernel {
  public:
   // width: Gaussian standard deviation w (cut off at 3w), Lucy support c, Heaviside box side.
@@ -29,7 +37,11 @@ class Kernel {
   double value(const Eigen::Vector3d& r) const;
   // psi = integral_0^1 phi(r - s * segment) ds: the kernel averaged along the line from the
   // origin of r to `segment` (r is the CG point relative to the line start).
-  double line_integral(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const;
+  double line_integral(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const {
+    return line_integral(r, prepare(segment));
+  }
+  LineSegment prepare(const Eigen::Vector3d& segment) const;
+  double line_integral(const Eigen::Vector3d& r, const LineSegment& line) const;
 
  private:
   double dot(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
@@ -38,8 +50,8 @@ class Kernel {
     return sum;
   }
   double squared_norm(const Eigen::Vector3d& v) const { return dot(v, v); }
-  double gauss_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const;
-  double lucy_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment, double length) const;
+  double gauss_line(const Eigen::Vector3d& r, const LineSegment& line) const;
+  double lucy_line(const Eigen::Vector3d& r, const LineSegment& line) const;
   double heaviside_line(const Eigen::Vector3d& r, const Eigen::Vector3d& segment) const;
 
   KernelType type_;
