@@ -67,22 +67,23 @@ double LayerPhysics::upper_bound(double s) const {
 }
 
 // The thinnest root of excess_slope on (h_min, closing thickness): a log-spaced scan for the first
-// sign change, then bisection with secant steps (Illinois).
+// sign change, then bisection with secant steps (Illinois). Without sidewall friction the excess
+// rises from below zero (thin and fast: friction near mu_2) through the root; with it a steep
+// slope can start above zero and be balanced by the walls in a thicker layer.
 EquilibriumResult LayerPhysics::equilibrium(double s) const {
   const double lo_bound = h_min(), hi_bound = upper_bound(s);
   constexpr int samples = 24;
   double h_prev = lo_bound, f_prev = excess_slope(s, lo_bound);
-  if (f_prev > 0.0) return {0.0, EquilibriumFailure::too_steep};
   bool found = false;
   double h_next = hi_bound, f_next = 0.0;
   for (int k = 1; k <= samples; ++k) {
     h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
     f_next = excess_slope(s, h_next);
-    if (f_next >= 0.0) { found = true; break; }
+    if ((f_next >= 0.0) != (f_prev >= 0.0)) { found = true; break; }
     h_prev = h_next;
     f_prev = f_next;
   }
-  if (!found) return {0.0, EquilibriumFailure::too_shallow};
+  if (!found) return {0.0, f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow};
   double a = h_prev, fa = f_prev, b = h_next, fb = f_next;
   int side = 0;
   for (int k = 0; k < 200 && b - a > 1e-14 * b; ++k) {

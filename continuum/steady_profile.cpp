@@ -1,6 +1,7 @@
 #include "continuum/steady_profile.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <sstream>
 
@@ -24,7 +25,9 @@ double first_equilibrium_station(const LayerPhysics& physics, double s_fail, con
   double lo = s_fail, hi = 0.0;
   if (const auto centre = physics.equilibrium(hi); centre.failure)
     throw RunError(equilibrium_failure_message(*centre.failure, problem, hi) +
-                   "; the layer would be thinner than its plug everywhere");
+                   (*centre.failure == EquilibriumFailure::too_shallow
+                        ? "; the layer would be thinner than its plug everywhere"
+                        : "; no layer thickness balances gravity anywhere on the surface"));
   for (int k = 0; k < 32; ++k) {  // to 2^-32 L, far below the grid spacing
     const double mid = 0.5 * (lo + hi);
     (physics.equilibrium(mid).failure ? lo : hi) = mid;
@@ -122,23 +125,37 @@ double increasing_root(F f, double lo, double hi) {
   return 0.5 * (a + b);
 }
 
-// Secant iterations from `guess` (the upstream node: neighbours differ little); the bracketed
-// Illinois solve if they leave [lo, hi] or stall.
+// The root nearest `guess` (the upstream node: neighbours differ little). With sidewall friction
+// a row can have a second, thick root where the walls stop the layer; stepping out from the guess
+// to the first sign change keeps the flowing branch. The nearer bound when there is none.
 template <class F>
-double increasing_root_near(F f, double lo, double hi, double guess) {
-  double x0 = std::clamp(guess, lo, hi), f0 = f(x0);
-  double x1 = std::clamp(x0 * (f0 < 0.0 ? 1.001 : 0.999), lo, hi), f1 = f(x1);
-  for (int k = 0; k < 12 && x1 != x0; ++k) {
-    if (f1 == 0.0) return x1;
-    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
-    if (!(x2 > lo && x2 < hi) || !std::isfinite(x2)) break;
-    x0 = x1;
-    f0 = f1;
-    x1 = x2;
-    f1 = f(x1);
-    if (std::abs(x1 - x0) <= 1e-14 * x1) return x1;
+double root_near(F f, double lo, double hi, double guess) {
+  double a = std::clamp(guess, lo, hi), fa = f(a);
+  if (fa == 0.0) return a;
+  const double factor = fa < 0.0 ? 1.02 : 1.0 / 1.02;
+  double b = a, fb = fa;
+  while ((fb < 0.0) == (fa < 0.0)) {
+    a = b;
+    fa = fb;
+    if (a == (factor > 1.0 ? hi : lo)) return a;
+    b = std::clamp(a * factor, lo, hi);
+    fb = f(b);
   }
-  return increasing_root(f, lo, hi);
+  return factor > 1.0 ? increasing_root(f, a, b) : increasing_root(f, b, a);
+}
+
+// A profile pinned at the closing thickness (q = 0) is a layer that does not flow: sidewall
+// friction or cohesion holds it. Up to the toe that is the layer's end; over a quarter of the
+// surface it is no flowing-layer solution, and saying so beats reporting it.
+void check_layer_flows(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h) {
+  int stopped = 0;
+  for (int i = 0; i < grid.nodes(); ++i) stopped += h[i] >= grid.h_upper[i] * (1.0 - 1e-9) ? 1 : 0;
+  if (4 * stopped <= grid.nodes()) return;
+  std::ostringstream msg;
+  msg << "theta = " << problem.theta * 180.0 / std::numbers::pi << " deg: the layer stops (zero flux) on "
+      << 100 * stopped / grid.nodes() << " % of the surface; "
+      << "sidewall friction or cohesion holds it, so there is no steadily flowing layer to report";
+  throw RunError(msg.str());
 }
 
 }  // namespace
@@ -152,7 +169,7 @@ std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceS
     const auto row = [&](double hi) {
       return momentum_row(physics.momentum_flux(s, hi), F_up, physics.source(s, hi), S_up, grid.ds, scheme);
     };
-    h[i] = increasing_root_near(row, grid.h_lower[i], grid.h_upper[i], h[i - 1]);
+    h[i] = root_near(row, grid.h_lower[i], grid.h_upper[i], h[i - 1]);
     F_up = physics.momentum_flux(s, h[i]);
     S_up = physics.source(s, h[i]);
   }
@@ -164,11 +181,7 @@ Grid make_grid(const LayerProblem& problem) {
   const double L = target.bed().geometry.half_length, eps = problem.upstream_offset;
   double s_first = -(1.0 - eps) * L;
   const double s_last = (1.0 - eps) * L;
-  if (const auto eq = target.equilibrium(s_first); eq.failure) {
-    if (*eq.failure == EquilibriumFailure::too_steep)
-      throw RunError(equilibrium_failure_message(*eq.failure, problem, s_first));
-    s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
-  }
+  if (target.equilibrium(s_first).failure) s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
   Grid grid{s_first, (s_last - s_first) / problem.cells, problem.cells, {}, {}};
   for (int i = 0; i < grid.nodes(); ++i) {
     grid.h_lower.push_back(target.h_min());
@@ -235,6 +248,7 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
     if (problem.initial_guess == InitialGuess::marching) msg << " (from the marched guess: " << direct.reason << ")";
     throw RunError(msg.str());
   }
+  check_layer_flows(problem, grid, c.h);
   LayerSolution result = describe_profile(problem, grid, c.h);
   result.converged = true;
   result.snes_iterations = out.snes_iterations;

@@ -19,9 +19,11 @@ struct Grid {
   double s(int i) const { return s0 + i * ds; }
 };
 
-// Nodes from s_0 = -(1 - epsilon) L to +(1 - epsilon) L. A cohesive layer may have no local
-// equilibrium near the upper end (the plug is thicker than the bed can feed); the grid then starts
-// epsilon L below the first station where one exists. RunError if none exists anywhere.
+// Nodes from s_0 = -(1 - epsilon) L to +(1 - epsilon) L. Near the upper end, where the bed feeds
+// little, a cohesive layer may have no local equilibrium (its plug is thicker than the flux allows)
+// and on a slope steeper than atan(mu_2) only the sidewalls of a thick layer can hold it; the grid
+// then starts epsilon L below the first station where an equilibrium exists. RunError if there is
+// none at the centre.
 Grid make_grid(const LayerProblem& problem);
 
 // Row i >= 1 of the discrete momentum balance (upscaling.md 6.2) from the node terms F and S,

@@ -1,0 +1,99 @@
+#include "continuum/rheology_file.hpp"
+
+#include <numbers>
+
+#include "common/toml_input.hpp"
+
+namespace grainbridge::continuum {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+MuICoefficients read_coefficients(const TomlTable& t, const MuICoefficients& fallback) {
+  MuICoefficients mu;
+  mu.mu_s = t.number("mu_s", fallback.mu_s, Bounds::positive());
+  mu.mu_2 = t.number("mu_2", fallback.mu_2, Bounds::positive());
+  mu.I_0 = t.number("I_0", fallback.I_0, Bounds::positive());
+  if (!(mu.mu_2 > mu.mu_s)) t.fail("mu_2", "a number > mu_s = " + std::to_string(mu.mu_s));
+  return mu;
+}
+
+void read_rheology(const TomlTable& t, RheologyFile& out) {
+  RheologySpec& spec = out.problem.rheology;
+  out.model = t.choice("model", "mu_i_cohesive",
+                       {"mu_i", "mu_i_cohesive", "mu_i_effective_pressure", "mu_i_tabulated"});
+  if (out.model == "mu_i_tabulated") {
+    spec.form = RheologyForm::tabulated;
+    const auto rows = t.array_of_tables("table");
+    if (rows.empty()) t.fail("table", "at least one [[rheology.table]] row with eta, mu_s, mu_2, I_0");
+    for (const auto& row : rows) {
+      spec.table.push_back({row.required_number("eta", Bounds::non_negative()), read_coefficients(row, spec.dry)});
+      if (spec.table.size() > 1 && !(spec.table.back().eta > spec.table[spec.table.size() - 2].eta))
+        row.fail("eta", "rows sorted by strictly increasing eta");
+      row.finish();
+    }
+  } else {
+    spec.dry = read_coefficients(t, spec.dry);
+    if (out.model == "mu_i_cohesive") spec.kappa_c = t.number("kappa_c", 0.0, Bounds::non_negative());
+    if (out.model == "mu_i_effective_pressure") {
+      spec.form = RheologyForm::effective_pressure;
+      spec.kappa_p = t.number("kappa_p", 0.0, Bounds::non_negative());
+    }
+  }
+  t.finish();
+}
+
+void read_layer(const TomlTable& t, LayerProblem& p) {
+  p.phi_layer = t.number("phi_layer", p.phi_layer, Bounds::open_closed(0.0, 1.0));
+  p.phi_bed = t.number("phi_bed", p.phi_bed, Bounds::open_closed(0.0, 1.0));
+  p.chi = t.number("chi", p.chi, Bounds::non_negative());
+  p.mu_w = t.number("mu_w", p.mu_w, Bounds::non_negative());
+  p.closure = t.choice("closure", "T1", {"T1", "T2"}) == "T1" ? FrictionClosure::T1 : FrictionClosure::T2;
+  p.inertia = t.boolean("inertia", p.inertia);
+  p.scheme = t.choice("scheme", "trapezoid", {"trapezoid", "implicit_euler"}) == "trapezoid"
+                 ? SourceScheme::trapezoid
+                 : SourceScheme::implicit_euler;
+  p.upstream_offset = t.number("upstream_offset", p.upstream_offset, Bounds::open(0.0, 0.5));
+  p.h_min_d = t.number("h_min_d", p.h_min_d, Bounds::positive());
+  t.finish();
+}
+
+void read_drum(const TomlTable& t, LayerProblem& p) {
+  p.drum_radius = t.number("radius", p.drum_radius, Bounds::positive());
+  p.drum_depth = t.number("depth", p.drum_depth, Bounds::positive());
+  p.fill_fraction = t.number("fill_fraction", p.fill_fraction, Bounds::positive());
+  if (p.fill_fraction > 0.5)
+    t.fail("fill_fraction", "a fill fraction <= 0.5 (above one half the flat-surface layer model has a critical point)");
+  p.grains.diameter = t.number("particle_diameter", p.grains.diameter, Bounds::positive());
+  p.grains.density = t.number("density", p.grains.density, Bounds::positive());
+  p.contact_angle = t.number("contact_angle_deg", 0.0, Bounds::closed(0.0, 90.0)) * deg;
+  p.gravity = t.number("gravity", p.gravity, Bounds::positive());
+  t.finish();
+}
+
+RheologyFile read(const TomlDocument& doc) {
+  RheologyFile out;
+  const TomlTable root = doc.root();
+  const auto rheology = root.table("rheology");
+  if (!rheology) root.fail("rheology", "a [rheology] table");
+  read_rheology(*rheology, out);
+  if (const auto layer = root.table("layer")) read_layer(*layer, out.problem);
+  if (const auto drum = root.table("drum")) read_drum(*drum, out.problem);
+  if (const auto theta = root.table("theta")) {
+    out.theta_fit = ThetaFit{theta->required_number("intercept_deg", Bounds::open(0.0, 90.0)),
+                             theta->required_number("slope_deg", Bounds::any())};
+    theta->finish();
+  }
+  root.finish();
+  return out;
+}
+
+}  // namespace
+
+RheologyFile read_rheology_file(const std::filesystem::path& path) { return read(TomlDocument::load(path)); }
+
+RheologyFile parse_rheology_file(std::string_view text, std::string name) {
+  return read(TomlDocument::parse(text, std::move(name)));
+}
+
+}  // namespace grainbridge::continuum

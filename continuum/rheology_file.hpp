@@ -1,0 +1,28 @@
+#pragma once
+// The rheology file (interfaces.md, "Rheology parameters and continuum predictions"): the
+// rheology, the layer closure and the drum it describes, plus the theta-vs-C_E fit. Every key is
+// checked; unknown keys and bad values are InputError with file:line: key.
+#include <filesystem>
+#include <optional>
+#include <string_view>
+
+#include "continuum/drum_layer_model.hpp"
+
+namespace grainbridge::continuum {
+
+struct ThetaFit {
+  double intercept_deg = 0.0;
+  double slope_deg = 0.0;  // per unit C_E
+  double theta_deg(double C_E) const { return intercept_deg + slope_deg * C_E; }
+};
+
+struct RheologyFile {
+  LayerProblem problem;  // everything but omega, surface tension and theta
+  std::optional<ThetaFit> theta_fit;
+  std::string model;  // the [rheology] model name as written
+};
+
+RheologyFile read_rheology_file(const std::filesystem::path& path);
+RheologyFile parse_rheology_file(std::string_view text, std::string name);
+
+}  // namespace grainbridge::continuum
