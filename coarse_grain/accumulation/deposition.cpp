@@ -214,6 +214,7 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   const bool boundaries = sums.needs & need::boundary;
   std::vector<ContactSource> arms;
   std::vector<BoundarySource> forces;
+  if (stresses) arms.reserve(c.size());
   // One particle's side of a contact: force f on particle p, arm from p's centre to `end`.
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)
