@@ -75,6 +75,27 @@ double c_e_of(const CaseCalibration& c, const DrumDescription& drum) {
   return coupling::dimensionless_numbers(state).C_E;
 }
 
+void fit_cases(CalibrationResult& result, const CalibrationOptions& options, bool has_dry) {
+  if (has_dry) {
+    result.dry = fit_dry_cases(result.cases);
+    result.mu_i = result.dry->law;
+  } else {
+    result.mu_i = *options.held_mu_i;
+  }
+  std::vector<Estimate> kappas;
+  std::vector<std::pair<double, double>> angles;
+  for (auto& c : result.cases) {
+    if (c.input.surface_tension > 0.0) {
+      fit_wet_case(c, result.mu_i);
+      kappas.push_back(c.cohesion->kappa_c);
+    }
+    if (c.input.theta_deg) angles.emplace_back(c_e_of(c, options.drum), *c.input.theta_deg);
+  }
+  result.cohesive = !kappas.empty();
+  result.kappa_c = combine(kappas);
+  result.theta = fit_theta_line(angles, options.unmeasured.theta);
+}
+
 }  // namespace
 
 Estimate combine(const std::vector<Estimate>& estimates) {
@@ -118,32 +139,19 @@ CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const Calibrat
   CalibrationResult result;
   for (const auto& input : inputs) result.cases.push_back(select_case(input, options));
   const bool has_dry = std::any_of(inputs.begin(), inputs.end(), [](const CaseInput& c) { return c.surface_tension == 0.0; });
-  if (has_dry) {
-    result.dry = fit_dry_cases(result.cases);
-    result.mu_i = result.dry->law;
-  } else if (options.held_mu_i) {
-    result.mu_i = *options.held_mu_i;
-  } else {
+  if (!has_dry && !options.held_mu_i)
     throw InputError("calibrate: no dry case (surface tension 0) to fit mu(I): give --dry FIELDS_DRY.h5 or --mu-from RHEOLOGY.toml");
-  }
-  std::vector<Estimate> kappas;
-  std::vector<std::pair<double, double>> angles;
-  for (auto& c : result.cases) {
-    if (c.input.surface_tension > 0.0) {
-      fit_wet_case(c, result.mu_i);
-      kappas.push_back(c.cohesion->kappa_c);
-    }
-    if (c.input.theta_deg) angles.emplace_back(c_e_of(c, options.drum), *c.input.theta_deg);
-  }
-  result.cohesive = !kappas.empty();
-  result.kappa_c = combine(kappas);
-  result.phi_bed = mean_of(result.cases, &CaseCalibration::phi_bed);
-  result.phi_layer = mean_of(result.cases, &CaseCalibration::phi_layer);
-  result.theta = fit_theta_line(angles, options.unmeasured.theta);
-  result.unmeasured = options.unmeasured;
   result.particle_diameter = result.cases.front().particle_diameter;
   result.particle_density = result.cases.front().particle_density;
   result.drum = options.drum;
+  result.unmeasured = options.unmeasured;
+  result.phi_bed = mean_of(result.cases, &CaseCalibration::phi_bed);
+  result.phi_layer = mean_of(result.cases, &CaseCalibration::phi_layer);
+  try {
+    fit_cases(result, options, has_dry);
+  } catch (const RunError& e) {
+    result.failure = e.what();
+  }
   return result;
 }
 

@@ -78,8 +78,12 @@ struct CalibrationResult {
   double particle_diameter = 0.0, particle_density = 0.0;
   DrumDescription drum;
   bool cohesive = false;
+  std::string failure;  // why a fit could not run (too few cells...); the selection is still reported
+  bool ok() const { return failure.empty(); }
 };
 
+// InputError for unreadable fields or a missing dry case; a fit that cannot run leaves
+// `failure` set instead, so the selection counts can still be written.
 CalibrationResult calibrate(const std::vector<CaseInput>& cases, const CalibrationOptions& options);
 
 // theta = intercept + slope C_E by least squares over the cases with a known angle (two or more

@@ -76,6 +76,7 @@ std::string rheology_toml(const CalibrationResult& r) {
 
 nlohmann::json calibration_json(const CalibrationResult& r) {
   nlohmann::json j;
+  if (!r.ok()) j["error"] = r.failure;
   j["model"] = r.cohesive ? "mu_i_cohesive" : "mu_i";
   if (r.dry) {
     j["mu_s"] = estimate_json(r.dry->mu_s);
@@ -101,7 +102,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
 
 void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
                        const std::filesystem::path& json_path) {
-  write_text_atomically(rheology_path, rheology_toml(result));
+  if (result.ok()) write_text_atomically(rheology_path, rheology_toml(result));
   write_text_atomically(json_path, calibration_json(result).dump(2) + "\n");
 }
 

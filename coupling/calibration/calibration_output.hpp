@@ -18,7 +18,7 @@ std::string rheology_toml(const CalibrationResult& result);
 nlohmann::json calibration_json(const CalibrationResult& result);
 nlohmann::json estimate_json(const Estimate& e);
 
-// Writes both files atomically.
+// Writes both files atomically; calibration.json only (with its "error") when a fit failed.
 void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
                        const std::filesystem::path& json_path);
 

@@ -101,6 +101,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto stress = read_optional(root, "stress", grid, 9, out.notes);
   const auto strain_rate = read_optional(root, "strain_rate", grid, 9, out.notes);
   const auto cap = read_optional(root, "stress_capillary", grid, 9, out.notes);
+  const auto shear_rate = root.exists("shear_rate") ? read_field(root, "shear_rate", grid, 1) : std::vector<double>{};
   if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
 
   const std::size_t nx = grid.x.size(), ny = grid.y.size();
@@ -122,7 +123,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     if (!cap.empty()) c.capillary = plane(cap, k);
     c.has_capillary = !cap.empty() && std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
-    c.shear_rate = strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
+    c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : shear_rate_from_tensor(strain_rate, k);
     if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
   }

@@ -132,6 +132,7 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
     const std::filesystem::path out(a.out);
     const std::filesystem::path json = a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
     cal::write_calibration(result, out, json);
+    if (!result.ok()) throw RunError(result.failure + " (selection per case in " + json.string() + ")");
     print_summary(result, out.string(), json.string());
   });
 }

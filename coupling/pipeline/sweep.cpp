@@ -1,10 +1,12 @@
 #include "coupling/pipeline/sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/toml_input.hpp"
 #include "coupling/pipeline/child_process.hpp"
 
 namespace grainbridge::pipeline {
@@ -39,11 +41,6 @@ std::optional<double> number_at(const std::optional<json>& j, const char* key) {
   return std::nullopt;
 }
 
-const char* fields_for(const SweepCase& c) {
-  return c.surface_tension > 0.0
-             ? "pressure,shear_stress,inertial_number,shear_strain_rate_paper,solid_fraction,stress,strain_rate,stress_capillary"
-             : "pressure,shear_stress,inertial_number,shear_strain_rate_paper,solid_fraction,stress,strain_rate";
-}
 
 class CaseRunner {
  public:
@@ -79,12 +76,16 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
   if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
   runner.step("run", run_args, c.dir / "run" / "summary.json");
+  // All the fields the data supports: calibration and analysis read different ones.
   std::vector<std::string> cg{"coarse-grain", (c.dir / "run" / "snapshots.h5").string(), "--out", (c.dir / "fields.h5").string(),
-                              "--coordinates", "xy", "--fields", fields_for(c.spec)};
+                              "--coordinates", "xy"};
+  if (c.spec.surface_tension > 0.0) cg.insert(cg.end(), {"--surface-tension", text(c.spec.surface_tension)});
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
+  if (std::find(cg.begin(), cg.end(), "--from") == cg.end()) cg.insert(cg.end(), {"--from", text(steady_state_start(spec.base_scene))});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
-  std::vector<std::string> analyze{"analyze", (c.dir / "run").string(), "--out", (c.dir / "analysis.json").string(),
-                                   "--rpm", text(c.spec.omega_rpm), "--surface-tension", text(c.spec.surface_tension)};
+  std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
+                                   "--rpm", text(c.spec.omega_rpm), "--surface-tension", text(c.spec.surface_tension),
+                                   "--drum-radius", text(drum_description(spec.base_scene).radius)};
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
   c.dem_wall_time = number_at(read_json(c.dir / "run" / "summary.json"), "wall_time");
@@ -158,6 +159,13 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
 }
 
 }  // namespace
+
+double steady_state_start(const fs::path& base_scene) {
+  const auto doc = TomlDocument::load(base_scene);
+  const double settle = doc.raw()["time"]["settle"].value_or(1.0);
+  const double duration = doc.raw()["time"]["duration"].value_or(10.0);
+  return settle + 0.5 * duration;
+}
 
 std::optional<double> CaseOutcome::h_max_rel_error() const {
   if (!h_max_dem || !h_max_continuum || !(*h_max_dem > 0.0)) return std::nullopt;

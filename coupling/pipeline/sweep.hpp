@@ -42,6 +42,10 @@ struct SweepRun {
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);
 
+// Default start of the coarse-graining window: the scene's settle time plus half its rotation
+// (time.settle + time.duration / 2), so the drum has reached its steady state.
+double steady_state_start(const std::filesystem::path& base_scene);
+
 // report.json, report.csv and README.txt in run.out (written atomically), then the figures.
 void write_report(const SweepSpec& spec, const SweepRun& run, SweepOutcome& outcome);
 

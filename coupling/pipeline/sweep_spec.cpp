@@ -77,6 +77,7 @@ std::vector<std::string> coarse_grain_options(const TomlTable& t) {
   option(out, "--spacing-d", optional_number(t, "spacing_d", Bounds::positive()));
   option(out, "--from", optional_number(t, "from", Bounds::non_negative()));
   option(out, "--to", optional_number(t, "to", Bounds::positive()));
+  if (t.has("slab")) out.insert(out.end(), {"--slab", t.choice("slab", "whole", {"whole", "core"})});
   return out;
 }
 

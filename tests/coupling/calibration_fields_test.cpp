@@ -32,6 +32,7 @@ struct Layout {
   double cohesion = 0.0;           // Pa, built in through the capillary stress
   double capillary_pressure = 0.0; // Pa, tensile < 0
   bool with_inertial_number = true;
+  bool flowing = true;             // false: a resting pile, nothing passes the selection
 };
 
 // A synthetic FIELDS.h5 whose flowing cells obey tau = mu(I) P + c exactly, the contact stress
@@ -56,7 +57,7 @@ fs::path write_fields(const fs::path& path, const Layout& layout) {
       p[k] = dense ? p_cont + p_cap : std::nan("");
       tau[k] = dense ? mu * p_cont + tau_cap : std::nan("");
       inertial[k] = dense ? I : std::nan("");
-      eps[k] = dense && y > 0.0 ? 100.0 : 0.0;
+      eps[k] = layout.flowing && dense && y > 0.0 ? 100.0 : 0.0;
       phi[k] = !dense ? 0.0 : (y > 0.0 ? 0.55 : 0.60);
       p_err[k] = 0.005 * std::abs(p[k]);
       tau_err[k] = 0.01 * std::abs(tau[k]);
@@ -158,6 +159,22 @@ TEST(CalibrationFromFields, WetCasesWithoutADryCaseOrHeldLawAreRejected) {
   const auto result = calibrate({{wet, 0.073, 1.0, std::nullopt}}, held);
   EXPECT_FALSE(result.dry);
   EXPECT_NEAR(result.cases[0].cohesion->c.value, 10.0, 1e-8);
+}
+
+TEST(CalibrationFromFields, AFitWithoutCellsFailsButStillReportsTheSelection) {
+  TempDir tmp;
+  const auto resting = write_fields(tmp.path / "resting.h5", {10.0, -8.0, true, false});
+  CalibrationOptions held;
+  held.held_mu_i = paper_law;
+  const auto result = calibrate({{resting, 0.073, 1.0, std::nullopt}}, held);
+  EXPECT_FALSE(result.ok());
+  EXPECT_NE(result.failure.find("0"), std::string::npos) << result.failure;
+  EXPECT_EQ(result.cases[0].selection.selected, 0);
+  EXPECT_GT(result.cases[0].selection.rejected_by.at(0).second, 0);
+  write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");
+  EXPECT_FALSE(fs::exists(tmp.path / "rheology.toml"));  // never a rheology file from a failed fit
+  std::ifstream json(tmp.path / "calibration.json");
+  EXPECT_TRUE(nlohmann::json::parse(json).contains("error"));
 }
 
 TEST(ThetaLine, PassesThroughCollinearPoints) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -222,4 +223,17 @@ TEST(DerivedScene, DrumDescriptionGivesTheBulkFillFraction) {
   EXPECT_DOUBLE_EQ(d.lifter_diameter, 0.0);  // no lifters in the scene
   // 100 beads of 2 mm: 4.18879e-7 m^3 solid, / 0.6 bulk, / (pi 0.05^2 0.01) drum
   EXPECT_NEAR(d.fill_fraction, 100 * 4.18879e-9 / 0.6 / (3.14159265 * 0.05 * 0.05 * 0.01), 1e-6);
+}
+
+TEST(SweepSpecFile, TheShippedSweepsParse) {
+  for (const char* name : {"quick.toml", "paper.toml"}) {
+    const fs::path path = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / name;
+    const auto spec = read_sweep_spec(path);
+    EXPECT_TRUE(spec.rheology) << name;
+    EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(), [](const SweepCase& c) { return c.role == "test"; })) << name;
+    EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(),
+                            [](const SweepCase& c) { return c.role == "train" && c.surface_tension == 0.0; }))
+        << name << ": a dry train case fits mu(I)";
+  }
+  EXPECT_EQ(read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "paper.toml").cases.size(), 15u);
 }
