@@ -173,7 +173,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     if (state_is_finite(sim)) write_frame();
     write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
     throw RunError(status + " (summary in " + (out / "summary.json").string() +
-                   "; the last good state is the previous checkpoint.h5)");
+                   "; the last good state is the last periodic checkpoint.h5, if one was written)");
   }
   if (to_run == 0) write_checkpoint(out / "checkpoint.h5", sim);
   const std::string status = sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "common/error.hpp"
 #include "dem/scene/packing.hpp"
@@ -287,11 +288,12 @@ void Simulation::check_stability() {
       reason = "left the domain";
     else if (particle_overlap_ratio_[i] > scene_.max_overlap_ratio)
       reason = "overlap " + std::to_string(particle_overlap_ratio_[i]) + " of the radius exceeds max_overlap_ratio " +
-               std::to_string(scene_.max_overlap_ratio) + " (time step too large or particles inserted overlapping)";
+               std::to_string(scene_.max_overlap_ratio) + " (time step too large, or particles too fast or inserted overlapping)";
     if (reason.empty()) continue;
-    instability_ = Instability{"particle " + std::to_string(p_.id[i]) + " " + reason + " at step " +
-                                   std::to_string(clock_.step) + ", t = " + std::to_string(clock_.time) + " s",
-                               p_.id[i], clock_.step, clock_.time};
+    std::ostringstream what;
+    what.precision(9);
+    what << "particle " << p_.id[i] << " " << reason << " at step " << clock_.step << ", t = " << clock_.time << " s";
+    instability_ = Instability{what.str(), p_.id[i], clock_.step, clock_.time};
     return;
   }
 }
