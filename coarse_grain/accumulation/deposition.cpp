@@ -98,6 +98,7 @@ struct ContactSource {
   Vec3 start, segment;
   Matrix3 stress, capillary_stress;
   LineSegment line;  // prepared by deposit_arms
+  bool has_capillary = false;
 };
 struct BoundarySource {
   Vec3 point;  // resolved contact point
@@ -156,7 +157,7 @@ std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kerne
     if (psi == 0.0) return;
     const std::size_t g = grid.index(i, j, k);
     if (!sums.contact.empty()) add_tensor(&sums.contact[9 * g], arm.stress, psi);
-    if (!sums.capillary.empty()) add_tensor(&sums.capillary[9 * g], arm.capillary_stress, psi);
+    if (!sums.capillary.empty() && arm.has_capillary) add_tensor(&sums.capillary[9 * g], arm.capillary_stress, psi);
   });
 }
 
@@ -219,7 +220,7 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)
       arms.push_back({coordinates_.resolve_point(frame.position[p]), -coordinates_.resolve_vector(arm),
-                      f * arm.transpose(), f_cap * arm.transpose(), {}});
+                      f * arm.transpose(), f_cap * arm.transpose(), {}, f_cap.squaredNorm() > 0.0});
   };
   const auto add_boundary = [&](const Vec3& point, const Vec3& f, Boundary b) {
     if (boundaries) forces.push_back({coordinates_.resolve_point(point), f, b});
