@@ -270,11 +270,13 @@ void SnapshotWriter::Impl::publish(const Frame& first) {
   } else {
     create_layout(first);
   }
-  const h5::Location root(Handle(H5Gopen2(file.id(), "/", H5P_DEFAULT), H5Gclose), tmp.string(), "/");
-  const h5::Location h5md = root.require_group(layout::h5md);
-  h5md.set_attribute("version", layout::format_version);
-  h5md.set_attribute("creator", layout::creator);
-  root.require_group(layout::parameters).set_attribute(layout::scene_attribute, scene_toml);
+  {
+    const h5::Location root(Handle(H5Gopen2(file.id(), "/", H5P_DEFAULT), H5Gclose), tmp.string(), "/");
+    const h5::Location h5md = root.require_group(layout::h5md);
+    h5md.set_attribute("version", layout::format_version);
+    h5md.set_attribute("creator", layout::creator);
+    root.require_group(layout::parameters).set_attribute(layout::scene_attribute, scene_toml);
+  }
   datasets.clear();  // SWMR wants the objects closed while it switches
   if (H5Fstart_swmr_write(file.id()) < 0) fail("cannot switch to SWMR writing");
   fsync_file(file.id());

@@ -41,14 +41,16 @@ constexpr std::size_t particles = 400;
   }
 }
 
-// Last step the child reported before it died, -1 if none.
-std::int64_t last_reported(int fd) {
-  std::int64_t step = -1, s = 0;
-  while (::read(fd, &s, sizeof s) == sizeof s) step = s;
-  return step;
+// Reads one reported step; -1 at the end of the pipe.
+std::int64_t next_report(int fd) {
+  std::int64_t step = -1;
+  return ::read(fd, &step, sizeof step) == sizeof step ? step : -1;
 }
 
-std::int64_t kill_after(const fs::path& path, std::int64_t resume_step, std::chrono::microseconds delay, bool fsync) {
+// Lets the child commit `frames` frames, then kills it `delay` later, i.e. at a random point of
+// a later write. Returns the last step the child reported, -1 if none.
+std::int64_t kill_during_write(const fs::path& path, std::int64_t resume_step, int frames,
+                               std::chrono::microseconds delay, bool fsync) {
   int pipe_fd[2];
   EXPECT_EQ(::pipe(pipe_fd), 0);
   const pid_t child = ::fork();
@@ -57,14 +59,16 @@ std::int64_t kill_after(const fs::path& path, std::int64_t resume_step, std::chr
     write_until_killed(path, resume_step, pipe_fd[1], fsync);
   }
   ::close(pipe_fd[1]);
+  std::int64_t last = -1;
+  for (int k = 0; k < frames; ++k) last = next_report(pipe_fd[0]);
   std::this_thread::sleep_for(delay);
   ::kill(child, SIGKILL);
   int status = 0;
   ::waitpid(child, &status, 0);
   EXPECT_TRUE(WIFSIGNALED(status)) << "the writer stopped by itself, status " << status;
-  const std::int64_t step = last_reported(pipe_fd[0]);
+  for (std::int64_t s = next_report(pipe_fd[0]); s >= 0; s = next_report(pipe_fd[0])) last = s;
   ::close(pipe_fd[0]);
-  return step;
+  return last;
 }
 
 // Frame k of the file holds step k: every kill resumes after the last committed frame.
@@ -88,7 +92,8 @@ TEST(SnapshotWriter, EveryReportedFrameSurvivesSigkillAtRandomMoments) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::mt19937 rng(20261213);
-  std::uniform_int_distribution<int> delay_us(0, 400000);
+  std::uniform_int_distribution<int> frames_before(0, 6);
+  std::uniform_int_distribution<int> delay_us(0, 40000);  // about one frame write
   int kills = 0;
   std::int64_t frames_written = 0;
   for (int run = 0; run < 4; ++run) {
@@ -97,15 +102,15 @@ TEST(SnapshotWriter, EveryReportedFrameSurvivesSigkillAtRandomMoments) {
     for (int k = 0; k < 5; ++k, ++kills) {
       // Continue after the last committed frame, so the file keeps frame k = step k.
       const std::int64_t resume = reported_total;
-      const std::int64_t reported = kill_after(path, resume < 0 ? std::numeric_limits<std::int64_t>::max() : resume,
-                                               std::chrono::microseconds(delay_us(rng)), run % 2 == 1);
+      const std::int64_t reported =
+          kill_during_write(path, resume < 0 ? std::numeric_limits<std::int64_t>::max() : resume, frames_before(rng),
+                            std::chrono::microseconds(delay_us(rng)), run % 2 == 1);
       expect_intact(path, std::max(reported, reported_total));
       if (fs::exists(path)) reported_total = static_cast<std::int64_t>(layout::committed_frames(layout::open_snapshots(path))) - 1;
     }
     frames_written += reported_total + 1;
   }
   EXPECT_EQ(kills, 20);
-  EXPECT_GE(frames_written, 30) << "too few frames for the kills to land inside writes";
   std::cerr << kills << " kills, " << frames_written << " frames committed in total\n";
   fs::remove_all(dir);
 }
