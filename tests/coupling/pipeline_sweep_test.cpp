@@ -52,32 +52,7 @@ depth = 0.01
 speed_rpm = 10.0
 )";
 
-// Stands in for the grainbridge program: every subcommand writes the files the pipeline reads,
-// with h_max depending on gamma so the report's errors are known; `run` fails at 25 rpm.
-// Every call is appended to calls.log.
-const char* fake_program = R"SH(#!/bin/sh
-here=$(dirname "$0")
-echo "$@" >> "$here/calls.log"
-cmd=$1; shift
-arg() { key=$1; shift; while [ $# -gt 0 ]; do [ "$1" = "$key" ] && { echo "$2"; return; }; shift; done; }
-out=$(arg --out "$@")
-case $cmd in
-  run)
-    if grep -q 'speed_rpm = 25' "$1"; then echo "run failed: unstable: overlap 30 %" >&2; exit 1; fi
-    mkdir -p "$out"; echo '{"status": "completed", "wall_time": 12.5}' > "$out/summary.json";;
-  coarse-grain) echo fields > "$out";;
-  analyze)
-    g=$(arg --surface-tension "$@")
-    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"h_max\": %g, \"alpha\": {\"value\": 2.1, \"interval\": [2.0, 2.2]}}\n", 30 + 100 * g, 0.01 + 0.1 * g }' > "$out";;
-  calibrate)
-    printf '[rheology]\nmodel = "mu_i"\n' > "$out"
-    echo '{"mu_s": {"value": 0.38, "interval95": [0.37, 0.39]}}' > "$(arg --json "$@")";;
-  predict)
-    g=$(arg --surface-tension "$@")
-    mkdir -p "$out"
-    awk -v g="$g" 'BEGIN { printf "{\"h_max\": %g, \"wall_time\": 0.02, \"converged\": true}\n", 1.1 * (0.01 + 0.1 * g) }' > "$out/prediction.json";;
-esac
-)SH";
+
 
 struct FakePipeline {
   TempDir dir{"sweep"};
@@ -85,7 +60,7 @@ struct FakePipeline {
   SweepRun run;
   FakePipeline() {
     write(dir.path / "scene.toml", base_scene);
-    write(dir.path / "fake", fake_program);
+    fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh", dir.path / "fake");
     fs::permissions(dir.path / "fake", fs::perms::owner_all);
     spec.name = "fake";
     spec.base_scene = dir.path / "scene.toml";

@@ -1,0 +1,50 @@
+// `grainbridge calibrate` output is a rheology file that `grainbridge predict --rheology` accepts:
+// the real program on synthetic fields with known mu(I) and cohesion.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/e2e/synthetic_fields.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args, const fs::path& log) {
+  const int status = std::system(("'" + std::string(GRAINBRIDGE_BINARY) + "' " + args + " > '" + log.string() + "' 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST(CalibrateThenPredict, TheCalibratedRheologyFileIsAcceptedByPredict) {
+  const fs::path dir = fs::temp_directory_path() / ("gb_e2e_calpred_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  synthetic::write_fields(dir / "dry.h5", {});
+  synthetic::write_fields(dir / "wet.h5", {12.0, -8.0, true});
+  ASSERT_EQ(run("calibrate '" + (dir / "dry.h5").string() + "' '" + (dir / "wet.h5").string() +
+                    "' --surface-tension 0 0.073 --rpm 1 --theta-deg 30 33 --out '" + (dir / "rheology.toml").string() + "'",
+                dir / "calibrate.txt"),
+            0)
+      << read(dir / "calibrate.txt");
+  const auto calibration = nlohmann::json::parse(read(dir / "calibration.json"));
+  EXPECT_NEAR(calibration["mu_s"]["value"].get<double>(), 0.38, 1e-6);
+  EXPECT_NEAR(calibration["cases"][1]["c"]["value"].get<double>(), 12.0, 1e-6);
+  // exit 0 (converged) or 1 (no steady layer for these numbers), never 2 (file rejected)
+  const int predict = run("predict --rheology '" + (dir / "rheology.toml").string() +
+                              "' --rpm 15 --surface-tension 0.073 --out '" + (dir / "predict").string() + "'",
+                          dir / "predict.txt");
+  EXPECT_NE(predict, 2) << read(dir / "predict.txt");
+  EXPECT_LE(predict, 1) << read(dir / "predict.txt");
+  fs::remove_all(dir);
+}

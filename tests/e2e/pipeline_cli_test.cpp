@@ -1,0 +1,87 @@
+// The pipeline commands as users call them: the real `grainbridge` program, its steps run by
+// tests/e2e/fake_grainbridge.sh (GRAINBRIDGE_PIPELINE_EXE), so exit codes, messages and the
+// report are checked in a second.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Workspace {
+  fs::path dir = fs::temp_directory_path() / ("gb_e2e_pipeline_" + std::to_string(::getpid()));
+  Workspace() {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh", dir / "fake");
+    fs::permissions(dir / "fake", fs::perms::owner_all);
+    std::ofstream(dir / "scene.toml") << "name = \"e2e\"\n[particles]\ncount = 10\ndiameter = 2.0e-3\n"
+                                         "[drum]\nradius = 0.04\ndepth = 0.01\nspeed_rpm = 30.0\n";
+  }
+  ~Workspace() { fs::remove_all(dir); }
+  // Exit status of `grainbridge ARGS` with the fake steps; output in out.txt.
+  int grainbridge(const std::string& args) const {
+    const std::string command = "GRAINBRIDGE_PIPELINE_EXE='" + (dir / "fake").string() + "' FAKE_LOG_DIR='" + dir.string() + "' '" +
+                                GRAINBRIDGE_BINARY + "' " + args + " > '" + (dir / "out.txt").string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string output() const {
+    std::ifstream in(dir / "out.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+};
+
+}  // namespace
+
+TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
+                                        "rpm = [20.0, 25.0, 30.0]\ntest_rpm = [20.0]\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'"), 1) << w.output();
+  EXPECT_NE(w.output().find((w.dir / "out" / "report.json").string()), std::string::npos) << w.output();
+  std::ifstream in(w.dir / "out" / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["cases"].size(), 6u);
+  EXPECT_EQ(report["summary"]["cases_ok"].get<int>(), 4);  // the two 25 rpm runs fail, the rest go on
+  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
+  EXPECT_TRUE(fs::exists(w.dir / "out" / "report.csv"));
+  EXPECT_TRUE(fs::exists(w.dir / "out" / "README.txt"));
+}
+
+TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = \"fast\"\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'"), 2);
+  EXPECT_NE(w.output().find("grid.rpm"), std::string::npos) << w.output();
+  EXPECT_FALSE(fs::exists(w.dir / "out" / "report.json"));
+}
+
+TEST(DemoCommand, RunsTheGivenSceneEndToEnd) {
+  Workspace w;
+  std::ofstream(w.dir / "given.toml") << "[rheology]\nmu_s = 0.38\nmu_2 = 0.64\nI_0 = 0.279\n";
+  EXPECT_EQ(w.grainbridge("demo --scene '" + (w.dir / "scene.toml").string() + "' --rheology '" + (w.dir / "given.toml").string() +
+                          "' --out '" + (w.dir / "demo").string() + "'"),
+            0)
+      << w.output();
+  std::ifstream in(w.dir / "demo" / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["cases"].size(), 1u);
+  EXPECT_EQ(report["cases"][0]["rpm"].get<double>(), 30.0);
+  EXPECT_EQ(report["cases"][0]["status"], "ok");
+  EXPECT_EQ(report["calibration"]["source"], "calibrated");
+}
+
+TEST(CalibrateCommand, AMissingFieldsFileIsExitTwo) {
+  Workspace w;
+  EXPECT_EQ(w.grainbridge("calibrate '" + (w.dir / "none.h5").string() + "' --rpm 15 --out '" + (w.dir / "r.toml").string() + "'"), 2);
+  EXPECT_NE(w.output().find("none.h5"), std::string::npos) << w.output();
+}

@@ -1,0 +1,55 @@
+// The demo with the real subcommands on a tiny wet drum (300 beads, 0.05 s settle, 0.1 s of
+// rotation; about 9 s on 2 cores, so it runs by default): every step runs and leaves its files. The drum is too short
+// to flow, so calibration falls back to the given rheology and the prediction may fail; the
+// report must say so per case rather than abort.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+namespace fs = std::filesystem;
+
+TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
+  const fs::path dir = fs::temp_directory_path() / ("gb_e2e_real_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path cases = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases";
+  auto scene = toml::parse_file((cases / "drum_quick_wet.toml").string());
+  scene["particles"].as_table()->insert_or_assign("count", 300);
+  scene["drum"].as_table()->insert_or_assign("radius", 0.02);
+  scene["drum"].as_table()->insert_or_assign("lifters", 4);
+  scene["time"].as_table()->insert_or_assign("settle", 0.05);
+  scene["time"].as_table()->insert_or_assign("duration", 0.1);
+  scene["output"].as_table()->insert_or_assign("snapshot_interval", 0.01);
+  scene["output"].as_table()->insert_or_assign("vtk", false);
+  {
+    std::ofstream out(dir / "tiny.toml");
+    out << toml::toml_formatter(scene) << "\n";
+  }
+  const std::string command = std::string("'") + GRAINBRIDGE_BINARY + "' demo --threads 2 --scene '" + (dir / "tiny.toml").string() +
+                              "' --rheology '" + (cases / "rheology" / "jop_glass_beads.toml").string() + "' --out '" +
+                              (dir / "out").string() + "' > '" + (dir / "demo.txt").string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_LE(WEXITSTATUS(status), 1);
+  const fs::path c = dir / "out" / "cases" / "gamma0.073_rpm30";
+  EXPECT_TRUE(fs::exists(c / "run" / "summary.json"));
+  EXPECT_TRUE(fs::exists(c / "fields.h5"));
+  EXPECT_TRUE(fs::exists(c / "analysis.json"));
+  std::ifstream in(dir / "out" / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["cases"].size(), 1u);
+  const auto& r = report["cases"][0];
+  EXPECT_TRUE(r["theta_deg_dem"].is_number());
+  EXPECT_TRUE(r["dem_wall_time"].is_number());
+  EXPECT_NEAR(r["C_E"].get<double>(), std::sqrt(r["Bo"].get<double>()) + 12.0 * r["Fr"].get<double>(), 1e-9);
+  if (r["status"] == "ok") EXPECT_TRUE(r["h_max_continuum"].is_number());
+  else EXPECT_EQ(r["status"].get<std::string>().rfind("failed at predict", 0), 0u) << r["status"];
+  EXPECT_TRUE(fs::exists(dir / "out" / "README.txt"));
+  fs::remove_all(dir);
+}
