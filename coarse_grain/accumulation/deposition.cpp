@@ -177,6 +177,16 @@ void deposit_boundary(const std::vector<BoundarySource>& forces, const Kernel& k
 
 }  // namespace
 
+struct Deposition::Buffers {
+  std::vector<ContactSource> arms;
+  std::vector<BoundarySource> forces;
+};
+
+Deposition::Deposition(const Kernel& kernel, const Coordinates& coordinates, const Grid& grid, int threads)
+    : kernel_(kernel), coordinates_(coordinates), grid_(grid), threads_(threads), buffers_(std::make_unique<Buffers>()) {}
+Deposition::~Deposition() = default;
+Deposition::Deposition(Deposition&&) noexcept = default;
+
 void Deposition::add(const Frame& frame, Sums& sums) {
   check_frame(frame);
   if (sums.needs & (need::mass | need::volume | need::momentum | need::momentum_flux)) add_particles(frame, sums);
@@ -213,9 +223,9 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   const IdIndex index(frame.id);
   const bool stresses = sums.needs & (need::contact | need::capillary);
   const bool boundaries = sums.needs & need::boundary;
-  std::vector<ContactSource> arms;
-  std::vector<BoundarySource> forces;
-  if (stresses) arms.reserve(c.size());
+  std::vector<ContactSource>& arms = buffers_->arms;
+  std::vector<BoundarySource>& forces = buffers_->forces;
+  arms.clear(), forces.clear();
   // One particle's side of a contact: force f on particle p, arm from p's centre to `end`.
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)

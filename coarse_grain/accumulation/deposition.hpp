@@ -5,6 +5,7 @@
 // contact points (upscaling.md 2.2, 2.3). Parallel over grid rows; every grid point sums its
 // sources in frame order, so the result does not depend on the number of threads.
 #include <cstdint>
+#include <memory>
 
 #include "coarse_grain/accumulation/sums.hpp"
 #include "coarse_grain/coordinates/coordinates.hpp"
@@ -16,8 +17,9 @@ namespace grainbridge::coarse_grain {
 
 class Deposition {
  public:
-  Deposition(const Kernel& kernel, const Coordinates& coordinates, const Grid& grid, int threads)
-      : kernel_(kernel), coordinates_(coordinates), grid_(grid), threads_(threads) {}
+  Deposition(const Kernel& kernel, const Coordinates& coordinates, const Grid& grid, int threads);
+  ~Deposition();
+  Deposition(Deposition&&) noexcept;
 
   void add(const Frame& frame, Sums& sums);
   std::uint64_t line_integrals() const { return line_integrals_; }
@@ -35,6 +37,9 @@ class Deposition {
   std::uint64_t line_integrals_ = 0;
   bool saw_contacts_ = false;
   bool saw_capillary_ = false;
+  // Per-frame source lists, kept from frame to frame so that large frames do not page-fault.
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers_;
 };
 
 }  // namespace grainbridge::coarse_grain

@@ -1,6 +1,7 @@
 #include "coarse_grain/kernels/kernel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -49,6 +50,41 @@ double lucy_antiderivative(double v, double t, double c) {
   const double c2 = c * c;
   return v - 6.0 * (t2 * v + v2 * v / 3.0) / c2 + 8.0 * cubic / (c2 * c) -
          3.0 * (t2 * t2 * v + 2.0 * t2 * v2 * v / 3.0 + v2 * v2 * v / 5.0) / (c2 * c2);
+}
+
+// erf on the range the clipped Gaussian line integral needs (|x| <= 3/sqrt(2)), by cubic Hermite
+// interpolation of a table of erf and its derivative 2/sqrt(pi) exp(-x^2): error below 1e-14,
+// a few times faster than std::erf in the contact-stress loop.
+class ErfTable {
+ public:
+  ErfTable() {
+    for (int k = 0; k <= n; ++k) {
+      const double x = k * h;
+      value_[k] = std::erf(x);
+      slope_[k] = h * 2.0 / std::sqrt(pi) * std::exp(-x * x);
+    }
+  }
+  double operator()(double x) const {
+    const double ax = std::abs(x);
+    if (ax >= range) return std::erf(x);
+    const double u = ax / h;
+    const int k = static_cast<int>(u);
+    const double t = u - k, t2 = t * t, t3 = t2 * t;
+    const double y = (2 * t3 - 3 * t2 + 1) * value_[k] + (t3 - 2 * t2 + t) * slope_[k] +
+                     (-2 * t3 + 3 * t2) * value_[k + 1] + (t3 - t2) * slope_[k + 1];
+    return x < 0 ? -y : y;
+  }
+
+ private:
+  static constexpr int n = 4096;
+  static constexpr double range = 2.2;
+  static constexpr double h = range / n;
+  std::array<double, n + 1> value_{}, slope_{};
+};
+
+const ErfTable& erf_table() {
+  static const ErfTable table;
+  return table;
 }
 
 // Below this projected branch length (in widths) psi is the kernel at the branch midpoint: the
@@ -143,8 +179,8 @@ double Kernel::gauss_line(const Eigen::Vector3d& r, const LineSegment& line) con
   const double v0 = std::max(-a, -half_chord), v1 = std::min(length - a, half_chord);
   if (v1 <= v0) return 0.0;
   const double s = std::sqrt(2.0) * width_;
-  return prefactor_ * std::exp(-t2 / (s * s)) * std::sqrt(pi / 2.0) * width_ *
-         (std::erf(v1 / s) - std::erf(v0 / s)) / length;
+  const ErfTable& erf = erf_table();
+  return prefactor_ * std::exp(-t2 / (s * s)) * std::sqrt(pi / 2.0) * width_ * (erf(v1 / s) - erf(v0 / s)) / length;
 }
 
 double Kernel::lucy_line(const Eigen::Vector3d& r, const LineSegment& line) const {
