@@ -207,7 +207,10 @@ class SteadySolver {
     }
     PetscCall(VecRestoreArray(upper_, &hi));
     PetscCall(VecRestoreArray(lower_, &lo));
-    PetscCall(SNESVISetVariableBounds(snes_, lower_, upper_));
+    PetscBool variational = PETSC_FALSE;
+    PetscCall(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(snes_), &variational, SNESVINEWTONRSLS,
+                                        SNESVINEWTONSSLS, ""));
+    if (variational) PetscCall(SNESVISetVariableBounds(snes_, lower_, upper_));  // else FormFunction guards h > 0
     PetscFunctionReturn(0);
   }
 

@@ -1,0 +1,113 @@
+// `grainbridge predict` end to end through the installed binary.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+struct CommandResult {
+  int status;
+  std::string err;
+};
+
+CommandResult predict(const std::string& arguments, const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path err = dir / "stderr.txt";
+  const std::string command = std::string(GRAINBRIDGE_BINARY) + " predict " + arguments + " --out " +
+                              (dir / "out").string() + " >/dev/null 2>" + err.string();
+  const int raw = std::system(command.c_str());
+  return {WEXITSTATUS(raw), read_text(err)};
+}
+
+const std::string case_file = std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/rheology/jop_glass_beads.toml";
+
+TEST(PredictCommand, WritesPredictionJsonAndProfileCsv) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_ok";
+  fs::remove_all(dir);
+  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.0365 --cells 100", dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
+  for (const char* key : {"h_max", "h_max_d", "s_at_h_max", "theta_deg", "Fr", "Bo", "C_E", "We", "We_paper",
+                          "converged", "snes_iterations", "residual_norm_final", "wall_time", "parameters"})
+    EXPECT_TRUE(json.contains(key)) << key;
+  EXPECT_TRUE(json["converged"].get<bool>());
+  EXPECT_NEAR(json["h_max_d"].get<double>(), json["h_max"].get<double>() / 2.02e-3, 1e-9);
+  EXPECT_NEAR(json["theta_deg"].get<double>(), 30.0 + 1.5 * json["C_E"].get<double>(), 1e-9);  // the file's fit
+
+  std::ifstream csv(dir / "out" / "profile.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "s,h,u_mean,u_surface,plug_depth");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 4);
+    EXPECT_EQ(line.find("nan"), std::string::npos);
+  }
+  EXPECT_EQ(rows, 101);
+}
+
+TEST(PredictCommand, ThetaOptionOverridesTheFitAndPetscOptionsArePassedOn) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_theta";
+  fs::remove_all(dir);
+  const CommandResult run = predict("--rheology " + case_file +
+                              " --rpm 15 --surface-tension 0 --theta-deg 31 --cells 50 -snes_type newtonls -snes_max_it 20",
+                          dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
+  EXPECT_DOUBLE_EQ(json["theta_deg"].get<double>(), 31.0);
+  EXPECT_TRUE(json["We"].is_null());  // dry: infinite Weber number
+}
+
+TEST(PredictCommand, UnknownRheologyKeyExitsWithTwoNamingTheKey) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = read_text(case_file);
+  text.replace(text.find("I_0 = 0.279"), 11, "I_zero = 0.279");
+  std::ofstream(dir / "bad.toml") << text;
+  const CommandResult run = predict("--rheology " + (dir / "bad.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("rheology.I_zero"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("bad.toml:"), std::string::npos) << run.err;
+}
+
+TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_fill";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = read_text(case_file);
+  text.replace(text.find("fill_fraction = 0.30"), 20, "fill_fraction = 0.60");
+  std::ofstream(dir / "full.toml") << text;
+  const CommandResult run = predict("--rheology " + (dir / "full.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("above one half"), std::string::npos) << run.err;
+}
+
+TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_steep";
+  fs::remove_all(dir);
+  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0 --theta-deg 60", dir);
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.err.find("too steep for the rheology"), std::string::npos) << run.err;
+  const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
+  EXPECT_FALSE(json["converged"].get<bool>());
+  EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// Robustness of the continuum prediction over the paper's range: gamma 0 .. 0.3 N/m and omega
+// 5 .. 40 rpm in the paper's drum, theta from the case file's fit. Every case converges to a finite
+// profile or fails with one of the documented messages; never NaN, never a silent answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "common/error.hpp"
+#include "continuum/drum_layer_model.hpp"
+#include "continuum/rheology_file.hpp"
+#include "coupling/dimensionless_numbers.hpp"
+
+namespace grainbridge {
+namespace {
+
+bool documented_failure(const std::string& message) {
+  for (const char* reason : {"too steep for the rheology", "too shallow for the cohesion", "the layer stops",
+                             "SNES did not converge"})
+    if (message.find(reason) != std::string::npos) return true;
+  return false;
+}
+
+TEST(PredictRobustness, PaperRangeConvergesOrFailsWithTheDocumentedReason) {
+  const auto file = continuum::read_rheology_file(std::string(GRAINBRIDGE_SOURCE_DIR) +
+                                                  "/cases/rheology/jop_glass_beads.toml");
+  const continuum::DrumLayerModel model;
+  int converged = 0, failed = 0;
+  for (double gamma = 0.0; gamma <= 0.3 + 1e-12; gamma += 0.05) {
+    for (double rpm = 5.0; rpm <= 40.0 + 1e-12; rpm += 5.0) {
+      continuum::LayerProblem p = file.problem;
+      coupling::DrumState state;
+      state.omega_rpm = rpm;
+      state.surface_tension = gamma;
+      state.drum_radius = p.drum_radius;
+      state.particle_radius = 0.5 * p.grains.diameter;
+      state.density = p.grains.density;
+      p.theta = file.theta_fit->theta_deg(coupling::dimensionless_numbers(state).C_E) * M_PI / 180.0;
+      p.omega = coupling::rpm_to_rad_per_s(rpm);
+      p.surface_tension = gamma;
+      p.cells = 100;
+      try {
+        const auto s = model.solve(p);
+        ++converged;
+        EXPECT_TRUE(s.converged);
+        EXPECT_TRUE(std::isfinite(s.h_max) && s.h_max > 0.0) << gamma << " N/m, " << rpm << " rpm";
+        for (std::size_t i = 0; i < s.h.size(); ++i)
+          ASSERT_TRUE(std::isfinite(s.h[i]) && std::isfinite(s.u_mean[i]) && std::isfinite(s.u_surface[i]) &&
+                      std::isfinite(s.plug_depth[i]))
+              << gamma << " N/m, " << rpm << " rpm, node " << i;
+      } catch (const RunError& e) {
+        ++failed;
+        EXPECT_TRUE(documented_failure(e.what())) << gamma << " N/m, " << rpm << " rpm: " << e.what();
+      }
+    }
+  }
+  std::cout << "robustness grid: " << converged << " converged, " << failed << " failed with a documented reason\n";
+  EXPECT_GT(converged, failed);
+}
+
+}  // namespace
+}  // namespace grainbridge
