@@ -15,6 +15,7 @@
 
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/simulation.hpp"
+#include "tests/stability/single_thread.hpp"
 
 namespace grainbridge::stability {
 

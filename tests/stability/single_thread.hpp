@@ -1,17 +1,18 @@
+#pragma once
 // The stability scenes hold 2 to a few hundred grains. At that size each OpenMP parallel region of
 // the time step costs more than the physics, and on a loaded machine the spinning threads make
-// the runs 40x slower. Run them on one thread.
+// the runs 40x slower. Every program that includes this runs its tests on one thread.
 #include <omp.h>
 
 #include <gtest/gtest.h>
 
-namespace {
+namespace grainbridge::stability {
 
 class SingleThread : public testing::Environment {
  public:
   void SetUp() override { omp_set_num_threads(1); }
 };
 
-const auto* const single_thread = testing::AddGlobalTestEnvironment(new SingleThread);
+inline testing::Environment* const single_thread = testing::AddGlobalTestEnvironment(new SingleThread);
 
-}  // namespace
+}  // namespace grainbridge::stability
