@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -149,6 +153,31 @@ TEST(Inspect, DumpSummaryAndGenericHdf5) {
   EXPECT_EQ(out.status, 0) << out.text;
   EXPECT_THAT(out.text, HasSubstr("checkpoint"));
   EXPECT_THAT(out.text, HasSubstr("state/\n    @time = 2.5\n    x [3]\n"));
+}
+
+TEST(Inspect, KilledRunIsReadableByTheReadersAndInspect) {
+  const fs::path snapshot = dir() / "killed.h5";
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    dem::SnapshotWriter writer(snapshot, "", false);
+    for (int s = 0; s < 3; ++s) writer.write(test::test_frame(s, 8));
+    const char done = 1;
+    if (::write(ready[1], &done, 1) != 1) ::_exit(3);
+    ::pause();  // killed with the file still open for writing
+    ::_exit(0);
+  }
+  char done = 0;
+  ASSERT_EQ(::read(ready[0], &done, 1), 1);
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  const auto frames = coarse_grain::read_frames({snapshot}, {});
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(2, 8))));
+  const Output out = inspect(snapshot);
+  EXPECT_EQ(out.status, 0) << out.text;
+  EXPECT_THAT(out.text, HasSubstr("frames: 3\n"));
 }
 
 TEST(Inspect, MissingOrForeignFileExitsWithStatus2) {
