@@ -1,5 +1,6 @@
 #include "coarse_grain/analysis/clusters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -8,6 +9,17 @@
 #include "common/error.hpp"
 
 namespace grainbridge::coarse_grain::analysis {
+
+Grid mean_velocity_grid(const Grid& area, double cell) {
+  if (!(cell > 0.0)) throw InputError("mean velocity grid: expected a cell size > 0 m");
+  Grid g = area;
+  for (int a = 0; a < 2; ++a) {
+    const double length = area.spacing[a] * area.n[a];
+    g.n[a] = std::max(1, static_cast<int>(std::round(length / cell)));
+    g.spacing[a] = length / g.n[a];
+  }
+  return g;
+}
 
 CellMeanVelocity::CellMeanVelocity(const Grid& grid)
     : grid_(grid), sum_(grid.size(), Vec3::Zero()), count_(grid.size(), 0) {}

@@ -31,6 +31,10 @@ class CellMeanVelocity {
   int frames_ = 0;
 };
 
+// A grid over the same (x, y) area with square cells of about `cell` (m): the paper's 2 d mesh
+// for the local mean velocity.
+Grid mean_velocity_grid(const Grid& area, double cell);
+
 struct ClusterOptions {
   double surface_tension = 0.0;   // N/m
   double particle_radius = 0.0;   // m, r_p of the force threshold

@@ -28,9 +28,12 @@ namespace {
 struct AnalyzeOptions {
   fs::path input, out;
   std::vector<fs::path> frames;
+  bool frames_implicit = false;  // the particle input itself: clusters only if it can give them
   std::string format = "auto";
   std::optional<double> time_from, time_to;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
+  double width_d = 0.58;
+  double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity  // Gaussian width of the paper's 2 d bins (upscaling.md 1.4)
   double contact_angle_deg = 0.0;
   ca::DrumAnalysisOptions analysis;
   ca::ClusterOptions clusters;
@@ -62,11 +65,10 @@ void resolve_run_directory(AnalyzeOptions& o) {
   const fs::path dir = o.input;
   for (const char* name : {"fields.h5", "FIELDS.h5"})
     if (fs::exists(dir / name)) o.input = dir / name;
-  if (o.input == dir)
-    throw InputError(dir.string() + ": expected fields.h5 in the run directory; coarse-grain first: grainbridge "
-                     "coarse-grain " + (dir / "snapshots.h5").string() + " --coordinates xy --out " +
-                     (dir / "fields.h5").string());
-  if (o.frames.empty() && fs::exists(dir / "snapshots.h5")) o.frames.push_back(dir / "snapshots.h5");
+  if (o.input == dir && fs::exists(dir / "snapshots.h5")) o.input = dir / "snapshots.h5";
+  if (o.input == dir) throw InputError(dir.string() + ": expected fields.h5 or snapshots.h5 in the run directory");
+  if (o.frames.empty() && fs::exists(dir / "snapshots.h5"))
+    o.frames.push_back(dir / "snapshots.h5"), o.frames_implicit = true;
   if (fs::exists(dir / "resolved.toml")) fill_from_scene(o, dir / "resolved.toml");
 }
 
@@ -91,13 +93,56 @@ coarse_grain::ReadOptions read_options(const AnalyzeOptions& o) {
   return r;
 }
 
+nlohmann::json power_law_json(const ca::PowerLawFit& p, double confidence) {
+  return {{"alpha_error", p.alpha_error}, {"confidence", confidence}, {"n_min", p.n_min}, {"n_max", p.n_max},
+          {"tail_count", p.tail_count}, {"sample_count", p.sample_count}, {"ks_distance", p.ks_distance},
+          {"method", "discrete MLE, N_min by KS distance (Clauset, Shalizi, Newman 2009)"}};
+}
+
+// Clusters from the frames. Frames the user named must give them; frames taken implicitly (the
+// particle input itself) may not (no contacts, too few frames), and then the reason is recorded.
+void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOptions& o, const coarse_grain::Grid& grid,
+                  const ca::DrumFieldAnalysis& fields) {
+  if (!o.surface_tension) {
+    if (o.frames_implicit) return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
+    throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
+  }
+  o.clusters.surface_tension = *o.surface_tension;
+  o.clusters.particle_radius = 0.5 * *o.mean_diameter;
+  const auto reading = read_options(o);
+  const auto replay = [&](const std::function<void(const Frame&)>& visit) {
+    coarse_grain::for_each_frame(o.frames, reading, visit);
+  };
+  const auto velocity_grid = ca::mean_velocity_grid(grid, o.velocity_cell_d * *o.mean_diameter);
+  std::optional<ca::ClusterStatistics> stats;
+  try {
+    stats = ca::analyse_clusters(replay, velocity_grid, fields, o.clusters, o.power_law);
+  } catch (const InputError& e) {
+    if (!o.frames_implicit) throw;
+    return void(out["clusters_skipped"] = e.what());
+  }
+  out["clusters"] = report::clusters_json(*stats, *o.mean_diameter);
+  out["alpha"] = nullptr;
+  if (const auto& p = stats->power_law) {
+    out["alpha"] = p->alpha;
+    out["alpha_interval"] = {p->alpha_lo, p->alpha_hi};
+    out["power_law"] = power_law_json(*p, o.power_law.confidence);
+  }
+  parameters.update({{"force_factor", o.clusters.force_factor}, {"max_angle_deg", o.clusters.max_angle_deg},
+                     {"min_points", o.clusters.min_points}, {"min_frames", o.clusters.min_frames},
+                     {"velocity_cell_d", o.velocity_cell_d}, {"min_tail", o.power_law.min_tail}});
+}
+
 nlohmann::json analyze(AnalyzeOptions o) {
   if (fs::is_directory(o.input)) resolve_run_directory(o);
-  if (!report::is_fields_file(o.input))
-    throw InputError(o.input.string() + ": expected a fields file (FIELDS.h5 of grainbridge coarse-grain) or a run "
-                     "directory holding one; coarse-grain snapshots or dumps first with grainbridge coarse-grain "
-                     "INPUT --coordinates xy --out FIELDS.h5, then pass the particle files with --frames for clusters");
-  const auto fields = report::read_plane_fields(o.input);
+  if (!fs::exists(o.input)) throw InputError(o.input.string() + ": no such file or directory");
+  report::PlaneFields fields;
+  if (report::is_fields_file(o.input)) {
+    fields = report::read_plane_fields(o.input);
+  } else {  // particle frames: coarse-grain them here, and find their clusters
+    fields = report::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d);
+    if (o.frames.empty()) o.frames.push_back(o.input), o.frames_implicit = true;
+  }
   if (!o.mean_diameter) o.mean_diameter = fields.mean_diameter;
   if (!o.surface_tension) o.surface_tension = fields.surface_tension;
   if (!o.mean_diameter) throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");
@@ -115,30 +160,7 @@ nlohmann::json analyze(AnalyzeOptions o) {
     out.update(report::numbers_json(coupling::dimensionless_numbers(*state), coupling::paper_lambda));
     out["drum"] = report::drum_state_json(*state);
   }
-  if (!o.frames.empty()) {
-    if (!o.surface_tension) throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
-    o.clusters.surface_tension = *o.surface_tension;
-    o.clusters.particle_radius = 0.5 * *o.mean_diameter;
-    const auto reading = read_options(o);
-    const auto replay = [&](const std::function<void(const Frame&)>& visit) {
-      coarse_grain::for_each_frame(o.frames, reading, visit);
-    };
-    const auto stats = ca::analyse_clusters(replay, fields.grid, result, o.clusters, o.power_law);
-    out["clusters"] = report::clusters_json(stats, *o.mean_diameter);
-    out["alpha"] = nullptr;
-    if (stats.power_law) {
-      const auto& p = *stats.power_law;
-      out["alpha"] = p.alpha;
-      out["alpha_interval"] = {p.alpha_lo, p.alpha_hi};
-      out["power_law"] = {{"alpha_error", p.alpha_error}, {"confidence", o.power_law.confidence},
-                          {"n_min", p.n_min}, {"n_max", p.n_max}, {"tail_count", p.tail_count},
-                          {"sample_count", p.sample_count}, {"ks_distance", p.ks_distance},
-                          {"method", "discrete MLE, N_min by KS distance (Clauset, Shalizi, Newman 2009)"}};
-    }
-    parameters.update({{"force_factor", o.clusters.force_factor}, {"max_angle_deg", o.clusters.max_angle_deg},
-                       {"min_points", o.clusters.min_points}, {"min_frames", o.clusters.min_frames},
-                       {"min_tail", o.power_law.min_tail}});
-  }
+  if (!o.frames.empty()) add_clusters(out, parameters, o, fields.grid, result);
   out["parameters"] = parameters;
   return out;
 }
@@ -169,6 +191,8 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
       ->capture_default_str()->check(CLI::Range(2, 1000));
   sub->add_option("--min-frames", c.min_frames, "frames the local mean velocity must average")
       ->capture_default_str()->check(CLI::Range(1, 1000000000));
+  sub->add_option("--velocity-cell-d", o.velocity_cell_d, "cell of the local mean velocity, in d")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--min-tail", o.power_law.min_tail, "power law: fewest cluster sizes in the fitted tail")
       ->capture_default_str()->check(CLI::Range(2, 1000000000));
   sub->add_option("--confidence", o.power_law.confidence, "confidence level of the alpha interval")
@@ -180,7 +204,7 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
 void add_analyze_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto* sub = app.add_subcommand("analyze", "free surface, angle of repose, flow depth, clusters -> analysis.json");
-  sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy) or a run directory holding fields.h5")->required();
+  sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy), snapshots.h5, a dump, or a run directory")->required();
   sub->add_option("--out", o->out, "analysis.json to write")->required();
   sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
@@ -193,6 +217,8 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")->check(CLI::PositiveNumber);
   sub->add_option("--mean-diameter", o->mean_diameter, "mean particle diameter d (m), default from the fields file")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--width-d", o->width_d, "CG width (mean diameters) when INPUT holds particles")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   add_analysis_options(sub, *o);
   sub->callback([o, &exit_code] {
     const auto result = analyze(*o);

@@ -64,3 +64,36 @@ PlaneFields read_plane_fields(const std::filesystem::path& path) {
 }
 
 }  // namespace grainbridge::coupling::report
+
+#include "coarse_grain/coarse_grainer.hpp"
+#include "coarse_grain/settings.hpp"
+
+namespace grainbridge::coupling::report {
+
+PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
+                                      const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
+                                      double width_d) {
+  namespace cg = coarse_grain;
+  cg::CoarseGrainSettings settings;
+  settings.width_d = width_d;
+  settings.coordinates = cg::CoordinateKind::xy;
+  settings.fields = {"solid_fraction", "shear_strain_rate_paper"};
+  settings.surface_tension = surface_tension;
+  settings.time_from = read.time_from;
+  settings.time_to = read.time_to;
+  cg::FrameSummary summary;
+  cg::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });
+  if (summary.frames == 0) throw InputError(inputs.front().string() + ": no frames between --from and --to");
+  cg::CoarseGrainer grainer(cg::resolve(settings, summary));
+  cg::for_each_frame(inputs, read, [&](const Frame& f) { grainer.add(f); });
+  const cg::Fields fields = grainer.finish();
+  PlaneFields out;
+  out.grid = fields.grid;
+  out.solid_fraction = fields.at("solid_fraction").values;
+  out.shear_strain_rate_paper = fields.at("shear_strain_rate_paper").values;
+  out.mean_diameter = summary.mean_diameter();
+  out.surface_tension = surface_tension;
+  return out;
+}
+
+}  // namespace grainbridge::coupling::report

@@ -24,3 +24,16 @@ bool is_fields_file(const std::filesystem::path& path);
 PlaneFields read_plane_fields(const std::filesystem::path& path);
 
 }  // namespace grainbridge::coupling::report
+
+#include "coarse_grain/readers/read_frames.hpp"
+
+namespace grainbridge::coupling::report {
+
+// Coarse-grains particle files (our snapshots, LIGGGHTS/LAMMPS dumps) into the plane fields of the
+// analysis: Gaussian kernel of width width_d mean diameters in the (x, y) cross-section, averaged
+// over z, with the coarse-grainer's default grid. InputError when no frame lies in the window.
+PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
+                                      const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
+                                      double width_d);
+
+}  // namespace grainbridge::coupling::report

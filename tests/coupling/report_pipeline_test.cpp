@@ -237,3 +237,46 @@ TEST(AnalyzeCommand, FindsThePlantedClustersInSnapshotsAndFitsTheirSizes) {
   EXPECT_LT(json.at("alpha_interval").at(0).get<double>(), json.at("alpha").get<double>());
   EXPECT_GT(json.at("alpha_interval").at(1).get<double>(), json.at("alpha").get<double>());
 }
+
+namespace {
+
+// A square lattice of particles (spacing d, one layer) filling the drum section below a 30 degree
+// surface, sheared at eps_dot_s = 40 omega above an interface 6 d (normal) below the surface.
+void write_lattice_bed(const fs::path& path, double omega) {
+  const double t = std::tan(30.0 * std::numbers::pi / 180.0), drop = 6 * d / std::cos(30.0 * std::numbers::pi / 180.0);
+  Frame frame;
+  for (int i = -30; i <= 30; ++i)
+    for (int j = -40; j <= 40; ++j) {
+      const double x = i * d, y = j * d;
+      if (y > t * x) continue;
+      const double above_interface = std::max(0.0, y - (t * x - drop));
+      frame.id.push_back(static_cast<std::int64_t>(frame.id.size()));
+      frame.position.push_back(Vec3(x, y, 0.5 * d));
+      frame.velocity.push_back(Vec3(80 * omega * above_interface, 0.0, 0.0));  // eps_dot_s = 40 omega
+      frame.angular_velocity.push_back(Vec3::Zero());
+      frame.force.push_back(Vec3::Zero());
+      frame.radius.push_back(0.5 * d);
+      frame.mass.push_back(2460 * std::numbers::pi / 6 * d * d * d);
+    }
+  dem::SnapshotWriter writer(path, "", false);
+  for (int step = 0; step < 3; ++step) {
+    frame.step = step, frame.time = 0.01 * step;
+    writer.write(frame);
+  }
+}
+
+}  // namespace
+
+TEST(AnalyzeCommand, CoarseGrainsSnapshotsItselfAndSaysWhyThereAreNoClusters) {
+  const auto snapshots = scratch("lattice.h5"), out = scratch("lattice.json");
+  write_lattice_bed(snapshots, 2 * std::numbers::pi * 20 / 60);
+  const auto result = run("analyze " + snapshots.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(out);
+  EXPECT_NEAR(json.at("surface_slope_deg").get<double>(), 30.0, 1.0);  // a staircase of particles, not a plane
+  // The maximum of local slopes over +-2.5 d picks up the staircase of 1 d lattice steps.
+  EXPECT_GE(json.at("repose_angle_deg").get<double>(), json.at("surface_slope_deg").get<double>());
+  EXPECT_LT(json.at("repose_angle_deg").get<double>(), 30.0 + 4.0);
+  EXPECT_NEAR(json.at("h_max_d").get<double>(), 6.5, 1.5);  // smoothing by w = 0.58 d widens the layer
+  EXPECT_TRUE(json.contains("clusters_skipped"));          // three frames, no contacts
+}
