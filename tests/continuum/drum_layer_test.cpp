@@ -163,3 +163,29 @@ TEST(CohesiveLayer, SanityValuesAtThirtyThreeDegrees) {
 
 }  // namespace
 }  // namespace grainbridge::continuum
+
+namespace grainbridge::continuum {
+namespace {
+
+// Known failure, hence disabled: the ARKIMEX relaxation stalls near t = 0.17 s (steps shrink
+// towards 1e-6 s while the layer empties near the toe) and never reaches the steady state. Run with
+// --gtest_also_run_disabled_tests to reproduce.
+TEST(TransientLayer, DISABLED_RelaxesToTheSnesSteadyProfile) {
+  LayerProblem p = prototype(28, 15, true);
+  p.cells = 50;
+  p.upstream_offset = 0.05;
+  const DrumLayerModel model;
+  const auto steady = model.solve(p);
+  const auto relaxed = model.relax(p, 1e-12);
+  ASSERT_EQ(steady.h.size(), relaxed.h.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < steady.h.size(); ++i) {
+    if (steady.h[i] <= p.h_min_d * d * (1.0 + 1e-9)) continue;  // VI-active nodes: TS has no bounds
+    worst = std::max(worst, std::abs(relaxed.h[i] / steady.h[i] - 1.0));
+  }
+  std::cout << "D-6 max relative difference TS vs SNES: " << worst << " (" << relaxed.converged_reason << ")\n";
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
+}  // namespace grainbridge::continuum
