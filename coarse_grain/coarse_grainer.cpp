@@ -1,6 +1,7 @@
 #include "coarse_grain/coarse_grainer.hpp"
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "coarse_grain/fields/derived_fields.hpp"
@@ -10,7 +11,9 @@ namespace grainbridge::coarse_grain {
 
 namespace {
 
-constexpr std::size_t max_blocks = 16;  // merged pairwise to 8 when reached
+constexpr std::size_t default_blocks = 8;
+// The sums of a block and of the total must fit in memory with room to spare.
+constexpr double max_sums_bytes = 2e9;
 
 std::vector<std::string> unique(const std::vector<std::string>& names) {
   std::vector<std::string> out;
@@ -49,7 +52,31 @@ struct RunningVariance {
   }
 };
 
+std::size_t doubles_per_point(unsigned needs) {
+  std::size_t n = 0;
+  if (needs & need::mass) n += 1;
+  if (needs & need::volume) n += 1;
+  if (needs & need::momentum) n += 3;
+  if (needs & need::momentum_flux) n += 9;
+  if (needs & need::contact) n += 9;
+  if (needs & need::capillary) n += 9;
+  if (needs & need::boundary) n += 3 * boundary_count;
+  return n;
+}
+
+void check_memory(const Grid& grid, unsigned needs) {
+  const double bytes = 2.0 * grid.size() * doubles_per_point(needs) * sizeof(double);
+  if (bytes > max_sums_bytes)
+    throw InputError("coarse-graining grid: " + std::to_string(grid.n[0]) + " x " + std::to_string(grid.n[1]) + " x " +
+                     std::to_string(grid.n[2]) + " points would need " + std::to_string(bytes / 1e9) +
+                     " GB for the sums; give a coarser --spacing, fewer --fields or a smaller region");
+}
+
 }  // namespace
+
+struct CoarseGrainer::BlockSpread {
+  std::map<std::string, RunningVariance> fields;
+};
 
 CoarseGrainer::CoarseGrainer(CoarseGrainConfig config)
     : config_(std::move(config)),
@@ -61,7 +88,13 @@ CoarseGrainer::CoarseGrainer(CoarseGrainConfig config)
   if (std::count(config_.fields.begin(), config_.fields.end(), "reduced_pressure") && !config_.surface_tension)
     throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
   needs_ = sums_needed(config_.fields.empty() ? field_names() : config_.fields);
+  check_memory(config_.grid, needs_);
   block_ = Sums(needs_, config_.grid.size());
+  total_ = Sums(needs_, config_.grid.size());
+  block_size_ = config_.block_frames > 0 ? config_.block_frames
+                : config_.expected_frames ? std::max<std::size_t>(1, *config_.expected_frames / default_blocks)
+                                          : 1;
+  spread_ = std::make_shared<BlockSpread>();
 }
 
 void CoarseGrainer::add(const Frame& frame) {
@@ -79,18 +112,18 @@ void CoarseGrainer::add(const Frame& frame) {
   if (++frames_in_block_ == block_size_) close_block();
 }
 
+// The fields of a block are derived as soon as it is complete: only their running mean and
+// variance are kept. The field list is fixed by then only for explicit requests; otherwise every
+// field the sums allow is tracked and the unused ones are dropped at the end.
 void CoarseGrainer::close_block() {
-  blocks_.push_back(std::move(block_));
-  block_ = Sums(needs_, config_.grid.size());
+  total_.add(block_);
+  Sums mean = block_;
+  mean.scale(1.0 / block_size_);
+  const std::vector<std::string> names = config_.fields.empty() ? trackable_fields() : config_.fields;
+  for (auto& [name, array] : derive_fields(mean, context(), names)) spread_->fields[name].add(array.values);
+  block_.scale(0.0);
   frames_in_block_ = 0;
-  if (blocks_.size() < max_blocks) return;
-  std::vector<Sums> merged;
-  for (std::size_t b = 0; b + 1 < blocks_.size(); b += 2) {
-    merged.push_back(std::move(blocks_[b]));
-    merged.back().add(blocks_[b + 1]);
-  }
-  blocks_ = std::move(merged);
-  block_size_ *= 2;
+  ++blocks_;
 }
 
 std::vector<std::string> CoarseGrainer::output_fields() const {
@@ -113,6 +146,13 @@ std::vector<std::string> CoarseGrainer::output_fields() const {
   return names;
 }
 
+std::vector<std::string> CoarseGrainer::trackable_fields() const {
+  std::vector<std::string> names;
+  for (const auto& n : field_names())
+    if (n != "reduced_pressure" || config_.surface_tension) names.push_back(n);
+  return names;
+}
+
 DerivationContext CoarseGrainer::context() const {
   DerivationContext c{config_.grid, config_.coordinates, 0.0, 0.0, std::nullopt};
   c.mean_diameter = config_.mean_diameter.value_or(particle_count_ ? diameter_sum_ / particle_count_ : 0.0);
@@ -127,29 +167,22 @@ Fields CoarseGrainer::finish() {
   finished_ = true;
   const auto names = output_fields();
   const DerivationContext ctx = context();
-  Sums total = std::move(block_);
-  for (const auto& b : blocks_) total.add(b);
+  Sums total = std::move(total_);
+  total.add(block_);  // a last, incomplete block enters the mean but not the errors
   total.scale(1.0 / frames_);
   Fields fields;
   fields.grid = config_.grid;
   fields.arrays = derive_fields(total, ctx, names);
-  add_errors(fields, names, ctx);
+  add_errors(fields);
   set_parameters(fields, ctx);
   return fields;
 }
 
-// Standard error of the mean of each field over the blocks of frames.
-void CoarseGrainer::add_errors(Fields& fields, const std::vector<std::string>& names,
-                               const DerivationContext& ctx) const {
-  if (blocks_.size() < 2) return;
-  std::map<std::string, RunningVariance> spread;
-  for (const auto& block : blocks_) {
-    Sums mean = block;
-    mean.scale(1.0 / block_size_);
-    for (auto& [name, array] : derive_fields(mean, ctx, names)) spread[name].add(array.values);
-  }
-  for (const auto& [name, v] : spread)
-    fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
+// Standard error of the mean of each written field over the blocks of frames.
+void CoarseGrainer::add_errors(Fields& fields) const {
+  if (blocks_ < 2) return;
+  for (const auto& [name, v] : spread_->fields)
+    if (fields.has(name)) fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
 }
 
 void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx) const {
@@ -167,7 +200,8 @@ void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx)
   p["z_max"] = c.z_max();
   p["averaged_measure"] = c.averaged_measure();
   p["frames"] = static_cast<double>(frames_);
-  p["blocks"] = static_cast<double>(blocks_.size() >= 2 ? blocks_.size() : 0);
+  p["blocks"] = static_cast<double>(blocks_ >= 2 ? blocks_ : 0);
+  p["block_frames"] = static_cast<double>(block_size_);
   p["time_first"] = time_first_;
   p["time_last"] = time_last_;
   if (c.kind() == CoordinateKind::line) {

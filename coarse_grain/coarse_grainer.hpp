@@ -4,8 +4,10 @@
 // The three choices are independent: coordinates (which directions are resolved), kernel (how a
 // particle is smeared) and the field list (what is accumulated). Time averaging sums primitive
 // quantities over the frames and forms ratios at the end (2.5); block averages give `_error`
-// twins (standard error of the mean over at least 8 blocks when there are 16 frames or more).
+// twins: the standard error of the mean over blocks of consecutive frames, accumulated block by
+// block so that memory does not grow with the number of frames.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +34,9 @@ struct CoarseGrainConfig {
   std::optional<double> particle_density;  // kg/m^3
   std::optional<double> surface_tension;   // N/m, enables reduced_pressure
   int threads = 0;  // 0: the OpenMP default
+  // Frames per block for the errors; 0: expected_frames / 8 (so 8 blocks), or 1 if not known.
+  std::size_t block_frames = 0;
+  std::optional<std::size_t> expected_frames;
 };
 
 class CoarseGrainer {
@@ -49,7 +54,8 @@ class CoarseGrainer {
  private:
   void close_block();
   std::vector<std::string> output_fields() const;
-  void add_errors(Fields& fields, const std::vector<std::string>& names, const DerivationContext& context) const;
+  std::vector<std::string> trackable_fields() const;
+  void add_errors(Fields& fields) const;
   DerivationContext context() const;
   void set_parameters(Fields& fields, const DerivationContext& context) const;
 
@@ -57,9 +63,10 @@ class CoarseGrainer {
   Kernel kernel_;
   Deposition deposition_;
   unsigned needs_;
-  Sums block_;
-  std::vector<Sums> blocks_;
-  std::size_t frames_in_block_ = 0, block_size_ = 1, frames_ = 0;
+  Sums block_, total_;
+  struct BlockSpread;
+  std::shared_ptr<BlockSpread> spread_;  // running mean and variance of the fields over blocks
+  std::size_t frames_in_block_ = 0, block_size_ = 1, blocks_ = 0, frames_ = 0;
   double diameter_sum_ = 0.0, mass_sum_ = 0.0, volume_sum_ = 0.0;
   std::size_t particle_count_ = 0;
   double time_first_ = 0.0, time_last_ = 0.0;

@@ -160,11 +160,15 @@ TEST(TimeAveraging, BlockErrorsShrinkWithMoreFrames) {
     summary.add(series[0]);
     summary.lo = Vec3::Zero(), summary.hi = Vec3(10 * d, 10 * d, 4 * d);
     summary.extent_lo = summary.lo, summary.extent_hi = summary.hi;
-    return coarse_grain_frames(series, resolve(s, summary));
+    auto config = resolve(s, summary);
+    config.expected_frames = frames;  // 8 blocks
+    return coarse_grain_frames(series, config);
   };
   const auto few = run(16), many = run(64);
   EXPECT_EQ(few.parameters.at("blocks"), 8);
+  EXPECT_EQ(few.parameters.at("block_frames"), 2);
   EXPECT_EQ(many.parameters.at("blocks"), 8);
+  EXPECT_EQ(many.parameters.at("block_frames"), 8);
   EXPECT_EQ(many.parameters.at("frames"), 64);
   const double ratio = mean_interior_error(many, "velocity") / mean_interior_error(few, "velocity");
   EXPECT_NEAR(ratio, 0.5, 0.15);
@@ -212,6 +216,11 @@ TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
   cg::write_fields_vti(fields, vti);
   EXPECT_GT(std::filesystem::file_size(vti), 1000u);
   std::filesystem::remove(path), std::filesystem::remove(vti);
+}
+
+TEST(CoarseGrainer, RefusesAGridTooLargeForMemory) {
+  const Frame f = random_frame(10, Vec3::Zero(), Vec3(2.0, 2.0, 4 * d), 8, d / 2);  // a 2 m wide gas
+  EXPECT_THROW(cg::CoarseGrainer(config_for(f, {})), grainbridge::InputError);
 }
 
 TEST(FieldsFile, ReadingSomethingElseIsAnInputError) {
