@@ -8,24 +8,25 @@
 
 #include "common/error.hpp"
 #include "continuum/drum_layer_model.hpp"
+#include "continuum/rheology_file.hpp"
+#include "coupling/dimensionless_numbers.hpp"
 
 namespace {
 
 using namespace grainbridge::continuum;
 
-// The paper's drum with the Jop glass-bead rheology (cases/rheology/jop_glass_beads.toml).
+// The paper's drum with the Jop glass-bead rheology and theta from its C_E fit.
 LayerProblem paper_drum(double gamma, double omega_rpm, int cells) {
-  LayerProblem p;
-  p.rheology.dry = {0.382, 0.643, 0.279};
-  p.rheology.kappa_c = 0.3;
-  p.grains = {2.02e-3, 2460.0};
-  p.drum_radius = 0.09696;
-  p.drum_depth = 0.0303;
-  p.fill_fraction = 0.30;
-  p.mu_w = 0.3;
+  static const auto file =
+      read_rheology_file(std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/rheology/jop_glass_beads.toml");
+  LayerProblem p = file.problem;
+  grainbridge::coupling::DrumState state;
+  state.omega_rpm = omega_rpm;
+  state.surface_tension = gamma;
+  const double C_E = grainbridge::coupling::dimensionless_numbers(state).C_E;
   p.surface_tension = gamma;
-  p.omega = omega_rpm * 2.0 * std::numbers::pi / 60.0;
-  p.theta = 40.0 * std::numbers::pi / 180.0;
+  p.omega = grainbridge::coupling::rpm_to_rad_per_s(omega_rpm);
+  p.theta = file.theta_fit->theta_deg(C_E) * std::numbers::pi / 180.0;
   p.cells = cells;
   return p;
 }
