@@ -70,7 +70,9 @@ void coarse_grain_frame(benchmark::State& state, double spacing_d, std::vector<s
   s.fields = std::move(fields);
   cg::FrameSummary summary;
   summary.add(frame());
-  cg::CoarseGrainer grainer(cg::resolve(s, summary));
+  auto config = cg::resolve(s, summary);
+  config.block_frames = 1000;  // as from the command line: block fields are derived once per many frames
+  cg::CoarseGrainer grainer(std::move(config));
   for (auto _ : state) grainer.add(frame());
   state.counters["particles"] = static_cast<double>(frame().size());
   state.counters["contacts"] = static_cast<double>(frame().contacts.size());
