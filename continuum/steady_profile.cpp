@@ -28,7 +28,7 @@ double first_equilibrium_station(const LayerPhysics& physics, double s_fail, con
                    (*centre.failure == EquilibriumFailure::too_shallow
                         ? "; the layer would be thinner than its plug everywhere"
                         : "; no layer thickness balances gravity anywhere on the surface"));
-  for (int k = 0; k < 32; ++k) {  // to 2^-32 L, far below the grid spacing
+  for (int k = 0; k < 24; ++k) {  // to 2^-24 L, far below the grid spacing
     const double mid = 0.5 * (lo + hi);
     (physics.equilibrium(mid).failure ? lo : hi) = mid;
   }
