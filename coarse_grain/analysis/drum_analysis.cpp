@@ -12,7 +12,9 @@ DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> 
   a.mean_diameter = mean_diameter;
   a.surface = extract_free_surface(grid, solid_fraction, options.surface);
   a.repose = measure_repose_angle(a.surface.points, mean_diameter, options.repose);
-  a.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate_paper, options.interface);
+  auto interface = options.interface;
+  interface.max_skin_depth = options.max_skin_depth_d * mean_diameter;
+  a.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate_paper, interface);
   a.depth = measure_flow_depth(a.regions.interface, a.surface.points, mean_diameter, options.depth);
   return a;
 }

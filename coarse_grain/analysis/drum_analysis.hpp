@@ -18,6 +18,7 @@ struct DrumAnalysisOptions {
   FreeSurfaceOptions surface;
   ReposeOptions repose;
   InterfaceOptions interface;  // omega must be set
+  double max_skin_depth_d = 2.0;  // sets interface.max_skin_depth in mean diameters
   FlowDepthOptions depth;
 };
 

@@ -31,8 +31,9 @@ ColumnRegions column_regions(const Grid& grid, std::span<const double> eps, int 
   int top = static_cast<int>(std::floor((surface_y - grid.origin.y()) / grid.spacing[1] - 0.5));
   top = std::min(top, grid.n[1] - 1);
   int start = top;
+  const double skin_bottom = surface_y - options.max_skin_depth;
   while (start >= 0 && rate(start) < critical) --start;  // thin dilute skin at the surface
-  if (start < 0) return {};
+  if (start < 0 || grid.point(i, start).y() < skin_bottom) return {};
   int bottom = start;
   double column_max = 0.0;
   while (bottom >= 0 && rate(bottom) >= critical) column_max = std::max(column_max, rate(bottom)), --bottom;

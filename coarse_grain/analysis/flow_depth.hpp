@@ -3,6 +3,7 @@
 // (upscaling.md 1.4). The interface is the iso-line |eps_dot_s| = eps_crit = factor * omega of the
 // paper's shear strain rate 1/2 (dv_x/dy + dv_y/dx), with omega in rad/s (the convention assumed
 // there), found below the free surface column by column.
+#include <limits>
 #include <span>
 
 #include "coarse_grain/analysis/polyline.hpp"
@@ -14,6 +15,9 @@ struct InterfaceOptions {
   double omega = 0.0;                 // rad/s, drum rotation rate
   double critical_factor = 10.0;      // eps_crit = critical_factor * omega
   double shear_band_fraction = 0.5;   // shear band: |eps_dot_s| >= this share of the column maximum
+  // The flowing layer must start within this depth (m) below the surface (a dilute skin above it
+  // may shear less); deeper starts are noise at the drum wall, not a layer. Infinite: anywhere.
+  double max_skin_depth = std::numeric_limits<double>::infinity();
 };
 
 struct FlowRegions {

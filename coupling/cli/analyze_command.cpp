@@ -180,6 +180,8 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
   sub->add_option("--shear-band-fraction", a.interface.shear_band_fraction,
                   "shear band where |eps_dot_s| >= this share of the column maximum")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--skin-d", a.max_skin_depth_d, "the flowing layer starts within this many d below the surface")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--segment-d", a.depth.segment_length_d, "interface segment for the normal, in d")
       ->capture_default_str()->check(CLI::PositiveNumber);
   auto& c = o.clusters;

@@ -156,3 +156,14 @@ TEST(FlowRegions, RejectsAFieldOfTheWrongSizeAndAMissingRotationRate) {
   EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(g.size()), {.omega = 0.0}), grainbridge::InputError);
   EXPECT_THROW(extract_free_surface(g, std::vector<double>(g.size(), 0.0)), grainbridge::InputError);
 }
+
+TEST(FlowRegions, IgnoreShearThatStartsDeeperThanTheSkinBelowTheSurface) {
+  const Grid g = drum_section();
+  auto eps = std::vector<double>(g.size(), 0.0);
+  for (int j = 0; j < g.n[1]; ++j)  // a band of high shear 20 d to 25 d deep: noise at a wall
+    for (int i = 0; i < g.n[0]; ++i)
+      if (g.point(i, j).y() < -20 * d && g.point(i, j).y() > -25 * d) eps[g.index(i, j)] = 30 * omega;
+  const auto surface = extract_free_surface(g, bed(g, [](double) { return 0.0; })).points;
+  EXPECT_FALSE(find_flow_regions(g, surface, eps, {.omega = omega}).interface.empty());
+  EXPECT_TRUE(find_flow_regions(g, surface, eps, {.omega = omega, .max_skin_depth = 2 * d}).interface.empty());
+}
