@@ -74,6 +74,20 @@ ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string&
   return s;
 }
 
+// The per-run list that scripts/figures/paper_figures.py draws from (the layout of
+// `grainbridge report`), for the analysed cases.
+json figure_runs(const SweepOutcome& o) {
+  json runs = json::array();
+  for (const auto& c : o.cases) {
+    if (!c.analysed()) continue;
+    runs.push_back({{"source", (c.dir / "analysis.json").string()}, {"gamma", c.spec.surface_tension},
+                    {"omega_rpm", c.spec.omega_rpm}, {"theta", *c.theta_deg_dem}, {"C_E", finite_or_null(c.numbers.C_E)},
+                    {"We_paper", finite_or_null(c.numbers.We_paper)}, {"h_max_d", *c.h_max_dem / c.particle_diameter},
+                    {"alpha", optional_json(c.alpha)}});
+  }
+  return runs;
+}
+
 json summary_json(const SweepOutcome& o) {
   const auto test = error_stats(o.cases, "test");
   const auto train = error_stats(o.cases, "train");
@@ -156,6 +170,7 @@ json report_json(const SweepSpec& spec, const SweepOutcome& o) {
   j["calibration"]["status"] = o.calibration_status;
   j["calibration"]["rheology_file"] = o.rheology.string();
   j["summary"] = summary_json(o);
+  j["runs"] = figure_runs(o);
   return j;
 }
 

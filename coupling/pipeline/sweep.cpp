@@ -179,7 +179,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
     CaseOutcome c;
     c.spec = s;
     c.dir = run.out / "cases" / s.name();
-    c.numbers = coupling::dimensionless_numbers(drum_state(spec.base_scene, s));
+    const auto state = drum_state(spec.base_scene, s);
+    c.numbers = coupling::dimensionless_numbers(state);
+    c.particle_diameter = 2.0 * state.particle_radius;
     out.cases.push_back(c);
   }
   for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);

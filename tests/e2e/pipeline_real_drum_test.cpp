@@ -1,7 +1,7 @@
 // The demo with the real subcommands on a tiny wet drum (300 beads, 0.05 s settle, 0.1 s of
-// rotation; about 9 s on 2 cores, so it runs by default): every step runs and leaves its files. The drum is too short
-// to flow, so calibration falls back to the given rheology and the prediction may fail; the
-// report must say so per case rather than abort.
+// rotation; about 9 s on 2 cores, so it runs by default): every step runs and leaves its
+// files. The drum is too short to flow, so calibration falls back to the given rheology and the
+// prediction may fail; the report must say so per case rather than abort.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
