@@ -20,7 +20,11 @@ void sync_path(const std::filesystem::path& path) {
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& tmp)>& write) {
   const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
-  const std::filesystem::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::string tmp_name = ".";
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp.";
+  tmp_name += std::to_string(::getpid());
+  const std::filesystem::path tmp = dir / tmp_name;
   try {
     write(tmp);
   } catch (...) {

@@ -1,8 +1,11 @@
 #include "dem/scene/scene.hpp"
 
+#include "dem/contact/lubrication.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -145,6 +148,12 @@ void check_consistency(const TomlTable& root, const Scene& s) {
         << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
+  if (s.time.step && *s.time.step > s.lubrication_time_limit()) {
+    std::ostringstream msg;
+    msg << "a step below the lubrication stability limit " << s.lubrication_time_limit()
+        << " s (2 m*/c at the minimum gap; the viscous damper creates energy beyond it), got " << *s.time.step;
+    root.table("time")->fail("step", msg.str());
+  }
 }
 
 Scene parse_document(const TomlDocument& doc, const std::string& source) {
@@ -270,7 +279,19 @@ double Scene::max_radius() const {
 double Scene::drum_omega() const { return drum ? drum->speed_rpm * 2.0 * std::numbers::pi / 60.0 : 0.0; }
 double Scene::neighbour_skin() const { return skin ? *skin : 0.1 * mean_diameter(); }
 double Scene::rayleigh_time() const { return dem::rayleigh_time(min_radius(), material); }
-double Scene::time_step() const { return time.step ? *time.step : time.rayleigh_fraction * rayleigh_time(); }
+double Scene::lubrication_time_limit() const {
+  if (!liquid || liquid->properties.viscosity <= 0.0) return std::numeric_limits<double>::infinity();
+  // The smallest particle sets the limit; check its pair with an equal particle and with a wall.
+  const double r = min_radius();
+  const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * material.density;
+  return std::min(lubrication_critical_time_step(0.5 * r, 0.5 * m, liquid->properties),
+                  lubrication_critical_time_step(r, m, liquid->properties));
+}
+
+double Scene::time_step() const {
+  if (time.step) return *time.step;
+  return time.rayleigh_fraction * std::min(rayleigh_time(), lubrication_time_limit());
+}
 
 Scene parse_scene(const std::filesystem::path& path) {
   return parse_document(TomlDocument::load(path), path.string());

@@ -79,6 +79,10 @@ struct Scene {
   double drum_omega() const;  // rad/s
   double neighbour_skin() const;
   double rayleigh_time() const;  // of the smallest particle
+  // Stability limit of the explicit lubrication damper (infinite without viscosity); it can be
+  // far below the Rayleigh time for viscous liquids on soft grains.
+  double lubrication_time_limit() const;
+  // "auto": rayleigh_fraction x the smaller of the Rayleigh time and the lubrication limit.
   double time_step() const;
   bool wet() const { return liquid.has_value(); }
 };
