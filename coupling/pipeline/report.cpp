@@ -10,6 +10,7 @@
 #include "common/atomic_file.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/sweep.hpp"
+#include "coupling/report/figures.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -138,18 +139,8 @@ std::string readme(const SweepSpec& spec, const SweepRun& run, const SweepOutcom
   return s.str();
 }
 
-std::optional<fs::path> figure_script() {
-  const fs::path relative = fs::path("scripts") / "figures" / "paper_figures.py";
-  if (const char* env = std::getenv("GRAINBRIDGE_FIGURES_SCRIPT"); env && fs::exists(env)) return fs::path(env);
-  std::error_code ec;
-  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  for (int up = 0; !ec && up < 4 && !dir.empty(); ++up, dir = dir.parent_path())
-    if (fs::exists(dir / relative)) return dir / relative;
-  return std::nullopt;
-}
-
 std::string draw_figures(const SweepRun& run) {
-  const auto script = figure_script();
+  const auto script = coupling::report::find_figure_script();
   if (!script) return "skipped: scripts/figures/paper_figures.py not found (set GRAINBRIDGE_FIGURES_SCRIPT)";
   if (!fs::exists("/usr/bin/python3")) return "skipped: /usr/bin/python3 not found";
   const auto result = run_step({"/usr/bin/python3", script->string(), (run.out / "report.json").string(), "--out", run.out.string()},
