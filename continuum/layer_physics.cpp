@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "continuum/root_bracket.hpp"
 
 namespace grainbridge::continuum {
 namespace {
@@ -84,23 +85,8 @@ EquilibriumResult LayerPhysics::equilibrium(double s) const {
     f_prev = f_next;
   }
   if (!found) return {0.0, f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow};
-  double a = h_prev, fa = f_prev, b = h_next, fb = f_next;
-  int side = 0;
-  for (int k = 0; k < 200 && b - a > 1e-14 * b; ++k) {
-    const double c = (fa * b - fb * a) / (fa - fb);
-    const double fc = excess_slope(s, c);
-    if (fc == 0.0) return {c, std::nullopt};
-    if ((fc < 0.0) == (fa < 0.0)) {
-      a = c; fa = fc;
-      if (side == -1) fb *= 0.5;
-      side = -1;
-    } else {
-      b = c; fb = fc;
-      if (side == 1) fa *= 0.5;
-      side = 1;
-    }
-  }
-  return {0.5 * (a + b), std::nullopt};
+  const auto excess = [&](double h) { return excess_slope(s, h); };
+  return {illinois_root(excess, h_prev, f_prev, h_next, f_next, 1e-14), std::nullopt};
 }
 
 double LayerPhysics::surface_velocity(double s, double h) const {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "continuum/root_bracket.hpp"
 
 namespace grainbridge::continuum {
 namespace {
@@ -99,30 +100,13 @@ struct Continuation {
   }
 };
 
-// Root of an increasing function on [lo, hi] by bisection with secant steps (Illinois); the nearer
-// bound when f keeps one sign.
+// Root of an increasing function on [lo, hi] (fa = f(lo), fb = f(hi)) by bisection with secant
+// steps (Illinois); the nearer bound when f keeps one sign.
 template <class F>
-double increasing_root(F f, double lo, double hi) {
-  double fa = f(lo), fb = f(hi);
+double increasing_root(F f, double lo, double fa, double hi, double fb) {
   if (fa >= 0.0) return lo;
   if (fb <= 0.0) return hi;
-  double a = lo, b = hi;
-  int side = 0;
-  for (int k = 0; k < 200 && b - a > 1e-15 * b; ++k) {
-    const double c = (fa * b - fb * a) / (fa - fb);
-    const double fc = f(c);
-    if (fc == 0.0) return c;
-    if (fc < 0.0) {
-      a = c; fa = fc;
-      if (side == -1) fb *= 0.5;
-      side = -1;
-    } else {
-      b = c; fb = fc;
-      if (side == 1) fa *= 0.5;
-      side = 1;
-    }
-  }
-  return 0.5 * (a + b);
+  return illinois_root(f, lo, fa, hi, fb, 1e-15);
 }
 
 // The root nearest `guess` (the upstream node: neighbours differ little). With sidewall friction
@@ -141,7 +125,7 @@ double root_near(F f, double lo, double hi, double guess) {
     b = std::clamp(a * factor, lo, hi);
     fb = f(b);
   }
-  return factor > 1.0 ? increasing_root(f, a, b) : increasing_root(f, b, a);
+  return factor > 1.0 ? increasing_root(f, a, fa, b, fb) : increasing_root(f, b, fb, a, fa);
 }
 
 // A profile pinned at the closing thickness (q = 0) is a layer that does not flow: sidewall
