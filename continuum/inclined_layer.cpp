@@ -78,8 +78,9 @@ InclinedLayer::FluxAndSlope InclinedLayer::flux_and_slope(double h, double t) co
   for (std::size_t k = 0; k < gl_nodes.size(); ++k) {
     for (const double y : {0.5 * (1.0 - gl_nodes[k]), 0.5 * (1.0 + gl_nodes[k])}) {
       const double z = a + span * y * y, p = pressure(z), w = gl_weights[k] * span * y * z;
-      q += w * rheology_.shear_rate(p, t * p);
-      dq += w * rheology_.shear_rate_dtau(p, t * p) * p;
+      const auto [rate, rate_dtau] = rheology_.shear_rate_and_dtau(p, t * p);
+      q += w * rate;
+      dq += w * rate_dtau * p;
     }
   }
   return {q, dq};

@@ -34,6 +34,11 @@ class CohesiveStress final : public Rheology {
   double shear_rate_dtau(double p, double tau) const override {
     return mu_.inertial_number_dmu((tau - c_) / p) / p * inertial_time_factor(p, grains_);
   }
+  RateAndSlope shear_rate_and_dtau(double p, double tau) const override {
+    const double mu = (tau - c_) / p, time_factor = inertial_time_factor(p, grains_);
+    return {mu_.inertial_number(mu) * std::sqrt(p / grains_.density) / grains_.diameter,
+            mu_.inertial_number_dmu(mu) / p * time_factor};
+  }
   double yield_pressure(double t) const override {
     if (t <= mu_.mu_s) return infinity;
     return c_ / (t - mu_.mu_s);

@@ -54,6 +54,13 @@ class Rheology {
   // Shear rate (1/s): 0 at or below yield, +inf at or above the limit.
   virtual double shear_rate(double pressure, double shear_stress) const = 0;
   virtual double shear_rate_dtau(double pressure, double shear_stress) const = 0;
+  // Both of the above at one point (the same values; forms may share the common factors).
+  struct RateAndSlope {
+    double rate, rate_dtau;
+  };
+  virtual RateAndSlope shear_rate_and_dtau(double pressure, double shear_stress) const {
+    return {shear_rate(pressure, shear_stress), shear_rate_dtau(pressure, shear_stress)};
+  }
   // Pressure at which yield_ratio(P) = t; yield_ratio decreases with P in every form.
   // 0 when the whole column shears, +inf when it never does.
   virtual double yield_pressure(double stress_ratio) const;

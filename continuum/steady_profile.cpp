@@ -84,7 +84,7 @@ struct Continuation {
     }
     last = result;
     h = result.h;
-    out.steps.push_back({chi, fraction, describe_profile(problem, grid, h).h_max, result.iterations});
+    out.steps.push_back({chi, fraction, profile_peak(grid, h).h_max, result.iterations});
     return true;
   }
 
@@ -185,6 +185,20 @@ std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const
   return h;
 }
 
+ProfilePeak profile_peak(const Grid& grid, const std::vector<double>& h) {
+  const auto k = static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
+  ProfilePeak peak{h[k], grid.s(k)};
+  if (k > 0 && k < grid.cells) {
+    const double curvature = h[k - 1] - 2.0 * h[k] + h[k + 1];
+    if (curvature < 0.0) {
+      const double offset = 0.5 * (h[k - 1] - h[k + 1]) / curvature;
+      peak.h_max = h[k] - 0.25 * (h[k - 1] - h[k + 1]) * offset;
+      peak.s_at_h_max = grid.s(k) + offset * grid.ds;
+    }
+  }
+  return peak;
+}
+
 LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h) {
   const LayerPhysics physics(problem, 1.0, problem.inertia ? problem.chi : 0.0);
   LayerSolution out;
@@ -197,17 +211,9 @@ LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, co
     out.u_surface.push_back(physics.surface_velocity(s, h[i]));
     out.plug_depth.push_back(physics.plug_depth(s, h[i]));
   }
-  const auto k = static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
-  out.h_max = h[k];
-  out.s_at_h_max = grid.s(k);
-  if (k > 0 && k < grid.cells) {
-    const double curvature = h[k - 1] - 2.0 * h[k] + h[k + 1];
-    if (curvature < 0.0) {
-      const double offset = 0.5 * (h[k - 1] - h[k + 1]) / curvature;
-      out.h_max = h[k] - 0.25 * (h[k - 1] - h[k + 1]) * offset;
-      out.s_at_h_max = grid.s(k) + offset * grid.ds;
-    }
-  }
+  const auto peak = profile_peak(grid, h);
+  out.h_max = peak.h_max;
+  out.s_at_h_max = peak.s_at_h_max;
   return out;
 }
 

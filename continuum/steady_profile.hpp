@@ -54,6 +54,13 @@ using StageFunction =
 
 LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid, const StageFunction& stage);
 
+// The largest thickness of a profile h on the grid, by parabolic interpolation about the largest node.
+struct ProfilePeak {
+  double h_max = 0.0;
+  double s_at_h_max = 0.0;
+};
+ProfilePeak profile_peak(const Grid& grid, const std::vector<double>& h);
+
 // The reported fields for a profile h on the grid (velocities, plug, h_max by parabolic
 // interpolation about the largest node).
 LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h);
