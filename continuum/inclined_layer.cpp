@@ -110,7 +110,12 @@ double InclinedLayer::friction_for_flux(double q, double h) const {
     const auto [flux_t, slope] = flux_and_slope(h, t);
     const double f = flux_t - q;
     if (f > 0.0) hi = t; else lo = t;
-    double next = (std::isfinite(f) && std::isfinite(slope) && slope > 0.0) ? t - f / slope : 0.5 * (lo + hi);
+    const bool newton = std::isfinite(f) && std::isfinite(slope) && slope > 0.0;
+    double next = newton ? t - f / slope : 0.5 * (lo + hi);
+    // Newton converges quadratically: a step below 1e-13 t leaves t within round-off of the root.
+    // Test it before the bracket safeguard, which would otherwise answer the round-off noise of
+    // the quadrature (about 1e-15 relative) with bisection steps from the far end of the bracket.
+    if (newton && std::abs(next - t) <= 1e-13 * std::abs(t)) return std::clamp(next, lo, hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     const bool done = std::abs(next - t) <= 4e-16 * std::abs(t) || hi - lo <= 4e-16 * std::abs(hi);
     t = next;
