@@ -71,28 +71,43 @@ double LayerPhysics::upper_bound(double s) const {
 // sign change, then bisection with secant steps (Illinois). Without sidewall friction the excess
 // rises from below zero (thin and fast: friction near mu_2) through the root; with it a steep
 // slope can start above zero and be balanced by the walls in a thicker layer.
-EquilibriumResult LayerPhysics::equilibrium(double s) const {
+LayerPhysics::EquilibriumBracket LayerPhysics::equilibrium_bracket(double s) const {
   const double lo_bound = h_min(), hi_bound = upper_bound(s);
   constexpr int samples = 24;
-  double h_prev = lo_bound, f_prev = excess_slope(s, lo_bound);
-  bool found = false;
-  double h_next = hi_bound, f_next = 0.0;
+  EquilibriumBracket out{lo_bound, excess_slope(s, lo_bound), hi_bound, 0.0, false};
   for (int k = 1; k <= samples; ++k) {
-    h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
-    f_next = excess_slope(s, h_next);
-    if ((f_next >= 0.0) != (f_prev >= 0.0)) { found = true; break; }
-    h_prev = h_next;
-    f_prev = f_next;
+    out.h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
+    out.f_next = excess_slope(s, out.h_next);
+    if ((out.f_next >= 0.0) != (out.f_prev >= 0.0)) { out.found = true; break; }
+    out.h_prev = out.h_next;
+    out.f_prev = out.f_next;
   }
-  if (!found) return {0.0, f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow};
+  return out;
+}
+
+std::optional<EquilibriumFailure> LayerPhysics::equilibrium_failure(double s) const {
+  const auto b = equilibrium_bracket(s);
+  if (b.found) return std::nullopt;
+  return b.f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow;
+}
+
+EquilibriumResult LayerPhysics::equilibrium(double s) const {
+  const auto b = equilibrium_bracket(s);
+  if (!b.found) return {0.0, b.f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow};
   const auto excess = [&](double h) { return excess_slope(s, h); };
-  return {illinois_root(excess, h_prev, f_prev, h_next, f_next, 1e-14), std::nullopt};
+  return {illinois_root(excess, b.h_prev, b.f_prev, b.h_next, b.f_next, 1e-14), std::nullopt};
 }
 
 double LayerPhysics::surface_velocity(double s, double h) const {
   const double q = flux(s, h);
   if (problem_.closure == FrictionClosure::T2) return 5.0 / 3.0 * q / h;
   return layer_->surface_velocity(h, basal_friction_for_flux(q, h));
+}
+
+LayerPhysics::SurfaceAndPlug LayerPhysics::surface_and_plug(double s, double h) const {
+  const double q = flux(s, h), t = basal_friction_for_flux(q, h);
+  const double u_s = problem_.closure == FrictionClosure::T2 ? 5.0 / 3.0 * q / h : layer_->surface_velocity(h, t);
+  return {u_s, std::min(h, layer_->plug_depth(t))};
 }
 
 double LayerPhysics::plug_depth(double s, double h) const {

@@ -32,9 +32,16 @@ class LayerPhysics {
   // tan theta - T_b - mu_w h / W: zero in local equilibrium.
   double excess_slope(double s, double h) const;
   EquilibriumResult equilibrium(double s) const;
+  // Whether equilibrium(s) fails, and how, without refining the root.
+  std::optional<EquilibriumFailure> equilibrium_failure(double s) const;
 
   double surface_velocity(double s, double h) const;
   double plug_depth(double s, double h) const;
+  // Both of the above from one basal friction.
+  struct SurfaceAndPlug {
+    double surface_velocity, plug_depth;
+  };
+  SurfaceAndPlug surface_and_plug(double s, double h) const;
 
   const BedKinematics& bed() const { return bed_; }
   const LayerProblem& problem() const { return problem_; }
@@ -44,6 +51,12 @@ class LayerPhysics {
   double capillary_stress() const { return sigma_star_; }
 
  private:
+  struct EquilibriumBracket {
+    double h_prev, f_prev, h_next, f_next;
+    bool found;
+  };
+  EquilibriumBracket equilibrium_bracket(double s) const;  // the scan for the first sign change
+
   const LayerProblem& problem_;
   double chi_;
   double sigma_star_;

@@ -31,7 +31,7 @@ double first_equilibrium_station(const LayerPhysics& physics, double s_fail, con
                         : "; no layer thickness balances gravity anywhere on the surface"));
   for (int k = 0; k < 24; ++k) {  // to 2^-24 L, far below the grid spacing
     const double mid = 0.5 * (lo + hi);
-    (physics.equilibrium(mid).failure ? lo : hi) = mid;
+    (physics.equilibrium_failure(mid) ? lo : hi) = mid;
   }
   return hi;
 }
@@ -165,7 +165,7 @@ Grid make_grid(const LayerProblem& problem) {
   const double L = target.bed().geometry.half_length, eps = problem.upstream_offset;
   double s_first = -(1.0 - eps) * L;
   const double s_last = (1.0 - eps) * L;
-  if (target.equilibrium(s_first).failure) s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
+  if (target.equilibrium_failure(s_first)) s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
   Grid grid{s_first, (s_last - s_first) / problem.cells, problem.cells, {}, {}};
   for (int i = 0; i < grid.nodes(); ++i) {
     grid.h_lower.push_back(target.h_min());
@@ -208,8 +208,9 @@ LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, co
     out.s.push_back(s);
     out.h.push_back(h[i]);
     out.u_mean.push_back(physics.flux(s, h[i]) / h[i]);
-    out.u_surface.push_back(physics.surface_velocity(s, h[i]));
-    out.plug_depth.push_back(physics.plug_depth(s, h[i]));
+    const auto node = physics.surface_and_plug(s, h[i]);
+    out.u_surface.push_back(node.surface_velocity);
+    out.plug_depth.push_back(node.plug_depth);
   }
   const auto peak = profile_peak(grid, h);
   out.h_max = peak.h_max;
