@@ -106,6 +106,8 @@ double InclinedLayer::friction_for_flux(double q, double h) const {
   // First guess: the base carries the Bagnold shear rate (5/2) q / h^2, exact for a dry layer.
   double t = rheology_.stress_ratio_for_shear_rate(pressure(h), 2.5 * q / (h * h));
   if (!(t > lo && t < hi)) t = lo + 0.5 * (hi - lo);
+  const double limit = hi;
+  bool limit_probed = false;
   for (int k = 0; k < 200; ++k) {
     const auto [flux_t, slope] = flux_and_slope(h, t);
     const double f = flux_t - q;
@@ -116,6 +118,14 @@ double InclinedLayer::friction_for_flux(double q, double h) const {
     // Test it before the bracket safeguard, which would otherwise answer the round-off noise of
     // the quadrature (about 1e-15 relative) with bisection steps from the far end of the bracket.
     if (newton && std::abs(next - t) <= 1e-13 * std::abs(t)) return std::clamp(next, lo, hi);
+    // A Newton step past the limit ratio while Q is still short of q: the quadrature (interior
+    // nodes only) keeps Q finite there, and when Q(limit) < q there is no root and the bisection
+    // would only creep up to the limit; answer the limit at once.
+    if (!(next < hi) && hi == limit && !limit_probed) {
+      limit_probed = true;
+      const double q_limit = flux_and_slope(h, limit).flux;
+      if (std::isfinite(q_limit) && q_limit <= q) return limit;
+    }
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     const bool done = std::abs(next - t) <= 4e-16 * std::abs(t) || hi - lo <= 4e-16 * std::abs(hi);
     t = next;
