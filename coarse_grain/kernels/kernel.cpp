@@ -115,6 +115,8 @@ Kernel::Kernel(KernelType type, double width, int dimension)
   if (dimension < 1 || dimension > 3) throw InputError("kernel dimension: expected 1, 2 or 3");
   prefactor_ = prefactor_for(type, width, dimension);
   reach_ = type == KernelType::gauss ? 3.0 * width : type == KernelType::lucy ? width : 0.5 * width;
+  inv_s_ = 1.0 / (std::sqrt(2.0) * width);
+  inv_two_w2_ = 1.0 / (2.0 * width * width);
 }
 
 double Kernel::equivalent_gauss_width() const {
@@ -154,7 +156,11 @@ LineSegment Kernel::prepare(const Eigen::Vector3d& segment) const {
   for (int k = dimension_; k < 3; ++k) line.segment[k] = 0.0;
   line.length = std::sqrt(squared_norm(line.segment));
   line.degenerate = line.length < degenerate_branch * width_;
-  if (!line.degenerate) line.unit = line.segment / line.length;
+  line.length2 = line.length * line.length;
+  if (!line.degenerate) {
+    line.unit = line.segment / line.length;
+    line.scale = prefactor_ * std::sqrt(pi / 2.0) * width_ / line.length;
+  }
   return line;
 }
 
@@ -175,12 +181,16 @@ double Kernel::gauss_line(const Eigen::Vector3d& r, const LineSegment& line) con
   const double t2 = std::max(0.0, squared_norm(r) - a * a);
   const double chord2 = reach_ * reach_ - t2;
   if (chord2 <= 0.0) return 0.0;
-  const double half_chord = std::sqrt(chord2);
-  const double v0 = std::max(-a, -half_chord), v1 = std::min(length - a, half_chord);
+  // The chord clips an end only when that end lies outside the cut-off sphere: compare squares
+  // first, so that the square root is taken only when it is needed.
+  const double b = length - a;
+  if (b <= -reach_ || a <= -reach_) return 0.0;  // the line ends before the sphere on one side
+  double v0 = -a, v1 = b;
+  if (a > 0.0 && a * a > chord2) v0 = -std::sqrt(chord2);
+  if (b > 0.0 && b * b > chord2) v1 = std::sqrt(chord2);
   if (v1 <= v0) return 0.0;
-  const double s = std::sqrt(2.0) * width_;
   const ErfTable& erf = erf_table();
-  return prefactor_ * std::exp(-t2 / (s * s)) * std::sqrt(pi / 2.0) * width_ * (erf(v1 / s) - erf(v0 / s)) / length;
+  return line.scale * std::exp(-t2 * inv_two_w2_) * (erf(v1 * inv_s_) - erf(v0 * inv_s_));
 }
 
 double Kernel::lucy_line(const Eigen::Vector3d& r, const LineSegment& line) const {

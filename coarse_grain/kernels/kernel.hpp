@@ -18,6 +18,8 @@ struct LineSegment {
   Eigen::Vector3d unit = Eigen::Vector3d::Zero();
   double length = 0.0;
   bool degenerate = true;  // no resolved extent: psi is phi at the midpoint
+  double length2 = 0.0;    // length^2
+  double scale = 0.0;      // Gauss: prefactor * sqrt(pi / 2) * w / length, hoisted per line
 };
 
 class Kernel {
@@ -59,6 +61,8 @@ class Kernel {
   int dimension_;
   double prefactor_;
   double reach_;
+  double inv_s_ = 0.0;       // 1 / (sqrt(2) w)
+  double inv_two_w2_ = 0.0;  // 1 / (2 w^2)
 };
 
 }  // namespace grainbridge::coarse_grain
