@@ -80,7 +80,7 @@ std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threa
 
 int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
-void add_tensor(double* target, const Matrix3& t, double weight) {
+inline void add_tensor(double* target, const Matrix3& t, double weight) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) target[3 * a + b] += t(a, b) * weight;
 }
@@ -94,12 +94,20 @@ Boundary boundary_of_wall(std::int64_t partner) {
 
 // A contact's contribution: the kernel averaged from `start` along `segment` (resolved
 // coordinates), weighted by force (x) arm; and, for boundary contacts, the force at the contact.
+// The stresses force (x) arm are formed at each grid point as (f_a arm_b) psi, the same products
+// as a stored tensor times psi, so that a source stays small in memory.
 struct ContactSource {
   Vec3 start, segment;
-  Matrix3 stress, capillary_stress;
+  Vec3 force, capillary_force, arm;
   LineSegment line;  // prepared by deposit_arms
   bool has_capillary = false;
 };
+
+// target += (f arm^T) * weight, element by element in the order of add_tensor.
+inline void add_outer(double* __restrict target, const Vec3& f, const Vec3& arm, double weight) {
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) target[3 * a + b] += (f[a] * arm[b]) * weight;
+}
 struct BoundarySource {
   Vec3 point;  // resolved contact point
   Vec3 force;
@@ -156,8 +164,8 @@ std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kerne
     const double psi = kernel.line_integral(resolved_point(grid, dim, i, j, k) - arm.start, arm.line);
     if (psi == 0.0) return;
     const std::size_t g = grid.index(i, j, k);
-    if (!sums.contact.empty()) add_tensor(&sums.contact[9 * g], arm.stress, psi);
-    if (!sums.capillary.empty() && arm.has_capillary) add_tensor(&sums.capillary[9 * g], arm.capillary_stress, psi);
+    if (!sums.contact.empty()) add_outer(&sums.contact[9 * g], arm.force, arm.arm, psi);
+    if (!sums.capillary.empty() && arm.has_capillary) add_outer(&sums.capillary[9 * g], arm.capillary_force, arm.arm, psi);
   });
 }
 
@@ -199,8 +207,10 @@ void Deposition::add_particles(const Frame& frame, Sums& sums) const {
   const int dim = coordinates_.dimension();
   std::vector<Box> boxes(frame.size());
   std::vector<Vec3> resolved(frame.size());
+  std::vector<double> volume(sums.volume.empty() ? 0 : frame.size());
   for (std::size_t p = 0; p < frame.size(); ++p) {
     if (!coordinates_.selects(frame.position[p])) continue;
+    if (!volume.empty()) volume[p] = 4.0 / 3.0 * std::numbers::pi * std::pow(frame.radius[p], 3);
     resolved[p] = coordinates_.resolve_point(frame.position[p]);
     boxes[p] = reach_box(grid_, dim, resolved[p], resolved[p], kernel_.reach());
   }
@@ -211,7 +221,7 @@ void Deposition::add_particles(const Frame& frame, Sums& sums) const {
     const double m = frame.mass[p];
     const Vec3& v = frame.velocity[p];
     if (!sums.mass.empty()) sums.mass[g] += m * phi;
-    if (!sums.volume.empty()) sums.volume[g] += 4.0 / 3.0 * std::numbers::pi * std::pow(frame.radius[p], 3) * phi;
+    if (!sums.volume.empty()) sums.volume[g] += volume[p] * phi;
     if (!sums.momentum.empty())
       for (int a = 0; a < 3; ++a) sums.momentum[3 * g + a] += m * v[a] * phi;
     if (!sums.momentum_flux.empty()) add_tensor(&sums.momentum_flux[9 * g], v * v.transpose(), m * phi);
@@ -230,7 +240,7 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)
       arms.push_back({coordinates_.resolve_point(frame.position[p]), -coordinates_.resolve_vector(arm),
-                      f * arm.transpose(), f_cap * arm.transpose(), {}, f_cap.squaredNorm() > 0.0});
+                      f, f_cap, arm, {}, f_cap.squaredNorm() > 0.0});
   };
   const auto add_boundary = [&](const Vec3& point, const Vec3& f, Boundary b) {
     if (boundaries) forces.push_back({coordinates_.resolve_point(point), f, b});
