@@ -48,17 +48,26 @@ Vec3 resolved_point(const Grid& grid, int dimension, int i, int j, int k) {
 
 // Calls visit(source, i, j, k) for every source and grid point of its box, parallel over grid
 // rows (j, k); inside a row, sources come in their order. Returns the number of visits.
+// Row lists of scatter, kept from frame to frame so that their pages are touched only once.
+struct RowLists {
+  std::vector<std::size_t> start, fill;
+  std::vector<std::uint32_t> members;
+};
+
 template <class Visit>
-std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threads, Visit&& visit) {
+std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threads, RowLists& lists, Visit&& visit) {
   const int rows = grid.n[1] * grid.n[2];
-  std::vector<std::size_t> start(rows + 1, 0);
+  std::vector<std::size_t>& start = lists.start;
+  start.assign(rows + 1, 0);
   for (const Box& b : boxes)
     if (!b.empty())
       for (int k = b.lo[2]; k <= b.hi[2]; ++k)
         for (int j = b.lo[1]; j <= b.hi[1]; ++j) ++start[k * grid.n[1] + j + 1];
   for (int r = 0; r < rows; ++r) start[r + 1] += start[r];
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  std::vector<std::uint32_t> members(start.back());
+  std::vector<std::size_t>& fill = lists.fill;
+  fill.assign(start.begin(), start.end() - 1);
+  std::vector<std::uint32_t>& members = lists.members;
+  if (members.size() < start.back()) members.resize(start.back());
   for (std::size_t s = 0; s < boxes.size(); ++s) {
     const Box& b = boxes[s];
     if (b.empty()) continue;
@@ -151,7 +160,7 @@ void check_frame(const Frame& f) {
 }
 
 std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kernel, const Grid& grid,
-                           int threads, Sums& sums) {
+                           int threads, RowLists& lists, Sums& sums) {
   const int dim = kernel.dimension();
   std::vector<Box> boxes(arms.size());
   for (std::size_t s = 0; s < arms.size(); ++s) {
@@ -159,7 +168,7 @@ std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kerne
     const Vec3 end = arms[s].start + arms[s].segment;
     boxes[s] = reach_box(grid, dim, arms[s].start.cwiseMin(end), arms[s].start.cwiseMax(end), kernel.reach());
   }
-  return scatter(grid, boxes, threads, [&](std::uint32_t s, int i, int j, int k) {
+  return scatter(grid, boxes, threads, lists, [&](std::uint32_t s, int i, int j, int k) {
     const ContactSource& arm = arms[s];
     const double psi = kernel.line_integral(resolved_point(grid, dim, i, j, k) - arm.start, arm.line);
     if (psi == 0.0) return;
@@ -170,12 +179,12 @@ std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kerne
 }
 
 void deposit_boundary(const std::vector<BoundarySource>& forces, const Kernel& kernel, const Grid& grid,
-                      int threads, Sums& sums) {
+                      int threads, RowLists& lists, Sums& sums) {
   const int dim = kernel.dimension();
   std::vector<Box> boxes(forces.size());
   for (std::size_t s = 0; s < forces.size(); ++s)
     boxes[s] = reach_box(grid, dim, forces[s].point, forces[s].point, kernel.reach());
-  scatter(grid, boxes, threads, [&](std::uint32_t s, int i, int j, int k) {
+  scatter(grid, boxes, threads, lists, [&](std::uint32_t s, int i, int j, int k) {
     const double phi = kernel.value(resolved_point(grid, dim, i, j, k) - forces[s].point);
     if (phi == 0.0) return;
     double* t = sums.boundary_at(forces[s].boundary, grid.index(i, j, k));
@@ -188,6 +197,7 @@ void deposit_boundary(const std::vector<BoundarySource>& forces, const Kernel& k
 struct Deposition::Buffers {
   std::vector<ContactSource> arms;
   std::vector<BoundarySource> forces;
+  RowLists lists;
 };
 
 Deposition::Deposition(const Kernel& kernel, const Coordinates& coordinates, const Grid& grid, int threads)
@@ -214,7 +224,7 @@ void Deposition::add_particles(const Frame& frame, Sums& sums) const {
     resolved[p] = coordinates_.resolve_point(frame.position[p]);
     boxes[p] = reach_box(grid_, dim, resolved[p], resolved[p], kernel_.reach());
   }
-  scatter(grid_, boxes, thread_count(threads_), [&](std::uint32_t p, int i, int j, int k) {
+  scatter(grid_, boxes, thread_count(threads_), buffers_->lists, [&](std::uint32_t p, int i, int j, int k) {
     const double phi = kernel_.value(resolved_point(grid_, dim, i, j, k) - resolved[p]);
     if (phi == 0.0) return;
     const std::size_t g = grid_.index(i, j, k);
@@ -274,8 +284,8 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
       add_boundary(contact_point, -f, Boundary::outside);
     }
   }
-  line_integrals_ += deposit_arms(arms, kernel_, grid_, thread_count(threads_), sums);
-  deposit_boundary(forces, kernel_, grid_, thread_count(threads_), sums);
+  line_integrals_ += deposit_arms(arms, kernel_, grid_, thread_count(threads_), buffers_->lists, sums);
+  deposit_boundary(forces, kernel_, grid_, thread_count(threads_), buffers_->lists, sums);
 }
 
 }  // namespace grainbridge::coarse_grain
