@@ -21,11 +21,13 @@
 #include "coarse_grain/readers/read_frames.hpp"
 #include "coarse_grain/settings.hpp"
 #include "dem/io/snapshot_writer.hpp"
+#include "tests/coupling/liggghts_dump_writer.hpp"
 
 namespace grainbridge {
 namespace {
 
 namespace fs = std::filesystem;
+using test::write_liggghts;
 namespace cg = coarse_grain;
 
 fs::path dir() {
@@ -38,38 +40,6 @@ fs::path dir() {
   return d;
 }
 
-std::string g17(double v) {
-  char s[40];
-  std::snprintf(s, sizeof s, "%.17g", v);
-  return s;
-}
-
-std::string row(std::initializer_list<double> values) {
-  std::string line;
-  for (double v : values) line += (line.empty() ? "" : " ") + g17(v);
-  return line + "\n";
-}
-
-void write_liggghts(const Frame& f, const fs::path& atoms, const fs::path& pairs) {
-  std::ofstream a(atoms);
-  a << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ATOMS\n" << f.size()
-    << "\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\n"
-       "ITEM: ATOMS id type x y z vx vy vz fx fy fz omegax omegay omegaz radius mass\n";
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const Vec3 &x = f.position[i], &v = f.velocity[i], &F = f.force[i], &w = f.angular_velocity[i];
-    a << row({double(f.id[i]), 1, x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), F.x(), F.y(), F.z(), w.x(), w.y(), w.z(),
-              f.radius[i], f.mass[i]});
-  }
-  std::ofstream p(pairs);
-  const FrameContacts& c = f.contacts;
-  p << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ENTRIES\n" << c.size()
-    << "\nITEM: ENTRIES id1 id2 bx by bz fnx fny fnz ftx fty ftz fcx fcy fcz bridge\n";
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const Vec3 &b = c.branch[k], &n = c.force_normal[k], &t = c.force_tangential[k], &q = c.force_capillary[k];
-    p << row({double(c.pairs[k][0]), double(c.pairs[k][1]), b.x(), b.y(), b.z(), n.x(), n.y(), n.z(), t.x(), t.y(),
-              t.z(), q.x(), q.y(), q.z(), double(c.bridge[k])});
-  }
-}
 
 // A disordered 6 x 5 x 3 block of touching beads (d = 2 mm) on a floor plane (wall id
 // first_plane) with a drum-mantle contact on each bead of the left column: particle contacts
