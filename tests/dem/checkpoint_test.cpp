@@ -15,23 +15,7 @@ namespace {
 
 using namespace testing;
 
-Scene rotating_drum() {
-  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd2), 0.0);
-  s.time.step.reset();
-  s.time.rayleigh_fraction = 0.2;
-  s.time.settle = 0.01;
-  s.max_overlap_ratio = 0.05;
-  s.gravity = Vec3(0, -9.81, 0);
-  DrumSettings d;
-  d.walls.radius = 0.02;
-  d.walls.depth = 0.006;
-  d.walls.lifters = 4;
-  d.walls.lifter_diameter = 2e-3;
-  d.speed_rpm = 40.0;
-  s.drum = d;
-  s.packing = GeneratedPacking{250, 2e-3, 0.05, 3};
-  return s;
-}
+Scene rotating_drum() { return soft_drum_scene({0.02, 0.006, 4, 0.01, 40.0, 250, 3}); }
 
 std::filesystem::path temp_file(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("grainbridge_dem_" + std::to_string(::getpid()));

@@ -37,6 +37,33 @@ inline Scene bare_scene(const Material& m, double dt) {
   return s;
 }
 
+// A generated packing of soft glass beads (E = 1e7 Pa, long steps) settling in a small drum.
+struct SoftDrum {
+  double radius, depth;
+  int lifters;
+  double settle, speed_rpm;
+  std::int64_t count;
+  std::uint64_t seed;
+};
+
+inline Scene soft_drum_scene(const SoftDrum& d) {
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd2), 0.0);
+  s.time.step.reset();
+  s.time.rayleigh_fraction = 0.2;
+  s.time.settle = d.settle;
+  s.max_overlap_ratio = 0.05;
+  s.gravity = Vec3(0, -9.81, 0);
+  DrumSettings drum;
+  drum.walls.radius = d.radius;
+  drum.walls.depth = d.depth;
+  drum.walls.lifters = d.lifters;
+  drum.walls.lifter_diameter = 2e-3;
+  drum.speed_rpm = d.speed_rpm;
+  s.drum = drum;
+  s.packing = GeneratedPacking{d.count, 2e-3, 0.05, d.seed};
+  return s;
+}
+
 inline ExplicitParticle sphere(const Vec3& x, const Vec3& v, double r, const Vec3& w = Vec3::Zero()) {
   ExplicitParticle p;
   p.position = x;

@@ -14,21 +14,7 @@ using namespace testing;
 
 // A small drum of soft beads: long steps, a few hundred particles.
 Scene small_drum(std::int64_t count, double rpm = 30.0) {
-  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd2), 0.0);
-  s.time.step.reset();
-  s.time.rayleigh_fraction = 0.2;
-  s.time.settle = 0.02;
-  s.max_overlap_ratio = 0.05;
-  s.gravity = Vec3(0, -9.81, 0);
-  DrumSettings d;
-  d.walls.radius = 0.025;
-  d.walls.depth = 0.008;
-  d.walls.lifters = 6;
-  d.walls.lifter_diameter = 2e-3;
-  d.speed_rpm = rpm;
-  s.drum = d;
-  s.packing = GeneratedPacking{count, 2e-3, 0.05, 7};
-  return s;
+  return soft_drum_scene({0.025, 0.008, 6, 0.02, rpm, count, 7});
 }
 
 // Runs long enough for the packing to land (contacts with the mantle, lifters and neighbours).
