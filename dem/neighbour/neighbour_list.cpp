@@ -129,13 +129,12 @@ void NeighbourList::build_reverse(std::size_t n) {
 }
 
 bool NeighbourList::needs_rebuild(const ParticleStore& p) const {
-  if (build_position_.size() != p.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;
+  if (!built_for(p)) return true;
   const auto owned = static_cast<std::int64_t>(p.owned);
   int moved = 0;
 #pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : moved)
   for (std::int64_t i = 0; i < owned; ++i)
-    if ((p.position[i] - build_position_[i]).squaredNorm() > limit) moved = 1;
+    if (moved_too_far(static_cast<std::size_t>(i), p.position[i])) moved = 1;
   return moved != 0;
 }
 

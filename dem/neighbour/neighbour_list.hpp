@@ -26,6 +26,11 @@ class NeighbourList {
   void build(const ParticleStore& p, const std::vector<Vec3>& positions, const NeighbourSettings& s);
   // True once any particle has moved more than skin/2 since the last build.
   bool needs_rebuild(const ParticleStore& p) const;
+  // The test of needs_rebuild for one particle, for loops that move the particles anyway.
+  bool built_for(const ParticleStore& p) const { return build_position_.size() == p.size(); }
+  bool moved_too_far(std::size_t i, const Vec3& x) const {
+    return (x - build_position_[i]).squaredNorm() > rebuild_distance2();
+  }
 
   std::size_t pairs() const { return partner_.size(); }
   std::size_t begin(std::size_t i) const { return offset_[i]; }
@@ -44,6 +49,7 @@ class NeighbourList {
 
   const std::vector<Vec3>& build_positions() const { return build_position_; }
   double skin() const { return skin_; }
+  double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   std::int64_t builds() const { return builds_; }
 
  private:

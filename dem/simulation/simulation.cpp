@@ -1,5 +1,6 @@
 #include "dem/simulation/simulation.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -21,14 +22,8 @@ constexpr double never = -std::numeric_limits<double>::infinity();  // birth dis
 }  // namespace
 
 void PairForces::resize(std::size_t n) {
-  force.resize(n);
-  torque_i.resize(n);
-  torque_j.resize(n);
+  entry.resize(n);
   normal.resize(n);
-  capillary.resize(n);
-  elastic_energy.resize(n);
-  bridge_energy.resize(n);
-  overlap_ratio.resize(n);
   interacting.resize(n);
 }
 
@@ -68,12 +63,13 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   kernel_ = select_kernel(rolling_, capillary_, lubrication_);
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
+  wall_used_.assign(p_.size(), 0);
   wall_power_.assign(p_.size(), 0.0);
   particle_overlap_ratio_.assign(p_.size(), 0.0);
   clock_.drum_angle = 0.0;
   if (!options.initial_forces) return;
   list_.build(p_, neighbour_settings());
-  (this->*kernel_)();
+  (this->*kernel_)(false);
   clock_.initial_energy = mechanical_energy(energy());
 }
 
@@ -106,76 +102,102 @@ Simulation::ForceKernel Simulation::select_kernel(RollingModel rolling, bool cap
   return with_rolling.template operator()<RollingModel::none>();
 }
 
-template <class E>
-void Simulation::pair_forces() {
-  const auto owned = static_cast<std::int64_t>(p_.owned);
-  buffer_.resize(list_.pairs());
-#pragma omp parallel for schedule(dynamic, 256) if (owned > parallel_threshold)
-  for (std::int64_t ii = 0; ii < owned; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
-    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
-      const std::size_t j = list_.partner(k);
-      const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
-      PairHistory& h = list_.history(k);
-      ContactKinematics kin;
-      const bool defined = pair_kinematics(bi, bj, kin);
-      if (!defined || (!E::bridges && kin.overlap <= 0.0)) {
-        h.tangential.setZero();
-        h.rolling.setZero();
-        buffer_.interacting[k] = 0;
-        buffer_.overlap_ratio[k] = defined ? 0.0 : std::numeric_limits<double>::infinity();
-        continue;
-      }
-      const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
-      const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
-      const ContactForces f = contact_forces<E>(
-          kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, dt_);
-      buffer_.force[k] = f.normal * kin.n + f.tangential;
-      buffer_.torque_i[k] = f.torque_i;
-      buffer_.torque_j[k] = f.torque_j;
-      buffer_.normal[k] = f.normal;
-      buffer_.capillary[k] = f.capillary;
-      buffer_.elastic_energy[k] = f.elastic_energy;
-      buffer_.bridge_energy[k] = f.bridge_energy;
-      buffer_.overlap_ratio[k] = std::max(kin.overlap, 0.0) / std::min(bi.r, bj.r);
-      buffer_.interacting[k] = f.interacting ? 1 : 0;
-    }
-  }
+namespace {
+
+// Bitwise zero (a -0.0 component still counts as set, so that skipping the store changes nothing).
+bool zero_bits(const Vec3& v) {
+  return std::bit_cast<std::uint64_t>(v.x()) == 0 && std::bit_cast<std::uint64_t>(v.y()) == 0 &&
+         std::bit_cast<std::uint64_t>(v.z()) == 0;
 }
 
+// Resets the springs of a pair that is not in contact; untouched history stays clean in the cache.
+void clear_springs(PairHistory& h) {
+  if (!zero_bits(h.tangential)) h.tangential.setZero();
+  if (!zero_bits(h.rolling)) h.rolling.setZero();
+}
+
+// overlap / smaller radius of a listed pair as the pair loop sees it (inf when the centres coincide).
+double pair_overlap_ratio(const ParticleStore& p, std::size_t i, std::size_t j) {
+  const double dist = (p.position[i] - p.position[j]).norm();
+  if (!(dist > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::max(p.radius[i] + p.radius[j] - dist, 0.0) / std::min(p.radius[i], p.radius[j]);
+}
+
+}  // namespace
+
+// All pairs that i owns (partners j > i). The results for j go to the buffer; i's own share is
+// summed here, in the same order as the list, and left in force[i] / torque[i] for particle_row.
 template <class E>
-void Simulation::particle_forces(std::size_t i, const WallFrame& wf, double& overlap_ratio) {
+[[gnu::flatten]] void Simulation::pair_row(std::size_t i) {
+  const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
   Vec3 force = p_.mass[i] * gravity_;
   Vec3 torque = Vec3::Zero();
   double ratio = 0.0;
   for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
-    ratio = std::max(ratio, buffer_.overlap_ratio[k]);
-    if (!buffer_.interacting[k]) continue;
-    force += buffer_.force[k];
-    torque += buffer_.torque_i[k];
+    const std::size_t j = list_.partner(k);
+    const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+    PairHistory& h = list_.history(k);
+    ContactKinematics kin;
+    const bool defined = pair_kinematics(bi, bj, kin);
+    if (!defined || (!E::bridges && kin.overlap <= 0.0)) {
+      clear_springs(h);
+      buffer_.interacting[k] = 0;
+      ratio = std::max(ratio, defined ? 0.0 : std::numeric_limits<double>::infinity());
+      continue;
+    }
+    const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
+    const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
+    const ContactForces f = contact_forces<E>(
+        kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, dt_);
+    const Vec3 on_i = f.normal * kin.n + f.tangential;
+    buffer_.entry[k] = {on_i, f.torque_j};
+    buffer_.normal[k] = f.normal;
+    buffer_.interacting[k] = f.interacting ? 1 : 0;
+    ratio = std::max(ratio, std::max(kin.overlap, 0.0) / std::min(bi.r, bj.r));
+    if (!f.interacting) continue;
+    force += on_i;
+    torque += f.torque_i;
   }
+  p_.force[i] = force;
+  p_.torque[i] = torque;
+  particle_overlap_ratio_[i] = ratio;
+}
+
+// The pairs that list i as partner, then the walls; with `finish`, the second half kick and the
+// stability test of i.
+template <class E>
+[[gnu::flatten]] void Simulation::particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst,
+                                               int& bad) {
+  Vec3 force = p_.force[i];
+  Vec3 torque = p_.torque[i];
+  double ratio = particle_overlap_ratio_[i];
   for (std::size_t r = list_.reverse_begin(i); r < list_.reverse_end(i); ++r) {
     const std::size_t k = list_.reverse_entry(r);
-    ratio = std::max(ratio, buffer_.overlap_ratio[k]);
     if (!buffer_.interacting[k]) continue;
-    force -= buffer_.force[k];
-    torque += buffer_.torque_j[k];
+    force -= buffer_.entry[k].force;
+    torque += buffer_.entry[k].torque_j;
   }
   WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
   std::uint32_t seen = 0;
   double power = 0.0;
+  bool near_wall = false;
   const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
   const double reach = E::bridges ? wall_bridge_reach_ : 0.0;
+  std::uint32_t used = wall_used_[i];
   walls_.near(bi.x, bi.r, reach, wf, [&](const WallTouch& t) {
-    int s = 0;
-    while (s < slots_per_particle_ && slots[s].key != t.key) ++s;
-    if (s == slots_per_particle_) {
-      s = 0;
-      while (s < slots_per_particle_ && slots[s].key != 0) ++s;
-      if (s == slots_per_particle_) return;  // cannot happen: max_touches() bounds the surfaces
+    near_wall = true;
+    int s = -1;
+    for (std::uint32_t m = used; m != 0; m &= m - 1)
+      if (slots[std::countr_zero(m)].key == t.key) {
+        s = std::countr_zero(m);
+        break;
+      }
+    if (s < 0) {
+      s = std::countr_zero(~used);  // the first free slot
+      if (s >= slots_per_particle_) return;  // cannot happen: max_touches() bounds the surfaces
       slots[s] = WallSlot{};
       slots[s].key = t.key;
+      used |= 1u << s;
     }
     seen |= 1u << s;
     WallSlot& slot = slots[s];
@@ -199,63 +221,94 @@ void Simulation::particle_forces(std::size_t i, const WallFrame& wf, double& ove
     power += on_particle.dot(t.velocity);
     ratio = std::max(ratio, std::max(t.overlap, 0.0) / bi.r);
   });
-  for (int s = 0; s < slots_per_particle_; ++s)
-    if (!(seen & (1u << s))) slots[s] = WallSlot{};
+  // A free slot (key 0) is always a default slot: only slots that held a surface need clearing.
+  for (std::uint32_t m = used & ~seen; m != 0; m &= m - 1) slots[std::countr_zero(m)] = WallSlot{};
+  wall_used_[i] = used & seen;
   p_.force[i] = force;
   p_.torque[i] = torque;
   wall_power_[i] = power;
-  overlap_ratio = ratio;
+  particle_overlap_ratio_[i] = ratio;
+  if (!finish) return;
+  const double half = 0.5 * dt_;
+  p_.velocity[i] += half * p_.inverse_mass[i] * force;
+  p_.angular_velocity[i] += half * p_.inverse_inertia[i] * torque;
+  worst = std::max(worst, ratio);
+  // A centre outside the walls is always within reach of one of them (its overlap with that
+  // surface exceeds its radius), so particles no wall came near need no outside() test.
+  if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
+    bad = 1;
+  else if (near_wall && walls_.outside(p_.position[i], wf.state))
+    bad = 1;
 }
 
+// One parallel region: the pair rows, then (after the barrier that makes the buffer complete) the
+// particle rows. Each pair and each particle is computed by exactly one thread, whatever the
+// schedule, and every sum runs in list order: the result does not depend on the thread count.
 template <class E>
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool finish) {
   auto t0 = Clock::now();
-  pair_forces<E>();
-  timing_.pairs += seconds_since(t0);
-  t0 = Clock::now();
+  buffer_.resize(list_.pairs());
+  if (wall_used_stale_) {
+    const auto per = static_cast<std::size_t>(slots_per_particle_);
+    for (std::size_t i = 0; i < wall_used_.size(); ++i) {
+      wall_used_[i] = 0;
+      for (std::size_t s = 0; s < per; ++s)
+        if (wall_slots_[i * per + s].key != 0) wall_used_[i] |= 1u << s;
+    }
+    wall_used_stale_ = false;
+  }
   const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
-  for (std::int64_t i = 0; i < owned; ++i)
-    particle_forces<E>(static_cast<std::size_t>(i), wf, particle_overlap_ratio_[i]);
-  timing_.walls += seconds_since(t0);
+  Clock::time_point t_pairs = t0;
+  double worst = 0.0;
+  int bad = 0;
+#pragma omp parallel if (owned > parallel_threshold) reduction(max : worst, bad)
+  {
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
+#pragma omp master
+    t_pairs = Clock::now();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < owned; ++i) particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+  }
+  timing_.pairs += std::chrono::duration<double>(t_pairs - t0).count();
+  timing_.walls += seconds_since(t_pairs);
+  if (!finish) return;
+  t0 = Clock::now();
+  double power = 0.0;
+  for (std::size_t i = 0; i < p_.owned; ++i) power += wall_power_[i];
+  clock_.wall_work += power * dt_;
+  clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst);
+  if (bad || worst > scene_.max_overlap_ratio) report_instability();
+  timing_.integration += seconds_since(t0);
 }
 
-void Simulation::kick() {
+bool Simulation::kick_drift() {
   const double half = 0.5 * dt_;
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
+  const bool built = list_.built_for(p_);
+  int moved = built ? 0 : 1;
+#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : moved)
   for (std::int64_t i = 0; i < owned; ++i) {
     p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
     p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+    p_.position[i] += dt_ * p_.velocity[i];
+    if (built && list_.moved_too_far(static_cast<std::size_t>(i), p_.position[i])) moved = 1;
   }
-}
-
-void Simulation::drift() {
-  const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
-  for (std::int64_t i = 0; i < owned; ++i) p_.position[i] += dt_ * p_.velocity[i];
+  return moved != 0;
 }
 
 void Simulation::step() {
   auto t0 = Clock::now();
-  kick();
-  drift();
+  const bool rebuild = kick_drift();
   clock_.time = static_cast<double>(clock_.step + 1) * dt_;
   ++clock_.step;
   clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
   timing_.integration += seconds_since(t0);
   t0 = Clock::now();
-  if (list_.needs_rebuild(p_)) list_.build(p_, neighbour_settings());
+  if (rebuild) list_.build(p_, neighbour_settings());
   timing_.neighbours += seconds_since(t0);
-  (this->*kernel_)();
-  t0 = Clock::now();
-  kick();
-  double power = 0.0;
-  for (std::size_t i = 0; i < p_.owned; ++i) power += wall_power_[i];
-  clock_.wall_work += power * dt_;
-  check_stability();
-  timing_.integration += seconds_since(t0);
+  (this->*kernel_)(true);
 }
 
 std::int64_t Simulation::advance(std::int64_t n) {
@@ -267,27 +320,28 @@ std::int64_t Simulation::advance(std::int64_t n) {
   return done;
 }
 
-void Simulation::check_stability() {
-  const auto owned = static_cast<std::int64_t>(p_.owned);
+std::vector<double> Simulation::full_overlap_ratios() const {
+  std::vector<double> ratio(particle_overlap_ratio_.begin(), particle_overlap_ratio_.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  for (std::size_t i = 0; i < p_.owned; ++i)
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::size_t j = list_.partner(k);
+      if (j < p_.owned) ratio[j] = std::max(ratio[j], pair_overlap_ratio(p_, i, j));
+    }
+  return ratio;
+}
+
+// The step found a bad particle or too large an overlap: name the first particle (by index) and why.
+void Simulation::report_instability() {
   const WallState ws = wall_state();
-  double worst_overlap = 0.0;
-  int bad = 0;
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : worst_overlap, bad)
-  for (std::int64_t i = 0; i < owned; ++i) {
-    worst_overlap = std::max(worst_overlap, particle_overlap_ratio_[i]);
-    if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite()) bad = 1;
-    else if (walls_.outside(p_.position[i], ws)) bad = 1;
-  }
-  clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst_overlap);
-  if (!bad && worst_overlap <= scene_.max_overlap_ratio) return;
+  const std::vector<double> overlap_ratio = full_overlap_ratios();
   for (std::size_t i = 0; i < p_.owned; ++i) {
     std::string reason;
     if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
       reason = "non-finite position or velocity";
     else if (walls_.outside(p_.position[i], ws))
       reason = "left the domain";
-    else if (particle_overlap_ratio_[i] > scene_.max_overlap_ratio)
-      reason = "overlap " + std::to_string(particle_overlap_ratio_[i]) + " of the radius exceeds max_overlap_ratio " +
+    else if (overlap_ratio[i] > scene_.max_overlap_ratio)
+      reason = "overlap " + std::to_string(overlap_ratio[i]) + " of the radius exceeds max_overlap_ratio " +
                std::to_string(scene_.max_overlap_ratio) + " (time step too large, or particles too fast or inserted overlapping)";
     if (reason.empty()) continue;
     std::ostringstream what;
@@ -296,6 +350,27 @@ void Simulation::check_stability() {
     instability_ = Instability{what.str(), p_.id[i], clock_.step, clock_.time};
     return;
   }
+}
+
+// The terms of listed pair k (owner i) that depend on positions and history only, as the last force
+// evaluation computed them (the same functions on the same numbers).
+Simulation::PairState Simulation::pair_state(std::size_t i, std::size_t k) const {
+  PairState s;
+  const std::size_t j = list_.partner(k);
+  const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+  const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+  ContactKinematics kin;
+  if (!pair_kinematics(bi, bj, kin)) return s;
+  const PairHistory& h = list_.history(k);
+  if (capillary_ && h.bridged) {
+    s.capillary = h.bridge.force(kin.gap());
+    s.bridge_energy = -h.bridge.energy(kin.gap());
+  }
+  if (kin.overlap > 0.0) {
+    const HertzNormal hertz = hertz_normal(kin, pair_params_);
+    s.elastic_energy = hertz_elastic_energy(hertz, kin.overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+  }
+  return s;
 }
 
 EnergyBreakdown Simulation::energy() const {
@@ -312,11 +387,13 @@ EnergyBreakdown Simulation::energy() const {
       e.bridge += slots[s].bridge_energy;
     }
   }
-  for (std::size_t k = 0; k < buffer_.interacting.size(); ++k) {
-    if (!buffer_.interacting[k]) continue;
-    e.elastic += buffer_.elastic_energy[k];
-    e.bridge += buffer_.bridge_energy[k];
-  }
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      if (k >= buffer_.interacting.size() || !buffer_.interacting[k]) continue;
+      const PairState ps = pair_state(i, k);
+      e.elastic += ps.elastic_energy;
+      e.bridge += ps.bridge_energy;
+    }
   e.wall_work = clock_.wall_work;
   e.dissipated = clock_.initial_energy + clock_.wall_work - mechanical_energy(e);
   return e;
@@ -354,7 +431,8 @@ Frame Simulation::frame() const {
       const Vec3 branch = p_.position[i] - p_.position[j];
       const Vec3 n = branch.normalized();
       const Vec3 fn = buffer_.normal[k] * n;
-      add(p_.id[i], p_.id[j], branch, fn, buffer_.force[k] - fn, -buffer_.capillary[k] * n, list_.history(k).bridged);
+      const Vec3 on_i = buffer_.entry[k].force;
+      add(p_.id[i], p_.id[j], branch, fn, on_i - fn, -pair_state(i, k).capillary * n, list_.history(k).bridged);
     }
     const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
     for (int s = 0; s < slots_per_particle_; ++s) {

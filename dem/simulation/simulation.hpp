@@ -16,17 +16,18 @@
 
 namespace grainbridge::dem {
 
-// The per-pair force buffer, filled in parallel and summed per particle in a fixed order (so the
-// result does not depend on the number of threads).
+// What the pair loop leaves for the per-particle sums: the force on i and the torque on j of
+// each listed pair (i receives its share inside the pair loop). Filled in parallel and summed per
+// particle in a fixed order (so the result does not depend on the number of threads). Energies
+// and capillary forces are not kept: energy() and frame() recompute them from the positions and
+// the pair histories, which the velocity kick does not change.
 struct PairForces {
-  std::vector<Vec3> force;     // on i (N)
-  std::vector<Vec3> torque_i;  // N m
-  std::vector<Vec3> torque_j;
-  std::vector<double> normal;     // scalar along n (N)
-  std::vector<double> capillary;  // N
-  std::vector<double> elastic_energy;
-  std::vector<double> bridge_energy;
-  std::vector<double> overlap_ratio;  // overlap / smaller radius
+  struct Entry {
+    Vec3 force;     // on i (N)
+    Vec3 torque_j;  // N m
+  };
+  std::vector<Entry> entry;
+  std::vector<double> normal;  // scalar along n (N), for frames
   std::vector<std::uint8_t> interacting;
   void resize(std::size_t n);
 };
@@ -101,7 +102,11 @@ class Simulation {
   ParticleStore& particles() { return p_; }
   NeighbourList& neighbours() { return list_; }
   const NeighbourList& neighbours() const { return list_; }
-  std::vector<WallSlot>& wall_slots() { return wall_slots_; }
+  // Slots changed through this reference (a restart) are taken up at the next force evaluation.
+  std::vector<WallSlot>& wall_slots() {
+    wall_used_stale_ = true;
+    return wall_slots_;
+  }
   const std::vector<WallSlot>& wall_slots() const { return wall_slots_; }
   int wall_slots_per_particle() const { return slots_per_particle_; }
   ClockState& clock() { return clock_; }
@@ -122,14 +127,21 @@ class Simulation {
   NeighbourSettings neighbour_settings() const;
 
  private:
-  template <class E> void compute_forces();
-  template <class E> void pair_forces();
-  template <class E> void particle_forces(std::size_t i, const WallFrame& wf, double& overlap_ratio);
-  using ForceKernel = void (Simulation::*)();
+  // Forces on every particle; with `finish` also the second half kick and the stability test of
+  // the step, fused into the same pass over the particles.
+  template <class E> void compute_forces(bool finish);
+  template <class E> void pair_row(std::size_t i);
+  template <class E> void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
+  using ForceKernel = void (Simulation::*)(bool);
   static ForceKernel select_kernel(RollingModel rolling, bool capillary, bool lubrication);
-  void kick();
-  void drift();
-  void check_stability();
+  // First half kick and drift; true when the neighbour list must be rebuilt.
+  bool kick_drift();
+  void report_instability();
+  std::vector<double> full_overlap_ratios() const;
+  struct PairState {
+    double elastic_energy = 0.0, bridge_energy = 0.0, capillary = 0.0;
+  };
+  PairState pair_state(std::size_t i, std::size_t k) const;
   double drum_omega_at(double t) const;
   double mechanical_energy(const EnergyBreakdown& e) const;
 
@@ -150,8 +162,12 @@ class Simulation {
   PairForces buffer_;
   std::vector<WallSlot> wall_slots_;
   int slots_per_particle_ = 0;
+  // Bit s of wall_used_[i]: slot s of particle i holds a surface (key != 0). Lets a particle far
+  // from every wall skip its slots, which would otherwise cost a cache line each per step.
+  std::vector<std::uint32_t> wall_used_;
+  bool wall_used_stale_ = false;
   std::vector<double> wall_power_;
-  std::vector<double> particle_overlap_ratio_;
+  std::vector<double> particle_overlap_ratio_;  // largest over the walls and the pairs i owns
   ClockState clock_;
   std::optional<Instability> instability_;
   Timing timing_;
