@@ -72,8 +72,11 @@ class DrumLayerModel {
   // Steady solve with SNES; RunError with the reason when it cannot be solved, InputError for
   // inconsistent parameters.
   LayerSolution solve(const LayerProblem& problem) const;
-  // Transient relaxation with TS (5.8) from the local-equilibrium profile to steady state.
-  LayerSolution relax(const LayerProblem& problem, double tolerance = 1e-10) const;
+  // Transient relaxation with TS (5.8) to steady state, from `start` (thickness per grid node, the
+  // flux that of the rigid bed) or, when it is empty, from the local-equilibrium profile. The
+  // stages use the same bounds on h as the steady solve, so its solution is a fixed point.
+  LayerSolution relax(const LayerProblem& problem, double tolerance = 1e-10,
+                      const std::vector<double>& start = {}) const;
 
  private:
   std::vector<std::string> options_;

@@ -167,24 +167,81 @@ TEST(CohesiveLayer, SanityValuesAtThirtyThreeDegrees) {
 namespace grainbridge::continuum {
 namespace {
 
-// Known failure, hence disabled: the ARKIMEX relaxation stalls near t = 0.17 s (steps shrink
-// towards 1e-6 s while the layer empties near the toe) and never reaches the steady state. Run with
-// --gtest_also_run_disabled_tests to reproduce.
-TEST(TransientLayer, DISABLED_RelaxesToTheSnesSteadyProfile) {
+// The largest |h_a - h_b| / h_max(b) over the nodes.
+double worst_over_h_max(const LayerSolution& a, const LayerSolution& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < b.h.size(); ++i) worst = std::max(worst, std::abs(a.h[i] - b.h[i]) / b.h_max);
+  return worst;
+}
+
+// D-6. From the local-equilibrium profile the transient drains the toe down to the lower bound
+// (near t = 0.16 s) before it refills; it must end on the SNES profile.
+TEST(TransientLayer, RelaxesToTheSnesSteadyProfile) {
   LayerProblem p = prototype(28, 15, true);
   p.cells = 50;
   p.upstream_offset = 0.05;
   const DrumLayerModel model;
   const auto steady = model.solve(p);
   const auto relaxed = model.relax(p, 1e-12);
+  ASSERT_TRUE(relaxed.converged);
   ASSERT_EQ(steady.h.size(), relaxed.h.size());
   double worst = 0.0;
+  int skipped = 0;
   for (std::size_t i = 0; i < steady.h.size(); ++i) {
-    if (steady.h[i] <= p.h_min_d * d * (1.0 + 1e-9)) continue;  // VI-active nodes: TS has no bounds
+    if (steady.h[i] <= p.h_min_d * d * (1.0 + 1e-9)) {  // VI-active nodes: the bound acts differently
+      ++skipped;
+      continue;
+    }
     worst = std::max(worst, std::abs(relaxed.h[i] / steady.h[i] - 1.0));
   }
-  std::cout << "D-6 max relative difference TS vs SNES: " << worst << " (" << relaxed.converged_reason << ")\n";
+  const double worst_scaled = worst_over_h_max(relaxed, steady);
+  std::cout << "D-6 max relative difference TS vs SNES: " << worst << ", max |dh| / h_max " << worst_scaled
+            << ", h_max/d " << relaxed.h_max / d << " vs " << steady.h_max / d << " (" << relaxed.converged_reason
+            << ")\n";
+  EXPECT_EQ(skipped, 0);
   EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_scaled, 1e-9);
+  EXPECT_NEAR(relaxed.h_max / steady.h_max, 1.0, 1e-9);
+}
+
+// The SNES solution is an exact fixed point of the semi-discrete transient equations: relaxing
+// from it stops after its first step without moving.
+TEST(TransientLayer, SnesSteadyProfileIsAFixedPoint) {
+  LayerProblem p = prototype(28, 15, true);
+  p.cells = 50;
+  const DrumLayerModel model;
+  const auto steady = model.solve(p);
+  const auto relaxed = model.relax(p, 1e-12, steady.h);
+  std::cout << "D-6 from the SNES profile: max |dh| / h_max " << worst_over_h_max(relaxed, steady) << " ("
+            << relaxed.converged_reason << ")\n";
+  EXPECT_LT(worst_over_h_max(relaxed, steady), 1e-13);
+  EXPECT_THAT(relaxed.converged_reason, testing::HasSubstr("(TS, 1 steps"));
+}
+
+// Thicker and thinner starts, at the grid and angle where the SNES toe node sits on h_min: both
+// return to the SNES profile, the toe included (there the two agree in h).
+TEST(TransientLayer, PerturbedProfilesRelaxBackIncludingTheToeOnItsBound) {
+  LayerProblem p = prototype(32, 15, true);
+  p.cells = 50;
+  const DrumLayerModel model;
+  const auto steady = model.solve(p);
+  ASSERT_LE(steady.h.back(), p.h_min_d * d * (1.0 + 1e-9));  // the premise: the toe is VI-active
+  for (const double amplitude : {0.6, -0.6}) {
+    std::vector<double> start = steady.h;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      start[i] *= 1.0 + amplitude * std::sin(std::numbers::pi * static_cast<double>(i) / (start.size() - 1.0));
+    const auto relaxed = model.relax(p, 1e-12, start);
+    std::cout << "D-6 from (1 + " << amplitude << " sin) x SNES at 32 deg: max |dh| / h_max "
+              << worst_over_h_max(relaxed, steady) << " (" << relaxed.converged_reason << ")\n";
+    EXPECT_LT(worst_over_h_max(relaxed, steady), 1e-9) << amplitude;
+    EXPECT_NEAR(relaxed.h_max / steady.h_max, 1.0, 1e-9) << amplitude;
+  }
+}
+
+TEST(TransientLayer, StartingProfileOfTheWrongLengthIsAnInputError) {
+  LayerProblem p = prototype(28, 15, true);
+  p.cells = 20;
+  EXPECT_THROW(DrumLayerModel().relax(p, 1e-10, std::vector<double>(5, 1e-3)), InputError);
 }
 
 }  // namespace
