@@ -5,7 +5,7 @@
 namespace grainbridge::coarse_grain::analysis {
 
 DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
-                                      std::span<const double> shear_strain_rate_paper, double mean_diameter,
+                                      std::span<const double> shear_strain_rate, double mean_diameter,
                                       const DrumAnalysisOptions& options) {
   if (!(mean_diameter > 0.0)) throw InputError("drum analysis: expected a mean particle diameter > 0 m");
   DrumFieldAnalysis a;
@@ -14,7 +14,7 @@ DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> 
   a.repose = measure_repose_angle(a.surface.points, mean_diameter, options.repose);
   auto interface = options.interface;
   interface.max_skin_depth = options.max_skin_depth_d * mean_diameter;
-  a.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate_paper, interface);
+  a.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate, interface);
   a.depth = measure_flow_depth(a.regions.interface, a.surface.points, mean_diameter, options.depth);
   return a;
 }

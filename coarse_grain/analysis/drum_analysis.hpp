@@ -18,6 +18,7 @@ struct DrumAnalysisOptions {
   FreeSurfaceOptions surface;
   ReposeOptions repose;
   InterfaceOptions interface;  // omega must be set
+  ShearFrame shear_frame = ShearFrame::invariant;  // the eps_dot_s the caller passes, recorded with the results
   double max_skin_depth_d = 2.0;  // sets interface.max_skin_depth in mean diameters
   FlowDepthOptions depth;
 };
@@ -31,7 +32,7 @@ struct DrumFieldAnalysis {
 };
 
 DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
-                                      std::span<const double> shear_strain_rate_paper, double mean_diameter,
+                                      std::span<const double> shear_strain_rate, double mean_diameter,
                                       const DrumAnalysisOptions& options);
 
 struct ClusterStatistics {

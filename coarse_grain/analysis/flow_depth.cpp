@@ -51,9 +51,17 @@ ColumnRegions column_regions(const Grid& grid, std::span<const double> eps, int 
 
 }  // namespace
 
-FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate_paper,
+const char* shear_frame_name(ShearFrame frame) { return frame == ShearFrame::lab ? "lab" : "invariant"; }
+
+const char* shear_frame_dataset(ShearFrame frame) {
+  return frame == ShearFrame::lab ? "shear_strain_rate_paper" : "shear_rate";
+}
+
+double shear_frame_scale(ShearFrame frame) { return frame == ShearFrame::lab ? 1.0 : 0.5; }
+
+FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
                               const InterfaceOptions& options) {
-  check_plane_field(grid, shear_strain_rate_paper, "shear_strain_rate_paper");
+  check_plane_field(grid, shear_strain_rate, "shear_strain_rate");
   if (!(options.omega > 0.0)) throw InputError("flow-solid interface: expected omega > 0 rad/s (the drum rotation rate)");
   FlowRegions regions;
   regions.critical_rate = options.critical_factor * options.omega;
@@ -61,7 +69,7 @@ FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::sp
     const double x = grid.point(i, 0).x();
     const auto surface_y = height_at(surface, x);
     if (!surface_y) continue;
-    const auto column = column_regions(grid, shear_strain_rate_paper, i, *surface_y, options, regions.critical_rate);
+    const auto column = column_regions(grid, shear_strain_rate, i, *surface_y, options, regions.critical_rate);
     if (column.interface) regions.interface.emplace_back(x, *column.interface);
     if (column.shear_band_top) regions.shear_band_top.emplace_back(x, *column.shear_band_top);
   }

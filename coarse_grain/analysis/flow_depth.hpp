@@ -1,8 +1,8 @@
 #pragma once
 // The flow-solid interface, the plug / shear-band split and the flow depth h(x)
 // (upscaling.md 1.4). The interface is the iso-line |eps_dot_s| = eps_crit = factor * omega of the
-// paper's shear strain rate 1/2 (dv_x/dy + dv_y/dx), with omega in rad/s (the convention assumed
-// there), found below the free surface column by column.
+// shear strain rate, with omega in rad/s (the convention assumed there), found below the free
+// surface column by column.
 #include <limits>
 #include <span>
 
@@ -10,6 +10,19 @@
 #include "coarse_grain/grid.hpp"
 
 namespace grainbridge::coarse_grain::analysis {
+
+// The frame of the shear strain rate eps_dot_s. `lab`: the paper's 1/2 (dv_x/dy + dv_y/dx) in the
+// drum's (x, y) axes, which for shear parallel to a surface at angle theta is (gamma_dot / 2) cos 2 theta:
+// it vanishes on a 45 degree slope and turns negative above it. `invariant`: the largest in-plane
+// shear strain rate over all orientations, sqrt(((D_xx - D_yy) / 2)^2 + D_xy^2) = gamma_dot / 2, which
+// is the paper's value when its x axis runs along the flow, whatever the slope.
+enum class ShearFrame { lab, invariant };
+
+const char* shear_frame_name(ShearFrame frame);
+
+// eps_dot_s from a fields file's datasets: `shear_strain_rate_paper` (lab) or `shear_rate` / 2.
+const char* shear_frame_dataset(ShearFrame frame);
+double shear_frame_scale(ShearFrame frame);  // eps_dot_s = scale * dataset value
 
 struct InterfaceOptions {
   double omega = 0.0;                 // rad/s, drum rotation rate
@@ -28,7 +41,7 @@ struct FlowRegions {
 
 // Columns without a flowing layer below the surface (|eps_dot_s| never reaches eps_crit) give no
 // point. InputError when omega is not positive or a field does not match the grid.
-FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate_paper,
+FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
                               const InterfaceOptions& options);
 
 struct FlowDepthOptions {

@@ -13,6 +13,7 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   FieldsCellsOptions read;
   read.omega = coupling::rpm_to_rad_per_s(input.omega_rpm);
   read.interface_factor = options.selection.interface_factor;
+  read.shear_frame = options.shear_frame;
   read.particle_diameter = options.particle_diameter;
   read.particle_density = options.particle_density;
   read.drum_radius = options.drum.radius;

@@ -46,6 +46,7 @@ struct Unmeasured {
 
 struct CalibrationOptions {
   SelectionCriteria selection;          // omega, d and phi_bed are set per case
+  coarse_grain::analysis::ShearFrame shear_frame = coarse_grain::analysis::ShearFrame::invariant;  // of eps_s
   double wall_distance_widths = 3.0;    // cells kept > this many CG widths from the mantle
   double contact_angle_deg = 0.0;
   double particle_diameter = 0.0;       // 0: from the fields file

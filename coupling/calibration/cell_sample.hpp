@@ -21,7 +21,7 @@ struct CellSample {
   double shear_stress = 0.0;            // tau (Pa)
   double inertial_number = 0.0;         // I
   double shear_rate = 0.0;              // gamma_dot = sqrt(2 D':D') (1/s)
-  double shear_rate_paper = 0.0;        // eps_s = (dVx/dy + dVy/dx)/2, signed (1/s)
+  double shear_strain_rate = 0.0;       // eps_s (1/s) in the frame of the fields reading, signed in the lab frame
   double solid_fraction = 0.0;
   double pressure_error = unknown;      // block-averaging standard errors
   double shear_stress_error = unknown;

@@ -24,7 +24,7 @@ std::vector<Criterion> criteria_of(const SelectionCriteria& s) {
   auto above = [](double limit) { return [limit](double v) { return v > limit; }; };
   return {
       {"positive_pressure", [](const CellSample& c) { return c.pressure; }, above(0.0)},
-      {"flowing_eps_s", [](const CellSample& c) { return std::abs(c.shear_rate_paper); }, above(s.interface_factor * s.omega)},
+      {"flowing_eps_s", [](const CellSample& c) { return std::abs(c.shear_strain_rate); }, above(s.interface_factor * s.omega)},
       {"flowing_shear_rate", [](const CellSample& c) { return c.shear_rate; }, above(s.shear_rate_factor * s.omega)},
       {"surface_distance", [](const CellSample& c) { return c.distance_to_surface; }, above(s.surface_distance_d * d)},
       {"bed_solid_fraction", [](const CellSample& c) { return c.solid_fraction; }, above(s.bed_fraction * s.phi_bed)},

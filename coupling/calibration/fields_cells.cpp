@@ -94,7 +94,8 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto p = read_field(root, "pressure", grid, 1);
   const auto tau = read_field(root, "shear_stress", grid, 1);
   const auto inertial = read_field(root, "inertial_number", grid, 1);
-  const auto eps_s = read_field(root, "shear_strain_rate_paper", grid, 1);
+  const bool lab = options.shear_frame == coarse_grain::analysis::ShearFrame::lab;
+  const auto eps_lab = lab ? read_field(root, "shear_strain_rate_paper", grid, 1) : std::vector<double>{};
   const auto phi = read_field(root, "solid_fraction", grid, 1);
   const auto p_err = read_optional(root, "pressure_error", grid, 1, out.notes);
   const auto tau_err = read_optional(root, "shear_stress_error", grid, 1, out.notes);
@@ -116,7 +117,6 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.pressure = p[k];
     c.shear_stress = tau[k];
     c.inertial_number = inertial[k];
-    c.shear_rate_paper = eps_s[k];
     c.solid_fraction = std::isfinite(phi[k]) ? phi[k] : 0.0;
     c.pressure_error = p_err.empty() ? unknown : p_err[k];
     c.shear_stress_error = tau_err.empty() ? unknown : tau_err[k];
@@ -125,6 +125,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
     c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : shear_rate_from_tensor(strain_rate, k);
+    c.shear_strain_rate = lab ? eps_lab[k] : 0.5 * c.shear_rate;
     if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
   }
   const double phi_max = [&] {
@@ -135,7 +136,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   }();
   for (std::size_t k = 0; k < nx * ny; ++k) {
     const auto& c = out.cells[k];
-    const bool is_flowing = std::isfinite(c.shear_rate_paper) && std::abs(c.shear_rate_paper) > eps_crit;
+    const bool is_flowing = std::isfinite(c.shear_strain_rate) && std::abs(c.shear_strain_rate) > eps_crit;
     if (c.solid_fraction > 0.5 * phi_max && !is_flowing) bed_phi.push_back(c.solid_fraction);
   }
   out.phi_bed = median(bed_phi);
@@ -145,7 +146,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   for (std::size_t k = 0; k < nx * ny; ++k) {
     const auto& c = out.cells[k];
     dense[k] = c.solid_fraction >= 0.5 * out.phi_bed;
-    flowing[k] = dense[k] && std::isfinite(c.shear_rate_paper) && std::abs(c.shear_rate_paper) > eps_crit;
+    flowing[k] = dense[k] && std::isfinite(c.shear_strain_rate) && std::abs(c.shear_strain_rate) > eps_crit;
     bed[k] = dense[k] && !flowing[k];
     if (flowing[k]) {
       layer_sum += c.solid_fraction;

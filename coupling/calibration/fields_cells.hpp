@@ -1,6 +1,6 @@
 #pragma once
 // Calibration cells from a coarse-grained FIELDS.h5 (interfaces.md, "Coarse-graining options"):
-// an xy grid with pressure, shear_stress, inertial_number, shear_strain_rate_paper,
+// an xy grid with pressure, shear_stress, inertial_number, shear_strain_rate_paper (lab frame),
 // solid_fraction (+ stress_capillary, stress, strain_rate and _error twins when present).
 // Distances to the free surface (phi = phi_bed / 2), to the flow-solid interface
 // (|eps_s| = eps_crit) and to the drum mantle are computed on the grid.
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "coarse_grain/analysis/flow_depth.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 
 namespace grainbridge::calibration {
@@ -15,6 +16,7 @@ namespace grainbridge::calibration {
 struct FieldsCellsOptions {
   double omega = 0.0;                    // rad/s of the case
   double interface_factor = 10.0;        // eps_crit = interface_factor * omega
+  coarse_grain::analysis::ShearFrame shear_frame = coarse_grain::analysis::ShearFrame::invariant;  // of eps_s
   double particle_diameter = 0.0;        // m; 0: the file's mean_diameter attribute
   double particle_density = 0.0;         // kg/m^3; 0: the file's particle_density attribute
   double drum_radius = 0.0;              // m; 0: no wall distance

@@ -13,6 +13,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "coupling/cli/commands.hpp"
+#include "coupling/cli/shear_frame_option.hpp"
 #include "coupling/dimensionless_numbers.hpp"
 #include "coupling/report/analysis_json.hpp"
 #include "coupling/report/plane_fields_file.hpp"
@@ -138,9 +139,10 @@ nlohmann::json analyze(AnalyzeOptions o) {
   if (!fs::exists(o.input)) throw InputError(o.input.string() + ": no such file or directory");
   report::PlaneFields fields;
   if (report::is_fields_file(o.input)) {
-    fields = report::read_plane_fields(o.input);
+    fields = report::read_plane_fields(o.input, o.analysis.shear_frame);
   } else {  // particle frames: coarse-grain them here, and find their clusters
-    fields = report::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d);
+    fields = report::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d,
+                                               o.analysis.shear_frame);
     if (o.frames.empty()) o.frames.push_back(o.input), o.frames_implicit = true;
   }
   if (!o.mean_diameter) o.mean_diameter = fields.mean_diameter;
@@ -149,7 +151,7 @@ nlohmann::json analyze(AnalyzeOptions o) {
   if (!o.omega_rpm) throw InputError("--rpm: expected the drum rotation rate (rpm), needed for eps_crit = 10 omega");
   o.analysis.interface.omega = coupling::rpm_to_rad_per_s(*o.omega_rpm);
 
-  const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate_paper,
+  const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
                                               *o.mean_diameter, o.analysis);
   auto out = report::fields_analysis_json(result);
   out["input"] = o.input.string();
@@ -177,6 +179,7 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
       ->capture_default_str()->check(CLI::Range(0.05, 1.0));
   sub->add_option("--critical-factor", a.interface.critical_factor, "interface at |eps_dot_s| = factor * omega (rad/s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  add_shear_frame_option(sub, a.shear_frame);
   sub->add_option("--shear-band-fraction", a.interface.shear_band_fraction,
                   "shear band where |eps_dot_s| >= this share of the column maximum")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));

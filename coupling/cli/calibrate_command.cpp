@@ -9,6 +9,7 @@
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
 #include "coupling/cli/commands.hpp"
+#include "coupling/cli/shear_frame_option.hpp"
 
 namespace grainbridge::cli {
 
@@ -103,6 +104,7 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
   auto& o = a.options;
   auto& s = o.selection;
   sub->add_option("--interface-factor", s.interface_factor, "flowing: |eps_s| > this x omega")->capture_default_str();
+  add_shear_frame_option(sub, o.shear_frame);
   sub->add_option("--shear-rate-factor", s.shear_rate_factor, "flowing: gamma_dot > this x omega")->capture_default_str();
   sub->add_option("--surface-distance-d", s.surface_distance_d, "diameters below the free surface")->capture_default_str();
   sub->add_option("--bed-fraction", s.bed_fraction, "phi > this x phi_bed")->capture_default_str();

@@ -83,13 +83,23 @@ std::vector<std::string> coarse_grain_options(const TomlTable& t) {
 
 std::vector<std::string> calibrate_options(const TomlTable& t) {
   std::vector<std::string> out;
-  for (const char* key : {"interface_factor", "shear_rate_factor", "surface_distance_d", "bed_fraction",
+  for (const char* key : {"shear_rate_factor", "surface_distance_d", "bed_fraction",
                           "interface_distance_d", "min_inertial_number", "max_mu_error", "wall_distance_widths"}) {
     std::string flag = std::string("--") + key;
     std::replace(flag.begin(), flag.end(), '_', '-');
     option(out, flag, optional_number(t, key, Bounds::positive()));
   }
   return out;
+}
+
+// [interface]: one definition of the flow-solid interface for both the analysis and the calibration.
+void interface_options(const TomlTable& t, SweepSpec& spec) {
+  const std::string frame = t.choice("shear_frame", "invariant", {"invariant", "lab"});
+  for (auto* options : {&spec.analyze_options, &spec.calibrate_options}) options->insert(options->end(), {"--shear-frame", frame});
+  const auto factor = optional_number(t, "critical_factor", Bounds::positive());
+  option(spec.analyze_options, "--critical-factor", factor);
+  option(spec.calibrate_options, "--interface-factor", factor);
+  option(spec.analyze_options, "--skin-d", optional_number(t, "skin_d", Bounds::non_negative()));
 }
 
 }  // namespace
@@ -136,8 +146,13 @@ SweepSpec read_sweep_spec(const fs::path& path) {
     spec.coarse_grain_options = coarse_grain_options(*t);
     t->finish();
   }
+  if (const auto t = root.table("interface")) {
+    interface_options(*t, spec);
+    t->finish();
+  }
   if (const auto t = root.table("calibrate")) {
-    spec.calibrate_options = calibrate_options(*t);
+    const auto own = calibrate_options(*t);
+    spec.calibrate_options.insert(spec.calibrate_options.end(), own.begin(), own.end());
     t->finish();
   }
   if (const auto t = root.table("predict")) {

@@ -88,6 +88,7 @@ json parameters_json(const ca::DrumAnalysisOptions& o) {
           {"central_fraction", o.repose.central_fraction},
           {"omega", o.interface.omega},
           {"critical_factor", o.interface.critical_factor},
+          {"shear_frame", ca::shear_frame_name(o.shear_frame)},
           {"shear_band_fraction", o.interface.shear_band_fraction},
           {"max_skin_depth_d", o.max_skin_depth_d},
           {"segment_length_d", o.depth.segment_length_d}};

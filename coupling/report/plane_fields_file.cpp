@@ -45,7 +45,7 @@ bool is_fields_file(const std::filesystem::path& path) {
   return h5::File::open(path).exists("fields");
 }
 
-PlaneFields read_plane_fields(const std::filesystem::path& path) {
+PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::analysis::ShearFrame frame) {
   const auto file = h5::File::open(path);
   if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
   const auto fields = file.group("fields");
@@ -57,7 +57,8 @@ PlaneFields read_plane_fields(const std::filesystem::path& path) {
   read_axis(grid_group, "y", out.grid, 1);
   out.grid.resolved_dimensions = 2;
   out.solid_fraction = read_scalar(fields, "solid_fraction", out.grid);
-  out.shear_strain_rate_paper = read_scalar(fields, "shear_strain_rate_paper", out.grid);
+  out.shear_strain_rate = read_scalar(fields, coarse_grain::analysis::shear_frame_dataset(frame), out.grid);
+  for (double& e : out.shear_strain_rate) e *= coarse_grain::analysis::shear_frame_scale(frame);
   out.mean_diameter = optional_attribute(fields, "mean_diameter");
   out.surface_tension = optional_attribute(fields, "surface_tension");
   return out;
@@ -72,12 +73,13 @@ namespace grainbridge::coupling::report {
 
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d) {
+                                      double width_d, coarse_grain::analysis::ShearFrame frame) {
   namespace cg = coarse_grain;
   cg::CoarseGrainSettings settings;
   settings.width_d = width_d;
   settings.coordinates = cg::CoordinateKind::xy;
-  settings.fields = {"solid_fraction", "shear_strain_rate_paper"};
+  const std::string eps_field = coarse_grain::analysis::shear_frame_dataset(frame);
+  settings.fields = {"solid_fraction", eps_field};
   settings.surface_tension = surface_tension;
   settings.time_from = read.time_from;
   settings.time_to = read.time_to;
@@ -90,7 +92,8 @@ PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& 
   PlaneFields out;
   out.grid = fields.grid;
   out.solid_fraction = fields.at("solid_fraction").values;
-  out.shear_strain_rate_paper = fields.at("shear_strain_rate_paper").values;
+  out.shear_strain_rate = fields.at(eps_field).values;
+  for (double& e : out.shear_strain_rate) e *= coarse_grain::analysis::shear_frame_scale(frame);
   out.mean_diameter = summary.mean_diameter();
   out.surface_tension = surface_tension;
   return out;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "coarse_grain/analysis/flow_depth.hpp"
 #include "coarse_grain/grid.hpp"
 
 namespace grainbridge::coupling::report {
@@ -12,7 +13,7 @@ namespace grainbridge::coupling::report {
 struct PlaneFields {
   coarse_grain::Grid grid;
   std::vector<double> solid_fraction;           // [j][i]
-  std::vector<double> shear_strain_rate_paper;  // [j][i], 1/s
+  std::vector<double> shear_strain_rate;        // [j][i], 1/s: eps_dot_s in the frame asked for
   std::optional<double> mean_diameter;          // m, from the /fields attributes when present
   std::optional<double> surface_tension;        // N/m, idem
 };
@@ -21,7 +22,7 @@ struct PlaneFields {
 bool is_fields_file(const std::filesystem::path& path);
 
 // InputError naming the file and the missing or malformed dataset (e.g. a 3D or 1D grid).
-PlaneFields read_plane_fields(const std::filesystem::path& path);
+PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::analysis::ShearFrame frame);
 
 }  // namespace grainbridge::coupling::report
 
@@ -34,6 +35,6 @@ namespace grainbridge::coupling::report {
 // over z, with the coarse-grainer's default grid. InputError when no frame lies in the window.
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d);
+                                      double width_d, coarse_grain::analysis::ShearFrame frame);
 
 }  // namespace grainbridge::coupling::report

@@ -123,17 +123,19 @@ def field_figure(fields_path, runs, analyses, out_dir):
         import h5py
     except ImportError:
         return note("eps_field.png: h5py missing")
+    match = [a for a in analyses if os.path.abspath(a.get("input", "")) == os.path.abspath(fields_path)]
+    a = match[0] if match else (analyses[0] if analyses else {})
+    frame = a.get("parameters", {}).get("shear_frame", "lab")
+    dataset, scale = ("shear_rate", 0.5) if frame == "invariant" else ("shear_strain_rate_paper", 1.0)
     with h5py.File(fields_path, "r") as f:
         g = f["fields"]
         x, y = g["grid/x"][:], g["grid/y"][:]
-        if "shear_strain_rate_paper" not in g:
-            return note(f"eps_field.png: {fields_path} has no shear_strain_rate_paper")
-        eps = np.abs(g["shear_strain_rate_paper"][:])
-    match = [a for a in analyses if os.path.abspath(a.get("input", "")) == os.path.abspath(fields_path)]
-    a = match[0] if match else (analyses[0] if analyses else {})
+        if dataset not in g:
+            return note(f"eps_field.png: {fields_path} has no {dataset}")
+        eps = scale * np.abs(g[dataset][:])
     fig, ax = plt.subplots(figsize=(6, 5))
     mesh = ax.pcolormesh(x * 1e3, y * 1e3, eps, shading="nearest", cmap="viridis")
-    fig.colorbar(mesh, ax=ax, label="|ε̇_s| (1/s)")
+    fig.colorbar(mesh, ax=ax, label=f"|ε̇_s| (1/s, {frame} frame)")
     for key, style in (("surface", "w-"), ("interface", "r-"), ("shear_band_top", "r:")):
         pts = np.asarray(a.get(key, []), dtype=float)
         if pts.size:

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <unistd.h>
 
 #include "cg_frames.hpp"
+#include "coarse_grain/analysis/flow_depth.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
@@ -146,6 +148,43 @@ TEST(DerivedFields, SimpleShearGivesTheShearRate) {
       ++checked;
     }
   EXPECT_GT(checked, 100);
+}
+
+// Shear parallel to a line at angle theta, V = rate (n . x) t with t = (cos, sin), n = (-sin, cos):
+// the paper's lab-frame eps_s is (rate / 2) cos 2 theta, the invariant frame's shear_rate / 2 is rate / 2.
+TEST(DerivedFields, LabFrameShearRateIsHalfTheRateTimesCosTwoTheta) {
+  const double rate = 40.0;
+  for (const double theta_deg : {30.0, 45.0}) {
+    const double th = theta_deg * std::numbers::pi / 180.0;
+    const Vec3 t(std::cos(th), std::sin(th), 0), n(-std::sin(th), std::cos(th), 0);
+    Frame f;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 20; ++j)
+        for (int i = 0; i < 20; ++i) {
+          const Vec3 x((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d);
+          add_particle(f, x, d / 2, 2500, rate * n.dot(x) * t);
+        }
+    cg::CoarseGrainSettings s;
+    s.width_d = 0.97;
+    s.spacing_d = 0.5;
+    s.fields = {"shear_rate", "shear_strain_rate_paper"};
+    const auto fields = coarse_grain_frames({f}, config_for(f, s));
+    namespace ca = cg::analysis;
+    const auto eps = [&](ca::ShearFrame frame, std::size_t g) {
+      return ca::shear_frame_scale(frame) * fields.at(ca::shear_frame_dataset(frame)).at(g);
+    };
+    int checked = 0;
+    for (int j = 0; j < fields.grid.n[1]; ++j)
+      for (int i = 0; i < fields.grid.n[0]; ++i) {
+        const Vec3 x = fields.grid.point(i, j);
+        if (x.x() < 5 * d || x.x() > 15 * d || x.y() < 5 * d || x.y() > 15 * d) continue;
+        const std::size_t g = fields.grid.index(i, j);
+        EXPECT_NEAR(eps(ca::ShearFrame::lab, g), rate / 2 * std::cos(2 * th), 1e-6 * rate) << theta_deg;
+        EXPECT_NEAR(eps(ca::ShearFrame::invariant, g), rate / 2, 1e-6 * rate) << theta_deg;
+        ++checked;
+      }
+    EXPECT_GT(checked, 100);
+  }
 }
 
 // Block averages: the standard error falls as 1 / sqrt(frames) for independent frames.

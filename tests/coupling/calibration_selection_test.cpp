@@ -26,7 +26,7 @@ CellSample good_cell() {
   c.shear_stress_error = 1.0;
   c.inertial_number = 0.05;
   c.shear_rate = 50.0;
-  c.shear_rate_paper = -25.0;  // the sign of eps_s does not matter
+  c.shear_strain_rate = -25.0;  // the sign of eps_s does not matter
   c.solid_fraction = 0.55;
   c.distance_to_surface = 5e-3;
   c.distance_to_interface = 5e-3;
@@ -43,7 +43,7 @@ int rejected(const SelectionReport& r, const std::string& name) {
 
 TEST(CellSelection, CountsEachCriterionOnAHandBuiltGrid) {
   Cells cells(10, good_cell());
-  cells[0].shear_rate_paper = 10.0;      // below 10 omega = 15.7 1/s: not flowing (paper)
+  cells[0].shear_strain_rate = 10.0;      // below 10 omega = 15.7 1/s: not flowing (paper)
   cells[1].shear_rate = 30.0;            // below 20 omega = 31.4 1/s
   cells[2].distance_to_surface = 3e-3;   // within 2 d of the free surface
   cells[3].solid_fraction = 0.47;        // below 0.8 phi_bed = 0.48

@@ -55,25 +55,36 @@ fs::path scratch(const std::string& name) {
   return scratch_directory.dir / name;
 }
 
-// A tilted bed (solid fraction 0.6 with a 4-cell ramp) sheared above an interface 9 d deep.
-void write_fields(const fs::path& path, bool with_shear_rate = true, double omega = 2 * std::numbers::pi * 20 / 60) {
-  std::vector<double> x(nx), y(ny), phi(nx * ny), eps(nx * ny);
+// A tilted bed (solid fraction 0.6 with a 4-cell ramp) sheared parallel to its surface above an
+// interface 9 d deep: gamma_dot / 2 grows linearly upwards from 10 omega on the interface. The lab
+// frame sees (gamma_dot / 2) cos 2 theta of it.
+struct TiltedBed {
+  double slope_deg = 32.0;
+  bool invariant = true, lab = true;  // which shear datasets the file holds
+  double omega = 2 * std::numbers::pi * 20 / 60;
+};
+
+void write_fields(const fs::path& path, const TiltedBed& bed = {}) {
+  std::vector<double> x(nx), y(ny), phi(nx * ny), gamma_dot(nx * ny), eps_lab(nx * ny);
   for (int i = 0; i < nx; ++i) x[i] = -0.08 + (i + 0.5) * spacing;
   for (int j = 0; j < ny; ++j) y[j] = -0.08 + (j + 0.5) * spacing;
-  const double t = std::tan(slope_deg * std::numbers::pi / 180.0);
-  const double drop = depth / std::cos(slope_deg * std::numbers::pi / 180.0);
+  const double angle = bed.slope_deg * std::numbers::pi / 180.0;
+  const double t = std::tan(angle), drop = depth / std::cos(angle);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const double s = t * x[i];
+      const double half_rate = std::max(0.0, 10 * bed.omega * (1.0 + (y[j] - (s - drop)) / (2 * d)));
       phi[j * nx + i] = 0.6 * std::clamp(0.5 - (y[j] - s) / (4 * spacing), 0.0, 1.0);
-      eps[j * nx + i] = std::max(0.0, 10 * omega * (1.0 + (y[j] - (s - drop)) / (2 * d)));
+      gamma_dot[j * nx + i] = 2 * half_rate;
+      eps_lab[j * nx + i] = half_rate * std::cos(2 * angle);
     }
   const auto file = h5::File::create(path);
   const auto fields = file.create_group("fields");
   fields.create_group("grid").write("x", x);
   fields.group("grid").write("y", y);
   fields.write("solid_fraction", phi.data(), h5::Dims{ny, nx});
-  if (with_shear_rate) fields.write("shear_strain_rate_paper", eps.data(), h5::Dims{ny, nx});
+  if (bed.invariant) fields.write("shear_rate", gamma_dot.data(), h5::Dims{ny, nx});
+  if (bed.lab) fields.write("shear_strain_rate_paper", eps_lab.data(), h5::Dims{ny, nx});
   fields.set_attribute("mean_diameter", d);
 }
 
@@ -101,14 +112,48 @@ TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
   EXPECT_FALSE(json.contains("clusters"));  // no frames given
 }
 
+// In the lab frame the interface sits where (gamma_dot / 2) cos 2 theta = 10 omega: the ramp rises by
+// 2 d (1 / cos 2 theta - 1) in y, the layer thins by that times cos theta. On a 45 degree slope the lab
+// frame sees no shear at all.
+TEST(AnalyzeCommand, LabFrameSeesTheShearTimesCosTwoTheta) {
+  for (const double slope : {32.0, 45.0}) {
+    const auto fields = scratch("frames.h5"), out = scratch("frames.json");
+    write_fields(fields, {.slope_deg = slope});
+    const auto invariant = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20");
+    ASSERT_EQ(invariant.status, 0) << invariant.output;
+    EXPECT_NEAR(read_json(out).at("h_max").get<double>(), depth, 0.1 * d) << slope;
+    EXPECT_EQ(read_json(out).at("parameters").at("shear_frame"), "invariant");
+    const auto lab = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
+    ASSERT_EQ(lab.status, 0) << lab.output;
+    const auto json = read_json(out);
+    EXPECT_EQ(json.at("parameters").at("shear_frame"), "lab");
+    const double c = std::cos(2 * slope * std::numbers::pi / 180.0);
+    if (slope == 45.0) {
+      EXPECT_TRUE(json.at("interface").empty());
+      EXPECT_EQ(json.at("h_max").get<double>(), 0.0);
+    } else {
+      EXPECT_NEAR(json.at("h_max").get<double>(), depth - 2 * d * (1 / c - 1) * std::cos(slope * std::numbers::pi / 180.0),
+                  0.1 * d);
+    }
+  }
+  const auto fields = scratch("frames.h5"), out = scratch("frames.json");
+  const auto bad = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lap");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--shear-frame"), std::string::npos) << bad.output;
+}
+
 TEST(AnalyzeCommand, NamesTheMissingDatasetAndTheMissingRate) {
   const auto fields = scratch("no_shear.h5"), out = scratch("no_shear.json");
-  write_fields(fields, false);
+  write_fields(fields, {.invariant = false, .lab = false});
   const auto missing = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20");
   EXPECT_EQ(missing.status, 2);
-  EXPECT_NE(missing.output.find("shear_strain_rate_paper"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("'shear_rate'"), std::string::npos) << missing.output;
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_THROW(coupling::report::read_plane_fields(fields), InputError);
+  const auto missing_lab = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
+  EXPECT_EQ(missing_lab.status, 2);
+  EXPECT_NE(missing_lab.output.find("shear_strain_rate_paper"), std::string::npos) << missing_lab.output;
+  for (const auto frame : {coarse_grain::analysis::ShearFrame::invariant, coarse_grain::analysis::ShearFrame::lab})
+    EXPECT_THROW(coupling::report::read_plane_fields(fields, frame), InputError);
 
   const auto good = scratch("good.h5");
   write_fields(good);

@@ -73,7 +73,10 @@ inline fs::path write_fields(const fs::path& path, const Layout& layout) {
   root.write("pressure", p.data(), scalar);
   root.write("shear_stress", tau.data(), scalar);
   if (layout.with_inertial_number) root.write("inertial_number", inertial.data(), scalar);
-  root.write("shear_strain_rate_paper", eps.data(), scalar);
+  root.write("shear_strain_rate_paper", eps.data(), scalar);  // simple shear along x: gamma_dot = 2 eps_s
+  std::vector<double> gamma_dot(eps);
+  for (double& g : gamma_dot) g *= 2.0;
+  root.write("shear_rate", gamma_dot.data(), scalar);
   root.write("solid_fraction", phi.data(), scalar);
   root.write("pressure_error", p_err.data(), scalar);
   root.write("shear_stress_error", tau_err.data(), scalar);
