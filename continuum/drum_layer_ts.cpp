@@ -15,14 +15,18 @@
    near 0.17 s without bounds), before the layer refills towards the steady profile. Without
    bounds the stages then step to h <= 0 and every step is rejected. Three changes:
    * Positivity: the stages are solved with the VI solver and the bounds of the steady solve
-     (TSVISetVariableBounds; h_min <= h <= h_upper, m free). The slot of h_i carries the mass row
-     i, so a node held at h_min keeps its momentum balance and the bound acts as a mass source,
-     with the sign the VI admits (the node would otherwise thin). Off the bounds the SNES steady
-     solution with m = q is an exact fixed point of these semi-discrete equations (relaxing from
-     it returns it after one step). At a node the SNES holds at a bound it is not: there the SNES
-     keeps m = q and drops the momentum row instead (a momentum reaction); in the transient that
-     pairing makes a node at h_min carry the whole bed flux at metres per second, and the steps
-     collapse. At the last node (the toe, where the SNES bound is usually active) the two agree in h.
+     (TSVISetVariableBounds; h_min <= h <= h_upper), and m >= 0. The slot of h_i carries the mass
+     row i, so a node held at h_min keeps its momentum balance and the bound acts as a mass
+     source, with the sign the VI admits (the node would otherwise thin). The closure T_b(m <= 0)
+     is the stop ratio, a friction that does not reverse, so without m >= 0 a stopped cohesive
+     node (q = 0 at its closing thickness) runs away to m -> -inf; with it the bound is static
+     friction, and the node stays at rest while its momentum row says friction wins.
+     Off the bounds the SNES steady solution with m = q is an exact fixed point of these
+     semi-discrete equations (relaxing from it returns it after one step). At a node the SNES
+     holds at a bound it is not: there the SNES keeps m = q and drops the momentum row instead (a
+     momentum reaction); in the transient that pairing makes a node at h_min carry the whole bed
+     flux at metres per second, and the steps collapse. At the last node (the toe, where the SNES
+     bound is usually active) the two agree in h.
    * Integrator: backward Euler with adaptive steps (-ts_adapt_type basic). ARKIMEX type 3 was
      tried on these rows: it left the converged fixed-step trajectory within milliseconds and its
      steps stayed near 1e-5 s. Backward Euler is L-stable, keeps every step inside the bounds, and
@@ -121,6 +125,10 @@ PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
       f[i].m = (udot[i].m - momentum_row(here.F, up.F, here.S, up.S, grid.ds, ctx->scheme)) / ctx->momentum_scale;
     }
     up = here;
+    if (!std::isfinite(f[i].h) || !std::isfinite(f[i].m)) {
+      PetscCall(FlagDomainError(info->da));
+      PetscFunctionReturn(0);
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -271,7 +279,7 @@ PetscErrorCode Relax(const LayerPhysics& physics, const Grid& grid, double h_inl
   PetscCall(DMDAVecGetArray(da, upper, &hi));
   for (int i = 0; i < grid.nodes(); ++i) {
     u[i] = {h[i], physics.flux(grid.s(i), h[i])};
-    lo[i] = {grid.h_lower[i], PETSC_NINFINITY};
+    lo[i] = {grid.h_lower[i], 0.0};  // no uphill flux: at m = 0 the VI is static (Coulomb) friction
     hi[i] = {grid.h_upper[i], PETSC_INFINITY};
   }
   PetscCall(DMDAVecRestoreArray(da, upper, &hi));

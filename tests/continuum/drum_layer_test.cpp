@@ -238,6 +238,38 @@ TEST(TransientLayer, PerturbedProfilesRelaxBackIncludingTheToeOnItsBound) {
   }
 }
 
+// The largest |h_a - h_b| / h_max(b) over the nodes where b is off its bounds: neither at h_min
+// nor stopped at its closing thickness (zero flux).
+double worst_off_the_bounds(const LayerSolution& a, const LayerSolution& b, double h_min) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < b.h.size(); ++i)
+    if (b.h[i] > h_min * (1.0 + 1e-9) && b.u_mean[i] > 1e-6)
+      worst = std::max(worst, std::abs(a.h[i] - b.h[i]) / b.h_max);
+  return worst;
+}
+
+// From local equilibrium with cohesion and with sidewall friction. With gamma = 0.146 the layer
+// stops at its closing thickness over the last nodes; there the SNES holds h on its upper bound
+// while the transient holds m at (or within 1e-9 m^2/s of) its bound 0 and lets the mass rows set
+// h, up to 2e-5 of h below it. Everywhere else the profiles agree to round-off.
+TEST(TransientLayer, CohesiveAndSidewallLayersRelaxToTheSnesSteadyProfile) {
+  LayerProblem wet = cohesive(30, 0.0365, 0.3), wetter = cohesive(33, 0.146, 0.3), walls = prototype(30, 15, true);
+  walls.mu_w = 0.1;
+  for (LayerProblem* p : {&wet, &wetter, &walls}) {
+    p->cells = 100;
+    const DrumLayerModel model;
+    const auto steady = model.solve(*p);
+    const auto relaxed = model.relax(*p, 1e-12);
+    const double off = worst_off_the_bounds(relaxed, steady, p->h_min_d * d);
+    std::cout << "D-6 gamma " << p->surface_tension << " mu_w " << p->mu_w << ": max |dh| / h_max "
+              << worst_over_h_max(relaxed, steady) << ", off the bounds " << off << " ("
+              << relaxed.converged_reason << ")\n";
+    EXPECT_LT(worst_over_h_max(relaxed, steady), 1e-5) << p->surface_tension << " " << p->mu_w;
+    EXPECT_LT(off, 1e-9) << p->surface_tension << " " << p->mu_w;
+    EXPECT_NEAR(relaxed.h_max / steady.h_max, 1.0, 1e-9) << p->surface_tension << " " << p->mu_w;
+  }
+}
+
 TEST(TransientLayer, StartingProfileOfTheWrongLengthIsAnInputError) {
   LayerProblem p = prototype(28, 15, true);
   p.cells = 20;
