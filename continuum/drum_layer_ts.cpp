@@ -36,7 +36,7 @@
      1012 steps instead of 42 (and with the other pairing above the steps fell to round-off).
    Jacobian analytic, lower block bidiagonal (dS/dh and dS/dm by central differences of S at each
    node); -snes_fd_color replaces it. It stops when max |dh/dt| dt / h < tolerance (6.5), over a
-   step at least half as long as the time already run, so that a short step cannot fake it.
+   step at least as long as the time run before it, so that a short step cannot fake it.
 */
 #include <petscdmda.h>
 #include <petscts.h>
@@ -184,7 +184,7 @@ PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
 }
 
 // Steady when max |dh/dt| dt / h over the grid falls below the tolerance (6.5), over a step at
-// least as long as the time already run (early short steps say nothing about the steady state).
+// least as long as the time run before it (short steps say nothing about the steady state).
 PetscErrorCode StopWhenSteady(TS ts) {
   PetscFunctionBeginUser;
   TsCtx* ctx = nullptr;

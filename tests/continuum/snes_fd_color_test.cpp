@@ -1,8 +1,9 @@
 // -snes_fd_color with the variational-inequality solver (SNESVINEWTONRSLS) on our DMDA: it was
-// reported to crash inside PETSc 3.18. It does not: the DMDA (dof 1, stencil width 1) gives the
+// reported to crash inside PETSc 3.18. It does not: the DMDA (stencil width 1) gives the
 // colouring, and the coloured finite-difference Jacobian reaches the same solution as the analytic
-// one, also with a bound active at the toe. PETSc options live in one process-wide database, so
-// the option is set in a child process (a death test that must exit normally; a crash fails it).
+// one, also with a bound active at the toe, in the steady solve and in the transient's stages.
+// PETSc options live in one process-wide database, so the option is set in a child process (a
+// death test that must exit normally; a crash fails it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,7 +36,10 @@ int solve_with_options(const std::vector<std::string>& options, double h_max_ref
   const auto solution = DrumLayerModel(options).solve(p);
   if (!(solution.h.back() <= p.h_min_d * d * (1.0 + 1e-9))) return 2;
   if (solution.snes_iterations == 0) return 2;
-  return std::abs(solution.h_max / h_max_reference - 1.0) < 1e-8 ? 0 : 1;
+  if (!(std::abs(solution.h_max / h_max_reference - 1.0) < 1e-8)) return 1;
+  // The transient's stages use the same VI solver, with dof 2 (h, m) and bounds on both.
+  const auto relaxed = DrumLayerModel(options).relax(p, 1e-12);
+  return std::abs(relaxed.h_max / h_max_reference - 1.0) < 1e-8 ? 0 : 1;
 }
 
 TEST(SnesFdColor, VariationalInequalitySolverWithColouredJacobianMatchesTheAnalyticOne) {
