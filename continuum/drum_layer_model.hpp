@@ -74,7 +74,8 @@ class DrumLayerModel {
   LayerSolution solve(const LayerProblem& problem) const;
   // Transient relaxation with TS (5.8) to steady state, from `start` (thickness per grid node, the
   // flux that of the rigid bed) or, when it is empty, from the local-equilibrium profile. The
-  // stages use the same bounds on h as the steady solve, so its solution is a fixed point.
+  // stages use the bounds on h of the steady solve (and m >= 0); the steady solution is an exact
+  // fixed point where it is off its bounds (drum_layer_ts.cpp says what differs on them).
   LayerSolution relax(const LayerProblem& problem, double tolerance = 1e-10,
                       const std::vector<double>& start = {}) const;
 
