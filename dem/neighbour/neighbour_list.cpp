@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace grainbridge::dem {
 
 namespace {
@@ -48,75 +50,80 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
   const std::size_t n = p.size();
   const double r_max = p.max_radius();
   const double cutoff_max = 2.0 * r_max + s.reach + s.skin;
-  bin_particles(positions, s.bin_size > 0.0 ? s.bin_size : std::max(0.5 * cutoff_max, 1e-12));
+  // Cells as wide as the longest cut-off: the 27 cells around a particle hold all its partners (the
+  // list does not depend on the cell size, only the work does).
+  bin_particles(positions, s.bin_size > 0.0 ? s.bin_size : std::max(cutoff_max, 1e-12));
   const std::int64_t span = static_cast<std::int64_t>(std::ceil(cutoff_max / bin_));
 
   auto for_each_candidate = [&](std::size_t i, auto&& take) {
     const std::int64_t c = cell_of_[i];
     const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
+    const Vec3 xi = positions[i];
     for (std::int64_t z = std::max<std::int64_t>(cz - span, 0); z <= std::min(cz + span, dims_[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(cy - span, 0); y <= std::min(cy + span, dims_[1] - 1); ++y)
-        for (std::int64_t x = std::max<std::int64_t>(cx - span, 0); x <= std::min(cx + span, dims_[0] - 1); ++x) {
-          const std::int64_t cell = (z * dims_[1] + y) * dims_[0] + x;
-          for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
-            const std::uint32_t j = cell_particles_[q];
-            if (j <= i) continue;
-            const double cut = p.radius[i] + p.radius[j] + s.reach + s.skin;
-            if ((positions[i] - positions[j]).squaredNorm() < cut * cut) take(j);
-          }
+      for (std::int64_t y = std::max<std::int64_t>(cy - span, 0); y <= std::min(cy + span, dims_[1] - 1); ++y) {
+        // The cells of one row are consecutive: one run of cell_particles_.
+        const std::int64_t row = (z * dims_[1] + y) * dims_[0];
+        const std::uint32_t first = cell_start_[row + std::max<std::int64_t>(cx - span, 0)];
+        const std::uint32_t last = cell_start_[row + std::min(cx + span, dims_[0] - 1) + 1];
+        for (std::uint32_t q = first; q < last; ++q) {
+          const std::uint32_t j = cell_particles_[q];
+          if (j <= i) continue;
+          const double cut = p.radius[i] + p.radius[j] + s.reach + s.skin;
+          if ((xi - positions[j]).squaredNorm() < cut * cut) take(j);
         }
+      }
   };
 
-  std::vector<std::size_t> count(n + 1, 0);
   const auto owned = static_cast<std::int64_t>(p.owned);
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
-  for (std::int64_t i = 0; i < owned; ++i) {
-    std::size_t c = 0;
-    for_each_candidate(static_cast<std::size_t>(i), [&](std::uint32_t) { ++c; });
-    count[i + 1] = c;
-  }
   std::vector<std::size_t> new_offset(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) new_offset[i + 1] = new_offset[i] + count[i + 1];
-
-  std::vector<std::size_t> old_offset = std::move(offset_);
-  std::vector<std::uint32_t> old_partner = std::move(partner_);
-  std::vector<PairHistory> old_history = std::move(history_);
-  offset_ = std::move(new_offset);
-  partner_.assign(offset_[n], 0);
-  owner_.assign(offset_[n], 0);
-  history_.assign(offset_[n], PairHistory{});
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
-  for (std::int64_t i = 0; i < owned; ++i) {
-    std::size_t k = offset_[i];
-    for_each_candidate(static_cast<std::size_t>(i), [&](std::uint32_t j) {
-      owner_[k] = static_cast<std::uint32_t>(i);
-      partner_[k++] = j;
-    });
-    std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(offset_[i]), partner_.begin() + static_cast<std::ptrdiff_t>(k));
+  std::vector<std::vector<std::uint32_t>> found;  // each thread's partners, for its block of particles
+  const bool carry = offset_.size() == n + 1;
+#pragma omp parallel if (owned > parallel_threshold)
+  {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+#pragma omp single
+    found.resize(static_cast<std::size_t>(threads));
+    const std::int64_t lo = owned * thread / threads, hi = owned * (thread + 1) / threads;
+    std::vector<std::uint32_t>& mine = found[static_cast<std::size_t>(thread)];
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const std::size_t before = mine.size();
+      for_each_candidate(static_cast<std::size_t>(i), [&](std::uint32_t j) { mine.push_back(j); });
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(before), mine.end());
+      new_offset[static_cast<std::size_t>(i) + 1] = mine.size() - before;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) new_offset[i + 1] += new_offset[i];
+      partner_.swap(spare_partner_);
+      history_.swap(spare_history_);
+      partner_.resize(new_offset[n]);
+      owner_.resize(new_offset[n]);
+      history_.resize(new_offset[n]);
+    }
+    // Old entries of i and new ones are both sorted by partner index; indices are stable between
+    // builds, and the partner's id identifies the pair.
+    std::size_t k = new_offset[static_cast<std::size_t>(lo)];
+    std::size_t m = 0;
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const std::size_t end = new_offset[static_cast<std::size_t>(i) + 1];
+      std::size_t q = carry ? offset_[static_cast<std::size_t>(i)] : 0;
+      const std::size_t q_end = carry ? offset_[static_cast<std::size_t>(i) + 1] : 0;
+      for (; k < end; ++k, ++m) {
+        const std::uint32_t j = mine[m];
+        partner_[k] = j;
+        owner_[k] = static_cast<std::uint32_t>(i);
+        const std::int64_t id = p.id[j];
+        while (q < q_end && (!spare_history_[q].holds_state() || p.id[spare_partner_[q]] < id)) ++q;
+        history_[k] = (q < q_end && p.id[spare_partner_[q]] == id) ? spare_history_[q] : PairHistory{};
+      }
+    }
   }
-  if (old_offset.size() == n + 1) carry_history(p, old_offset, old_partner, old_history);
+  offset_ = std::move(new_offset);
   build_reverse(n);
   build_position_ = positions;
   skin_ = s.skin;
   ++builds_;
-}
-
-// Old and new entries of i are both sorted by partner index; indices are stable between builds,
-// and the partner's id identifies the pair.
-void NeighbourList::carry_history(const ParticleStore& p, const std::vector<std::size_t>& old_offset,
-                                  const std::vector<std::uint32_t>& old_partner,
-                                  const std::vector<PairHistory>& old_history) {
-  const auto owned = static_cast<std::int64_t>(p.owned);
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold)
-  for (std::int64_t i = 0; i < owned; ++i) {
-    std::size_t k = offset_[i];
-    for (std::size_t q = old_offset[i]; q < old_offset[i + 1]; ++q) {
-      if (!old_history[q].holds_state()) continue;
-      const std::int64_t partner_id = p.id[old_partner[q]];
-      while (k < offset_[i + 1] && p.id[partner_[k]] < partner_id) ++k;
-      if (k < offset_[i + 1] && p.id[partner_[k]] == partner_id) history_[k] = old_history[q];
-    }
-  }
 }
 
 void NeighbourList::build_reverse(std::size_t n) {

@@ -54,14 +54,14 @@ class NeighbourList {
 
  private:
   void bin_particles(const std::vector<Vec3>& positions, double bin);
-  void carry_history(const ParticleStore& p, const std::vector<std::size_t>& old_offset,
-                     const std::vector<std::uint32_t>& old_partner, const std::vector<PairHistory>& old_history);
   void build_reverse(std::size_t n);
 
   std::vector<std::size_t> offset_{0};
   std::vector<std::uint32_t> partner_;
   std::vector<std::uint32_t> owner_;
   std::vector<PairHistory> history_;
+  std::vector<std::uint32_t> spare_partner_;  // the previous build's, kept for their storage
+  std::vector<PairHistory> spare_history_;
   std::vector<std::size_t> reverse_offset_{0};
   std::vector<std::size_t> reverse_entry_;
   std::vector<Vec3> build_position_;
