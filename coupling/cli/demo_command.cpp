@@ -19,27 +19,27 @@ fs::path default_rheology() {
   throw InputError("no default rheology found in cases/rheology/: give --rheology FILE");
 }
 
+// cases/sweeps/demo.toml; with --scene, that scene and the case it describes.
 pipeline::SweepSpec demo_spec(const std::string& scene_option, const std::string& rheology_option) {
-  pipeline::SweepSpec spec;
-  spec.name = "demo";
-  if (scene_option.empty()) {
-    const auto found = pipeline::find_case_file("cases/drum_quick_wet.toml");
-    if (!found) throw InputError("cases/drum_quick_wet.toml not found from here or the program's directory: give --scene FILE");
-    spec.base_scene = *found;
-  } else {
+  const auto found = pipeline::find_case_file("cases/sweeps/demo.toml");
+  if (!found) throw InputError("cases/sweeps/demo.toml not found from here or the program's directory");
+  pipeline::SweepSpec spec = pipeline::read_sweep_spec(*found);
+  if (!rheology_option.empty()) spec.rheology = fs::path(rheology_option);
+  if (!spec.rheology) spec.rheology = default_rheology();
+  if (!scene_option.empty()) {
     spec.base_scene = scene_option;
+    const auto scene = TomlDocument::load(spec.base_scene);
+    pipeline::SweepCase c;
+    c.surface_tension = scene.raw()["liquid"]["surface_tension"].value_or(0.0);
+    c.omega_rpm = scene.raw()["drum"]["speed_rpm"].value_or(15.0);
+    c.role = "train";
+    spec.cases = {c};
   }
-  spec.rheology = rheology_option.empty() ? default_rheology() : fs::path(rheology_option);
-  const auto scene = TomlDocument::load(spec.base_scene);
-  pipeline::SweepCase c;
-  c.surface_tension = scene.raw()["liquid"]["surface_tension"].value_or(0.0);
-  c.omega_rpm = scene.raw()["drum"]["speed_rpm"].value_or(15.0);
-  c.role = "train";
-  spec.cases = {c};
   spec.description =
       "The quick wet drum end to end: one DEM run, coarse-graining, analysis, calibration of the cohesion\n"
       "with mu(I) held from " + spec.rheology->string() + ", and the continuum prediction of the same case\n"
-      "(in-sample: the case is also the calibration case). For held-out cases run `grainbridge sweep`.";
+      "(in-sample: the case is also the calibration case). Settings: cases/sweeps/demo.toml. For held-out\n"
+      "cases run `grainbridge sweep`.";
   return spec;
 }
 
@@ -54,7 +54,7 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   args->options.out = "demo-out";
   auto* sub = app.add_subcommand("demo", "the quick wet drum end to end: DEM, CG, analysis, calibration, prediction, report");
   pipeline::add_pipeline_options(sub, args->options, false);
-  sub->add_option("--scene", args->scene, "scene (default: cases/drum_quick_wet.toml)")->check(CLI::ExistingFile);
+  sub->add_option("--scene", args->scene, "scene (default: that of cases/sweeps/demo.toml)")->check(CLI::ExistingFile);
   sub->add_option("--rheology", args->rheology, "rheology for mu(I) and as fallback (default: cases/rheology/)")->check(CLI::ExistingFile);
   sub->callback([args, &exit_code] {
     exit_code = pipeline::run_and_report(demo_spec(args->scene, args->rheology), args->options);

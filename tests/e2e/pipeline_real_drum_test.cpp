@@ -12,7 +12,21 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "coupling/pipeline/sweep_spec.hpp"
+
 namespace fs = std::filesystem;
+
+namespace {
+
+// The case directory the pipeline names after the scene's surface tension and rotation rate.
+std::string pipeline_case_name(const toml::table& scene) {
+  grainbridge::pipeline::SweepCase c;
+  c.surface_tension = scene["liquid"]["surface_tension"].value_or(0.0);
+  c.omega_rpm = scene["drum"]["speed_rpm"].value_or(0.0);
+  return c.name();
+}
+
+}  // namespace
 
 TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   const fs::path dir = fs::temp_directory_path() / ("gb_e2e_real_" + std::to_string(::getpid()));
@@ -37,7 +51,7 @@ TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_LE(WEXITSTATUS(status), 1);
-  const fs::path c = dir / "out" / "cases" / "gamma0.073_rpm30";
+  const fs::path c = dir / "out" / "cases" / pipeline_case_name(scene);
   EXPECT_TRUE(fs::exists(c / "run" / "summary.json"));
   EXPECT_TRUE(fs::exists(c / "fields.h5"));
   EXPECT_TRUE(fs::exists(c / "analysis.json"));
