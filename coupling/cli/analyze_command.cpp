@@ -134,6 +134,22 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
                      {"velocity_cell_d", o.velocity_cell_d}, {"min_tail", o.power_law.min_tail}});
 }
 
+// h_max with the interface threshold halved and doubled (upscaling.md 1.4 asks for its sensitivity).
+nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
+                                     const ca::DrumAnalysisOptions& options) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const double scale : {0.5, 1.0, 2.0}) {
+    auto interface = options.interface;
+    interface.critical_factor *= scale;
+    interface.max_skin_depth = options.max_skin_depth_d * a.mean_diameter;
+    const auto regions = ca::find_flow_regions(fields.grid, a.surface.points, fields.shear_strain_rate, interface);
+    const auto depth = ca::measure_flow_depth(regions.interface, a.surface.points, a.mean_diameter, options.depth);
+    rows.push_back({{"critical_factor", interface.critical_factor}, {"h_max", depth.h_max},
+                    {"h_max_d", depth.h_max / a.mean_diameter}, {"interface_points", regions.interface.size()}});
+  }
+  return rows;
+}
+
 nlohmann::json analyze(AnalyzeOptions o) {
   if (fs::is_directory(o.input)) resolve_run_directory(o);
   if (!fs::exists(o.input)) throw InputError(o.input.string() + ": no such file or directory");
@@ -154,6 +170,7 @@ nlohmann::json analyze(AnalyzeOptions o) {
   const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
                                               *o.mean_diameter, o.analysis);
   auto out = report::fields_analysis_json(result);
+  out["interface_sensitivity"] = interface_sensitivity(fields, result, o.analysis);
   out["input"] = o.input.string();
   out["omega_rpm"] = *o.omega_rpm;
   if (o.surface_tension) out["surface_tension"] = *o.surface_tension;

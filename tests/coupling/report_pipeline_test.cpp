@@ -110,6 +110,14 @@ TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
   EXPECT_EQ(json.at("flow_depth").at(0).size(), 2u);
   EXPECT_NEAR(json.at("C_E").get<double>(), 4.22, 0.02);  // d = 2 mm: r_p = 1 mm, close to the paper's 1.01 mm
   EXPECT_FALSE(json.contains("clusters"));  // no frames given
+  // The threshold halved and doubled: the ramp crosses 5 omega 1 d lower and 20 omega 2 d higher in
+  // y, cos(theta) of that along the interface normal.
+  const auto& rows = json.at("interface_sensitivity");
+  ASSERT_EQ(rows.size(), 3u);
+  const double c = std::cos(slope_deg * std::numbers::pi / 180.0);
+  EXPECT_NEAR(rows[0].at("h_max").get<double>(), depth + d * c, 0.1 * d);
+  EXPECT_DOUBLE_EQ(rows[1].at("h_max").get<double>(), json.at("h_max").get<double>());
+  EXPECT_NEAR(rows[2].at("h_max").get<double>(), depth - 2 * d * c, 0.1 * d);
 }
 
 // In the lab frame the interface sits where (gamma_dot / 2) cos 2 theta = 10 omega: the ramp rises by
