@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <unistd.h>
 
@@ -120,70 +121,71 @@ TEST(CoarseGrainer, UnknownFieldNamesAreInputErrors) {
   }
 }
 
-// Linear shear V = (gamma y, 0, 0): D_xy = gamma / 2, gamma_dot = sqrt(2 D':D') = gamma.
-TEST(DerivedFields, SimpleShearGivesTheShearRate) {
-  const double rate = 40.0;
+namespace {
+
+// The fields of a 20 x 20 x 2 lattice of beads moving with velocity(x), kernel width 0.97 d (no
+// lattice site at exactly the cut-off), and the grid points at least 5 d inside the lattice.
+cg::Fields sheared_lattice_fields(const std::function<Vec3(const Vec3&)>& velocity, std::vector<std::string> names) {
   Frame f;
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 20; ++j)
       for (int i = 0; i < 20; ++i) {
         const Vec3 x((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d);
-        add_particle(f, x, d / 2, 2500, Vec3(rate * x.y(), 0, 0));
+        add_particle(f, x, d / 2, 2500, velocity(x));
       }
   cg::CoarseGrainSettings s;
-  s.width_d = 0.97;  // no lattice site at exactly the cut-off
+  s.width_d = 0.97;
   s.spacing_d = 0.5;
-  s.fields = {"strain_rate", "shear_rate", "shear_strain_rate_paper"};
-  const auto fields = coarse_grain_frames({f}, config_for(f, s));
-  int checked = 0;
+  s.fields = std::move(names);
+  return coarse_grain_frames({f}, config_for(f, s));
+}
+
+std::vector<std::size_t> interior_points(const cg::Fields& fields) {
+  std::vector<std::size_t> points;
   for (int j = 0; j < fields.grid.n[1]; ++j)
     for (int i = 0; i < fields.grid.n[0]; ++i) {
       const Vec3 x = fields.grid.point(i, j);
-      if (x.x() < 5 * d || x.x() > 15 * d || x.y() < 5 * d || x.y() > 15 * d) continue;
-      const std::size_t g = fields.grid.index(i, j);
-      EXPECT_NEAR(fields.at("shear_strain_rate_paper").at(g), rate / 2, 1e-6 * rate);
-      EXPECT_NEAR(fields.at("strain_rate").at(g, 1), rate / 2, 1e-6 * rate);
-      EXPECT_NEAR(fields.at("strain_rate").at(g, 0), 0.0, 1e-6 * rate);
-      EXPECT_NEAR(fields.at("shear_rate").at(g), rate, 1e-6 * rate);
-      ++checked;
+      if (x.x() >= 5 * d && x.x() <= 15 * d && x.y() >= 5 * d && x.y() <= 15 * d) points.push_back(fields.grid.index(i, j));
     }
-  EXPECT_GT(checked, 100);
+  return points;
+}
+
+}  // namespace
+
+// Linear shear V = (gamma y, 0, 0): D_xy = gamma / 2, gamma_dot = sqrt(2 D':D') = gamma.
+TEST(DerivedFields, SimpleShearGivesTheShearRate) {
+  const double rate = 40.0;
+  const auto fields = sheared_lattice_fields([&](const Vec3& x) { return Vec3(rate * x.y(), 0, 0); },
+                                             {"strain_rate", "shear_rate", "shear_strain_rate_paper"});
+  const auto points = interior_points(fields);
+  for (const std::size_t g : points) {
+    EXPECT_NEAR(fields.at("shear_strain_rate_paper").at(g), rate / 2, 1e-6 * rate);
+    EXPECT_NEAR(fields.at("strain_rate").at(g, 1), rate / 2, 1e-6 * rate);
+    EXPECT_NEAR(fields.at("strain_rate").at(g, 0), 0.0, 1e-6 * rate);
+    EXPECT_NEAR(fields.at("shear_rate").at(g), rate, 1e-6 * rate);
+  }
+  EXPECT_GT(points.size(), 100u);
 }
 
 // Shear parallel to a line at angle theta, V = rate (n . x) t with t = (cos, sin), n = (-sin, cos):
 // the paper's lab-frame eps_s is (rate / 2) cos 2 theta, the invariant frame's shear_rate / 2 is rate / 2.
 TEST(DerivedFields, LabFrameShearRateIsHalfTheRateTimesCosTwoTheta) {
+  namespace ca = cg::analysis;
   const double rate = 40.0;
   for (const double theta_deg : {30.0, 45.0}) {
     const double th = theta_deg * std::numbers::pi / 180.0;
     const Vec3 t(std::cos(th), std::sin(th), 0), n(-std::sin(th), std::cos(th), 0);
-    Frame f;
-    for (int k = 0; k < 2; ++k)
-      for (int j = 0; j < 20; ++j)
-        for (int i = 0; i < 20; ++i) {
-          const Vec3 x((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d);
-          add_particle(f, x, d / 2, 2500, rate * n.dot(x) * t);
-        }
-    cg::CoarseGrainSettings s;
-    s.width_d = 0.97;
-    s.spacing_d = 0.5;
-    s.fields = {"shear_rate", "shear_strain_rate_paper"};
-    const auto fields = coarse_grain_frames({f}, config_for(f, s));
-    namespace ca = cg::analysis;
+    const auto fields = sheared_lattice_fields([&](const Vec3& x) { return Vec3(rate * n.dot(x) * t); },
+                                               {"shear_rate", "shear_strain_rate_paper"});
     const auto eps = [&](ca::ShearFrame frame, std::size_t g) {
       return ca::shear_frame_scale(frame) * fields.at(ca::shear_frame_dataset(frame)).at(g);
     };
-    int checked = 0;
-    for (int j = 0; j < fields.grid.n[1]; ++j)
-      for (int i = 0; i < fields.grid.n[0]; ++i) {
-        const Vec3 x = fields.grid.point(i, j);
-        if (x.x() < 5 * d || x.x() > 15 * d || x.y() < 5 * d || x.y() > 15 * d) continue;
-        const std::size_t g = fields.grid.index(i, j);
-        EXPECT_NEAR(eps(ca::ShearFrame::lab, g), rate / 2 * std::cos(2 * th), 1e-6 * rate) << theta_deg;
-        EXPECT_NEAR(eps(ca::ShearFrame::invariant, g), rate / 2, 1e-6 * rate) << theta_deg;
-        ++checked;
-      }
-    EXPECT_GT(checked, 100);
+    const auto points = interior_points(fields);
+    for (const std::size_t g : points) {
+      EXPECT_NEAR(eps(ca::ShearFrame::lab, g), rate / 2 * std::cos(2 * th), 1e-6 * rate) << theta_deg;
+      EXPECT_NEAR(eps(ca::ShearFrame::invariant, g), rate / 2, 1e-6 * rate) << theta_deg;
+    }
+    EXPECT_GT(points.size(), 100u);
   }
 }
 
