@@ -137,6 +137,15 @@ template <class E>
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
     PairHistory& h = list_.history(k);
+    if constexpr (!E::bridges) {
+      // A dry pair apart needs no kinematics: the gap alone, as pair_kinematics computes it.
+      const double dist = (bi.x - bj.x).norm();
+      if (dist > 0.0 && bi.r + bj.r - dist <= 0.0) {
+        clear_springs(h);
+        buffer_.interacting[k] = 0;
+        continue;
+      }
+    }
     ContactKinematics kin;
     const bool defined = pair_kinematics(bi, bj, kin);
     if (!defined || (!E::bridges && kin.overlap <= 0.0)) {
