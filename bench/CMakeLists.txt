@@ -4,6 +4,7 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE grainbridge_coupling benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             GRAINBRIDGE_BENCH_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   grainbridge_warnings(${name})
 endforeach()

@@ -1,12 +1,23 @@
 // Particle-timesteps per second of the dry DEM (dense box and the drum cases), 1 and 2 threads, 1e3 to 1e5 particles, with
-// the time split (pairs, neighbour list, walls + sums, integration) as counters.
+// the time split (pairs, neighbour list, walls + sums + second kick, integration) and the contacts per particle as counters.
+// The drum cases are timed on a settled bed with the drum turning: the first run settles each drum (softened modulus,
+// then the case's own, a few minutes for the paper drum) and keeps the state as a checkpoint beside this program; later
+// runs read it back.
 // Run once: build-NAME/bench/dem_drum   (or --benchmark_filter=DenseBox)
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
+#include "dem/io/checkpoint.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/simulation.hpp"
 
@@ -47,9 +58,92 @@ Scene dense_box(std::int64_t count, double youngs_modulus) {
 
 Scene case_file(const char* name) { return parse_scene(std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/" + name); }
 
-void run(benchmark::State& state, const Scene& scene) {
+// The case's scene with the drum turning from t = 0 (a timed step then sees moving walls).
+Scene turning(Scene s) {
+  s.time.settle = 0.0;
+  return s;
+}
+
+// `scene` with another Young's modulus (walls alike), its automatic step following it.
+Scene with_modulus(Scene s, double youngs_modulus, double rayleigh_fraction) {
+  s.material.youngs_modulus = youngs_modulus;
+  if (s.walls_material) s.walls_material->youngs_modulus = youngs_modulus;
+  s.time.rayleigh_fraction = rayleigh_fraction;
+  s.max_overlap_ratio = 0.3;  // soft beads landing
+  return s;
+}
+
+void advance_or_throw(Simulation& sim, std::int64_t steps) {
+  sim.advance(steps);
+  if (sim.instability()) throw std::runtime_error("settling: " + sim.instability()->reason);
+}
+
+// Removes the kinetic energy every `every` steps: the bed creeps into the static packing of this modulus.
+void quench(Simulation& sim, std::int64_t steps, std::int64_t every) {
+  for (std::int64_t done = 0; done < steps; done += every) {
+    advance_or_throw(sim, every);
+    ParticleStore& p = sim.particles();
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      p.velocity[i].setZero();
+      p.angular_velocity[i].setZero();
+    }
+  }
+}
+
+// Lets the generated packing fall and settle in the still drum with a softened modulus, then stiffens it in steps of
+// about 100x, quenching at each, so that the case's own modulus finds overlaps it can relax without popping. The last
+// stage runs `target` itself (drum turning).
+Simulation settle(const Scene& target) {
+  constexpr double soft = 1e7, fall_time = 0.25;  // Pa, s: the lattice collapses and the bed comes to rest
+  Scene still = target;
+  still.time.settle = 1e9;  // every stage restarts the clock: the lifters must not move
+  Scene s = with_modulus(still, std::min(soft, target.material.youngs_modulus), 0.2);
+  auto sim = std::make_unique<Simulation>(s, scene_particles(s));
+  advance_or_throw(*sim, static_cast<std::int64_t>(std::ceil(fall_time / sim->time_step())));
+  quench(*sim, 2000, 20);
+  for (double e = 100.0 * s.material.youngs_modulus; ; e *= 100.0) {
+    const bool last = e >= target.material.youngs_modulus;
+    s = last ? target : with_modulus(still, e, 0.1);
+    ParticleStore carried = sim->particles();
+    sim = std::make_unique<Simulation>(s, std::move(carried));
+    quench(*sim, 1000, 20);
+    if (last) break;
+  }
+  return std::move(*sim);
+}
+
+// Names the settled state after the scene and the settling recipe: an edited case settles again.
+std::string cache_key(const Scene& scene) {
+  constexpr int recipe = 1;  // raise when settle() changes
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : resolved_toml(scene) + std::to_string(recipe)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+// The settled bed of a drum case, settled once and then read from a checkpoint beside the benchmark.
+Simulation settled_drum(const char* name) {
+  const Scene scene = turning(case_file(name));
+  const std::filesystem::path cache = std::filesystem::path(GRAINBRIDGE_BENCH_DIR) /
+                                      (std::filesystem::path(name).stem().string() + "_settled_" + cache_key(scene) + ".h5");
+  if (std::filesystem::exists(cache)) {
+    try {
+      return read_checkpoint(cache, scene);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s; settling again\n", cache.c_str(), e.what());
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim = settle(scene);
+  write_checkpoint(cache, sim);
+  std::fprintf(stderr, "settled %s in %.0f s, kept in %s\n", name,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cache.c_str());
+  return sim;
+}
+
+void run(benchmark::State& state, Simulation sim) {
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  Simulation sim(scene, scene_particles(scene));
   sim.advance(10);
   const Timing before = sim.timing();
   std::int64_t steps = 0;
@@ -67,14 +161,20 @@ void run(benchmark::State& state, const Scene& scene) {
   state.counters["share_neighbours"] = (t.neighbours - before.neighbours) / total;
   state.counters["share_walls_sums"] = (t.walls - before.walls) / total;
   state.counters["share_integration"] = (t.integration - before.integration) / total;
-  state.counters["contacts_per_particle"] = static_cast<double>(sim.frame().contacts.size()) / n;
+  const FrameContacts contacts = sim.frame().contacts;
+  std::size_t with_walls = 0;
+  for (const auto& [a, b] : contacts.pairs) with_walls += wall_id::is_wall(b) ? 1 : 0;
+  state.counters["contacts_per_particle"] = static_cast<double>(contacts.size()) / n;
+  state.counters["wall_contacts_per_particle"] = static_cast<double>(with_walls) / n;
   if (sim.instability()) state.SkipWithError(sim.instability()->reason.c_str());
 }
 
+void run(benchmark::State& state, const Scene& scene) { run(state, Simulation(scene, scene_particles(scene))); }
+
 void DenseBox(benchmark::State& state) { run(state, dense_box(state.range(0), 6e10)); }
-// The drum cases as generated: the packing is still loose and falling (few contacts).
-void QuickDrumCase(benchmark::State& state) { run(state, case_file("drum_quick_dry.toml")); }
-void PaperDrumCase(benchmark::State& state) { run(state, case_file("drum_paper_dry.toml")); }
+// The drum cases settled (a bed at rest, drum turning): the contacts of a dense flow.
+void QuickDrumCase(benchmark::State& state) { run(state, settled_drum("drum_quick_dry.toml")); }
+void PaperDrumCase(benchmark::State& state) { run(state, settled_drum("drum_paper_dry.toml")); }
 
 void sizes(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
