@@ -30,6 +30,7 @@
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/layer_physics.hpp"
 #include "continuum/petsc_session.hpp"
+#include "continuum/petsc_support.hpp"
 #include "continuum/steady_profile.hpp"
 
 namespace grainbridge::continuum {
@@ -114,27 +115,15 @@ PetscErrorCode FormJacobianLocal(DMDALocalInfo* info, PetscScalar* h, Mat J, Mat
     }
     upstream = here;
   }
-  PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
-  if (J != P) {
-    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
-    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
-  }
+  PetscCall(assemble_jacobian(J, P));
   PetscFunctionReturn(0);
-}
-
-void check(PetscErrorCode code, const char* what) {
-  if (code == 0) return;
-  const char* text = nullptr;
-  PetscErrorMessage(code, &text, nullptr);
-  throw RunError(std::string("PETSc failed in ") + what + ": " + (text ? text : "unknown error"));
 }
 
 // One DMDA + SNES for a fixed grid; stages of the continuation reuse it.
 class SteadySolver {
  public:
   SteadySolver(const LayerProblem& problem, const Grid& grid) : grid_(grid) {
-    check(Create(problem), "setting up the steady solver");
+    check_petsc(Create(problem), "setting up the steady solver");
   }
   ~SteadySolver() {
     (void)VecDestroy(&upper_);
@@ -146,13 +135,13 @@ class SteadySolver {
   SteadySolver(const SteadySolver&) = delete;
   SteadySolver& operator=(const SteadySolver&) = delete;
 
-  void set_state(const std::vector<double>& h) { check(SetState(h), "setting the initial guess"); }
+  void set_state(const std::vector<double>& h) { check_petsc(SetState(h), "setting the initial guess"); }
   std::vector<double> state() const {
     std::vector<double> h(grid_.nodes());
     const PetscScalar* x = nullptr;
-    check(VecGetArrayRead(x_, &x), "reading the solution");
+    check_petsc(VecGetArrayRead(x_, &x), "reading the solution");
     std::copy(x, x + grid_.nodes(), h.begin());
-    check(VecRestoreArrayRead(x_, &x), "reading the solution");
+    check_petsc(VecRestoreArrayRead(x_, &x), "reading the solution");
     return h;
   }
 
@@ -161,7 +150,7 @@ class SteadySolver {
     ctx_.physics = &physics;
     ctx_.h_inlet = h_inlet;
     StageResult result;
-    check(Solve(result), "SNESSolve");
+    check_petsc(Solve(result), "SNESSolve");
     return result;
   }
 

@@ -49,6 +49,7 @@
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/layer_physics.hpp"
 #include "continuum/petsc_session.hpp"
+#include "continuum/petsc_support.hpp"
 #include "continuum/steady_profile.hpp"
 
 namespace grainbridge::continuum {
@@ -174,12 +175,7 @@ PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
     }
     up = here;
   }
-  PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
-  if (J != P) {
-    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
-    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
-  }
+  PetscCall(assemble_jacobian(J, P));
   PetscFunctionReturn(0);
 }
 
@@ -324,11 +320,7 @@ LayerSolution DrumLayerModel::relax(const LayerProblem& problem, double toleranc
   std::vector<double> h = start.empty() ? local_equilibrium_profile(physics, grid) : start;
   for (int i = 0; i < grid.nodes(); ++i) h[i] = std::clamp(h[i], grid.h_lower[i], grid.h_upper[i]);
   RelaxResult result;
-  if (const PetscErrorCode code = Relax(physics, grid, inlet.h, problem.scheme, tolerance, h, result)) {
-    const char* text = nullptr;
-    PetscErrorMessage(code, &text, nullptr);
-    throw RunError(std::string("PETSc failed in TSSolve: ") + (text ? text : "unknown error"));
-  }
+  check_petsc(Relax(physics, grid, inlet.h, problem.scheme, tolerance, h, result), "TSSolve");
   if (result.reason != TS_CONVERGED_USER)
     throw RunError(std::string("TS did not reach a steady state: ") + TSConvergedReasons[result.reason]);
   LayerSolution out = describe_profile(problem, grid, h);
