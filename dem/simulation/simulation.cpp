@@ -250,13 +250,32 @@ template <class E>
     bad = 1;
 }
 
-// One parallel region: the pair rows, then (after the barrier that makes the buffer complete) the
-// particle rows. Each pair and each particle is computed by exactly one thread, whatever the
-// schedule, and every sum runs in list order: the result does not depend on the thread count.
+// The pair rows, then (after the barrier that makes the buffer complete) the particle rows; run by
+// every thread of the enclosing parallel region. Each pair and each particle is computed by exactly
+// one thread, whatever the schedule, and every sum runs in list order: the result does not depend
+// on the thread count.
 template <class E>
-void Simulation::compute_forces(bool finish) {
+void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad, Clock::time_point& t_pairs) {
+  const auto owned = static_cast<std::int64_t>(p_.owned);
+#pragma omp for schedule(dynamic, 256)
+  for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
+#pragma omp master
+  t_pairs = Clock::now();
+#pragma omp for schedule(dynamic, 512) reduction(max : worst, bad)
+  for (std::int64_t i = 0; i < owned; ++i) particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+}
+
+// With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
+// second half kick and the stability test. Without a rebuild all of it is one parallel region
+// (three barriers); a rebuild ends the region after the drift, as the build runs its own.
+template <class E>
+void Simulation::compute_forces(bool whole_step) {
   auto t0 = Clock::now();
-  buffer_.resize(list_.pairs());
+  if (whole_step) {
+    clock_.time = static_cast<double>(clock_.step + 1) * dt_;
+    ++clock_.step;
+    clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
+  }
   if (wall_used_stale_) {
     const auto per = static_cast<std::size_t>(slots_per_particle_);
     for (std::size_t i = 0; i < wall_used_.size(); ++i) {
@@ -266,23 +285,49 @@ void Simulation::compute_forces(bool finish) {
     }
     wall_used_stale_ = false;
   }
+  buffer_.resize(list_.pairs());
   const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
-  Clock::time_point t_pairs = t0;
+  const bool parallel = owned > parallel_threshold;
+  const bool built = list_.built_for(p_);
+  const double half = 0.5 * dt_;
+  int moved = whole_step && !built ? 1 : 0;
   double worst = 0.0;
   int bad = 0;
-#pragma omp parallel if (owned > parallel_threshold) reduction(max : worst, bad)
+  Clock::time_point t_drift = t0, t_pairs = t0;
+#pragma omp parallel if (parallel)
   {
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
+    if (whole_step) {
+#pragma omp for schedule(dynamic, 2048) reduction(max : moved)
+      for (std::int64_t i = 0; i < owned; ++i) {
+        p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+        p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+        p_.position[i] += dt_ * p_.velocity[i];
+        if (built && list_.moved_too_far(static_cast<std::size_t>(i), p_.position[i])) moved = 1;
+      }
+    }
+    if (!moved) {  // the same for every thread: the reduction is complete after the loop's barrier
 #pragma omp master
-    t_pairs = Clock::now();
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < owned; ++i) particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+      t_drift = Clock::now();
+      force_loops<E>(wf, whole_step, worst, bad, t_pairs);
+    }
   }
-  timing_.pairs += std::chrono::duration<double>(t_pairs - t0).count();
+  if (moved) {
+    t_drift = Clock::now();
+    list_.build(p_, neighbour_settings());
+    buffer_.resize(list_.pairs());
+    const auto t_built = Clock::now();
+    timing_.neighbours += std::chrono::duration<double>(t_built - t_drift).count();
+#pragma omp parallel if (parallel)
+    force_loops<E>(wf, whole_step, worst, bad, t_pairs);
+    timing_.integration += std::chrono::duration<double>(t_drift - t0).count();
+    timing_.pairs += std::chrono::duration<double>(t_pairs - t_built).count();
+  } else {
+    timing_.integration += std::chrono::duration<double>(t_drift - t0).count();
+    timing_.pairs += std::chrono::duration<double>(t_pairs - t_drift).count();
+  }
   timing_.walls += seconds_since(t_pairs);
-  if (!finish) return;
+  if (!whole_step) return;
   t0 = Clock::now();
   double power = 0.0;
   for (std::size_t i = 0; i < p_.owned; ++i) power += wall_power_[i];
@@ -292,33 +337,7 @@ void Simulation::compute_forces(bool finish) {
   timing_.integration += seconds_since(t0);
 }
 
-bool Simulation::kick_drift() {
-  const double half = 0.5 * dt_;
-  const auto owned = static_cast<std::int64_t>(p_.owned);
-  const bool built = list_.built_for(p_);
-  int moved = built ? 0 : 1;
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : moved)
-  for (std::int64_t i = 0; i < owned; ++i) {
-    p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
-    p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
-    p_.position[i] += dt_ * p_.velocity[i];
-    if (built && list_.moved_too_far(static_cast<std::size_t>(i), p_.position[i])) moved = 1;
-  }
-  return moved != 0;
-}
-
-void Simulation::step() {
-  auto t0 = Clock::now();
-  const bool rebuild = kick_drift();
-  clock_.time = static_cast<double>(clock_.step + 1) * dt_;
-  ++clock_.step;
-  clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
-  timing_.integration += seconds_since(t0);
-  t0 = Clock::now();
-  if (rebuild) list_.build(p_, neighbour_settings());
-  timing_.neighbours += seconds_since(t0);
-  (this->*kernel_)(true);
-}
+void Simulation::step() { (this->*kernel_)(true); }
 
 std::int64_t Simulation::advance(std::int64_t n) {
   std::int64_t done = 0;

@@ -2,6 +2,7 @@
 // The DEM time loop: velocity Verlet as LIGGGHTS fix nve/sphere (dem-physics.md section 9),
 // Verlet neighbour list, pair and wall contacts with the force terms the scene enables.
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -127,15 +128,16 @@ class Simulation {
   NeighbourSettings neighbour_settings() const;
 
  private:
-  // Forces on every particle; with `finish` also the second half kick and the stability test of
-  // the step, fused into the same pass over the particles.
-  template <class E> void compute_forces(bool finish);
+  // Forces on every particle; with `whole_step` the whole step around them (the kicks and the
+  // drift fused into the passes over the particles).
+  template <class E> void compute_forces(bool whole_step);
+  template <class E>
+  void force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
+                   std::chrono::steady_clock::time_point& t_pairs);
   template <class E> void pair_row(std::size_t i);
   template <class E> void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
   using ForceKernel = void (Simulation::*)(bool);
   static ForceKernel select_kernel(RollingModel rolling, bool capillary, bool lubrication);
-  // First half kick and drift; true when the neighbour list must be rebuilt.
-  bool kick_drift();
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
