@@ -174,15 +174,7 @@ class SteadySolver {
     PetscCall(SNESSetType(snes_, SNESVINEWTONRSLS));
     // Rows are O(1) (source scale g d); round-off in F differences grows like sqrt(N).
     PetscCall(SNESSetTolerances(snes_, 1e-10 * std::sqrt(static_cast<double>(grid_.nodes())), 1e-10, 1e-14, 50, 10000));
-    SNESLineSearch linesearch = nullptr;
-    PetscCall(SNESGetLineSearch(snes_, &linesearch));
-    PetscCall(SNESLineSearchSetType(linesearch, SNESLINESEARCHBT));
-    KSP ksp = nullptr;
-    PC pc = nullptr;
-    PetscCall(SNESGetKSP(snes_, &ksp));
-    PetscCall(KSPSetType(ksp, KSPPREONLY));
-    PetscCall(KSPGetPC(ksp, &pc));
-    PetscCall(PCSetType(pc, PCLU));
+    PetscCall(use_backtracking_newton_with_lu(snes_));
     PetscCall(SNESSetFromOptions(snes_));
     PetscCall(DMCreateGlobalVector(da_, &x_));
     PetscCall(VecDuplicate(x_, &lower_));

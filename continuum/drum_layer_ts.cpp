@@ -248,15 +248,7 @@ PetscErrorCode Relax(const LayerPhysics& physics, const Grid& grid, double h_inl
   // Rows are dimensionless as in the steady solve, with its round-off allowance (sqrt(N)); no
   // step-length test: a stage that barely moves must still satisfy its residual.
   PetscCall(SNESSetTolerances(snes, 1e-10 * std::sqrt(static_cast<double>(grid.nodes())), 1e-10, 0.0, 50, 10000));
-  SNESLineSearch linesearch = nullptr;
-  PetscCall(SNESGetLineSearch(snes, &linesearch));
-  PetscCall(SNESLineSearchSetType(linesearch, SNESLINESEARCHBT));
-  KSP ksp = nullptr;
-  PC pc = nullptr;
-  PetscCall(SNESGetKSP(snes, &ksp));
-  PetscCall(KSPSetType(ksp, KSPPREONLY));
-  PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(PCSetType(pc, PCLU));
+  PetscCall(use_backtracking_newton_with_lu(snes));
   PetscCall(TSSetType(ts, TSBEULER));
   TSAdapt adapt = nullptr;
   PetscCall(TSGetAdapt(ts, &adapt));

@@ -1,6 +1,6 @@
 #pragma once
 // Small pieces both PETSc solvers of the drum layer use (only inside continuum/).
-#include <petscmat.h>
+#include <petscsnes.h>
 
 #include <string>
 
@@ -25,6 +25,22 @@ inline PetscErrorCode assemble_jacobian(Mat J, Mat P) {
     PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
     PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   }
+  PetscFunctionReturn(0);
+}
+
+// The Newton set-up both solvers start from (PETSc options may still override it): backtracking
+// line search and a direct LU solve of each linear step (the 1D systems are small and banded).
+inline PetscErrorCode use_backtracking_newton_with_lu(SNES snes) {
+  PetscFunctionBeginUser;
+  SNESLineSearch linesearch = nullptr;
+  PetscCall(SNESGetLineSearch(snes, &linesearch));
+  PetscCall(SNESLineSearchSetType(linesearch, SNESLINESEARCHBT));
+  KSP ksp = nullptr;
+  PC pc = nullptr;
+  PetscCall(SNESGetKSP(snes, &ksp));
+  PetscCall(KSPSetType(ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCLU));
   PetscFunctionReturn(0);
 }
 
