@@ -229,6 +229,8 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy), snapshots.h5, a dump, or a run directory")->required();
   sub->add_option("--out", o->out, "analysis.json to write")->required();
   sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
+  sub->add_flag("--clusters-optional", o->frames_implicit,
+                "frames that cannot give clusters (too few, no contacts) are noted under clusters_skipped, not an error");
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
   sub->add_option("--from", o->time_from, "first frame time (s)");
   sub->add_option("--to", o->time_to, "last frame time (s)");

@@ -49,14 +49,20 @@ class CaseRunner {
     fs::create_directories(outcome_.dir / "logs");
   }
 
-  // Runs one step unless the case already failed (or, with resume, `product` exists).
+  // Runs one step unless the case already failed (or, with resume, the step succeeded before: its
+  // product exists and logs/NAME.done records the success; a failed step may leave a product).
   bool step(const std::string& name, std::vector<std::string> args, const fs::path& product) {
     if (!outcome_.ok()) return false;
     args.insert(args.begin(), run_.executable.string());
     commands_.push_back(command_line(args));
-    if (run_.resume && fs::exists(product)) return true;
+    const fs::path done = outcome_.dir / "logs" / (name + ".done");
+    if (run_.resume && fs::exists(product) && fs::exists(done)) return true;
+    fs::remove(done);
     const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
-    if (result.exit_code == 0 && fs::exists(product)) return true;
+    if (result.exit_code == 0 && fs::exists(product)) {
+      write_text_atomically(done, command_line(args) + "\n");
+      return true;
+    }
     outcome_.status = "failed at " + name + " (exit " + std::to_string(result.exit_code) + "): " +
                       (result.exit_code == 0 ? product.string() + " not written" : result.last_error);
     return false;
@@ -81,11 +87,17 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
                               "--coordinates", "xy"};
   if (c.spec.surface_tension > 0.0) cg.insert(cg.end(), {"--surface-tension", text(c.spec.surface_tension)});
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
-  if (std::find(cg.begin(), cg.end(), "--from") == cg.end()) cg.insert(cg.end(), {"--from", text(steady_state_start(spec.base_scene))});
+  const auto from = std::find(cg.begin(), cg.end(), "--from");
+  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : text(steady_state_start(spec.base_scene));
+  if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
   std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
                                    "--rpm", text(c.spec.omega_rpm), "--surface-tension", text(c.spec.surface_tension),
                                    "--drum-radius", text(drum_description(spec.base_scene).radius)};
+  // Wet cases: clusters from the same steady frames (dry ones have no bridge-force threshold).
+  if (c.spec.surface_tension > 0.0)
+    analyze.insert(analyze.end(),
+                   {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from, "--clusters-optional"});
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
   c.dem_wall_time = number_at(read_json(c.dir / "run" / "summary.json"), "wall_time");

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Stands in for the grainbridge program in pipeline tests (GRAINBRIDGE_PIPELINE_EXE): every
 # subcommand writes the files the pipeline reads, with h_max depending on gamma so the report's
-# errors are known (model = 1.1 x DEM); `run` fails for scenes at 25 rpm. Calls go to calls.log
+# errors are known (model = 1.1 x DEM); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
+# set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does. Calls go to calls.log
 # in the directory named by $FAKE_LOG_DIR (default: beside this script).
 echo "$@" >> "${FAKE_LOG_DIR:-$(dirname "$0")}/calls.log"
 cmd=$1; shift
@@ -21,5 +22,8 @@ case $cmd in
   predict)
     g=$(arg --surface-tension "$@")
     mkdir -p "$out"
+    if [ -n "$FAKE_PREDICT_FAILS" ] && [ "$g" = "0.073" ]; then
+      echo '{"converged": false, "error": "too steep"}' > "$out/prediction.json"; echo "run failed: too steep" >&2; exit 1
+    fi
     awk -v g="$g" 'BEGIN { printf "{\"h_max\": %g, \"wall_time\": 0.02, \"converged\": true}\n", 1.1 * (0.01 + 0.1 * g) }' > "$out/prediction.json";;
 esac

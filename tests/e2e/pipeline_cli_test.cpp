@@ -26,8 +26,8 @@ struct Workspace {
   }
   ~Workspace() { fs::remove_all(dir); }
   // Exit status of `grainbridge ARGS` with the fake steps; output in out.txt.
-  int grainbridge(const std::string& args) const {
-    const std::string command = "GRAINBRIDGE_PIPELINE_EXE='" + (dir / "fake").string() + "' FAKE_LOG_DIR='" + dir.string() + "' '" +
+  int grainbridge(const std::string& args, const std::string& environment = "") const {
+    const std::string command = environment + " GRAINBRIDGE_PIPELINE_EXE='" + (dir / "fake").string() + "' FAKE_LOG_DIR='" + dir.string() + "' '" +
                                 GRAINBRIDGE_BINARY + "' " + args + " > '" + (dir / "out.txt").string() + "' 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -55,6 +55,23 @@ TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
   EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
   EXPECT_TRUE(fs::exists(w.dir / "out" / "report.csv"));
   EXPECT_TRUE(fs::exists(w.dir / "out" / "README.txt"));
+}
+
+// A step that failed after writing its product (predict records its failure in prediction.json)
+// is run again on --resume; the steps that succeeded are not.
+TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [30.0]\n";
+  const std::string sweep = "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
+  EXPECT_EQ(w.grainbridge(sweep, "FAKE_PREDICT_FAILS=1"), 1) << w.output();
+  fs::remove(w.dir / "calls.log");
+  EXPECT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
+  std::ifstream calls(w.dir / "calls.log");
+  std::vector<std::string> commands;
+  for (std::string line; std::getline(calls, line);) commands.push_back(line.substr(0, line.find(' ')));
+  EXPECT_EQ(commands, (std::vector<std::string>{"calibrate", "predict"})) << w.output();
+  std::ifstream in(w.dir / "out" / "report.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["summary"]["cases_ok"].get<int>(), 2);
 }
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
