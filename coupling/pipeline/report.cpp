@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "common/atomic_file.hpp"
+#include "common/error.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/sweep.hpp"
 #include "coupling/report/figures.hpp"
+#include "coupling/report/run_report.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -89,6 +91,23 @@ json figure_runs(const SweepOutcome& o) {
   return runs;
 }
 
+// The paper's fits over the analysed cases, as `grainbridge report` gives them.
+json fits_json(const SweepOutcome& o) {
+  std::vector<coupling::report::RunRecord> records;
+  int unreadable = 0;
+  for (const auto& c : o.cases) {
+    if (!c.analysed()) continue;
+    try {
+      records.push_back(coupling::report::read_run_record(c.dir / "analysis.json"));
+    } catch (const InputError&) {
+      ++unreadable;  // an analysis without the numbers the fits need
+    }
+  }
+  json fits = coupling::report::report_json(coupling::report::build_report(std::move(records)))["fits"];
+  fits["analyses_not_used"] = unreadable;
+  return fits;
+}
+
 json summary_json(const SweepOutcome& o) {
   const auto test = error_stats(o.cases, "test");
   const auto train = error_stats(o.cases, "train");
@@ -162,6 +181,7 @@ json report_json(const SweepSpec& spec, const SweepOutcome& o) {
   j["calibration"]["rheology_file"] = o.rheology.string();
   j["summary"] = summary_json(o);
   j["runs"] = figure_runs(o);
+  j["fits"] = fits_json(o);
   return j;
 }
 

@@ -15,7 +15,7 @@ case $cmd in
   coarse-grain) echo fields > "$out";;
   analyze)
     g=$(arg --surface-tension "$@")
-    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"h_max\": %g, \"alpha\": {\"value\": 2.1, \"interval\": [2.0, 2.2]}}\n", 30 + 100 * g, 0.01 + 0.1 * g }' > "$out";;
+    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"h_max\": %g, \"h_max_d\": %g, \"C_E\": %g, \"alpha\": 2.1, \"alpha_interval\": [2.0, 2.2]}\n", 30 + 100 * g, 0.01 + 0.1 * g, 5 + 50 * g, 2 + 10 * g }' > "$out";;
   calibrate)
     printf '[rheology]\nmodel = "mu_i"\n' > "$out"
     echo '{"mu_s": {"value": 0.38, "interval95": [0.37, 0.39]}}' > "$(arg --json "$@")";;

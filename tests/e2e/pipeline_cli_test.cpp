@@ -53,6 +53,11 @@ TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
   ASSERT_EQ(report["cases"].size(), 6u);
   EXPECT_EQ(report["summary"]["cases_ok"].get<int>(), 4);  // the two 25 rpm runs fail, the rest go on
   EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
+  // theta = 30 + 100 gamma and C_E = 2 + 10 gamma in the fake analyses: the line theta = 10 C_E + 10.
+  const auto& line = report["fits"]["theta_vs_C_E"];
+  EXPECT_EQ(line["points"].get<int>(), 4);
+  EXPECT_NEAR(line["slope"].get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(line["intercept"].get<double>(), 10.0, 1e-9);
   EXPECT_TRUE(fs::exists(w.dir / "out" / "report.csv"));
   EXPECT_TRUE(fs::exists(w.dir / "out" / "README.txt"));
 }
