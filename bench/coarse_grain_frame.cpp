@@ -4,7 +4,9 @@
 // 1 and 2 threads. Run: build/bench/coarse_grain_frame --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 

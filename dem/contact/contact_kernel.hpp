@@ -36,6 +36,11 @@ struct ContactForces {
   bool interacting = false;     // touching or bridged
 };
 
+// Energy stored in a contact: the Hertz spring and the tangential history spring.
+inline double contact_elastic_energy(const HertzNormal& hertz, double overlap, const PairHistory& h) {
+  return hertz_elastic_energy(hertz, overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+}
+
 // `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
 // returns the constants of a new bridge.
 template <class E, class FormBridge>
@@ -87,7 +92,7 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   const Vec3 n_x_f = k.n.cross(f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
   f.torque_j = -k.c_j * n_x_f - rolling;
-  f.elastic_energy = hertz_elastic_energy(hertz, k.overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+  f.elastic_energy = contact_elastic_energy(hertz, k.overlap, h);
   f.interacting = true;
   return f;
 }

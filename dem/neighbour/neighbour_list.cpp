@@ -135,16 +135,6 @@ void NeighbourList::build_reverse(std::size_t n) {
   for (std::size_t k = 0; k < partner_.size(); ++k) reverse_entry_[fill[partner_[k]]++] = k;
 }
 
-bool NeighbourList::needs_rebuild(const ParticleStore& p) const {
-  if (!built_for(p)) return true;
-  const auto owned = static_cast<std::int64_t>(p.owned);
-  int moved = 0;
-#pragma omp parallel for schedule(static) if (owned > parallel_threshold) reduction(max : moved)
-  for (std::int64_t i = 0; i < owned; ++i)
-    if (moved_too_far(static_cast<std::size_t>(i), p.position[i])) moved = 1;
-  return moved != 0;
-}
-
 std::size_t NeighbourList::find(std::size_t i, std::size_t j) const {
   if (i > j) std::swap(i, j);
   if (i + 1 >= offset_.size()) return npos;

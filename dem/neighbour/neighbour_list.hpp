@@ -24,12 +24,11 @@ class NeighbourList {
   void build(const ParticleStore& p, const NeighbourSettings& s) { build(p, p.position, s); }
   // Builds as if the particles stood at `positions` (a restart rebuilds its checkpoint's list).
   void build(const ParticleStore& p, const std::vector<Vec3>& positions, const NeighbourSettings& s);
-  // True once any particle has moved more than skin/2 since the last build.
-  bool needs_rebuild(const ParticleStore& p) const;
-  // The test of needs_rebuild for one particle, for loops that move the particles anyway.
+  // A rebuild is due when the list was not built for these particles, or once any particle has
+  // moved more than skin/2 since the last build (tested by the loops that move the particles).
   bool built_for(const ParticleStore& p) const { return build_position_.size() == p.size(); }
   bool moved_too_far(std::size_t i, const Vec3& x) const {
-    return (x - build_position_[i]).squaredNorm() > rebuild_distance2();
+    return (x - build_position_[i]).squaredNorm() > 0.25 * skin_ * skin_;
   }
 
   std::size_t pairs() const { return partner_.size(); }
@@ -49,7 +48,6 @@ class NeighbourList {
 
   const std::vector<Vec3>& build_positions() const { return build_position_; }
   double skin() const { return skin_; }
-  double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   std::int64_t builds() const { return builds_; }
 
  private:

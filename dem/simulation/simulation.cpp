@@ -396,7 +396,7 @@ Simulation::PairState Simulation::pair_state(std::size_t i, std::size_t k) const
   }
   if (kin.overlap > 0.0) {
     const HertzNormal hertz = hertz_normal(kin, pair_params_);
-    s.elastic_energy = hertz_elastic_energy(hertz, kin.overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+    s.elastic_energy = contact_elastic_energy(hertz, kin.overlap, h);
   }
   return s;
 }
