@@ -70,11 +70,7 @@ PetscErrorCode FormFunctionLocal(DMDALocalInfo* info, PetscScalar* h, PetscScala
                         ctx->ds, ctx->scheme) /
            ctx->residual_scale;
   }
-  if (!finite) {
-    SNES snes = nullptr;
-    PetscCall(DMGetApplicationContext(info->da, &snes));
-    if (snes) PetscCall(SNESSetFunctionDomainError(snes));
-  }
+  if (!finite) PetscCall(FlagDomainError(info->da));
   PetscFunctionReturn(0);
 }
 

@@ -95,14 +95,6 @@ NodeSlopes node_slopes(const LayerPhysics& physics, double s, double h, double m
           (physics.source_for_flux(m + dm, h) - physics.source_for_flux(m - dm, h)) / (2.0 * dm)};
 }
 
-PetscErrorCode FlagDomainError(DM da) {
-  PetscFunctionBeginUser;
-  SNES snes = nullptr;
-  PetscCall(DMGetApplicationContext(da, &snes));
-  if (snes) PetscCall(SNESSetFunctionDomainError(snes));
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Field* udot, Field* f, void* ptr) {
   PetscFunctionBeginUser;
   const auto* ctx = static_cast<TsCtx*>(ptr);
@@ -304,15 +296,14 @@ LayerSolution DrumLayerModel::relax(const LayerProblem& problem, double toleranc
   ensure_petsc(options_);
   const Grid grid = make_grid(problem);
   const LayerPhysics physics(problem, 1.0, problem.inertia ? problem.chi : 0.0);
-  const auto inlet = physics.equilibrium(grid.s0);
-  if (inlet.failure) throw RunError(equilibrium_failure_message(*inlet.failure, problem, grid.s0));
+  const double h_inlet = local_equilibrium_thickness(problem, grid.s0);
   if (!start.empty() && start.size() != static_cast<std::size_t>(grid.nodes()))
     throw InputError("relax: the starting profile has " + std::to_string(start.size()) + " nodes, the grid " +
                      std::to_string(grid.nodes()));
   std::vector<double> h = start.empty() ? local_equilibrium_profile(physics, grid) : start;
   for (int i = 0; i < grid.nodes(); ++i) h[i] = std::clamp(h[i], grid.h_lower[i], grid.h_upper[i]);
   RelaxResult result;
-  check_petsc(Relax(physics, grid, inlet.h, problem.scheme, tolerance, h, result), "TSSolve");
+  check_petsc(Relax(physics, grid, h_inlet, problem.scheme, tolerance, h, result), "TSSolve");
   if (result.reason != TS_CONVERGED_USER)
     throw RunError(std::string("TS did not reach a steady state: ") + TSConvergedReasons[result.reason]);
   LayerSolution out = describe_profile(problem, grid, h);

@@ -88,30 +88,20 @@ LayerPhysics::EquilibriumBracket LayerPhysics::equilibrium_bracket(double s) con
 std::optional<EquilibriumFailure> LayerPhysics::equilibrium_failure(double s) const {
   const auto b = equilibrium_bracket(s);
   if (b.found) return std::nullopt;
-  return b.f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow;
+  return b.failure();
 }
 
 EquilibriumResult LayerPhysics::equilibrium(double s) const {
   const auto b = equilibrium_bracket(s);
-  if (!b.found) return {0.0, b.f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow};
+  if (!b.found) return {0.0, b.failure()};
   const auto excess = [&](double h) { return excess_slope(s, h); };
   return {illinois_root(excess, b.h_prev, b.f_prev, b.h_next, b.f_next, 1e-14), std::nullopt};
-}
-
-double LayerPhysics::surface_velocity(double s, double h) const {
-  const double q = flux(s, h);
-  if (problem_.closure == FrictionClosure::T2) return 5.0 / 3.0 * q / h;
-  return layer_->surface_velocity(h, basal_friction_for_flux(q, h));
 }
 
 LayerPhysics::SurfaceAndPlug LayerPhysics::surface_and_plug(double s, double h) const {
   const double q = flux(s, h), t = basal_friction_for_flux(q, h);
   const double u_s = problem_.closure == FrictionClosure::T2 ? 5.0 / 3.0 * q / h : layer_->surface_velocity(h, t);
   return {u_s, std::min(h, layer_->plug_depth(t))};
-}
-
-double LayerPhysics::plug_depth(double s, double h) const {
-  return std::min(h, layer_->plug_depth(basal_friction(s, h)));
 }
 
 std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerProblem& p, double s) {

@@ -25,7 +25,6 @@ class LayerPhysics {
 
   double flux(double s, double h) const { return bed_.layer_flux(s, h); }
   double basal_friction_for_flux(double q, double h) const;
-  double basal_friction(double s, double h) const { return basal_friction_for_flux(flux(s, h), h); }
   double momentum_flux(double s, double h) const;
   double source(double s, double h) const;
   double source_for_flux(double q, double h) const;
@@ -35,9 +34,7 @@ class LayerPhysics {
   // Whether equilibrium(s) fails, and how, without refining the root.
   std::optional<EquilibriumFailure> equilibrium_failure(double s) const;
 
-  double surface_velocity(double s, double h) const;
-  double plug_depth(double s, double h) const;
-  // Both of the above from one basal friction.
+  // Surface velocity and plug depth from one basal friction.
   struct SurfaceAndPlug {
     double surface_velocity, plug_depth;
   };
@@ -54,6 +51,10 @@ class LayerPhysics {
   struct EquilibriumBracket {
     double h_prev, f_prev, h_next, f_next;
     bool found;
+    // Without a sign change the slope stayed in excess (too steep) or short of it.
+    EquilibriumFailure failure() const {
+      return f_prev > 0.0 ? EquilibriumFailure::too_steep : EquilibriumFailure::too_shallow;
+    }
   };
   EquilibriumBracket equilibrium_bracket(double s) const;  // the scan for the first sign change
 

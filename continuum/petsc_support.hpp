@@ -16,6 +16,16 @@ inline void check_petsc(PetscErrorCode code, const char* what) {
   throw RunError(std::string("PETSc failed in ") + what + ": " + (text ? text : "unknown error"));
 }
 
+// A residual that cannot be evaluated (non-finite): the SNES kept as the DM's application
+// context is told so, and it shortens the step instead of failing.
+inline PetscErrorCode FlagDomainError(DM da) {
+  PetscFunctionBeginUser;
+  SNES snes = nullptr;
+  PetscCall(DMGetApplicationContext(da, &snes));
+  if (snes) PetscCall(SNESSetFunctionDomainError(snes));
+  PetscFunctionReturn(0);
+}
+
 // Final assembly of a preconditioning matrix P and, when it is another matrix, the Jacobian J.
 inline PetscErrorCode assemble_jacobian(Mat J, Mat P) {
   PetscFunctionBeginUser;

@@ -36,7 +36,7 @@ class CohesiveStress final : public Rheology {
   }
   RateAndSlope shear_rate_and_dtau(double p, double tau) const override {
     const double mu = (tau - c_) / p, time_factor = inertial_time_factor(p, grains_);
-    return {mu_.inertial_number(mu) * std::sqrt(p / grains_.density) / grains_.diameter,
+    return {mu_.inertial_number(mu) * time_factor,
             mu_.inertial_number_dmu(mu) / p * time_factor};
   }
   double yield_pressure(double t) const override {

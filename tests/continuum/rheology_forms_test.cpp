@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "common/error.hpp"
 #include "continuum/inclined_layer.hpp"
@@ -14,12 +15,17 @@ namespace {
 constexpr double g = 9.81, d = 2.02e-3, rho_p = 2460.0, phi = 0.55;
 const MuICoefficients jop{0.382, 0.643, 0.279};
 
-TEST(EffectivePressure, StressIsDryFrictionTimesShiftedPressure) {
+// Form B with kappa_p = 0.5: sigma_c = sigma* / 2.
+std::unique_ptr<Rheology> effective_pressure_rheology(double sigma_star) {
   RheologySpec spec;
   spec.form = RheologyForm::effective_pressure;
   spec.kappa_p = 0.5;
+  return make_rheology(spec, {d, rho_p}, sigma_star);
+}
+
+TEST(EffectivePressure, StressIsDryFrictionTimesShiftedPressure) {
   const double sigma_star = capillary_stress_scale(0.0365, d), sigma_c = 0.5 * sigma_star;
-  const auto rheology = make_rheology(spec, {d, rho_p}, sigma_star);
+  const auto rheology = effective_pressure_rheology(sigma_star);
   const double p = 120.0, I = 0.2;
   const double rate = I * std::sqrt((p + sigma_c) / rho_p) / d;
   const double tau = jop.friction(I) * (p + sigma_c);
@@ -28,11 +34,8 @@ TEST(EffectivePressure, StressIsDryFrictionTimesShiftedPressure) {
 }
 
 TEST(EffectivePressure, PlugDepthAndInverseMatchTheirDefinitions) {
-  RheologySpec spec;
-  spec.form = RheologyForm::effective_pressure;
-  spec.kappa_p = 0.5;
   const double sigma_star = capillary_stress_scale(0.146, d), sigma_c = 0.5 * sigma_star;
-  const auto rheology = make_rheology(spec, {d, rho_p}, sigma_star);
+  const auto rheology = effective_pressure_rheology(sigma_star);
   const double theta = 30.0 * M_PI / 180.0, t = std::tan(theta);
   const InclinedLayer layer(*rheology, phi, rho_p, g * std::cos(theta));
   // t P = mu_s (P + sigma_c) at the base of the plug.
