@@ -117,10 +117,9 @@ void CoarseGrainer::add(const Frame& frame) {
 // field the sums allow is tracked and the unused ones are dropped at the end.
 void CoarseGrainer::close_block() {
   total_.add(block_);
-  Sums mean = block_;
-  mean.scale(1.0 / block_size_);
+  block_.scale(1.0 / block_size_);  // the block's mean, zeroed below
   const std::vector<std::string> names = config_.fields.empty() ? trackable_fields() : config_.fields;
-  for (auto& [name, array] : derive_fields(mean, context(), names)) spread_->fields[name].add(array.values);
+  for (auto& [name, array] : derive_fields(block_, context(), names)) spread_->fields[name].add(array.values);
   block_.scale(0.0);
   frames_in_block_ = 0;
   ++blocks_;

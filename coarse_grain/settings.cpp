@@ -98,6 +98,7 @@ CoarseGrainConfig resolve(const CoarseGrainSettings& s, const FrameSummary& summ
   c.mean_diameter = d;
   c.surface_tension = s.surface_tension;
   c.threads = s.threads;
+  c.expected_frames = summary.frames;  // 8 blocks for the errors
   return c;
 }
 

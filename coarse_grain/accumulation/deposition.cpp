@@ -46,14 +46,14 @@ Vec3 resolved_point(const Grid& grid, int dimension, int i, int j, int k) {
   return p;
 }
 
-// Calls visit(source, i, j, k) for every source and grid point of its box, parallel over grid
-// rows (j, k); inside a row, sources come in their order. Returns the number of visits.
 // Row lists of scatter, kept from frame to frame so that their pages are touched only once.
 struct RowLists {
   std::vector<std::size_t> start, fill;
   std::vector<std::uint32_t> members;
 };
 
+// Calls visit(source, i, j, k) for every source and grid point of its box, parallel over grid
+// rows (j, k); inside a row, sources come in their order. Returns the number of visits.
 template <class Visit>
 std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threads, RowLists& lists, Visit&& visit) {
   const int rows = grid.n[1] * grid.n[2];

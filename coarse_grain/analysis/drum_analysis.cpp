@@ -12,11 +12,21 @@ DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> 
   a.mean_diameter = mean_diameter;
   a.surface = extract_free_surface(grid, solid_fraction, options.surface);
   a.repose = measure_repose_angle(a.surface.points, mean_diameter, options.repose);
-  auto interface = options.interface;
-  interface.max_skin_depth = options.max_skin_depth_d * mean_diameter;
-  a.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate, interface);
-  a.depth = measure_flow_depth(a.regions.interface, a.surface.points, mean_diameter, options.depth);
+  auto layer = find_flow_layer(grid, shear_strain_rate, a, options, options.interface.critical_factor);
+  a.regions = std::move(layer.regions);
+  a.depth = std::move(layer.depth);
   return a;
+}
+
+FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, const DrumFieldAnalysis& a,
+                          const DrumAnalysisOptions& options, double critical_factor) {
+  auto interface = options.interface;
+  interface.critical_factor = critical_factor;
+  interface.max_skin_depth = options.max_skin_depth_d * a.mean_diameter;
+  FlowLayer layer;
+  layer.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate, interface);
+  layer.depth = measure_flow_depth(layer.regions.interface, a.surface.points, a.mean_diameter, options.depth);
+  return layer;
 }
 
 ClusterStatistics analyse_clusters(const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,

@@ -35,6 +35,16 @@ DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> 
                                       std::span<const double> shear_strain_rate, double mean_diameter,
                                       const DrumAnalysisOptions& options);
 
+struct FlowLayer {
+  FlowRegions regions;
+  FlowDepth depth;
+};
+
+// The interface and flow depth below the surface of `a` with the threshold at `critical_factor` x omega
+// (the other options as given): analyse_drum_fields' own layer, and its sensitivity to the threshold.
+FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, const DrumFieldAnalysis& a,
+                          const DrumAnalysisOptions& options, double critical_factor);
+
 struct ClusterStatistics {
   std::vector<Cluster> clusters;  // over all analysed frames
   std::vector<std::int64_t> sizes;

@@ -156,7 +156,6 @@ LineSegment Kernel::prepare(const Eigen::Vector3d& segment) const {
   for (int k = dimension_; k < 3; ++k) line.segment[k] = 0.0;
   line.length = std::sqrt(squared_norm(line.segment));
   line.degenerate = line.length < degenerate_branch * width_;
-  line.length2 = line.length * line.length;
   if (!line.degenerate) {
     line.unit = line.segment / line.length;
     line.scale = prefactor_ * std::sqrt(pi / 2.0) * width_ / line.length;

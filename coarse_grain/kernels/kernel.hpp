@@ -18,7 +18,6 @@ struct LineSegment {
   Eigen::Vector3d unit = Eigen::Vector3d::Zero();
   double length = 0.0;
   bool degenerate = true;  // no resolved extent: psi is phi at the midpoint
-  double length2 = 0.0;    // length^2
   double scale = 0.0;      // Gauss: prefactor * sqrt(pi / 2) * w / length, hoisted per line
 };
 

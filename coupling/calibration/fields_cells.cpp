@@ -125,7 +125,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
     c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : shear_rate_from_tensor(strain_rate, k);
-    c.shear_strain_rate = lab ? eps_lab[k] : 0.5 * c.shear_rate;
+    c.shear_strain_rate = lab ? eps_lab[k] : coarse_grain::analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
     if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
   }
   const double phi_max = [&] {

@@ -29,12 +29,12 @@ namespace {
 struct AnalyzeOptions {
   fs::path input, out;
   std::vector<fs::path> frames;
-  bool frames_implicit = false;  // the particle input itself: clusters only if it can give them
+  bool clusters_optional = false;  // frames taken from the input itself, or --clusters-optional: a reason, not an error
   std::string format = "auto";
   std::optional<double> time_from, time_to;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
-  double width_d = 0.58;
-  double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity  // Gaussian width of the paper's 2 d bins (upscaling.md 1.4)
+  double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (upscaling.md 1.4)
+  double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity
   double contact_angle_deg = 0.0;
   ca::DrumAnalysisOptions analysis;
   ca::ClusterOptions clusters;
@@ -69,7 +69,7 @@ void resolve_run_directory(AnalyzeOptions& o) {
   if (o.input == dir && fs::exists(dir / "snapshots.h5")) o.input = dir / "snapshots.h5";
   if (o.input == dir) throw InputError(dir.string() + ": expected fields.h5 or snapshots.h5 in the run directory");
   if (o.frames.empty() && fs::exists(dir / "snapshots.h5"))
-    o.frames.push_back(dir / "snapshots.h5"), o.frames_implicit = true;
+    o.frames.push_back(dir / "snapshots.h5"), o.clusters_optional = true;
   if (fs::exists(dir / "resolved.toml")) fill_from_scene(o, dir / "resolved.toml");
 }
 
@@ -105,7 +105,7 @@ nlohmann::json power_law_json(const ca::PowerLawFit& p, double confidence) {
 void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOptions& o, const coarse_grain::Grid& grid,
                   const ca::DrumFieldAnalysis& fields) {
   if (!o.surface_tension) {
-    if (o.frames_implicit) return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
+    if (o.clusters_optional) return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
     throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
   }
   o.clusters.surface_tension = *o.surface_tension;
@@ -119,7 +119,7 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
   try {
     stats = ca::analyse_clusters(replay, velocity_grid, fields, o.clusters, o.power_law);
   } catch (const InputError& e) {
-    if (!o.frames_implicit) throw;
+    if (!o.clusters_optional) throw;
     return void(out["clusters_skipped"] = e.what());
   }
   out["clusters"] = report::clusters_json(*stats, *o.mean_diameter);
@@ -137,15 +137,19 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
 // h_max with the interface threshold halved and doubled (upscaling.md 1.4 asks for its sensitivity).
 nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
                                      const ca::DrumAnalysisOptions& options) {
+  const auto row = [&](double factor, const ca::FlowRegions& regions, const ca::FlowDepth& depth) {
+    return nlohmann::json{{"critical_factor", factor}, {"h_max", depth.h_max}, {"h_max_d", depth.h_max / a.mean_diameter},
+                          {"interface_points", regions.interface.size()}};
+  };
+  const double factor = options.interface.critical_factor;
   nlohmann::json rows = nlohmann::json::array();
   for (const double scale : {0.5, 1.0, 2.0}) {
-    auto interface = options.interface;
-    interface.critical_factor *= scale;
-    interface.max_skin_depth = options.max_skin_depth_d * a.mean_diameter;
-    const auto regions = ca::find_flow_regions(fields.grid, a.surface.points, fields.shear_strain_rate, interface);
-    const auto depth = ca::measure_flow_depth(regions.interface, a.surface.points, a.mean_diameter, options.depth);
-    rows.push_back({{"critical_factor", interface.critical_factor}, {"h_max", depth.h_max},
-                    {"h_max_d", depth.h_max / a.mean_diameter}, {"interface_points", regions.interface.size()}});
+    if (scale == 1.0) {
+      rows.push_back(row(factor, a.regions, a.depth));  // the analysis' own layer
+      continue;
+    }
+    const auto layer = ca::find_flow_layer(fields.grid, fields.shear_strain_rate, a, options, scale * factor);
+    rows.push_back(row(scale * factor, layer.regions, layer.depth));
   }
   return rows;
 }
@@ -159,7 +163,7 @@ nlohmann::json analyze(AnalyzeOptions o) {
   } else {  // particle frames: coarse-grain them here, and find their clusters
     fields = report::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d,
                                                o.analysis.shear_frame);
-    if (o.frames.empty()) o.frames.push_back(o.input), o.frames_implicit = true;
+    if (o.frames.empty()) o.frames.push_back(o.input), o.clusters_optional = true;
   }
   if (!o.mean_diameter) o.mean_diameter = fields.mean_diameter;
   if (!o.surface_tension) o.surface_tension = fields.surface_tension;
@@ -229,7 +233,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy), snapshots.h5, a dump, or a run directory")->required();
   sub->add_option("--out", o->out, "analysis.json to write")->required();
   sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
-  sub->add_flag("--clusters-optional", o->frames_implicit,
+  sub->add_flag("--clusters-optional", o->clusters_optional,
                 "frames that cannot give clusters (too few, no contacts) are noted under clusters_skipped, not an error");
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
   sub->add_option("--from", o->time_from, "first frame time (s)");

@@ -88,9 +88,7 @@ void run(CoarseGrainArguments& a) {
   cg::FrameSummary summary;
   cg::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });
   if (summary.frames == 0) throw InputError("coarse-grain: no frames between --from and --to in the input");
-  auto config = cg::resolve(settings, summary);
-  config.expected_frames = summary.frames;  // 8 blocks for the errors
-  cg::CoarseGrainer grainer(std::move(config));
+  cg::CoarseGrainer grainer(cg::resolve(settings, summary));
   cg::for_each_frame(inputs, read, [&](const Frame& f) { grainer.add(f); });
   const cg::Fields fields = grainer.finish();
   cg::write_fields(fields, a.out);

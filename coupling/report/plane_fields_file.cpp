@@ -33,6 +33,12 @@ std::vector<double> read_scalar(const h5::Location& fields, const char* name, co
   return std::move(array.data);
 }
 
+// eps_dot_s from the values of the frame's dataset.
+std::vector<double> in_frame(std::vector<double> values, coarse_grain::analysis::ShearFrame frame) {
+  for (double& e : values) e *= coarse_grain::analysis::shear_frame_scale(frame);
+  return values;
+}
+
 std::optional<double> optional_attribute(const h5::Location& fields, const char* name) {
   if (!fields.has_attribute(name)) return std::nullopt;
   return fields.double_attribute(name);
@@ -57,8 +63,7 @@ PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::a
   read_axis(grid_group, "y", out.grid, 1);
   out.grid.resolved_dimensions = 2;
   out.solid_fraction = read_scalar(fields, "solid_fraction", out.grid);
-  out.shear_strain_rate = read_scalar(fields, coarse_grain::analysis::shear_frame_dataset(frame), out.grid);
-  for (double& e : out.shear_strain_rate) e *= coarse_grain::analysis::shear_frame_scale(frame);
+  out.shear_strain_rate = in_frame(read_scalar(fields, coarse_grain::analysis::shear_frame_dataset(frame), out.grid), frame);
   out.mean_diameter = optional_attribute(fields, "mean_diameter");
   out.surface_tension = optional_attribute(fields, "surface_tension");
   return out;
@@ -92,8 +97,7 @@ PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& 
   PlaneFields out;
   out.grid = fields.grid;
   out.solid_fraction = fields.at("solid_fraction").values;
-  out.shear_strain_rate = fields.at(eps_field).values;
-  for (double& e : out.shear_strain_rate) e *= coarse_grain::analysis::shear_frame_scale(frame);
+  out.shear_strain_rate = in_frame(fields.at(eps_field).values, frame);
   out.mean_diameter = summary.mean_diameter();
   out.surface_tension = surface_tension;
   return out;
