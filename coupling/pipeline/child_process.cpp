@@ -5,7 +5,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -68,14 +67,12 @@ StepResult run_step(const std::vector<std::string>& argv, const fs::path& log) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const auto start = std::chrono::steady_clock::now();
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fd);
   StepResult result;
   result.exit_code = spawned == 0 ? wait_for(pid) : 127;
-  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (spawned != 0) result.last_error = "cannot start " + argv.front();
   else if (result.exit_code != 0) result.last_error = last_line(log);
   return result;

@@ -9,7 +9,6 @@ namespace grainbridge::pipeline {
 
 struct StepResult {
   int exit_code = 0;   // the child's status, 128 + signal when killed
-  double wall_time = 0.0;  // s
   std::string last_error;  // last non-empty line of the log when the step failed
 };
 

@@ -2,14 +2,12 @@
 // and the figures.
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <iomanip>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/sweep.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
@@ -77,22 +75,9 @@ ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string&
   return s;
 }
 
-// The per-run list that scripts/figures/paper_figures.py draws from (the layout of
-// `grainbridge report`), for the analysed cases.
-json figure_runs(const SweepOutcome& o) {
-  json runs = json::array();
-  for (const auto& c : o.cases) {
-    if (!c.analysed()) continue;
-    runs.push_back({{"source", (c.dir / "analysis.json").string()}, {"gamma", c.spec.surface_tension},
-                    {"omega_rpm", c.spec.omega_rpm}, {"theta", *c.theta_deg_dem}, {"C_E", finite_or_null(c.numbers.C_E)},
-                    {"We_paper", finite_or_null(c.numbers.We_paper)}, {"h_max_d", *c.h_max_dem / c.particle_diameter},
-                    {"alpha", optional_json(c.alpha)}});
-  }
-  return runs;
-}
-
-// The paper's fits over the analysed cases, as `grainbridge report` gives them.
-json fits_json(const SweepOutcome& o) {
+// The analysed cases as `grainbridge report` gives them: `runs`, the rows the figure script draws,
+// and `fits`, the paper's fits over them, so both come from the same analysis files.
+json across_runs_json(const SweepOutcome& o) {
   std::vector<coupling::report::RunRecord> records;
   int unreadable = 0;
   for (const auto& c : o.cases) {
@@ -103,9 +88,9 @@ json fits_json(const SweepOutcome& o) {
       ++unreadable;  // an analysis without the numbers the fits need
     }
   }
-  json fits = coupling::report::report_json(coupling::report::build_report(std::move(records)))["fits"];
-  fits["analyses_not_used"] = unreadable;
-  return fits;
+  json across = coupling::report::report_json(coupling::report::build_report(std::move(records)));
+  across["fits"]["analyses_not_used"] = unreadable;
+  return across;
 }
 
 json summary_json(const SweepOutcome& o) {
@@ -159,12 +144,13 @@ std::string readme(const SweepSpec& spec, const SweepRun& run, const SweepOutcom
 }
 
 std::string draw_figures(const SweepRun& run) {
-  const auto script = coupling::report::find_figure_script();
-  if (!script) return "skipped: scripts/figures/paper_figures.py not found (set GRAINBRIDGE_FIGURES_SCRIPT)";
-  if (!fs::exists("/usr/bin/python3")) return "skipped: /usr/bin/python3 not found";
-  const auto result = run_step({"/usr/bin/python3", script->string(), (run.out / "report.json").string(), "--out", run.out.string()},
-                               run.out / "logs" / "figures.log");
-  return result.exit_code == 0 ? "written by " + script->string() : "failed: " + result.last_error + " (logs/figures.log)";
+  coupling::report::FigureRequest request;
+  request.report_json = run.out / "report.json";
+  request.out_dir = run.out;
+  request.script = coupling::report::find_figure_script();
+  request.log = run.out / "logs" / "figures.log";
+  if (const auto failure = coupling::report::draw_figures(request)) return "not drawn: " + *failure;
+  return "written by " + request.script->string();
 }
 
 }  // namespace
@@ -180,8 +166,9 @@ json report_json(const SweepSpec& spec, const SweepOutcome& o) {
   j["calibration"]["status"] = o.calibration_status;
   j["calibration"]["rheology_file"] = o.rheology.string();
   j["summary"] = summary_json(o);
-  j["runs"] = figure_runs(o);
-  j["fits"] = fits_json(o);
+  const json across = across_runs_json(o);
+  j["runs"] = across["runs"];
+  j["fits"] = across["fits"];
   return j;
 }
 

@@ -193,7 +193,6 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
     c.dir = run.out / "cases" / s.name();
     const auto state = drum_state(spec.base_scene, s);
     c.numbers = coupling::dimensionless_numbers(state);
-    c.particle_diameter = 2.0 * state.particle_radius;
     out.cases.push_back(c);
   }
   for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);

@@ -17,7 +17,6 @@ struct CaseOutcome {
   std::filesystem::path dir;
   std::string status = "ok";  // or "failed at STEP (exit N): message"
   coupling::DimensionlessNumbers numbers;
-  double particle_diameter = 2.0e-3;  // m, mean, from the scene
   std::optional<double> theta_deg_dem, h_max_dem, h_max_continuum, alpha, dem_wall_time, continuum_wall_time;
   std::optional<bool> converged;
   bool ok() const { return status == "ok"; }

@@ -39,7 +39,9 @@ std::optional<std::string> draw_figures(const FigureRequest& r) {
   std::string command = quoted(r.python) + " " + quoted(script->string()) + " " + quoted(r.report_json.string()) +
                         " --out " + quoted(r.out_dir.string());
   if (r.fields_file) command += " --fields " + quoted(r.fields_file->string());
-  if (std::system((command + " 1>&2").c_str()) != 0) return "the figure script failed: " + command;
+  const std::string output = r.log ? " > " + quoted(r.log->string()) + " 2>&1" : " 1>&2";
+  if (std::system((command + output).c_str()) != 0)
+    return "the figure script failed: " + command + (r.log ? " (output in " + r.log->string() + ")" : "");
   return std::nullopt;
 }
 

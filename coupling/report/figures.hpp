@@ -14,6 +14,7 @@ struct FigureRequest {
   std::optional<std::filesystem::path> fields_file;  // adds the eps_dot_s map with the lines
   std::optional<std::filesystem::path> script;        // default: found beside the program
   std::string python = "/usr/bin/python3";
+  std::optional<std::filesystem::path> log;  // the script's output; default: standard error
 };
 
 // std::nullopt on success, otherwise why the figures were skipped or failed.
