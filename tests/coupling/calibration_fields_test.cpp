@@ -104,7 +104,7 @@ TEST(CalibrationFromFields, AFitWithoutCellsFailsButStillReportsTheSelection) {
   held.held_mu_i = paper_law;
   const auto result = calibrate({{resting, 0.073, 1.0, std::nullopt}}, held);
   EXPECT_FALSE(result.ok());
-  EXPECT_NE(result.failure.find("0"), std::string::npos) << result.failure;
+  EXPECT_NE(result.failure.find("got 0"), std::string::npos) << result.failure;
   EXPECT_EQ(result.cases[0].selection.selected, 0);
   EXPECT_GT(result.cases[0].selection.rejected_by.at(0).second, 0);
   write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");

@@ -1,7 +1,6 @@
 // The instability guard stops a run and names the particle, the step and the time.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <limits>
 
 #include "dem_test_support.hpp"

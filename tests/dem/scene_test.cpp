@@ -92,8 +92,9 @@ std::string variant(const Malformed& m) {
   return text.replace(at, std::string(m.find).size(), m.replace);
 }
 
+static_assert(std::size(malformed) >= 15, "the issue asks for at least 15 malformed scenes");
+
 TEST(SceneParsing, MalformedScenesNameFileLineKeyAndExpectation) {
-  EXPECT_GE(std::size(malformed), 15u);
   for (const Malformed& m : malformed) {
     SCOPED_TRACE(m.what);
     try {

@@ -110,7 +110,7 @@ TEST(SnapshotWriter, EveryReportedFrameSurvivesSigkillAtRandomMoments) {
     }
     frames_written += reported_total + 1;
   }
-  EXPECT_EQ(kills, 20);
+  EXPECT_GE(frames_written, 20) << "too few frames for the kills to land inside writes";  // ~60 expected
   std::cerr << kills << " kills, " << frames_written << " frames committed in total\n";
   fs::remove_all(dir);
 }

@@ -44,7 +44,6 @@ TEST(CalibrateThenPredict, TheCalibratedRheologyFileIsAcceptedByPredict) {
   const int predict = run("predict --rheology '" + (dir / "rheology.toml").string() +
                               "' --rpm 15 --surface-tension 0.073 --out '" + (dir / "predict").string() + "'",
                           dir / "predict.txt");
-  EXPECT_NE(predict, 2) << read(dir / "predict.txt");
-  EXPECT_LE(predict, 1) << read(dir / "predict.txt");
+  EXPECT_TRUE(predict == 0 || predict == 1) << "exit " << predict << ": " << read(dir / "predict.txt");
   fs::remove_all(dir);
 }

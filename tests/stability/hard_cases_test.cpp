@@ -115,8 +115,9 @@ TEST(WetHardCases, DensePackingStartedWithOverlapsRelaxes) {
 }
 
 // A viscous liquid (1 Pa s) on soft grains (E = 1e6 Pa), started in contact, i.e. at the
-// lubrication cut-off. The Rayleigh step (27 us) is 25 times the lubrication bound (1.1 us); the
-// scene therefore sets its step below the bound (see lubrication_critical_time_step).
+// lubrication cut-off. The Rayleigh step (27 us) is 25 times the lubrication bound (1.1 us), so the
+// automatic step already follows the bound; the scene sets half of the smaller of the two, the
+// bound computed here independently (lubrication_critical_time_step).
 TEST(WetHardCases, ViscousLiquidOnSoftGrainsAtAStepBelowTheLubricationBound) {
   Block b;
   b.per_side = 2;
@@ -127,7 +128,7 @@ TEST(WetHardCases, ViscousLiquidOnSoftGrainsAtAStepBelowTheLubricationBound) {
   const auto& l = scene.liquid->properties;
   const double m = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
   const double bound = dem::lubrication_critical_time_step(0.5e-3, m / 2, l);
-  std::cout << "[stability] viscous-1-Pa-s-E-1e6: Rayleigh step " << scene.time_step() << " s, lubrication bound "
+  std::cout << "[stability] viscous-1-Pa-s-E-1e6: automatic step " << scene.time_step() << " s, lubrication bound "
             << bound << " s\n";
   std::ostringstream step;
   step << "[time]\nstep = " << 0.5 * std::min(bound, scene.time_step()) << "\n";
