@@ -69,7 +69,7 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   p.viscosity = t.number("viscosity", 0.0, Bounds::non_negative());
   p.min_separation_ratio = t.number("min_separation_ratio", p.min_separation_ratio, Bounds::positive());
   l.friction_normal_force =
-      t.choice("friction_normal_force", "total", {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
+      t.choice("friction_normal_force", "contact", {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
                                                                                     : FrictionNormalForce::total;
   t.finish();
   return l;

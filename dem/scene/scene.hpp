@@ -33,7 +33,7 @@ enum class FrictionNormalForce { contact, total };
 struct LiquidSettings {
   LiquidProperties properties;  // contact angle in rad
   double contact_angle_deg = 0.0;
-  FrictionNormalForce friction_normal_force = FrictionNormalForce::total;
+  FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
 };
 
 struct DrumSettings {

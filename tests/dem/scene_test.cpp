@@ -132,7 +132,7 @@ TEST(SceneParsing, LiquidTableDefaults) {
   ASSERT_TRUE(s.wet());
   EXPECT_DOUBLE_EQ(s.liquid->properties.surface_tension, 0.073);
   EXPECT_DOUBLE_EQ(s.liquid->properties.min_separation_ratio, 1e-3);
-  EXPECT_EQ(s.liquid->friction_normal_force, FrictionNormalForce::total);
+  EXPECT_EQ(s.liquid->friction_normal_force, FrictionNormalForce::contact);
   EXPECT_TRUE(s.drum->walls.wall_bridges);
   EXPECT_FALSE(s.drum->walls.end_plate_bridges);
 }
