@@ -1,6 +1,7 @@
 #pragma once
 // Steady (and transient) depth-averaged model of the flowing layer in a partly filled rotating
 // drum (upscaling.md sections 5 and 6). No PETSc type appears here: the solvers live in the .cpp.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,14 @@ struct LayerProblem {
   double chi = 1.25;             // velocity-profile shape factor
   bool inertia = true;           // false: local equilibrium (chi = 0)
   double mu_w = 0.0;             // sidewall friction coefficient
+  // Driving the layer balance lacks, in units of the slope: S = g h cos(theta) [tan(theta) - delta
+  // - T_b - mu_w h / W], delta = slope_deficit + slope_deficit_bond Bo^(1/2). 0 is the thin-layer
+  // model; `calibrate` fits delta to the training cases' h_max (docs/calibration.md, "Why the
+  // layer model missed": the exchange of momentum with the bed and a non-hydrostatic pressure).
+  double slope_deficit = 0.0;
+  double slope_deficit_bond = 0.0;
+  double bond_number() const;  // gamma cos(theta_C) / (rho_p g r_p^2)
+  double total_slope_deficit() const { return slope_deficit + slope_deficit_bond * std::sqrt(bond_number()); }
   FrictionClosure closure = FrictionClosure::T1;
   SourceScheme scheme = SourceScheme::trapezoid;
   double upstream_offset = 0.01;  // epsilon: the grid spans |s| <= (1 - epsilon) L

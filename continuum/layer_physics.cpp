@@ -20,6 +20,10 @@ void check_problem(const LayerProblem& p) {
   if (!(p.omega > 0.0)) throw InputError("rotation rate: expected omega > 0");
   if (!(p.chi >= 0.0)) throw InputError("layer.chi: expected a number >= 0");
   if (!(p.mu_w >= 0.0)) throw InputError("layer.mu_w: expected a number >= 0");
+  const double deficit = p.total_slope_deficit();
+  if (!(std::isfinite(deficit) && deficit < std::tan(p.theta)))
+    throw InputError("layer slope deficit = " + std::to_string(deficit) + ": expected below tan(theta) = " +
+                     std::to_string(std::tan(p.theta)) + " (the layer must keep some driving)");
   if (p.mu_w > 0.0 && !(p.drum_depth > 0.0)) throw InputError("drum.depth: expected a number > 0");
   if (!(p.surface_tension >= 0.0)) throw InputError("surface tension: expected a number >= 0");
   if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5)) throw InputError("upstream offset: expected (0, 0.5)");
@@ -28,9 +32,15 @@ void check_problem(const LayerProblem& p) {
 
 }  // namespace
 
+double LayerProblem::bond_number() const {
+  const double r = 0.5 * grains.diameter;
+  return surface_tension * std::cos(contact_angle) / (grains.density * gravity * r * r);
+}
+
 LayerPhysics::LayerPhysics(const LayerProblem& problem, double cohesion_fraction, double chi)
     : problem_(problem), chi_(chi) {
   check_problem(problem);
+  deficit_ = problem.total_slope_deficit();
   sigma_star_ = cohesion_fraction *
                 capillary_stress_scale(problem.surface_tension, problem.grains.diameter, problem.contact_angle);
   rheology_ = make_rheology(problem.rheology, problem.grains, sigma_star_);
@@ -54,7 +64,7 @@ double LayerPhysics::momentum_flux(double s, double h) const {
 double LayerPhysics::source_for_flux(double q, double h) const {
   const double g_n = problem_.gravity * std::cos(problem_.theta);
   const double sidewall = problem_.mu_w > 0.0 ? problem_.mu_w * h / problem_.drum_depth : 0.0;
-  return g_n * h * (std::tan(problem_.theta) - basal_friction_for_flux(q, h) - sidewall);
+  return g_n * h * (std::tan(problem_.theta) - deficit_ - basal_friction_for_flux(q, h) - sidewall);
 }
 
 double LayerPhysics::source(double s, double h) const { return source_for_flux(flux(s, h), h); }

@@ -60,6 +60,7 @@ class LayerPhysics {
 
   const LayerProblem& problem_;
   double chi_;
+  double deficit_;  // delta of the problem
   double sigma_star_;
   std::unique_ptr<Rheology> rheology_;
   BedKinematics bed_;

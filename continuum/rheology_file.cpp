@@ -48,6 +48,8 @@ void read_layer(const TomlTable& t, LayerProblem& p) {
   p.phi_bed = t.number("phi_bed", p.phi_bed, Bounds::open_closed(0.0, 1.0));
   p.chi = t.number("chi", p.chi, Bounds::non_negative());
   p.mu_w = t.number("mu_w", p.mu_w, Bounds::non_negative());
+  p.slope_deficit = t.number("slope_deficit", p.slope_deficit, Bounds::any());
+  p.slope_deficit_bond = t.number("slope_deficit_bond", p.slope_deficit_bond, Bounds::any());
   p.closure = t.choice("closure", "T1", {"T1", "T2"}) == "T1" ? FrictionClosure::T1 : FrictionClosure::T2;
   p.inertia = t.boolean("inertia", p.inertia);
   p.scheme = t.choice("scheme", "trapezoid", {"trapezoid", "implicit_euler"}) == "trapezoid"
@@ -81,7 +83,8 @@ RheologyFile read(const TomlDocument& doc) {
   if (const auto drum = root.table("drum")) read_drum(*drum, out.problem);
   if (const auto theta = root.table("theta")) {
     out.theta_fit = ThetaFit{theta->required_number("intercept_deg", Bounds::open(0.0, 90.0)),
-                             theta->required_number("slope_deg", Bounds::any())};
+                             theta->required_number("slope_deg", Bounds::any()),
+                             theta->number("lambda", 12.0, Bounds::non_negative())};
     theta->finish();
   }
   root.finish();

@@ -10,9 +10,11 @@
 
 namespace grainbridge::continuum {
 
+// theta = intercept + slope C_E, C_E = Bo^(1/2) + lambda Fr.
 struct ThetaFit {
   double intercept_deg = 0.0;
   double slope_deg = 0.0;  // per unit C_E
+  double lambda = 12.0;
   double theta_deg(double C_E) const { return intercept_deg + slope_deg * C_E; }
 };
 

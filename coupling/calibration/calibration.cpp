@@ -1,9 +1,14 @@
 #include "coupling/calibration/calibration.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "common/error.hpp"
+#include "continuum/rheology_file.hpp"
+#include "coupling/calibration/calibration_output.hpp"
+#include "coupling/calibration/layer_deficit.hpp"
 #include "coupling/dimensionless_numbers.hpp"
+#include "coupling/report/fits.hpp"
 
 namespace grainbridge::calibration {
 
@@ -35,6 +40,7 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   out.phi_bed = fields.phi_bed;
   out.phi_layer = fields.phi_layer;
   out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter, options.contact_angle_deg);
+  out.layer = measure_layer(fields.cells, {options.drum.depth, read.omega, criteria.wall_distance, fields.particle_diameter});
   out.selected = std::move(selection.cells);
   return out;
 }
@@ -66,35 +72,72 @@ double mean_of(const std::vector<CaseCalibration>& cases, double CaseCalibration
   return n > 0 ? sum / n : std::nan("");
 }
 
-double c_e_of(const CaseCalibration& c, const DrumDescription& drum) {
+ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, double theta_deg) {
   coupling::DrumState state;
   state.omega_rpm = c.input.omega_rpm;
   state.surface_tension = c.input.surface_tension;
   state.drum_radius = drum.radius;
   state.particle_radius = 0.5 * c.particle_diameter;
   state.density = c.particle_density;
-  return coupling::dimensionless_numbers(state).C_E;
+  const auto numbers = coupling::dimensionless_numbers(state);
+  return {numbers.Bo, numbers.Fr, theta_deg};
 }
 
 void fit_cases(CalibrationResult& result, const CalibrationOptions& options, bool has_dry) {
   if (has_dry) {
     result.dry = fit_dry_cases(result.cases);
     result.mu_i = result.dry->law;
+    if (!result.dry->converged)
+      throw RunError("the dry mu(I) fit did not converge in " + std::to_string(result.dry->iterations) +
+                     " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells");
   } else {
     result.mu_i = *options.held_mu_i;
   }
   std::vector<Estimate> kappas;
-  std::vector<std::pair<double, double>> angles;
+  std::vector<ThetaPoint> angles;
   for (auto& c : result.cases) {
     if (c.input.surface_tension > 0.0) {
       fit_wet_case(c, result.mu_i);
       kappas.push_back(c.cohesion->kappa_c);
     }
-    if (c.input.theta_deg) angles.emplace_back(c_e_of(c, options.drum), *c.input.theta_deg);
+    if (c.input.theta_deg) angles.push_back(theta_point(c, options.drum, *c.input.theta_deg));
   }
+  std::vector<Estimate> chis, mu_ws;
+  for (const auto& c : result.cases) {
+    if (c.layer.chi) chis.push_back(*c.layer.chi);
+    if (c.layer.mu_w) mu_ws.push_back(*c.layer.mu_w);
+  }
+  if (!chis.empty()) result.chi = combine(chis);
+  if (!mu_ws.empty()) result.mu_w = combine(mu_ws);
   result.cohesive = !kappas.empty();
   result.kappa_c = combine(kappas);
   result.theta = fit_theta_line(angles, options.unmeasured.theta);
+}
+
+// delta fitted with the calibrated layer model, read back through the rheology file's own reader
+// so that it is the model `predict` will solve.
+void fit_slope_deficits(CalibrationResult& result) {
+  const auto file = continuum::parse_rheology_file(rheology_toml(result), "calibrated rheology");
+  std::vector<DeficitCase> inputs;
+  std::vector<CaseCalibration*> owners;
+  for (auto& c : result.cases) {
+    if (!c.input.theta_deg || !c.input.h_max) continue;
+    DeficitCase d{file.problem, *c.input.h_max};
+    d.problem.omega = coupling::rpm_to_rad_per_s(c.input.omega_rpm);
+    d.problem.surface_tension = c.input.surface_tension;
+    d.problem.theta = *c.input.theta_deg * std::numbers::pi / 180.0;
+    inputs.push_back(d);
+    owners.push_back(&c);
+  }
+  if (inputs.empty()) return;
+  const auto fit = fit_slope_deficit(inputs);
+  for (std::size_t k = 0; k < owners.size(); ++k) {
+    owners[k]->slope_deficit = fit.per_case[k];
+    if (!fit.notes[k].empty()) owners[k]->notes.push_back("slope deficit: " + fit.notes[k]);
+  }
+  result.slope_deficit = fit.constant;
+  result.slope_deficit_bond = fit.bond;
+  result.slope_deficit_cases = fit.cases;
 }
 
 }  // namespace
@@ -113,24 +156,40 @@ Estimate combine(const std::vector<Estimate>& estimates) {
   return {sum / sum_w, 1.0 / std::sqrt(sum_w)};
 }
 
-ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& points, ThetaLine fallback) {
+ThetaLine fit_theta_line(const std::vector<ThetaPoint>& points, ThetaLine fallback) {
   ThetaLine line = fallback;
   line.fitted = false;
   line.cases = static_cast<int>(points.size());
-  if (points.size() < 2) return line;
-  double mx = 0.0, my = 0.0;
-  for (const auto& [x, y] : points) {
-    mx += x / static_cast<double>(points.size());
-    my += y / static_cast<double>(points.size());
+  std::vector<double> theta, bond, froude;
+  for (const auto& p : points) {
+    theta.push_back(p.theta_deg);
+    bond.push_back(p.bond);
+    froude.push_back(p.froude);
   }
-  double sxx = 0.0, sxy = 0.0;
-  for (const auto& [x, y] : points) {
-    sxx += (x - mx) * (x - mx);
-    sxy += (x - mx) * (y - my);
+  const auto c_e = [&](double lambda) {
+    std::vector<double> x;
+    for (const auto& p : points) x.push_back(std::sqrt(p.bond) + lambda * p.froude);
+    return x;
+  };
+  const auto paper = coupling::report::fit_line_r2(c_e(coupling::paper_lambda), theta);
+  if (!paper) return line;
+  line.r_squared_paper = paper->r_squared;
+  coupling::report::LineWithR2 used = *paper;
+  line.lambda = coupling::paper_lambda;
+  line.lambda_fitted = false;
+  const auto free = coupling::report::fit_lambda(theta, bond, froude);
+  if (free && free->lambda >= 0.0 && free->lambda <= 100.0) {
+    used = free->line;
+    line.lambda = free->lambda;
+    line.lambda_fitted = true;
   }
-  if (!(sxx > 1e-12)) return line;
-  line.slope_deg = sxy / sxx;
-  line.intercept_deg = my - line.slope_deg * mx;
+  line.slope_deg = used.slope;
+  line.intercept_deg = used.intercept;
+  line.r_squared = used.r_squared;
+  const auto x = c_e(line.lambda);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) sum += std::pow(theta[k] - used.intercept - used.slope * x[k], 2);
+  line.rms_deg = std::sqrt(sum / static_cast<double>(x.size()));
   line.fitted = true;
   return line;
 }
@@ -150,6 +209,7 @@ CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const Calibrat
   result.phi_layer = mean_of(result.cases, &CaseCalibration::phi_layer);
   try {
     fit_cases(result, options, has_dry);
+    fit_slope_deficits(result);
   } catch (const RunError& e) {
     result.failure = e.what();
   }

@@ -11,6 +11,7 @@
 #include "coupling/calibration/cell_selection.hpp"
 #include "coupling/calibration/cohesion_fit.hpp"
 #include "coupling/calibration/fields_cells.hpp"
+#include "coupling/calibration/layer_measures.hpp"
 #include "coupling/calibration/mu_i_fit.hpp"
 
 namespace grainbridge::calibration {
@@ -19,7 +20,8 @@ struct CaseInput {
   std::filesystem::path fields;
   double surface_tension = 0.0;  // N/m
   double omega_rpm = 15.0;
-  std::optional<double> theta_deg;  // dynamic angle of repose measured on this case
+  std::optional<double> theta_deg;  // surface slope measured on this case (the layer model's theta)
+  std::optional<double> h_max;      // the DEM's flow depth h_max (m), for the slope deficit
 };
 
 struct DrumDescription {  // the [drum] table of the rheology file
@@ -29,14 +31,26 @@ struct DrumDescription {  // the [drum] table of the rheology file
   double lifter_diameter = 2.0e-3;
 };
 
+// theta = intercept + slope C_E with C_E = Bo^(1/2) + lambda Fr: lambda fitted when the cases can
+// separate Bo and Fr (four or more, both varying), else the paper's 12.
 struct ThetaLine {
   double intercept_deg = 20.0;
   double slope_deg = 3.0;
+  double lambda = 12.0;
+  bool lambda_fitted = false;
+  double r_squared = 0.0;         // of the line used
+  double r_squared_paper = 0.0;   // of the line with lambda = 12
+  double rms_deg = 0.0;           // residual RMS of the line used
   bool fitted = false;
   int cases = 0;
 };
 
-// What calibration does not measure (yet): written as given, from --mu-from's file or defaults.
+struct ThetaPoint {
+  double bond = 0.0, froude = 0.0, theta_deg = 0.0;
+};
+
+// Fallbacks for what a calibration could not measure (chi, mu_w, the theta line), from --mu-from's
+// file or defaults; the rheology file says which values are fallbacks.
 struct Unmeasured {
   double chi = 1.25;
   double mu_w = 0.3;
@@ -65,6 +79,8 @@ struct CaseCalibration {
   double stress_scale = 0.0;               // sigma* (Pa), 0 when dry
   std::optional<CohesionFit> cohesion;     // wet cases
   std::optional<Estimate> capillary_cohesion;
+  LayerMeasures layer;                     // chi and mu_w of this case
+  std::optional<double> slope_deficit;     // delta matching this case's h_max (needs theta_deg and h_max)
   Cells selected;
 };
 
@@ -75,6 +91,10 @@ struct CalibrationResult {
   Estimate kappa_c;              // inverse-variance mean over the wet cases (0 when all dry)
   double phi_layer = 0.0, phi_bed = 0.0;
   ThetaLine theta;
+  std::optional<Estimate> chi, mu_w;  // pooled over the cases that measured them
+  // delta = delta_0 + delta_1 Bo^(1/2) fitted to the cases' h_max (cases with theta and h_max)
+  std::optional<Estimate> slope_deficit, slope_deficit_bond;
+  int slope_deficit_cases = 0;
   Unmeasured unmeasured;
   double particle_diameter = 0.0, particle_density = 0.0;
   DrumDescription drum;
@@ -87,9 +107,9 @@ struct CalibrationResult {
 // `failure` set instead, so the selection counts can still be written.
 CalibrationResult calibrate(const std::vector<CaseInput>& cases, const CalibrationOptions& options);
 
-// theta = intercept + slope C_E by least squares over the cases with a known angle (two or more
-// distinct C_E); otherwise `fallback`, marked as not fitted.
-ThetaLine fit_theta_line(const std::vector<std::pair<double, double>>& c_e_and_theta_deg, ThetaLine fallback = {});
+// The theta line by least squares over the cases with a known angle (two or more distinct C_E);
+// otherwise `fallback`, marked as not fitted.
+ThetaLine fit_theta_line(const std::vector<ThetaPoint>& points, ThetaLine fallback = {});
 
 // Inverse-variance weighted mean (plain mean when some interval is zero).
 Estimate combine(const std::vector<Estimate>& estimates);

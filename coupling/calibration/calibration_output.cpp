@@ -18,6 +18,17 @@ std::string interval_comment(const Estimate& e) {
   return s.str();
 }
 
+std::string measured_or_fallback(const char* key, const std::optional<Estimate>& measured, double fallback,
+                                 const char* from, const std::string& source) {
+  std::ostringstream s;
+  s << std::setprecision(6) << key << " = ";
+  if (measured) s << measured->value << "  # measured from " << from << ";" << interval_comment(*measured).substr(3) << "\n";
+  else s << fallback << "  # not measured, fallback " << source << "\n";
+  return s.str();
+}
+
+nlohmann::json optional_estimate(const std::optional<Estimate>& e) { return e ? estimate_json(*e) : nlohmann::json(nullptr); }
+
 nlohmann::json named_counts(const std::vector<std::pair<std::string, int>>& counts) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [name, n] : counts) j[name] = n;
@@ -43,6 +54,9 @@ nlohmann::json case_json(const CaseCalibration& c) {
     j["kappa_c"] = estimate_json(c.cohesion->kappa_c);
     j["residual_rms_mu"] = c.cohesion->residual_rms_mu;
   }
+  j["layer"] = {{"chi", optional_estimate(c.layer.chi)}, {"chi_columns", c.layer.chi_columns},
+                {"slope_deficit", c.slope_deficit ? nlohmann::json(*c.slope_deficit) : nlohmann::json(nullptr)},
+                {"mu_w", optional_estimate(c.layer.mu_w)}, {"mu_w_cells", c.layer.mu_w_cells}, {"notes", c.layer.notes}};
   j["c_capillary"] = c.capillary_cohesion ? estimate_json(*c.capillary_cohesion) : nlohmann::json(nullptr);
   return j;
 }
@@ -63,14 +77,22 @@ std::string rheology_toml(const CalibrationResult& r) {
   s << "mu_s = " << r.mu_i.mu_s << (fitted ? interval_comment(r.dry->mu_s) : "  # held from the given rheology file") << "\n";
   s << "mu_2 = " << r.mu_i.mu_2 << (fitted ? interval_comment(r.dry->mu_2) : "") << "\n";
   s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
-  s << "kappa_c = " << r.kappa_c.value << (r.cohesive ? interval_comment(r.kappa_c) : "") << "\n\n";
-  s << "[layer]\nphi_layer = " << or_default(r.phi_layer, default_phi_layer) << "\nphi_bed = " << or_default(r.phi_bed, default_phi_bed)
-    << "\nchi = " << r.unmeasured.chi << "  # not calibrated: " << r.unmeasured.source << "\nmu_w = " << r.unmeasured.mu_w
-    << "  # not calibrated: " << r.unmeasured.source << "\nclosure = \"T1\"\ninertia = true\n\n";
+  if (r.cohesive) s << "kappa_c = " << r.kappa_c.value << interval_comment(r.kappa_c) << "\n";
+  s << "\n";
+  s << "[layer]\nphi_layer = " << or_default(r.phi_layer, default_phi_layer) << "  # measured: flowing cells"
+    << "\nphi_bed = " << or_default(r.phi_bed, default_phi_bed) << "  # measured: dense non-flowing cells\n"
+    << measured_or_fallback("chi", r.chi, r.unmeasured.chi, "velocity profiles across the layer", r.unmeasured.source)
+    << measured_or_fallback("mu_w", r.mu_w, r.unmeasured.mu_w, "end-plate wall forces", r.unmeasured.source)
+    << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)", "(thin layer)")
+    << measured_or_fallback("slope_deficit_bond", r.slope_deficit_bond, 0.0, "the training cases' h_max (per Bo^1/2)",
+                            "(thin layer)")
+    << "closure = \"T1\"\ninertia = true\n\n";
   s << "[drum]\nradius = " << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
     << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
   s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: " + r.unmeasured.source)
-    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\n";
+    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\nlambda = " << r.theta.lambda
+    << (r.theta.lambda_fitted ? "  # fitted" : "  # the paper's") << "  # R^2 = " << r.theta.r_squared
+    << ", R^2 with lambda = 12: " << r.theta.r_squared_paper << ", rms " << r.theta.rms_deg << " deg\n";
   return s.str();
 }
 
@@ -93,8 +115,19 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   j["kappa_c"] = estimate_json(r.kappa_c);
   j["phi_layer"] = or_default(r.phi_layer, default_phi_layer);
   j["phi_bed"] = or_default(r.phi_bed, default_phi_bed);
-  j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"fitted", r.theta.fitted}};
-  j["not_calibrated"] = {{"chi", r.unmeasured.chi}, {"mu_w", r.unmeasured.mu_w}, {"source", r.unmeasured.source}};
+  j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"lambda", r.theta.lambda},
+                {"lambda_fitted", r.theta.lambda_fitted}, {"r_squared", r.theta.r_squared},
+                {"r_squared_lambda_12", r.theta.r_squared_paper}, {"rms_deg", r.theta.rms_deg},
+                {"cases", r.theta.cases}, {"fitted", r.theta.fitted}};
+  j["chi"] = optional_estimate(r.chi);
+  j["slope_deficit"] = {{"constant", optional_estimate(r.slope_deficit)},
+                        {"per_bond_root", optional_estimate(r.slope_deficit_bond)}, {"cases", r.slope_deficit_cases}};
+  j["mu_w"] = optional_estimate(r.mu_w);
+  j["fallbacks"] = {{"chi", r.unmeasured.chi}, {"mu_w", r.unmeasured.mu_w}, {"source", r.unmeasured.source},
+                    {"used_for", nlohmann::json::array()}};
+  if (!r.chi) j["fallbacks"]["used_for"].push_back("chi");
+  if (!r.mu_w) j["fallbacks"]["used_for"].push_back("mu_w");
+  if (!r.theta.fitted) j["fallbacks"]["used_for"].push_back("theta");
   j["cases"] = nlohmann::json::array();
   for (const auto& c : r.cases) j["cases"].push_back(case_json(c));
   return j;
@@ -102,6 +135,8 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
 
 void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
                        const std::filesystem::path& json_path) {
+  for (const auto& path : {rheology_path, json_path})
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   if (result.ok()) write_text_atomically(rheology_path, rheology_toml(result));
   write_text_atomically(json_path, calibration_json(result).dump(2) + "\n");
 }

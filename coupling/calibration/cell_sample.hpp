@@ -31,6 +31,9 @@ struct CellSample {
   double distance_to_surface = unknown;    // m
   double distance_to_interface = unknown;  // m
   double distance_to_wall = unknown;       // m, drum mantle and bulges
+  double velocity_x = unknown, velocity_y = unknown;              // m/s, mass-weighted
+  double boundary_force_x = unknown, boundary_force_y = unknown;  // N/m^3, wall contacts (the end plates away from the mantle)
+  bool flowing = false;                    // |eps_s| above the interface threshold, in the dense region
   double mu() const { return shear_stress / pressure; }
   double reduced_pressure(double stress_scale) const { return pressure / stress_scale; }  // P* = P / sigma*
 };

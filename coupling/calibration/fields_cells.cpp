@@ -21,7 +21,7 @@ std::vector<double> read_field(const h5::Location& root, const std::string& name
   auto array = root.read<double>(name);
   if (array.dims.size() < 2 || array.dims[0] != grid.y.size() || array.dims[1] != grid.x.size() ||
       array.data.size() != grid.size() * components) {
-    root.fail("dataset '" + name + "': expected [ny][nx]" + std::string(components == 9 ? "[3][3]" : "") +
+    root.fail("dataset '" + name + "': expected [ny][nx]" + std::string(components == 9 ? "[3][3]" : components == 3 ? "[3]" : "") +
               " over the xy grid (coarse-grain with --coordinates xy)");
   }
   return std::move(array.data);
@@ -102,6 +102,8 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto stress = read_optional(root, "stress", grid, 9, out.notes);
   const auto strain_rate = read_optional(root, "strain_rate", grid, 9, out.notes);
   const auto cap = read_optional(root, "stress_capillary", grid, 9, out.notes);
+  const auto velocity = read_optional(root, "velocity", grid, 3, out.notes);
+  const auto boundary_force = read_optional(root, "boundary_force", grid, 3, out.notes);
   const auto shear_rate = root.exists("shear_rate") ? read_field(root, "shear_rate", grid, 1) : std::vector<double>{};
   if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
 
@@ -126,6 +128,14 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : shear_rate_from_tensor(strain_rate, k);
     c.shear_strain_rate = lab ? eps_lab[k] : coarse_grain::analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
+    if (!velocity.empty()) {
+      c.velocity_x = velocity[3 * k];
+      c.velocity_y = velocity[3 * k + 1];
+    }
+    if (!boundary_force.empty()) {
+      c.boundary_force_x = boundary_force[3 * k];
+      c.boundary_force_y = boundary_force[3 * k + 1];
+    }
     if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
   }
   const double phi_max = [&] {
@@ -148,6 +158,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     dense[k] = c.solid_fraction >= 0.5 * out.phi_bed;
     flowing[k] = dense[k] && std::isfinite(c.shear_strain_rate) && std::abs(c.shear_strain_rate) > eps_crit;
     bed[k] = dense[k] && !flowing[k];
+    out.cells[k].flowing = flowing[k];
     if (flowing[k]) {
       layer_sum += c.solid_fraction;
       ++layer_n;

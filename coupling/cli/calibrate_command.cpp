@@ -5,7 +5,7 @@
 
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
-#include "common/toml_input.hpp"
+#include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
 #include "coupling/cli/commands.hpp"
@@ -20,7 +20,7 @@ namespace cal = grainbridge::calibration;
 struct CalibrateArgs {
   std::vector<std::string> fields;
   std::string out, json, dry, mu_from;
-  std::vector<double> surface_tension, rpm, theta_deg;
+  std::vector<double> surface_tension, rpm, theta_deg, h_max;
   double dry_rpm = 0.0;
   cal::CalibrationOptions options;
 };
@@ -40,22 +40,19 @@ double surface_tension_from_file(const std::string& path) {
   throw InputError(path + ": no surface_tension attribute: give --surface-tension");
 }
 
-// mu(I) to hold, and the values calibration does not measure, from a rheology file.
+// mu(I) to hold, and the fallbacks for what calibration cannot measure, from a rheology file
+// (read by the one reader of that format).
 void hold_from_rheology_file(const std::string& path, cal::CalibrationOptions& o) {
-  const auto doc = TomlDocument::load(path);
-  const auto root = doc.root();
-  const auto rheology = root.table("rheology");
-  if (!rheology) throw InputError(path + ": table [rheology]: expected mu_s, mu_2, I_0");
-  o.held_mu_i = cal::MuI{rheology->required_number("mu_s", Bounds::positive()), rheology->required_number("mu_2", Bounds::positive()),
-                         rheology->required_number("I_0", Bounds::positive())};
+  const auto file = continuum::read_rheology_file(path);
+  const auto& dry = file.problem.rheology.dry;
+  o.held_mu_i = cal::MuI{dry.mu_s, dry.mu_2, dry.I_0};
   auto& u = o.unmeasured;
-  if (const auto layer = root.table("layer")) {
-    u.chi = layer->number("chi", u.chi, Bounds::positive());
-    u.mu_w = layer->number("mu_w", u.mu_w, Bounds::non_negative());
-  }
-  if (const auto theta = root.table("theta")) {
-    u.theta.intercept_deg = theta->number("intercept_deg", u.theta.intercept_deg);
-    u.theta.slope_deg = theta->number("slope_deg", u.theta.slope_deg);
+  u.chi = file.problem.chi;
+  u.mu_w = file.problem.mu_w;
+  if (file.theta_fit) {
+    u.theta.intercept_deg = file.theta_fit->intercept_deg;
+    u.theta.slope_deg = file.theta_fit->slope_deg;
+    u.theta.lambda = file.theta_fit->lambda;
   }
   u.source = "from " + path;
 }
@@ -65,6 +62,7 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   check_counts(a.surface_tension, n, "--surface-tension");
   check_counts(a.rpm, n, "--rpm");
   if (!a.theta_deg.empty() && a.theta_deg.size() != n) throw InputError("option --theta-deg: expected one value per fields file");
+  if (!a.h_max.empty() && a.h_max.size() != n) throw InputError("option --h-max: expected one value per fields file");
   if (a.rpm.empty()) throw InputError("option --rpm: required (the drum speed of the fields, rpm)");
   std::vector<cal::CaseInput> cases;
   for (std::size_t k = 0; k < n; ++k) {
@@ -73,9 +71,10 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
     c.surface_tension = a.surface_tension.empty() ? surface_tension_from_file(a.fields[k]) : per_file(a.surface_tension, k);
     c.omega_rpm = per_file(a.rpm, k);
     if (!a.theta_deg.empty()) c.theta_deg = a.theta_deg[k];
+    if (!a.h_max.empty()) c.h_max = a.h_max[k];
     cases.push_back(c);
   }
-  if (!a.dry.empty()) cases.push_back({a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt});
+  if (!a.dry.empty()) cases.push_back({a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
   return cases;
 }
 
@@ -100,7 +99,8 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
   sub->add_option("--mu-from", a.mu_from, "hold mu_s, mu_2, I_0 from this rheology file when no case is dry")->check(CLI::ExistingFile);
   sub->add_option("--surface-tension", a.surface_tension, "N/m, one or one per file (default: the file's attribute)");
   sub->add_option("--rpm", a.rpm, "drum speed, rpm, one or one per file")->required();
-  sub->add_option("--theta-deg", a.theta_deg, "measured dynamic angle per file, for the theta-vs-C_E line");
+  sub->add_option("--theta-deg", a.theta_deg, "measured surface slope per file (deg): the theta-vs-C_E line");
+  sub->add_option("--h-max", a.h_max, "the DEM's h_max per file (m): the layer model's slope deficit");
   auto& o = a.options;
   auto& s = o.selection;
   sub->add_option("--interface-factor", s.interface_factor, "flowing: |eps_s| > this x omega")->capture_default_str();

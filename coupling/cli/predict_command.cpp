@@ -16,6 +16,7 @@
 #include "continuum/rheology_file.hpp"
 #include "coupling/cli/commands.hpp"
 #include "coupling/dimensionless_numbers.hpp"
+#include "coupling/report/figures.hpp"
 
 namespace grainbridge::cli {
 namespace {
@@ -30,11 +31,14 @@ struct PredictOptions {
   std::optional<double> theta_deg;
   int cells = 200;
   std::string out;
+  bool map = false;
+  std::vector<double> map_rpm{5.0, 30.0, 40.0};              // MIN MAX N
+  std::vector<double> map_surface_tension{0.0, 0.146, 25.0};  // N/m
 };
 
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-coupling::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o) {
+coupling::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o, double lambda) {
   coupling::DrumState state;
   state.omega_rpm = o.rpm;
   state.surface_tension = o.surface_tension;
@@ -43,7 +47,7 @@ coupling::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, con
   state.density = p.grains.density;
   state.contact_angle_deg = p.contact_angle / deg;
   state.gravity = p.gravity;
-  return coupling::dimensionless_numbers(state);
+  return coupling::dimensionless_numbers(state, lambda);
 }
 
 json parameters_json(const continuum::RheologyFile& file, const continuum::LayerProblem& p, const PredictOptions& o) {
@@ -57,7 +61,7 @@ json parameters_json(const continuum::RheologyFile& file, const continuum::Layer
       {"rheology_file", o.rheology},
       {"rheology", rheology},
       {"layer",
-       {{"phi_layer", p.phi_layer}, {"phi_bed", p.phi_bed}, {"chi", p.chi}, {"mu_w", p.mu_w},
+       {{"phi_layer", p.phi_layer}, {"phi_bed", p.phi_bed}, {"chi", p.chi}, {"mu_w", p.mu_w}, {"slope_deficit", p.slope_deficit}, {"slope_deficit_bond", p.slope_deficit_bond}, {"slope_deficit_total", p.total_slope_deficit()},
         {"closure", p.closure == continuum::FrictionClosure::T1 ? "T1" : "T2"}, {"inertia", p.inertia},
         {"scheme", p.scheme == continuum::SourceScheme::trapezoid ? "trapezoid" : "implicit_euler"},
         {"upstream_offset", p.upstream_offset}, {"h_min_d", p.h_min_d}}},
@@ -70,7 +74,8 @@ json parameters_json(const continuum::RheologyFile& file, const continuum::Layer
       {"cells", p.cells},
       {"version", GRAINBRIDGE_VERSION}};
   if (file.theta_fit)
-    out["theta_fit"] = {{"intercept_deg", file.theta_fit->intercept_deg}, {"slope_deg", file.theta_fit->slope_deg}};
+    out["theta_fit"] = {{"intercept_deg", file.theta_fit->intercept_deg}, {"slope_deg", file.theta_fit->slope_deg},
+                        {"lambda", file.theta_fit->lambda}};
   return out;
 }
 
@@ -86,22 +91,36 @@ std::string profile_csv(const continuum::LayerSolution& s) {
   return csv.str();
 }
 
+// One (rpm, surface tension) point: the problem, its numbers and theta (from the option or the
+// file's [theta] line in C_E with the file's lambda).
+struct PointProblem {
+  continuum::LayerProblem problem;
+  coupling::DimensionlessNumbers numbers;
+  double theta_deg = 0.0;
+};
+
+PointProblem point_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
+  PointProblem out{file.problem, {}, 0.0};
+  out.numbers = numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : coupling::paper_lambda);
+  if (!o.theta_deg && !file.theta_fit)
+    throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
+  out.theta_deg = o.theta_deg ? *o.theta_deg : file.theta_fit->theta_deg(out.numbers.C_E);
+  if (!(out.theta_deg > 0.0 && out.theta_deg < 90.0))
+    throw InputError("theta = " + std::to_string(out.theta_deg) + " deg: expected an angle in (0, 90) deg");
+  out.problem.theta = out.theta_deg * deg;
+  out.problem.omega = coupling::rpm_to_rad_per_s(o.rpm);
+  out.problem.surface_tension = o.surface_tension;
+  out.problem.cells = o.cells;
+  return out;
+}
+
 void predict(const PredictOptions& o, const std::vector<std::string>& petsc_options) {
   const auto start = std::chrono::steady_clock::now();
   const auto file = continuum::read_rheology_file(o.rheology);
-  continuum::LayerProblem problem = file.problem;
-  const auto numbers = numbers_for(problem, o);
-  if (!o.theta_deg && !file.theta_fit)
-    throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
-  const double theta_deg = o.theta_deg ? *o.theta_deg : file.theta_fit->theta_deg(numbers.C_E);
-  if (!(theta_deg > 0.0 && theta_deg < 90.0))
-    throw InputError("theta = " + std::to_string(theta_deg) + " deg: expected an angle in (0, 90) deg");
-  problem.theta = theta_deg * deg;
-  problem.omega = coupling::rpm_to_rad_per_s(o.rpm);
-  problem.surface_tension = o.surface_tension;
-  problem.cells = o.cells;
-
-  json report = {{"theta_deg", theta_deg}, {"theta_source", o.theta_deg ? "option" : "fit"},
+  const auto point = point_problem(file, o);
+  const auto& problem = point.problem;
+  const auto& numbers = point.numbers;
+  json report = {{"theta_deg", point.theta_deg}, {"theta_source", o.theta_deg ? "option" : "fit"},
                  {"Fr", numbers.Fr}, {"Bo", numbers.Bo}, {"C_E", numbers.C_E},
                  {"We", finite_or_null(numbers.We)}, {"We_paper", finite_or_null(numbers.We_paper)},
                  {"parameters", parameters_json(file, problem, o)}};
@@ -133,7 +152,77 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
   report["wall_time"] = elapsed();
   write_text_atomically(dir / "prediction.json", report.dump(2) + "\n");
   std::cout << "h_max = " << solution.h_max << " m (" << solution.h_max / d << " d) at s = " << solution.s_at_h_max
-            << " m, theta = " << theta_deg << " deg; wrote " << (dir / "prediction.json").string() << "\n";
+            << " m, theta = " << point.theta_deg << " deg; wrote " << (dir / "prediction.json").string() << "\n";
+}
+
+// MIN MAX N: N evenly spaced values (N = 1: MIN).
+std::vector<double> levels(const std::vector<double>& range, const char* option) {
+  if (range.size() != 3 || !(range[2] >= 1.0) || range[2] != std::floor(range[2]) || range[1] < range[0])
+    throw InputError(std::string("option ") + option + ": expected MIN MAX N with MIN <= MAX and N a whole number >= 1");
+  const int n = static_cast<int>(range[2]);
+  std::vector<double> out;
+  for (int k = 0; k < n; ++k) out.push_back(n == 1 ? range[0] : range[0] + (range[1] - range[0]) * k / (n - 1));
+  return out;
+}
+
+std::string csv_field(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return out + "\"";
+}
+
+// The (surface tension, rpm) grid in one process: one PETSc start, then one solve per point.
+void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto file = continuum::read_rheology_file(o.rheology);
+  const auto rpms = levels(o.map_rpm, "--map-rpm");
+  const auto gammas = levels(o.map_surface_tension, "--map-surface-tension");
+  for (double w : rpms)
+    if (!(w > 0.0)) throw InputError("option --map-rpm: expected speeds > 0 rpm");
+  if (gammas.front() < 0.0) throw InputError("option --map-surface-tension: expected surface tensions >= 0 N/m");
+  const continuum::DrumLayerModel model(petsc_options);
+  std::ostringstream csv;
+  csv << "rpm,surface_tension,Fr,Bo,C_E,theta_deg,h_max,h_max_d,converged,wall_time,error\n";
+  int solved = 0;
+  for (double gamma : gammas)
+    for (double rpm : rpms) {
+      o.rpm = rpm;
+      o.surface_tension = gamma;
+      const auto point_start = std::chrono::steady_clock::now();
+      const auto point = point_problem(file, o);
+      std::string error;
+      continuum::LayerSolution solution;
+      try {
+        solution = model.solve(point.problem);
+        ++solved;
+      } catch (const RunError& e) {
+        error = e.what();
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
+      char line[256];
+      const double h = error.empty() ? solution.h_max : std::nan("");
+      std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%.4g,", rpm, gamma, point.numbers.Fr,
+                    point.numbers.Bo, point.numbers.C_E, point.theta_deg, h, h / point.problem.grains.diameter,
+                    error.empty() && solution.converged ? 1 : 0, wall);
+      csv << line << (error.empty() ? "" : csv_field(error)) << "\n";
+    }
+  const std::filesystem::path dir(o.out);
+  std::filesystem::create_directories(dir);
+  write_text_atomically(dir / "map.csv", csv.str());
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t points = rpms.size() * gammas.size();
+  std::cout << "map: " << solved << " of " << points << " points solved in " << total << " s ("
+            << 1e3 * total / static_cast<double>(points) << " ms per point); wrote " << (dir / "map.csv").string() << "\n";
+  coupling::report::FigureRequest figure;
+  figure.script = coupling::report::find_figure_script("predict_map.py");
+  figure.report_json = dir / "map.csv";
+  figure.out_dir = dir;
+  if (!figure.script)
+    std::cerr << "grainbridge: map.png not drawn: scripts/figures/predict_map.py not found\n";
+  else if (const auto why = coupling::report::draw_figures(figure))
+    std::cerr << "grainbridge: map.png not drawn: " << *why << "\n";
+  else
+    std::cout << "wrote " << (dir / "map.png").string() << "\n";
 }
 
 }  // namespace
@@ -144,17 +233,29 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
                                  "continuum prediction of the flowing layer (mu(I) with cohesion, PETSc); "
                                  "further arguments such as -snes_monitor are passed to PETSc");
   sub->add_option("--rheology", options->rheology, "rheology TOML file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->required()->check(CLI::PositiveNumber);
-  sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
+  auto* rpm = sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
+  auto* gamma = sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")
+                    ->check(CLI::NonNegativeNumber);
   sub->add_option("--theta-deg", options->theta_deg,
                   "dynamic angle of the free surface (deg); default: the file's [theta] fit in C_E");
   sub->add_option("--cells", options->cells, "grid cells N along the surface (default 200)")
       ->check(CLI::Range(4, 1000000));
-  sub->add_option("--out", options->out, "output directory (prediction.json, profile.csv)")->required();
+  sub->add_option("--out", options->out, "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
+      ->required();
+  auto* map = sub->add_flag("--map", options->map, "solve a (surface tension, rpm) grid in one process: map.csv and map.png");
+  sub->add_option("--map-rpm", options->map_rpm, "MIN MAX N: the map's speeds (rpm; default 5 30 40)")
+      ->expected(3)->needs(map);
+  sub->add_option("--map-surface-tension", options->map_surface_tension,
+                  "MIN MAX N: the map's surface tensions (N/m; default 0 0.146 25)")->expected(3)->needs(map);
+  rpm->excludes(map);
+  gamma->excludes(map);
   sub->allow_extras();
-  sub->callback([options, sub] { predict(*options, sub->remaining()); });
+  sub->callback([options, sub] {
+    if (options->map) return predict_map(*options, sub->remaining());
+    if (sub->count("--rpm") == 0 || sub->count("--surface-tension") == 0)
+      throw InputError("predict: --rpm and --surface-tension are required (or --map for a grid)");
+    predict(*options, sub->remaining());
+  });
 }
 
 }  // namespace grainbridge::cli

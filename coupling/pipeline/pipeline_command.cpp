@@ -1,7 +1,9 @@
 #include "coupling/pipeline/pipeline_command.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "common/error.hpp"
 #include "coupling/pipeline/child_process.hpp"
@@ -29,6 +31,33 @@ std::optional<fs::path> find_case_file(const fs::path& relative) {
   return std::nullopt;
 }
 
+namespace {
+
+std::string cell(const std::optional<double>& v, double scale, int precision) {
+  if (!v || !std::isfinite(*v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << scale * *v;
+  return s.str();
+}
+
+}  // namespace
+
+std::string prediction_table(const SweepOutcome& o) {
+  std::ostringstream s;
+  s << std::left << std::setw(22) << "case" << std::setw(6) << "role" << std::right << std::setw(6) << "C_E"
+    << std::setw(10) << "theta DEM" << std::setw(10) << "theta fit" << std::setw(11) << "h_max DEM" << std::setw(11)
+    << "h_max cont" << std::setw(8) << "error" << std::setw(13) << "(DEM theta)" << "  status\n";
+  for (const auto& c : o.cases) {
+    const auto d = c.numbers.C_E > 0.0 ? std::optional<double>(c.numbers.C_E) : std::nullopt;
+    s << std::left << std::setw(22) << c.spec.name() << std::setw(6) << c.spec.role << std::right << std::setw(6)
+      << cell(d, 1.0, 2) << std::setw(10) << cell(c.theta_deg_dem, 1.0, 1) << std::setw(10)
+      << cell(c.theta_deg_predicted, 1.0, 1) << std::setw(9) << cell(c.h_max_dem, 1e3, 2) << "mm" << std::setw(9)
+      << cell(c.h_max_continuum, 1e3, 2) << "mm" << std::setw(7) << cell(c.h_max_rel_error(), 100.0, 1) << "%"
+      << std::setw(12) << cell(c.h_max_rel_error_dem_theta(), 100.0, 1) << "%  " << c.status << "\n";
+  }
+  return s.str();
+}
+
 int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   if (o.threads > 0) spec.threads = o.threads;
   if (o.steps > 0) spec.steps = o.steps;
@@ -42,12 +71,8 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   auto outcome = run_sweep(spec, run);
   write_report(spec, run, outcome);
   int failed = 0;
-  for (const auto& c : outcome.cases) {
-    std::cout << "  " << std::left << std::setw(24) << c.spec.name() << " " << std::setw(5) << c.spec.role << "  " << c.status;
-    if (const auto e = c.h_max_rel_error()) std::cout << "  h_max error " << std::setprecision(3) << 100.0 * *e << " %";
-    std::cout << "\n";
-    failed += c.ok() ? 0 : 1;
-  }
+  for (const auto& c : outcome.cases) failed += c.ok() ? 0 : 1;
+  std::cout << prediction_table(outcome);
   std::cout << "rheology: " << outcome.rheology_source << " (" << outcome.calibration_status << ")\n"
             << "results: " << (run.out / "report.json").string() << ", report.csv, README.txt (figures " << outcome.figures << ")\n";
   return failed == 0 ? 0 : 1;

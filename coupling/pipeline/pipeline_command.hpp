@@ -23,6 +23,11 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& options, bool out_requ
 // Returns the exit status: 0 when every case succeeded, 1 otherwise (the report is written anyway).
 int run_and_report(SweepSpec spec, const PipelineOptions& options);
 
+// The table printed at the end of a sweep: case, C_E, theta DEM and from the fitted line, h_max DEM
+// and continuum, the error, and the error with the DEM's theta.
+struct SweepOutcome;
+std::string prediction_table(const SweepOutcome& outcome);
+
 // cases/NAME found in the working directory or above the program's directory.
 std::optional<std::filesystem::path> find_case_file(const std::filesystem::path& relative);
 

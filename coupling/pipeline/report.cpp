@@ -28,7 +28,9 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 // The columns of report.csv, in the order of interfaces.md, then the diagnostics.
 const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role",
                                           "theta_deg_dem", "h_max_dem", "h_max_continuum", "alpha", "dem_wall_time",
-                                          "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory"};
+                                          "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory",
+                                          "theta_deg_predicted", "h_max_continuum_dem_theta", "h_max_rel_error_dem_theta",
+                                          "prediction_error", "repose_angle_deg_dem"};
 
 json case_json(const CaseOutcome& c, const fs::path& out) {
   return {{"surface_tension", c.spec.surface_tension},
@@ -48,7 +50,12 @@ json case_json(const CaseOutcome& c, const fs::path& out) {
           {"h_max_rel_error", optional_json(c.h_max_rel_error())},
           {"converged", c.converged ? json(*c.converged) : json(nullptr)},
           {"status", c.status},
-          {"directory", fs::relative(c.dir, out).string()}};
+          {"directory", fs::relative(c.dir, out).string()},
+          {"theta_deg_predicted", optional_json(c.theta_deg_predicted)},
+          {"repose_angle_deg_dem", optional_json(c.repose_angle_deg_dem)},
+          {"h_max_continuum_dem_theta", optional_json(c.h_max_continuum_dem_theta)},
+          {"h_max_rel_error_dem_theta", optional_json(c.h_max_rel_error_dem_theta())},
+          {"prediction_error", c.prediction_error.empty() ? json(nullptr) : json(c.prediction_error)}};
 }
 
 struct ErrorStats {
@@ -56,12 +63,19 @@ struct ErrorStats {
   int cases = 0;
 };
 
-ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string& role) {
+enum class Wetness { any, dry, wet };
+
+bool matches(const CaseOutcome& c, Wetness w) {
+  return w == Wetness::any || (w == Wetness::dry) == (c.spec.surface_tension == 0.0);
+}
+
+ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string& role, Wetness wetness = Wetness::any,
+                       std::optional<double> (CaseOutcome::*error)() const = &CaseOutcome::h_max_rel_error) {
   ErrorStats s;
   double sum_abs = 0.0, sum = 0.0, max_abs = 0.0;
   for (const auto& c : cases) {
-    const auto e = c.h_max_rel_error();
-    if (c.spec.role != role || !e) continue;
+    const auto e = (c.*error)();
+    if (c.spec.role != role || !e || !matches(c, wetness)) continue;
     sum_abs += std::abs(*e);
     sum += *e;
     max_abs = std::max(max_abs, std::abs(*e));
@@ -98,7 +112,17 @@ json summary_json(const SweepOutcome& o) {
   const auto train = error_stats(o.cases, "train");
   int ok = 0;
   for (const auto& c : o.cases) ok += c.ok() ? 1 : 0;
-  return {{"h_max_rel_error_test_mean", optional_json(test.mean_abs)},
+  json by_kind = json::object();
+  for (const auto& role : {"train", "test"})
+    for (const auto& [name, w] : {std::pair{"dry", Wetness::dry}, std::pair{"wet", Wetness::wet}}) {
+      const auto line = error_stats(o.cases, role, w);
+      const auto own = error_stats(o.cases, role, w, &CaseOutcome::h_max_rel_error_dem_theta);
+      by_kind[std::string(role) + "_" + name] = {{"cases", line.cases}, {"max_abs", optional_json(line.max_abs)},
+                                                 {"mean_abs", optional_json(line.mean_abs)},
+                                                 {"max_abs_dem_theta", optional_json(own.max_abs)}};
+    }
+  return {{"h_max_rel_error_by_kind", by_kind},
+          {"h_max_rel_error_test_mean", optional_json(test.mean_abs)},
           {"h_max_rel_error_test_max", optional_json(test.max_abs)},
           {"h_max_rel_error_test_bias", optional_json(test.bias)},
           {"test_cases_compared", test.cases},
@@ -132,8 +156,9 @@ std::string readme(const SweepSpec& spec, const SweepRun& run, const SweepOutcom
     << "run/ (DEM output), fields.h5 (coarse-grained), analysis.json, predict/ and logs/.\n\n"
     << "Rheology used for the predictions: " << (o.rheology.empty() ? std::string("none") : o.rheology.string()) << " ("
     << o.rheology_source << "; calibration " << o.calibration_status << ").\n"
-    << "Predictions take the DEM dynamic angle theta_deg_dem as input, so h_max_continuum tests the\n"
-    << "rheology and the layer model, not the angle.\n\n"
+    << "Predictions take theta from the calibrated theta(C_E) line (theta_deg_predicted), as a prediction for a\n"
+    << "new (gamma, omega) must; h_max_continuum_dem_theta is the same model at the DEM's own theta, which\n"
+    << "tests the rheology and the layer model without the angle.\n\n"
     << "Files: report.json (cases, calibration, summary), report.csv (one row per case), figures ("
     << o.figures << ").\nh_max_rel_error = (h_max_continuum - h_max_dem) / h_max_dem; the summary means are of |error|.\n\n"
     << "Case status:\n";

@@ -51,7 +51,8 @@ class CaseRunner {
 
   // Runs one step unless the case already failed (or, with resume, the step succeeded before: its
   // product exists and logs/NAME.done records the success; a failed step may leave a product).
-  bool step(const std::string& name, std::vector<std::string> args, const fs::path& product) {
+  // A failed step fails the case unless it is optional (a diagnosis).
+  bool step(const std::string& name, std::vector<std::string> args, const fs::path& product, bool optional = false) {
     if (!outcome_.ok()) return false;
     args.insert(args.begin(), run_.executable.string());
     commands_.push_back(command_line(args));
@@ -63,6 +64,7 @@ class CaseRunner {
       write_text_atomically(done, command_line(args) + "\n");
       return true;
     }
+    if (optional) return false;
     outcome_.status = "failed at " + name + " (exit " + std::to_string(result.exit_code) + "): " +
                       (result.exit_code == 0 ? product.string() + " not written" : result.last_error);
     return false;
@@ -102,7 +104,10 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   runner.step("analyze", analyze, c.dir / "analysis.json");
   c.dem_wall_time = number_at(read_json(c.dir / "run" / "summary.json"), "wall_time");
   const auto analysis = read_json(c.dir / "analysis.json");
-  c.theta_deg_dem = number_at(analysis, "repose_angle_deg");
+  // The flat-surface layer model takes the slope of the surface's central third; the paper's
+  // dynamic angle (the steepest local slope) is reported beside it.
+  c.theta_deg_dem = number_at(analysis, "surface_slope_deg");
+  c.repose_angle_deg_dem = number_at(analysis, "repose_angle_deg");
   c.h_max_dem = number_at(analysis, "h_max");
   c.alpha = number_at(analysis, "alpha");
   if (c.ok() && !c.analysed()) c.status = "failed at analyze: analysis.json lacks repose_angle_deg or h_max";
@@ -119,14 +124,15 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
   const bool calibratable = !train.empty() && (has_dry_train_case(train) || spec.rheology);
   if (calibratable) {
     std::vector<std::string> args{run.executable.string(), "calibrate"};
-    std::vector<std::string> gamma{"--surface-tension"}, rpm{"--rpm"}, theta{"--theta-deg"};
+    std::vector<std::string> gamma{"--surface-tension"}, rpm{"--rpm"}, theta{"--theta-deg"}, h_max{"--h-max"};
     for (const auto* c : train) {
       args.push_back((c->dir / "fields.h5").string());
       gamma.push_back(text(c->spec.surface_tension));
       rpm.push_back(text(c->spec.omega_rpm));
       theta.push_back(text(*c->theta_deg_dem));
+      h_max.push_back(text(*c->h_max_dem));
     }
-    for (const auto* list : {&gamma, &rpm, &theta}) args.insert(args.end(), list->begin(), list->end());
+    for (const auto* list : {&gamma, &rpm, &theta, &h_max}) args.insert(args.end(), list->begin(), list->end());
     const auto drum = drum_description(spec.base_scene);
     args.insert(args.end(), {"--drum-radius", text(drum.radius), "--drum-depth", text(drum.depth), "--fill-fraction",
                              text(drum.fill_fraction), "--lifter-diameter", text(drum.lifter_diameter), "--out",
@@ -150,6 +156,23 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
   out.rheology_source = spec.rheology ? "given" : "none";
 }
 
+struct PredictionRead {
+  std::optional<double> h_max, wall_time, theta_deg;
+  std::optional<bool> converged;
+  std::string error;
+};
+
+PredictionRead read_prediction(const fs::path& file) {
+  const auto j = read_json(file);
+  PredictionRead out{number_at(j, "h_max"), number_at(j, "wall_time"), number_at(j, "theta_deg"), std::nullopt, ""};
+  if (j && j->contains("converged") && (*j)["converged"].is_boolean()) out.converged = (*j)["converged"].get<bool>();
+  if (j && j->contains("error") && (*j)["error"].is_string()) out.error = (*j)["error"].get<std::string>();
+  return out;
+}
+
+// predict with the DEM's theta (a diagnosis of the rheology and layer model alone, optional), then
+// with theta from the rheology file's line: the prediction; a case the model cannot solve fails at
+// predict with the model's one-line reason.
 void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, const SweepSpec& spec,
                   std::vector<std::string>& commands) {
   if (!c.ok()) return;
@@ -158,16 +181,21 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
     return;
   }
   CaseRunner runner(run, c, commands);
-  std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", text(c.spec.omega_rpm),
-                                "--surface-tension", text(c.spec.surface_tension), "--theta-deg", text(*c.theta_deg_dem),
-                                "--out", (c.dir / "predict").string()};
-  args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
-  runner.step("predict", args, c.dir / "predict" / "prediction.json");
-  const auto prediction = read_json(c.dir / "predict" / "prediction.json");
-  c.h_max_continuum = number_at(prediction, "h_max");
-  c.continuum_wall_time = number_at(prediction, "wall_time");
-  if (prediction && prediction->contains("converged") && (*prediction)["converged"].is_boolean())
-    c.converged = (*prediction)["converged"].get<bool>();
+  const auto predict = [&](const std::string& name, const fs::path& dir, std::optional<double> theta, bool optional) {
+    std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", text(c.spec.omega_rpm),
+                                  "--surface-tension", text(c.spec.surface_tension), "--out", dir.string()};
+    if (theta) args.insert(args.end(), {"--theta-deg", text(*theta)});
+    args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
+    runner.step(name, args, dir / "prediction.json", optional);
+    return read_prediction(dir / "prediction.json");
+  };
+  c.h_max_continuum_dem_theta = predict("predict-dem-theta", c.dir / "predict_dem_theta", c.theta_deg_dem, true).h_max;
+  const auto line = predict("predict", c.dir / "predict", std::nullopt, false);
+  c.theta_deg_predicted = line.theta_deg;
+  c.h_max_continuum = line.h_max;
+  c.continuum_wall_time = line.wall_time;
+  c.converged = line.converged;
+  c.prediction_error = line.error;
 }
 
 }  // namespace
@@ -179,9 +207,17 @@ double steady_state_start(const fs::path& base_scene) {
   return settle + 0.5 * duration;
 }
 
-std::optional<double> CaseOutcome::h_max_rel_error() const {
-  if (!h_max_dem || !h_max_continuum || !(*h_max_dem > 0.0)) return std::nullopt;
-  return (*h_max_continuum - *h_max_dem) / *h_max_dem;
+namespace {
+std::optional<double> relative_error(const std::optional<double>& model, const std::optional<double>& dem) {
+  if (!dem || !model || !(*dem > 0.0)) return std::nullopt;
+  return (*model - *dem) / *dem;
+}
+}  // namespace
+
+std::optional<double> CaseOutcome::h_max_rel_error() const { return relative_error(h_max_continuum, h_max_dem); }
+
+std::optional<double> CaseOutcome::h_max_rel_error_dem_theta() const {
+  return relative_error(h_max_continuum_dem_theta, h_max_dem);
 }
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {

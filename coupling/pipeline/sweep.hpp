@@ -17,11 +17,17 @@ struct CaseOutcome {
   std::filesystem::path dir;
   std::string status = "ok";  // or "failed at STEP (exit N): message"
   coupling::DimensionlessNumbers numbers;
-  std::optional<double> theta_deg_dem, h_max_dem, h_max_continuum, alpha, dem_wall_time, continuum_wall_time;
+  std::optional<double> theta_deg_dem;         // surface slope of the central third (the model's theta)
+  std::optional<double> repose_angle_deg_dem;  // the steepest local slope (the paper's dynamic angle)
+  std::optional<double> h_max_dem, alpha, dem_wall_time;
+  // The prediction with theta from the calibrated theta(C_E) line, and with the DEM's own theta.
+  std::optional<double> theta_deg_predicted, h_max_continuum, continuum_wall_time, h_max_continuum_dem_theta;
+  std::string prediction_error;  // why `predict` could not solve the case (one line), if it could not
   std::optional<bool> converged;
   bool ok() const { return status == "ok"; }
   bool analysed() const { return theta_deg_dem.has_value() && h_max_dem.has_value(); }
-  std::optional<double> h_max_rel_error() const;  // (model - DEM) / DEM, upscaling.md E-2
+  std::optional<double> h_max_rel_error() const;  // (model - DEM) / DEM with theta from the line
+  std::optional<double> h_max_rel_error_dem_theta() const;  // the same with the DEM's theta
 };
 
 struct SweepOutcome {

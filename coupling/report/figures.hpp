@@ -9,7 +9,7 @@
 namespace grainbridge::coupling::report {
 
 struct FigureRequest {
-  std::filesystem::path report_json;  // written by write_report
+  std::filesystem::path report_json;  // written by write_report (or the data the script draws)
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> fields_file;  // adds the eps_dot_s map with the lines
   std::optional<std::filesystem::path> script;        // default: found beside the program
@@ -20,8 +20,8 @@ struct FigureRequest {
 // std::nullopt on success, otherwise why the figures were skipped or failed.
 std::optional<std::string> draw_figures(const FigureRequest& request);
 
-// The script: $GRAINBRIDGE_FIGURES_SCRIPT, else scripts/figures/paper_figures.py above the
-// program's directory or the working directory.
-std::optional<std::filesystem::path> find_figure_script();
+// scripts/figures/NAME above the program's directory or in the working directory; for
+// paper_figures.py $GRAINBRIDGE_FIGURES_SCRIPT first.
+std::optional<std::filesystem::path> find_figure_script(const std::string& name = "paper_figures.py");
 
 }  // namespace grainbridge::coupling::report

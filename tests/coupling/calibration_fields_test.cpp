@@ -35,7 +35,7 @@ TEST(CalibrationFromFields, SelectsTheCoreOfTheFlowingLayerAndRecoversTheRheolog
   const double c = 0.4 * sigma_star;
   const auto dry = write_fields(tmp.path / "dry.h5", {});
   const auto wet = write_fields(tmp.path / "wet.h5", {c, -8.0, true});
-  const auto result = calibrate({{dry, 0.0, 1.0, 30.0}, {wet, gamma, 1.0, 32.0}}, {});
+  const auto result = calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}}, {});
   ASSERT_EQ(result.cases.size(), 2u);
   EXPECT_EQ(result.cases[0].selection.selected, expected_cells);
   EXPECT_EQ(result.cases[1].selection.selected, expected_cells);
@@ -57,7 +57,7 @@ TEST(CalibrationFromFields, WritesARheologyFileInTheInterfacesLayout) {
   TempDir tmp;
   const auto dry = write_fields(tmp.path / "dry.h5", {});
   const auto wet = write_fields(tmp.path / "wet.h5", {10.0, -8.0, true});
-  const auto result = calibrate({{dry, 0.0, 1.0, 30.0}, {wet, 0.073, 1.0, 33.0}}, {});
+  const auto result = calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, 0.073, 1.0, 33.0, std::nullopt}}, {});
   write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");
   const auto doc = TomlDocument::load(tmp.path / "rheology.toml");
   const auto root = doc.root();
@@ -79,7 +79,7 @@ TEST(CalibrationFromFields, AMissingDatasetIsAnInputErrorNamingIt) {
   TempDir tmp;
   const auto broken = write_fields(tmp.path / "broken.h5", {0.0, 0.0, false});
   try {
-    calibrate({{broken, 0.0, 1.0, std::nullopt}}, {});
+    calibrate({{broken, 0.0, 1.0, std::nullopt, std::nullopt}}, {});
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("inertial_number"), std::string::npos) << e.what();
@@ -89,10 +89,10 @@ TEST(CalibrationFromFields, AMissingDatasetIsAnInputErrorNamingIt) {
 TEST(CalibrationFromFields, WetCasesWithoutADryCaseOrHeldLawAreRejected) {
   TempDir tmp;
   const auto wet = write_fields(tmp.path / "wet.h5", {10.0, -8.0, true});
-  EXPECT_THROW(calibrate({{wet, 0.073, 1.0, std::nullopt}}, {}), InputError);
+  EXPECT_THROW(calibrate({{wet, 0.073, 1.0, std::nullopt, std::nullopt}}, {}), InputError);
   CalibrationOptions held;
   held.held_mu_i = paper_law;
-  const auto result = calibrate({{wet, 0.073, 1.0, std::nullopt}}, held);
+  const auto result = calibrate({{wet, 0.073, 1.0, std::nullopt, std::nullopt}}, held);
   EXPECT_FALSE(result.dry);
   EXPECT_NEAR(result.cases[0].cohesion->c.value, 10.0, 1e-8);
 }
@@ -102,7 +102,7 @@ TEST(CalibrationFromFields, AFitWithoutCellsFailsButStillReportsTheSelection) {
   const auto resting = write_fields(tmp.path / "resting.h5", {10.0, -8.0, true, false});
   CalibrationOptions held;
   held.held_mu_i = paper_law;
-  const auto result = calibrate({{resting, 0.073, 1.0, std::nullopt}}, held);
+  const auto result = calibrate({{resting, 0.073, 1.0, std::nullopt, std::nullopt}}, held);
   EXPECT_FALSE(result.ok());
   EXPECT_NE(result.failure.find("got 0"), std::string::npos) << result.failure;
   EXPECT_EQ(result.cases[0].selection.selected, 0);
@@ -113,10 +113,32 @@ TEST(CalibrationFromFields, AFitWithoutCellsFailsButStillReportsTheSelection) {
   EXPECT_TRUE(nlohmann::json::parse(json).contains("error"));
 }
 
-TEST(ThetaLine, PassesThroughCollinearPoints) {
-  const auto line = fit_theta_line({{2.0, 26.0}, {3.0, 29.0}, {4.0, 32.0}});
+// theta = 20 + 3 (Bo^(1/2) + 12 Fr) exactly, on three cases that share one Bond number: lambda
+// cannot be separated from the slope, so the paper's 12 is kept.
+TEST(ThetaLine, PassesThroughCollinearPointsWithThePapersLambda) {
+  std::vector<ThetaPoint> points;
+  for (double fr : {0.1, 0.15, 0.2}) points.push_back({1.0, fr, 20.0 + 3.0 * (1.0 + 12.0 * fr)});
+  const auto line = fit_theta_line(points);
   EXPECT_TRUE(line.fitted);
-  EXPECT_NEAR(line.slope_deg, 3.0, 1e-12);
-  EXPECT_NEAR(line.intercept_deg, 20.0, 1e-12);
-  EXPECT_FALSE(fit_theta_line({{2.0, 26.0}}).fitted);
+  EXPECT_FALSE(line.lambda_fitted);
+  EXPECT_DOUBLE_EQ(line.lambda, 12.0);
+  EXPECT_NEAR(line.slope_deg, 3.0, 1e-10);
+  EXPECT_NEAR(line.intercept_deg, 20.0, 1e-10);
+  EXPECT_NEAR(line.r_squared, 1.0, 1e-12);
+  EXPECT_FALSE(fit_theta_line({{1.0, 0.1, 26.0}}).fitted);
+}
+
+// With Bo and Fr both varying the lambda that collapses the cases is recovered: theta = 31 + 2.5
+// (Bo^(1/2) + 7 Fr) on a 2 x 2 grid plus one more case.
+TEST(ThetaLine, RecoversTheLambdaThatCollapsesTheCases) {
+  std::vector<ThetaPoint> points;
+  for (double bo : {0.0, 1.5, 3.0})
+    for (double fr : {0.1, 0.2}) points.push_back({bo, fr, 31.0 + 2.5 * (std::sqrt(bo) + 7.0 * fr)});
+  const auto line = fit_theta_line(points);
+  ASSERT_TRUE(line.lambda_fitted);
+  EXPECT_NEAR(line.lambda, 7.0, 1e-9);
+  EXPECT_NEAR(line.slope_deg, 2.5, 1e-9);
+  EXPECT_NEAR(line.intercept_deg, 31.0, 1e-9);
+  EXPECT_NEAR(line.rms_deg, 0.0, 1e-9);
+  EXPECT_LT(line.r_squared_paper, 1.0);  // lambda = 12 does not collapse them
 }

@@ -134,8 +134,10 @@ TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
       EXPECT_FALSE(c.h_max_continuum);
     } else {
       EXPECT_EQ(c.status, "ok") << c.spec.name();
-      ASSERT_TRUE(c.h_max_rel_error());
-      EXPECT_NEAR(*c.h_max_rel_error(), 0.1, 1e-9);
+      ASSERT_TRUE(c.h_max_continuum && c.h_max_continuum_dem_theta);  // what both predict steps wrote
+      EXPECT_DOUBLE_EQ(*c.h_max_continuum, 1.1 * (0.01 + 0.1 * c.spec.surface_tension));
+      EXPECT_DOUBLE_EQ(*c.theta_deg_dem, 30.0 + 100.0 * c.spec.surface_tension);  // the surface slope
+      EXPECT_DOUBLE_EQ(*c.repose_angle_deg_dem, 32.0 + 100.0 * c.spec.surface_tension);
     }
   }
   EXPECT_EQ(outcome.rheology_source, "calibrated");
@@ -144,6 +146,7 @@ TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   const auto calibrate = calls.substr(calls.find("calibrate"));
   const auto line = calibrate.substr(0, calibrate.find('\n'));
   EXPECT_NE(line.find("gamma0_rpm15/fields.h5"), std::string::npos) << line;
+  EXPECT_NE(line.find("--h-max"), std::string::npos) << line;  // the slope deficit is fitted to the DEM's h_max
   EXPECT_NE(line.find("gamma0.05_rpm15/fields.h5"), std::string::npos) << line;
   EXPECT_EQ(line.find("rpm20"), std::string::npos) << line;
   EXPECT_EQ(line.find("--mu-from"), std::string::npos) << line;  // a dry train case exists
@@ -163,9 +166,10 @@ TEST(Sweep, ReportHasTheInterfaceKeys) {
   EXPECT_DOUBLE_EQ(report["cases"][1]["alpha"].get<double>(), 2.1);
   EXPECT_DOUBLE_EQ(report["cases"][1]["dem_wall_time"].get<double>(), 12.5);
   EXPECT_EQ(report["calibration"]["mu_s"]["interval95"].size(), 2u);
-  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
-  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_max"].get<double>(), 0.1, 1e-9);
   EXPECT_EQ(report["summary"]["test_cases_compared"].get<int>(), 2);
+  EXPECT_EQ(report["summary"]["h_max_rel_error_by_kind"]["test_wet"]["cases"].get<int>(), 1);
+  for (const char* key : {"theta_deg_predicted", "h_max_continuum_dem_theta", "repose_angle_deg_dem"})
+    EXPECT_TRUE(report["cases"][1][key].is_number()) << key;
   const std::string csv = read(p.run.out / "report.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header and six cases
   EXPECT_NE(read(p.run.out / "README.txt").find("failed at run"), std::string::npos);
@@ -201,14 +205,17 @@ TEST(DerivedScene, DrumDescriptionGivesTheBulkFillFraction) {
 }
 
 TEST(SweepSpecFile, TheShippedSweepsParse) {
-  for (const char* name : {"quick.toml", "paper.toml"}) {
+  for (const char* name : {"quick.toml", "paper.toml", "medium.toml", "demo.toml"}) {
     const fs::path path = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / name;
     const auto spec = read_sweep_spec(path);
-    EXPECT_TRUE(spec.rheology) << name;
     EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(), [](const SweepCase& c) { return c.role == "test"; })) << name;
     EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(),
                             [](const SweepCase& c) { return c.role == "train" && c.surface_tension == 0.0; }))
         << name << ": a dry train case fits mu(I)";
   }
   EXPECT_EQ(read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "paper.toml").cases.size(), 15u);
+  const auto medium = read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "medium.toml");
+  EXPECT_EQ(medium.cases.size(), 12u);
+  EXPECT_GE(3 * std::count_if(medium.cases.begin(), medium.cases.end(), [](const SweepCase& c) { return c.role == "test"; }),
+            12);  // at least a third held out
 }

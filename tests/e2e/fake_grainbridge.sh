@@ -1,7 +1,7 @@
 #!/bin/sh
 # Stands in for the grainbridge program in pipeline tests (GRAINBRIDGE_PIPELINE_EXE): every
-# subcommand writes the files the pipeline reads, with h_max depending on gamma so the report's
-# errors are known (model = 1.1 x DEM); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
+# subcommand writes the files the pipeline reads, with h_max depending on gamma so that the
+# report's bookkeeping can be checked (model = 1.1 x DEM; no accuracy is tested here); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
 # set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does. Calls go to calls.log
 # in the directory named by $FAKE_LOG_DIR (default: beside this script).
 echo "$@" >> "${FAKE_LOG_DIR:-$(dirname "$0")}/calls.log"
@@ -15,7 +15,7 @@ case $cmd in
   coarse-grain) echo fields > "$out";;
   analyze)
     g=$(arg --surface-tension "$@")
-    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"h_max\": %g, \"h_max_d\": %g, \"C_E\": %g, \"alpha\": 2.1, \"alpha_interval\": [2.0, 2.2]}\n", 30 + 100 * g, 0.01 + 0.1 * g, 5 + 50 * g, 2 + 10 * g }' > "$out";;
+    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"surface_slope_deg\": %g, \"h_max\": %g, \"h_max_d\": %g, \"C_E\": %g, \"alpha\": 2.1, \"alpha_interval\": [2.0, 2.2]}\n", 32 + 100 * g, 30 + 100 * g, 0.01 + 0.1 * g, 5 + 50 * g, 2 + 10 * g }' > "$out";;
   calibrate)
     printf '[rheology]\nmodel = "mu_i"\n' > "$out"
     echo '{"mu_s": {"value": 0.38, "interval95": [0.37, 0.39]}}' > "$(arg --json "$@")";;
@@ -25,5 +25,5 @@ case $cmd in
     if [ -n "$FAKE_PREDICT_FAILS" ] && [ "$g" = "0.073" ]; then
       echo '{"converged": false, "error": "too steep"}' > "$out/prediction.json"; echo "run failed: too steep" >&2; exit 1
     fi
-    awk -v g="$g" 'BEGIN { printf "{\"h_max\": %g, \"wall_time\": 0.02, \"converged\": true}\n", 1.1 * (0.01 + 0.1 * g) }' > "$out/prediction.json";;
+    awk -v g="$g" 'BEGIN { printf "{\"h_max\": %g, \"theta_deg\": %g, \"wall_time\": 0.02, \"converged\": true}\n", 1.1 * (0.01 + 0.1 * g), 30 + 100 * g }' > "$out/prediction.json";;
 esac

@@ -52,12 +52,11 @@ TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
   const auto report = nlohmann::json::parse(in);
   ASSERT_EQ(report["cases"].size(), 6u);
   EXPECT_EQ(report["summary"]["cases_ok"].get<int>(), 4);  // the two 25 rpm runs fail, the rest go on
-  EXPECT_NEAR(report["summary"]["h_max_rel_error_test_mean"].get<double>(), 0.1, 1e-9);
-  // theta = 30 + 100 gamma and C_E = 2 + 10 gamma in the fake analyses: the line theta = 10 C_E + 10.
+  // theta = 32 + 100 gamma and C_E = 2 + 10 gamma in the fake analyses: the line theta = 10 C_E + 12.
   const auto& line = report["fits"]["theta_vs_C_E"];
   EXPECT_EQ(line["points"].get<int>(), 4);
   EXPECT_NEAR(line["slope"].get<double>(), 10.0, 1e-9);
-  EXPECT_NEAR(line["intercept"].get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(line["intercept"].get<double>(), 12.0, 1e-9);
   EXPECT_TRUE(fs::exists(w.dir / "out" / "report.csv"));
   EXPECT_TRUE(fs::exists(w.dir / "out" / "README.txt"));
 }
@@ -74,7 +73,8 @@ TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
   std::ifstream calls(w.dir / "calls.log");
   std::vector<std::string> commands;
   for (std::string line; std::getline(calls, line);) commands.push_back(line.substr(0, line.find(' ')));
-  EXPECT_EQ(commands, (std::vector<std::string>{"calibrate", "predict"})) << w.output();
+  // the failed case's two predictions (at the DEM's theta, then from the line) run again
+  EXPECT_EQ(commands, (std::vector<std::string>{"calibrate", "predict", "predict"})) << w.output();
   std::ifstream in(w.dir / "out" / "report.json");
   EXPECT_EQ(nlohmann::json::parse(in)["summary"]["cases_ok"].get<int>(), 2);
 }
@@ -96,10 +96,15 @@ TEST(DemoCommand, RunsTheGivenSceneEndToEnd) {
       << w.output();
   std::ifstream in(w.dir / "demo" / "report.json");
   const auto report = nlohmann::json::parse(in);
-  ASSERT_EQ(report["cases"].size(), 1u);
-  EXPECT_EQ(report["cases"][0]["rpm"].get<double>(), 30.0);
-  EXPECT_EQ(report["cases"][0]["status"], "ok");
+  ASSERT_EQ(report["cases"].size(), 6u);  // the grid of cases/sweeps/demo.toml on the given scene
+  int test = 0;
+  for (const auto& c : report["cases"]) {
+    EXPECT_EQ(c["status"], "ok") << c.dump();
+    test += c["role"] == "test" ? 1 : 0;
+  }
+  EXPECT_EQ(test, 2);
   EXPECT_EQ(report["calibration"]["source"], "calibrated");
+  EXPECT_NE(w.output().find("theta fit"), std::string::npos) << w.output();  // the printed table
 }
 
 TEST(CalibrateCommand, AMissingFieldsFileIsExitTwo) {

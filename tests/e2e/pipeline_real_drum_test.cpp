@@ -1,7 +1,7 @@
-// The demo with the real subcommands on a tiny wet drum (300 beads, 0.05 s settle, 0.1 s of
-// rotation; about 9 s on 2 cores, so it runs by default): every step runs and leaves its
-// files. The drum is too short to flow, so calibration falls back to the given rheology and the
-// prediction may fail; the report must say so per case rather than abort.
+// A one-case sweep with the real subcommands on a tiny wet drum (300 beads, 0.05 s settle, 0.1 s
+// of rotation; about 9 s on 2 cores, so it runs by default): every step runs and leaves its
+// files. The drum is too short to flow, so calibration may fail and the prediction with it; the
+// report must say so per case rather than abort.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -29,7 +29,7 @@ std::string pipeline_case_name(const toml::table& scene) {
 
 }  // namespace
 
-TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
+TEST(SweepEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   const fs::path dir = fs::temp_directory_path() / ("gb_e2e_real_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -46,9 +46,14 @@ TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
     std::ofstream out(dir / "tiny.toml");
     out << toml::toml_formatter(scene) << "\n";
   }
-  const std::string command = std::string("'") + GRAINBRIDGE_BINARY + "' demo --threads 2 --scene '" + (dir / "tiny.toml").string() +
-                              "' --rheology '" + (cases / "rheology" / "jop_glass_beads.toml").string() + "' --out '" +
-                              (dir / "out").string() + "' > '" + (dir / "demo.txt").string() + "' 2>&1";
+  {
+    std::ofstream spec(dir / "spec.toml");
+    spec << "base_scene = \"tiny.toml\"\nrheology = \"" << (cases / "rheology" / "jop_glass_beads.toml").string()
+         << "\"\n[grid]\nsurface_tension = [" << scene["liquid"]["surface_tension"].value_or(0.0) << "]\nrpm = ["
+         << scene["drum"]["speed_rpm"].value_or(0.0) << "]\n";
+  }
+  const std::string command = std::string("'") + GRAINBRIDGE_BINARY + "' sweep '" + (dir / "spec.toml").string() +
+                              "' --threads 2 --out '" + (dir / "out").string() + "' > '" + (dir / "demo.txt").string() + "' 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_LE(WEXITSTATUS(status), 1);
@@ -64,7 +69,9 @@ TEST(DemoEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   EXPECT_TRUE(r["dem_wall_time"].is_number());
   EXPECT_NEAR(r["C_E"].get<double>(), std::sqrt(r["Bo"].get<double>()) + grainbridge::coupling::paper_lambda * r["Fr"].get<double>(), 1e-9);
   if (r["status"] == "ok") EXPECT_TRUE(r["h_max_continuum"].is_number());
-  else EXPECT_EQ(r["status"].get<std::string>().rfind("failed at predict", 0), 0u) << r["status"];
+  else EXPECT_TRUE(r["status"].get<std::string>().rfind("failed at predict", 0) == 0 ||
+                   r["status"].get<std::string>().rfind("not predicted", 0) == 0)
+      << r["status"];
   EXPECT_TRUE(fs::exists(dir / "out" / "README.txt"));
   fs::remove_all(dir);
 }

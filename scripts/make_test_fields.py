@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Copy a finished sweep's coarse-grained fields and analyses into a small test-data folder.
+
+usage: make_test_fields.py SWEEP_DIR OUT_DIR
+
+For every case in SWEEP_DIR/report.json: OUT_DIR/<case>/fields.h5 with the datasets calibration
+reads (gzip with shuffle, float32 where the value is a measurement), and analysis.json; plus
+OUT_DIR/cases.json listing each case's surface tension, rpm, role, surface slope and h_max.
+The fields' attributes are kept, so the files read like the originals.
+"""
+import json
+import os
+import shutil
+import sys
+
+import h5py
+import numpy as np
+
+DATASETS = ["pressure", "pressure_error", "shear_stress", "shear_stress_error", "inertial_number", "solid_fraction",
+            "shear_rate", "shear_strain_rate_paper", "velocity", "boundary_force", "stress", "stress_capillary"]
+
+
+def copy_fields(src, dst):
+    with h5py.File(src, "r") as fin, h5py.File(dst, "w") as fout:
+        gin = fin["fields"]
+        gout = fout.create_group("fields")
+        for k, v in gin.attrs.items():
+            gout.attrs[k] = v
+        grid = gout.create_group("grid")
+        for axis in ("x", "y"):
+            grid.create_dataset(axis, data=gin["grid"][axis][()])
+        for name in DATASETS:
+            if name in gin:
+                data = gin[name][()].astype(np.float32).astype(np.float64)
+                gout.create_dataset(name, data=data, compression="gzip", compression_opts=6, shuffle=True)
+
+
+def main():
+    sweep, out = sys.argv[1], sys.argv[2]
+    report = json.load(open(os.path.join(sweep, "report.json")))
+    os.makedirs(out, exist_ok=True)
+    cases = []
+    for c in report["cases"]:
+        src = os.path.join(sweep, c["directory"])
+        name = os.path.basename(c["directory"])
+        if not os.path.exists(os.path.join(src, "fields.h5")):
+            continue
+        os.makedirs(os.path.join(out, name), exist_ok=True)
+        copy_fields(os.path.join(src, "fields.h5"), os.path.join(out, name, "fields.h5"))
+        shutil.copy(os.path.join(src, "analysis.json"), os.path.join(out, name, "analysis.json"))
+        analysis = json.load(open(os.path.join(src, "analysis.json")))
+        cases.append({"name": name, "surface_tension": c["surface_tension"], "rpm": c["rpm"], "role": c["role"],
+                      "surface_slope_deg": analysis["surface_slope_deg"], "repose_angle_deg": analysis["repose_angle_deg"],
+                      "h_max": analysis["h_max"]})
+    json.dump({"sweep": report["name"], "base_scene": os.path.basename(report["base_scene"]), "cases": cases},
+              open(os.path.join(out, "cases.json"), "w"), indent=2)
+
+
+if __name__ == "__main__":
+    main()
