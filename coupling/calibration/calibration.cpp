@@ -45,11 +45,11 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   return out;
 }
 
-DryFit fit_dry_cases(const std::vector<CaseCalibration>& cases) {
+DryFit fit_dry_cases(const std::vector<CaseCalibration>& cases, int max_iterations) {
   Cells pooled;
   for (const auto& c : cases)
     if (c.input.surface_tension == 0.0) pooled.insert(pooled.end(), c.selected.begin(), c.selected.end());
-  return fit_mu_i(pooled);
+  return fit_mu_i(pooled, max_iterations);
 }
 
 void fit_wet_case(CaseCalibration& c, const MuI& law) {
@@ -85,7 +85,7 @@ ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, do
 
 void fit_cases(CalibrationResult& result, const CalibrationOptions& options, bool has_dry) {
   if (has_dry) {
-    result.dry = fit_dry_cases(result.cases);
+    result.dry = fit_dry_cases(result.cases, options.max_fit_iterations);
     result.mu_i = result.dry->law;
     if (!result.dry->converged)
       throw RunError("the dry mu(I) fit did not converge in " + std::to_string(result.dry->iterations) +

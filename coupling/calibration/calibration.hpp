@@ -68,6 +68,7 @@ struct CalibrationOptions {
   DrumDescription drum;
   std::optional<MuI> held_mu_i;         // mu(I) from a rheology file when no case is dry
   Unmeasured unmeasured;
+  int max_fit_iterations = 500;         // Levenberg-Marquardt iterations of the dry mu(I) fit
 };
 
 struct CaseCalibration {

@@ -69,7 +69,7 @@ double mu_residual_rms(const Cells& cells, const MuI& law, double cohesion) {
   return cells.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(cells.size()));
 }
 
-DryFit fit_mu_i(const Cells& cells) {
+DryFit fit_mu_i(const Cells& cells, int max_iterations) {
   if (cells.size() < 4) throw RunError("mu(I) fit needs at least 4 selected cells, got " + std::to_string(cells.size()));
   LeastSquaresProblem problem;
   problem.residuals = [&](const Eigen::VectorXd& theta) { return residuals(cells, law_from(theta)); };
@@ -82,7 +82,9 @@ DryFit fit_mu_i(const Cells& cells) {
     chain(2, 2) = law.I_0;
     return Eigen::MatrixXd(physical_jacobian(cells, law) * chain);
   };
-  const auto lm = levenberg_marquardt(problem, starting_point(cells));
+  LevenbergMarquardtOptions lm_options;
+  lm_options.max_iterations = max_iterations;
+  const auto lm = levenberg_marquardt(problem, starting_point(cells), lm_options);
   DryFit fit;
   fit.law = law_from(lm.parameters);
   fit.covariance = parameter_covariance(physical_jacobian(cells, fit.law), lm.chi_square);

@@ -36,7 +36,7 @@ double shear_stress_sigma(const CellSample& cell);
 
 // Levenberg-Marquardt in (ln mu_s, ln(mu_2 - mu_s), ln I_0) so that 0 < mu_s < mu_2 and
 // I_0 > 0 hold by construction; intervals from the Jacobian in (mu_s, mu_2, I_0).
-DryFit fit_mu_i(const Cells& cells);
+DryFit fit_mu_i(const Cells& cells, int max_iterations = 500);
 
 // RMS over the cells of (tau - c)/P - mu(I): the misfit in friction units.
 double mu_residual_rms(const Cells& cells, const MuI& law, double cohesion);

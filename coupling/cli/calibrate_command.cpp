@@ -112,6 +112,9 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
   sub->add_option("--min-inertial-number", s.min_inertial_number, "I above this")->capture_default_str();
   sub->add_option("--max-mu-error", s.max_mu_relative_error, "relative block error of mu below this")->capture_default_str();
   sub->add_option("--wall-distance-widths", o.wall_distance_widths, "CG widths from the mantle and bulges")->capture_default_str();
+  sub->add_option("--max-fit-iterations", o.max_fit_iterations, "Levenberg-Marquardt iterations of the mu(I) fit")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--particle-diameter", o.particle_diameter, "m (default: the file's mean_diameter)");
   sub->add_option("--density", o.particle_density, "kg/m^3 (default: the file's particle_density)");
   sub->add_option("--contact-angle-deg", o.contact_angle_deg, "for F0 = 2 pi gamma r_p cos(theta_C)")->capture_default_str();
