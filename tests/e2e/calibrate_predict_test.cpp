@@ -8,23 +8,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/e2e/program.hpp"
 #include "tests/e2e/synthetic_fields.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-
-int run(const std::string& args, const fs::path& log) {
-  const int status = std::system(("'" + std::string(GRAINBRIDGE_BINARY) + "' " + args + " > '" + log.string() + "' 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-}  // namespace
+using program::read;
+using program::run;
 
 TEST(CalibrateThenPredict, TheCalibratedRheologyFileIsAcceptedByPredict) {
   const fs::path dir = fs::temp_directory_path() / ("gb_e2e_calpred_" + std::to_string(::getpid()));

@@ -13,22 +13,17 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "tests/e2e/program.hpp"
 #include <sstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using program::read;
+using program::run;
+
 namespace {
-
-int run(const std::string& args, const fs::path& log) {
-  const int status = std::system(("'" + std::string(GRAINBRIDGE_BINARY) + "' " + args + " > '" + log.string() + "' 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 const fs::path data = fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data" / "quick";
 
