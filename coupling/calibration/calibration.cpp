@@ -130,7 +130,13 @@ void fit_slope_deficits(CalibrationResult& result) {
     owners.push_back(&c);
   }
   if (inputs.empty()) return;
-  const auto fit = fit_slope_deficit(inputs);
+  DeficitFit fit;
+  try {
+    fit = fit_slope_deficit(inputs);
+  } catch (const RunError& e) {  // reported, and the file says the deficit is not fitted
+    result.cases.front().notes.push_back(e.what());
+    return;
+  }
   for (std::size_t k = 0; k < owners.size(); ++k) {
     owners[k]->slope_deficit = fit.per_case[k];
     if (!fit.notes[k].empty()) owners[k]->notes.push_back("slope deficit: " + fit.notes[k]);
