@@ -1,4 +1,4 @@
-// `grainbridge demo` end to end (about 11 minutes on 2 cores, so opt-in): six quick drums through
+// `grainbridge demo` end to end (about 10 minutes on 2 cores, so opt-in): six quick drums through
 // the real DEM, coarse-graining, analysis, calibration and prediction. Asserts the printed table
 // and the errors the README reports: the held-out wet case within 15 % of the DEM's h_max with
 // theta from the fitted line, the wet training cases within 5 %.
