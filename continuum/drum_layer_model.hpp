@@ -32,13 +32,18 @@ struct LayerProblem {
   bool inertia = true;           // false: local equilibrium (chi = 0)
   double mu_w = 0.0;             // sidewall friction coefficient
   // Driving the layer balance lacks, in units of the slope: S = g h cos(theta) [tan(theta) - delta
-  // - T_b - mu_w h / W], delta = slope_deficit + slope_deficit_bond Bo^(1/2). 0 is the thin-layer
-  // model; `calibrate` fits delta to the training cases' h_max (docs/calibration.md, "Why the
-  // layer model missed": the exchange of momentum with the bed and a non-hydrostatic pressure).
+  // - T_b - mu_w h / W], delta = slope_deficit + slope_deficit_bond Bo^(1/2) + slope_deficit_froude
+  // Fr. 0 is the thin-layer model; `calibrate` fits delta to the training cases' h_max
+  // (docs/calibration.md, "Why the layer model missed": the streamwise pressure gradient of a layer
+  // that is not thin, a non-hydrostatic base pressure, the exchange of momentum with the bed).
   double slope_deficit = 0.0;
   double slope_deficit_bond = 0.0;
+  double slope_deficit_froude = 0.0;
   double bond_number() const;  // gamma cos(theta_C) / (rho_p g r_p^2)
-  double total_slope_deficit() const { return slope_deficit + slope_deficit_bond * std::sqrt(bond_number()); }
+  double froude_number() const { return omega * omega * drum_radius / gravity; }
+  double total_slope_deficit() const {
+    return slope_deficit + slope_deficit_bond * std::sqrt(bond_number()) + slope_deficit_froude * froude_number();
+  }
   FrictionClosure closure = FrictionClosure::T1;
   SourceScheme scheme = SourceScheme::trapezoid;
   double upstream_offset = 0.01;  // epsilon: the grid spans |s| <= (1 - epsilon) L
@@ -61,6 +66,8 @@ struct LayerSolution {
   double s_at_h_max = 0.0;  // m
   double s_start = 0.0;     // first node: -(1 - epsilon) L, or further down if the cohesive layer
                             // has no local equilibrium there
+  bool inlet_from_rest = false;  // the upper end had no local equilibrium: the layer starts at rest
+  std::vector<std::string> warnings;  // where the answer deserves a second look, and why
   bool converged = false;
   int snes_iterations = 0;
   double residual_norm_initial = 0.0;  // of the last SNES solve, dimensionless

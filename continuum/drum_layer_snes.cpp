@@ -4,7 +4,9 @@
        d/ds ( chi q^2 / h ) = g h cos(theta) [ tan(theta) - T_b(q, h) - mu_w h / W ],
        q = q(s, h) = phi_b omega (L^2 - s^2 - 2 a h - h^2) / (2 phi_l)     (rigid bed, 5.2).
    Boundary condition: one upstream condition, h(s_0) = h_eq(s_0), the local-equilibrium thickness
-   (deviations decay downslope, 5.6); nothing is imposed at the toe.
+   (deviations decay downslope, 5.6), or, where the slope is too steep for any thin layer there, the
+   closing thickness: the layer is born from rest and accelerates (steady_profile.hpp, Inlet);
+   nothing is imposed at the toe.
    Discretisation on the nodes s_i = s_0 + i ds, i = 0..N, of a 1D DMDA (dof 1, stencil width 1):
        R_0 = (h_0 - h_eq(s_0)) / d,
        R_i = ( S_{i-1/2} - [F(s_i, h_i) - F(s_{i-1}, h_{i-1})] / ds ) / (g d),   F = chi q^2 / h,

@@ -296,7 +296,11 @@ LayerSolution DrumLayerModel::relax(const LayerProblem& problem, double toleranc
   ensure_petsc(options_);
   const Grid grid = make_grid(problem);
   const LayerPhysics physics(problem, 1.0, problem.inertia ? problem.chi : 0.0);
-  const double h_inlet = local_equilibrium_thickness(problem, grid.s0);
+  const auto inlet = inlet_thickness(physics, grid);
+  if (!inlet)
+    throw RunError(equilibrium_failure_message(
+        physics.equilibrium_failure(grid.s0).value_or(EquilibriumFailure::too_steep), problem, grid.s0));
+  const double h_inlet = *inlet;
   if (!start.empty() && start.size() != static_cast<std::size_t>(grid.nodes()))
     throw InputError("relax: the starting profile has " + std::to_string(start.size()) + " nodes, the grid " +
                      std::to_string(grid.nodes()));

@@ -50,6 +50,7 @@ void read_layer(const TomlTable& t, LayerProblem& p) {
   p.mu_w = t.number("mu_w", p.mu_w, Bounds::non_negative());
   p.slope_deficit = t.number("slope_deficit", p.slope_deficit, Bounds::any());
   p.slope_deficit_bond = t.number("slope_deficit_bond", p.slope_deficit_bond, Bounds::any());
+  p.slope_deficit_froude = t.number("slope_deficit_froude", p.slope_deficit_froude, Bounds::any());
   p.closure = t.choice("closure", "T1", {"T1", "T2"}) == "T1" ? FrictionClosure::T1 : FrictionClosure::T2;
   p.inertia = t.boolean("inertia", p.inertia);
   p.scheme = t.choice("scheme", "trapezoid", {"trapezoid", "implicit_euler"}) == "trapezoid"

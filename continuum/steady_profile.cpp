@@ -21,14 +21,20 @@ bool has_cohesion(const LayerProblem& p) {
   return false;
 }
 
-// First station (upstream end towards the centre) where a local equilibrium exists.
-double first_equilibrium_station(const LayerPhysics& physics, double s_fail, const LayerProblem& problem) {
-  double lo = s_fail, hi = 0.0;
-  if (const auto centre = physics.equilibrium(hi); centre.failure)
-    throw RunError(equilibrium_failure_message(*centre.failure, problem, hi) +
+// A layer with no local equilibrium even at the centre, where the bed feeds most, has no steady
+// state to report.
+void check_centre_equilibrium(const LayerPhysics& physics, const LayerProblem& problem) {
+  if (const auto centre = physics.equilibrium(0.0); centre.failure)
+    throw RunError(equilibrium_failure_message(*centre.failure, problem, 0.0) +
                    (*centre.failure == EquilibriumFailure::too_shallow
                         ? "; the layer would be thinner than its plug everywhere"
                         : "; no layer thickness balances gravity anywhere on the surface"));
+}
+
+// First station (upstream end towards the centre) where a local equilibrium exists.
+double first_equilibrium_station(const LayerPhysics& physics, double s_fail, const LayerProblem& problem) {
+  double lo = s_fail, hi = 0.0;
+  check_centre_equilibrium(physics, problem);
   for (int k = 0; k < 24; ++k) {  // to 2^-24 L, far below the grid spacing
     const double mid = 0.5 * (lo + hi);
     (physics.equilibrium_failure(mid) ? lo : hi) = mid;
@@ -69,17 +75,17 @@ struct Continuation {
 
   bool run(double chi, double fraction, bool marched_guess = false) {
     const LayerPhysics physics(problem, fraction, chi);
-    const auto inlet = physics.equilibrium(grid.s0);
+    const auto inlet = inlet_thickness(physics, grid);
     StageResult result;
-    if (!inlet.failure) {
-      if (marched_guess) h = march(physics, grid, problem.scheme, inlet.h);
-      result = stage(physics, h, inlet.h);
+    if (inlet) {
+      if (marched_guess) h = march(physics, grid, problem.scheme, *inlet);
+      result = stage(physics, h, *inlet);
     }
     out.snes_iterations += result.iterations;
-    if (inlet.failure || !result.converged) {
+    if (!inlet || !result.converged) {
       failed_chi = chi;
       failed_fraction = fraction;
-      last.reason = inlet.failure ? "no upstream local equilibrium" : result.reason;
+      last.reason = !inlet ? "no upstream local equilibrium" : result.reason;
       return false;
     }
     last = result;
@@ -165,13 +171,30 @@ Grid make_grid(const LayerProblem& problem) {
   const double L = target.bed().geometry.half_length, eps = problem.upstream_offset;
   double s_first = -(1.0 - eps) * L;
   const double s_last = (1.0 - eps) * L;
-  if (target.equilibrium_failure(s_first)) s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
-  Grid grid{s_first, (s_last - s_first) / problem.cells, problem.cells, {}, {}};
+  Inlet inlet = Inlet::local_equilibrium;
+  if (const auto failure = target.equilibrium_failure(s_first)) {
+    if (*failure == EquilibriumFailure::too_steep && problem.inertia && problem.chi > 0.0) {
+      inlet = Inlet::from_rest;
+    } else {
+      s_first = first_equilibrium_station(target, s_first, problem) + eps * L;
+    }
+  }
+  Grid grid{s_first, (s_last - s_first) / problem.cells, problem.cells, {}, {}, inlet};
   for (int i = 0; i < grid.nodes(); ++i) {
     grid.h_lower.push_back(target.h_min());
     grid.h_upper.push_back(target.upper_bound(grid.s(i)));
   }
   return grid;
+}
+
+std::optional<double> inlet_thickness(const LayerPhysics& physics, const Grid& grid) {
+  if (grid.inlet == Inlet::from_rest) {
+    if (physics.chi() > 0.0) return grid.h_upper[0];
+    return std::nullopt;
+  }
+  const auto eq = physics.equilibrium(grid.s0);
+  if (eq.failure) return std::nullopt;
+  return eq.h;
 }
 
 std::vector<double> local_equilibrium_profile(const LayerPhysics& physics, const Grid& grid) {
@@ -241,6 +264,11 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
   }
   check_layer_flows(problem, grid, c.h);
   LayerSolution result = describe_profile(problem, grid, c.h);
+  result.inlet_from_rest = grid.inlet == Inlet::from_rest;
+  if (result.inlet_from_rest && LayerPhysics(problem, 1.0, 0.0).equilibrium_failure(0.0))
+    result.warnings.push_back(
+        "no thin layer is in local equilibrium even at the centre: the layer accelerates along its whole "
+        "length and only its momentum sets h_max (a slope this steep is near cascading; compare with the DEM)");
   result.converged = true;
   result.snes_iterations = out.snes_iterations;
   result.residual_norm_initial = c.last.residual_norm_initial;

@@ -2,6 +2,7 @@
 // Solver-independent parts of the steady drum layer solve: the grid (where the layer can start),
 // the continuation path (local equilibrium -> inertia -> cohesion) and the reported profile.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,21 +11,31 @@
 
 namespace grainbridge::continuum {
 
+// The upstream condition h(s_0): the local-equilibrium thickness where one exists, or, on a slope
+// too steep for any thin layer there (tan theta > mu_2 where the sidewalls hold little), a layer
+// born from rest at the closing thickness (q = 0) that the inertial term accelerates downslope.
+enum class Inlet { local_equilibrium, from_rest };
+
 struct Grid {
   double s0 = 0.0;
   double ds = 0.0;
   int cells = 0;
   std::vector<double> h_lower, h_upper;  // bounds per node
+  Inlet inlet = Inlet::local_equilibrium;
   int nodes() const { return cells + 1; }
   double s(int i) const { return s0 + i * ds; }
 };
 
 // Nodes from s_0 = -(1 - epsilon) L to +(1 - epsilon) L. Near the upper end, where the bed feeds
-// little, a cohesive layer may have no local equilibrium (its plug is thicker than the flux allows)
-// and on a slope steeper than atan(mu_2) only the sidewalls of a thick layer can hold it; the grid
-// then starts epsilon L below the first station where an equilibrium exists. RunError if there is
-// none at the centre.
+// little, a cohesive layer may have no local equilibrium (its plug is thicker than the flux allows):
+// the grid then starts epsilon L below the first station where an equilibrium exists (RunError if
+// there is none at the centre). On a slope steeper than atan(mu_2) the inertial model keeps s_0 and
+// starts from rest (Inlet::from_rest); without inertia it shifts the start as for cohesion.
 Grid make_grid(const LayerProblem& problem);
+
+// h(s_0) for the physics of one continuation stage, or nullopt when that stage has no upstream
+// condition (local equilibrium missing, or a from-rest inlet without inertia).
+std::optional<double> inlet_thickness(const LayerPhysics& physics, const Grid& grid);
 
 // Row i >= 1 of the discrete momentum balance (upscaling.md 6.2) from the node terms F and S,
 // signed so that it increases with its own h_i (dF/dh < 0, dS/dh > 0), as the variational

@@ -143,6 +143,7 @@ void fit_slope_deficits(CalibrationResult& result) {
   }
   result.slope_deficit = fit.constant;
   result.slope_deficit_bond = fit.bond;
+  result.slope_deficit_froude = fit.froude;
   result.slope_deficit_cases = fit.cases;
 }
 

@@ -94,7 +94,7 @@ struct CalibrationResult {
   ThetaLine theta;
   std::optional<Estimate> chi, mu_w;  // pooled over the cases that measured them
   // delta = delta_0 + delta_1 Bo^(1/2) fitted to the cases' h_max (cases with theta and h_max)
-  std::optional<Estimate> slope_deficit, slope_deficit_bond;
+  std::optional<Estimate> slope_deficit, slope_deficit_bond, slope_deficit_froude;
   int slope_deficit_cases = 0;
   Unmeasured unmeasured;
   double particle_diameter = 0.0, particle_density = 0.0;

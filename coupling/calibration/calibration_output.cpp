@@ -86,6 +86,8 @@ std::string rheology_toml(const CalibrationResult& r) {
     << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)", "(thin layer)")
     << measured_or_fallback("slope_deficit_bond", r.slope_deficit_bond, 0.0, "the training cases' h_max (per Bo^1/2)",
                             "(thin layer)")
+    << measured_or_fallback("slope_deficit_froude", r.slope_deficit_froude, 0.0, "the training cases' h_max (per Fr)",
+                            "(thin layer)")
     << "closure = \"T1\"\ninertia = true\n\n";
   s << "[drum]\nradius = " << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
     << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
@@ -121,7 +123,8 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
                 {"cases", r.theta.cases}, {"fitted", r.theta.fitted}};
   j["chi"] = optional_estimate(r.chi);
   j["slope_deficit"] = {{"constant", optional_estimate(r.slope_deficit)},
-                        {"per_bond_root", optional_estimate(r.slope_deficit_bond)}, {"cases", r.slope_deficit_cases}};
+                        {"per_bond_root", optional_estimate(r.slope_deficit_bond)},
+                        {"per_froude", optional_estimate(r.slope_deficit_froude)}, {"cases", r.slope_deficit_cases}};
   j["mu_w"] = optional_estimate(r.mu_w);
   j["fallbacks"] = {{"chi", r.unmeasured.chi}, {"mu_w", r.unmeasured.mu_w}, {"source", r.unmeasured.source},
                     {"used_for", nlohmann::json::array()}};

@@ -16,6 +16,7 @@ std::optional<double> model_h_max(const DeficitCase& c, double delta, const cont
   continuum::LayerProblem p = c.problem;
   p.slope_deficit = delta;
   p.slope_deficit_bond = 0.0;
+  p.slope_deficit_froude = 0.0;
   try {
     return model.solve(p).h_max;
   } catch (const RunError&) {
@@ -68,49 +69,62 @@ std::optional<double> matching_slope_deficit(const DeficitCase& c, std::string& 
   return std::nullopt;
 }
 
+namespace {
+
+bool spread(const std::vector<double>& v) {
+  for (double x : v)
+    if (std::abs(x - v.front()) > 1e-9 * (1.0 + std::abs(v.front()))) return true;
+  return false;
+}
+
+// Least squares of y on a constant and the given columns; 95 % intervals from the residual.
+std::vector<Estimate> least_squares(const std::vector<std::vector<double>>& columns, const std::vector<double>& y) {
+  const auto n = static_cast<Eigen::Index>(y.size()), m = static_cast<Eigen::Index>(columns.size() + 1);
+  Eigen::MatrixXd a(n, m);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    a(k, 0) = 1.0;
+    for (Eigen::Index j = 1; j < m; ++j) a(k, j) = columns[static_cast<std::size_t>(j - 1)][static_cast<std::size_t>(k)];
+    b(k) = y[static_cast<std::size_t>(k)];
+  }
+  const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(b);
+  const auto dof = static_cast<int>(n - m);
+  const double s2 = dof > 0 ? (a * coef - b).squaredNorm() / dof : 0.0;
+  const Eigen::MatrixXd cov = s2 * (a.transpose() * a).inverse();
+  const double t = dof > 0 ? student_t_95(dof) : 0.0;
+  std::vector<Estimate> out;
+  for (Eigen::Index j = 0; j < m; ++j) out.push_back({coef(j), t * std::sqrt(cov(j, j))});
+  return out;
+}
+
+}  // namespace
+
+// delta = delta_0 + delta_Bo Bo^(1/2) + delta_Fr Fr over the matched cases. A term whose number
+// does not vary over them, or for which there are too few cases (one more case than terms, so that
+// an interval exists), is left out (0), Bond before Froude.
 DeficitFit fit_slope_deficit(const std::vector<DeficitCase>& cases) {
   DeficitFit fit;
-  std::vector<double> x, y;
+  std::vector<double> bond, froude, y;
   for (const auto& c : cases) {
     std::string why;
     const auto delta = matching_slope_deficit(c, why);
     fit.per_case.push_back(delta);
-    if (!delta) {
-      fit.notes.push_back(why);
-      continue;
-    }
-    fit.notes.emplace_back();
-    x.push_back(std::sqrt(c.problem.bond_number()));
+    fit.notes.push_back(delta ? std::string() : why);
+    if (!delta) continue;
+    bond.push_back(std::sqrt(c.problem.bond_number()));
+    froude.push_back(c.problem.froude_number());
     y.push_back(*delta);
   }
-  fit.cases = static_cast<int>(x.size());
-  if (x.empty()) throw RunError("slope deficit: the layer model matches the DEM's h_max on no training case");
-  const auto n = static_cast<Eigen::Index>(x.size());
-  double spread = 0.0;
-  for (double v : x) spread = std::max(spread, std::abs(v - x.front()));
-  if (n < 2 || spread < 1e-9) {  // one Bond number: a constant
-    double mean = 0.0;
-    for (double v : y) mean += v / static_cast<double>(n);
-    double var = 0.0;
-    for (double v : y) var += n > 1 ? (v - mean) * (v - mean) / static_cast<double>(n - 1) : 0.0;
-    fit.constant = {mean, n > 1 ? student_t_95(static_cast<int>(n) - 1) * std::sqrt(var / static_cast<double>(n)) : 0.0};
-    fit.bond = {0.0, 0.0};
-    return fit;
-  }
-  Eigen::MatrixXd a(n, 2);
-  Eigen::VectorXd b(n);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    a(k, 0) = 1.0;
-    a(k, 1) = x[k];
-    b(k) = y[k];
-  }
-  const Eigen::Vector2d coef = a.colPivHouseholderQr().solve(b);
-  const double dof = static_cast<double>(n - 2);
-  const double s2 = dof > 0 ? (a * coef - b).squaredNorm() / dof : 0.0;
-  const Eigen::Matrix2d cov = s2 * (a.transpose() * a).inverse();
-  const double t = dof > 0 ? student_t_95(static_cast<int>(dof)) : 0.0;
-  fit.constant = {coef(0), t * std::sqrt(cov(0, 0))};
-  fit.bond = {coef(1), t * std::sqrt(cov(1, 1))};
+  fit.cases = static_cast<int>(y.size());
+  if (y.empty()) throw RunError("slope deficit: the layer model matches the DEM's h_max on no training case");
+  std::vector<std::vector<double>> columns;
+  bool use_bond = spread(bond) && fit.cases >= 3, use_froude = spread(froude) && fit.cases >= (use_bond ? 4 : 3);
+  if (use_bond) columns.push_back(bond);
+  if (use_froude) columns.push_back(froude);
+  const auto estimates = least_squares(columns, y);
+  fit.constant = estimates[0];
+  fit.bond = use_bond ? estimates[1] : Estimate{0.0, 0.0};
+  fit.froude = use_froude ? estimates.back() : Estimate{0.0, 0.0};
   return fit;
 }
 

@@ -5,7 +5,7 @@
 // non-hydrostatic pressure that the depth-averaged balance does not hold. For each training case
 // the slope deficit delta that makes the model's h_max equal the DEM's is found by bisection
 // (h_max grows with delta: less driving, a slower and thicker layer); delta = delta_0 +
-// delta_1 Bo^(1/2) is then fitted over the cases by least squares.
+// delta_Bo Bo^(1/2) + delta_Fr Fr is then fitted over the cases by least squares.
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +23,7 @@ struct DeficitCase {
 struct DeficitFit {
   std::vector<std::optional<double>> per_case;  // delta matching each case, if one exists
   std::vector<std::string> notes;               // why a case has none
-  Estimate constant, bond;                      // delta_0 and delta_1 (per unit Bo^(1/2))
+  Estimate constant, bond, froude;              // delta_0, per unit Bo^(1/2), per unit Fr
   int cases = 0;                                // cases the line was fitted to
 };
 

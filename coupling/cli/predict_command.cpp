@@ -61,7 +61,7 @@ json parameters_json(const continuum::RheologyFile& file, const continuum::Layer
       {"rheology_file", o.rheology},
       {"rheology", rheology},
       {"layer",
-       {{"phi_layer", p.phi_layer}, {"phi_bed", p.phi_bed}, {"chi", p.chi}, {"mu_w", p.mu_w}, {"slope_deficit", p.slope_deficit}, {"slope_deficit_bond", p.slope_deficit_bond}, {"slope_deficit_total", p.total_slope_deficit()},
+       {{"phi_layer", p.phi_layer}, {"phi_bed", p.phi_bed}, {"chi", p.chi}, {"mu_w", p.mu_w}, {"slope_deficit", p.slope_deficit}, {"slope_deficit_bond", p.slope_deficit_bond}, {"slope_deficit_froude", p.slope_deficit_froude}, {"slope_deficit_total", p.total_slope_deficit()},
         {"closure", p.closure == continuum::FrictionClosure::T1 ? "T1" : "T2"}, {"inertia", p.inertia},
         {"scheme", p.scheme == continuum::SourceScheme::trapezoid ? "trapezoid" : "implicit_euler"},
         {"upstream_offset", p.upstream_offset}, {"h_min_d", p.h_min_d}}},
@@ -144,7 +144,10 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
                  {"s_start", solution.s_start}, {"converged", solution.converged},
                  {"converged_reason", solution.converged_reason}, {"snes_iterations", solution.snes_iterations},
                  {"residual_norm_initial", solution.residual_norm_initial},
-                 {"residual_norm_final", solution.residual_norm_final}});
+                 {"residual_norm_final", solution.residual_norm_final},
+                 {"inlet", solution.inlet_from_rest ? "from_rest" : "local_equilibrium"},
+                 {"warnings", solution.warnings}});
+  for (const auto& warning : solution.warnings) std::cerr << "grainbridge: warning: " << warning << "\n";
   for (const auto& step : solution.steps)
     report["continuation"].push_back({{"chi", step.chi}, {"cohesion_fraction", step.cohesion_fraction},
                                       {"h_max", step.h_max}, {"snes_iterations", step.snes_iterations}});

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "continuum/layer_physics.hpp"
 
 namespace grainbridge::continuum {
 namespace {
@@ -268,6 +269,110 @@ TEST(TransientLayer, CohesiveAndSidewallLayersRelaxToTheSnesSteadyProfile) {
     EXPECT_LT(off, 1e-9) << p->surface_tension << " " << p->mu_w;
     EXPECT_NEAR(relaxed.h_max / steady.h_max, 1.0, 1e-9) << p->surface_tension << " " << p->mu_w;
   }
+}
+
+// A dry layer steeper than atan(mu_2), held only by end plates 5 d apart (the medium drum's
+// calibrated values): no thin layer is in equilibrium near the upper end, so the layer is born
+// from rest there and accelerates.
+LayerProblem steep_between_walls() {
+  LayerProblem p;
+  p.rheology.dry = {0.212, 0.547, 0.107};
+  p.grains = {2.0e-3, 2460.0};
+  p.drum_radius = 0.096;
+  p.drum_depth = 0.01;
+  p.fill_fraction = 0.30;
+  p.phi_layer = 0.48;
+  p.phi_bed = 0.558;
+  p.chi = 1.61;
+  p.mu_w = 0.135;
+  p.theta = 45.0 * deg;
+  p.omega = rpm(20);
+  return p;
+}
+
+TEST(FromRestInlet, SteepLayerStartsAtTheUpperEndFromRestAndAccelerates) {
+  const LayerProblem p = steep_between_walls();
+  ASSERT_GT(std::tan(p.theta), p.rheology.dry.mu_2);
+  const auto s = DrumLayerModel().solve(p);
+  const double L = LayerPhysics(p, 1.0, p.chi).bed().geometry.half_length;
+  EXPECT_NEAR(s.s_start, -(1.0 - p.upstream_offset) * L, 1e-12);  // the grid is not cut short
+  const LayerPhysics physics(p, 1.0, p.chi);
+  EXPECT_NEAR(s.h.front() / physics.upper_bound(s.s.front()), 1.0, 1e-9);  // q = 0: at rest
+  EXPECT_LT(s.u_mean.front(), 1e-3 * s.u_mean[s.u_mean.size() / 4]);
+  // Upstream the slope is in excess and the layer accelerates from rest.
+  EXPECT_GT(physics.excess_slope(s.s[5], s.h[5]), 0.1);
+  for (std::size_t i = 1; i < s.s.size() / 4; ++i) EXPECT_GT(s.u_mean[i], s.u_mean[i - 1]) << "node " << i;
+  std::cout << "from rest: h_max/d = " << s.h_max / p.grains.diameter << " at s/L = " << s.s_at_h_max / L << "\n";
+}
+
+TEST(FromRestInlet, HmaxIndependentOfWhereTheInletIsAndOfTheGrid) {
+  LayerProblem p = steep_between_walls();
+  p.upstream_offset = 0.005;
+  const double near_end = DrumLayerModel().solve(p).h_max;
+  p.upstream_offset = 0.05;
+  const double further_in = DrumLayerModel().solve(p).h_max;
+  p.upstream_offset = 0.01;
+  p.cells = 100;
+  const double coarse = DrumLayerModel().solve(p).h_max;
+  p.cells = 800;
+  const double fine = DrumLayerModel().solve(p).h_max;
+  std::cout << "from rest h_max/d: epsilon 0.005 -> " << near_end / 2e-3 << ", 0.05 -> " << further_in / 2e-3
+            << "; N 100 -> " << coarse / 2e-3 << ", 800 -> " << fine / 2e-3 << "\n";
+  EXPECT_LT(std::abs(further_in / near_end - 1.0), 0.01);
+  EXPECT_LT(std::abs(coarse / fine - 1.0), 0.005);
+}
+
+// Away from the singular inlet (dF/dh = 0 at q = 0) the steady ODE is regular:
+// h' = (S - dF/ds) / (dF/dh). RK4 from a node a tenth of the way down must reach the SNES
+// profile's centre thickness.
+TEST(FromRestInlet, SnesProfileAgreesWithAnIndependentRk4Integration) {
+  LayerProblem p = steep_between_walls();
+  p.cells = 800;
+  const auto s = DrumLayerModel().solve(p);
+  const LayerPhysics physics(p, 1.0, p.chi);
+  const auto slope = [&](double x, double h) {
+    const double dh = 1e-7 * h, dx = 1e-7 * std::abs(x) + 1e-9;
+    const double F_h = (physics.momentum_flux(x, h + dh) - physics.momentum_flux(x, h - dh)) / (2 * dh);
+    const double F_s = (physics.momentum_flux(x + dx, h) - physics.momentum_flux(x - dx, h)) / (2 * dx);
+    return (physics.source(x, h) - F_s) / F_h;
+  };
+  const std::size_t start = s.s.size() / 10, centre = s.s.size() / 2;
+  double x = s.s[start], h = s.h[start];
+  const int steps = 20000;
+  const double dx = (s.s[centre] - x) / steps;
+  for (int k = 0; k < steps; ++k, x += dx) {
+    const double k1 = slope(x, h), k2 = slope(x + dx / 2, h + dx / 2 * k1), k3 = slope(x + dx / 2, h + dx / 2 * k2),
+                 k4 = slope(x + dx, h + dx * k3);
+    h += dx / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  std::cout << "from rest, centre h/d: SNES " << s.h[centre] / 2e-3 << ", RK4 " << h / 2e-3 << "\n";
+  EXPECT_NEAR(h / s.h[centre], 1.0, 2e-3);
+}
+
+// Without inertia nothing can carry the unbalanced upper end: the grid starts at the first
+// equilibrium, which on this slope is the thick, wall-held branch, and the layer stops.
+TEST(FromRestInlet, WithoutInertiaTheSteepLayerIsRefusedAsStopped) {
+  LayerProblem p = steep_between_walls();
+  p.inertia = false;
+  try {
+    DrumLayerModel().solve(p);
+    FAIL() << "the local-equilibrium model has no flowing layer here";
+  } catch (const RunError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("the layer stops"));
+  }
+}
+
+// Where the walls can hold a thick layer at the centre there is a balance somewhere and no warning;
+// without walls at 60 deg no thin layer balances anywhere: the answer comes with a warning.
+TEST(FromRestInlet, NoEquilibriumEvenAtTheCentreIsSolvedWithAWarning) {
+  LayerProblem p = steep_between_walls();
+  EXPECT_TRUE(DrumLayerModel().solve(p).warnings.empty());
+  p.mu_w = 0.0;
+  p.theta = 60.0 * deg;
+  const auto s = DrumLayerModel().solve(p);
+  EXPECT_TRUE(s.inlet_from_rest);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_THAT(s.warnings.front(), testing::HasSubstr("accelerates along its whole length"));
 }
 
 TEST(TransientLayer, StartingProfileOfTheWrongLengthIsAnInputError) {

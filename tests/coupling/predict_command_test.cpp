@@ -100,14 +100,29 @@ TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
 }
 
 TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
-  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_steep";
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_shallow";
   fs::remove_all(dir);
-  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0 --theta-deg 60", dir);
+  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.146 --theta-deg 15", dir);
   EXPECT_EQ(run.status, 1);
-  EXPECT_NE(run.err.find("too steep for the rheology"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("too shallow for the cohesion"), std::string::npos) << run.err;
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_FALSE(json["converged"].get<bool>());
   EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));
+}
+
+// Steeper than atan(mu_2) everywhere: the layer is born from rest at the upper end and accelerates
+// along its whole length. predict answers, says how it started, and warns.
+TEST(PredictCommand, SteepDryLayerStartsFromRestAndWarns) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_steep";
+  fs::remove_all(dir);
+  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0 --theta-deg 60", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("warning: no thin layer is in local equilibrium even at the centre"), std::string::npos)
+      << run.err;
+  const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
+  EXPECT_EQ(json["inlet"], "from_rest");
+  EXPECT_EQ(json["warnings"].size(), 1u);
+  EXPECT_TRUE(fs::exists(dir / "out" / "profile.csv"));
 }
 
 }  // namespace

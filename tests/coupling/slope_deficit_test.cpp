@@ -51,16 +51,35 @@ TEST(SlopeDeficit, TheDeficitThatMadeAnHmaxIsFoundAgain) {
 }
 
 TEST(SlopeDeficit, ALineInTheBondNumberIsRecovered) {
-  // delta = 0.02 + 0.015 Bo^(1/2) at gamma = 0.02 and 0.0365 N/m
+  // delta = 0.02 + 0.015 Bo^(1/2) at three surface tensions, one speed: no Froude term
   std::vector<DeficitCase> cases;
-  for (double gamma : {0.02, 0.0365}) {
+  for (double gamma : {0.01, 0.02, 0.0365}) {
     auto p = quick_drum(gamma, 15.0, 39.0);
     cases.push_back({p, model_h_max(p, 0.02 + 0.015 * std::sqrt(p.bond_number()))});
   }
   const auto fit = fit_slope_deficit(cases);
-  EXPECT_EQ(fit.cases, 2);
+  EXPECT_EQ(fit.cases, 3);
   EXPECT_NEAR(fit.constant.value, 0.02, 1e-4);
   EXPECT_NEAR(fit.bond.value, 0.015, 1e-4);
+  EXPECT_EQ(fit.froude.value, 0.0);
+  EXPECT_LT(fit.bond.half_width_95, 1e-3);  // the cases lie on the line: a narrow interval
+}
+
+TEST(SlopeDeficit, APlaneInBondAndFroudeIsRecoveredFromFiveCases) {
+  // delta = 0.03 - 0.02 Bo^(1/2) - 2 Fr on a 2 x 2 grid plus one more case for the interval
+  std::vector<DeficitCase> cases;
+  const auto truth = [](const continuum::LayerProblem& p) {
+    return 0.03 - 0.02 * std::sqrt(p.bond_number()) - 2.0 * p.froude_number();
+  };
+  for (const auto& [gamma, rpm] : std::vector<std::pair<double, double>>{{0.0, 10}, {0.0, 20}, {0.0365, 10}, {0.0365, 20}, {0.02, 15}}) {
+    auto p = quick_drum(gamma, rpm, gamma > 0 ? 39.0 : 34.0);
+    cases.push_back({p, model_h_max(p, truth(p))});
+  }
+  const auto fit = fit_slope_deficit(cases);
+  ASSERT_EQ(fit.cases, 5);
+  EXPECT_NEAR(fit.constant.value, 0.03, 2e-4);
+  EXPECT_NEAR(fit.bond.value, -0.02, 2e-4);
+  EXPECT_NEAR(fit.froude.value, -2.0, 2e-2);
 }
 
 TEST(SlopeDeficit, AnUnreachableDepthIsReportedNotFitted) {

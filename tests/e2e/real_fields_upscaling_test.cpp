@@ -1,10 +1,8 @@
 // The upscaling on real DEM fields (tests/data/quick: the six cases of `grainbridge demo`, made by
 // scripts/make_test_fields.py): the real `calibrate` on the four training cases, the real
 // `predict` of every case with theta from the fitted theta(C_E) line. Targets (README, "Does the
-// continuum predict the DEM?"): held-out wet cases within 15 % of the DEM's h_max, training wet
-// cases within 5 %. The dry cases are a known miss: the calibrated thin-layer model has no
-// flowing solution for them (their slope needs a basal friction at mu_2), and predict must say so
-// in one line rather than report a depth.
+// continuum predict the DEM?"): held-out cases within 10 % (dry) and 15 % (wet) of the DEM's
+// h_max, training cases within 5 %.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -57,7 +55,7 @@ void calibrate(const json& cases, const fs::path& dir) {
 
 }  // namespace
 
-TEST(RealFieldsUpscaling, CalibratedOnTrainingCasesPredictsTheHeldOutWetCase) {
+TEST(RealFieldsUpscaling, CalibratedOnTrainingCasesPredictsTheHeldOutCases) {
   Workspace w;
   const json cases = json::parse(read(data / "cases.json"));
   calibrate(cases, w.dir);
@@ -65,7 +63,8 @@ TEST(RealFieldsUpscaling, CalibratedOnTrainingCasesPredictsTheHeldOutWetCase) {
   ASSERT_TRUE(calibration["theta"]["fitted"].get<bool>());
   EXPECT_GT(calibration["theta"]["r_squared"].get<double>(), 0.9);
   for (const char* measured : {"chi", "mu_w"}) EXPECT_TRUE(calibration[measured].is_object()) << measured;
-  int wet_test = 0, dry_refused = 0;
+  EXPECT_EQ(calibration["slope_deficit"]["cases"].get<int>(), 4);  // every training case matched, dry ones too
+  int dry_test = 0, wet_test = 0;
   for (const auto& c : cases["cases"]) {
     const std::string name = c["name"];
     const fs::path out = w.dir / name;
@@ -73,31 +72,21 @@ TEST(RealFieldsUpscaling, CalibratedOnTrainingCasesPredictsTheHeldOutWetCase) {
                                std::to_string(c["rpm"].get<double>()) + " --surface-tension " +
                                std::to_string(c["surface_tension"].get<double>()) + " --out '" + out.string() + "'",
                            w.dir / (name + ".txt"));
+    ASSERT_EQ(status, 0) << name << ": " << read(w.dir / (name + ".txt"));
     const json prediction = json::parse(read(out / "prediction.json"));
     EXPECT_NEAR(prediction["theta_deg"].get<double>(), c["surface_slope_deg"].get<double>(), 1.0) << name;  // the line
-    if (c["surface_tension"].get<double>() == 0.0) {
-      // the known miss: the held-out dry case is refused with its reason and no depth (a training
-      // dry case may solve, far off: see docs/calibration.md)
-      if (c["role"] == "test") {
-        EXPECT_EQ(status, 1) << name << ": " << read(w.dir / (name + ".txt"));
-        EXPECT_TRUE(prediction.contains("error")) << name;
-        EXPECT_FALSE(fs::exists(out / "profile.csv")) << name;
-        dry_refused += status == 1 ? 1 : 0;
-      }
-      continue;
-    }
-    ASSERT_EQ(status, 0) << name << ": " << read(w.dir / (name + ".txt"));
+    const bool dry = c["surface_tension"].get<double>() == 0.0;
     const double error = prediction["h_max"].get<double>() / c["h_max"].get<double>() - 1.0;
     std::cout << name << " (" << c["role"].get<std::string>() << "): h_max error " << 100.0 * error << " %\n";
     if (c["role"] == "test") {
-      EXPECT_LE(std::abs(error), 0.15) << name;
-      ++wet_test;
+      EXPECT_LE(std::abs(error), dry ? 0.10 : 0.15) << name;
+      ++(dry ? dry_test : wet_test);
     } else {
       EXPECT_LE(std::abs(error), 0.05) << name;
     }
   }
+  EXPECT_EQ(dry_test, 1);
   EXPECT_EQ(wet_test, 1);
-  EXPECT_EQ(dry_refused, 1);
 }
 
 // A mu(I) fit that does not converge gives no rheology file and exit 1 naming the fit.
