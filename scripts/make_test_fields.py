@@ -58,6 +58,8 @@ def main():
     args = sys.argv[1:]
     lean = "--lean" in args
     args = [a for a in args if a != "--lean"]
+    if len(args) < 2 or not os.path.isdir(args[0]):
+        sys.exit("usage: make_test_fields.py SWEEP_DIR OUT_DIR [--lean] [--test-rpm W ...] (SWEEP_DIR: a sweep's --out)")
     sweep, out = args[0], args[1]
     test_rpm = [float(v) for v in args[3:]] if len(args) > 2 and args[2] == "--test-rpm" else []
     datasets = [d for d in DATASETS if not (lean and d == "stress")]
