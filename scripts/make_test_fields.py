@@ -6,14 +6,13 @@ usage: make_test_fields.py SWEEP_DIR OUT_DIR [--lean] [--test-rpm W ...]
 For every case in SWEEP_DIR/report.json (or, for a sweep stopped before its report, every
 SWEEP_DIR/cases/<case>/ with an analysis.json, the role "test" for the --test-rpm speeds):
 OUT_DIR/<case>/fields.h5 with the datasets calibration
-reads (gzip with shuffle, float32 where the value is a measurement), and analysis.json; plus
+reads (gzip with shuffle, float32 where the value is a measurement), and analysis.json (compact); plus
 OUT_DIR/cases.json listing each case's surface tension, rpm, role, surface slope and h_max.
 The fields' attributes are kept, so the files read like the originals. --lean leaves out the
 total stress tensor (calibration then projects the capillary stress on its own shear direction).
 """
 import json
 import os
-import shutil
 import sys
 
 import h5py
@@ -73,8 +72,9 @@ def main():
             continue
         os.makedirs(os.path.join(out, name), exist_ok=True)
         copy_fields(os.path.join(src, "fields.h5"), os.path.join(out, name, "fields.h5"), datasets)
-        shutil.copy(os.path.join(src, "analysis.json"), os.path.join(out, name, "analysis.json"))
         analysis = json.load(open(os.path.join(src, "analysis.json")))
+        with open(os.path.join(out, name, "analysis.json"), "w") as f:  # the same content, without indentation
+            json.dump(analysis, f, separators=(",", ":"))
         cases.append({"name": name, "surface_tension": c["surface_tension"], "rpm": c["rpm"], "role": c["role"],
                       "surface_slope_deg": analysis["surface_slope_deg"], "repose_angle_deg": analysis["repose_angle_deg"],
                       "h_max": analysis["h_max"]})

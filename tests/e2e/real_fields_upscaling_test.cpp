@@ -114,9 +114,9 @@ TEST(RealFieldsUpscaling, QuickDrumsCalibratedOnTrainingCasesPredictTheHeldOutCa
 // tests/data/medium: the medium sweep (R = 48 d, 5 d deep), the 20 rpm cases held out.
 TEST(RealFieldsUpscaling, MediumDrumsCalibratedOnTrainingCasesPredictTheHeldOutCases) {
   const Counts n = predicts_within_targets(data_root / "medium", medium_drum);
-  EXPECT_GE(n.dry_test, 1);
-  EXPECT_GE(n.wet_test, 2);
-  EXPECT_GE(n.train, 5);
+  EXPECT_EQ(n.dry_test, 1);
+  EXPECT_EQ(n.wet_test, 3);
+  EXPECT_EQ(n.train, 7);
 }
 
 
