@@ -21,8 +21,8 @@ bool has_cohesion(const LayerProblem& p) {
   return false;
 }
 
-// A layer with no local equilibrium even at the centre, where the bed feeds most, has no steady
-// state to report.
+// Cutting the grid to the first station with a local equilibrium needs one at the centre, where the
+// bed feeds most; without it there is no layer to start from.
 void check_centre_equilibrium(const LayerPhysics& physics, const LayerProblem& problem) {
   if (const auto centre = physics.equilibrium(0.0); centre.failure)
     throw RunError(equilibrium_failure_message(*centre.failure, problem, 0.0) +
