@@ -1,9 +1,9 @@
 #pragma once
-// Coarse-graining of DEM frames into continuum fields (upscaling.md section 2), with an explicit
+// Coarse-graining of DEM frames into continuum fields (docs/coarse-graining.md), with an explicit
 // life cycle: construct with a resolved configuration, add(frame) for every frame, finish() once.
 // The three choices are independent: coordinates (which directions are resolved), kernel (how a
 // particle is smeared) and the field list (what is accumulated). Time averaging sums primitive
-// quantities over the frames and forms ratios at the end (2.5); block averages give `_error`
+// quantities over the frames and forms ratios at the end; block averages give `_error`
 // twins: the standard error of the mean over blocks of consecutive frames, accumulated block by
 // block so that memory does not grow with the number of frames.
 #include <cstdint>

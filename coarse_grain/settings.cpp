@@ -12,7 +12,7 @@ namespace {
 double default_width_d(KernelType kernel) {
   switch (kernel) {
     case KernelType::gauss: return 0.5;
-    case KernelType::lucy: return 1.7;      // upscaling.md 2.6
+    case KernelType::lucy: return 1.7;      // docs/coarse-graining.md, "Kernels"
     case KernelType::heaviside: return 2.0;  // the paper's 2 d bins
   }
   return 0.5;

@@ -1,5 +1,5 @@
 #pragma once
-// Flat-surface geometry and rigid-bed kinematics of a partly filled drum (upscaling.md 5.1, 5.2).
+// Flat-surface geometry and rigid-bed kinematics of a partly filled drum (docs/continuum.md, "What is solved").
 // s runs along the free-surface chord from the upper end (s = -L) to the toe (s = +L); h is the
 // layer thickness normal to the chord.
 namespace grainbridge::continuum {
@@ -11,7 +11,7 @@ struct DrumGeometry {
   double centre_offset = 0.0;  // a = R cos(alpha/2), signed: > 0 when the centre is above the bed
   double half_length = 0.0;    // L = R sin(alpha/2)
 
-  // InputError for f outside (0, 1/2]: above one half the layer equation has a critical point (5.6).
+  // InputError for f outside (0, 1/2]: above one half the layer equation has a critical point.
   static DrumGeometry from_fill(double radius, double fill_fraction);
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // Steady (and transient) depth-averaged model of the flowing layer in a partly filled rotating
-// drum (upscaling.md sections 5 and 6). No PETSc type appears here: the solvers live in the .cpp.
+// drum (docs/continuum.md). No PETSc type appears here: the solvers live in the .cpp.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -9,7 +9,7 @@
 
 namespace grainbridge::continuum {
 
-enum class FrictionClosure { T1, T2 };         // 5.4: uniform-layer inverse, or Bagnold mu(I_b) + c/P
+enum class FrictionClosure { T1, T2 };         // uniform-layer inverse, or Bagnold mu(I_b) + c/P
 enum class SourceScheme { trapezoid, implicit_euler };  // 6.2
 // First guess handed to SNES: the discrete equations marched node by node from the upstream end
 // (exact for this triangular system; SNES then only polishes), or the pointwise local-equilibrium
@@ -76,7 +76,7 @@ struct LayerSolution {
   std::vector<ContinuationStep> steps;
 };
 
-// Local-equilibrium thickness at station s: T_b(q(s,h), h) + mu_w h / W = tan theta (5.3).
+// Local-equilibrium thickness at station s: T_b(q(s,h), h) + mu_w h / W = tan theta.
 // Throws RunError naming the failure (theta too steep or too shallow) if no root exists.
 double local_equilibrium_thickness(const LayerProblem& problem, double s);
 
@@ -88,7 +88,7 @@ class DrumLayerModel {
   // Steady solve with SNES; RunError with the reason when it cannot be solved, InputError for
   // inconsistent parameters.
   LayerSolution solve(const LayerProblem& problem) const;
-  // Transient relaxation with TS (5.8) to steady state, from `start` (thickness per grid node, the
+  // Transient relaxation with TS to steady state, from `start` (thickness per grid node, the
   // flux that of the rigid bed) or, when it is empty, from the local-equilibrium profile. The
   // stages use the bounds on h of the steady solve (and m >= 0); the steady solution is an exact
   // fixed point where it is off its bounds (drum_layer_ts.cpp says what differs on them).

@@ -1,10 +1,10 @@
-/* Steady thin-layer model of the flowing layer in a rotating drum (upscaling.md 5.3, 6.1 - 6.4).
+/* Steady thin-layer model of the flowing layer in a rotating drum (docs/continuum.md, "What is solved").
 
    Equation, s from the upper end towards the toe, h(s) the layer thickness:
        d/ds ( chi q^2 / h ) = g h cos(theta) [ tan(theta) - T_b(q, h) - mu_w h / W ],
-       q = q(s, h) = phi_b omega (L^2 - s^2 - 2 a h - h^2) / (2 phi_l)     (rigid bed, 5.2).
+       q = q(s, h) = phi_b omega (L^2 - s^2 - 2 a h - h^2) / (2 phi_l)     (rigid bed).
    Boundary condition: one upstream condition, h(s_0) = h_eq(s_0), the local-equilibrium thickness
-   (deviations decay downslope, 5.6), or, where the slope is too steep for any thin layer there, the
+   (deviations decay downslope), or, where the slope is too steep for any thin layer there, the
    closing thickness: the layer is born from rest and accelerates (steady_profile.hpp, Inlet);
    nothing is imposed at the toe.
    Discretisation on the nodes s_i = s_0 + i ds, i = 0..N, of a 1D DMDA (dof 1, stencil width 1):
@@ -13,7 +13,7 @@
        S_{i-1/2} = (S_i + S_{i-1}) / 2 (trapezoid) or S_i (implicit Euler).
    With chi = 0 every row is the local-equilibrium equation S_i = 0 (a diagonal system).
    Positivity: variational-inequality bounds h_min <= h_i < closing thickness (q > 0) with
-   SNESVINEWTONRSLS. Jacobian (6.3), lower bidiagonal: dF/dh = chi (2 q dq/dh / h - q^2 / h^2) exact,
+   SNESVINEWTONRSLS. Jacobian, lower bidiagonal: dF/dh = chi (2 q dq/dh / h - q^2 / h^2) exact,
    dS/dh by a central difference of S at each node; -snes_fd_color replaces it by coloured finite
    differences of the whole residual. Continuation: local
    equilibrium first, then chi 0 -> target, then cohesion 0 -> target; a failed step is halved.

@@ -1,12 +1,12 @@
-/* Transient thin-layer model of the drum's flowing layer (upscaling.md 5.8, 6.5), relaxed to its
+/* Transient thin-layer model of the drum's flowing layer (docs/continuum.md, "What is solved"), relaxed to its
    steady state with PETSc TS.
 
    Unknowns h (thickness) and m = h u_mean (volume flux) on the nodes of a 1D DMDA with dof 2:
-       dh/dt + dm/ds = E,                 E = dq/ds along h(s), q = q(s, h) of the rigid bed (5.2),
+       dh/dt + dm/ds = E,                 E = dq/ds along h(s), q = q(s, h) of the rigid bed,
        dm/dt + d(chi m^2 / h)/ds = g h cos(theta) [tan(theta) - T_b(m, h) - mu_w h / W].
    Upwind differences in +s (information travels downslope), the exchange term in the discrete
    form E_{i-1/2} = [q(s_i, h_i) - q(s_{i-1}, h_{i-1})] / ds, so that the steady state is m_i = q_i
-   and the momentum rows are exactly the steady SNES rows (6.2), with the same scaling (g d).
+   and the momentum rows are exactly the steady SNES rows, with the same scaling (g d).
    Node 0 is algebraic: h_0 = h_eq(s_0), m_0 = q(s_0, h_0).
 
    Why the relaxation used to stall. From the local-equilibrium profile the inertia term moves
@@ -35,7 +35,7 @@
      inelastically), which no step size resolves; with m in the error norm the D-6 case takes
      1012 steps instead of 42 (and with the other pairing above the steps fell to round-off).
    Jacobian analytic, lower block bidiagonal (dS/dh and dS/dm by central differences of S at each
-   node); -snes_fd_color replaces it. It stops when max |dh/dt| dt / h < tolerance (6.5), over a
+   node); -snes_fd_color replaces it. It stops when max |dh/dt| dt / h < tolerance, over a
    step at least as long as the time run before it, so that a short step cannot fake it.
 */
 #include <petscdmda.h>
@@ -171,7 +171,7 @@ PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
   PetscFunctionReturn(0);
 }
 
-// Steady when max |dh/dt| dt / h over the grid falls below the tolerance (6.5), over a step at
+// Steady when max |dh/dt| dt / h over the grid falls below the tolerance, over a step at
 // least as long as the time run before it (short steps say nothing about the steady state).
 PetscErrorCode StopWhenSteady(TS ts) {
   PetscFunctionBeginUser;

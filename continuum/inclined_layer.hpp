@@ -1,5 +1,5 @@
 #pragma once
-// Steady uniform layer of depth h on a slope (upscaling.md sections 3.2 and 4.3): depth zeta below
+// Steady uniform layer of depth h on a slope (docs/continuum.md, "What is solved"): depth zeta below
 // the free surface, P = phi rho_p g_n zeta, tau = t P with t = tau/P the imposed stress ratio
 // (tan theta on a uniform incline), no slip at the base. Q(h, t) is the flux of that solution and
 // T(q, h) its inverse in t, the friction closure T1 of the drum model.

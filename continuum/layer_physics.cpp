@@ -52,7 +52,7 @@ LayerPhysics::LayerPhysics(const LayerProblem& problem, double cohesion_fraction
 
 double LayerPhysics::basal_friction_for_flux(double q, double h) const {
   if (problem_.closure == FrictionClosure::T1) return layer_->friction_for_flux(q, h);
-  // T2: the base carries the Bagnold shear rate (5/2) u_mean / h of a uniform layer (3.2).
+  // T2: the base carries the Bagnold shear rate (5/2) u_mean / h of a uniform layer.
   return rheology_->stress_ratio_for_shear_rate(layer_->pressure(h), 2.5 * q / (h * h));
 }
 

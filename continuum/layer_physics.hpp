@@ -1,5 +1,5 @@
 #pragma once
-// Pointwise terms of the drum layer equations (upscaling.md 5.2 - 5.5), shared by the SNES and TS
+// Pointwise terms of the drum layer equations (docs/continuum.md, "What is solved"), shared by the SNES and TS
 // solvers. With F = chi q^2 / h and S = g h cos(theta) [tan(theta) - T_b(q, h) - mu_w h / W] the
 // steady momentum balance reads dF/ds = S, q = q(s, h) from the rigid bed.
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// Local granular rheologies behind one interface (upscaling.md sections 3.1 and 4.2).
+// Local granular rheologies behind one interface (docs/continuum.md, "Rheology file").
 // Every form maps a pressure P and a shear stress tau (compression-positive, Pa) to a shear rate;
 // stress ratios t = tau / P are what the inclined-layer and drum models work with.
 #include <memory>

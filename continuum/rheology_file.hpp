@@ -1,5 +1,5 @@
 #pragma once
-// The rheology file (interfaces.md, "Rheology parameters and continuum predictions"): the
+// The rheology file (docs/continuum.md, "Rheology file"): the
 // rheology, the layer closure and the drum it describes, plus the theta-vs-C_E fit. Every key is
 // checked; unknown keys and bad values are InputError with file:line: key.
 #include <filesystem>

@@ -37,7 +37,7 @@ Grid make_grid(const LayerProblem& problem);
 // condition (local equilibrium missing, or a from-rest inlet without inertia).
 std::optional<double> inlet_thickness(const LayerPhysics& physics, const Grid& grid);
 
-// Row i >= 1 of the discrete momentum balance (upscaling.md 6.2) from the node terms F and S,
+// Row i >= 1 of the discrete momentum balance (docs/continuum.md, "What is solved") from the node terms F and S,
 // signed so that it increases with its own h_i (dF/dh < 0, dS/dh > 0), as the variational
 // inequality solver expects: at a bound the row then says which way the layer wants to go.
 inline double momentum_row(double F, double F_up, double S, double S_up, double ds, SourceScheme scheme) {

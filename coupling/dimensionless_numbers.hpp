@@ -1,5 +1,5 @@
 #pragma once
-// The paper's dimensionless groups (upscaling.md section 1.2), in SI with omega in rad/s, plus the
+// The paper's dimensionless groups (docs/analysis.md, "grainbridge numbers"), in SI with omega in rad/s, plus the
 // paper's own Weber convention (omega inserted in rpm), labelled as such.
 namespace grainbridge::coupling {
 

@@ -2,7 +2,7 @@
 // Deposits one frame on the grid: particles with the kernel phi, contacts with the kernel
 // averaged along their branch (full branch between two selected particles, half branch to the
 // contact point for walls and for partners outside the selection) and boundary forces at the
-// contact points (upscaling.md 2.2, 2.3). Parallel over grid rows; every grid point sums its
+// contact points (docs/coarse-graining.md, "Fields"). Parallel over grid rows; every grid point sums its
 // sources in frame order, so the result does not depend on the number of threads.
 #include <cstdint>
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// The primitive sums of coarse-graining (upscaling.md 2.5): kernel-weighted sums per grid point,
+// The primitive sums of coarse-graining (docs/coarse-graining.md, "Fields"): kernel-weighted sums per grid point,
 // before division by the averaged measure and by the number of frames. Only the sums that the
 // requested fields need are allocated and filled.
 #include <array>

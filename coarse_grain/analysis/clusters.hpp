@@ -1,5 +1,5 @@
 #pragma once
-// Force-and-velocity clusters of the paper (upscaling.md 1.4): a contact is a candidate when its
+// Force-and-velocity clusters of the paper (docs/analysis.md): a contact is a candidate when its
 // normal force reaches 10 gamma r_p; it is kept when the velocity fluctuations v_f = v - v_m of its
 // two particles point within 60 degrees of each other (v_m: mean velocity of the particle's grid
 // cell over >= 100 frames); clusters are DBSCAN (Ester et al. 1996) on the graph of kept contacts.

@@ -1,6 +1,6 @@
 #pragma once
 // The flow-solid interface, the plug / shear-band split and the flow depth h(x)
-// (upscaling.md 1.4). The interface is the iso-line |eps_dot_s| = eps_crit = factor * omega of the
+// (docs/analysis.md). The interface is the iso-line |eps_dot_s| = eps_crit = factor * omega of the
 // shear strain rate, with omega in rad/s (the convention assumed there), found below the free
 // surface column by column.
 #include <limits>

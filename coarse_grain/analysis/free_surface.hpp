@@ -1,6 +1,6 @@
 #pragma once
 // The free surface of the bed: the solid-fraction iso-line at half the bed value
-// (upscaling.md 1.4), extracted column by column on a 2D (x, y) grid.
+// (docs/analysis.md), extracted column by column on a 2D (x, y) grid.
 #include <span>
 
 #include "coarse_grain/analysis/polyline.hpp"

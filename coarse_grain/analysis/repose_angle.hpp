@@ -1,5 +1,5 @@
 #pragma once
-// The dynamic angle of repose (upscaling.md 1.4): the maximum local slope of the free surface
+// The dynamic angle of repose (docs/analysis.md): the maximum local slope of the free surface
 // from toe to top, each local slope from a least-squares line over a window of +-2.5 d, and the
 // mean slope of the central part of the surface as a second, less noise-sensitive figure.
 #include "coarse_grain/analysis/polyline.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Which directions the fields resolve and which are averaged out (upscaling.md 2.4): the drum
+// Which directions the fields resolve and which are averaged out (docs/coarse-graining.md, "Coordinates"): the drum
 // cross-section (x, y) averaged over an axial slab, full 3D, or a 1D profile along a line in the
 // cross-section (averaged over a strip across it and over the slab). Particles outside the
 // selection (slab, strip) are left out; their forces on selected particles become boundary terms.

@@ -171,7 +171,7 @@ class Derivation {
     return f;
   }
 
-  // sigma_k = <sum m v v phi> - rho V V (2.5); zero where no particle reaches.
+  // sigma_k = <sum m v v phi> - rho V V; zero where no particle reaches.
   FieldArray kinetic_stress() {
     FieldArray f = scaled(sums_.momentum_flux, 9);
     const FieldArray& rho = out_.at("density");

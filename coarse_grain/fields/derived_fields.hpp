@@ -1,6 +1,5 @@
 #pragma once
-// From time-averaged primitive sums to the named fields of interfaces.md (upscaling.md 2.2, 2.5,
-// 7.1): ratios, kinetic stress, strain rate by central differences, pressure, shear stress,
+// From time-averaged primitive sums to the named fields of docs/coarse-graining.md ("Fields"): ratios, kinetic stress, strain rate by central differences, pressure, shear stress,
 // stress ratio, inertial number, reduced pressure, granular temperature, boundary forces.
 // Stresses are compression-positive. Where the density is zero the ratios are NaN.
 #include <map>
@@ -36,7 +35,7 @@ bool needs_capillary(const std::string& name);
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
                                                 const std::vector<std::string>& wanted);
 
-// Capillary force scale F0 = 2 pi gamma r_p (upscaling.md 4.1, perfect wetting).
+// Capillary force scale F0 = 2 pi gamma r_p (docs/coarse-graining.md, "Fields"; perfect wetting).
 double capillary_force_scale(double surface_tension, double mean_diameter);
 
 }  // namespace grainbridge::coarse_grain

@@ -1,7 +1,7 @@
 #pragma once
 // Coarse-grained fields on a Grid: named arrays of scalars, vectors (3) or tensors (3x3) per grid
 // point, stored point-major (all components of point 0, then point 1, ...), and the parameters
-// they were made with. FIELDS.h5 layout: interfaces.md, "Coarse-graining options".
+// they were made with. FIELDS.h5 layout: docs/coarse-graining.md, "FIELDS.h5 layout".
 #include <filesystem>
 #include <map>
 #include <string>

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-// A_D of the Gaussian cut off at 3w and renormalised to the truncated support (2.1).
+// A_D of the Gaussian cut off at 3w and renormalised to the truncated support.
 double gauss_prefactor(double w, int dimension) {
   const double e = std::exp(-4.5);
   const double erf3 = std::erf(3.0 / std::sqrt(2.0));

@@ -1,6 +1,6 @@
 #pragma once
-// Coarse-graining kernels phi of width w in D resolved dimensions (upscaling.md 2.1), normalised
-// to integral 1 over their support, and the kernel averaged along a branch line (2.2).
+// Coarse-graining kernels phi of width w in D resolved dimensions (docs/coarse-graining.md, "Kernels"), normalised
+// to integral 1 over their support, and the kernel averaged along a branch line.
 // Arguments are vectors in resolved coordinates: only the first D components are read.
 #include <Eigen/Core>
 #include <string>

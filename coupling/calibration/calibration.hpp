@@ -1,5 +1,5 @@
 #pragma once
-// The calibration step of the upscaling pipeline (upscaling.md 7): per case (one FIELDS.h5 at a
+// The calibration step of the upscaling pipeline (docs/calibration.md): per case (one FIELDS.h5 at a
 // known surface tension and rotation rate) select cells, fit the dry mu(I) on the dry cases,
 // the form-A cohesion c per wet case with mu(I) held, the capillary-stress estimate of c, and
 // phi_layer, phi_bed; plus the theta-versus-C_E line when the cases' angles are known.

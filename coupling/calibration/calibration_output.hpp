@@ -1,5 +1,5 @@
 #pragma once
-// What calibration leaves behind: the rheology TOML in the layout of interfaces.md ("Rheology
+// What calibration leaves behind: the rheology TOML in the layout of docs/continuum.md ("Rheology
 // parameters and continuum predictions"), read by `grainbridge predict --rheology`, with the 95 %
 // intervals as comments; and calibration.json with parameters, intervals and cells per case.
 #include <filesystem>

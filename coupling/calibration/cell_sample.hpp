@@ -1,6 +1,6 @@
 #pragma once
 // What calibration needs from one coarse-grained cell of a time-averaged steady state
-// (upscaling.md 7.1). Stresses are compression-positive; an unknown distance is NaN and the
+// (docs/calibration.md, "Input: FIELDS.h5"). Stresses are compression-positive; an unknown distance is NaN and the
 // selection criterion that needs it is then skipped (and reported as such).
 #include <limits>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Which cells enter the fit (upscaling.md 7.2). Each criterion is a parameter; a criterion whose
+// Which cells enter the fit (docs/calibration.md, "Cell selection"). Each criterion is a parameter; a criterion whose
 // input is unknown for a cell (NaN distance, missing error) is skipped and counted as such.
 #include <string>
 #include <vector>

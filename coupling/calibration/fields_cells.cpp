@@ -44,7 +44,7 @@ PlaneStress plane(const std::vector<double>& tensor, std::size_t k) {
   return {tensor[9 * k + 0], tensor[9 * k + 4], 0.5 * (tensor[9 * k + 1] + tensor[9 * k + 3])};
 }
 
-// gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (upscaling.md 7.1).
+// gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (docs/calibration.md, "Input: FIELDS.h5").
 double shear_rate_from_tensor(const std::vector<double>& d, std::size_t k) {
   const double a = 0.5 * (d[9 * k + 0] - d[9 * k + 4]);
   const double b = 0.5 * (d[9 * k + 1] + d[9 * k + 3]);

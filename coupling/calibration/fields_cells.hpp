@@ -1,5 +1,5 @@
 #pragma once
-// Calibration cells from a coarse-grained FIELDS.h5 (interfaces.md, "Coarse-graining options"):
+// Calibration cells from a coarse-grained FIELDS.h5 (docs/coarse-graining.md, "FIELDS.h5 layout"):
 // an xy grid with pressure, shear_stress, inertial_number, shear_strain_rate_paper (lab frame),
 // solid_fraction (+ stress_capillary, stress, strain_rate and _error twins when present).
 // Distances to the free surface (phi = phi_bed / 2), to the flow-solid interface

@@ -1,5 +1,5 @@
 #pragma once
-// The dry mu(I) law (upscaling.md 3.1) and its weighted least-squares fit to selected cells
+// The dry mu(I) law (docs/calibration.md, "Fits") and its weighted least-squares fit to selected cells
 // (section 7.3): tau_k = mu(I_k) P_k with weights 1 / s_k^2 from the block errors.
 #include <Eigen/Core>
 

@@ -33,7 +33,7 @@ struct AnalyzeOptions {
   std::string format = "auto";
   std::optional<double> time_from, time_to;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
-  double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (upscaling.md 1.4)
+  double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (docs/analysis.md)
   double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity
   double contact_angle_deg = 0.0;
   ca::DrumAnalysisOptions analysis;
@@ -134,7 +134,7 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
                      {"velocity_cell_d", o.velocity_cell_d}, {"min_tail", o.power_law.min_tail}});
 }
 
-// h_max with the interface threshold halved and doubled (upscaling.md 1.4 asks for its sensitivity).
+// h_max with the interface threshold halved and doubled (docs/analysis.md).
 nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
                                      const ca::DrumAnalysisOptions& options) {
   const auto row = [&](double factor, const ca::FlowRegions& regions, const ca::FlowDepth& depth) {

@@ -1,5 +1,5 @@
 // `grainbridge calibrate FIELDS.h5... --out rheology.toml`: fit the mu(I)-with-cohesion rheology
-// to coarse-grained fields (upscaling.md 7); options in docs/calibration.md.
+// to coarse-grained fields; options in docs/calibration.md.
 #include <iostream>
 #include <memory>
 

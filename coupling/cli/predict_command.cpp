@@ -1,5 +1,5 @@
 // grainbridge predict: the continuum drum-layer prediction for one (rotation rate, surface tension)
-// from a rheology file (interfaces.md, "Rheology parameters and continuum predictions").
+// from a rheology file (docs/continuum.md).
 // Arguments the command does not know (e.g. -snes_monitor -snes_type newtonls) go to PETSc.
 #include <chrono>
 #include <cmath>

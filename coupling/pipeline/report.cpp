@@ -1,4 +1,4 @@
-// The pipeline report (interfaces.md, "Pipeline report"): report.json, report.csv, README.txt
+// The pipeline report (docs/pipeline.md, "What DIR holds"): report.json, report.csv, README.txt
 // and the figures.
 #include <chrono>
 #include <cmath>
@@ -25,7 +25,7 @@ json optional_json(const std::optional<double>& v) {
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The columns of report.csv, in the order of interfaces.md, then the diagnostics.
+// The columns of report.csv, in the order of docs/pipeline.md, then the diagnostics.
 const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role",
                                           "theta_deg_dem", "h_max_dem", "h_max_continuum", "alpha", "dem_wall_time",
                                           "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory",

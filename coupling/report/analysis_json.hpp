@@ -1,5 +1,5 @@
 #pragma once
-// analysis.json (interfaces.md, "Analysis output"): writing it from the drum analysis, and reading
+// analysis.json (docs/analysis.md, "analysis.json"): writing it from the drum analysis, and reading
 // the per-run record the report tabulates.
 #include <filesystem>
 #include <nlohmann/json.hpp>

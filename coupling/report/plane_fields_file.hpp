@@ -1,6 +1,6 @@
 #pragma once
 // The 2D (x, y) fields the drum analysis needs, read from a FIELDS.h5 file of
-// `grainbridge coarse-grain` (layout: interfaces.md, "Coarse-graining options").
+// `grainbridge coarse-grain` (layout: docs/coarse-graining.md, "FIELDS.h5 layout").
 #include <filesystem>
 #include <optional>
 #include <vector>

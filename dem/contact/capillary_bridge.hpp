@@ -1,6 +1,6 @@
 #pragma once
 // Capillary (liquid) bridge between two grains or a grain and a wall: Soulie et al. (2006) force
-// law with the paper's volume, birth and rupture rules (dem-physics.md sections 6.1 and 6.2).
+// law with the paper's volume, birth and rupture rules (docs/wet-physics.md).
 // Everything that depends on the bridge volume is computed once, when the bridge forms, and kept
 // in CapillaryBridge; force() is the only part evaluated every step.
 

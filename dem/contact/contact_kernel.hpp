@@ -1,7 +1,7 @@
 #pragma once
-// One contact, all enabled force terms, in LIGGGHTS order (dem-physics.md section 8):
+// One contact, all enabled force terms, in LIGGGHTS order (docs/dem.md, "Model choices"):
 // kinematics -> normal -> cohesion -> tangential -> rolling. The enabled terms are template
-// parameters (architecture.md "Effects on demand"): a dry scene compiles without any liquid code
+// parameters (docs/dem.md, "Model choices"): a dry scene compiles without any liquid code
 // and the hot loop carries no test of effect flags.
 #include <cmath>
 

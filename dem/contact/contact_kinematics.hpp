@@ -1,6 +1,6 @@
 #pragma once
 // Everything a contact law needs about one pair, computed once per pair and step
-// (dem-physics.md section 1; lever arms and contact-point velocity as LIGGGHTS [L-surf]).
+// (docs/dem.md, "Model choices"; lever arms and contact-point velocity as LIGGGHTS [L-surf]).
 #include <Eigen/Geometry>
 #include <algorithm>
 

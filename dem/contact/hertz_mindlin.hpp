@@ -1,6 +1,6 @@
 #pragma once
 // Hertz normal force with viscoelastic damping, tangential history spring with Coulomb cap and
-// EPSD/EPSD2 rolling resistance, exactly as LIGGGHTS computes them (dem-physics.md sections 3-5).
+// EPSD/EPSD2 rolling resistance, exactly as LIGGGHTS computes them (docs/dem.md, "Model choices").
 #include <cmath>
 
 #include "dem/contact/contact_kinematics.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Viscous (lubrication) force of a liquid bridge, as LIGGGHTS easo/capillary/viscous computes it
-// (dem-physics.md section 7). Acts only while a bridge is present.
+// (docs/wet-physics.md, "Lubrication"). Acts only while a bridge is present.
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // Material properties and the effective pair parameters LIGGGHTS precomputes
-// (dem-physics.md section 1, [L-hertz]).
+// (docs/dem.md, "Model choices"; LIGGGHTS [L-hertz]).
 #include <string>
 
 namespace grainbridge::dem {

@@ -1,5 +1,5 @@
 #pragma once
-// Linked cells + Verlet list (dem-physics.md section 11). Each pair is listed once, under its
+// Linked cells + Verlet list (docs/dem.md, "Model choices"). Each pair is listed once, under its
 // lower index i (a half list, CSR layout), sorted by partner index so that the force sums do not
 // depend on the bin size or the skin. Pair history lives beside each entry and is carried over
 // rebuilds by partner id.

@@ -1,5 +1,5 @@
 #pragma once
-// A scene file (interfaces.md "Scene files") parsed, checked and with every default filled in.
+// A scene file (docs/scenes.md) parsed, checked and with every default filled in.
 #include <cstdint>
 #include <filesystem>
 #include <optional>

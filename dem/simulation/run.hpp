@@ -1,5 +1,5 @@
 #pragma once
-// A complete run of a scene with its outputs (interfaces.md "What a run leaves in its output
+// A complete run of a scene with its outputs (docs/dem.md, "Output directory
 // directory"): snapshots, VTK, energy.csv, resolved.toml, checkpoint.h5, summary.json.
 #include <cstdint>
 #include <filesystem>

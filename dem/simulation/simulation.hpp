@@ -1,5 +1,5 @@
 #pragma once
-// The DEM time loop: velocity Verlet as LIGGGHTS fix nve/sphere (dem-physics.md section 9),
+// The DEM time loop: velocity Verlet as LIGGGHTS fix nve/sphere (docs/dem.md, "Model choices"),
 // Verlet neighbour list, pair and wall contacts with the force terms the scene enables.
 #include <array>
 #include <chrono>

@@ -85,7 +85,7 @@ TEST(Kernels, IntegrateToOneOverTheirSupportInEveryDimension) {
 }
 
 TEST(LucyKernel, HasTheGaussianVarianceAtTheDocumentedSupport) {
-  // Second moment along one axis of Lucy with c = 3.35 w equals w^2 in 2D (upscaling.md 2.1).
+  // Second moment along one axis of Lucy with c = 3.35 w equals w^2 in 2D.
   const Kernel k(KernelType::lucy, 3.35, 2);
   const int n = 800;
   const double h = 2 * k.reach() / n;

@@ -1,4 +1,4 @@
-// D-1 and D-2 of upscaling.md section 9: chord geometry and the rigid-bed kinematic identity.
+// D-1 and D-2 (docs/continuum.md, "Verification"): chord geometry and the rigid-bed kinematic identity.
 #include "continuum/drum_geometry.hpp"
 
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// D-3 .. D-8 of upscaling.md section 9: the steady drum layer solved with SNES.
+// D-3 .. D-8 (docs/continuum.md, "Verification"): the steady drum layer solved with SNES.
 #include "continuum/drum_layer_model.hpp"
 
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// of upscaling.md section 9: the uniform inclined layer against its closed forms.
+// R-3 (docs/continuum.md, "Verification"): the uniform inclined layer against its closed forms.
 #include "continuum/inclined_layer.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Forms B and C of upscaling.md 4.2 against their defining identities, and the rheology file.
+// Forms B and C of the cohesive rheology (docs/continuum.md) against their defining identities, and the rheology file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

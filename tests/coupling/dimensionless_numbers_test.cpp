@@ -6,7 +6,7 @@
 
 using namespace grainbridge::coupling;
 
-// Reference table of upscaling.md 1.3 (r_p = 1.01 mm, R = 96 r_p, rho = 2460 kg/m^3).
+// Reference values computed by hand (r_p = 1.01 mm, R = 96 r_p, rho = 2460 kg/m^3).
 TEST(DimensionlessNumbers, ReproducesThePapersStrongCohesionCase) {
   DrumState s;
   s.omega_rpm = 15.0;

@@ -42,7 +42,7 @@ TEST(NumbersCommand, ReproducesThePapersWeberNumberAt15RpmAndStrongCohesion) {
   EXPECT_NEAR(json.at("inputs").at("drum_radius").get<double>(), 96 * 1.01e-3, 1e-12);
 }
 
-// upscaling.md 1.3 reference table: C_E and We_paper across gamma and rpm.
+// Reference values: C_E and We_paper across gamma and rpm.
 TEST(NumbersCommand, MatchesTheReferenceTableOfThePapersCases) {
   struct Case { double gamma, rpm, C_E, We_paper; };
   const Case cases[] = {{0.146, 25, 5.56, 100}, {0.073, 20, 4.22, 128}, {0.0365, 25, 4.34, 400},

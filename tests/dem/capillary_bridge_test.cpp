@@ -1,4 +1,4 @@
-// Capillary bridge law and bridge rules against dem-physics.md sections 6.1-6.3 and tests C-1 to
+// Capillary bridge law and bridge rules against docs/wet-physics.md and tests C-1 to
 // C-4, C-6 of section 12.4.
 #include "dem/contact/capillary_bridge.hpp"
 

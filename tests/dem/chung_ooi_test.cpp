@@ -1,4 +1,4 @@
-// Chung & Ooi (2011) impact benchmarks, dem-physics.md section 12.1.
+// Chung & Ooi (2011) impact benchmarks.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Drum walls, neighbour list and thread-count independence (dem-physics.md 11, 12.5).
+// Drum walls, neighbour list and thread-count independence.
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -1,4 +1,4 @@
-// Contact-law unit tests for the paper's beads, dem-physics.md sections 12.2, 12.3 and 12.5.
+// Contact-law unit tests for the paper's beads.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Lubrication force of a bridge against dem-physics.md section 7 and test V-1 of section 12.4.
+// Lubrication force of a bridge against docs/wet-physics.md ("Lubrication") and test V-1.
 #include "dem/contact/lubrication.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The capillary bridge inside the simulation: birth at D_birth, pull until D_rupt, then gone
-// (dem-physics.md 6.2, test C-2 driven through the pair kernel and the neighbour list).
+// (test C-2 driven through the pair kernel and the neighbour list).
 #include <gtest/gtest.h>
 
 #include "dem_test_support.hpp"

@@ -1,4 +1,4 @@
-// CG-5 (upscaling.md section 9) for a static packing: a few hundred dry beads settled by the real
+// CG-5 for a static packing: a few hundred dry beads settled by the real
 // DEM in a box of [[walls]] planes (floor, two side walls, front and back plates), coarse-grained
 // in xy over the box depth with its particle and wall contacts. Inside the packing, away from the
 // walls and the free surface, the static momentum balance div(sigma) = rho g + t (sigma

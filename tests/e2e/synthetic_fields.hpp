@@ -1,5 +1,5 @@
 #pragma once
-// A synthetic FIELDS.h5 for calibration tests (layout of interfaces.md): a 40 x 40 grid of 2 mm
+// A synthetic FIELDS.h5 for calibration tests (layout of docs/coarse-graining.md, "FIELDS.h5 layout"): a 40 x 40 grid of 2 mm
 // cells, empty above y = 20 mm, flowing between 0 and 20 mm, a bed below; the flowing cells obey
 // tau = mu(I) P + c exactly with the paper's mu(I).
 #include <cmath>

@@ -1,4 +1,4 @@
-// C-5 (dem-physics.md 12.4): the bridge state lives in the pair history and must survive
+// C-5: the bridge state lives in the pair history and must survive
 // neighbour-list rebuilds. A wet, moving cluster run with a skin that forces a rebuild almost every
 // step must follow the same trajectory as with a skin that rebuilds rarely.
 #include <random>

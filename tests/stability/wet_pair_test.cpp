@@ -1,5 +1,5 @@
 // Two wet spheres in the full DEM (scene file -> Simulation): separation, capture, a bridge held at
-// its rupture gap, and unequal radii / contact angles. Energies follow from dem-physics.md 6.3.
+// its rupture gap, and unequal radii / contact angles. Energies follow from the Soulie force law (docs/wet-physics.md).
 #include <cmath>
 #include <numbers>
 #include <sstream>
