@@ -23,9 +23,13 @@ import csv
 import json
 import math
 import os
+import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
+from drum_chord import surface_chord  # noqa: E402
 
 
 def load_fields(path):
@@ -85,17 +89,10 @@ def main():
     surface = np.array(analysis["surface"])
     interface = np.array(analysis["interface"])
     depth = np.array(analysis["flow_depth"])
-    # The surface chord: least-squares line through the central half of the surface.
-    xs = surface[:, 0]
-    central = np.abs(xs - xs.mean()) < 0.25 * (xs.max() - xs.min())
-    slope, icpt = np.polyfit(surface[central, 0], surface[central, 1], 1)
-    t = np.array([1.0, slope]) / math.hypot(1.0, slope)
-    if slope > 0:  # downslope direction
-        t = -t
+    foot, t, slope = surface_chord(surface)
     n_out = np.array([-t[1], t[0]])
     if n_out[1] < 0:
         n_out = -n_out
-    foot = np.array([-slope * icpt, icpt]) / (1 + slope * slope)
     a = float(np.dot(foot, n_out))  # signed distance of the chord from the centre (> 0: centre above)
     a = -a if a < 0 else a
     half_length = math.sqrt(max(radius * radius - a * a, 0.0))

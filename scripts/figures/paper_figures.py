@@ -5,6 +5,9 @@ Usage: paper_figures.py REPORT.json --out DIR [--fields FIELDS.h5]
 
 REPORT.json is written by `grainbridge report`; each run's analysis.json (its `source`) gives the
 lines and cluster sizes. Every figure is skipped, with a note on stderr, when its data are absent.
+A pipeline report (`grainbridge demo` / `sweep`, with `cases`) adds the upscaling figures:
+layer_profiles.png (per case the DEM's flow depth and the continuum's h along the surface chord)
+and h_max_dem_and_continuum_vs_C_E.png.
 """
 import argparse
 import json
@@ -17,6 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from drum_chord import along_chord, surface_chord  # noqa: E402
 
 
 def note(text):
@@ -147,6 +153,75 @@ def field_figure(fields_path, runs, analyses, out_dir):
     save(fig, out_dir, "eps_field.png")
 
 
+
+def read_profile(path):
+    """s and h columns of a continuum profile.csv."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        data = np.loadtxt(f, delimiter=",", ndmin=2)
+    return data[:, header.index("s")], data[:, header.index("h")]
+
+
+def case_label(case):
+    gamma = case["surface_tension"]
+    kind = "dry" if gamma == 0 else f"γ = {gamma:g} N/m"
+    return f"{kind}, {case['rpm']:g} rpm ({case['role']})"
+
+
+def layer_profiles_figure(report_dir, cases, out_dir):
+    """Per case: DEM flow depth and the continuum h along the chord, both in d."""
+    shown = []
+    for c in cases:
+        directory = os.path.join(report_dir, c["directory"])
+        analysis_path, profile_path = os.path.join(directory, "analysis.json"), os.path.join(directory, "predict", "profile.csv")
+        if os.path.exists(analysis_path) and os.path.exists(profile_path):
+            shown.append((c, analysis_path, profile_path))
+    if not shown:
+        return note("layer_profiles.png skipped: no case has both analysis.json and predict/profile.csv")
+    columns = min(3, len(shown))
+    rows = math.ceil(len(shown) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows), squeeze=False)
+    for ax in axes.flat[len(shown):]:
+        ax.set_visible(False)
+    for ax, (c, analysis_path, profile_path) in zip(axes.flat, shown):
+        with open(analysis_path) as f:
+            analysis = json.load(f)
+        d = 2.0 * analysis["drum"]["particle_radius"]
+        foot, t, _ = surface_chord(analysis["surface"])
+        depth = np.asarray(analysis["flow_depth"])
+        # the flow depth is sampled per surface column: its station is the surface point at that x
+        surface = np.asarray(analysis["surface"])
+        y_at = np.interp(depth[:, 0], surface[:, 0], surface[:, 1])
+        s_dem = along_chord(np.column_stack([depth[:, 0], y_at]), foot, t)
+        s_cont, h_cont = read_profile(profile_path)
+        ax.plot(s_dem / d, depth[:, 1] / d, "o", ms=2.5, label="DEM")
+        ax.plot(s_cont / d, h_cont / d, "-", label="continuum")
+        ax.set_title(case_label(c), fontsize=9)
+        ax.set_xlabel("s / d (downslope)")
+        ax.set_ylabel("h / d")
+    axes.flat[0].legend(fontsize=8)
+    fig.tight_layout()
+    save(fig, out_dir, "layer_profiles.png")
+
+
+def h_max_pair_figure(cases, out_dir):
+    """h_max of the DEM and of the continuum (theta from the line) against C_E."""
+    rows = [c for c in cases if c.get("h_max_dem") is not None and c.get("C_E") is not None]
+    if not rows:
+        return note("h_max_dem_and_continuum_vs_C_E.png skipped: no case with h_max and C_E")
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for role, marker in (("train", "o"), ("test", "s")):
+        sel = [c for c in rows if c["role"] == role]
+        ax.plot([c["C_E"] for c in sel], [1e3 * c["h_max_dem"] for c in sel], marker, color="C0", ls="none",
+                label=f"DEM ({role})")
+        solved = [c for c in sel if c.get("h_max_continuum") is not None]
+        ax.plot([c["C_E"] for c in solved], [1e3 * c["h_max_continuum"] for c in solved], marker, color="C1",
+                mfc="none", ls="none", label=f"continuum ({role})")
+    ax.set_xlabel("C_E = Bo^½ + λ Fr")
+    ax.set_ylabel("h_max (mm)")
+    ax.legend(fontsize=8)
+    save(fig, out_dir, "h_max_dem_and_continuum_vs_C_E.png")
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("report")
@@ -175,6 +250,9 @@ def main():
                    text=None if r is None else f"Pearson r = {r:.2f}")
     if args.fields:
         field_figure(args.fields, runs, analyses, args.out)
+    if "cases" in report:
+        layer_profiles_figure(os.path.dirname(os.path.abspath(args.report)), report["cases"], args.out)
+        h_max_pair_figure(report["cases"], args.out)
 
 
 if __name__ == "__main__":
