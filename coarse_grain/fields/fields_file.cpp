@@ -44,8 +44,32 @@ void write_array(const h5::Location& root, const std::string& name, const FieldA
   root.write(name, array.values.data(), dims, true);
 }
 
+// Origin, spacing and count of one axis from its cell-centre coordinates /fields/grid/<axis>.
+void read_axis(const h5::Location& grid_group, int axis, Grid& grid) {
+  const std::string name = axis_names[axis];
+  const auto x = grid_group.read<double>(name).data;
+  if (x.size() < 2) grid_group.fail("dataset '" + name + "': expected at least 2 coordinates");
+  const double spacing = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (!(std::abs(x[k] - x[k - 1] - spacing) <= 1e-6 * std::abs(spacing)) || !(spacing > 0.0))
+      grid_group.fail("dataset '" + name + "': expected evenly spaced, increasing coordinates");
+  grid.n[axis] = static_cast<int>(x.size());
+  grid.spacing[axis] = spacing;
+  grid.origin[axis] = x.front() - 0.5 * spacing;
+}
+
+// The grid from the attributes this project writes, or else from the cell-centre coordinates
+// alone (files written by other tools, e.g. h5py): as many resolved dimensions as axis datasets.
 Grid read_grid(const h5::Location& root) {
   Grid grid;
+  if (!root.has_attribute("resolved_dimensions")) {
+    if (!root.exists("grid")) root.fail("group 'grid': missing, expected the cell-centre coordinates x, y (and z)");
+    const auto g = root.group("grid");
+    grid.resolved_dimensions = 0;
+    for (int a = 0; a < 3 && g.exists(axis_names[a]); ++a) read_axis(g, a, grid), ++grid.resolved_dimensions;
+    if (grid.resolved_dimensions == 0) g.fail("dataset 'x': expected the cell-centre coordinates");
+    return grid;
+  }
   grid.resolved_dimensions = static_cast<int>(root.int_attribute("resolved_dimensions"));
   if (grid.resolved_dimensions < 1 || grid.resolved_dimensions > 3) root.fail("attribute 'resolved_dimensions': expected 1, 2 or 3");
   for (int a = 0; a < 3; ++a) {

@@ -4,40 +4,36 @@
 #include <cmath>
 
 #include "common/error.hpp"
-#include "common/hdf5.hpp"
+#include "coarse_grain/fields/fields.hpp"
 
 namespace grainbridge::calibration {
 
 namespace {
 
-struct Grid2D {
-  std::vector<double> x, y;
-  std::size_t size() const { return x.size() * y.size(); }
-};
-
-// A dataset over the grid with `components` values per point (1, or 9 for a 3x3 tensor).
-std::vector<double> read_field(const h5::Location& root, const std::string& name, const Grid2D& grid, std::size_t components) {
-  if (!root.exists(name)) root.fail("dataset '" + name + "': missing, calibration needs it (coarse-grain with --fields including it)");
-  auto array = root.read<double>(name);
-  if (array.dims.size() < 2 || array.dims[0] != grid.y.size() || array.dims[1] != grid.x.size() ||
-      array.data.size() != grid.size() * components) {
-    root.fail("dataset '" + name + "': expected [ny][nx]" + std::string(components == 9 ? "[3][3]" : components == 3 ? "[3]" : "") +
-              " over the xy grid (coarse-grain with --coordinates xy)");
-  }
-  return std::move(array.data);
+// A dataset over the xy grid with `components` values per point (1, 3, or 9 for a 3x3 tensor).
+std::vector<double> read_field(const coarse_grain::Fields& fields, const std::filesystem::path& path, const std::string& name,
+                               int components) {
+  if (!fields.has(name))
+    throw InputError(path.string() + ": /fields: dataset '" + name +
+                     "': missing, calibration needs it (coarse-grain with --fields including it)");
+  const auto& a = fields.at(name);
+  if (a.components != components)
+    throw InputError(path.string() + ": /fields: dataset '" + name + "': expected [ny][nx]" +
+                     std::string(components == 9 ? "[3][3]" : components == 3 ? "[3]" : "") + " over the xy grid");
+  return a.values;
 }
 
-std::vector<double> read_optional(const h5::Location& root, const std::string& name, const Grid2D& grid,
-                                  std::size_t components, std::vector<std::string>& notes) {
-  if (root.exists(name)) return read_field(root, name, grid, components);
+std::vector<double> read_optional(const coarse_grain::Fields& fields, const std::filesystem::path& path,
+                                  const std::string& name, int components, std::vector<std::string>& notes) {
+  if (fields.has(name)) return read_field(fields, path, name, components);
   notes.push_back("dataset '" + name + "' absent");
   return {};
 }
 
-double attribute_or(const h5::Location& root, const std::string& name, double given) {
+double parameter_or(const coarse_grain::Fields& fields, const std::string& name, double given) {
   if (given > 0.0) return given;
-  if (root.has_attribute(name)) return root.double_attribute(name);
-  return 0.0;
+  const auto it = fields.parameters.find(name);
+  return it == fields.parameters.end() ? 0.0 : it->second;
 }
 
 PlaneStress plane(const std::vector<double>& tensor, std::size_t k) {
@@ -79,43 +75,43 @@ void set_distances(Cells& cells, const std::vector<bool>& from, const std::vecto
 }
 
 FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCellsOptions& options) {
-  const auto file = h5::File::open(path);
-  if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
-  const auto root = file.group("fields");
+  const auto root = coarse_grain::read_fields(path);
+  if (root.grid.resolved_dimensions != 2)
+    throw InputError(path.string() + ": calibration needs xy fields (coarse-grain with --coordinates xy)");
   FieldsCells out;
-  Grid2D grid{root.read<double>("grid/x").data, root.read<double>("grid/y").data};
-  if (root.exists("grid/z")) root.fail("dataset 'grid/z': calibration needs xy fields (coarse-grain with --coordinates xy)");
-  out.particle_diameter = attribute_or(root, "mean_diameter", options.particle_diameter);
-  out.particle_density = attribute_or(root, "particle_density", options.particle_density);
-  out.width = attribute_or(root, "width", 0.0);
+  out.particle_diameter = parameter_or(root, "mean_diameter", options.particle_diameter);
+  out.particle_density = parameter_or(root, "particle_density", options.particle_density);
+  out.width = parameter_or(root, "width", 0.0);
   if (out.particle_diameter <= 0.0) throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
   if (out.particle_density <= 0.0) throw InputError(path.string() + ": no particle_density attribute: give --density");
 
-  const auto p = read_field(root, "pressure", grid, 1);
-  const auto tau = read_field(root, "shear_stress", grid, 1);
-  const auto inertial = read_field(root, "inertial_number", grid, 1);
+  const auto p = read_field(root, path, "pressure", 1);
+  const auto tau = read_field(root, path, "shear_stress", 1);
+  const auto inertial = read_field(root, path, "inertial_number", 1);
   const bool lab = options.shear_frame == coarse_grain::analysis::ShearFrame::lab;
-  const auto eps_lab = lab ? read_field(root, "shear_strain_rate_paper", grid, 1) : std::vector<double>{};
-  const auto phi = read_field(root, "solid_fraction", grid, 1);
-  const auto p_err = read_optional(root, "pressure_error", grid, 1, out.notes);
-  const auto tau_err = read_optional(root, "shear_stress_error", grid, 1, out.notes);
-  const auto stress = read_optional(root, "stress", grid, 9, out.notes);
-  const auto strain_rate = read_optional(root, "strain_rate", grid, 9, out.notes);
-  const auto cap = read_optional(root, "stress_capillary", grid, 9, out.notes);
-  const auto velocity = read_optional(root, "velocity", grid, 3, out.notes);
-  const auto boundary_force = read_optional(root, "boundary_force", grid, 3, out.notes);
-  const auto shear_rate = root.exists("shear_rate") ? read_field(root, "shear_rate", grid, 1) : std::vector<double>{};
+  const auto eps_lab = lab ? read_field(root, path, "shear_strain_rate_paper", 1) : std::vector<double>{};
+  const auto phi = read_field(root, path, "solid_fraction", 1);
+  const auto p_err = read_optional(root, path, "pressure_error", 1, out.notes);
+  const auto tau_err = read_optional(root, path, "shear_stress_error", 1, out.notes);
+  const auto stress = read_optional(root, path, "stress", 9, out.notes);
+  const auto strain_rate = read_optional(root, path, "strain_rate", 9, out.notes);
+  const auto cap = read_optional(root, path, "stress_capillary", 9, out.notes);
+  const auto velocity = read_optional(root, path, "velocity", 3, out.notes);
+  const auto boundary_force = read_optional(root, path, "boundary_force", 3, out.notes);
+  const auto shear_rate = root.has("shear_rate") ? read_field(root, path, "shear_rate", 1) : std::vector<double>{};
   if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
 
-  const std::size_t nx = grid.x.size(), ny = grid.y.size();
+  const auto& grid = root.grid;
+  const std::size_t nx = static_cast<std::size_t>(grid.n[0]), ny = static_cast<std::size_t>(grid.n[1]);
   out.cells.resize(nx * ny);
   std::vector<bool> dense(nx * ny), flowing(nx * ny), bed(nx * ny);
   const double eps_crit = options.interface_factor * options.omega;
   std::vector<double> bed_phi;
   for (std::size_t k = 0; k < nx * ny; ++k) {
     auto& c = out.cells[k];
-    c.x = grid.x[k % nx];
-    c.y = grid.y[k / nx];
+    const auto centre = grid.point(static_cast<int>(k % nx), static_cast<int>(k / nx));
+    c.x = centre.x();
+    c.y = centre.y();
     c.pressure = p[k];
     c.shear_stress = tau[k];
     c.inertial_number = inertial[k];

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "common/error.hpp"
-#include "common/hdf5.hpp"
+#include "coarse_grain/fields/fields.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
@@ -34,9 +34,8 @@ void check_counts(const std::vector<double>& values, std::size_t files, const ch
 }
 
 double surface_tension_from_file(const std::string& path) {
-  const auto file = h5::File::open(path);
-  if (file.exists("fields") && file.group("fields").has_attribute("surface_tension"))
-    return file.group("fields").double_attribute("surface_tension");
+  const auto parameters = coarse_grain::read_fields(path).parameters;
+  if (const auto it = parameters.find("surface_tension"); it != parameters.end()) return it->second;
   throw InputError(path + ": no surface_tension attribute: give --surface-tension");
 }
 

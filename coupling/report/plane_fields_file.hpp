@@ -1,12 +1,14 @@
 #pragma once
-// The 2D (x, y) fields the drum analysis needs, read from a FIELDS.h5 file of
-// `grainbridge coarse-grain` (layout: docs/coarse-graining.md, "FIELDS.h5 layout").
+// The 2D (x, y) fields the drum analysis needs, taken from a FIELDS.h5 file (read by
+// coarse_grain::read_fields, the one reader of that format; layout: docs/coarse-graining.md,
+// "FIELDS.h5 layout") or coarse-grained from particle frames.
 #include <filesystem>
 #include <optional>
 #include <vector>
 
 #include "coarse_grain/analysis/flow_depth.hpp"
 #include "coarse_grain/grid.hpp"
+#include "coarse_grain/readers/read_frames.hpp"
 
 namespace grainbridge::coupling::report {
 
@@ -14,6 +16,7 @@ struct PlaneFields {
   coarse_grain::Grid grid;
   std::vector<double> solid_fraction;           // [j][i]
   std::vector<double> shear_strain_rate;        // [j][i], 1/s: eps_dot_s in the frame asked for
+  std::vector<double> velocity;                 // [j][i][3], m/s; empty when the file has none
   std::optional<double> mean_diameter;          // m, from the /fields attributes when present
   std::optional<double> surface_tension;        // N/m, idem
 };
@@ -23,12 +26,6 @@ bool is_fields_file(const std::filesystem::path& path);
 
 // InputError naming the file and the missing or malformed dataset (e.g. a 3D or 1D grid).
 PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::analysis::ShearFrame frame);
-
-}  // namespace grainbridge::coupling::report
-
-#include "coarse_grain/readers/read_frames.hpp"
-
-namespace grainbridge::coupling::report {
 
 // Coarse-grains particle files (our snapshots, LIGGGHTS/LAMMPS dumps) into the plane fields of the
 // analysis: Gaussian kernel of width width_d mean diameters in the (x, y) cross-section, averaged

@@ -11,6 +11,7 @@
 #include "coarse_grain/analysis/flow_depth.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
+#include "common/hdf5.hpp"
 #include "common/toml_input.hpp"
 
 namespace cg = grainbridge::coarse_grain;
@@ -257,6 +258,39 @@ TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
   cg::write_fields_vti(fields, vti);
   EXPECT_GT(std::filesystem::file_size(vti), 1000u);
   std::filesystem::remove(path), std::filesystem::remove(vti);
+}
+
+// A file written by another tool (h5py) holds only the cell-centre coordinates: the grid comes
+// from them, and coordinates that are not evenly spaced are refused with the dataset named.
+TEST(FieldsFile, GridFromCoordinatesAloneWhenTheGridAttributesAreAbsent) {
+  const auto path = temp_path("coordinates_only.h5");
+  const std::vector<double> x{0.5e-3, 1.5e-3, 2.5e-3}, y{-1.0e-3, 1.0e-3};
+  {
+    const auto file = grainbridge::h5::File::create(path);
+    const auto root = file.create_group("fields");
+    root.create_group("grid").write("x", x);
+    root.group("grid").write("y", y);
+    const std::vector<double> phi{0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+    root.write("solid_fraction", phi.data(), grainbridge::h5::Dims{2, 3});
+  }
+  const auto fields = cg::read_fields(path);
+  EXPECT_EQ(fields.grid.resolved_dimensions, 2);
+  EXPECT_EQ(fields.grid.n, (std::array<int, 3>{3, 2, 1}));
+  EXPECT_NEAR(fields.grid.point(2, 1).x(), 2.5e-3, 1e-15);
+  EXPECT_NEAR(fields.grid.point(2, 1).y(), 1.0e-3, 1e-15);
+  EXPECT_EQ(fields.at("solid_fraction").at(fields.grid.index(2, 1)), 0.6);
+  {
+    const auto file = grainbridge::h5::File::create(path);
+    const auto root = file.create_group("fields");
+    root.create_group("grid").write("x", std::vector<double>{0.0, 1.0e-3, 3.0e-3});
+  }
+  try {
+    cg::read_fields(path);
+    ADD_FAILURE() << "uneven coordinates accepted";
+  } catch (const grainbridge::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'x': expected evenly spaced"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(CoarseGrainer, RefusesAGridTooLargeForMemory) {
