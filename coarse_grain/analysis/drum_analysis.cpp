@@ -5,26 +5,26 @@
 namespace grainbridge::coarse_grain::analysis {
 
 DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
-                                      std::span<const double> shear_strain_rate, double mean_diameter,
-                                      const DrumAnalysisOptions& options) {
+                                      std::span<const double> shear_strain_rate, std::span<const double> velocity,
+                                      double mean_diameter, const DrumAnalysisOptions& options) {
   if (!(mean_diameter > 0.0)) throw InputError("drum analysis: expected a mean particle diameter > 0 m");
   DrumFieldAnalysis a;
   a.mean_diameter = mean_diameter;
   a.surface = extract_free_surface(grid, solid_fraction, options.surface);
   a.repose = measure_repose_angle(a.surface.points, mean_diameter, options.repose);
-  auto layer = find_flow_layer(grid, shear_strain_rate, a, options, options.interface.critical_factor);
+  auto layer = find_flow_layer(grid, shear_strain_rate, velocity, a, options, options.interface.critical_factor);
   a.regions = std::move(layer.regions);
   a.depth = std::move(layer.depth);
   return a;
 }
 
-FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, const DrumFieldAnalysis& a,
-                          const DrumAnalysisOptions& options, double critical_factor) {
+FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
+                          const DrumFieldAnalysis& a, const DrumAnalysisOptions& options, double critical_factor) {
   auto interface = options.interface;
   interface.critical_factor = critical_factor;
   interface.max_skin_depth = options.max_skin_depth_d * a.mean_diameter;
   FlowLayer layer;
-  layer.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate, interface);
+  layer.regions = find_flow_regions(grid, a.surface.points, shear_strain_rate, interface, velocity);
   layer.depth = measure_flow_depth(layer.regions.interface, a.surface.points, a.mean_diameter, options.depth);
   return layer;
 }

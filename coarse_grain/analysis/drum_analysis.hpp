@@ -31,9 +31,10 @@ struct DrumFieldAnalysis {
   double mean_diameter = 0.0;
 };
 
+// `velocity` ([j][i][3], m/s) lets the interface find layers under a cohesive plug; may be empty.
 DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
-                                      std::span<const double> shear_strain_rate, double mean_diameter,
-                                      const DrumAnalysisOptions& options);
+                                      std::span<const double> shear_strain_rate, std::span<const double> velocity,
+                                      double mean_diameter, const DrumAnalysisOptions& options);
 
 struct FlowLayer {
   FlowRegions regions;
@@ -42,8 +43,8 @@ struct FlowLayer {
 
 // The interface and flow depth below the surface of `a` with the threshold at `critical_factor` x omega
 // (the other options as given): analyse_drum_fields' own layer, and its sensitivity to the threshold.
-FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, const DrumFieldAnalysis& a,
-                          const DrumAnalysisOptions& options, double critical_factor);
+FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
+                          const DrumFieldAnalysis& a, const DrumAnalysisOptions& options, double critical_factor);
 
 struct ClusterStatistics {
   std::vector<Cluster> clusters;  // over all analysed frames

@@ -30,6 +30,8 @@ struct InterfaceOptions {
   double shear_band_fraction = 0.5;   // shear band: |eps_dot_s| >= this share of the column maximum
   // The flowing layer must start within this depth (m) below the surface (a dilute skin above it
   // may shear less); deeper starts are noise at the drum wall, not a layer. Infinite: anywhere.
+  // With a velocity field, a deeper start is still a layer when everything above it moves downhill:
+  // a cohesive plug riding on its shear band (docs/analysis.md, "Plugs").
   double max_skin_depth = std::numeric_limits<double>::infinity();
 };
 
@@ -37,12 +39,15 @@ struct FlowRegions {
   Polyline interface;       // flowing layer above, solid-body rotation below
   Polyline shear_band_top;  // plug zone above, shear band below (down to the interface)
   double critical_rate = 0.0;  // 1/s
+  int surface_columns = 0;     // grid columns under the free surface, the interface's possible points
+  int plug_columns = 0;        // interface points whose layer starts below the skin under a moving plug
 };
 
 // Columns without a flowing layer below the surface (|eps_dot_s| never reaches eps_crit) give no
-// point. InputError when omega is not positive or a field does not match the grid.
+// point. `velocity` ([j][i][3], m/s) is optional; without it a start below the skin is never a plug.
+// InputError when omega is not positive or a field does not match the grid.
 FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
-                              const InterfaceOptions& options);
+                              const InterfaceOptions& options, std::span<const double> velocity = {});
 
 struct FlowDepthOptions {
   double segment_length_d = 10.0;  // local interface segment, in mean diameters

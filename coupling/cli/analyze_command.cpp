@@ -148,7 +148,7 @@ nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca
       rows.push_back(row(factor, a.regions, a.depth));  // the analysis' own layer
       continue;
     }
-    const auto layer = ca::find_flow_layer(fields.grid, fields.shear_strain_rate, a, options, scale * factor);
+    const auto layer = ca::find_flow_layer(fields.grid, fields.shear_strain_rate, fields.velocity, a, options, scale * factor);
     rows.push_back(row(scale * factor, layer.regions, layer.depth));
   }
   return rows;
@@ -172,7 +172,7 @@ nlohmann::json analyze(AnalyzeOptions o) {
   o.analysis.interface.omega = coupling::rpm_to_rad_per_s(*o.omega_rpm);
 
   const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
-                                              *o.mean_diameter, o.analysis);
+                                              fields.velocity, *o.mean_diameter, o.analysis);
   auto out = report::fields_analysis_json(result);
   out["interface_sensitivity"] = interface_sensitivity(fields, result, o.analysis);
   out["input"] = o.input.string();

@@ -62,6 +62,9 @@ json fields_analysis_json(const ca::DrumFieldAnalysis& a) {
           {"critical_shear_rate", a.regions.critical_rate},
           {"surface", points_json(a.surface.points)},
           {"interface", points_json(a.regions.interface)},
+          {"interface_columns", {{"surface", a.regions.surface_columns},
+                                 {"interface", a.regions.interface.size()},
+                                 {"under_plug", a.regions.plug_columns}}},
           {"shear_band_top", points_json(a.regions.shear_band_top)},
           {"flow_depth", points_json(a.depth.profile)}};
 }

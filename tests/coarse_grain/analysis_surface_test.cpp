@@ -167,3 +167,36 @@ TEST(FlowRegions, IgnoreShearThatStartsDeeperThanTheSkinBelowTheSurface) {
   EXPECT_FALSE(find_flow_regions(g, surface, eps, {.omega = omega}).interface.empty());
   EXPECT_TRUE(find_flow_regions(g, surface, eps, {.omega = omega, .max_skin_depth = 2 * d}).interface.empty());
 }
+
+// A cohesive plug 4 d thick (shear below eps_crit) rides on a shear band down to 10 d, on a 35 deg
+// slope. The shear starts below the 2 d skin, so only the velocity tells the plug from a bed over
+// noise at a wall: sliding downhill it is part of the layer, turning uphill with the drum it is not.
+TEST(FlowRegions, ALayerUnderAPlugThatSlidesDownhillCountsAndOneUnderTheTurningBedDoesNot) {
+  const Grid g = drum_section();
+  const double slope = std::tan(rad(35.0));
+  const Curve surface_line = [&](double x) { return slope * x; };
+  const Curve interface_line = [&](double x) { return slope * x - 10 * d / std::cos(rad(35.0)); };
+  auto eps = sheared_layer(g, interface_line);
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i)
+      if (g.point(i, j).y() > surface_line(g.point(i, j).x()) - 4 * d / std::cos(rad(35.0))) eps[g.index(i, j)] = 5 * omega;
+  const auto surface = extract_free_surface(g, bed(g, surface_line)).points;
+  const Point2 downhill = -Point2(1.0, slope).normalized();
+  const auto moving = [&](double speed) {
+    std::vector<double> v(3 * g.size());
+    for (std::size_t k = 0; k < g.size(); ++k) v[3 * k] = speed * downhill.x(), v[3 * k + 1] = speed * downhill.y();
+    return v;
+  };
+  const InterfaceOptions options{.omega = omega, .max_skin_depth = 2 * d};
+
+  const auto sliding = find_flow_regions(g, surface, eps, options, moving(0.1));
+  ASSERT_GT(sliding.interface.size(), 50u);
+  EXPECT_EQ(sliding.plug_columns, static_cast<int>(sliding.interface.size()));
+  EXPECT_EQ(sliding.surface_columns, g.n[0]) << "every column of this grid lies under the surface line";
+  for (const auto& p : sliding.interface) EXPECT_NEAR(p.y(), interface_line(p.x()), 1e-9);
+  for (const auto& p : sliding.shear_band_top) EXPECT_LT(p.y(), surface_line(p.x()) - 3.5 * d);
+
+  EXPECT_TRUE(find_flow_regions(g, surface, eps, options, moving(-0.1)).interface.empty());
+  EXPECT_TRUE(find_flow_regions(g, surface, eps, options).interface.empty());  // no velocity: no plug test
+  EXPECT_THROW(find_flow_regions(g, surface, eps, options, std::vector<double>(g.size())), grainbridge::InputError);
+}
