@@ -12,7 +12,10 @@ struct FreeSurfaceOptions {
   double level_fraction = 0.5;  // iso-line at level_fraction * bed value
   double bed_percentile = 0.9;  // bed value = this percentile of the non-empty cells
   std::optional<double> bed_solid_fraction;  // overrides the percentile when given
-  double max_jump_cells = 3.0;  // a step larger than this (in cells of y) between columns ends a piece
+  // A step larger than this (in cells of y) between neighbouring columns ends a piece: 6 cells is a
+  // local slope of 80.5 deg, steeper than any rolling or cohesive surface measured here (a steep
+  // wet upper end reaches 5 cells), and what is left are gaps, not surface.
+  double max_jump_cells = 6.0;
 };
 
 struct FreeSurface {

@@ -78,6 +78,23 @@ TEST(FreeSurface, IgnoresAParticleFlyingAboveTheBed) {
   for (const auto& p : surface.points) EXPECT_NEAR(p.y(), plane(p.x()), 1e-9);
 }
 
+// A steep cohesive surface can rise 5 cells between two columns; it is one surface. A step of 8
+// cells (steeper than 80 deg) is a gap, and the longer piece is kept.
+TEST(FreeSurface, KeepsAFiveCellStepAndSplitsAtAnEightCellOne) {
+  const Grid g = drum_section();
+  const double cell = g.spacing.y();
+  const auto stepped = [&](double step_cells) {
+    return [=](double x) { return std::tan(rad(30.0)) * x + (x > 0.01 ? step_cells * cell : 0.0); };
+  };
+  const auto whole = extract_free_surface(g, bed(g, stepped(5.0)));
+  ASSERT_EQ(static_cast<int>(whole.points.size()), g.n[0]);
+  for (const auto& p : whole.points) EXPECT_NEAR(p.y(), stepped(5.0)(p.x()), 1e-9);
+  const auto split = extract_free_surface(g, bed(g, stepped(8.0)));
+  ASSERT_GT(split.points.size(), 50u);
+  EXPECT_LT(static_cast<int>(split.points.size()), g.n[0]);
+  EXPECT_LT(split.points.back().x(), 0.01);  // the longer piece: the columns below the step
+}
+
 TEST(ReposeAngle, RecoversATiltedPlaneWithinATenthOfADegree) {
   const Grid g = drum_section();
   for (double angle : {20.0, 30.0, 42.0}) {

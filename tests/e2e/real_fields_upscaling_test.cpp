@@ -132,13 +132,11 @@ TEST(RealFieldsUpscaling, QuickDrumsCalibratedOnTrainingCasesPredictTheHeldOutCa
   EXPECT_EQ(n.train, 4);
 }
 
-// tests/data/medium: the medium sweep (R = 48 d, 5 d deep), the 20 rpm cases held out. Its
-// gamma0.146_rpm25 case is not a rolling flat surface (surface found on 79 columns against 132-157
-// in the others; central slope 46 deg, steepest 63 deg): it pulls the theta line down to R^2 = 0.55
-// and is itself matched only to 5.3 % (README, "Does the continuum predict the DEM?").
+// tests/data/medium: the medium sweep (R = 48 d, 5 d deep), the 20 rpm cases held out. theta from
+// the line: R^2 = 0.96, RMS 1.2 deg, 2.2 deg at most on any case (README, "Does the continuum
+// predict the DEM?").
 TEST(RealFieldsUpscaling, MediumDrumsCalibratedOnTrainingCasesPredictTheHeldOutCases) {
-  const Counts n = predicts_within_targets(data_root / "medium", medium_drum, {std::nullopt, std::nullopt,
-                                                                                {{"gamma0.146_rpm25", 0.06}}});
+  const Counts n = predicts_within_targets(data_root / "medium", medium_drum, {3.0, 0.9, {}});
   EXPECT_EQ(n.dry_test, 1);
   EXPECT_EQ(n.wet_test, 3);
   EXPECT_EQ(n.train, 8);

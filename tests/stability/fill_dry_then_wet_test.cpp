@@ -44,7 +44,7 @@ TEST(FillDryThenWet, RestartedDryBedFormsBridgesAtItsContactsAndStaysBounded) {
   print("fill dry", filled);
   ASSERT_TRUE(filled.completed) << filled.diagnostic;
   EXPECT_EQ(bridges(settling), 0);
-  const auto checkpoint = std::filesystem::temp_directory_path() / "grainbridge-stability" / "fill-dry.h5";
+  const auto checkpoint = scratch_directory() / "fill-dry.h5";
   dem::write_checkpoint(checkpoint, settling);
 
   const auto wet = load_scene("then-wet", drum_scene + "[time]\nsettle = 0.08\n[liquid]\nsurface_tension = 0.073\n");

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -33,9 +34,16 @@ struct RunReport {
   double drift() const { return energy_scale > 0.0 ? energy_created / energy_scale : 0.0; }
 };
 
-inline std::filesystem::path write_scene(const std::string& name, const std::string& toml) {
-  const auto dir = std::filesystem::temp_directory_path() / "grainbridge-stability";
+// One folder per test process: ctest runs the instances of a parametrised test at once, and they
+// write scenes of the same name.
+inline std::filesystem::path scratch_directory() {
+  const auto dir = std::filesystem::temp_directory_path() / ("grainbridge-stability-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::filesystem::path write_scene(const std::string& name, const std::string& toml) {
+  const auto dir = scratch_directory();
   const auto path = dir / (name + ".toml");
   std::ofstream(path) << toml;
   return path;
