@@ -7,6 +7,7 @@
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration_output.hpp"
 #include "coupling/calibration/layer_deficit.hpp"
+#include "coupling/calibration/levenberg_marquardt.hpp"
 #include "coupling/dimensionless_numbers.hpp"
 #include "coupling/report/fits.hpp"
 
@@ -61,15 +62,20 @@ void fit_wet_case(CaseCalibration& c, const MuI& law) {
   }
 }
 
-double mean_of(const std::vector<CaseCalibration>& cases, double CaseCalibration::*member) {
-  double sum = 0.0;
-  int n = 0;
+// Mean over the cases with a finite value, with Student's 95 % interval of the mean (NaN half
+// width from a single case); absent when no case has one.
+std::optional<Estimate> mean_of(const std::vector<CaseCalibration>& cases, double CaseCalibration::*member) {
+  std::vector<double> v;
   for (const auto& c : cases)
-    if (std::isfinite(c.*member)) {
-      sum += c.*member;
-      ++n;
-    }
-  return n > 0 ? sum / n : std::nan("");
+    if (std::isfinite(c.*member)) v.push_back(c.*member);
+  if (v.empty()) return std::nullopt;
+  const double n = static_cast<double>(v.size());
+  double mean = 0.0, square = 0.0;
+  for (double x : v) mean += x / n;
+  for (double x : v) square += (x - mean) * (x - mean);
+  if (v.size() == 1) return Estimate{mean, std::nan("")};
+  const int dof = static_cast<int>(v.size()) - 1;
+  return Estimate{mean, student_t_95(dof) * std::sqrt(square / dof / n)};
 }
 
 ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, double theta_deg) {

@@ -90,7 +90,7 @@ struct CalibrationResult {
   std::optional<DryFit> dry;     // absent when mu(I) was held from a file
   MuI mu_i;                      // fitted or held
   Estimate kappa_c;              // inverse-variance mean over the wet cases (0 when all dry)
-  double phi_layer = 0.0, phi_bed = 0.0;
+  std::optional<Estimate> phi_layer, phi_bed;  // mean over the cases that measured them (interval: 2+ cases)
   ThetaLine theta;
   std::optional<Estimate> chi, mu_w;  // pooled over the cases that measured them
   // delta = delta_0 + delta_1 Bo^(1/2) fitted to the cases' h_max (cases with theta and h_max)

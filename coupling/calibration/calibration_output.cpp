@@ -13,6 +13,7 @@ namespace {
 double or_default(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
 std::string interval_comment(const Estimate& e) {
+  if (std::isnan(e.half_width_95)) return "  # one case: no interval";
   std::ostringstream s;
   s << std::setprecision(4) << "  # 95 % interval [" << e.value - e.half_width_95 << ", " << e.value + e.half_width_95 << "]";
   return s.str();
@@ -79,8 +80,11 @@ std::string rheology_toml(const CalibrationResult& r) {
   s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
   if (r.cohesive) s << "kappa_c = " << r.kappa_c.value << interval_comment(r.kappa_c) << "\n";
   s << "\n";
-  s << "[layer]\nphi_layer = " << or_default(r.phi_layer, default_phi_layer) << "  # measured: flowing cells"
-    << "\nphi_bed = " << or_default(r.phi_bed, default_phi_bed) << "  # measured: dense non-flowing cells\n"
+  s << "[layer]\n"
+    << measured_or_fallback("phi_layer", r.phi_layer, default_phi_layer, "the flowing cells (mean over the cases)",
+                            "(no flowing cells)")
+    << measured_or_fallback("phi_bed", r.phi_bed, default_phi_bed, "the dense non-flowing cells (mean over the cases)",
+                            "(no bed cells)")
     << measured_or_fallback("chi", r.chi, r.unmeasured.chi, "velocity profiles across the layer", r.unmeasured.source)
     << measured_or_fallback("mu_w", r.mu_w, r.unmeasured.mu_w, "end-plate wall forces", r.unmeasured.source)
     << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)", "(thin layer)")
@@ -89,7 +93,8 @@ std::string rheology_toml(const CalibrationResult& r) {
     << measured_or_fallback("slope_deficit_froude", r.slope_deficit_froude, 0.0, "the training cases' h_max (per Fr)",
                             "(thin layer)")
     << "closure = \"T1\"\ninertia = true\n\n";
-  s << "[drum]\nradius = " << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
+  s << "[drum]  # the drum the cases ran in, as given to calibrate; d and rho_p from the fields files\nradius = "
+    << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
     << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
   s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: " + r.unmeasured.source)
     << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\nlambda = " << r.theta.lambda
@@ -115,8 +120,8 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
     j["dry_fit"] = nullptr;
   }
   j["kappa_c"] = estimate_json(r.kappa_c);
-  j["phi_layer"] = or_default(r.phi_layer, default_phi_layer);
-  j["phi_bed"] = or_default(r.phi_bed, default_phi_bed);
+  j["phi_layer"] = r.phi_layer ? estimate_json(*r.phi_layer) : nlohmann::json(nullptr);
+  j["phi_bed"] = r.phi_bed ? estimate_json(*r.phi_bed) : nlohmann::json(nullptr);
   j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"lambda", r.theta.lambda},
                 {"lambda_fitted", r.theta.lambda_fitted}, {"r_squared", r.theta.r_squared},
                 {"r_squared_lambda_12", r.theta.r_squared_paper}, {"rms_deg", r.theta.rms_deg},

@@ -48,8 +48,10 @@ TEST(CalibrationFromFields, SelectsTheCoreOfTheFlowingLayerAndRecoversTheRheolog
   EXPECT_NEAR(result.kappa_c.value, 0.4, 1e-6);
   ASSERT_TRUE(result.cases[1].capillary_cohesion);
   EXPECT_NEAR(result.cases[1].capillary_cohesion->value, c, 1e-6 * c);
-  EXPECT_NEAR(result.phi_bed, 0.60, 1e-12);
-  EXPECT_NEAR(result.phi_layer, 0.55, 1e-12);
+  ASSERT_TRUE(result.phi_bed && result.phi_layer);
+  EXPECT_NEAR(result.phi_bed->value, 0.60, 1e-12);
+  EXPECT_NEAR(result.phi_layer->value, 0.55, 1e-12);
+  EXPECT_NEAR(result.phi_layer->half_width_95, 0.0, 1e-12);  // both cases hold the same layer
   EXPECT_TRUE(result.cohesive);
 }
 
