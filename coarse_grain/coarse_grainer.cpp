@@ -157,6 +157,7 @@ DerivationContext CoarseGrainer::context() const {
   c.mean_diameter = config_.mean_diameter.value_or(particle_count_ ? diameter_sum_ / particle_count_ : 0.0);
   c.particle_density = config_.particle_density.value_or(volume_sum_ > 0.0 ? mass_sum_ / volume_sum_ : 0.0);
   c.surface_tension = config_.surface_tension;
+  c.contact_angle = config_.contact_angle;
   return c;
 }
 
@@ -193,7 +194,8 @@ void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx)
   p["particle_density"] = ctx.particle_density;
   if (ctx.surface_tension) {
     p["surface_tension"] = *ctx.surface_tension;
-    p["capillary_force_scale"] = capillary_force_scale(*ctx.surface_tension, ctx.mean_diameter);
+    p["contact_angle"] = ctx.contact_angle;
+    p["capillary_force_scale"] = capillary_force_scale(*ctx.surface_tension, ctx.mean_diameter, ctx.contact_angle);
   }
   p["z_min"] = c.z_min();
   p["z_max"] = c.z_max();

@@ -1,5 +1,6 @@
 #include "coarse_grain/settings.hpp"
 
+#include <numbers>
 #include <cmath>
 #include <sstream>
 
@@ -97,6 +98,7 @@ CoarseGrainConfig resolve(const CoarseGrainSettings& s, const FrameSummary& summ
   c.fields = s.fields;
   c.mean_diameter = d;
   c.surface_tension = s.surface_tension;
+  c.contact_angle = s.contact_angle;
   c.threads = s.threads;
   c.expected_frames = summary.frames;  // 8 blocks for the errors
   return c;
@@ -122,6 +124,8 @@ void read_settings(const TomlTable& t, CoarseGrainSettings& s) {
   optional_length("spacing_d", s.spacing_d);
   optional_length("depth", s.depth);
   optional_length("surface_tension", s.surface_tension);
+  if (t.has("contact_angle_deg"))
+    s.contact_angle = t.required_number("contact_angle_deg", Bounds::closed(0.0, 90.0)) * std::numbers::pi / 180.0;
   if (t.has("coordinates")) s.coordinates = parse_coordinate_kind(t.choice("coordinates", "xy", {"xy", "xyz", "line"}));
   s.slab = t.choice("slab", s.slab, {"whole", "core"});
   if (t.has("z_min")) s.z_min = t.required_number("z_min");

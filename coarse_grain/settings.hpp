@@ -27,6 +27,7 @@ struct CoarseGrainSettings {
   Line line;                                 // for coordinates = line
   std::vector<std::string> fields;           // empty: all the data supports
   std::optional<double> surface_tension;     // N/m
+  double contact_angle = 0.0;                // rad, with the surface tension: F0 = pi gamma d cos(theta_C)
   double time_from = -std::numeric_limits<double>::infinity();
   double time_to = std::numeric_limits<double>::infinity();
   int threads = 0;

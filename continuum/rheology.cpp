@@ -181,15 +181,6 @@ double Rheology::stress_ratio_for_shear_rate(double p, double target) const {
   return t;
 }
 
-double capillary_force_scale(double surface_tension, double particle_diameter, double contact_angle) {
-  return std::numbers::pi * surface_tension * particle_diameter * std::cos(contact_angle);
-}
-
-double capillary_stress_scale(double surface_tension, double particle_diameter, double contact_angle) {
-  return capillary_force_scale(surface_tension, particle_diameter, contact_angle) /
-         (particle_diameter * particle_diameter);
-}
-
 std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains, double capillary_stress) {
   if (!(grains.diameter > 0.0 && grains.density > 0.0)) throw InputError("grains: expected diameter and density > 0");
   switch (spec.form) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/capillary_scale.hpp"
+
 namespace grainbridge::continuum {
 
 // mu(I) = mu_s + (mu_2 - mu_s) / (I_0 / I + 1) (GDR MiDi 2004; Jop et al. 2005).
@@ -69,10 +71,7 @@ class Rheology {
   virtual std::string describe() const = 0;
 };
 
-// c or sigma_c follow from the capillary stress scale sigma* = F0/d^2 (Pa), F0 = 2 pi gamma r_p cos theta_C.
+// c or sigma_c follow from the capillary stress scale sigma* = F0/d^2 (Pa) of common/capillary_scale.hpp.
 std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains, double capillary_stress);
-
-double capillary_force_scale(double surface_tension, double particle_diameter, double contact_angle = 0.0);
-double capillary_stress_scale(double surface_tension, double particle_diameter, double contact_angle = 0.0);
 
 }  // namespace grainbridge::continuum

@@ -215,7 +215,7 @@ class Derivation {
 
   FieldArray reduced_pressure() {
     if (!c_.surface_tension) throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
-    const double scale = c_.mean_diameter * c_.mean_diameter / capillary_force_scale(*c_.surface_tension, c_.mean_diameter);
+    const double scale = c_.mean_diameter * c_.mean_diameter / capillary_force_scale(*c_.surface_tension, c_.mean_diameter, c_.contact_angle);
     return per_point(1, [&](std::size_t g) { return out_.at("pressure").at(g) * scale; });
   }
 
@@ -278,10 +278,6 @@ std::map<std::string, FieldArray> derive_fields(const Sums& mean, const Derivati
   std::map<std::string, FieldArray> out;
   for (const auto& n : wanted) out[n] = std::move(derivation.results().at(n));
   return out;
-}
-
-double capillary_force_scale(double surface_tension, double mean_diameter) {
-  return std::numbers::pi * surface_tension * mean_diameter;
 }
 
 }  // namespace grainbridge::coarse_grain

@@ -10,6 +10,7 @@
 #include "coarse_grain/accumulation/sums.hpp"
 #include "coarse_grain/coordinates/coordinates.hpp"
 #include "coarse_grain/fields/fields.hpp"
+#include "common/capillary_scale.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -19,6 +20,7 @@ struct DerivationContext {
   double mean_diameter = 0.0;     // m
   double particle_density = 0.0;  // kg/m^3
   std::optional<double> surface_tension;  // N/m
+  double contact_angle = 0.0;             // rad
 };
 
 // Every field name, in the order they are computed.
@@ -35,7 +37,5 @@ bool needs_capillary(const std::string& name);
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
                                                 const std::vector<std::string>& wanted);
 
-// Capillary force scale F0 = 2 pi gamma r_p (docs/coarse-graining.md, "Fields"; perfect wetting).
-double capillary_force_scale(double surface_tension, double mean_diameter);
 
 }  // namespace grainbridge::coarse_grain

@@ -29,7 +29,7 @@ struct Fields {
 
 // The attributes of /fields that read_fields() restores.
 inline constexpr const char* parameter_names[] = {
-    "width", "cutoff", "mean_diameter", "particle_density", "surface_tension", "capillary_force_scale",
+    "width", "cutoff", "mean_diameter", "particle_density", "surface_tension", "contact_angle", "capillary_force_scale",
     "z_min", "z_max", "averaged_measure", "frames", "blocks", "block_frames", "time_first", "time_last",
     "line_origin_x", "line_origin_y", "line_direction_x", "line_direction_y", "strip_width"};
 inline constexpr const char* label_names[] = {"kernel", "coordinates", "pressure_definition",

@@ -15,6 +15,20 @@ namespace grainbridge::calibration {
 
 namespace {
 
+namespace fs = std::filesystem;
+
+// The contact angle of F0 (rad): the one given, else the one the fields were coarse-grained with,
+// so that kappa_c and the fields' reduced pressure share one scale. Both, and different: an error.
+double capillary_contact_angle(const CalibrationOptions& options, const FieldsCells& fields, const fs::path& path) {
+  const auto given = options.contact_angle_deg ? std::optional(*options.contact_angle_deg * std::numbers::pi / 180.0)
+                                               : std::nullopt;
+  if (given && fields.contact_angle && std::abs(*given - *fields.contact_angle) > 1e-9)
+    throw InputError(path.string() + ": coarse-grained with contact angle " +
+                     std::to_string(*fields.contact_angle * 180.0 / std::numbers::pi) + " deg, --contact-angle-deg gives " +
+                     std::to_string(*options.contact_angle_deg) + ": the capillary scales would differ");
+  return given.value_or(fields.contact_angle.value_or(0.0));
+}
+
 CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& options) {
   FieldsCellsOptions read;
   read.omega = coupling::rpm_to_rad_per_s(input.omega_rpm);
@@ -40,7 +54,8 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   out.particle_density = fields.particle_density;
   out.phi_bed = fields.phi_bed;
   out.phi_layer = fields.phi_layer;
-  out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter, options.contact_angle_deg);
+  out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter,
+                                            capillary_contact_angle(options, fields, input.fields));
   out.layer = measure_layer(fields.cells, {options.drum.depth, read.omega, criteria.wall_distance, fields.particle_diameter});
   out.selected = std::move(selection.cells);
   return out;

@@ -8,15 +8,6 @@
 
 namespace grainbridge::calibration {
 
-double capillary_force_scale(double surface_tension, double particle_radius, double contact_angle_deg) {
-  return 2.0 * std::numbers::pi * surface_tension * particle_radius * std::cos(contact_angle_deg * std::numbers::pi / 180.0);
-}
-
-double capillary_stress_scale(double surface_tension, double particle_diameter, double contact_angle_deg) {
-  const double f0 = capillary_force_scale(surface_tension, 0.5 * particle_diameter, contact_angle_deg);
-  return f0 / (particle_diameter * particle_diameter);
-}
-
 CohesionFit fit_cohesion(const Cells& cells, const MuI& dry, double stress_scale) {
   if (cells.size() < 2) throw RunError("cohesion fit needs at least 2 selected cells, got " + std::to_string(cells.size()));
   // c is linear: the weighted mean of tau_k - mu(I_k) P_k with weights 1 / s_k^2.

@@ -2,14 +2,11 @@
 // Form A cohesion (docs/calibration.md, "Fits"): tau = mu(I) P + c with the dry mu(I) held fixed, so c
 // is a weighted mean; and the independent effective-stress estimate from the capillary stress
 // (Badetti et al. 2018): c = sigma^cap_12 - mu sigma^cap_22 in the same cells.
+#include "common/capillary_scale.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 #include "coupling/calibration/mu_i_fit.hpp"
 
 namespace grainbridge::calibration {
-
-// F0 = 2 pi gamma r_p cos(theta_C) and sigma* = F0 / d^2 (docs/calibration.md, "Fits").
-double capillary_force_scale(double surface_tension, double particle_radius, double contact_angle_deg = 0.0);
-double capillary_stress_scale(double surface_tension, double particle_diameter, double contact_angle_deg = 0.0);
 
 struct CohesionFit {
   Estimate c;        // Pa

@@ -82,6 +82,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   out.particle_diameter = parameter_or(root, "mean_diameter", options.particle_diameter);
   out.particle_density = parameter_or(root, "particle_density", options.particle_density);
   out.width = parameter_or(root, "width", 0.0);
+  if (const auto it = root.parameters.find("contact_angle"); it != root.parameters.end()) out.contact_angle = it->second;
   if (out.particle_diameter <= 0.0) throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
   if (out.particle_density <= 0.0) throw InputError(path.string() + ": no particle_density attribute: give --density");
 

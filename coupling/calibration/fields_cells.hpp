@@ -28,6 +28,7 @@ struct FieldsCells {
   double particle_diameter = 0.0;
   double particle_density = 0.0;
   double width = 0.0;           // CG kernel width from the file, 0 if not recorded
+  std::optional<double> contact_angle;  // rad, of the file's capillary force scale when it records one
   double phi_bed = 0.0;         // median solid fraction of the non-flowing dense cells
   double phi_layer = 0.0;       // mean solid fraction of the flowing cells below the surface
   std::vector<std::string> notes;  // what was missing or assumed

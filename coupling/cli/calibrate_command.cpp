@@ -116,7 +116,9 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--particle-diameter", o.particle_diameter, "m (default: the file's mean_diameter)");
   sub->add_option("--density", o.particle_density, "kg/m^3 (default: the file's particle_density)");
-  sub->add_option("--contact-angle-deg", o.contact_angle_deg, "for F0 = 2 pi gamma r_p cos(theta_C)")->capture_default_str();
+  sub->add_option("--contact-angle-deg", o.contact_angle_deg,
+                  "theta_C of F0 = 2 pi gamma r_p cos(theta_C) (default: the fields files' own, else 0)")
+      ->check(CLI::Range(0.0, 90.0));
   sub->add_option("--drum-radius", o.drum.radius, "m")->capture_default_str();
   sub->add_option("--drum-depth", o.drum.depth, "m")->capture_default_str();
   sub->add_option("--fill-fraction", o.drum.fill_fraction, "")->capture_default_str();

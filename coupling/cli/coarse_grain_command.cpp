@@ -1,6 +1,7 @@
 // `grainbridge coarse-grain INPUT... --out FIELDS.h5`: particle frames (our snapshots or other
 // codes' dumps) to time-averaged continuum fields. Two passes over the input: the first finds the
 // bounding box and the mean diameter (defaults are in diameters), the second coarse-grains.
+#include <numbers>
 #include <iostream>
 #include <optional>
 
@@ -21,7 +22,7 @@ namespace cg = coarse_grain;
 struct CoarseGrainArguments {
   std::vector<std::string> inputs, contact_dumps, line_origin, line_direction;
   std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab;
-  std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension, depth, z_min,
+  std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension, contact_angle_deg, depth, z_min,
       z_max, strip_width, time_step;
   std::optional<int> threads;
 };
@@ -61,6 +62,7 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
   if (a.width || a.width_d) s.width = a.width, s.width_d = a.width_d;
   if (a.spacing || a.spacing_d) s.spacing = a.spacing, s.spacing_d = a.spacing_d;
   take(s.surface_tension, a.surface_tension);
+  if (a.contact_angle_deg) s.contact_angle = *a.contact_angle_deg * std::numbers::pi / 180.0;
   take(s.depth, a.depth);
   take(s.z_min, a.z_min);
   take(s.z_max, a.z_max);
@@ -123,7 +125,9 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option("--density", a.density, "particle density (kg/m^3) for dumps without a mass column");
   sub->add_option("--time-step", a.time_step, "s per dump timestep, for dumps that store steps only");
   sub->add_option("--contacts", a.contact_dumps, "pair-local dumps with the contacts, matched by timestep");
-  sub->add_option("--surface-tension", a.surface_tension, "N/m; enables reduced_pressure = P d^2 / (2 pi gamma r_p)");
+  sub->add_option("--surface-tension", a.surface_tension,
+                  "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)");
+  sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")->check(CLI::Range(0.0, 90.0));
   sub->add_option("--vti", a.vti, "also write the fields as VTK image data for ParaView");
   sub->add_option("--slab", a.slab, "whole (default) | core: |z - T/2| < T/2 - 2d");
   sub->add_option("--depth", a.depth, "drum depth T in m (end plates at 0 and T; default: the particles' z extent)");

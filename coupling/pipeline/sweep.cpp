@@ -87,7 +87,12 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   // All the fields the data supports: calibration and analysis read different ones.
   std::vector<std::string> cg{"coarse-grain", (c.dir / "run" / "snapshots.h5").string(), "--out", (c.dir / "fields.h5").string(),
                               "--coordinates", "xy"};
-  if (c.spec.surface_tension > 0.0) cg.insert(cg.end(), {"--surface-tension", text(c.spec.surface_tension)});
+  if (c.spec.surface_tension > 0.0) {
+    cg.insert(cg.end(), {"--surface-tension", text(c.spec.surface_tension)});
+    // The fields record theta_C with F0; calibrate takes it from them, so both use one scale.
+    const double contact_angle_deg = drum_state(spec.base_scene, c.spec).contact_angle_deg;
+    if (contact_angle_deg > 0.0) cg.insert(cg.end(), {"--contact-angle-deg", text(contact_angle_deg)});
+  }
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
   const auto from = std::find(cg.begin(), cg.end(), "--from");
   const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : text(steady_state_start(spec.base_scene));

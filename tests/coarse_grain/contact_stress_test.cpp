@@ -119,6 +119,31 @@ TEST(ContactStress, ColumnStressIsUniaxialSoTheStressRatioIsOne) {
   EXPECT_GT(checked, 50);
 }
 
+// At theta_C = 60 deg the force scale F0 = 2 pi gamma r_p cos(theta_C) halves, so the reduced
+// pressure doubles; the file records the angle and the F0 it used, for calibration to reuse.
+TEST(ContactStress, ReducedPressureTakesTheContactAngleOfTheForceScale) {
+  const Column column = static_column(20, 10, 2);
+  cg::CoarseGrainSettings s;
+  s.depth = 2 * d;
+  s.surface_tension = 0.073;
+  s.fields = {"pressure", "reduced_pressure"};
+  const auto wetting = coarse_grain(column.frame, config_for(column.frame, s));
+  s.contact_angle = std::numbers::pi / 3;
+  const auto partial = coarse_grain(column.frame, config_for(column.frame, s));
+  const double F0 = 2 * std::numbers::pi * 0.073 * d / 2 * 0.5;
+  EXPECT_NEAR(partial.parameters.at("capillary_force_scale"), F0, 1e-15);
+  EXPECT_DOUBLE_EQ(partial.parameters.at("contact_angle"), std::numbers::pi / 3);
+  int checked = 0;
+  for (std::size_t p = 0; p < partial.grid.size(); ++p) {
+    const double P = partial.at("pressure").at(p);
+    if (!(P > 1e-3)) continue;
+    EXPECT_NEAR(partial.at("reduced_pressure").at(p), P * d * d / F0, 1e-12 * P * d * d / F0);
+    EXPECT_NEAR(partial.at("reduced_pressure").at(p), 2.0 * wetting.at("reduced_pressure").at(p), 1e-9 * P * d * d / F0);
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}
+
 // With bins, the grid integral of the contact stress is the virial sum f (x) branch exactly, the
 // capillary part is kept apart, and boundary forces are split by wall.
 TEST(ContactStress, BinnedStressIntegratesToTheVirialAndWallsAreSplit) {

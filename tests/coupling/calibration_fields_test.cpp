@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <unistd.h>
 
 #include "common/error.hpp"
@@ -143,4 +144,23 @@ TEST(ThetaLine, RecoversTheLambdaThatCollapsesTheCases) {
   EXPECT_NEAR(line.intercept_deg, 31.0, 1e-9);
   EXPECT_NEAR(line.rms_deg, 0.0, 1e-9);
   EXPECT_LT(line.r_squared_paper, 1.0);  // lambda = 12 does not collapse them
+}
+
+// Fields coarse-grained at theta_C = 60 deg record it, and calibration divides c by the same
+// sigma* = pi gamma d cos(theta_C) / d^2: kappa_c comes back exactly. A contradicting
+// --contact-angle-deg is refused rather than mixing two scales.
+TEST(CalibrationFromFields, TakesTheContactAngleTheFieldsWereCoarseGrainedWith) {
+  TempDir tmp;
+  const double gamma = 0.073, theta_c = std::numbers::pi / 3;
+  const double c = 0.4 * capillary_stress_scale(gamma, d, theta_c);
+  const auto dry = write_fields(tmp.path / "dry.h5", {});
+  const auto wet = write_fields(tmp.path / "wet.h5", {c, -8.0, true});
+  h5::File::open(wet, true).group("fields").set_attribute("contact_angle", theta_c);
+  const std::vector<CaseInput> cases{{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}};
+  EXPECT_NEAR(calibrate(cases, {}).kappa_c.value, 0.4, 1e-6);
+  CalibrationOptions given;
+  given.contact_angle_deg = 60.0;
+  EXPECT_NEAR(calibrate(cases, given).kappa_c.value, 0.4, 1e-6);
+  given.contact_angle_deg = 0.0;
+  EXPECT_THROW(calibrate(cases, given), InputError);
 }

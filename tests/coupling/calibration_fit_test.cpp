@@ -112,15 +112,8 @@ TEST(MuIFit, KeepsTheConstraintsOnDataThatPushAgainstThem) {
   EXPECT_NEAR(fit.law(2.0), 0.4, 1e-4);
 }
 
-TEST(CapillaryScales, MatchTheWorkedNumbersOfSection41) {
-  EXPECT_NEAR(capillary_force_scale(0.146, 1.01e-3), 9.27e-4, 0.01e-4);
-  // sigma* = F0 / d^2 = 227 Pa (gamma = 0.146) and 56.8 Pa (gamma = 0.0365) with d = 2.02 mm
-  EXPECT_NEAR(capillary_stress_scale(0.146, 2.02e-3), 227.0, 1.0);
-  EXPECT_NEAR(capillary_stress_scale(0.0365, 2.02e-3), 56.8, 0.3);
-}
-
 TEST(CohesionFit, RecoversAKnownCohesionExactlyWithoutNoise) {
-  const double sigma_star = capillary_stress_scale(0.073, 2.0e-3);
+  const double sigma_star = grainbridge::capillary_stress_scale(0.073, 2.0e-3);
   const double c = 0.3 * sigma_star;
   const auto fit = fit_cohesion(synthetic_cells(80, 0.0, 5, c), paper_law, sigma_star);
   EXPECT_NEAR(fit.c.value, c, 1e-10 * c);
