@@ -54,8 +54,8 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   out.particle_density = fields.particle_density;
   out.phi_bed = fields.phi_bed;
   out.phi_layer = fields.phi_layer;
-  out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter,
-                                            capillary_contact_angle(options, fields, input.fields));
+  out.contact_angle = capillary_contact_angle(options, fields, input.fields);
+  out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter, out.contact_angle);
   out.layer = measure_layer(fields.cells, {options.drum.depth, read.omega, criteria.wall_distance, fields.particle_diameter});
   out.selected = std::move(selection.cells);
   return out;
@@ -222,6 +222,19 @@ ThetaLine fit_theta_line(const std::vector<ThetaPoint>& points, ThetaLine fallba
   return line;
 }
 
+// The wet cases' theta_C: kappa_c is one number only if they share it.
+double shared_contact_angle(const std::vector<CaseCalibration>& cases) {
+  std::optional<double> angle;
+  for (const auto& c : cases) {
+    if (c.input.surface_tension == 0.0) continue;
+    if (angle && std::abs(*angle - c.contact_angle) > 1e-9)
+      throw InputError("calibrate: the wet cases were coarse-grained with different contact angles (" +
+                       c.input.fields.string() + "): kappa_c needs one capillary scale");
+    angle = c.contact_angle;
+  }
+  return angle.value_or(0.0);
+}
+
 CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const CalibrationOptions& options) {
   if (inputs.empty()) throw InputError("calibrate: no fields files given");
   CalibrationResult result;
@@ -231,6 +244,7 @@ CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const Calibrat
     throw InputError("calibrate: no dry case (surface tension 0) to fit mu(I): give --dry FIELDS_DRY.h5 or --mu-from RHEOLOGY.toml");
   result.particle_diameter = result.cases.front().particle_diameter;
   result.particle_density = result.cases.front().particle_density;
+  result.contact_angle = shared_contact_angle(result.cases);
   result.drum = options.drum;
   result.unmeasured = options.unmeasured;
   result.phi_bed = mean_of(result.cases, &CaseCalibration::phi_bed);

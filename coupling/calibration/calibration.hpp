@@ -78,6 +78,7 @@ struct CaseCalibration {
   double particle_diameter = 0.0, particle_density = 0.0;
   double phi_bed = 0.0, phi_layer = 0.0;
   double stress_scale = 0.0;               // sigma* (Pa), 0 when dry
+  double contact_angle = 0.0;              // rad, theta_C of sigma*
   std::optional<CohesionFit> cohesion;     // wet cases
   std::optional<Estimate> capillary_cohesion;
   LayerMeasures layer;                     // chi and mu_w of this case
@@ -97,6 +98,7 @@ struct CalibrationResult {
   std::optional<Estimate> slope_deficit, slope_deficit_bond, slope_deficit_froude;
   int slope_deficit_cases = 0;
   Unmeasured unmeasured;
+  double contact_angle = 0.0;  // rad, shared by the wet cases: predictions must use the same sigma*
   double particle_diameter = 0.0, particle_density = 0.0;
   DrumDescription drum;
   bool cohesive = false;

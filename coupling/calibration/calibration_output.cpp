@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
@@ -95,7 +96,8 @@ std::string rheology_toml(const CalibrationResult& r) {
     << "closure = \"T1\"\ninertia = true\n\n";
   s << "[drum]  # the drum the cases ran in, as given to calibrate; d and rho_p from the fields files\nradius = "
     << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
-    << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density << "\n\n";
+    << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density
+    << "\ncontact_angle_deg = " << r.contact_angle * 180.0 / std::numbers::pi << "  # theta_C of kappa_c's sigma*\n\n";
   s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: " + r.unmeasured.source)
     << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\nlambda = " << r.theta.lambda
     << (r.theta.lambda_fitted ? "  # fitted" : "  # the paper's") << "  # R^2 = " << r.theta.r_squared

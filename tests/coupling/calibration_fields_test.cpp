@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
 #include "common/toml_input.hpp"
+#include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
 #include "tests/e2e/synthetic_fields.hpp"
@@ -157,7 +158,11 @@ TEST(CalibrationFromFields, TakesTheContactAngleTheFieldsWereCoarseGrainedWith) 
   const auto wet = write_fields(tmp.path / "wet.h5", {c, -8.0, true});
   h5::File::open(wet, true).group("fields").set_attribute("contact_angle", theta_c);
   const std::vector<CaseInput> cases{{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}};
-  EXPECT_NEAR(calibrate(cases, {}).kappa_c.value, 0.4, 1e-6);
+  const auto result = calibrate(cases, {});
+  EXPECT_NEAR(result.kappa_c.value, 0.4, 1e-6);
+  // the rheology file carries the angle, so that a prediction rebuilds the same sigma*
+  write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");
+  EXPECT_NEAR(continuum::read_rheology_file(tmp.path / "rheology.toml").problem.contact_angle, theta_c, 1e-6);
   CalibrationOptions given;
   given.contact_angle_deg = 60.0;
   EXPECT_NEAR(calibrate(cases, given).kappa_c.value, 0.4, 1e-6);
