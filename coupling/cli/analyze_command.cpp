@@ -5,7 +5,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "coarse_grain/analysis/drum_analysis.hpp"
@@ -17,6 +16,7 @@
 #include "coupling/dimensionless_numbers.hpp"
 #include "coupling/report/analysis_json.hpp"
 #include "coupling/report/plane_fields_file.hpp"
+#include "dem/scene/scene.hpp"
 
 namespace grainbridge::cli {
 
@@ -41,24 +41,18 @@ struct AnalyzeOptions {
   ca::PowerLawOptions power_law;
 };
 
-// What a run directory's resolved.toml tells about the drum, for the options not given.
+// What a run directory's resolved.toml tells about the drum, for the options not given; read as
+// `run` reads a scene.
 void fill_from_scene(AnalyzeOptions& o, const fs::path& scene_file) {
-  toml::table scene;
-  try {
-    scene = toml::parse_file(scene_file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(scene_file.string() + ": " + std::string(e.description()));
-  }
-  const auto set = [](std::optional<double>& target, std::optional<double> value) {
-    if (!target && value) target = value;
+  const auto scene = dem::parse_scene(scene_file);
+  const auto set = [](std::optional<double>& target, double value) {
+    if (!target) target = value;
   };
-  set(o.omega_rpm, scene["drum"]["speed_rpm"].value<double>());
-  set(o.drum_radius, scene["drum"]["radius"].value<double>());
-  set(o.density, scene["material"]["density"].value<double>());
-  set(o.mean_diameter, scene["particles"]["diameter"].value<double>());
-  set(o.surface_tension, scene["liquid"]["surface_tension"].value<double>());
-  if (!scene["liquid"]) set(o.surface_tension, 0.0);  // no [liquid]: a dry scene
-  if (auto angle = scene["liquid"]["contact_angle_deg"].value<double>()) o.contact_angle_deg = *angle;
+  if (scene.drum) set(o.omega_rpm, scene.drum->speed_rpm), set(o.drum_radius, scene.drum->walls.radius);
+  set(o.density, scene.material.density);
+  set(o.mean_diameter, scene.mean_diameter());
+  set(o.surface_tension, scene.liquid ? scene.liquid->properties.surface_tension : 0.0);  // no [liquid]: dry
+  if (scene.liquid) o.contact_angle_deg = scene.liquid->contact_angle_deg;
 }
 
 // A run directory: its fields file, its snapshots for clusters and its scene for the drum state.

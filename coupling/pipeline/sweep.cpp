@@ -6,8 +6,8 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "common/toml_input.hpp"
 #include "coupling/pipeline/child_process.hpp"
+#include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -206,10 +206,8 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
 }  // namespace
 
 double steady_state_start(const fs::path& base_scene) {
-  const auto doc = TomlDocument::load(base_scene);
-  const double settle = doc.raw()["time"]["settle"].value_or(1.0);
-  const double duration = doc.raw()["time"]["duration"].value_or(10.0);
-  return settle + 0.5 * duration;
+  const auto time = dem::parse_scene(base_scene).time;
+  return time.settle + 0.5 * time.duration;
 }
 
 namespace {

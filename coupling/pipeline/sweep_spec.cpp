@@ -11,6 +11,7 @@
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
+#include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -186,30 +187,32 @@ std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
   return out.str();
 }
 
+// The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline
+// never sees a drum different from the one simulated.
 coupling::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
-  const auto doc = TomlDocument::load(base_scene);
-  const auto& raw = doc.raw();
+  const auto scene = dem::parse_scene(base_scene);
   coupling::DrumState s;
   s.omega_rpm = c.omega_rpm;
   s.surface_tension = c.surface_tension;
-  s.drum_radius = raw["drum"]["radius"].value_or(s.drum_radius);
-  s.particle_radius = 0.5 * raw["particles"]["diameter"].value_or(2.0 * s.particle_radius);
-  s.density = raw["material"]["density"].value_or(s.density);
-  s.contact_angle_deg = raw["liquid"]["contact_angle_deg"].value_or(0.0);
+  if (scene.drum) s.drum_radius = scene.drum->walls.radius;
+  s.particle_radius = 0.5 * scene.mean_diameter();
+  s.density = scene.material.density;
+  s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
   return s;
 }
 
 calibration::DrumDescription drum_description(const fs::path& base_scene) {
-  const auto doc = TomlDocument::load(base_scene);
-  const auto& raw = doc.raw();
+  const auto scene = dem::parse_scene(base_scene);
   calibration::DrumDescription d;
-  d.radius = raw["drum"]["radius"].value_or(d.radius);
-  d.depth = raw["drum"]["depth"].value_or(d.depth);
-  d.lifter_diameter = raw["drum"]["lifters"].value_or(0) > 0 ? raw["drum"]["lifter_diameter"].value_or(d.lifter_diameter) : 0.0;
-  const double count = raw["particles"]["count"].value_or(0.0);
-  const double diameter = raw["particles"]["diameter"].value_or(2.0e-3);
+  if (!scene.drum) return d;
+  const auto& walls = scene.drum->walls;
+  d.radius = walls.radius;
+  d.depth = walls.depth;
+  d.lifter_diameter = walls.lifters > 0 ? walls.lifter_diameter : 0.0;
+  const double count = scene.packing ? static_cast<double>(scene.packing->count) : static_cast<double>(scene.particles.size());
+  const double diameter = scene.mean_diameter();
   constexpr double bulk_solid_fraction = 0.6;
-  if (count > 0.0) {
+  if (count > 0.0 && walls.depth > 0.0) {
     const double solid = count * std::numbers::pi * diameter * diameter * diameter / 6.0;
     d.fill_fraction = solid / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
   }

@@ -120,6 +120,23 @@ TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
   EXPECT_NEAR(rows[2].at("h_max").get<double>(), depth - 2 * d * c, 0.1 * d);
 }
 
+// A run directory: the drum state comes from its scene as `run` reads it. The quick wet drum's
+// [liquid] gives 0.0365 N/m and its [drum] 15 rpm and R = 0.04 m; nothing is given on the line.
+TEST(AnalyzeCommand, ARunDirectoryTakesTheDrumStateFromItsScene) {
+  const auto dir = scratch("run_directory");
+  fs::create_directories(dir);
+  write_fields(dir / "fields.h5");
+  fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml", dir / "resolved.toml",
+                fs::copy_options::overwrite_existing);
+  const auto out = scratch("run_directory.json");
+  const auto result = run("analyze " + dir.string() + " --out " + out.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(out);
+  EXPECT_DOUBLE_EQ(json.at("omega_rpm").get<double>(), 15.0);
+  EXPECT_DOUBLE_EQ(json.at("surface_tension").get<double>(), 0.0365);
+  EXPECT_DOUBLE_EQ(json.at("drum").at("drum_radius").get<double>(), 0.04);
+}
+
 // In the lab frame the interface sits where (gamma_dot / 2) cos 2 theta = 10 omega: the ramp rises by
 // 2 d (1 / cos 2 theta - 1) in y, the layer thins by that times cos theta. On a 45 degree slope the lab
 // frame sees no shear at all.
