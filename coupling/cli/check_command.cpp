@@ -6,6 +6,7 @@
 
 #include "coupling/cli/commands.hpp"
 #include "coupling/dimensionless_numbers.hpp"
+#include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/run.hpp"
 
@@ -39,6 +40,7 @@ void add_check_command(CLI::App& app, int& exit_code) {
     const dem::Scene scene = dem::parse_scene(*scene_path);
     std::cout << dem::resolved_toml(scene) << "\n";
     dem::print_derived_numbers(scene, std::cout);
+    std::cout << dem::describe_overlap_guard(scene, !scene.max_overlap_ratio_given) << "\n";
     print_dimensionless(scene, std::cout);
     exit_code = 0;
   });

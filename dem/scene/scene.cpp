@@ -1,6 +1,7 @@
 #include "dem/scene/scene.hpp"
 
 #include "dem/contact/lubrication.hpp"
+#include "dem/scene/overlap_guard.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -174,6 +175,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t));
   with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
   with_table(root, "guard", [&](const TomlTable& t) {
+    s.max_overlap_ratio_given = t.has("max_overlap_ratio");
     s.max_overlap_ratio = t.number("max_overlap_ratio", s.max_overlap_ratio, Bounds::open_closed(0.0, 1.0));
     t.finish();
   });
@@ -186,6 +188,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   with_table(root, "output", [&](const TomlTable& t) { parse_output(t, s); });
   root.finish();
   check_consistency(root, s);
+  if (!s.max_overlap_ratio_given) s.max_overlap_ratio = expected_overlap(s).limit;
   return s;
 }
 

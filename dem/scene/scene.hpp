@@ -67,7 +67,8 @@ struct Scene {
   std::optional<DrumSettings> drum;
   std::vector<PlaneWall> planes;
   TimeSettings time;
-  double max_overlap_ratio = 0.05;  // [guard]
+  double max_overlap_ratio = 0.05;  // [guard]; parse_scene derives it when not given (overlap_guard.hpp)
+  bool max_overlap_ratio_given = false;
   std::optional<double> skin;       // [neighbour], m; nullopt: 0.1 mean diameter
   std::optional<double> bin_size;   // [neighbour], m
   OutputSettings output;

@@ -1,10 +1,13 @@
 // Scene parsing: defaults, resolved.toml round trip, and malformed scenes (table-driven).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <regex>
 #include <string>
 
 #include "common/error.hpp"
+#include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::dem {
@@ -120,9 +123,48 @@ TEST(SceneParsing, BaseSceneIsValidWithDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(s.time_step(), 0.1 * s.rayleigh_time());
   EXPECT_DOUBLE_EQ(s.rayleigh_time(), rayleigh_time(0.95e-3, s.material));
   EXPECT_DOUBLE_EQ(s.neighbour_skin(), 0.2e-3);
-  EXPECT_DOUBLE_EQ(s.max_overlap_ratio, 0.05);
+  EXPECT_FALSE(s.max_overlap_ratio_given);
+  EXPECT_DOUBLE_EQ(s.max_overlap_ratio, expected_overlap(s).limit);
   EXPECT_EQ(s.output.directory, "out/base");
   EXPECT_FALSE(s.wet());
+}
+
+// The default guard from the scene's physics. The base scene: E = 1e7 Pa, nu = 0.25, smallest
+// grain r = 0.95 mm, drum R = 20 mm at 15 rpm, g = 9.81: the fastest landing is a fall over the
+// diameter plus the wall speed, v = sqrt(2 g 2R) + omega R, and the largest Hertz overlap that of
+// a grain on the wall (R* = r, m* = m): delta = (15 m v^2 / (16 Y* sqrt(r)))^(2/5), Y* = E / (2 (1 - nu^2)).
+// A bridge adds the static overlap under F0 = 2 pi gamma r: delta = (3 F0 / (4 Y* sqrt(r / 2)))^(2/3).
+TEST(OverlapGuard, IsTwiceTheHertzOverlapOfTheFastestLandingPlusABridgesPull) {
+  const double r = 0.95e-3, m = 2460.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double y = 1e7 / (2.0 * (1.0 - 0.25 * 0.25));
+  const double v = std::sqrt(2.0 * 9.81 * 0.04) + 15.0 * 2.0 * std::numbers::pi / 60.0 * 0.02;
+  const double impact = std::pow(15.0 * m * v * v / (16.0 * y * std::sqrt(r)), 0.4) / r;
+  const auto dry = expected_overlap(parse_scene_text(base, "scene.toml"));
+  EXPECT_NEAR(dry.impact_speed, v, 1e-12);
+  EXPECT_NEAR(dry.impact_ratio, impact, 1e-9 * impact);
+  EXPECT_EQ(dry.bridge_ratio, 0.0);
+  EXPECT_NEAR(dry.limit, 2.0 * impact, 1e-9);
+
+  std::string text = base;
+  text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 1.0\n[gravity]");
+  const auto wet = expected_overlap(parse_scene_text(text, "scene.toml"));
+  const double bridge = std::pow(3.0 * 2.0 * std::numbers::pi * 1.0 * r / (4.0 * y * std::sqrt(0.5 * r)), 2.0 / 3.0) / r;
+  EXPECT_NEAR(wet.bridge_ratio, bridge, 1e-9 * bridge);
+  EXPECT_NEAR(wet.limit, 2.0 * (impact + bridge), 1e-9);
+
+  text = base + "[guard]\nmax_overlap_ratio = 0.07\n";
+  const Scene given = parse_scene_text(text, "scene.toml");
+  EXPECT_TRUE(given.max_overlap_ratio_given);
+  EXPECT_DOUBLE_EQ(given.max_overlap_ratio, 0.07);
+}
+
+// Stiff grains: the estimate falls below the former fixed 5 %, which stays the floor.
+TEST(OverlapGuard, NeverFallsBelowFivePerCent) {
+  std::string text = base;
+  text.replace(text.find("1.0e7"), 5, "6.0e10");
+  const auto stiff = expected_overlap(parse_scene_text(text, "scene.toml"));
+  EXPECT_LT(2.0 * stiff.impact_ratio, 0.05);
+  EXPECT_DOUBLE_EQ(stiff.limit, 0.05);
 }
 
 TEST(SceneParsing, LiquidTableDefaults) {

@@ -85,12 +85,30 @@ TEST(WetHardCases, StrongLiquidOnSoftGrainsPullsThemTogetherWithoutBlowingUp) {
   EXPECT_GT(r.max_overlap_ratio, 0.01);  // the capillary force really squeezes these soft grains
 }
 
+// Under the default guard the bridges' squeeze is expected (docs/scenes.md, "[guard]"): the run
+// must complete, not stop on an overlap the scene's own physics makes.
 TEST(WetHardCases, StrongLiquidOnSoftGrainsUnderTheDefaultGuard) {
   Block b;
   b.per_side = 2;
   b.spacing = 2.01e-3;
-  expect_completed_or_diagnosed(run_for("gamma-1-E-1e6-default-guard", material(1e6) + lattice(b) + liquid(1.0), 0.05),
-                                allowed_drift);
+  const RunReport r = run_for("gamma-1-E-1e6-default-guard", material(1e6) + lattice(b) + liquid(1.0), 0.05);
+  ASSERT_TRUE(r.completed) << r.diagnostic;
+  EXPECT_GT(r.max_overlap_ratio, 0.05);  // beyond the former fixed guard
+  expect_completed_or_diagnosed(r, allowed_drift);
+}
+
+// A soft-grain drum as a LIGGGHTS input has it (E = 5e6 Pa, e = 0.9, 3,125 beads of 2 mm +- 5 %,
+// R = 48 mm, 5 d deep, dt = 2e-5 s), settling: beads landing at ~1 m/s overlap ~9 % of the radius
+// by Hertz's law. The former fixed 5 % guard stopped it at step 1312; the derived one must not.
+TEST(WetHardCases, SoftGrainDrumFromALiggghtsInputSettlesUnderTheDefaultGuard) {
+  const std::string toml = material(5e6) +
+                           "[particles]\ncount = 3125\ndiameter = 2.0e-3\nsize_spread = 0.05\n"
+                           "[gravity]\n[drum]\nradius = 0.048\ndepth = 0.01\nspeed_rpm = 0.0\nlifters = 12\n"
+                           "lifter_diameter = 2.0e-3\n[time]\nstep = 2e-5\n";
+  const RunReport r = run_for("liggghts-soft-drum", toml, 2500 * 2e-5);
+  ASSERT_TRUE(r.completed) << r.diagnostic;
+  EXPECT_GT(r.max_overlap_ratio, 0.05);  // what the former guard refused
+  EXPECT_TRUE(r.finite);
 }
 
 TEST(WetHardCases, PolydisperseTwentyPercentSettlesInABox) {

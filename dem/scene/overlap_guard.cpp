@@ -1,0 +1,70 @@
+#include "dem/scene/overlap_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "common/capillary_scale.hpp"
+#include "dem/contact/material.hpp"
+#include "dem/scene/scene.hpp"
+
+namespace grainbridge::dem {
+
+namespace {
+
+// The fastest approach the scene can make without going unstable.
+double impact_speed(const Scene& s) {
+  const double g = s.gravity.norm();
+  double height = 0.0, wall_speed = 0.0, given = 0.0;
+  if (s.drum) {
+    height = 2.0 * s.drum->walls.radius;
+    wall_speed = std::abs(s.drum_omega()) * s.drum->walls.radius;
+  } else if (!s.particles.empty() && g > 0.0) {
+    const Vec3 down = s.gravity / g;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& p : s.particles) lo = std::min(lo, p.position.dot(down)), hi = std::max(hi, p.position.dot(down));
+    height = hi - lo;
+  }
+  for (const auto& p : s.particles) given = std::max(given, 2.0 * p.velocity.norm());
+  return std::max(std::sqrt(2.0 * g * height) + wall_speed, given);
+}
+
+}  // namespace
+
+OverlapEstimate expected_overlap(const Scene& s) {
+  OverlapEstimate e;
+  const double r = s.min_radius();
+  const double mass = s.material.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double y_pair = effective_youngs_modulus(s.material, s.material);
+  const double y_wall = effective_youngs_modulus(s.material, s.walls_material.value_or(s.material));
+  e.impact_speed = impact_speed(s);
+  if (e.impact_speed > 0.0) {
+    const double pair = hertz_impact(0.5 * r, 0.5 * mass, y_pair, e.impact_speed).max_overlap;
+    const double wall = hertz_impact(r, mass, y_wall, e.impact_speed).max_overlap;
+    e.impact_ratio = std::max(pair, wall) / r;
+  }
+  if (s.liquid && s.liquid->properties.surface_tension > 0.0) {
+    const double pull = capillary_force_scale(s.liquid->properties.surface_tension, 2.0 * r, s.liquid->properties.contact_angle);
+    const double static_overlap = std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)), 2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)
+    e.bridge_ratio = static_overlap / r;
+  }
+  e.limit = std::clamp(OverlapEstimate::factor * (e.impact_ratio + e.bridge_ratio), OverlapEstimate::floor, OverlapEstimate::cap);
+  return e;
+}
+
+std::string describe_overlap_guard(const Scene& s, bool derived) {
+  std::ostringstream out;
+  out.precision(4);
+  if (!derived) {
+    out << "max_overlap_ratio = " << s.max_overlap_ratio << "  # given in [guard]";
+    return out.str();
+  }
+  const auto e = expected_overlap(s);
+  out << "max_overlap_ratio = " << e.limit << "  # derived: " << OverlapEstimate::factor << " x (Hertz impact at "
+      << e.impact_speed << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio
+      << "), within [" << OverlapEstimate::floor << ", " << OverlapEstimate::cap << "]";
+  return out.str();
+}
+
+}  // namespace grainbridge::dem
