@@ -33,6 +33,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--explain", a->explain, "print which effects are on and off, and why");
   sub->callback([a, &exit_code] {
     const dem::Scene scene = dem::parse_scene(a->scene);
+    for (const auto& w : scene.warnings) std::cerr << "grainbridge: warning: " << w << "\n";
     dem::RunOptions o;
     o.output_directory = a->out.empty() ? scene.output.directory : a->out;
     o.threads = a->threads;

@@ -2,6 +2,7 @@
 
 #include "dem/contact/lubrication.hpp"
 #include "dem/scene/overlap_guard.hpp"
+#include "dem/scene/plausibility.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -186,8 +187,13 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   });
   s.output.directory = "out/" + s.name;
   with_table(root, "output", [&](const TomlTable& t) { parse_output(t, s); });
+  with_table(root, "checks", [&](const TomlTable& t) {
+    s.allow_implausible = t.boolean("allow_implausible", false);
+    t.finish();
+  });
   root.finish();
   check_consistency(root, s);
+  s.warnings = check_plausible(root, s, s.allow_implausible);
   if (!s.max_overlap_ratio_given) s.max_overlap_ratio = expected_overlap(s).limit;
   return s;
 }
@@ -320,6 +326,7 @@ std::string resolved_toml(const Scene& s) {
       << "\nrayleigh_fraction = " << number_text(s.time.rayleigh_fraction) << "\nsettle = " << number_text(s.time.settle)
       << "\nduration = " << number_text(s.time.duration) << "\n";
   out << "\n[guard]\nmax_overlap_ratio = " << number_text(s.max_overlap_ratio) << "\n";
+  if (s.allow_implausible) out << "\n[checks]\nallow_implausible = true\n";
   out << "\n[neighbour]\nskin = " << number_text(s.neighbour_skin()) << "\n";
   if (s.bin_size) out << "bin_size = " << number_text(*s.bin_size) << "\n";
   out << "\n[output]\ndirectory = " << quoted(s.output.directory)

@@ -69,6 +69,8 @@ struct Scene {
   TimeSettings time;
   double max_overlap_ratio = 0.05;  // [guard]; parse_scene derives it when not given (overlap_guard.hpp)
   bool max_overlap_ratio_given = false;
+  bool allow_implausible = false;     // [checks]: implausible values warn instead of failing
+  std::vector<std::string> warnings;  // from parse_scene: values near an edge of validity
   std::optional<double> skin;       // [neighbour], m; nullopt: 0.1 mean diameter
   std::optional<double> bin_size;   // [neighbour], m
   OutputSettings output;

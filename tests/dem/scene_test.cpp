@@ -167,6 +167,43 @@ TEST(OverlapGuard, NeverFallsBelowFivePerCent) {
   EXPECT_DOUBLE_EQ(stiff.limit, 0.05);
 }
 
+// Values no granular scene has are typos or unit slips: refused with file, line, key and range,
+// unless [checks] allows them; Fr > 1 (centrifuging) warns.
+TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"density = 2460.0", "density = 2.46e33", "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
+      {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]", "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m"},
+      {"[gravity]", "[liquid]\nviscosity = 1e308\n[gravity]", "key 'liquid.viscosity'"},
+      {"[gravity]", "[liquid]\nvolume_fraction = 16\n[gravity]", "key 'liquid.volume_fraction'"},
+      {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10", "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
+  };
+  for (const auto& c : cases) {
+    std::string text = base;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    try {
+      parse_scene_text(text, "scene.toml");
+      ADD_FAILURE() << c.to << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+    const Scene allowed = parse_scene_text(text + "[checks]\nallow_implausible = true\n", "scene.toml");
+    ASSERT_FALSE(allowed.warnings.empty()) << c.to;
+    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos) << allowed.warnings[0];
+  }
+}
+
+TEST(Plausibility, ACentrifugingDrumWarns) {
+  std::string text = base;
+  text.replace(text.find("lifters = 4"), 11, "lifters = 4\nspeed_rpm = 250.0");  // Fr = 1.4 at R = 20 mm
+  const Scene s = parse_scene_text(text, "scene.toml");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("the drum centrifuges"), std::string::npos) << s.warnings[0];
+  EXPECT_TRUE(parse_scene_text(base, "scene.toml").warnings.empty());
+}
+
 TEST(SceneParsing, LiquidTableDefaults) {
   std::string text = base;
   text.replace(text.find("[gravity]"), 9, "[liquid]\n[gravity]");

@@ -1,5 +1,6 @@
 // SIGKILL at random moments, also inside a write: every frame the writer had returned from must
 // read back intact, from a fresh file and from a file continued after earlier kills.
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -41,8 +42,14 @@ constexpr std::size_t particles = 400;
   }
 }
 
-// Reads one reported step; -1 at the end of the pipe.
+// Reads one reported step; -1 at the end of the pipe, or when the child reports nothing for 20 s
+// (a child that hangs must fail the test, not hang it).
 std::int64_t next_report(int fd) {
+  pollfd ready{fd, POLLIN, 0};
+  if (::poll(&ready, 1, 20000) != 1) {
+    ADD_FAILURE() << "the writer reported no frame for 20 s";
+    return -1;
+  }
   std::int64_t step = -1;
   return ::read(fd, &step, sizeof step) == sizeof step ? step : -1;
 }

@@ -1,0 +1,77 @@
+#include "dem/scene/plausibility.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "dem/scene/scene.hpp"
+
+namespace grainbridge::dem {
+
+namespace {
+
+struct Range {
+  const char* table;
+  const char* key;
+  double lo, hi;
+  const char* unit;
+};
+
+// Wide enough for any granular material, liquid and drum in the field; narrow enough to catch
+// a slip of units or exponent.
+constexpr Range ranges[] = {
+    {"material", "density", 100.0, 25000.0, "kg/m^3"},
+    {"material", "youngs_modulus", 1e3, 1e12, "Pa"},
+    {"walls_material", "density", 100.0, 25000.0, "kg/m^3"},
+    {"walls_material", "youngs_modulus", 1e3, 1e12, "Pa"},
+    {"particles", "diameter", 1e-6, 1.0, "m"},
+    {"liquid", "surface_tension", 0.0, 2.0, "N/m"},
+    {"liquid", "viscosity", 0.0, 100.0, "Pa s"},
+    {"liquid", "volume_fraction", 0.0, 1.0, "liquid volume per grain volume"},
+    {"drum", "radius", 1e-4, 100.0, "m"},
+    {"drum", "depth", 1e-5, 100.0, "m"},
+};
+
+constexpr double max_froude = 10.0;  // omega^2 R / g: far into centrifuging
+
+std::string range_text(double lo, double hi, const char* unit) {
+  std::ostringstream s;
+  s << "a plausible value in [" << lo << ", " << hi << "] " << unit;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::string> check_plausible(const TomlTable& root, const Scene& scene, bool allow_implausible) {
+  std::vector<std::string> warnings;
+  const auto refuse = [&](const TomlTable& t, const char* key, const std::string& expected, double got) {
+    std::ostringstream what;
+    what << expected << ", got " << got;
+    if (!allow_implausible)
+      t.fail(key, what.str() + " (set [checks] allow_implausible = true to run it anyway)");
+    warnings.push_back(t.where(key) + ": implausible, allowed by [checks]: expected " + what.str());
+  };
+  for (const Range& r : ranges) {
+    const auto t = root.table(r.table);
+    if (!t || !t->has(r.key)) continue;
+    const double v = t->number(r.key, 0.0);
+    if (v < r.lo || v > r.hi) refuse(*t, r.key, range_text(r.lo, r.hi, r.unit), v);
+  }
+  if (scene.drum && scene.gravity.norm() > 0.0) {
+    const double omega = scene.drum_omega();
+    const double froude = omega * omega * scene.drum->walls.radius / scene.gravity.norm();
+    const auto drum = root.table("drum");
+    if (drum && drum->has("speed_rpm")) {
+      std::ostringstream fr;
+      fr << "Fr = omega^2 R / g = " << froude;
+      if (froude > max_froude) refuse(*drum, "speed_rpm", "a speed with Fr = omega^2 R / g <= 10", froude);
+      else if (froude > 1.0) warnings.push_back(drum->where("speed_rpm") + ": " + fr.str() + " > 1: the drum centrifuges");
+    }
+  }
+  if (const auto liquid = root.table("liquid"); liquid && liquid->has("volume_fraction") && scene.liquid &&
+                                                scene.liquid->properties.volume_fraction > 0.1)
+    warnings.push_back(liquid->where("volume_fraction") +
+                       ": above 0.1 the liquid is no longer pendular; the bridge law assumes isolated bridges");
+  return warnings;
+}
+
+}  // namespace grainbridge::dem

@@ -1,0 +1,19 @@
+#pragma once
+// Plausible ranges for the physical keys of a scene (docs/scenes.md, "[checks]"). A value outside
+// its range is almost always a typo or a unit slip (2.46e33 kg/m^3, 1e308 N/m): parse_scene refuses
+// it, naming file, line, key and range, unless [checks] allow_implausible = true. Values near an
+// edge of validity (Fr > 1: the drum centrifuges) give warnings.
+#include <string>
+#include <vector>
+
+#include "common/toml_input.hpp"
+
+namespace grainbridge::dem {
+
+struct Scene;
+
+// Checks the keys the file gives (defaults are plausible by construction). Returns the warnings;
+// throws InputError for an implausible value unless `allow_implausible`, which turns it into a warning.
+std::vector<std::string> check_plausible(const TomlTable& root, const Scene& scene, bool allow_implausible);
+
+}  // namespace grainbridge::dem
