@@ -212,6 +212,30 @@ TEST(TimeStep, RayleighTimeOfPaperBeadsT1) {
   EXPECT_NEAR(rayleigh_time(1.0e-3, beads), 1.0964e-6, 1e-4 * 1.0964e-6);
 }
 
+// A pair stays in the neighbour list after its surfaces part, so only the contact law's reset
+// clears its tangential spring: loaded during the spinning impact, zero the step after it.
+TEST(TangentialHistory, APairsSpringIsZeroOnceItsSurfacesPart) {
+  Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
+  const double dt = pair_contact_time(m, 0.2) / 100;
+  Simulation sim = make(pair_impact(m, r1, 0.1, dt, Vec3(0, 0, 200.0)));  // the spin slides the contact along y
+  double loaded = 0.0;
+  bool touched = false;
+  for (int n = 0; n < 100000; ++n) {
+    sim.step();
+    const std::size_t k = sim.neighbours().find(0, 1);
+    ASSERT_NE(k, NeighbourList::npos);
+    if (pair_overlap(sim) > 0.0) {
+      touched = true;
+      loaded = std::max(loaded, sim.neighbours().history(k).tangential.norm());
+    } else if (touched) {
+      EXPECT_EQ(sim.neighbours().history(k).tangential.norm(), 0.0);
+      break;
+    }
+  }
+  EXPECT_GT(loaded, 1e-9);  // the spring was really loaded while touching
+}
+
+// A wall contact's slot is released when the contact ends, so this one checks the wall path only.
 TEST(TangentialHistory, ResetsWhenTheSurfacesSeparate) {
   Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
   const double theta = 30.0 * std::numbers::pi / 180.0;

@@ -95,17 +95,24 @@ TEST(VtkSeriesWriter, DrumMantleAndLiftersSitAtTheDrumRadiusAndAngle) {
   ASSERT_EQ(pvd_files(dir / "drum.pvd"), std::vector<std::string>{"vtk/drum_000000002.vtp"});
   const auto poly = read_vtp(dir / "vtk/drum_000000002.vtp");
   ASSERT_GT(poly->GetNumberOfPoints(), 0);
-  // Every point lies on the mantle, on a lifter circle, or on an end-plate ring, within z in [0, depth].
+  // Every point lies on the mantle (rho = R) or on one of the four lifter circles (radius d/2 about
+  // centres on the mantle at -pi/2 + angle + k pi/2), at z = 0 or z = depth.
   int on_first_lifter = 0;
-  const double phi0 = -0.5 * std::numbers::pi + 0.3;
-  const Vec3 lifter0(0.1 * std::cos(phi0), 0.1 * std::sin(phi0), 0.0);
+  const auto lifter_centre = [](int k) {
+    const double phi = -0.5 * std::numbers::pi + 0.3 + k * 0.5 * std::numbers::pi;
+    return Vec3(0.1 * std::cos(phi), 0.1 * std::sin(phi), 0.0);
+  };
   for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
     double x[3];
     poly->GetPoint(i, x);
-    const double rho = std::hypot(x[0], x[1]);
-    const double to_lifter = std::hypot(x[0] - lifter0.x(), x[1] - lifter0.y());
-    if (std::abs(to_lifter - 0.005) < 1e-12) ++on_first_lifter;
-    EXPECT_TRUE(std::abs(rho - 0.1) < 1e-12 || std::abs(to_lifter - 0.005) < 1e-12 || rho > 0.09) << i;
+    const bool on_mantle = std::abs(std::hypot(x[0], x[1]) - 0.1) < 1e-12;
+    bool on_lifter = false;
+    for (int k = 0; k < 4; ++k) {
+      const bool here = std::abs(std::hypot(x[0] - lifter_centre(k).x(), x[1] - lifter_centre(k).y()) - 0.005) < 1e-12;
+      on_lifter = on_lifter || here;
+      if (here && k == 0) ++on_first_lifter;
+    }
+    EXPECT_TRUE(on_mantle || on_lifter) << "point " << i << " at (" << x[0] << ", " << x[1] << ")";
     EXPECT_TRUE(x[2] == 0.0 || x[2] == 0.03);
   }
   EXPECT_GE(on_first_lifter, 24);
