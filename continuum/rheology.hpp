@@ -16,6 +16,7 @@ struct MuICoefficients {
   double mu_2 = 0.643;
   double I_0 = 0.279;
   double friction(double inertial_number) const;
+  double operator()(double inertial_number) const { return friction(inertial_number); }
   // Inverse I(mu) = I_0 (mu - mu_s) / (mu_2 - mu): 0 at or below mu_s, +inf at or above mu_2.
   double inertial_number(double mu) const;
   double inertial_number_dmu(double mu) const;

@@ -1,20 +1,15 @@
 #pragma once
-// The dry mu(I) law (docs/calibration.md, "Fits") and its weighted least-squares fit to selected cells
-// (section 7.3): tau_k = mu(I_k) P_k with weights 1 / s_k^2 from the block errors.
+// The dry mu(I) law's weighted least-squares fit to selected cells (docs/calibration.md, "Fits"):
+// tau_k = mu(I_k) P_k with weights 1 / s_k^2 from the block errors. The law itself is the
+// continuum's, so what is fitted is exactly what the layer model evaluates.
 #include <Eigen/Core>
 
+#include "continuum/rheology.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 
 namespace grainbridge::calibration {
 
-struct MuI {
-  double mu_s = 0.38;
-  double mu_2 = 0.64;
-  double I_0 = 0.279;
-  double operator()(double inertial_number) const {
-    return mu_s + (mu_2 - mu_s) / (I_0 / inertial_number + 1.0);
-  }
-};
+using MuI = continuum::MuICoefficients;
 
 struct Estimate {
   double value = 0.0;

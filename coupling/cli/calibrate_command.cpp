@@ -44,7 +44,7 @@ double surface_tension_from_file(const std::string& path) {
 void hold_from_rheology_file(const std::string& path, cal::CalibrationOptions& o) {
   const auto file = continuum::read_rheology_file(path);
   const auto& dry = file.problem.rheology.dry;
-  o.held_mu_i = cal::MuI{dry.mu_s, dry.mu_2, dry.I_0};
+  o.held_mu_i = dry;
   auto& u = o.unmeasured;
   u.chi = file.problem.chi;
   u.mu_w = file.problem.mu_w;
