@@ -6,7 +6,6 @@
 
 namespace grainbridge::coupling {
 
-double rpm_to_rad_per_s(double omega_rpm) { return omega_rpm * 2.0 * std::numbers::pi / 60.0; }
 
 double weber_paper_convention(double we_si) {
   const double rpm_per_rad_s = 60.0 / (2.0 * std::numbers::pi);

@@ -1,6 +1,8 @@
 #pragma once
 // The paper's dimensionless groups (docs/analysis.md, "grainbridge numbers"), in SI with omega in rad/s, plus the
 // paper's own Weber convention (omega inserted in rpm), labelled as such.
+#include "common/units.hpp"
+
 namespace grainbridge::coupling {
 
 inline constexpr double standard_gravity = 9.81;  // m/s^2, the paper's value
@@ -24,7 +26,7 @@ struct DimensionlessNumbers {
   double C_E = 0.0;       // Bo^(1/2) + lambda Fr
 };
 
-double rpm_to_rad_per_s(double omega_rpm);
+using grainbridge::rpm_to_rad_per_s;
 double weber_paper_convention(double we_si);  // 91.19 x We_SI
 DimensionlessNumbers dimensionless_numbers(const DrumState& state, double lambda = paper_lambda);
 

@@ -6,13 +6,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "continuum/drum_layer_model.hpp"
 #include "coupling/calibration/calibration.hpp"
 
 namespace grainbridge::calibration {
 
-// Written when no flowing or bed cells were found.
-inline constexpr double default_phi_layer = 0.55;
-inline constexpr double default_phi_bed = 0.60;
+// Written when no flowing or bed cells were found: the layer model's own defaults.
+inline const double default_phi_layer = continuum::LayerProblem{}.phi_layer;
+inline const double default_phi_bed = continuum::LayerProblem{}.phi_bed;
 
 std::string rheology_toml(const CalibrationResult& result);
 nlohmann::json calibration_json(const CalibrationResult& result);

@@ -12,6 +12,7 @@
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
+#include "common/units.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
@@ -285,7 +286,7 @@ double Scene::max_radius() const {
   return r;
 }
 
-double Scene::drum_omega() const { return drum ? drum->speed_rpm * 2.0 * std::numbers::pi / 60.0 : 0.0; }
+double Scene::drum_omega() const { return drum ? rpm_to_rad_per_s(drum->speed_rpm) : 0.0; }
 double Scene::neighbour_skin() const { return skin ? *skin : 0.1 * mean_diameter(); }
 double Scene::rayleigh_time() const { return dem::rayleigh_time(min_radius(), material); }
 double Scene::lubrication_time_limit() const {
