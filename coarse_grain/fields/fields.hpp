@@ -38,6 +38,8 @@ inline constexpr const char* label_names[] = {"kernel", "coordinates", "pressure
 // Writes FIELDS.h5 atomically.
 void write_fields(const Fields& fields, const std::filesystem::path& path);
 Fields read_fields(const std::filesystem::path& path);
+// The numeric attributes alone (parameter_names), without reading any array.
+std::map<std::string, double> read_fields_parameters(const std::filesystem::path& path);
 // VTK image data (.vti) for ParaView, one point array per field; written atomically.
 void write_fields_vti(const Fields& fields, const std::filesystem::path& path);
 

@@ -95,6 +95,18 @@ FieldArray read_array(const h5::Location& root, const std::string& name, const G
   return array;
 }
 
+h5::Location fields_group(const h5::File& file) {
+  if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
+  return file.group("fields");
+}
+
+std::map<std::string, double> parameters_of(const h5::Location& root) {
+  std::map<std::string, double> out;
+  for (const char* name : parameter_names)
+    if (root.has_attribute(name)) out[name] = root.double_attribute(name);
+  return out;
+}
+
 }  // namespace
 
 const FieldArray& Fields::at(const std::string& name) const {
@@ -117,19 +129,22 @@ void write_fields(const Fields& fields, const std::filesystem::path& path) {
 
 Fields read_fields(const std::filesystem::path& path) {
   const auto file = h5::File::open(path);
-  if (!file.exists("fields")) file.fail("group '/fields': expected a coarse-grained fields file");
-  const auto root = file.group("fields");
+  const auto root = fields_group(file);
   Fields fields;
   fields.grid = read_grid(root);
   for (const auto& name : root.children()) {
     if (name == "grid") continue;
     fields.arrays[name] = read_array(root, name, fields.grid);
   }
-  for (const char* name : parameter_names)
-    if (root.has_attribute(name)) fields.parameters[name] = root.double_attribute(name);
+  fields.parameters = parameters_of(root);
   for (const char* name : label_names)
     if (root.has_attribute(name)) fields.labels[name] = root.string_attribute(name);
   return fields;
+}
+
+std::map<std::string, double> read_fields_parameters(const std::filesystem::path& path) {
+  const auto file = h5::File::open(path);
+  return parameters_of(fields_group(file));
 }
 
 }  // namespace grainbridge::coarse_grain

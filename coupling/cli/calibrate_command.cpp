@@ -34,7 +34,7 @@ void check_counts(const std::vector<double>& values, std::size_t files, const ch
 }
 
 double surface_tension_from_file(const std::string& path) {
-  const auto parameters = coarse_grain::read_fields(path).parameters;
+  const auto parameters = coarse_grain::read_fields_parameters(path);
   if (const auto it = parameters.find("surface_tension"); it != parameters.end()) return it->second;
   throw InputError(path + ": no surface_tension attribute: give --surface-tension");
 }

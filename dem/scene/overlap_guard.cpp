@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -22,7 +23,7 @@ double impact_speed(const Scene& s) {
     wall_speed = std::abs(s.drum_omega()) * s.drum->walls.radius;
   } else if (!s.particles.empty() && g > 0.0) {
     const Vec3 down = s.gravity / g;
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& p : s.particles) lo = std::min(lo, p.position.dot(down)), hi = std::max(hi, p.position.dot(down));
     height = hi - lo;
   }

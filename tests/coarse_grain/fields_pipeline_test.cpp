@@ -252,6 +252,7 @@ TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
       ASSERT_TRUE(back.at(name).values[k] == array.values[k] || std::isnan(array.values[k])) << name;
   }
   EXPECT_EQ(back.parameters.at("surface_tension"), 0.0365);
+  EXPECT_EQ(cg::read_fields_parameters(path), back.parameters);  // the attributes alone, arrays unread
   EXPECT_EQ(back.labels.at("kernel"), "gauss");
   EXPECT_EQ(back.labels.at("pressure_definition"), "(sxx+syy)/2");
   const auto vti = temp_path("fields.vti");
