@@ -235,6 +235,36 @@ TEST(TangentialHistory, APairsSpringIsZeroOnceItsSurfacesPart) {
   EXPECT_GT(loaded, 1e-9);  // the spring was really loaded while touching
 }
 
+// Wet: the pair stays bridged after its surfaces part, and the contact law runs on for the bridge;
+// its "surfaces close" branch must clear the spring while the bridge still pulls.
+TEST(TangentialHistory, ABridgedPairsSpringIsZeroOnceItsSurfacesPart) {
+  Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
+  const double dt = pair_contact_time(m, 1.0) / 100;
+  Scene s = pair_impact(m, r1, 0.5, dt, Vec3(0, 0, 500.0));
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  Simulation sim = make(s);
+  double loaded = 0.0;
+  bool touched = false, checked = false;
+  for (int n = 0; n < 100000 && !checked; ++n) {
+    sim.step();
+    const std::size_t k = sim.neighbours().find(0, 1);
+    ASSERT_NE(k, NeighbourList::npos);
+    const auto& h = sim.neighbours().history(k);
+    if (pair_overlap(sim) > 0.0) {
+      touched = true;
+      loaded = std::max(loaded, h.tangential.norm());
+    } else if (touched) {
+      ASSERT_TRUE(h.bridged) << "the bridge should outlive the contact";
+      EXPECT_EQ(h.tangential.norm(), 0.0);
+      checked = true;
+    }
+  }
+  EXPECT_TRUE(checked);
+  EXPECT_GT(loaded, 1e-9);
+}
+
 // A wall contact's slot is released when the contact ends, so this one checks the wall path only.
 TEST(TangentialHistory, ResetsWhenTheSurfacesSeparate) {
   Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
