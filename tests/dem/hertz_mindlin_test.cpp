@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "dem_test_support.hpp"
 
@@ -212,27 +213,42 @@ TEST(TimeStep, RayleighTimeOfPaperBeadsT1) {
   EXPECT_NEAR(rayleigh_time(1.0e-3, beads), 1.0964e-6, 1e-4 * 1.0964e-6);
 }
 
+// Steps a pair through its impact: the largest tangential spring while touching, and the pair's
+// history on the first step after the surfaces part (nullopt if they never part).
+struct Parting {
+  double loaded = 0.0;
+  std::optional<PairHistory> after;
+};
+
+Parting step_until_the_surfaces_part(Simulation& sim) {
+  Parting out;
+  bool touched = false;
+  for (int n = 0; n < 100000; ++n) {
+    sim.step();
+    const std::size_t k = sim.neighbours().find(0, 1);
+    if (k == NeighbourList::npos) break;
+    const PairHistory& h = sim.neighbours().history(k);
+    if (pair_overlap(sim) > 0.0) {
+      touched = true;
+      out.loaded = std::max(out.loaded, h.tangential.norm());
+    } else if (touched) {
+      out.after = h;
+      break;
+    }
+  }
+  return out;
+}
+
 // A pair stays in the neighbour list after its surfaces part, so only the contact law's reset
 // clears its tangential spring: loaded during the spinning impact, zero the step after it.
 TEST(TangentialHistory, APairsSpringIsZeroOnceItsSurfacesPart) {
   Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
   const double dt = pair_contact_time(m, 0.2) / 100;
   Simulation sim = make(pair_impact(m, r1, 0.1, dt, Vec3(0, 0, 200.0)));  // the spin slides the contact along y
-  double loaded = 0.0;
-  bool touched = false;
-  for (int n = 0; n < 100000; ++n) {
-    sim.step();
-    const std::size_t k = sim.neighbours().find(0, 1);
-    ASSERT_NE(k, NeighbourList::npos);
-    if (pair_overlap(sim) > 0.0) {
-      touched = true;
-      loaded = std::max(loaded, sim.neighbours().history(k).tangential.norm());
-    } else if (touched) {
-      EXPECT_EQ(sim.neighbours().history(k).tangential.norm(), 0.0);
-      break;
-    }
-  }
-  EXPECT_GT(loaded, 1e-9);  // the spring was really loaded while touching
+  const Parting p = step_until_the_surfaces_part(sim);
+  ASSERT_TRUE(p.after) << "the pair left the list or never parted";
+  EXPECT_EQ(p.after->tangential.norm(), 0.0);
+  EXPECT_GT(p.loaded, 1e-9);  // the spring was really loaded while touching
 }
 
 // Wet: the pair stays bridged after its surfaces part, and the contact law runs on for the bridge;
@@ -245,24 +261,11 @@ TEST(TangentialHistory, ABridgedPairsSpringIsZeroOnceItsSurfacesPart) {
   wet.properties.surface_tension = 0.073;
   s.liquid = wet;
   Simulation sim = make(s);
-  double loaded = 0.0;
-  bool touched = false, checked = false;
-  for (int n = 0; n < 100000 && !checked; ++n) {
-    sim.step();
-    const std::size_t k = sim.neighbours().find(0, 1);
-    ASSERT_NE(k, NeighbourList::npos);
-    const auto& h = sim.neighbours().history(k);
-    if (pair_overlap(sim) > 0.0) {
-      touched = true;
-      loaded = std::max(loaded, h.tangential.norm());
-    } else if (touched) {
-      ASSERT_TRUE(h.bridged) << "the bridge should outlive the contact";
-      EXPECT_EQ(h.tangential.norm(), 0.0);
-      checked = true;
-    }
-  }
-  EXPECT_TRUE(checked);
-  EXPECT_GT(loaded, 1e-9);
+  const Parting p = step_until_the_surfaces_part(sim);
+  ASSERT_TRUE(p.after) << "the pair left the list or never parted";
+  ASSERT_TRUE(p.after->bridged) << "the bridge should outlive the contact";
+  EXPECT_EQ(p.after->tangential.norm(), 0.0);
+  EXPECT_GT(p.loaded, 1e-9);
 }
 
 // A wall contact's slot is released when the contact ends, so this one checks the wall path only.
