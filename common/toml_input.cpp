@@ -147,6 +147,37 @@ Eigen::Vector3d TomlTable::required_vector3(std::string_view key) const {
   return vector3(key, Eigen::Vector3d::Zero());
 }
 
+std::vector<double> TomlTable::numbers(std::string_view key, Bounds bounds) const {
+  const toml::node* n = node(key);
+  if (!n) return {};
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "an array, each " + bounds.describe());
+  std::vector<double> out;
+  for (const auto& e : *a) {
+    const auto v = e.value<double>();
+    if (!v || !std::isfinite(*v) || !bounds.contains(*v)) {
+      const auto line = e.source().begin.line;
+      throw InputError(*file_ + (line > 0 ? ":" + std::to_string(line) : "") + ": key '" + prefix_ + std::string(key) +
+                       "': expected an array, each " + bounds.describe());
+    }
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<std::string> TomlTable::strings(std::string_view key) const {
+  const toml::node* n = node(key);
+  if (!n) return {};
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "an array of strings");
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, "an array of strings");
+    out.push_back(e.as_string()->get());
+  }
+  return out;
+}
+
 std::optional<TomlTable> TomlTable::table(std::string_view key) const {
   const toml::node* n = node(key);
   if (!n) return std::nullopt;

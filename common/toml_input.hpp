@@ -46,6 +46,10 @@ class TomlTable {
   std::string choice(std::string_view key, std::string fallback, const std::vector<std::string>& choices) const;
   Eigen::Vector3d vector3(std::string_view key, Eigen::Vector3d fallback) const;
   Eigen::Vector3d required_vector3(std::string_view key) const;
+  // An array of numbers, each within `bounds`; empty when the key is absent.
+  std::vector<double> numbers(std::string_view key, Bounds bounds = Bounds::any()) const;
+  // An array of strings; empty when the key is absent.
+  std::vector<std::string> strings(std::string_view key) const;
   // "auto" or a number: returns nullopt for "auto".
   std::optional<double> number_or_auto(std::string_view key, std::optional<double> fallback, Bounds bounds) const;
 

@@ -17,6 +17,7 @@ void add_report_command(CLI::App& app, int& exit_code);        // table and figu
 void add_predict_command(CLI::App& app, int& exit_code);       // continuum drum layer model
 void add_calibrate_command(CLI::App& app, int& exit_code);     // fit the rheology to fields
 void add_sweep_command(CLI::App& app, int& exit_code);         // DEM vs continuum across C_E
+void add_study_command(CLI::App& app, int& exit_code);         // accuracy against cost
 void add_demo_command(CLI::App& app, int& exit_code);          // the whole pipeline, small
 
 }  // namespace grainbridge::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   cli::add_predict_command(app, exit_code);
   cli::add_calibrate_command(app, exit_code);
   cli::add_sweep_command(app, exit_code);
+  cli::add_study_command(app, exit_code);
   cli::add_demo_command(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -40,11 +42,15 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
-int wait_for(pid_t pid) {
+int wait_for(pid_t pid, StepResult& result) {
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
+  rusage usage{};
+  while (wait4(pid, &status, 0, &usage) < 0) {
     if (errno != EINTR) return 127;
   }
+  result.peak_memory_bytes = usage.ru_maxrss * 1024L;  // Linux reports kilobytes
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  result.cpu_time = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;
@@ -68,11 +74,13 @@ StepResult run_step(const std::vector<std::string>& argv, const fs::path& log) {
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
+  const auto start = std::chrono::steady_clock::now();
   const int spawned = posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fd);
   StepResult result;
-  result.exit_code = spawned == 0 ? wait_for(pid) : 127;
+  result.exit_code = spawned == 0 ? wait_for(pid, result) : 127;
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (spawned != 0) result.last_error = "cannot start " + argv.front();
   else if (result.exit_code != 0) result.last_error = last_line(log);
   return result;

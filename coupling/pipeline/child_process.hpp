@@ -10,6 +10,9 @@ namespace grainbridge::pipeline {
 struct StepResult {
   int exit_code = 0;   // the child's status, 128 + signal when killed
   std::string last_error;  // last non-empty line of the log when the step failed
+  double wall_time = 0.0;  // s
+  double cpu_time = 0.0;   // s, user + system of the child and its threads
+  long peak_memory_bytes = 0;  // the child's maximum resident set size
 };
 
 // argv[0] is the executable. stdout and stderr are appended to `log`.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "common/atomic_file.hpp"
@@ -41,6 +42,22 @@ std::optional<double> number_at(const std::optional<json>& j, const char* key) {
   return std::nullopt;
 }
 
+std::string step_cost_line(const StepCost& cost) {
+  return "wall_time " + text(cost.wall_time) + " s, cpu_time " + text(cost.cpu_time) + " s, peak_memory " +
+         std::to_string(cost.peak_memory_bytes) + " bytes";
+}
+
+// The cost line of a done file ("wall_time T s, cpu_time C s, peak_memory M bytes"); zero for older files.
+StepCost read_step_cost(const fs::path& done) {
+  std::ifstream in(done);
+  std::string command, line;
+  std::getline(in, command);
+  std::getline(in, line);
+  StepCost cost;
+  std::sscanf(line.c_str(), "wall_time %lf s, cpu_time %lf s, peak_memory %ld bytes", &cost.wall_time, &cost.cpu_time,
+              &cost.peak_memory_bytes);
+  return cost;
+}
 
 class CaseRunner {
  public:
@@ -57,11 +74,16 @@ class CaseRunner {
     args.insert(args.begin(), run_.executable.string());
     commands_.push_back(command_line(args));
     const fs::path done = outcome_.dir / "logs" / (name + ".done");
-    if (run_.resume && fs::exists(product) && fs::exists(done)) return true;
+    const bool keep = run_.resume || (name == "run" && run_.reuse_dem);
+    if (keep && fs::exists(product) && fs::exists(done)) {
+      outcome_.step_costs[name] = read_step_cost(done);
+      return true;
+    }
     fs::remove(done);
     const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
     if (result.exit_code == 0 && fs::exists(product)) {
-      write_text_atomically(done, command_line(args) + "\n");
+      outcome_.step_costs[name] = {result.wall_time, result.cpu_time, result.peak_memory_bytes};
+      write_text_atomically(done, command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n");
       return true;
     }
     if (optional) return false;
@@ -95,7 +117,7 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   }
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
   const auto from = std::find(cg.begin(), cg.end(), "--from");
-  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : text(steady_state_start(spec.base_scene));
+  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : text(steady_window(spec.base_scene).from);
   if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
   std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
@@ -147,6 +169,7 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
     out.commands.push_back(command_line(args));
     fs::create_directories(run.out / "logs");
     const auto result = run_step(args, run.out / "logs" / "calibrate.log");
+    out.calibration_cost = {result.wall_time, result.cpu_time, result.peak_memory_bytes};
     if (result.exit_code == 0 && fs::exists(run.out / "rheology.toml")) {
       out.rheology = run.out / "rheology.toml";
       out.rheology_source = "calibrated";
@@ -205,9 +228,9 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
 
 }  // namespace
 
-double steady_state_start(const fs::path& base_scene) {
+SteadyWindow steady_window(const fs::path& base_scene) {
   const auto time = dem::parse_scene(base_scene).time;
-  return time.settle + 0.5 * time.duration;
+  return {time.settle + 0.5 * time.duration, time.settle + time.duration};
 }
 
 namespace {
@@ -235,6 +258,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
     out.cases.push_back(c);
   }
   for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);
+  if (run.analysis_only) return out;
   calibrate_on_train_cases(spec, run, out);
   for (auto& c : out.cases) predict_case(run, out, c, spec, out.commands);
   return out;

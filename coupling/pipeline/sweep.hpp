@@ -2,6 +2,7 @@
 // Runs a sweep case by case through this program's own subcommands (run, coarse-grain, analyze,
 // calibrate, predict) as child processes; a failed step marks its case and the sweep goes on.
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -11,6 +12,14 @@
 #include "coupling/pipeline/sweep_spec.hpp"
 
 namespace grainbridge::pipeline {
+
+// What one step of a case cost: its wall time and the child's peak memory (kept in the step's
+// logs/NAME.done, so a resumed sweep still knows what the step cost when it ran).
+struct StepCost {
+  double wall_time = 0.0;  // s
+  double cpu_time = 0.0;   // s, all threads (less sensitive than wall time to other load on the machine)
+  long peak_memory_bytes = 0;
+};
 
 struct CaseOutcome {
   SweepCase spec;
@@ -22,6 +31,7 @@ struct CaseOutcome {
   std::optional<double> h_max_dem, alpha, dem_wall_time;
   // The prediction with theta from the calibrated theta(C_E) line, and with the DEM's own theta.
   std::optional<double> theta_deg_predicted, h_max_continuum, continuum_wall_time, h_max_continuum_dem_theta;
+  std::map<std::string, StepCost> step_costs;  // by step name: run, coarse-grain, analyze, predict, ...
   std::string prediction_error;  // why `predict` could not solve the case (one line), if it could not
   std::optional<bool> converged;
   bool ok() const { return status == "ok"; }
@@ -36,6 +46,7 @@ struct SweepOutcome {
   std::string rheology_source;         // "calibrated" | "given" | "none"
   nlohmann::json calibration;          // calibration.json when calibrated
   std::string calibration_status = "ok";
+  StepCost calibration_cost;
   std::vector<std::string> commands;   // every command line run, in order
   std::string figures;                 // "written" or why not
 };
@@ -44,13 +55,20 @@ struct SweepRun {
   std::filesystem::path executable;  // pipeline_executable() by default
   std::filesystem::path out;
   bool resume = false;               // keep steps whose outputs exist
+  bool reuse_dem = false;            // keep a finished DEM run even without resume (a run shared by studies)
+  bool analysis_only = false;        // stop after each case's analysis: no calibration, no prediction
 };
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);
 
-// Default start of the coarse-graining window: the scene's settle time plus half its rotation
-// (time.settle + time.duration / 2), so the drum has reached its steady state.
-double steady_state_start(const std::filesystem::path& base_scene);
+// The steady part of a scene's run: from its settle time plus half its rotation (time.settle +
+// time.duration / 2, when the drum has reached its steady state) to its end. The default
+// coarse-graining window.
+struct SteadyWindow {
+  double from = 0.0, to = 0.0;
+  double length() const { return to - from; }
+};
+SteadyWindow steady_window(const std::filesystem::path& base_scene);
 
 // report.json, report.csv and README.txt in run.out (written atomically), then the figures.
 void write_report(const SweepSpec& spec, const SweepRun& run, SweepOutcome& outcome);

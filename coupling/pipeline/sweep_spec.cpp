@@ -25,41 +25,10 @@ std::string number_text(double v) {
   return s.str();
 }
 
-// Arrays of numbers are read from the raw table (TomlTable has no array accessor); the keys of
-// [grid] are therefore checked here.
-std::vector<double> number_list(const toml::table& table, const std::string& key, const std::string& where_file,
-                                bool required) {
-  const auto* node = table.get(key);
-  const std::string where = where_file + ": key 'grid." + key + "'";
-  if (!node) {
-    if (required) throw InputError(where + ": missing, expected an array of numbers");
-    return {};
-  }
-  const auto* array = node->as_array();
-  if (!array) throw InputError(where_file + ":" + std::to_string(node->source().begin.line) + ": key 'grid." + key + "': expected an array of numbers");
-  std::vector<double> out;
-  for (const auto& item : *array) {
-    const auto v = item.value<double>();
-    if (!v || !std::isfinite(*v) || *v < 0.0)
-      throw InputError(where_file + ":" + std::to_string(item.source().begin.line) + ": key 'grid." + key + "': expected non-negative numbers");
-    out.push_back(*v);
-  }
-  if (required && out.empty()) throw InputError(where + ": expected at least one value");
-  return out;
-}
-
-std::vector<double> read_grid(const toml::table& grid, const std::string& file, std::vector<double>& rpm,
-                              std::vector<double>& test_rpm, std::vector<double>& test_gamma) {
-  static const std::set<std::string> known{"surface_tension", "rpm", "test_rpm", "test_surface_tension"};
-  for (const auto& [k, node] : grid) {
-    if (!known.count(std::string(k.str())))
-      throw InputError(file + ":" + std::to_string(node.source().begin.line) + ": key 'grid." + std::string(k.str()) +
-                       "': unknown (expected surface_tension, rpm, test_rpm, test_surface_tension)");
-  }
-  rpm = number_list(grid, "rpm", file, true);
-  test_rpm = number_list(grid, "test_rpm", file, false);
-  test_gamma = number_list(grid, "test_surface_tension", file, false);
-  return number_list(grid, "surface_tension", file, true);
+std::vector<double> grid_list(const TomlTable& grid, const char* key, bool required) {
+  const auto values = grid.numbers(key, Bounds::non_negative());
+  if (required && values.empty()) grid.fail(key, "an array of at least one number >= 0");
+  return values;
 }
 
 void option(std::vector<std::string>& out, const std::string& flag, const std::optional<double>& v) {
@@ -118,26 +87,7 @@ std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::v
   return cases;
 }
 
-SweepSpec read_sweep_spec(const fs::path& path) {
-  const auto doc = TomlDocument::load(path);
-  const auto root = doc.root();
-  const fs::path dir = path.parent_path();
-  SweepSpec spec;
-  spec.name = root.string("name", path.stem().string());
-  spec.description = root.string("description", "");
-  if (!root.has("base_scene")) root.fail("base_scene", "the scene file the cases derive from");
-  spec.base_scene = dir / root.string("base_scene", "");
-  if (!fs::exists(spec.base_scene)) root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
-  if (root.has("rheology")) {
-    spec.rheology = dir / root.string("rheology", "");
-    if (!fs::exists(*spec.rheology)) root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
-  }
-  const auto* grid = doc.raw().get_as<toml::table>("grid");
-  if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
-  std::vector<double> rpm, test_rpm, test_gamma;
-  const auto gamma = read_grid(*grid, path.string(), rpm, test_rpm, test_gamma);
-  spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
-  (void)root.table("grid");  // checked above
+void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   if (const auto run = root.table("run")) {
     spec.threads = static_cast<int>(run->integer("threads", 0, 0, 1024));
     if (run->has("steps")) spec.steps = run->integer("steps", 1, 1, std::numeric_limits<std::int64_t>::max());
@@ -160,31 +110,61 @@ SweepSpec read_sweep_spec(const fs::path& path) {
     if (t->has("cells")) spec.predict_options = {"--cells", std::to_string(t->integer("cells", 200, 8, 100000))};
     t->finish();
   }
+}
+
+SweepSpec read_sweep_spec(const fs::path& path) {
+  const auto doc = TomlDocument::load(path);
+  const auto root = doc.root();
+  const fs::path dir = path.parent_path();
+  SweepSpec spec;
+  spec.name = root.string("name", path.stem().string());
+  spec.description = root.string("description", "");
+  if (!root.has("base_scene")) root.fail("base_scene", "the scene file the cases derive from");
+  spec.base_scene = dir / root.string("base_scene", "");
+  if (!fs::exists(spec.base_scene)) root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
+  if (root.has("rheology")) {
+    spec.rheology = dir / root.string("rheology", "");
+    if (!fs::exists(*spec.rheology)) root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
+  }
+  const auto grid = root.table("grid");
+  if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
+  spec.cases = grid_cases(grid_list(*grid, "surface_tension", true), grid_list(*grid, "rpm", true),
+                          grid_list(*grid, "test_rpm", false), grid_list(*grid, "test_surface_tension", false));
+  grid->finish();
+  read_pipeline_tables(root, spec);
   root.finish();
   return spec;
 }
 
-std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
+std::string edited_scene(const fs::path& base_scene, const std::function<void(toml::table&)>& edit, const std::string& change) {
   toml::table scene;
   try {
     scene = toml::parse_file(base_scene.string());
   } catch (const toml::parse_error& e) {
     throw InputError(base_scene.string() + ": " + std::string(e.description()));
   }
-  auto* drum = scene.get_as<toml::table>("drum");
-  if (!drum) throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
-  drum->insert_or_assign("speed_rpm", c.omega_rpm);
-  if (c.surface_tension == 0.0) {
-    scene.erase("liquid");
-  } else {
-    if (!scene.get_as<toml::table>("liquid")) scene.insert("liquid", toml::table{});
-    scene.get_as<toml::table>("liquid")->insert_or_assign("surface_tension", c.surface_tension);
-  }
+  edit(scene);
   std::ostringstream out;
-  out << "# Derived by the grainbridge pipeline from " << base_scene.string() << ": [liquid].surface_tension = "
-      << number_text(c.surface_tension) << " N/m, [drum].speed_rpm = " << number_text(c.omega_rpm) << "\n"
+  out << "# Derived by the grainbridge pipeline from " << base_scene.string() << ": " << change << "\n"
       << toml::toml_formatter(scene) << "\n";
   return out.str();
+}
+
+std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
+  const auto edit = [&](toml::table& scene) {
+    auto* drum = scene.get_as<toml::table>("drum");
+    if (!drum) throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
+    drum->insert_or_assign("speed_rpm", c.omega_rpm);
+    if (c.surface_tension == 0.0) {
+      scene.erase("liquid");
+    } else {
+      if (!scene.get_as<toml::table>("liquid")) scene.insert("liquid", toml::table{});
+      scene.get_as<toml::table>("liquid")->insert_or_assign("surface_tension", c.surface_tension);
+    }
+  };
+  return edited_scene(base_scene, edit,
+                      "[liquid].surface_tension = " + number_text(c.surface_tension) + " N/m, [drum].speed_rpm = " +
+                          number_text(c.omega_rpm));
 }
 
 // The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline

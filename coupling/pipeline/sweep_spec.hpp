@@ -2,10 +2,12 @@
 // A sweep: one base scene run over a (surface_tension, rpm) grid, each case in the role "train"
 // (its fields calibrate the rheology) or "test" (predicted only). Layout in docs/pipeline.md.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "common/toml_input.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/dimensionless_numbers.hpp"
 
@@ -35,6 +37,9 @@ struct SweepSpec {
 // InputError with file, line and key on any bad entry; paths are relative to the spec file.
 SweepSpec read_sweep_spec(const std::filesystem::path& path);
 
+// The tables a sweep and a study share: [run], [coarse_grain], [interface], [calibrate], [predict].
+void read_pipeline_tables(const TomlTable& root, SweepSpec& spec);
+
 // The cases of a grid: every (gamma, rpm) pair; test if its rpm is in test_rpm or its gamma in
 // test_surface_tension.
 std::vector<SweepCase> grid_cases(const std::vector<double>& surface_tension, const std::vector<double>& rpm,
@@ -43,6 +48,10 @@ std::vector<SweepCase> grid_cases(const std::vector<double>& surface_tension, co
 // The base scene with [liquid].surface_tension and [drum].speed_rpm replaced (no [liquid] when
 // gamma = 0: the case is dry), as TOML text.
 std::string derived_scene(const std::filesystem::path& base_scene, const SweepCase& c);
+
+// The base scene's TOML after `edit`, headed by a comment line saying what was changed.
+std::string edited_scene(const std::filesystem::path& base_scene, const std::function<void(toml::table&)>& edit,
+                         const std::string& change);
 
 // The drum state of a case, from the scene's [drum], [particles] and [material] tables.
 coupling::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);

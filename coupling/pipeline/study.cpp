@@ -1,0 +1,365 @@
+#include "coupling/pipeline/study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "coupling/calibration/levenberg_marquardt.hpp"
+#include "dem/scene/scene.hpp"
+
+namespace grainbridge::pipeline {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::optional<double> StudyRow::difference() const {
+  if (!estimate || !reference) return std::nullopt;
+  return *estimate - *reference;
+}
+
+std::optional<double> StudyRow::scaled_difference() const {
+  const auto d = difference();
+  if (!d) return std::nullopt;
+  if (!relative_observable(observable)) return std::abs(*d);
+  if (!(std::abs(*reference) > 0.0)) return std::nullopt;
+  return std::abs(*d) / std::abs(*reference);
+}
+
+namespace {
+
+std::string text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(8) << v;
+  return s.str();
+}
+
+std::optional<json> read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// A level as run: its setting (without overrides equal to the base), the sweep it ran, the
+// window it averaged and its per-block estimates (case -> observable -> one value per block).
+struct Level {
+  StudySetting setting;
+  fs::path dir;
+  SweepOutcome outcome;
+  SteadyWindow window;
+  double dem_fraction = 1.0;  // simulated time the level needs over the time the DEM ran
+  std::map<std::string, std::map<std::string, std::vector<double>>> blocks;
+};
+
+// Overrides equal to the base scene's own values are dropped, so a knob's base-valued level
+// shares the base DEM run instead of repeating it.
+StudySetting normalized(const StudySpec& spec, StudySetting s) {
+  const auto scene = dem::parse_scene(spec.pipeline.base_scene);
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); };
+  const auto drop_if = [&](const char* knob, bool base) {
+    if (auto it = s.find(knob); it != s.end() && base) s.erase(it);
+  };
+  if (auto it = s.find("youngs_modulus"); it != s.end())
+    drop_if("youngs_modulus", same(it->second, scene.material.youngs_modulus) &&
+                                  same(it->second, scene.wall_material().youngs_modulus));
+  if (auto it = s.find("rayleigh_fraction"); it != s.end())
+    drop_if("rayleigh_fraction", !scene.time.step && same(it->second, scene.time.rayleigh_fraction));
+  if (auto it = s.find("window"); it != s.end())
+    drop_if("window", same(it->second, steady_window(spec.pipeline.base_scene).length()));
+  return s;
+}
+
+void set_option(std::vector<std::string>& options, const std::string& flag, const std::string& value) {
+  auto it = std::find(options.begin(), options.end(), flag);
+  if (it != options.end() && it + 1 != options.end()) *(it + 1) = value;
+  else options.insert(options.end(), {flag, value});
+}
+
+std::optional<double> option_value(const std::vector<std::string>& options, const std::string& flag) {
+  auto it = std::find(options.begin(), options.end(), flag);
+  if (it == options.end() || it + 1 == options.end()) return std::nullopt;
+  return std::stod(*(it + 1));
+}
+
+// The sweep a level runs: its scene, and the coarse-graining window, width and spacing and the
+// continuum grid it sets.
+SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::path& scene, const SteadyWindow& window) {
+  SweepSpec out = spec.pipeline;
+  out.base_scene = scene;
+  set_option(out.coarse_grain_options, "--from", text(window.from));
+  set_option(out.coarse_grain_options, "--to", text(window.to));
+  if (auto it = s.find("cg_width_d"); it != s.end()) set_option(out.coarse_grain_options, "--width-d", text(it->second));
+  if (auto it = s.find("cg_spacing_d"); it != s.end()) set_option(out.coarse_grain_options, "--spacing-d", text(it->second));
+  if (auto it = s.find("continuum_cells"); it != s.end())
+    set_option(out.predict_options, "--cells", std::to_string(static_cast<long>(it->second)));
+  return out;
+}
+
+// The base window: [coarse_grain] from/to when the spec sets them, else the scene's steady part.
+SteadyWindow base_window(const StudySpec& spec) {
+  auto w = steady_window(spec.pipeline.base_scene);
+  const double end = w.to;
+  w.from = option_value(spec.pipeline.coarse_grain_options, "--from").value_or(w.from);
+  w.to = std::min(end, option_value(spec.pipeline.coarse_grain_options, "--to").value_or(end));
+  return w;
+}
+
+// Points every case's run/ of `dir` at the finished run of `owner` (the level whose DEM it
+// shares); false when one of those runs did not finish.
+bool share_dem_runs(const fs::path& owner, const fs::path& dir, const std::vector<SweepCase>& cases) {
+  for (const auto& c : cases) {
+    const fs::path from = owner / "cases" / c.name(), to = dir / "cases" / c.name();
+    if (!fs::exists(from / "logs" / "run.done") || !fs::exists(from / "run" / "summary.json")) return false;
+    fs::create_directories(to / "logs");
+    if (!fs::exists(to / "run")) fs::create_directory_symlink(fs::canonical(from / "run"), to / "run");
+    fs::copy_file(from / "logs" / "run.done", to / "logs" / "run.done", fs::copy_options::overwrite_existing);
+  }
+  return true;
+}
+
+void print_progress(std::size_t index, std::size_t count, const Level& level) {
+  std::cout << "[" << index + 1 << "/" << count << "] " << setting_name(level.setting) << ":";
+  for (const auto& c : level.outcome.cases) {
+    std::cout << "  " << c.spec.name() << " ";
+    if (!c.ok() && !c.analysed()) {
+      std::cout << c.status;
+      continue;
+    }
+    std::cout << std::fixed << std::setprecision(1) << "theta " << c.theta_deg_dem.value_or(NAN) << " deg, h_max "
+              << 1e3 * c.h_max_dem.value_or(NAN) << " mm";
+    if (const auto it = c.step_costs.find("run"); it != c.step_costs.end())
+      std::cout << " (DEM " << std::setprecision(0) << it->second.wall_time << " s)";
+  }
+  std::cout << std::defaultfloat << std::endl;
+}
+
+// The part of a setting that changes the fields (all but the continuum's grid).
+StudySetting fields_part(const StudySetting& setting) {
+  StudySetting out;
+  for (const auto& [name, value] : setting)
+    if (knob_info(name).stage != KnobStage::continuum) out[name] = value;
+  return out;
+}
+
+void run_blocks(const StudySpec& spec, const StudyRun& run, const SweepSpec& sweep, Level& level) {
+  if (spec.blocks < 2) return;
+  const double width = level.window.length() / spec.blocks;
+  for (int b = 0; b < spec.blocks; ++b) {
+    const fs::path dir = level.dir / "blocks" / ("block" + std::to_string(b));
+    if (!share_dem_runs(level.dir, dir, sweep.cases)) return;
+    SweepSpec block = sweep;
+    set_option(block.coarse_grain_options, "--from", text(level.window.from + b * width));
+    set_option(block.coarse_grain_options, "--to", text(level.window.from + (b + 1) * width));
+    const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true});
+    for (const auto& c : outcome.cases) {
+      auto& per = level.blocks[c.spec.name()];
+      if (c.theta_deg_dem) per["theta"].push_back(*c.theta_deg_dem);
+      if (c.repose_angle_deg_dem) per["repose_angle"].push_back(*c.repose_angle_deg_dem);
+      if (c.h_max_dem) per["h_max"].push_back(*c.h_max_dem);
+    }
+  }
+}
+
+Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& setting,
+                std::map<StudySetting, fs::path>& dem_owner, const std::map<StudySetting, Level>& done, StudyOutcome& outcome) {
+  Level level;
+  level.setting = setting;
+  level.dir = run.out / "levels" / setting_name(setting);
+  fs::create_directories(level.dir);
+  const fs::path scene = level.dir / "scene.toml";
+  write_text_atomically(scene, study_scene(spec, setting));
+  const auto base = base_window(spec);
+  level.window = base;
+  if (auto it = setting.find("window"); it != setting.end()) level.window.to = base.from + it->second;
+  level.dem_fraction = level.window.to / steady_window(spec.pipeline.base_scene).to;
+  const auto sweep = level_sweep(spec, setting, scene, level.window);
+  const auto dem = dem_part(setting);
+  const auto owner = dem_owner.find(dem);
+  const bool shares = owner != dem_owner.end();
+  if (!shares) dem_owner[dem] = level.dir;
+  if (shares && !share_dem_runs(owner->second, level.dir, sweep.cases)) {
+    for (const auto& c : sweep.cases) {
+      CaseOutcome failed;
+      failed.spec = c;
+      failed.dir = level.dir / "cases" / c.name();
+      failed.status = "not run: the DEM run it shares (" + owner->second.string() + ") did not finish";
+      level.outcome.cases.push_back(failed);
+    }
+    return level;
+  }
+  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false});
+  outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(), level.outcome.commands.end());
+  // A level that differs only in the continuum's grid has the same fields, so the same blocks.
+  const auto same_fields = done.find(fields_part(setting));
+  if (same_fields != done.end()) level.blocks = same_fields->second.blocks;
+  else run_blocks(spec, run, sweep, level);
+  return level;
+}
+
+bool calibrated_observable(const std::string& o) { return o == "mu_s" || o == "mu_2" || o == "I_0" || o == "kappa_c"; }
+
+struct Measured {
+  std::optional<double> estimate, error, error_interval;
+};
+
+// Standard error and 95 % half-width from an interval [lo, hi] read as estimate +- 1.96 sigma.
+Measured from_interval(double value, const json& interval) {
+  Measured m{value, std::nullopt, std::nullopt};
+  if (interval.is_array() && interval.size() == 2 && interval[0].is_number() && interval[1].is_number()) {
+    m.error_interval = 0.5 * (interval[1].get<double>() - interval[0].get<double>());
+    m.error = *m.error_interval / 1.96;
+  }
+  return m;
+}
+
+Measured from_blocks(std::optional<double> estimate, const std::vector<double>& blocks) {
+  Measured m{estimate, std::nullopt, std::nullopt};
+  const int n = static_cast<int>(blocks.size());
+  if (!estimate || n < 2) return m;
+  double mean = 0.0, var = 0.0;
+  for (double b : blocks) mean += b / n;
+  for (double b : blocks) var += (b - mean) * (b - mean) / (n - 1);
+  m.error = std::sqrt(var / n);
+  m.error_interval = calibration::student_t_95(n - 1) * *m.error;
+  return m;
+}
+
+Measured measure_case(const Level& level, const CaseOutcome& c, const std::string& o) {
+  const auto blocks_of = [&](const std::string& name) {
+    const auto it = level.blocks.find(c.spec.name());
+    if (it == level.blocks.end() || !it->second.count(name)) return std::vector<double>{};
+    return it->second.at(name);
+  };
+  if (o == "theta") return from_blocks(c.theta_deg_dem, blocks_of("theta"));
+  if (o == "repose_angle") return from_blocks(c.repose_angle_deg_dem, blocks_of("repose_angle"));
+  if (o == "h_max") return from_blocks(c.h_max_dem, blocks_of("h_max"));
+  if (o == "h_max_continuum") return {c.h_max_continuum_dem_theta, std::nullopt, std::nullopt};
+  if (o == "alpha" && c.alpha) {
+    const auto a = read_json(c.dir / "analysis.json");
+    return from_interval(*c.alpha, a && a->contains("alpha_interval") ? (*a)["alpha_interval"] : json());
+  }
+  return {};
+}
+
+Measured measure_calibrated(const Level& level, const std::string& o) {
+  const auto& cal = level.outcome.calibration;
+  if (!cal.is_object() || !cal.contains(o) || !cal[o].is_object() || !cal[o].contains("value") || !cal[o]["value"].is_number())
+    return {};
+  return from_interval(cal[o]["value"].get<double>(), cal[o].contains("interval95") ? cal[o]["interval95"] : json());
+}
+
+StepCost step_cost(const CaseOutcome& c, const std::string& step) {
+  const auto it = c.step_costs.find(step);
+  return it == c.step_costs.end() ? StepCost{} : it->second;
+}
+
+// What a knob's level costs for a case's observable: the steps from the knob's own stage on
+// (a window also shortens the DEM, scaled to the simulated time it needs), and the continuum
+// solve for the continuum's h_max.
+void add_case_cost(StudyRow& row, const Level& level, const CaseOutcome& c, bool continuum) {
+  const auto stage = knob_info(row.knob).stage;
+  std::vector<std::string> steps;
+  if (stage != KnobStage::continuum) steps = {"coarse-grain", "analyze"};
+  if (continuum) steps.push_back("predict-dem-theta");
+  const auto dem = step_cost(c, "run");
+  if (stage == KnobStage::dem || row.knob == "window") {
+    row.dem_wall_time += dem.wall_time * level.dem_fraction;
+    row.wall_time += dem.wall_time * level.dem_fraction;
+    row.cpu_time += dem.cpu_time * level.dem_fraction;
+  }
+  for (const auto& step : steps) row.wall_time += step_cost(c, step).wall_time, row.cpu_time += step_cost(c, step).cpu_time;
+  for (const auto& [step, cost] : c.step_costs) row.peak_memory_bytes = std::max(row.peak_memory_bytes, cost.peak_memory_bytes);
+  const auto summary = read_json(c.dir / "run" / "summary.json");
+  if (summary && summary->contains("particle_steps_per_second") && (*summary)["particle_steps_per_second"].is_number()) {
+    const double rate = (*summary)["particle_steps_per_second"].get<double>();
+    row.particle_steps_per_second = row.particle_steps_per_second ? std::min(*row.particle_steps_per_second, rate) : rate;
+  }
+}
+
+std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, double value, const Level& level) {
+  std::vector<StudyRow> rows;
+  const auto base_row = [&](const std::string& o, const std::string& case_name) {
+    StudyRow r;
+    r.knob = knob.name;
+    r.value = value;
+    r.reference_level = value == knob.reference;
+    r.observable = o;
+    r.case_name = case_name;
+    return r;
+  };
+  for (const auto& o : spec.observables) {
+    // The continuum's grid changes nothing upstream of the solve.
+    if (knob_info(knob.name).stage == KnobStage::continuum && o != "h_max_continuum") continue;
+    if (calibrated_observable(o)) {
+      if (o == "kappa_c" && std::none_of(level.outcome.cases.begin(), level.outcome.cases.end(),
+                                         [](const CaseOutcome& c) { return c.spec.surface_tension > 0.0; }))
+        continue;
+      StudyRow r = base_row(o, "all");
+      const auto m = measure_calibrated(level, o);
+      r.estimate = m.estimate, r.error = m.error, r.error_interval = m.error_interval;
+      for (const auto& c : level.outcome.cases) add_case_cost(r, level, c, false);
+      r.wall_time += level.outcome.calibration_cost.wall_time;
+      r.cpu_time += level.outcome.calibration_cost.cpu_time;
+      r.status = r.estimate ? "ok" : "not measured: calibration " + level.outcome.calibration_status;
+      rows.push_back(r);
+      continue;
+    }
+    for (const auto& c : level.outcome.cases) {
+      if (o == "alpha" && c.spec.surface_tension == 0.0) continue;
+      StudyRow r = base_row(o, c.spec.name());
+      const auto m = measure_case(level, c, o);
+      r.estimate = m.estimate, r.error = m.error, r.error_interval = m.error_interval;
+      add_case_cost(r, level, c, o == "h_max_continuum");
+      r.status = r.estimate ? "ok" : c.status == "ok" ? "not measured" : c.status;
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+// Each row's reference is the same observable and case at its knob's reference level.
+void attach_references(std::vector<StudyRow>& rows) {
+  for (auto& r : rows) {
+    const auto ref = std::find_if(rows.begin(), rows.end(), [&](const StudyRow& x) {
+      return x.reference_level && x.knob == r.knob && x.observable == r.observable && x.case_name == r.case_name;
+    });
+    if (ref == rows.end() || !ref->estimate) continue;
+    r.reference = ref->estimate;
+    if (r.reference_level) r.difference_error = 0.0;
+    else if (r.error && ref->error) r.difference_error = std::hypot(*r.error, *ref->error);
+  }
+}
+
+}  // namespace
+
+StudyOutcome run_study(const StudySpec& spec, const StudyRun& run) {
+  StudyOutcome outcome;
+  std::vector<StudySetting> settings;
+  for (const auto& s : study_settings(spec)) {
+    const auto n = normalized(spec, s);
+    if (std::find(settings.begin(), settings.end(), n) == settings.end()) settings.push_back(n);
+  }
+  std::map<StudySetting, fs::path> dem_owner;
+  std::map<StudySetting, Level> levels;
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    levels[settings[i]] = run_level(spec, run, settings[i], dem_owner, levels, outcome);
+    print_progress(i, settings.size(), levels[settings[i]]);
+  }
+  for (const auto& knob : spec.knobs)
+    for (double value : knob.levels) {
+      const auto rows = level_rows(spec, knob, value, levels.at(normalized(spec, {{knob.name, value}})));
+      outcome.rows.insert(outcome.rows.end(), rows.begin(), rows.end());
+    }
+  attach_references(outcome.rows);
+  return outcome;
+}
+
+}  // namespace grainbridge::pipeline
