@@ -62,18 +62,11 @@ struct Level {
 // Overrides equal to the base scene's own values are dropped, so a knob's base-valued level
 // shares the base DEM run instead of repeating it.
 StudySetting normalized(const StudySpec& spec, StudySetting s) {
-  const auto scene = dem::parse_scene(spec.pipeline.base_scene);
-  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); };
-  const auto drop_if = [&](const char* knob, bool base) {
-    if (auto it = s.find(knob); it != s.end() && base) s.erase(it);
-  };
-  if (auto it = s.find("youngs_modulus"); it != s.end())
-    drop_if("youngs_modulus", same(it->second, scene.material.youngs_modulus) &&
-                                  same(it->second, scene.wall_material().youngs_modulus));
-  if (auto it = s.find("rayleigh_fraction"); it != s.end())
-    drop_if("rayleigh_fraction", !scene.time.step && same(it->second, scene.time.rayleigh_fraction));
-  if (auto it = s.find("window"); it != s.end())
-    drop_if("window", same(it->second, steady_window(spec.pipeline.base_scene).length()));
+  for (auto it = s.begin(); it != s.end();) {
+    const auto base = base_value(spec.pipeline.base_scene, it->first);
+    const bool same = base && std::abs(*base - it->second) <= 1e-12 * std::max(std::abs(*base), std::abs(it->second));
+    it = same ? s.erase(it) : std::next(it);
+  }
   return s;
 }
 

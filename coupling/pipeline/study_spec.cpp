@@ -18,17 +18,27 @@ namespace grainbridge::pipeline {
 namespace fs = std::filesystem;
 
 const std::vector<KnobInfo>& study_knobs() {
+  using R = DefaultReference;
   static const std::vector<KnobInfo> knobs = {
-      {"youngs_modulus", "Pa", KnobStage::dem, Bounds::positive(), true,
+      {"youngs_modulus", "Pa", KnobStage::dem, Bounds::positive(), R::largest,
        "Young's modulus of the grains and the walls (the time step follows through the Rayleigh time)"},
-      {"rayleigh_fraction", "", KnobStage::dem, Bounds::open_closed(0.0, dem::max_rayleigh_fraction), false,
+      {"rayleigh_fraction", "", KnobStage::dem, Bounds::open_closed(0.0, dem::max_rayleigh_fraction), R::smallest,
        "the time step as a fraction of the Rayleigh time"},
-      {"window", "s", KnobStage::coarse_grain, Bounds::positive(), true,
+      {"window", "s", KnobStage::coarse_grain, Bounds::positive(), R::largest,
        "simulated seconds averaged, from the start of the steady state (a shorter run)"},
-      {"cg_width_d", "d", KnobStage::coarse_grain, Bounds::positive(), false, "coarse-graining width in diameters"},
-      {"cg_spacing_d", "d", KnobStage::coarse_grain, Bounds::positive(), false, "coarse-graining grid spacing in diameters"},
-      {"continuum_cells", "", KnobStage::continuum, Bounds::closed(8.0, 100000.0), true,
+      {"cg_width_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest, "coarse-graining width in diameters"},
+      {"cg_spacing_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest, "coarse-graining grid spacing in diameters"},
+      {"continuum_cells", "", KnobStage::continuum, Bounds::closed(8.0, 100000.0), R::largest,
        "cells of the continuum layer model along the surface"},
+      // Wet model choices (docs/wet-physics.md): the reference is the base scene's choice.
+      {"bridge_share", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "share of each grain's liquid in one bridge"},
+      {"film_thickness_ratio", "", KnobStage::dem, Bounds::non_negative(), R::base,
+       "film thickness over the radius: the birth distance (0: bridges born on contact)"},
+      {"viscosity", "Pa s", KnobStage::dem, Bounds::non_negative(), R::base, "liquid viscosity (0: no lubrication force)"},
+      {"friction_normal_force", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
+       "the load that caps friction and rolling: 0 the contact force, 1 the total normal force", true},
+      {"wall_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the mantle and lifters: 0 off, 1 on", true},
+      {"end_plate_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the end plates: 0 off, 1 on", true},
   };
   return knobs;
 }
@@ -73,7 +83,7 @@ double default_tolerance(const std::string& observable) {
   return 0.05;  // relative
 }
 
-StudyKnob read_knob(const TomlTable& t) {
+StudyKnob read_knob(const TomlTable& t, const fs::path& base_scene) {
   StudyKnob knob;
   knob.name = t.string("name", "");
   const auto names = knob_names();
@@ -82,11 +92,18 @@ StudyKnob read_knob(const TomlTable& t) {
   const auto& info = knob_info(knob.name);
   knob.levels = t.numbers("levels", info.bounds);
   if (knob.levels.empty()) t.fail("levels", "an array of at least one level, each " + info.bounds.describe());
-  if (knob.name == "continuum_cells")
-    for (double v : knob.levels)
-      if (v != std::round(v)) t.fail("levels", "whole numbers of cells, got " + number_text(v));
+  for (double v : knob.levels) {
+    if (knob.name == "continuum_cells" && v != std::round(v)) t.fail("levels", "whole numbers of cells, got " + number_text(v));
+    if (info.switch_knob && v != 0.0 && v != 1.0) t.fail("levels", "0 or 1 (" + info.meaning + "), got " + number_text(v));
+  }
   const auto [lo, hi] = std::minmax_element(knob.levels.begin(), knob.levels.end());
-  knob.reference = t.number("reference", info.larger_is_accurate ? *hi : *lo, info.bounds);
+  double fallback = info.reference == DefaultReference::largest ? *hi : *lo;
+  if (info.reference == DefaultReference::base) {
+    const auto base = base_value(base_scene, knob.name);
+    if (!base && !t.has("reference")) t.fail("reference", "a reference level: the base scene sets no " + knob.name);
+    fallback = base.value_or(fallback);
+  }
+  knob.reference = t.number("reference", fallback, info.bounds);
   if (std::find(knob.levels.begin(), knob.levels.end(), knob.reference) == knob.levels.end())
     t.fail("reference", "one of the levels, got " + number_text(knob.reference));
   t.finish();
@@ -145,7 +162,7 @@ StudySpec read_study_spec(const fs::path& path) {
   const auto knob_tables = root.array_of_tables("knob");
   if (knob_tables.empty()) root.fail("knob", "at least one [[knob]] table with name and levels");
   for (const auto& t : knob_tables) {
-    spec.knobs.push_back(read_knob(t));
+    spec.knobs.push_back(read_knob(t, spec.pipeline.base_scene));
     for (std::size_t k = 0; k + 1 < spec.knobs.size(); ++k)
       if (spec.knobs[k].name == spec.knobs.back().name) t.fail("name", "each knob once, got \"" + spec.knobs.back().name + "\" twice");
   }
@@ -179,20 +196,53 @@ StudySetting dem_part(const StudySetting& setting) {
   return out;
 }
 
+std::optional<double> base_value(const fs::path& base_scene, const std::string& knob) {
+  const auto scene = dem::parse_scene(base_scene);
+  const auto* liquid = scene.liquid ? &*scene.liquid : nullptr;
+  const auto* drum = scene.drum ? &scene.drum->walls : nullptr;
+  if (knob == "youngs_modulus" && scene.material.youngs_modulus == scene.wall_material().youngs_modulus)
+    return scene.material.youngs_modulus;
+  if (knob == "rayleigh_fraction" && !scene.time.step) return scene.time.rayleigh_fraction;
+  if (knob == "window") return steady_window(base_scene).length();
+  if (liquid && knob == "bridge_share") return liquid->properties.bridge_share;
+  if (liquid && knob == "film_thickness_ratio") return liquid->properties.film_thickness_ratio;
+  if (liquid && knob == "viscosity") return liquid->properties.viscosity;
+  if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
+  if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
+  if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
+namespace {
+
+toml::table& table_of(toml::table& scene, const char* name) {
+  if (!scene.get_as<toml::table>(name)) scene.insert(name, toml::table{});
+  return *scene.get_as<toml::table>(name);
+}
+
+void apply_dem_knob(toml::table& scene, const std::string& knob, double v) {
+  if (knob == "youngs_modulus") {
+    for (const char* name : {"material", "walls_material"})
+      if (auto* t = scene.get_as<toml::table>(name)) t->insert_or_assign("youngs_modulus", v);
+  } else if (knob == "rayleigh_fraction") {
+    table_of(scene, "time").insert_or_assign("step", "auto");
+    table_of(scene, "time").insert_or_assign("rayleigh_fraction", v);
+  } else if (knob == "friction_normal_force") {
+    table_of(scene, "liquid").insert_or_assign(knob, v == 0.0 ? "contact" : "total");
+  } else if (knob == "wall_bridges" || knob == "end_plate_bridges") {
+    table_of(scene, "drum").insert_or_assign(knob, v != 0.0);
+  } else {  // bridge_share, film_thickness_ratio, viscosity
+    table_of(scene, "liquid").insert_or_assign(knob, v);
+  }
+}
+
+}  // namespace
+
 std::string study_scene(const StudySpec& spec, const StudySetting& setting) {
   const auto dem = dem_part(setting);
   const auto edit = [&](toml::table& scene) {
-    if (auto it = dem.find("youngs_modulus"); it != dem.end())
-      for (const char* table : {"material", "walls_material"})
-        if (auto* t = scene.get_as<toml::table>(table)) t->insert_or_assign("youngs_modulus", it->second);
-    if (auto it = dem.find("rayleigh_fraction"); it != dem.end()) {
-      if (!scene.get_as<toml::table>("time")) scene.insert("time", toml::table{});
-      auto* time = scene.get_as<toml::table>("time");
-      time->insert_or_assign("step", "auto");
-      time->insert_or_assign("rayleigh_fraction", it->second);
-    }
-    if (!scene.get_as<toml::table>("output")) scene.insert("output", toml::table{});
-    scene.get_as<toml::table>("output")->insert_or_assign("vtk", false);
+    for (const auto& [knob, value] : dem) apply_dem_knob(scene, knob, value);
+    table_of(scene, "output").insert_or_assign("vtk", false);
   };
   return edited_scene(spec.pipeline.base_scene, edit, "study level " + setting_name(dem) + ", no VTK output");
 }

@@ -15,13 +15,17 @@ namespace grainbridge::pipeline {
 // What a knob acts on: a new DEM run, new fields from the same run, or a new continuum solve.
 enum class KnobStage { dem, coarse_grain, continuum };
 
+// The default reference level: the most accurate end, or for a model choice the base scene's own.
+enum class DefaultReference { largest, smallest, base };
+
 struct KnobInfo {
   std::string name;
   std::string unit;
   KnobStage stage;
   Bounds bounds;
-  bool larger_is_accurate;  // the default reference: the largest level if true, else the smallest
+  DefaultReference reference;
   std::string meaning;
+  bool switch_knob = false;  // levels 0 and 1 only (off/on, or the two choices named in `meaning`)
 };
 
 // Every knob a study may vary.
@@ -60,6 +64,9 @@ StudySpec read_study_spec(const std::filesystem::path& path);
 
 // The levels to run, the base first: each knob's levels as overrides of the base setting.
 std::vector<StudySetting> study_settings(const StudySpec& spec);
+
+// The base scene's own value of a knob, when the scene fixes one (the window: its steady part).
+std::optional<double> base_value(const std::filesystem::path& base_scene, const std::string& knob);
 
 // "base" or "youngs_modulus=1e+08": a readable name, also used for directories.
 std::string setting_name(const StudySetting& setting);

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
@@ -60,9 +61,29 @@ void parse_particles(const TomlTable& t, Scene& s) {
   t.finish();
 }
 
+}  // namespace
+
+LiquidPreset liquid_preset(const std::string& name) {
+  if (name == "none") return {};
+  if (name == "liggghts_easo")
+    // easo splits the liquid geometrically: 0.067 of each grain's liquid for equal spheres; a
+    // bridge is born on contact; the caps see the contact force; wall/gran walls carry no bridge
+    // unless their model names the cohesion.
+    return {0.067, 0.0, FrictionNormalForce::contact, false,
+            "bridge_share = 0.067, film_thickness_ratio = 0 (born on contact), friction_normal_force = \"contact\", "
+            "[drum] wall_bridges = false"};
+  throw std::out_of_range("unknown liquid preset " + name);
+}
+
+namespace {
+
 LiquidSettings parse_liquid(const TomlTable& t) {
   LiquidSettings l;
   LiquidProperties& p = l.properties;
+  l.preset = t.choice("preset", "none", {"none", "liggghts_easo"});
+  const LiquidPreset preset = liquid_preset(l.preset);
+  p.bridge_share = preset.bridge_share;
+  p.film_thickness_ratio = preset.film_thickness_ratio;
   p.surface_tension = t.number("surface_tension", 0.073, Bounds::non_negative());
   l.contact_angle_deg = t.number("contact_angle_deg", 0.0, Bounds{0.0, 90.0, false, true});
   p.contact_angle = l.contact_angle_deg * std::numbers::pi / 180.0;
@@ -71,14 +92,15 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   p.film_thickness_ratio = t.number("film_thickness_ratio", p.film_thickness_ratio, Bounds::non_negative());
   p.viscosity = t.number("viscosity", 0.0, Bounds::non_negative());
   p.min_separation_ratio = t.number("min_separation_ratio", p.min_separation_ratio, Bounds::positive());
+  const std::string cap = preset.friction_normal_force == FrictionNormalForce::contact ? "contact" : "total";
   l.friction_normal_force =
-      t.choice("friction_normal_force", "contact", {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
-                                                                                    : FrictionNormalForce::total;
+      t.choice("friction_normal_force", cap, {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
+                                                                              : FrictionNormalForce::total;
   t.finish();
   return l;
 }
 
-DrumSettings parse_drum(const TomlTable& t) {
+DrumSettings parse_drum(const TomlTable& t, bool wall_bridges_default) {
   DrumSettings d;
   DrumWalls& w = d.walls;
   w.radius = t.required_number("radius", Bounds::positive());
@@ -88,7 +110,7 @@ DrumSettings parse_drum(const TomlTable& t) {
   w.lifter_diameter = t.number("lifter_diameter", w.lifters > 0 ? 2.0e-3 : 0.0, Bounds::non_negative());
   if (w.lifter_diameter >= w.radius) t.fail("lifter_diameter", "a diameter smaller than the drum radius");
   w.end_plates = t.boolean("end_plates", true);
-  w.wall_bridges = t.boolean("wall_bridges", true);
+  w.wall_bridges = t.boolean("wall_bridges", wall_bridges_default);
   w.end_plate_bridges = t.boolean("end_plate_bridges", false);
   t.finish();
   return d;
@@ -173,7 +195,8 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
     s.gravity = t.vector3("acceleration", Vec3(0.0, -9.81, 0.0));
     t.finish();
   });
-  with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t); });
+  const bool wall_bridges_default = liquid_preset(s.liquid ? s.liquid->preset : "none").wall_bridges;
+  with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t, wall_bridges_default); });
   for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t));
   with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
   with_table(root, "guard", [&](const TomlTable& t) {
@@ -246,7 +269,9 @@ void write_particles(std::ostream& out, const Scene& s) {
 
 void write_liquid(std::ostream& out, const LiquidSettings& l) {
   const LiquidProperties& p = l.properties;
-  out << "\n[liquid]\nsurface_tension = " << number_text(p.surface_tension)
+  out << "\n[liquid]\n";
+  if (l.preset != "none") out << "preset = \"" << l.preset << "\"  # sets: " << liquid_preset(l.preset).summary << "\n";
+  out << "surface_tension = " << number_text(p.surface_tension)
       << "\ncontact_angle_deg = " << number_text(l.contact_angle_deg)
       << "\nvolume_fraction = " << number_text(p.volume_fraction) << "\nbridge_share = " << number_text(p.bridge_share)
       << "\nfilm_thickness_ratio = " << number_text(p.film_thickness_ratio)

@@ -34,7 +34,20 @@ struct LiquidSettings {
   LiquidProperties properties;  // contact angle in rad
   double contact_angle_deg = 0.0;
   FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
+  std::string preset = "none";  // or "liggghts_easo": the defaults below follow liquid_preset()
 };
+
+// The defaults a [liquid] preset sets; keys given in the scene override them.
+struct LiquidPreset {
+  double bridge_share = 0.05;          // the paper's rule
+  double film_thickness_ratio = 0.007;  // bridges born within the film
+  FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
+  bool wall_bridges = true;             // the default of [drum].wall_bridges
+  std::string summary;                  // what it sets, for check and --explain
+};
+// "none" (this project's defaults) or "liggghts_easo" (LIGGGHTS 3.8 cohesion
+// easo/capillary/viscous: docs/wet-physics.md); std::out_of_range for any other name.
+LiquidPreset liquid_preset(const std::string& name);
 
 struct DrumSettings {
   DrumWalls walls;

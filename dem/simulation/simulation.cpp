@@ -491,9 +491,12 @@ std::vector<EffectReport> Simulation::effects() const {
                  rolling_ != RollingModel::none ? "material.rolling_model = \"" + rolling_model_name(rolling_) + "\""
                  : scene_.material.rolling_model == RollingModel::none ? "material.rolling_model = \"none\""
                                                                        : "material.rolling_friction = 0"});
+  const std::string preset = has_liquid && scene_.liquid->preset != "none"
+                                 ? " (preset \"" + scene_.liquid->preset + "\": " + liquid_preset(scene_.liquid->preset).summary + ")"
+                                 : "";
   out.push_back({"capillary", capillary_,
                  !has_liquid ? "the scene has no [liquid] table"
-                 : capillary_ ? "liquid.surface_tension > 0"
+                 : capillary_ ? "liquid.surface_tension > 0" + preset
                               : "liquid.surface_tension = 0"});
   out.push_back({"lubrication", lubrication_,
                  !has_liquid ? "the scene has no [liquid] table"

@@ -1,6 +1,8 @@
 // Robustness of the continuum prediction over the paper's range: gamma 0 .. 0.3 N/m and omega
-// 5 .. 40 rpm in the paper's drum, theta from the case file's fit. Every case converges to a finite
-// profile or fails with one of the documented messages; never NaN, never a silent answer.
+// 5 .. 40 rpm in the paper's drum, theta from the case file's fit. Inside the paper's own range
+// (15 .. 25 rpm, 0 .. 0.146 N/m) every case converges to a finite profile; outside it a case may
+// fail, but only for a physical reason the model documents (never a solver that did not
+// converge), and never with NaN or a silent answer.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,9 +16,8 @@
 namespace grainbridge {
 namespace {
 
-bool documented_failure(const std::string& message) {
-  for (const char* reason : {"too steep for the rheology", "too shallow for the cohesion", "the layer stops",
-                             "SNES did not converge"})
+bool physical_failure(const std::string& message) {
+  for (const char* reason : {"too steep for the rheology", "too shallow for the cohesion", "the layer stops"})
     if (message.find(reason) != std::string::npos) return true;
   return false;
 }
@@ -50,11 +51,13 @@ TEST(PredictRobustness, PaperRangeConvergesOrFailsWithTheDocumentedReason) {
               << gamma << " N/m, " << rpm << " rpm, node " << i;
       } catch (const RunError& e) {
         ++failed;
-        EXPECT_TRUE(documented_failure(e.what())) << gamma << " N/m, " << rpm << " rpm: " << e.what();
+        const bool paper_range = rpm >= 15.0 - 1e-9 && rpm <= 25.0 + 1e-9 && gamma <= 0.146 + 1e-9;
+        EXPECT_FALSE(paper_range) << gamma << " N/m, " << rpm << " rpm, inside the paper's range: " << e.what();
+        EXPECT_TRUE(physical_failure(e.what())) << gamma << " N/m, " << rpm << " rpm: " << e.what();
       }
     }
   }
-  std::cout << "robustness grid: " << converged << " converged, " << failed << " failed with a documented reason\n";
+  std::cout << "robustness grid: " << converged << " converged, " << failed << " failed for a physical reason\n";
   EXPECT_GT(converged, failed);
 }
 

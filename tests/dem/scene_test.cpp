@@ -216,6 +216,38 @@ TEST(SceneParsing, LiquidTableDefaults) {
   EXPECT_FALSE(s.drum->walls.end_plate_bridges);
 }
 
+TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
+  std::string text = base;
+  text.replace(text.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts_easo\"\n[gravity]");
+  const Scene easo = parse_scene_text(text, "scene.toml");
+  EXPECT_EQ(easo.liquid->preset, "liggghts_easo");
+  EXPECT_DOUBLE_EQ(easo.liquid->properties.bridge_share, 0.067);
+  EXPECT_DOUBLE_EQ(easo.liquid->properties.film_thickness_ratio, 0.0);
+  EXPECT_EQ(easo.liquid->friction_normal_force, FrictionNormalForce::contact);
+  EXPECT_FALSE(easo.drum->walls.wall_bridges);  // wall/gran walls carry no bridge
+  // check shows what the preset set, and the resolved scene parses back to the same switches.
+  const std::string resolved = resolved_toml(easo);
+  EXPECT_NE(resolved.find("preset = \"liggghts_easo\"  # sets: bridge_share = 0.067"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved_toml(parse_scene_text(resolved, "resolved.toml")), resolved);
+
+  std::string given = base;
+  given.replace(given.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts_easo\"\nbridge_share = 0.05\n[gravity]");
+  given.replace(given.find("lifters = 4"), 11, "lifters = 4\nwall_bridges = true");
+  const Scene mixed = parse_scene_text(given, "scene.toml");
+  EXPECT_DOUBLE_EQ(mixed.liquid->properties.bridge_share, 0.05);
+  EXPECT_DOUBLE_EQ(mixed.liquid->properties.film_thickness_ratio, 0.0);
+  EXPECT_TRUE(mixed.drum->walls.wall_bridges);
+
+  std::string unknown = base;
+  unknown.replace(unknown.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts\"\n[gravity]");
+  try {
+    (void)parse_scene_text(unknown, "scene.toml");
+    ADD_FAILURE() << "an unknown preset was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'liquid.preset'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneParsing, ResolvedSceneParsesBackToItself) {
   std::string text = base;
   text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 0.1\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n[gravity]");
