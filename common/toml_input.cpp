@@ -165,6 +165,11 @@ std::vector<double> TomlTable::numbers(std::string_view key, Bounds bounds) cons
   return out;
 }
 
+bool TomlTable::is_array(std::string_view key) const {
+  const toml::node* n = table_->get(key);
+  return n && n->is_array();
+}
+
 std::vector<std::string> TomlTable::strings(std::string_view key) const {
   const toml::node* n = node(key);
   if (!n) return {};

@@ -48,6 +48,7 @@ class TomlTable {
   Eigen::Vector3d required_vector3(std::string_view key) const;
   // An array of numbers, each within `bounds`; empty when the key is absent.
   std::vector<double> numbers(std::string_view key, Bounds bounds = Bounds::any()) const;
+  bool is_array(std::string_view key) const;
   // An array of strings; empty when the key is absent.
   std::vector<std::string> strings(std::string_view key) const;
   // "auto" or a number: returns nullopt for "auto".

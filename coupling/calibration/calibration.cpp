@@ -105,12 +105,21 @@ ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, do
 }
 
 void fit_cases(CalibrationResult& result, const CalibrationOptions& options, bool has_dry) {
+  static const std::string narrow_range_hint =
+      ": the cells' inertial numbers span too narrow a range to fix mu_s, mu_2 and I_0 together; calibrate on dry "
+      "cases at two or more rotation rates, or hold mu(I) with --mu-from";
   if (has_dry) {
     result.dry = fit_dry_cases(result.cases, options.max_fit_iterations);
     result.mu_i = result.dry->law;
     if (!result.dry->converged)
       throw RunError("the dry mu(I) fit did not converge in " + std::to_string(result.dry->iterations) +
-                     " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells");
+                     " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells" + narrow_range_hint);
+    // mu_s and I_0 are fitted as logarithms, so a law the cells do not constrain runs towards zero
+    // instead of failing: say so rather than write a rheology file no one can use.
+    const auto& law = result.dry->law;
+    if (law.mu_s < 1e-3 || law.I_0 < 1e-6)
+      throw RunError("the dry mu(I) fit ran to a degenerate law (mu_s = " + std::to_string(law.mu_s) + ", I_0 = " +
+                     std::to_string(law.I_0) + ") over " + std::to_string(result.dry->cells) + " cells" + narrow_range_hint);
   } else {
     result.mu_i = *options.held_mu_i;
   }

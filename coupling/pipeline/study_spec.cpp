@@ -146,8 +146,10 @@ StudySpec read_study_spec(const fs::path& path) {
     root.fail("base_scene", "an existing scene file (" + spec.pipeline.base_scene.string() + " not found)");
   auto gamma = root.numbers("surface_tension", Bounds::non_negative());
   if (gamma.empty()) gamma = {0.0};
-  const double rpm = root.number("rpm", 15.0, Bounds::positive());
-  spec.pipeline.cases = grid_cases(gamma, {rpm}, {}, {});
+  auto rpm = root.is_array("rpm") ? root.numbers("rpm", Bounds::positive())
+                                  : std::vector<double>{root.number("rpm", 15.0, Bounds::positive())};
+  if (rpm.empty()) root.fail("rpm", "a rotation rate or an array of at least one");
+  spec.pipeline.cases = grid_cases(gamma, rpm, {}, {});
   spec.observables = root.strings("observables");
   if (spec.observables.empty()) spec.observables = study_observables();
   for (const auto& o : spec.observables)

@@ -5,8 +5,9 @@ Usage: study_figures.py STUDY.csv --out DIR
 
 One figure per observable, pareto_OBSERVABLE.png: each level's difference from its knob's
 reference level (absolute, or relative for relative observables) against its wall time, one line
-per knob and case, the tolerance as a dashed line, the levels that no cheaper level beats
-circled (the Pareto front of that observable).
+per knob and case, with the 95 % interval of the difference as an error bar, the tolerance as a
+dashed line, and per knob and case the levels no cheaper level beats circled (its Pareto front;
+knobs are not compared with each other, since each one's cost counts only the stages it acts on).
 """
 import argparse
 import csv
@@ -45,28 +46,38 @@ def draw(observable, rows, out_dir):
     scale = 100.0 if relative else 1.0
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     points = []
-    for (knob, case) in sorted({(r["knob"], r["case"]) for r in rows}):
-        line = sorted((number(r["wall_time"]), scale * number(r["scaled_difference"]), r["value"])
-                      for r in rows if r["knob"] == knob and r["case"] == case
-                      and number(r["scaled_difference"]) is not None and number(r["wall_time"]))
+    for index, (knob, case) in enumerate(sorted({(r["knob"], r["case"]) for r in rows})):
+        line = []
+        for r in rows:
+            if r["knob"] != knob or r["case"] != case or number(r["scaled_difference"]) is None or not number(r["wall_time"]):
+                continue
+            spread = number(r["difference_error"])
+            if spread is not None and relative:
+                spread /= abs(number(r["reference"]))
+            line.append((number(r["wall_time"]), scale * number(r["scaled_difference"]),
+                         1.96 * scale * spread if spread is not None else 0.0, r["value"]))
+        line.sort()
         if not line:
             continue
-        ax.plot([p[0] for p in line], [p[1] for p in line], "o-", label=f"{knob} ({case})")
-        for cost, error, value in line:
+        bars = ax.errorbar([p[0] for p in line], [p[1] for p in line], yerr=[p[2] for p in line], fmt="o-",
+                           capsize=2, elinewidth=0.6, color=plt.cm.tab20(index % 20), label=f"{knob} ({case})")
+        for cost, error, _, value in line:
             ax.annotate(f"{float(value):.3g}", (cost, error), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        front = pareto_front([(p[0], p[1]) for p in line])
+        ax.plot([p[0] for p in front], [p[1] for p in front], "o", mfc="none", mec=bars[0].get_color(), ms=10)
         points += [(p[0], p[1]) for p in line]
     if not points:
         plt.close(fig)
         print(f"study_figures: no measured differences for {observable}", file=sys.stderr)
         return
-    front = pareto_front(points)
-    ax.plot([p[0] for p in front], [p[1] for p in front], "o", mfc="none", mec="k", ms=11, label="Pareto front")
     ax.axhline(scale * float(rows[0]["tolerance"]), ls="--", c="gray", label="tolerance")
     ax.set_xscale("log")
     ax.set_xlabel("wall time (s, 2 cores)")
     ax.set_ylabel(f"|difference from reference| ({'%' if relative else 'deg' if 'theta' in observable or 'angle' in observable else 'abs'})")
     ax.set_title(f"{observable}: accuracy against cost")
-    ax.legend(fontsize=7)
+    ax.set_yscale("symlog", linthresh=scale * float(rows[0]["tolerance"]))  # the tolerance linear, outliers compressed
+    ax.set_ylim(bottom=0.0)
+    ax.legend(fontsize=6)
     save(fig, out_dir, f"pareto_{observable}.png")
 
 
