@@ -6,6 +6,7 @@
 
 #include "dem/io/snapshot_writer.hpp"
 #include "tests/dem/snapshot_test_frames.hpp"
+#include "tests/png_image.hpp"
 
 namespace grainbridge {
 namespace {
@@ -28,7 +29,7 @@ TEST(H5pyExample, SpeedHistogramScriptWritesAPng) {
                               (dir / "snapshots.h5").string() + "' --out '" + png.string() + "' >/dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   ASSERT_TRUE(fs::exists(png));
-  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_TRUE(png_image::is_drawing(png));
   fs::remove_all(dir);
 }
 

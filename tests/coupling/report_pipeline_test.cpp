@@ -18,6 +18,7 @@
 #include "dem/io/snapshot_writer.hpp"
 #include "coupling/report/plane_fields_file.hpp"
 #include "coupling/report/run_report.hpp"
+#include "tests/png_image.hpp"
 
 namespace fs = std::filesystem;
 using namespace grainbridge;
@@ -232,13 +233,13 @@ TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
   EXPECT_NE(skipped.output.find("figures skipped"), std::string::npos) << skipped.output;
   EXPECT_TRUE(fs::exists(without / "report.csv"));
 
-  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 for the figures";
+  // matplotlib is a test dependency (the CI installs it): the figures must be drawn, and drawn.
   const auto with = scratch("report_with_figures");
   const auto drawn = run("report " + analysis.string() + " --out " + with.string() + " --fields " + fields.string());
   ASSERT_EQ(drawn.status, 0) << drawn.output;
-  if (drawn.output.find("figures skipped") != std::string::npos) GTEST_SKIP() << drawn.output;
+  EXPECT_EQ(drawn.output.find("figures skipped"), std::string::npos) << drawn.output;
   for (const char* png : {"surface_profiles.png", "theta_vs_C_E.png", "flow_depth.png", "eps_field.png"})
-    EXPECT_TRUE(fs::exists(with / png)) << png << "\n" << drawn.output;
+    EXPECT_TRUE(png_image::is_drawing(with / png)) << png << "\n" << drawn.output;
 }
 
 namespace {

@@ -13,6 +13,7 @@
 
 #include "common/error.hpp"
 #include "coupling/pipeline/study.hpp"
+#include "tests/png_image.hpp"
 #include "program.hpp"
 
 namespace fs = std::filesystem;
@@ -150,6 +151,7 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
   EXPECT_NE(advice.find("rayleigh_fraction = 0.2"), std::string::npos) << advice;
   EXPECT_NE(advice.find("cg_width_d = "), std::string::npos) << advice;
   EXPECT_TRUE(advice.find("keeps it within") != std::string::npos || advice.find("no cheaper level") != std::string::npos) << advice;
+  EXPECT_TRUE(png_image::is_drawing(out / "pareto_theta.png"));
   // Resuming keeps every finished step: no DEM runs again.
   const auto before = fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json");
   ASSERT_LE(program::run("study '" + file.string() + "' --resume --out '" + out.string() + "'", dir_ / "log2.txt"), 1);
