@@ -39,6 +39,30 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
 }
 
+// Bridges form as the packing lands and break as the drum turns it over; their births, ruptures
+// and the wall bridges must not depend on which thread handled the pair.
+TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
+  Scene s = small_drum(800);
+  s.gravity *= 5.0;
+  s.max_overlap_ratio = 0.2;
+  s.time.settle = 0.005;
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  s.drum->walls.wall_bridges = true;
+  const auto one = positions_after(s, 700, 1);
+  omp_set_num_threads(2);
+  Simulation two = make(s);
+  two.advance(700);
+  omp_set_num_threads(omp_get_num_procs());
+  const auto frame = two.frame();
+  std::size_t pulling = 0;
+  for (const auto& f : frame.contacts.force_capillary) pulling += f.squaredNorm() > 0.0;
+  EXPECT_GT(pulling, 100u) << "the wet drum should hold many bridges";
+  ASSERT_EQ(one.size(), 800u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two.particles().position[i]) << "particle " << i;
+}
+
 TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
   Scene a = small_drum(300);
   Scene b = a;
