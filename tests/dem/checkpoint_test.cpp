@@ -23,9 +23,9 @@ std::filesystem::path temp_file(const std::string& name) {
   return dir / name;
 }
 
-TEST(Checkpoint, RestartContinuesBitForBit) {
-  const Scene s = rotating_drum();
-  const std::int64_t n = 2400;
+// Runs the scene straight through n steps and, separately, to n / 2, through a checkpoint file
+// and on to n; the two end states must be bitwise equal.
+void expect_restart_continues_bit_for_bit(const Scene& s, std::int64_t n, const std::string& file) {
   Simulation straight = make(s);
   straight.advance(n);
   ASSERT_FALSE(straight.instability());
@@ -33,7 +33,7 @@ TEST(Checkpoint, RestartContinuesBitForBit) {
 
   Simulation first = make(s);
   first.advance(n / 2);
-  const auto path = temp_file("checkpoint.h5");
+  const auto path = temp_file(file);
   write_checkpoint(path, first);
   Simulation second = read_checkpoint(path, s);
   EXPECT_EQ(second.steps(), n / 2);
@@ -49,6 +49,18 @@ TEST(Checkpoint, RestartContinuesBitForBit) {
   }
   EXPECT_EQ(straight.clock().drum_angle, second.clock().drum_angle);
   EXPECT_EQ(straight.energy().dissipated, second.energy().dissipated);
+}
+
+TEST(Checkpoint, RestartContinuesBitForBit) { expect_restart_continues_bit_for_bit(rotating_drum(), 2400, "checkpoint.h5"); }
+
+// The bridges' constants and their birth/rupture state travel through the checkpoint too.
+TEST(Checkpoint, AWetRestartContinuesBitForBit) {
+  Scene s = rotating_drum();
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  s.drum->walls.wall_bridges = true;
+  expect_restart_continues_bit_for_bit(s, 2400, "wet_checkpoint.h5");
 }
 
 TEST(Checkpoint, ForeignFileIsAnInputError) {
