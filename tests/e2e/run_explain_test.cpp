@@ -1,0 +1,52 @@
+// `grainbridge run --explain`: every effect with on/off and its reason (a preset named beside the
+// capillary force), and the summary.json a run leaves: status, step count, the simulated time as
+// steps x time step, the effects that ran and a positive speed.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "program.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
+  const fs::path dir = fs::temp_directory_path() / ("gb_explain_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto scene = toml::parse_file((fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml").string());
+  scene["particles"].as_table()->insert_or_assign("count", 300);
+  scene["drum"].as_table()->insert_or_assign("radius", 0.02);
+  scene["liquid"].as_table()->insert_or_assign("preset", "liggghts_easo");
+  scene["output"].as_table()->insert_or_assign("vtk", false);
+  {
+    std::ofstream out(dir / "scene.toml");
+    out << toml::toml_formatter(scene) << "\n";
+  }
+  const int status = program::run("run '" + (dir / "scene.toml").string() + "' --explain --steps 200 --threads 1 --out '" +
+                                       (dir / "run").string() + "'",
+                                   dir / "log.txt");
+  const auto log = program::read(dir / "log.txt");
+  ASSERT_EQ(status, 0) << log;
+  for (const char* line : {"gravity: on", "drum_rotation: on", "lifters: on", "rolling_resistance: on",
+                           "capillary: on, liquid.surface_tension > 0 (preset \"liggghts_easo\": bridge_share = 0.067",
+                           "lubrication: off, liquid.viscosity = 0", "planes: off"})
+    EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
+
+  std::ifstream in(dir / "run" / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "stopped: --steps 200 done");  // the scene runs longer than 200 steps
+  EXPECT_EQ(summary["steps"].get<long>(), 200);
+  EXPECT_EQ(summary["steps_this_run"].get<long>(), 200);
+  EXPECT_EQ(summary["particles"].get<long>(), 300);
+  EXPECT_NEAR(summary["simulated_time"].get<double>(), 200 * summary["time_step"].get<double>(), 1e-12);
+  EXPECT_GT(summary["particle_steps_per_second"].get<double>(), 0.0);
+  const auto& effects = summary["effects"];
+  EXPECT_NE(std::find(effects.begin(), effects.end(), "capillary"), effects.end()) << effects;
+  EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
+  EXPECT_EQ(summary["threads"].get<int>(), 1);
+  fs::remove_all(dir);
+}
