@@ -189,13 +189,9 @@ calibration::DrumDescription drum_description(const fs::path& base_scene) {
   d.radius = walls.radius;
   d.depth = walls.depth;
   d.lifter_diameter = walls.lifters > 0 ? walls.lifter_diameter : 0.0;
-  const double count = scene.packing ? static_cast<double>(scene.packing->count) : static_cast<double>(scene.particles.size());
-  const double diameter = scene.mean_diameter();
   constexpr double bulk_solid_fraction = 0.6;
-  if (count > 0.0 && walls.depth > 0.0) {
-    const double solid = count * std::numbers::pi * diameter * diameter * diameter / 6.0;
-    d.fill_fraction = solid / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
-  }
+  if (walls.depth > 0.0)
+    d.fill_fraction = scene.solid_volume() / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
   return d;
 }
 

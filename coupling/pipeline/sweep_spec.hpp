@@ -57,7 +57,7 @@ std::string edited_scene(const std::filesystem::path& base_scene, const std::fun
 coupling::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);
 
 // The drum of the scene for the rheology file: radius, depth, lifters, and the fill fraction as
-// bulk volume (particle volume / 0.6) over the drum volume.
+// bulk volume (dem::Scene::solid_volume() / 0.6) over the drum volume.
 calibration::DrumDescription drum_description(const std::filesystem::path& base_scene);
 
 }  // namespace grainbridge::pipeline

@@ -297,6 +297,16 @@ double Scene::mean_diameter() const {
   return particles.empty() ? 0.0 : sum / static_cast<double>(particles.size());
 }
 
+double Scene::solid_volume() const {
+  if (packing) {
+    const double d = packing->diameter, s = packing->size_spread;
+    return static_cast<double>(packing->count) * std::numbers::pi / 6.0 * d * d * d * (1.0 + s * s);
+  }
+  double v = 0.0;
+  for (const auto& p : particles) v += 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius;
+  return v;
+}
+
 double Scene::min_radius() const {
   if (packing) return 0.5 * packing->diameter * (1.0 - packing->size_spread);
   double r = std::numeric_limits<double>::infinity();

@@ -90,6 +90,9 @@ struct Scene {
 
   const Material& wall_material() const { return walls_material ? *walls_material : material; }
   double mean_diameter() const;
+  // The particles' total volume (m^3); a generated packing's as count x pi/6 E[d^3], with d
+  // uniform on [d(1 - s), d(1 + s)]: E[d^3] = d^3 (1 + s^2).
+  double solid_volume() const;
   double min_radius() const;
   double max_radius() const;
   double drum_omega() const;  // rad/s

@@ -205,17 +205,7 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
   out << "steps = " << std::llround(std::ceil(steps)) << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";
   if (scene.drum) {
     const DrumWalls& w = scene.drum->walls;
-    const double volume = [&] {
-      double v = 0.0;
-      if (scene.packing) {
-        const double d = scene.packing->diameter, s = scene.packing->size_spread;
-        v = count * M_PI / 6.0 * d * d * d * (1.0 + s * s);  // E[d^3] for d uniform on [d(1-s), d(1+s)]
-      } else {
-        for (const auto& p : scene.particles) v += 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius;
-      }
-      return v;
-    }();
-    out << "fill_solid_volume_fraction = " << volume / (M_PI * w.radius * w.radius * w.depth)
+    out << "fill_solid_volume_fraction = " << scene.solid_volume() / (M_PI * w.radius * w.radius * w.depth)
         << "  # particle volume / drum volume (a bed at 0.6 packing fills about this / 0.6)\n"
         << "wall_speed = " << wall_speed << "  # m/s\n";
   }

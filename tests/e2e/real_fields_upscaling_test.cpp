@@ -28,7 +28,7 @@ namespace {
 const fs::path data_root = fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data";
 const fs::path data = data_root / "quick";
 // The drum each data set was run in (the base scene's [drum] and fill), as the sweep passes it.
-const std::string quick_drum = " --drum-radius 0.04 --drum-depth 0.01 --fill-fraction 0.2777778 --lifter-diameter 0.002";
+const std::string quick_drum = " --drum-radius 0.04 --drum-depth 0.01 --fill-fraction 0.2784722 --lifter-diameter 0.002";
 const std::string medium_drum = " --drum-radius 0.096 --drum-depth 0.01 --fill-fraction 0.3 --lifter-diameter 0.002";
 
 struct Workspace {
