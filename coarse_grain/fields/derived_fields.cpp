@@ -123,7 +123,7 @@ class Derivation {
     if (name == "stress_capillary") return scaled(sums_.capillary, 9);
     if (name == "stress") return sum_of(out_.at("stress_kinetic"), out_.at("stress_contact"));
     if (name == "strain_rate") return strain_rate();
-    if (name == "shear_rate") return per_point(1, [&](std::size_t g) { return 2.0 * deviatoric_magnitude(tensor_at(out_.at("strain_rate"), g), plane_); });
+    if (name == "shear_rate") return per_point(1, [&](std::size_t g) { return shear_rate_of(&out_.at("strain_rate").values[9 * g], plane_); });
     if (name == "shear_strain_rate_paper") return paper_shear_rate();
     if (name == "pressure") return per_point(1, [&](std::size_t g) { return mean_normal(tensor_at(out_.at("stress"), g), plane_) / plane_; });
     if (name == "shear_stress") return per_point(1, [&](std::size_t g) { return deviatoric_magnitude(tensor_at(out_.at("stress"), g), plane_); });
@@ -268,6 +268,10 @@ bool needs_contacts(const std::string& name) {
 }
 
 bool needs_capillary(const std::string& name) { return sums_needed({name}) & need::capillary; }
+
+double shear_rate_of(const double* strain_rate, int plane) {
+  return 2.0 * deviatoric_magnitude(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(strain_rate), plane);
+}
 
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
                                                 const std::vector<std::string>& wanted) {

@@ -33,6 +33,11 @@ unsigned sums_needed(const std::vector<std::string>& names);
 bool needs_contacts(const std::string& name);
 bool needs_capillary(const std::string& name);
 
+// gamma_dot = 2 sqrt(1/2 d':d') of a strain-rate tensor (9 values, row-major), the deviator taken in
+// the stress plane (plane = 2: the xy plane of a drum's cross-section; 3: all three axes). The one
+// definition of the shear rate, for the `shear_rate` field and for readers of `strain_rate`.
+double shear_rate_of(const double* strain_rate, int plane);
+
 // `mean` holds the sums divided by the number of frames (not yet by the averaged measure).
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
                                                 const std::vector<std::string>& wanted);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "coarse_grain/fields/derived_fields.hpp"
 #include "coarse_grain/fields/fields.hpp"
 
 namespace grainbridge::calibration {
@@ -41,12 +42,6 @@ PlaneStress plane(const std::vector<double>& tensor, std::size_t k) {
 }
 
 // gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (docs/calibration.md, "Input: FIELDS.h5").
-double shear_rate_from_tensor(const std::vector<double>& d, std::size_t k) {
-  const double a = 0.5 * (d[9 * k + 0] - d[9 * k + 4]);
-  const double b = 0.5 * (d[9 * k + 1] + d[9 * k + 3]);
-  return 2.0 * std::hypot(a, b);
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -123,7 +118,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.has_capillary = !cap.empty() && std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
     c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
-                                       : shear_rate_from_tensor(strain_rate, k);
+                                       : coarse_grain::shear_rate_of(&strain_rate[9 * k], 2);
     c.shear_strain_rate = lab ? eps_lab[k] : coarse_grain::analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
     if (!velocity.empty()) {
       c.velocity_x = velocity[3 * k];

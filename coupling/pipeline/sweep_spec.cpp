@@ -25,12 +25,6 @@ std::string number_text(double v) {
   return s.str();
 }
 
-std::vector<double> grid_list(const TomlTable& grid, const char* key, bool required) {
-  const auto values = grid.numbers(key, Bounds::non_negative());
-  if (required && values.empty()) grid.fail(key, "an array of at least one number >= 0");
-  return values;
-}
-
 void option(std::vector<std::string>& out, const std::string& flag, const std::optional<double>& v) {
   if (v) out.insert(out.end(), {flag, number_text(*v)});
 }
@@ -128,9 +122,14 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   }
   const auto grid = root.table("grid");
   if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
-  spec.cases = grid_cases(grid_list(*grid, "surface_tension", true), grid_list(*grid, "rpm", true),
-                          grid_list(*grid, "test_rpm", false), grid_list(*grid, "test_surface_tension", false));
-  grid->finish();
+  const auto gamma = grid->numbers("surface_tension", Bounds::non_negative());
+  const auto rpm = grid->numbers("rpm", Bounds::non_negative());
+  const auto test_rpm = grid->numbers("test_rpm", Bounds::non_negative());
+  const auto test_gamma = grid->numbers("test_surface_tension", Bounds::non_negative());
+  grid->finish();  // a misspelt key first: it is why a required one is missing
+  for (const auto& [key, values] : {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}})
+    if (values->empty()) grid->fail(key, "an array of at least one number >= 0");
+  spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
   read_pipeline_tables(root, spec);
   root.finish();
   return spec;

@@ -200,8 +200,9 @@ TEST(DerivedScene, DrumDescriptionGivesTheBulkFillFraction) {
   EXPECT_DOUBLE_EQ(d.radius, 0.05);
   EXPECT_DOUBLE_EQ(d.depth, 0.01);
   EXPECT_DOUBLE_EQ(d.lifter_diameter, 0.0);  // no lifters in the scene
-  // 100 beads of 2 mm: 4.18879e-7 m^3 solid, / 0.6 bulk, / (pi 0.05^2 0.01) drum
-  EXPECT_NEAR(d.fill_fraction, 100 * 4.18879e-9 / 0.6 / (3.14159265 * 0.05 * 0.05 * 0.01), 1e-6);
+  // 100 beads of 2 mm +-5 %: 4.18879e-9 m^3 each times E[d^3] / d^3 = 1 + 0.05^2, / 0.6 bulk,
+  // / (pi 0.05^2 0.01) drum
+  EXPECT_NEAR(d.fill_fraction, 100 * 4.18879e-9 * 1.0025 / 0.6 / (3.14159265 * 0.05 * 0.05 * 0.01), 1e-6);
 }
 
 TEST(SweepSpecFile, TheShippedSweepsParse) {
