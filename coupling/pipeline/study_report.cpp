@@ -78,10 +78,28 @@ std::string seconds(double t) {
   return s.str();
 }
 
+// A model choice is not cheaper or dearer: say what each alternative changes, and whether the
+// change is beyond its own 95 % interval.
+std::string sensitivity_line(const std::vector<const StudyRow*>& rows, const StudyRow& reference) {
+  std::ostringstream s;
+  s << "  " << reference.observable << " (" << reference.case_name << "):";
+  for (const auto* r : rows) {
+    if (r == &reference || !r->difference()) continue;
+    const bool resolved = r->difference_error && std::abs(*r->difference()) > 1.96 * *r->difference_error;
+    s << " " << level_text(r->knob, r->value) << " changes it by " << difference_text(*r) << " against "
+      << level_text(reference.knob, reference.value) << (resolved ? " (beyond its 95 % interval)" : " (within its 95 % interval)")
+      << ";";
+  }
+  std::string out = s.str();
+  out.back() = '.';
+  return out;
+}
+
 // One sentence: the cheapest level within the tolerance, or the nearest when none is cheaper.
 std::string advice_line(const StudySpec& spec, const std::vector<const StudyRow*>& rows) {
   const auto ref = std::find_if(rows.begin(), rows.end(), [](const StudyRow* r) { return r->reference_level; });
   const StudyRow& reference = **ref;
+  if (knob_info(reference.knob).reference == DefaultReference::base) return sensitivity_line(rows, reference);
   const StudyRow* cheapest = nullptr;
   for (const auto* r : rows)
     if (within(spec, *r).value_or(false) && (!cheapest || r->wall_time < cheapest->wall_time)) cheapest = r;
