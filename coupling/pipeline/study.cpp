@@ -32,22 +32,6 @@ std::optional<double> StudyRow::scaled_difference() const {
 
 namespace {
 
-std::string text(double v) {
-  std::ostringstream s;
-  s << std::setprecision(8) << v;
-  return s.str();
-}
-
-std::optional<json> read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-}
-
 // A level as run: its setting (without overrides equal to the base), the sweep it ran, the
 // window it averaged and its per-block estimates (case -> observable -> one value per block).
 struct Level {
@@ -87,10 +71,10 @@ std::optional<double> option_value(const std::vector<std::string>& options, cons
 SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::path& scene, const SteadyWindow& window) {
   SweepSpec out = spec.pipeline;
   out.base_scene = scene;
-  set_option(out.coarse_grain_options, "--from", text(window.from));
-  set_option(out.coarse_grain_options, "--to", text(window.to));
-  if (auto it = s.find("cg_width_d"); it != s.end()) set_option(out.coarse_grain_options, "--width-d", text(it->second));
-  if (auto it = s.find("cg_spacing_d"); it != s.end()) set_option(out.coarse_grain_options, "--spacing-d", text(it->second));
+  set_option(out.coarse_grain_options, "--from", argument_text(window.from));
+  set_option(out.coarse_grain_options, "--to", argument_text(window.to));
+  if (auto it = s.find("cg_width_d"); it != s.end()) set_option(out.coarse_grain_options, "--width-d", argument_text(it->second));
+  if (auto it = s.find("cg_spacing_d"); it != s.end()) set_option(out.coarse_grain_options, "--spacing-d", argument_text(it->second));
   if (auto it = s.find("continuum_cells"); it != s.end())
     set_option(out.predict_options, "--cells", std::to_string(static_cast<long>(it->second)));
   return out;
@@ -149,8 +133,8 @@ void run_blocks(const StudySpec& spec, const StudyRun& run, const SweepSpec& swe
     const fs::path dir = level.dir / "blocks" / ("block" + std::to_string(b));
     if (!share_dem_runs(level.dir, dir, sweep.cases)) return;
     SweepSpec block = sweep;
-    set_option(block.coarse_grain_options, "--from", text(level.window.from + b * width));
-    set_option(block.coarse_grain_options, "--to", text(level.window.from + (b + 1) * width));
+    set_option(block.coarse_grain_options, "--from", argument_text(level.window.from + b * width));
+    set_option(block.coarse_grain_options, "--to", argument_text(level.window.from + (b + 1) * width));
     const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true});
     for (const auto& c : outcome.cases) {
       auto& per = level.blocks[c.spec.name()];
@@ -236,7 +220,7 @@ Measured measure_case(const Level& level, const CaseOutcome& c, const std::strin
   if (o == "h_max") return from_blocks(c.h_max_dem, blocks_of("h_max"));
   if (o == "h_max_continuum") return {c.h_max_continuum_dem_theta, std::nullopt, std::nullopt};
   if (o == "alpha" && c.alpha) {
-    const auto a = read_json(c.dir / "analysis.json");
+    const auto a = read_json_file(c.dir / "analysis.json");
     return from_interval(*c.alpha, a && a->contains("alpha_interval") ? (*a)["alpha_interval"] : json());
   }
   return {};
@@ -270,7 +254,7 @@ void add_case_cost(StudyRow& row, const Level& level, const CaseOutcome& c, bool
   }
   for (const auto& step : steps) row.wall_time += step_cost(c, step).wall_time, row.cpu_time += step_cost(c, step).cpu_time;
   for (const auto& [step, cost] : c.step_costs) row.peak_memory_bytes = std::max(row.peak_memory_bytes, cost.peak_memory_bytes);
-  const auto summary = read_json(c.dir / "run" / "summary.json");
+  const auto summary = read_json_file(c.dir / "run" / "summary.json");
   if (summary && summary->contains("particle_steps_per_second") && (*summary)["particle_steps_per_second"].is_number()) {
     const double rate = (*summary)["particle_steps_per_second"].get<double>();
     row.particle_steps_per_second = row.particle_steps_per_second ? std::min(*row.particle_steps_per_second, rate) : rate;

@@ -15,15 +15,13 @@ namespace grainbridge::pipeline {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-std::string text(double v) {
+std::string argument_text(double v) {
   std::ostringstream s;
   s << std::setprecision(8) << v;
   return s.str();
 }
 
-std::optional<json> read_json(const fs::path& path) {
+std::optional<json> read_json_file(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
   try {
@@ -32,6 +30,8 @@ std::optional<json> read_json(const fs::path& path) {
     return std::nullopt;
   }
 }
+
+namespace {
 
 // A number, or the "value" of an {value, interval} object.
 std::optional<double> number_at(const std::optional<json>& j, const char* key) {
@@ -43,7 +43,7 @@ std::optional<double> number_at(const std::optional<json>& j, const char* key) {
 }
 
 std::string step_cost_line(const StepCost& cost) {
-  return "wall_time " + text(cost.wall_time) + " s, cpu_time " + text(cost.cpu_time) + " s, peak_memory " +
+  return "wall_time " + argument_text(cost.wall_time) + " s, cpu_time " + argument_text(cost.cpu_time) + " s, peak_memory " +
          std::to_string(cost.peak_memory_bytes) + " bytes";
 }
 
@@ -110,27 +110,27 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   std::vector<std::string> cg{"coarse-grain", (c.dir / "run" / "snapshots.h5").string(), "--out", (c.dir / "fields.h5").string(),
                               "--coordinates", "xy"};
   if (c.spec.surface_tension > 0.0) {
-    cg.insert(cg.end(), {"--surface-tension", text(c.spec.surface_tension)});
+    cg.insert(cg.end(), {"--surface-tension", argument_text(c.spec.surface_tension)});
     // The fields record theta_C with F0; calibrate takes it from them, so both use one scale.
     const double contact_angle_deg = drum_state(spec.base_scene, c.spec).contact_angle_deg;
-    if (contact_angle_deg > 0.0) cg.insert(cg.end(), {"--contact-angle-deg", text(contact_angle_deg)});
+    if (contact_angle_deg > 0.0) cg.insert(cg.end(), {"--contact-angle-deg", argument_text(contact_angle_deg)});
   }
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
   const auto from = std::find(cg.begin(), cg.end(), "--from");
-  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : text(steady_window(spec.base_scene).from);
+  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : argument_text(steady_window(spec.base_scene).from);
   if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
   std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
-                                   "--rpm", text(c.spec.omega_rpm), "--surface-tension", text(c.spec.surface_tension),
-                                   "--drum-radius", text(drum_description(spec.base_scene).radius)};
+                                   "--rpm", argument_text(c.spec.omega_rpm), "--surface-tension", argument_text(c.spec.surface_tension),
+                                   "--drum-radius", argument_text(drum_description(spec.base_scene).radius)};
   // Wet cases: clusters from the same steady frames (dry ones have no bridge-force threshold).
   if (c.spec.surface_tension > 0.0)
     analyze.insert(analyze.end(),
                    {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from, "--clusters-optional"});
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
-  c.dem_wall_time = number_at(read_json(c.dir / "run" / "summary.json"), "wall_time");
-  const auto analysis = read_json(c.dir / "analysis.json");
+  c.dem_wall_time = number_at(read_json_file(c.dir / "run" / "summary.json"), "wall_time");
+  const auto analysis = read_json_file(c.dir / "analysis.json");
   // The flat-surface layer model takes the slope of the surface's central third; the paper's
   // dynamic angle (the steepest local slope) is reported beside it.
   c.theta_deg_dem = number_at(analysis, "surface_slope_deg");
@@ -154,15 +154,15 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
     std::vector<std::string> gamma{"--surface-tension"}, rpm{"--rpm"}, theta{"--theta-deg"}, h_max{"--h-max"};
     for (const auto* c : train) {
       args.push_back((c->dir / "fields.h5").string());
-      gamma.push_back(text(c->spec.surface_tension));
-      rpm.push_back(text(c->spec.omega_rpm));
-      theta.push_back(text(*c->theta_deg_dem));
-      h_max.push_back(text(*c->h_max_dem));
+      gamma.push_back(argument_text(c->spec.surface_tension));
+      rpm.push_back(argument_text(c->spec.omega_rpm));
+      theta.push_back(argument_text(*c->theta_deg_dem));
+      h_max.push_back(argument_text(*c->h_max_dem));
     }
     for (const auto* list : {&gamma, &rpm, &theta, &h_max}) args.insert(args.end(), list->begin(), list->end());
     const auto drum = drum_description(spec.base_scene);
-    args.insert(args.end(), {"--drum-radius", text(drum.radius), "--drum-depth", text(drum.depth), "--fill-fraction",
-                             text(drum.fill_fraction), "--lifter-diameter", text(drum.lifter_diameter), "--out",
+    args.insert(args.end(), {"--drum-radius", argument_text(drum.radius), "--drum-depth", argument_text(drum.depth), "--fill-fraction",
+                             argument_text(drum.fill_fraction), "--lifter-diameter", argument_text(drum.lifter_diameter), "--out",
                              (run.out / "rheology.toml").string(), "--json", (run.out / "calibration.json").string()});
     if (spec.rheology) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
     args.insert(args.end(), spec.calibrate_options.begin(), spec.calibrate_options.end());
@@ -173,7 +173,7 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
     if (result.exit_code == 0 && fs::exists(run.out / "rheology.toml")) {
       out.rheology = run.out / "rheology.toml";
       out.rheology_source = "calibrated";
-      out.calibration = read_json(run.out / "calibration.json").value_or(json::object());
+      out.calibration = read_json_file(run.out / "calibration.json").value_or(json::object());
       return;
     }
     out.calibration_status = "failed (exit " + std::to_string(result.exit_code) + "): " + result.last_error;
@@ -191,7 +191,7 @@ struct PredictionRead {
 };
 
 PredictionRead read_prediction(const fs::path& file) {
-  const auto j = read_json(file);
+  const auto j = read_json_file(file);
   PredictionRead out{number_at(j, "h_max"), number_at(j, "wall_time"), number_at(j, "theta_deg"), std::nullopt, ""};
   if (j && j->contains("converged") && (*j)["converged"].is_boolean()) out.converged = (*j)["converged"].get<bool>();
   if (j && j->contains("error") && (*j)["error"].is_string()) out.error = (*j)["error"].get<std::string>();
@@ -210,9 +210,9 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
   }
   CaseRunner runner(run, c, commands);
   const auto predict = [&](const std::string& name, const fs::path& dir, std::optional<double> theta, bool optional) {
-    std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", text(c.spec.omega_rpm),
-                                  "--surface-tension", text(c.spec.surface_tension), "--out", dir.string()};
-    if (theta) args.insert(args.end(), {"--theta-deg", text(*theta)});
+    std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", argument_text(c.spec.omega_rpm),
+                                  "--surface-tension", argument_text(c.spec.surface_tension), "--out", dir.string()};
+    if (theta) args.insert(args.end(), {"--theta-deg", argument_text(*theta)});
     args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
     runner.step(name, args, dir / "prediction.json", optional);
     return read_prediction(dir / "prediction.json");

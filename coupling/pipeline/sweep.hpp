@@ -74,6 +74,11 @@ SteadyWindow steady_window(const std::filesystem::path& base_scene);
 void write_report(const SweepSpec& spec, const SweepRun& run, SweepOutcome& outcome);
 
 nlohmann::json report_json(const SweepSpec& spec, const SweepOutcome& outcome);
+
+// What the pipeline's steps leave behind, read back: a JSON file (nullopt when missing or not
+// JSON), and a number as the text passed on a step's command line.
+std::optional<nlohmann::json> read_json_file(const std::filesystem::path& path);
+std::string argument_text(double v);
 std::string report_csv(const SweepOutcome& outcome);
 
 }  // namespace grainbridge::pipeline

@@ -23,18 +23,11 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from drum_chord import along_chord, surface_chord  # noqa: E402
+from figure_files import save  # noqa: E402
 
 
 def note(text):
     print(f"paper_figures: {text}", file=sys.stderr)
-
-
-def save(fig, out_dir, name):
-    target = os.path.join(out_dir, name)
-    tmp = os.path.join(out_dir, f".{name}.tmp.png")
-    fig.savefig(tmp, dpi=150, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, target)  # readers see the old or the new figure, never half of one
 
 
 def label(run):

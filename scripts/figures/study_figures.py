@@ -19,17 +19,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_files import save  # noqa: E402
+
 
 def number(text):
     return float(text) if text not in ("", None) else None
-
-
-def save(fig, out_dir, name):
-    target = os.path.join(out_dir, name)
-    tmp = os.path.join(out_dir, f".{name}.tmp.png")
-    fig.savefig(tmp, dpi=150, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, target)  # readers see the old or the new figure, never half of one
 
 
 def pareto_front(points):
