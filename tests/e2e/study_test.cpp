@@ -88,6 +88,16 @@ TEST_F(StudySpecTest, BadInputsNameTheKey) {
   EXPECT_NE(error_of("[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.5]\n").find("key 'knob[0].levels'"), std::string::npos);
 }
 
+TEST(StudySpecFile, TheShippedStudiesParse) {
+  const fs::path studies = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "studies";
+  const auto accuracy = read_study_spec(studies / "accuracy_cost.toml");
+  EXPECT_EQ(accuracy.knobs.front().reference, 1e9);
+  EXPECT_EQ(accuracy.pipeline.cases.size(), 2u);  // dry and wet
+  const auto wet = read_study_spec(studies / "wet_choices.toml");
+  for (const auto& knob : wet.knobs)  // each choice against the scene's own
+    EXPECT_EQ(grainbridge::pipeline::base_value(wet.pipeline.base_scene, knob.name), knob.reference) << knob.name;
+}
+
 TEST_F(StudySpecTest, TheCommandExitsWithTwoOnABadSpec) {
   const auto file = spec("[[knob]]\nname = \"stiffness\"\nlevels = [1e7]\n");
   const int status = program::run("study '" + file.string() + "' --out '" + (dir_ / "out").string() + "'", dir_ / "log.txt");
