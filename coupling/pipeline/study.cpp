@@ -47,8 +47,9 @@ struct Level {
 // shares the base DEM run instead of repeating it.
 StudySetting normalized(const StudySpec& spec, StudySetting s) {
   for (auto it = s.begin(); it != s.end();) {
-    const auto base = base_value(spec.pipeline.base_scene, it->first);
-    const bool same = base && std::abs(*base - it->second) <= 1e-12 * std::max(std::abs(*base), std::abs(it->second));
+    const auto base = spec.base_values.find(it->first);
+    const bool same = base != spec.base_values.end() &&
+                      std::abs(base->second - it->second) <= 1e-12 * std::max(std::abs(base->second), std::abs(it->second));
     it = same ? s.erase(it) : std::next(it);
   }
   return s;
@@ -58,12 +59,6 @@ void set_option(std::vector<std::string>& options, const std::string& flag, cons
   auto it = std::find(options.begin(), options.end(), flag);
   if (it != options.end() && it + 1 != options.end()) *(it + 1) = value;
   else options.insert(options.end(), {flag, value});
-}
-
-std::optional<double> option_value(const std::vector<std::string>& options, const std::string& flag) {
-  auto it = std::find(options.begin(), options.end(), flag);
-  if (it == options.end() || it + 1 == options.end()) return std::nullopt;
-  return std::stod(*(it + 1));
 }
 
 // The sweep a level runs: its scene, and the coarse-graining window, width and spacing and the
@@ -78,15 +73,6 @@ SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::pa
   if (auto it = s.find("continuum_cells"); it != s.end())
     set_option(out.predict_options, "--cells", std::to_string(static_cast<long>(it->second)));
   return out;
-}
-
-// The base window: [coarse_grain] from/to when the spec sets them, else the scene's steady part.
-SteadyWindow base_window(const StudySpec& spec) {
-  auto w = steady_window(spec.pipeline.base_scene);
-  const double end = w.to;
-  w.from = option_value(spec.pipeline.coarse_grain_options, "--from").value_or(w.from);
-  w.to = std::min(end, option_value(spec.pipeline.coarse_grain_options, "--to").value_or(end));
-  return w;
 }
 
 // Points every case's run/ of `dir` at the finished run of `owner` (the level whose DEM it
@@ -153,10 +139,9 @@ Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& 
   fs::create_directories(level.dir);
   const fs::path scene = level.dir / "scene.toml";
   write_text_atomically(scene, study_scene(spec, setting));
-  const auto base = base_window(spec);
-  level.window = base;
-  if (auto it = setting.find("window"); it != setting.end()) level.window.to = base.from + it->second;
-  level.dem_fraction = level.window.to / steady_window(spec.pipeline.base_scene).to;
+  level.window = spec.window;
+  if (auto it = setting.find("window"); it != setting.end()) level.window.to = spec.window.from + it->second;
+  level.dem_fraction = level.window.to / spec.steady.to;
   const auto sweep = level_sweep(spec, setting, scene, level.window);
   const auto dem = dem_part(setting);
   const auto owner = dem_owner.find(dem);

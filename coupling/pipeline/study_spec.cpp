@@ -10,7 +10,6 @@
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
-#include "coupling/pipeline/sweep.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
@@ -83,7 +82,7 @@ double default_tolerance(const std::string& observable) {
   return 0.05;  // relative
 }
 
-StudyKnob read_knob(const TomlTable& t, const fs::path& base_scene) {
+StudyKnob read_knob(const TomlTable& t, const std::map<std::string, double>& base_values) {
   StudyKnob knob;
   knob.name = t.string("name", "");
   const auto names = knob_names();
@@ -99,9 +98,9 @@ StudyKnob read_knob(const TomlTable& t, const fs::path& base_scene) {
   const auto [lo, hi] = std::minmax_element(knob.levels.begin(), knob.levels.end());
   double fallback = info.reference == DefaultReference::largest ? *hi : *lo;
   if (info.reference == DefaultReference::base) {
-    const auto base = base_value(base_scene, knob.name);
-    if (!base && !t.has("reference")) t.fail("reference", "a reference level: the base scene sets no " + knob.name);
-    fallback = base.value_or(fallback);
+    const auto base = base_values.find(knob.name);
+    if (base == base_values.end() && !t.has("reference")) t.fail("reference", "a reference level: the base scene sets no " + knob.name);
+    if (base != base_values.end()) fallback = base->second;
   }
   knob.reference = t.number("reference", fallback, info.bounds);
   if (std::find(knob.levels.begin(), knob.levels.end(), knob.reference) == knob.levels.end())
@@ -110,16 +109,50 @@ StudyKnob read_knob(const TomlTable& t, const fs::path& base_scene) {
   return knob;
 }
 
+std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& window, const std::string& knob) {
+  const auto* liquid = scene.liquid ? &*scene.liquid : nullptr;
+  const auto* drum = scene.drum ? &scene.drum->walls : nullptr;
+  if (knob == "youngs_modulus" && scene.material.youngs_modulus == scene.wall_material().youngs_modulus)
+    return scene.material.youngs_modulus;
+  if (knob == "rayleigh_fraction" && !scene.time.step) return scene.time.rayleigh_fraction;
+  if (knob == "window") return window.length();
+  if (liquid && knob == "bridge_share") return liquid->properties.bridge_share;
+  if (liquid && knob == "film_thickness_ratio") return liquid->properties.film_thickness_ratio;
+  if (liquid && knob == "viscosity") return liquid->properties.viscosity;
+  if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
+  if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
+  if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
+std::optional<double> option_value(const std::vector<std::string>& options, const std::string& flag) {
+  auto it = std::find(options.begin(), options.end(), flag);
+  if (it == options.end() || it + 1 == options.end()) return std::nullopt;
+  return std::stod(*(it + 1));
+}
+
+// The scene's steady part, the base window within it and the scene's value of every knob, read
+// once: the levels are compared with, and normalised against, these.
+void read_base(StudySpec& spec) {
+  const auto scene = dem::parse_scene(spec.pipeline.base_scene);
+  spec.steady = steady_window(spec.pipeline.base_scene);
+  const auto& cg = spec.pipeline.coarse_grain_options;
+  spec.window.from = option_value(cg, "--from").value_or(spec.steady.from);
+  spec.window.to = std::min(spec.steady.to, option_value(cg, "--to").value_or(spec.steady.to));
+  for (const auto& k : study_knobs())
+    if (const auto v = base_value(scene, spec.window, k.name)) spec.base_values[k.name] = *v;
+}
+
 // Every DEM level is parsed as the scene it makes, so a level the scene refuses (a time step past
 // the stability limit, an implausible modulus) stops the study before anything runs.
 void check_levels_against_scene(const StudySpec& spec, const std::vector<TomlTable>& tables) {
-  const auto window = steady_window(spec.pipeline.base_scene);
+  const auto& window = spec.window;
   for (std::size_t k = 0; k < spec.knobs.size(); ++k) {
     const auto& knob = spec.knobs[k];
     for (double level : knob.levels) {
       if (knob.name == "window" && level > window.length() * (1.0 + 1e-9))
-        tables[k].fail("levels", "windows of at most the scene's steady part, " + number_text(window.length()) +
-                                     " s (from " + number_text(window.from) + " s to its end), got " + number_text(level));
+        tables[k].fail("levels", "windows of at most the base window, " + number_text(window.length()) + " s (from " +
+                                     number_text(window.from) + " s to " + number_text(window.to) + " s), got " + number_text(level));
       if (knob_info(knob.name).stage != KnobStage::dem) continue;
       try {
         (void)dem::parse_scene_text(study_scene(spec, {{knob.name, level}}), spec.pipeline.base_scene.string());
@@ -161,14 +194,15 @@ StudySpec read_study_spec(const fs::path& path) {
     for (const auto& o : spec.observables) spec.tolerance[o] = t->number(o, spec.tolerance[o], Bounds::positive());
     t->finish();
   }
+  read_pipeline_tables(root, spec.pipeline);
+  read_base(spec);
   const auto knob_tables = root.array_of_tables("knob");
   if (knob_tables.empty()) root.fail("knob", "at least one [[knob]] table with name and levels");
   for (const auto& t : knob_tables) {
-    spec.knobs.push_back(read_knob(t, spec.pipeline.base_scene));
+    spec.knobs.push_back(read_knob(t, spec.base_values));
     for (std::size_t k = 0; k + 1 < spec.knobs.size(); ++k)
       if (spec.knobs[k].name == spec.knobs.back().name) t.fail("name", "each knob once, got \"" + spec.knobs.back().name + "\" twice");
   }
-  read_pipeline_tables(root, spec.pipeline);
   root.finish();
   check_levels_against_scene(spec, knob_tables);
   return spec;
@@ -196,23 +230,6 @@ StudySetting dem_part(const StudySetting& setting) {
   for (const auto& [name, value] : setting)
     if (knob_info(name).stage == KnobStage::dem) out[name] = value;
   return out;
-}
-
-std::optional<double> base_value(const fs::path& base_scene, const std::string& knob) {
-  const auto scene = dem::parse_scene(base_scene);
-  const auto* liquid = scene.liquid ? &*scene.liquid : nullptr;
-  const auto* drum = scene.drum ? &scene.drum->walls : nullptr;
-  if (knob == "youngs_modulus" && scene.material.youngs_modulus == scene.wall_material().youngs_modulus)
-    return scene.material.youngs_modulus;
-  if (knob == "rayleigh_fraction" && !scene.time.step) return scene.time.rayleigh_fraction;
-  if (knob == "window") return steady_window(base_scene).length();
-  if (liquid && knob == "bridge_share") return liquid->properties.bridge_share;
-  if (liquid && knob == "film_thickness_ratio") return liquid->properties.film_thickness_ratio;
-  if (liquid && knob == "viscosity") return liquid->properties.viscosity;
-  if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
-  if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
-  if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
-  return std::nullopt;
 }
 
 namespace {

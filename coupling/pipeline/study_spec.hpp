@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "coupling/pipeline/sweep_spec.hpp"
+#include "coupling/pipeline/sweep.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -50,6 +50,10 @@ struct StudySpec {
   std::map<std::string, double> tolerance;  // by observable, in its unit ("relative" ones as a fraction)
   int blocks = 4;                           // block averages over the window for the statistical error
   std::vector<StudyKnob> knobs;
+  SteadyWindow steady;  // the base scene's steady part, to the end of its run
+  SteadyWindow window;  // the base averaging window: [coarse_grain] from/to within it, else all of it
+  // The base scene's own value of each knob it fixes (the window: the base window's length).
+  std::map<std::string, double> base_values;
 };
 
 // Every observable a study can report: theta, repose_angle, h_max, alpha, mu_s, mu_2, I_0,
@@ -64,9 +68,6 @@ StudySpec read_study_spec(const std::filesystem::path& path);
 
 // The levels to run, the base first: each knob's levels as overrides of the base setting.
 std::vector<StudySetting> study_settings(const StudySpec& spec);
-
-// The base scene's own value of a knob, when the scene fixes one (the window: its steady part).
-std::optional<double> base_value(const std::filesystem::path& base_scene, const std::string& knob);
 
 // "base" or "youngs_modulus=1e+08": a readable name, also used for directories.
 std::string setting_name(const StudySetting& setting);

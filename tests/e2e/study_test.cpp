@@ -95,7 +95,7 @@ TEST(StudySpecFile, TheShippedStudiesParse) {
   EXPECT_EQ(accuracy.pipeline.cases.size(), 2u);  // dry and wet
   const auto wet = read_study_spec(studies / "wet_choices.toml");
   for (const auto& knob : wet.knobs)  // each choice against the scene's own
-    EXPECT_EQ(grainbridge::pipeline::base_value(wet.pipeline.base_scene, knob.name), knob.reference) << knob.name;
+    EXPECT_EQ(wet.base_values.at(knob.name), knob.reference) << knob.name;
 }
 
 TEST_F(StudySpecTest, TheCommandExitsWithTwoOnABadSpec) {
