@@ -22,6 +22,33 @@ std::span<const Point2> points_between(const Polyline& line, double lo, double h
   return {first, last};
 }
 
+std::vector<LocalSlope> local_slopes(const Polyline& surface, double half_window, double orientation) {
+  const double x0 = surface.front().x(), x1 = surface.back().x();
+  std::vector<LocalSlope> local;
+  for (const auto& p : surface) {
+    if (p.x() - half_window < x0 || p.x() + half_window > x1) continue;
+    const auto fit = fit_line(points_between(surface, p.x() - half_window, p.x() + half_window));
+    if (fit) local.push_back({p.x(), degrees(orientation * fit->slope)});
+  }
+  return local;
+}
+
+// Grows a run of stations from the one nearest the middle while the local slope stays within the
+// tolerance of the central slope, and fits a line over the points the run covers.
+void measure_straight_part(ReposeAngle& r, const Polyline& surface, double orientation, double tolerance_deg) {
+  const double middle = 0.5 * (surface.front().x() + surface.back().x());
+  const auto nearest = std::min_element(r.local.begin(), r.local.end(), [&](const LocalSlope& a, const LocalSlope& b) {
+    return std::abs(a.x - middle) < std::abs(b.x - middle);
+  });
+  const auto straight = [&](const LocalSlope& s) { return std::abs(s.angle_deg - r.surface_slope_deg) <= tolerance_deg; };
+  auto first = nearest, last = nearest;
+  while (first != r.local.begin() && straight(*(first - 1))) --first;
+  while (last + 1 != r.local.end() && straight(*(last + 1))) ++last;
+  r.straight_from = first->x, r.straight_to = last->x;
+  const auto fit = fit_line(points_between(surface, r.straight_from, r.straight_to));
+  r.straight_slope_deg = fit ? degrees(orientation * fit->slope) : nearest->angle_deg;
+}
+
 }  // namespace
 
 ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, const ReposeOptions& options) {
@@ -34,18 +61,14 @@ ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, 
 
   ReposeAngle result;
   result.surface_slope_deg = degrees(orientation * central->slope);
-  result.repose_angle_deg = -90.0;
-  const double half_window = options.half_window_d * mean_diameter;
-  for (const auto& p : surface) {
-    if (p.x() - half_window < x0 || p.x() + half_window > x1) continue;
-    const auto local = fit_line(points_between(surface, p.x() - half_window, p.x() + half_window));
-    if (!local) continue;
-    ++result.stations;
-    const double angle = degrees(orientation * local->slope);
-    if (angle > result.repose_angle_deg) result.repose_angle_deg = angle, result.x_at_maximum = p.x();
-  }
-  if (result.stations == 0)
+  result.local = local_slopes(surface, options.half_window_d * mean_diameter, orientation);
+  result.stations = static_cast<int>(result.local.size());
+  if (result.local.empty())
     throw InputError("free surface: shorter than one slope window of +-" + std::to_string(options.half_window_d) + " d");
+  const auto steepest = std::max_element(result.local.begin(), result.local.end(),
+                                         [](const LocalSlope& a, const LocalSlope& b) { return a.angle_deg < b.angle_deg; });
+  result.repose_angle_deg = steepest->angle_deg, result.x_at_maximum = steepest->x;
+  measure_straight_part(result, surface, orientation, options.straight_tolerance_deg);
   return result;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
-// The dynamic angle of repose (docs/analysis.md): the maximum local slope of the free surface
-// from toe to top, each local slope from a least-squares line over a window of +-2.5 d, and the
-// mean slope of the central part of the surface as a second, less noise-sensitive figure.
+// The angles of the free surface (docs/analysis.md, "Which angle"): the maximum local slope from
+// toe to top (the paper's dynamic angle of repose, each local slope a least-squares line over
+// +-2.5 d), the mean slope of the central part (what the flat-surface layer model takes), and the
+// slope of the surface's straight part (the line a reader of the paper's profiles fits).
+#include <vector>
+
 #include "coarse_grain/analysis/polyline.hpp"
 
 namespace grainbridge::coarse_grain::analysis {
@@ -9,13 +12,24 @@ namespace grainbridge::coarse_grain::analysis {
 struct ReposeOptions {
   double half_window_d = 2.5;         // local fit over x0 +- half_window_d * d
   double central_fraction = 1.0 / 3;  // share of the surface's x extent used for the mean slope
+  // The straight part: the run of stations around the middle whose local slope stays within this
+  // of the central slope.
+  double straight_tolerance_deg = 5.0;
+};
+
+struct LocalSlope {
+  double x = 0.0;          // m, the station
+  double angle_deg = 0.0;  // local slope, positive where the surface rises on average
 };
 
 struct ReposeAngle {
-  double repose_angle_deg = 0.0;  // maximum local slope (the paper's theta)
-  double surface_slope_deg = 0.0; // least-squares slope of the central part
-  double x_at_maximum = 0.0;      // m, where the maximum local slope sits
-  int stations = 0;               // surface points whose full window lies on the surface
+  double repose_angle_deg = 0.0;    // maximum local slope (the paper's theta)
+  double surface_slope_deg = 0.0;   // least-squares slope of the central part
+  double straight_slope_deg = 0.0;  // least-squares slope of the straight part
+  double straight_from = 0.0, straight_to = 0.0;  // m, x extent of the straight part
+  double x_at_maximum = 0.0;        // m, where the maximum local slope sits
+  int stations = 0;                 // surface points whose full window lies on the surface
+  std::vector<LocalSlope> local;    // the local slope at every station, increasing x
 };
 
 // Slopes are taken positive in the direction the surface rises on average, so a drum turning

@@ -1,6 +1,7 @@
 // `grainbridge analyze INPUT --out analysis.json`: the paper's drum measurements on coarse-grained
 // fields (free surface, angle of repose, interface, flow depth) and, given particle frames with
 // contacts, its clusters and their power law.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "coarse_grain/analysis/drum_analysis.hpp"
+#include "coarse_grain/analysis/flow_mode.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -30,6 +32,7 @@ struct AnalyzeOptions {
   fs::path input, out;
   std::vector<fs::path> frames;
   bool clusters_optional = false;  // frames taken from the input itself, or --clusters-optional: a reason, not an error
+  bool no_clusters = false;        // the frames give the per-frame angles only
   std::string format = "auto";
   std::optional<double> time_from, time_to;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
@@ -39,6 +42,7 @@ struct AnalyzeOptions {
   ca::DrumAnalysisOptions analysis;
   ca::ClusterOptions clusters;
   ca::PowerLawOptions power_law;
+  ca::FlowModeOptions flow_mode;
 };
 
 // What a run directory's resolved.toml tells about the drum, for the options not given; read as
@@ -67,13 +71,17 @@ void resolve_run_directory(AnalyzeOptions& o) {
   if (fs::exists(dir / "resolved.toml")) fill_from_scene(o, dir / "resolved.toml");
 }
 
+double drum_radius(const AnalyzeOptions& o, double mean_diameter) {
+  return o.drum_radius.value_or(48.0 * mean_diameter);  // the paper's drum (96 r_p) when not given
+}
+
 std::optional<coupling::DrumState> drum_state(const AnalyzeOptions& o, double mean_diameter) {
   if (!o.omega_rpm || !o.surface_tension) return std::nullopt;
   coupling::DrumState s;
   s.omega_rpm = *o.omega_rpm;
   s.surface_tension = *o.surface_tension;
   s.particle_radius = 0.5 * mean_diameter;
-  s.drum_radius = o.drum_radius.value_or(96.0 * s.particle_radius);  // the paper's drum when not given
+  s.drum_radius = drum_radius(o, mean_diameter);
   s.density = o.density.value_or(s.density);
   s.contact_angle_deg = o.contact_angle_deg;
   return s;
@@ -128,6 +136,76 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
                      {"velocity_cell_d", o.velocity_cell_d}, {"min_tail", o.power_law.min_tail}});
 }
 
+struct FrameAngles {
+  std::vector<double> time, repose_angle, surface_slope, straight_slope;
+  int skipped = 0;  // frames whose surface was too short or broken for a slope
+};
+
+// The angles of each frame's own free surface, each frame coarse-grained alone.
+FrameAngles frame_angles(const AnalyzeOptions& o) {
+  FrameAngles angles;
+  const auto visit = [&](double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction) {
+    try {
+      const auto surface = ca::extract_free_surface(grid, solid_fraction, o.analysis.surface);
+      const auto r = ca::measure_repose_angle(surface.points, *o.mean_diameter, o.analysis.repose);
+      angles.time.push_back(time);
+      angles.repose_angle.push_back(r.repose_angle_deg);
+      angles.surface_slope.push_back(r.surface_slope_deg);
+      angles.straight_slope.push_back(r.straight_slope_deg);
+    } catch (const InputError&) {
+      ++angles.skipped;
+    }
+  };
+  report::for_each_frame_solid_fraction(o.frames, read_options(o), o.width_d, visit);
+  return angles;
+}
+
+nlohmann::json series_json(const ca::AngleSeriesStatistics& s) {
+  return {{"mean", s.mean_deg}, {"standard_deviation", s.standard_deviation_deg}, {"p05", s.p05_deg},
+          {"p95", s.p95_deg}, {"spread", s.spread_deg()}, {"period", s.period ? nlohmann::json(*s.period) : nlohmann::json()},
+          {"rising_share", s.rising_share}, {"rise_rate", s.rise_rate}, {"fall_rate", s.fall_rate}};
+}
+
+// The per-frame angles, their statistics, and the series the flow mode reads (nullopt: too few).
+std::optional<ca::AngleSeriesStatistics> add_frame_angles(nlohmann::json& out, const AnalyzeOptions& o) {
+  const auto angles = frame_angles(o);
+  out["frame_angles"] = {{"time", angles.time}, {"repose_angle_deg", angles.repose_angle},
+                         {"surface_slope_deg", angles.surface_slope}, {"straight_slope_deg", angles.straight_slope},
+                         {"frames_skipped", angles.skipped}};
+  if (angles.time.size() < 2) return std::nullopt;
+  auto& stats = out["frame_angles"]["statistics"];
+  stats["repose_angle_deg"] = series_json(ca::summarise_angle_series(angles.time, angles.repose_angle));
+  stats["straight_slope_deg"] = series_json(ca::summarise_angle_series(angles.time, angles.straight_slope));
+  const auto slope = ca::summarise_angle_series(angles.time, angles.surface_slope);
+  stats["surface_slope_deg"] = series_json(slope);
+  return slope;
+}
+
+nlohmann::json flow_mode_json(const AnalyzeOptions& o, const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
+                              std::optional<ca::AngleSeriesStatistics> slope_series) {
+  const double omega = o.analysis.interface.omega, d = *o.mean_diameter;
+  ca::FlowModeInputs in;
+  in.rotational_froude = omega * omega * drum_radius(o, d) / coupling::standard_gravity;
+  in.slope_series = slope_series;
+  try {
+    in.shape = ca::surface_shape(a.surface.points, a.repose);
+  } catch (const InputError&) {
+    in.shape.reset();  // a surface too short for the bands: the mode is decided without its shape
+  }
+  const double below_layer = std::max(a.depth.h_max, 2.0 * d) + 2.0 * d;
+  in.solid_body_ratio = ca::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
+                                             a.surface.bed_solid_fraction, below_layer, omega);
+  const auto mode = ca::classify_flow_mode(in, o.flow_mode);
+  const auto optional = [](const auto& value) { return value ? nlohmann::json(*value) : nlohmann::json(); };
+  return {{"mode", mode.mode}, {"reason", mode.reason}, {"rotational_froude", in.rotational_froude},
+          {"solid_body_ratio", optional(in.solid_body_ratio)},
+          {"slope_spread_deg", in.slope_series ? nlohmann::json(in.slope_series->spread_deg()) : nlohmann::json()},
+          {"rising_share", in.slope_series ? nlohmann::json(in.slope_series->rising_share) : nlohmann::json()},
+          {"avalanche_period", in.slope_series ? optional(in.slope_series->period) : nlohmann::json()},
+          {"toe_slope_deg", in.shape ? nlohmann::json(in.shape->toe_slope_deg) : nlohmann::json()},
+          {"head_slope_deg", in.shape ? nlohmann::json(in.shape->head_slope_deg) : nlohmann::json()}};
+}
+
 // h_max with the interface threshold halved and doubled (docs/analysis.md).
 nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
                                      const ca::DrumAnalysisOptions& options) {
@@ -177,7 +255,16 @@ nlohmann::json analyze(AnalyzeOptions o) {
     out.update(report::numbers_json(coupling::dimensionless_numbers(*state), coupling::paper_lambda));
     out["drum"] = report::drum_state_json(*state);
   }
-  if (!o.frames.empty()) add_clusters(out, parameters, o, fields.grid, result);
+  std::optional<ca::AngleSeriesStatistics> slope_series;
+  if (!o.frames.empty()) {
+    slope_series = add_frame_angles(out, o);
+    if (!o.no_clusters) add_clusters(out, parameters, o, fields.grid, result);
+  }
+  out["flow_mode"] = flow_mode_json(o, fields, result, slope_series);
+  parameters.update({{"straight_tolerance_deg", o.analysis.repose.straight_tolerance_deg},
+                     {"slumping_spread_deg", o.flow_mode.slumping_spread_deg},
+                     {"slumping_rising_share", o.flow_mode.slumping_rising_share},
+                     {"cascading_curvature_deg", o.flow_mode.cascading_curvature_deg}});
   out["parameters"] = parameters;
   return out;
 }
@@ -192,6 +279,15 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--central-fraction", a.repose.central_fraction, "share of the surface for the mean slope")
       ->capture_default_str()->check(CLI::Range(0.05, 1.0));
+  sub->add_option("--straight-tolerance-deg", a.repose.straight_tolerance_deg,
+                  "straight part: local slopes within this of the central slope")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--slumping-spread-deg", o.flow_mode.slumping_spread_deg,
+                  "flow mode: slumping when the per-frame slope's p95 - p05 reaches this")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--cascading-curvature-deg", o.flow_mode.cascading_curvature_deg,
+                  "flow mode: cascading when the surface's head is this much steeper than its toe")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--critical-factor", a.interface.critical_factor, "interface at |eps_dot_s| = factor * omega (rad/s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   add_shear_frame_option(sub, a.shear_frame);
@@ -229,6 +325,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
   sub->add_flag("--clusters-optional", o->clusters_optional,
                 "frames that cannot give clusters (too few, no contacts) are noted under clusters_skipped, not an error");
+  sub->add_flag("--no-clusters", o->no_clusters, "use the frames for the per-frame angles only");
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
   sub->add_option("--from", o->time_from, "first frame time (s)");
   sub->add_option("--to", o->time_to, "last frame time (s)");

@@ -123,10 +123,10 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
                                    "--rpm", argument_text(c.spec.omega_rpm), "--surface-tension", argument_text(c.spec.surface_tension),
                                    "--drum-radius", argument_text(drum_description(spec.base_scene).radius)};
-  // Wet cases: clusters from the same steady frames (dry ones have no bridge-force threshold).
-  if (c.spec.surface_tension > 0.0)
-    analyze.insert(analyze.end(),
-                   {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from, "--clusters-optional"});
+  // The per-frame angles and the flow mode from the same steady frames; clusters for wet cases only
+  // (dry ones have no bridge-force threshold).
+  analyze.insert(analyze.end(), {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from,
+                                 c.spec.surface_tension > 0.0 ? "--clusters-optional" : "--no-clusters"});
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
   c.dem_wall_time = number_at(read_json_file(c.dir / "run" / "summary.json"), "wall_time");

@@ -53,6 +53,8 @@ json fields_analysis_json(const ca::DrumFieldAnalysis& a) {
   return {{"repose_angle_deg", a.repose.repose_angle_deg},
           {"surface_slope_deg", a.repose.surface_slope_deg},
           {"x_at_repose_angle", a.repose.x_at_maximum},
+          {"straight_slope_deg", a.repose.straight_slope_deg},
+          {"straight_part", {a.repose.straight_from, a.repose.straight_to}},
           {"h_max", a.depth.h_max},
           {"h_max_d", a.depth.h_max / a.mean_diameter},
           {"x_at_h_max", a.depth.x_at_h_max},

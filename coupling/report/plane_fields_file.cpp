@@ -59,26 +59,57 @@ PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::a
   return plane_fields(fields, path, frame);
 }
 
+namespace {
+
+coarse_grain::CoarseGrainSettings plane_settings(const coarse_grain::ReadOptions& read, double width_d,
+                                                 std::vector<std::string> fields) {
+  coarse_grain::CoarseGrainSettings settings;
+  settings.width_d = width_d;
+  settings.coordinates = coarse_grain::CoordinateKind::xy;
+  settings.fields = std::move(fields);
+  settings.time_from = read.time_from;
+  settings.time_to = read.time_to;
+  return settings;
+}
+
+coarse_grain::FrameSummary summarise_frames(const std::vector<std::filesystem::path>& inputs,
+                                            const coarse_grain::ReadOptions& read) {
+  coarse_grain::FrameSummary summary;
+  coarse_grain::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });
+  if (summary.frames == 0) throw InputError(inputs.front().string() + ": no frames between --from and --to");
+  return summary;
+}
+
+}  // namespace
+
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
                                       double width_d, coarse_grain::analysis::ShearFrame frame) {
   namespace cg = coarse_grain;
-  cg::CoarseGrainSettings settings;
-  settings.width_d = width_d;
-  settings.coordinates = cg::CoordinateKind::xy;
-  settings.fields = {"solid_fraction", coarse_grain::analysis::shear_frame_dataset(frame), "velocity"};
+  auto settings = plane_settings(read, width_d, {"solid_fraction", cg::analysis::shear_frame_dataset(frame), "velocity"});
   settings.surface_tension = surface_tension;
-  settings.time_from = read.time_from;
-  settings.time_to = read.time_to;
-  cg::FrameSummary summary;
-  cg::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });
-  if (summary.frames == 0) throw InputError(inputs.front().string() + ": no frames between --from and --to");
+  const auto summary = summarise_frames(inputs, read);
   cg::CoarseGrainer grainer(cg::resolve(settings, summary));
   cg::for_each_frame(inputs, read, [&](const Frame& f) { grainer.add(f); });
   auto out = plane_fields(grainer.finish(), inputs.front(), frame);
   out.mean_diameter = summary.mean_diameter();
   out.surface_tension = surface_tension;
   return out;
+}
+
+double for_each_frame_solid_fraction(const std::vector<std::filesystem::path>& inputs,
+                                     const coarse_grain::ReadOptions& read, double width_d,
+                                     const FrameSolidFractionVisit& visit) {
+  namespace cg = coarse_grain;
+  const auto summary = summarise_frames(inputs, read);
+  const auto config = cg::resolve(plane_settings(read, width_d, {"solid_fraction"}), summary);
+  cg::for_each_frame(inputs, read, [&](const Frame& f) {
+    cg::CoarseGrainer grainer(config);
+    grainer.add(f);
+    const auto fields = grainer.finish();
+    visit(f.time, fields.grid, fields.at("solid_fraction").values);
+  });
+  return summary.mean_diameter();
 }
 
 }  // namespace grainbridge::coupling::report

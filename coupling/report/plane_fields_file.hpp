@@ -3,6 +3,8 @@
 // coarse_grain::read_fields, the one reader of that format; layout: docs/coarse-graining.md,
 // "FIELDS.h5 layout") or coarse-grained from particle frames.
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <optional>
 #include <vector>
 
@@ -33,5 +35,14 @@ PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::a
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
                                       double width_d, coarse_grain::analysis::ShearFrame frame);
+
+using FrameSolidFractionVisit =
+    std::function<void(double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction)>;
+
+// Coarse-grains each frame alone, as coarse_grain_plane_fields does their mean (the same kernel,
+// width and grid), and hands its solid fraction to visit. Returns the frames' mean diameter.
+double for_each_frame_solid_fraction(const std::vector<std::filesystem::path>& inputs,
+                                     const coarse_grain::ReadOptions& read, double width_d,
+                                     const FrameSolidFractionVisit& visit);
 
 }  // namespace grainbridge::coupling::report

@@ -46,7 +46,8 @@ inline nlohmann::json analyse(const fs::path& dir, double surface_tension, doubl
       "coarse-grain '" + (dir / "run" / "snapshots.h5").string() + "' --out '" + (dir / "fields.h5").string() +
           "' --coordinates xy --width-d 1 --from 0.8",
       "analyze '" + (dir / "fields.h5").string() + "' --out '" + (dir / "analysis.json").string() +
-          "' --rpm 15 --surface-tension " + std::to_string(surface_tension) + " --critical-factor 3"};
+          "' --rpm 15 --surface-tension " + std::to_string(surface_tension) + " --critical-factor 3 --frames '" +
+          (dir / "run" / "snapshots.h5").string() + "' --from 0.8 --no-clusters"};
   for (const auto& step : steps) {
     const int status = run_program(step, log);
     EXPECT_EQ(status, 0) << step << "\n" << log_text(log);

@@ -18,5 +18,17 @@ TEST(QuickDrumEndToEnd, DryDrumHasAPlausibleAngleAndFlowingLayer) {
   EXPECT_GE(h_max_d, 2.0);   // a layer of a few diameters, not a skin
   EXPECT_LE(h_max_d, 10.0);  // and not the whole bed (20 d radius, ~28 % fill)
   EXPECT_GE(a.at("interface").size(), 20u);
+  // 15 rpm in a 20 d drum (omega^2 R / g = 0.01): a rolling bed that turns with the drum, its
+  // per-frame slopes averaging to the slope of the averaged surface.
+  const auto& mode = a.at("flow_mode");
+  EXPECT_EQ(mode.at("mode"), "rolling") << mode.dump(1);
+  EXPECT_GT(mode.at("solid_body_ratio").get<double>(), 0.6);
+  const auto& frames = a.at("frame_angles");
+  EXPECT_GE(frames.at("time").size(), 15u);
+  EXPECT_EQ(frames.at("frames_skipped"), 0);
+  const auto& slope = frames.at("statistics").at("surface_slope_deg");
+  EXPECT_NEAR(slope.at("mean").get<double>(), a.at("surface_slope_deg").get<double>(), 1.5);
+  EXPECT_GT(slope.at("standard_deviation").get<double>(), 0.0);
+  EXPECT_EQ(a.count("clusters"), 0u);  // --no-clusters
   std::filesystem::remove_all(dir);
 }
