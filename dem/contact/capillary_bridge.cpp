@@ -37,13 +37,26 @@ double CapillaryBridge::energy(double gap) const {
   return pulled_apart + force(0.0) * std::max(-gap, 0.0);
 }
 
+double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid) {
+  const double v_i = liquid_volume(r_i, liquid), v_j = liquid_volume(r_j, liquid);
+  if (liquid.bridge_volume == BridgeVolume::share) return liquid.bridge_share * (v_i + v_j);
+  const auto cap_share = [&](double partner) {
+    const double s = partner / (r_i + r_j);
+    return 0.5 * (1.0 - std::sqrt(1.0 - s * s));
+  };
+  return cap_share(r_j) * v_i + cap_share(r_i) * v_j;
+}
+
 CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid) {
-  const double v_bridge = liquid.bridge_share * (liquid_volume(r_i, liquid) + liquid_volume(r_j, liquid));
-  return soulie_bridge(v_bridge, std::max(r_i, r_j), std::sqrt(r_i * r_j), liquid);
+  return soulie_bridge(bridge_volume(r_i, r_j, liquid), std::max(r_i, r_j), std::sqrt(r_i * r_j), liquid);
+}
+
+double wall_bridge_volume(double r_i, const LiquidProperties& liquid) {
+  return (liquid.bridge_volume == BridgeVolume::share ? liquid.bridge_share : 0.5) * liquid_volume(r_i, liquid);
 }
 
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid) {
-  return soulie_bridge(liquid.bridge_share * liquid_volume(r_i, liquid), r_i, r_i, liquid);
+  return soulie_bridge(wall_bridge_volume(r_i, liquid), r_i, r_i, liquid);
 }
 
 double birth_distance(double r_i, double r_j, const LiquidProperties& liquid) {

@@ -13,11 +13,18 @@ namespace grainbridge::dem {
 
 using Vec3 = Eigen::Vector3d;
 
+// How much liquid one bridge holds. share: bridge_share of each partner's liquid (the paper's
+// rule). geometric: LIGGGHTS' easo split, each grain giving the liquid on the cap its partner
+// subtends, 1/2 (1 - sqrt(1 - (r_j / (r_i + r_j))^2)) V_liq_i (0.0670 for equal spheres; a wall,
+// r_j -> infinity, takes half the grain's liquid).
+enum class BridgeVolume { share, geometric };
+
 struct LiquidProperties {
   double surface_tension = 0;         // N/m
   double contact_angle = 0;           // rad
   double volume_fraction = 0.02;      // liquid volume / grain volume
   double bridge_share = 0.05;         // share of each partner's liquid held by one bridge
+  BridgeVolume bridge_volume = BridgeVolume::share;
   double film_thickness_ratio = 0.007;  // film thickness / radius
   double viscosity = 0;               // Pa s; 0: no lubrication force
   double min_separation_ratio = 1e-3;   // s_min / R* of the lubrication force
@@ -43,10 +50,13 @@ struct CapillaryBridge {
   double energy(double gap) const;
 };
 
-// V_b = share (V_liq_i + V_liq_j), R_2 = the larger radius, Soulie a, b, c.
+// V_b by the bridge_volume rule (share: share (V_liq_i + V_liq_j)), R_2 = the larger radius,
+// Soulie a, b, c.
+double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid);
 CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid);
-// LIGGGHTS-like wall variant of section 6.2: r_j := r_i, the wall holds no liquid,
-// V_b = share * V_liq_i.
+// Wall variant: r_j := r_i in the Soulie law, the wall holds no liquid; V_b = share V_liq_i, or
+// V_liq_i / 2 by the geometric rule.
+double wall_bridge_volume(double r_i, const LiquidProperties& liquid);
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid);
 
 // Gap at or below which a bridge forms: h_i + h_j = film_thickness_ratio (r_i + r_j).

@@ -66,12 +66,12 @@ void parse_particles(const TomlTable& t, Scene& s) {
 LiquidPreset liquid_preset(const std::string& name) {
   if (name == "none") return {};
   if (name == "liggghts_easo")
-    // easo splits the liquid geometrically: 0.067 of each grain's liquid for equal spheres; a
+    // easo splits the liquid geometrically (0.0670 of each grain's liquid for equal spheres); a
     // bridge is born on contact; the caps see the contact force; wall/gran walls carry no bridge
     // unless their model names the cohesion.
-    return {0.067, 0.0, FrictionNormalForce::contact, false,
-            "bridge_share = 0.067, film_thickness_ratio = 0 (born on contact), friction_normal_force = \"contact\", "
-            "[drum] wall_bridges = false"};
+    return {BridgeVolume::geometric, 0.0, FrictionNormalForce::contact, false,
+            "bridge_volume = \"geometric\", film_thickness_ratio = 0 (born on contact), friction_normal_force = "
+            "\"contact\", [drum] wall_bridges = false, [[walls]] bridges = false"};
   throw std::out_of_range("unknown liquid preset " + name);
 }
 
@@ -82,13 +82,18 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   LiquidProperties& p = l.properties;
   l.preset = t.choice("preset", "none", {"none", "liggghts_easo"});
   const LiquidPreset preset = liquid_preset(l.preset);
-  p.bridge_share = preset.bridge_share;
   p.film_thickness_ratio = preset.film_thickness_ratio;
   p.surface_tension = t.number("surface_tension", 0.073, Bounds::non_negative());
   l.contact_angle_deg = t.number("contact_angle_deg", 0.0, Bounds{0.0, 90.0, false, true});
   p.contact_angle = l.contact_angle_deg * std::numbers::pi / 180.0;
   p.volume_fraction = t.number("volume_fraction", p.volume_fraction, Bounds::non_negative());
+  const bool share_given = t.has("bridge_share");
   p.bridge_share = t.number("bridge_share", p.bridge_share, Bounds::closed(0.0, 1.0));
+  const std::string volume_default =
+      preset.bridge_volume == BridgeVolume::geometric && !share_given ? "geometric" : "share";
+  p.bridge_volume = t.choice("bridge_volume", volume_default, {"share", "geometric"}) == "geometric"
+                        ? BridgeVolume::geometric
+                        : BridgeVolume::share;
   p.film_thickness_ratio = t.number("film_thickness_ratio", p.film_thickness_ratio, Bounds::non_negative());
   p.viscosity = t.number("viscosity", 0.0, Bounds::non_negative());
   p.min_separation_ratio = t.number("min_separation_ratio", p.min_separation_ratio, Bounds::positive());
@@ -116,7 +121,7 @@ DrumSettings parse_drum(const TomlTable& t, bool wall_bridges_default) {
   return d;
 }
 
-PlaneWall parse_wall(const TomlTable& t) {
+PlaneWall parse_wall(const TomlTable& t, bool bridges_default) {
   t.choice("type", "plane", {"plane"});
   PlaneWall w;
   w.point = t.vector3("point", Vec3::Zero());
@@ -124,7 +129,7 @@ PlaneWall parse_wall(const TomlTable& t) {
   if (!(n.norm() > 0.0)) t.fail("normal", "a non-zero vector");
   w.normal = n.normalized();
   w.velocity = t.vector3("velocity", Vec3::Zero());
-  w.bridges = t.boolean("bridges", true);
+  w.bridges = t.boolean("bridges", bridges_default);
   t.finish();
   return w;
 }
@@ -142,6 +147,7 @@ void parse_output(const TomlTable& t, Scene& s) {
   s.output.directory = t.string("directory", "out/" + s.name);
   s.output.snapshot_interval = t.number("snapshot_interval", s.output.snapshot_interval, Bounds::positive());
   s.output.vtk = t.boolean("vtk", s.output.vtk);
+  if (t.has("vtk_interval")) s.output.vtk_interval = t.number("vtk_interval", 0.0, Bounds::positive());
   s.output.checkpoint_interval = t.number("checkpoint_interval", s.output.checkpoint_interval, Bounds::positive());
   t.finish();
 }
@@ -197,7 +203,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   });
   const bool wall_bridges_default = liquid_preset(s.liquid ? s.liquid->preset : "none").wall_bridges;
   with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t, wall_bridges_default); });
-  for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t));
+  for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t, wall_bridges_default));
   with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
   with_table(root, "guard", [&](const TomlTable& t) {
     s.max_overlap_ratio_given = t.has("max_overlap_ratio");
@@ -274,6 +280,7 @@ void write_liquid(std::ostream& out, const LiquidSettings& l) {
   out << "surface_tension = " << number_text(p.surface_tension)
       << "\ncontact_angle_deg = " << number_text(l.contact_angle_deg)
       << "\nvolume_fraction = " << number_text(p.volume_fraction) << "\nbridge_share = " << number_text(p.bridge_share)
+      << "\nbridge_volume = " << (p.bridge_volume == BridgeVolume::geometric ? "\"geometric\"" : "\"share\"")
       << "\nfilm_thickness_ratio = " << number_text(p.film_thickness_ratio)
       << "\nviscosity = " << number_text(p.viscosity) << "\nmin_separation_ratio = " << number_text(p.min_separation_ratio)
       << "\nfriction_normal_force = "
@@ -367,6 +374,7 @@ std::string resolved_toml(const Scene& s) {
   if (s.bin_size) out << "bin_size = " << number_text(*s.bin_size) << "\n";
   out << "\n[output]\ndirectory = " << quoted(s.output.directory)
       << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha << s.output.vtk
+      << "\nvtk_interval = " << number_text(s.output.vtk_interval.value_or(s.output.snapshot_interval))
       << "\ncheckpoint_interval = " << number_text(s.output.checkpoint_interval) << "\n";
   return out.str();
 }

@@ -39,10 +39,10 @@ struct LiquidSettings {
 
 // The defaults a [liquid] preset sets; keys given in the scene override them.
 struct LiquidPreset {
-  double bridge_share = 0.05;          // the paper's rule
+  BridgeVolume bridge_volume = BridgeVolume::share;  // with bridge_share 0.05: the paper's rule
   double film_thickness_ratio = 0.007;  // bridges born within the film
   FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
-  bool wall_bridges = true;             // the default of [drum].wall_bridges
+  bool wall_bridges = true;             // the default of [drum].wall_bridges and [[walls]].bridges
   std::string summary;                  // what it sets, for check and --explain
 };
 // "none" (this project's defaults) or "liggghts_easo" (LIGGGHTS 3.8 cohesion
@@ -65,6 +65,7 @@ struct OutputSettings {
   std::string directory = "out";
   double snapshot_interval = 0.02;  // s
   bool vtk = true;
+  std::optional<double> vtk_interval;  // s; nullopt: every snapshot
   double checkpoint_interval = 1.0;  // s
 };
 

@@ -157,7 +157,7 @@ template <class E>
     const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, dt_);
+        kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_);
     const Vec3 on_i = f.normal * kin.n + f.tangential;
     buffer_.entry[k] = {on_i, f.torque_j};
     buffer_.normal[k] = f.normal;
@@ -215,7 +215,7 @@ template <class E>
     const double birth = (E::bridges && t.bridges) ? wall_birth_distance(bi.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
         kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
-        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, dt_);
+        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_);
     slot.frame_id = t.frame_id;
     slot.point = t.point;
     slot.force_normal = f.normal * kin.n;
@@ -271,6 +271,9 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
 template <class E>
 void Simulation::compute_forces(bool whole_step) {
   auto t0 = Clock::now();
+  // The evaluation of the initial state measures its forces without advancing the tangential and
+  // rolling springs, as LIGGGHTS' setup does; step 1 advances them by its own dt (bench/cross_code).
+  spring_dt_ = whole_step ? dt_ : 0.0;
   if (whole_step) {
     clock_.time = static_cast<double>(clock_.step + 1) * dt_;
     ++clock_.step;

@@ -156,6 +156,7 @@ class Simulation {
   double bridge_reach_ = 0.0;       // longest bridge a pair can hold (m)
   double wall_bridge_reach_ = 0.0;  // longest wall bridge (m)
   double dt_ = 0.0;
+  double spring_dt_ = 0.0;  // what the springs advance by in this evaluation: dt_, or 0 for the initial state
   Vec3 gravity_ = Vec3::Zero();
   bool capillary_ = false, lubrication_ = false;
   RollingModel rolling_ = RollingModel::none;

@@ -282,5 +282,38 @@ TEST(CapillaryBridge, NeighbourCutOffCoversTheLargestRupture) {
   expect_printed(max_rupture_distance(1.05e-3, water()), 0.213e-3, 3);
 }
 
+// LIGGGHTS' easo split: grain i gives the liquid on the cap that its partner subtends,
+// 1/2 (1 - cos alpha) with sin alpha = r_j / (r_i + r_j): 1/2 (1 - sqrt(3)/2) = 0.0669873 of each
+// grain's liquid for equal spheres, half of it against a wall (r_j -> infinity).
+TEST(BridgeVolume, TheGeometricRuleIsEasosCapSplit) {
+  auto geometric = water();
+  geometric.bridge_volume = BridgeVolume::geometric;
+  const double r = 1e-3, v_liq = 0.02 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double equal_share = 0.5 * (1.0 - std::sqrt(3.0) / 2.0);
+  EXPECT_NEAR(bridge_volume(r, r, geometric), equal_share * 2.0 * v_liq, 1e-15 * v_liq);
+  expect_printed(equal_share, 0.0669873, 6);
+  EXPECT_DOUBLE_EQ(wall_bridge_volume(r, geometric), 0.5 * v_liq);
+  // Against a grain a million times larger, grain i's own part is within 0.15 % of the wall's half.
+  const double huge = 1e6 * r;
+  const double v_huge = 0.02 * 4.0 / 3.0 * std::numbers::pi * huge * huge * huge;
+  const double s = r / (r + huge), huge_part = 0.5 * (1.0 - std::sqrt(1.0 - s * s)) * v_huge;
+  EXPECT_NEAR(bridge_volume(r, huge, geometric) - huge_part, 0.5 * v_liq, 1e-3 * v_liq);
+  // Unequal radii: the two caps differ; the rule is symmetric in i and j.
+  EXPECT_DOUBLE_EQ(bridge_volume(0.9e-3, 1.1e-3, geometric), bridge_volume(1.1e-3, 0.9e-3, geometric));
+  const double v_unequal = 0.02 * 4.0 / 3.0 * std::numbers::pi * (std::pow(0.9e-3, 3) + std::pow(1.1e-3, 3));
+  EXPECT_GT(std::abs(bridge_volume(0.9e-3, 1.1e-3, geometric) / v_unequal - equal_share), 1e-4);
+  // The share rule is unchanged: 0.05 of both grains' liquid.
+  EXPECT_DOUBLE_EQ(bridge_volume(r, r, water()), 0.05 * 2.0 * v_liq);
+}
+
+TEST(BridgeVolume, TheNeighbourCutOffCoversTheLargestGeometricRupture) {
+  auto geometric = water(20 * deg);
+  geometric.bridge_volume = BridgeVolume::geometric;
+  const double reach = max_rupture_distance(1.05e-3, geometric);
+  for (double r_i = 0.95e-3; r_i <= 1.05e-3; r_i += 0.01e-3)
+    for (double r_j = 0.95e-3; r_j <= 1.05e-3; r_j += 0.01e-3)
+      EXPECT_LE(form_bridge(r_i, r_j, geometric).rupture_distance, reach * (1.0 + 1e-15));
+}
+
 }  // namespace
 }  // namespace grainbridge::dem

@@ -268,6 +268,34 @@ TEST(TangentialHistory, ABridgedPairsSpringIsZeroOnceItsSurfacesPart) {
   EXPECT_GT(p.loaded, 1e-9);
 }
 
+// The first evaluation measures the initial state: the springs start at zero and only step 1
+// advances them, so a pair overlapping at t = 0 with a sliding velocity feels the tangential
+// damping alone, -gamma_t v_t with gamma_t = 2 sqrt(5/6) |beta| sqrt(8 G* a m*), whatever dt
+// (LIGGGHTS' setup gives the same; bench/cross_code compares the two).
+TEST(TangentialHistory, TheInitialStateIsMeasuredWithoutAdvancingTheSprings) {
+  const Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
+  const double overlap = 2e-6, v_t = 0.01;
+  std::optional<Vec3> first;
+  for (const double dt : {1e-8, 4e-8}) {
+    Scene s = bare_scene(m, dt);
+    s.particles.push_back(sphere(Vec3(-r1 + 0.5 * overlap, 0, 0), Vec3(0, 0.5 * v_t, 0), r1));
+    s.particles.push_back(sphere(Vec3(r1 - 0.5 * overlap, 0, 0), Vec3(0, -0.5 * v_t, 0), r1));
+    const Simulation sim = make(s);
+    const Frame f = sim.frame();
+    ASSERT_EQ(f.contacts.pairs.size(), 1u);
+    const Vec3 ft = f.contacts.force_tangential[0];
+    const double a = std::sqrt(0.5 * r1 * overlap);
+    const double gamma_t = 2.0 * std::sqrt(5.0 / 6.0) * std::abs(damping_beta(0.9)) *
+                           std::sqrt(8.0 * effective_shear_modulus(m, m) * a * 0.5 * bead_mass);
+    EXPECT_NEAR(ft.y(), -gamma_t * v_t, 1e-12 * gamma_t * v_t);
+    EXPECT_EQ(ft.x(), 0.0);
+    if (first) {
+      EXPECT_EQ(ft, *first) << "the t = 0 force depends on dt: a spring increment was counted";
+    }
+    first = ft;
+  }
+}
+
 // A wall contact's slot is released when the contact ends, so this one checks the wall path only.
 TEST(TangentialHistory, ResetsWhenTheSurfacesSeparate) {
   Material m = material(6e10, 0.25, 2460, 0.9, 0.5);

@@ -221,13 +221,17 @@ TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
   text.replace(text.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts_easo\"\n[gravity]");
   const Scene easo = parse_scene_text(text, "scene.toml");
   EXPECT_EQ(easo.liquid->preset, "liggghts_easo");
-  EXPECT_DOUBLE_EQ(easo.liquid->properties.bridge_share, 0.067);
+  EXPECT_EQ(easo.liquid->properties.bridge_volume, BridgeVolume::geometric);
   EXPECT_DOUBLE_EQ(easo.liquid->properties.film_thickness_ratio, 0.0);
   EXPECT_EQ(easo.liquid->friction_normal_force, FrictionNormalForce::contact);
   EXPECT_FALSE(easo.drum->walls.wall_bridges);  // wall/gran walls carry no bridge
+  EXPECT_FALSE(parse_scene_text(text + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
+  EXPECT_TRUE(parse_scene_text(base + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
   // check shows what the preset set, and the resolved scene parses back to the same switches.
   const std::string resolved = resolved_toml(easo);
-  EXPECT_NE(resolved.find("preset = \"liggghts_easo\"  # sets: bridge_share = 0.067"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("preset = \"liggghts_easo\"  # sets: bridge_volume = \"geometric\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("bridge_volume = \"geometric\"\n"), std::string::npos) << resolved;
+  EXPECT_EQ(parse_scene_text(resolved, "resolved.toml").liquid->properties.bridge_volume, BridgeVolume::geometric);
   EXPECT_EQ(resolved_toml(parse_scene_text(resolved, "resolved.toml")), resolved);
 
   std::string given = base;
@@ -235,6 +239,7 @@ TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
   given.replace(given.find("lifters = 4"), 11, "lifters = 4\nwall_bridges = true");
   const Scene mixed = parse_scene_text(given, "scene.toml");
   EXPECT_DOUBLE_EQ(mixed.liquid->properties.bridge_share, 0.05);
+  EXPECT_EQ(mixed.liquid->properties.bridge_volume, BridgeVolume::share);  // a share given means the share rule
   EXPECT_DOUBLE_EQ(mixed.liquid->properties.film_thickness_ratio, 0.0);
   EXPECT_TRUE(mixed.drum->walls.wall_bridges);
 

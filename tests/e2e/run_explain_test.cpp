@@ -32,7 +32,7 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   const auto log = program::read(dir / "log.txt");
   ASSERT_EQ(status, 0) << log;
   for (const char* line : {"gravity: on", "drum_rotation: on", "lifters: on", "rolling_resistance: on",
-                           "capillary: on, liquid.surface_tension > 0 (preset \"liggghts_easo\": bridge_share = 0.067",
+                           "capillary: on, liquid.surface_tension > 0 (preset \"liggghts_easo\": bridge_volume = \"geometric\"",
                            "lubrication: off, liquid.viscosity = 0", "planes: off"})
     EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
 
