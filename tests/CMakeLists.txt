@@ -2,6 +2,8 @@ include(GoogleTest)
 
 # One test program per folder of tests/, from every .cpp in it. Tests in a `slow/` subfolder
 # go into a second program labelled `slow`, which the default run (ctest -LE slow) leaves out.
+# Every test program depends on the grainbridge program, which the end-to-end tests run: building
+# a test builds the program, so no test can find it missing.
 function(grainbridge_test_folder folder)
   set(libs ${ARGN})
   file(GLOB fast CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -12,6 +14,7 @@ function(grainbridge_test_folder folder)
     target_compile_definitions(test_${folder} PRIVATE
       GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
     grainbridge_warnings(test_${folder})
+    add_dependencies(test_${folder} grainbridge)
     gtest_discover_tests(test_${folder} PROPERTIES LABELS "${folder}" DISCOVERY_TIMEOUT 60)
   endif()
   if(slow)
@@ -20,6 +23,7 @@ function(grainbridge_test_folder folder)
     target_compile_definitions(test_${folder}_slow PRIVATE
       GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
     grainbridge_warnings(test_${folder}_slow)
+    add_dependencies(test_${folder}_slow grainbridge)
     gtest_discover_tests(test_${folder}_slow PROPERTIES LABELS "slow;${folder}" DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()

@@ -35,17 +35,40 @@ std::string energy_row(double t, const EnergyBreakdown& e) {
   return row.str();
 }
 
-// energy.csv rows up to `until` from an earlier run (a restart continues the file).
+// energy.csv rows up to `until` from an earlier run (a restart continues the file). A last line
+// without its newline was torn by a crash and is dropped.
 std::string previous_energy_rows(const std::filesystem::path& path, double until) {
   std::ifstream in(path);
   std::string line, rows;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline after it: torn
     const double t = std::strtod(line.c_str(), nullptr);
     if (t <= until * (1.0 + 1e-12)) rows += line + '\n';
   }
   return rows;
 }
+
+// energy.csv, one row appended per snapshot: the file starts (or, on a restart, is cut back to the
+// checkpoint's time) atomically, then grows by appends, so a crash can tear only the last line
+// and rewriting never grows with the number of rows. sync() at checkpoints puts the rows on disk.
+class EnergyLog {
+ public:
+  EnergyLog(std::filesystem::path path, bool resumed, double until) : path_(std::move(path)) {
+    write_text_atomically(path_, energy_header + (resumed ? previous_energy_rows(path_, until) : std::string()));
+    file_.open(path_, std::ios::app);
+    if (!file_) throw RunError(path_.string() + ": cannot open for appending");
+  }
+  void append(double time, const EnergyBreakdown& e) {
+    file_ << energy_row(time, e) << std::flush;
+    if (!file_) throw RunError(path_.string() + ": write failed");
+  }
+  void sync() { sync_path(path_); }
+
+ private:
+  std::filesystem::path path_;
+  std::ofstream file_;
+};
 
 std::optional<DrumGeometry> drum_geometry(const Simulation& sim) {
   if (!sim.scene().drum) return std::nullopt;
@@ -134,15 +157,16 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   SnapshotWriter snapshots(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
   std::optional<VtkSeriesWriter> vtk;
   if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
-  std::string energy = energy_header;
-  if (resumed) energy += previous_energy_rows(out / "energy.csv", sim.time());
+  EnergyLog energy(out / "energy.csv", resumed, sim.time());
 
-  auto write_frame = [&] {
+  auto write_frame = [&](bool snapshot, bool with_vtk) {
     const Frame f = sim.frame();
-    snapshots.write(f);
-    if (vtk) vtk->write(f, drum_geometry(sim));
-    energy += energy_row(sim.time(), sim.energy());
-    write_text_atomically(out / "energy.csv", energy);
+    if (snapshot) snapshots.write(f), energy.append(sim.time(), sim.energy());
+    if (vtk && with_vtk) vtk->write(f, drum_geometry(sim));
+  };
+  auto write_checkpoint_and_energy = [&] {
+    energy.sync();
+    write_checkpoint(out / "checkpoint.h5", sim);
   };
   auto due = [&](double interval, std::int64_t& next) {
     const auto k = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / interval));
@@ -152,7 +176,9 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   };
   std::int64_t next_snapshot = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.snapshot_interval)) + 1;
   std::int64_t next_checkpoint = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
-  if (!resumed) write_frame();
+  const double vtk_interval = scene.output.vtk_interval.value_or(scene.output.snapshot_interval);
+  std::int64_t next_vtk = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / vtk_interval)) + 1;
+  if (!resumed) write_frame(true, true);
 
   const auto start = Clock::now();
   Progress progress(log, sim.time() + to_run * dt);
@@ -162,20 +188,22 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     ++done;
     if (sim.instability()) break;
     const bool last = done == to_run;
-    if (due(scene.output.snapshot_interval, next_snapshot) || last) write_frame();
-    if (due(scene.output.checkpoint_interval, next_checkpoint) || last) write_checkpoint(out / "checkpoint.h5", sim);
+    const bool snapshot_due = due(scene.output.snapshot_interval, next_snapshot) || last;
+    const bool vtk_due = due(vtk_interval, next_vtk) || last;
+    if (snapshot_due || (vtk && vtk_due)) write_frame(snapshot_due, vtk_due);
+    if (due(scene.output.checkpoint_interval, next_checkpoint) || last) write_checkpoint_and_energy();
     progress.update(sim, done, start);
   }
   progress.finish();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;
-    if (state_is_finite(sim)) write_frame();
+    if (state_is_finite(sim)) write_frame(true, true);
     write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
     throw RunError(status + " (summary in " + (out / "summary.json").string() +
                    "; the last good state is the last periodic checkpoint.h5, if one was written)");
   }
-  if (to_run == 0) write_checkpoint(out / "checkpoint.h5", sim);
+  if (to_run == 0) write_checkpoint_and_energy();
   const std::string status = sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";
   write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
   log << status << ": " << done << " steps, t = " << sim.time() << " s, " << wall << " s wall clock, "

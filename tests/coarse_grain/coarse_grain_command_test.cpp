@@ -41,7 +41,7 @@ fs::path write_dump(const fs::path& dir) {
 class CoarseGrainCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(GRAINBRIDGE_BINARY)) GTEST_SKIP() << "the grainbridge program is not built";
+    ASSERT_TRUE(fs::exists(GRAINBRIDGE_BINARY)) << GRAINBRIDGE_BINARY << ": the program these tests run is missing";
     dir = fs::temp_directory_path() / ("grainbridge_cg_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     dump = write_dump(dir);

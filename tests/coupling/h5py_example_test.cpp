@@ -14,9 +14,9 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(H5pyExample, SpeedHistogramScriptWritesAPng) {
-  if (!fs::exists("/usr/bin/python3") ||
-      std::system("/usr/bin/python3 -c 'import h5py, matplotlib, numpy' >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "/usr/bin/python3 with h5py, matplotlib and numpy is not available";
+  // A test dependency (.ci/deps installs python3-h5py, python3-matplotlib, python3-numpy): missing is a failure.
+  ASSERT_EQ(std::system("/usr/bin/python3 -c 'import h5py, matplotlib, numpy' >/dev/null 2>&1"), 0)
+      << "/usr/bin/python3 with h5py, matplotlib and numpy is needed by this test";
   const fs::path dir = fs::temp_directory_path() / ("grainbridge_h5py_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -1,0 +1,96 @@
+// What `run` writes and when: VTK at its own interval, energy.csv one appended row per snapshot,
+// and a restart that drops a torn last row and continues the file.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem/simulation/run.hpp"
+#include "dem_test_support.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;
+
+// Three beads dropped onto the plane y = 0, 0.1 s, snapshots every 0.01 s, VTK every 0.04 s.
+Scene dropped_beads(const fs::path& out, double duration) {
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.5, 0.3), 2e-5);
+  s.gravity = Vec3(0, -9.81, 0);
+  s.planes.push_back(PlaneWall{});
+  for (int k = 0; k < 3; ++k) s.particles.push_back(sphere(Vec3(3e-3 * k, 2e-3 + 1e-3 * k, 0), Vec3::Zero(), 1e-3));
+  s.time.duration = duration;
+  s.output.directory = out.string();
+  s.output.snapshot_interval = 0.01;
+  s.output.vtk_interval = 0.04;
+  s.output.checkpoint_interval = 0.05;
+  return s;
+}
+
+std::vector<std::string> lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+int files_starting(const fs::path& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0;
+  return n;
+}
+
+class RunOutput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("grainbridge_run_output_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  void run(const Scene& s, std::optional<fs::path> restart = std::nullopt) {
+    RunOptions o;
+    o.output_directory = dir;
+    o.threads = 1;
+    o.restart = restart;
+    std::ostringstream log;
+    run_scene(s, o, log);
+  }
+  fs::path dir;
+};
+
+TEST_F(RunOutput, VtkFramesComeAtTheirOwnIntervalAndEnergyRowsAtEverySnapshot) {
+  run(dropped_beads(dir, 0.1));
+  EXPECT_EQ(files_starting(dir / "vtk", "particles_"), 4);  // t = 0, 0.04, 0.08 and the end
+  const auto rows = lines(dir / "energy.csv");
+  ASSERT_EQ(rows.size(), 1u + 11u);  // header, t = 0, 0.01, ..., 0.1
+  EXPECT_EQ(rows.front().rfind("time,", 0), 0u);
+  EXPECT_NEAR(std::stod(rows.back()), 0.1, 1e-9);
+}
+
+TEST_F(RunOutput, ARestartDropsATornLastRowAndContinuesTheFile) {
+  run(dropped_beads(dir, 0.1));
+  const auto before = lines(dir / "energy.csv");
+  {
+    std::ofstream torn(dir / "energy.csv", std::ios::app);
+    torn << "0.1";  // the row of t = 0.11 cut by a crash: it reads as t = 0.1, and has no newline
+  }
+  run(dropped_beads(dir, 0.2), dir / "checkpoint.h5");
+  const auto after = lines(dir / "energy.csv");
+  ASSERT_EQ(after.size(), before.size() + 10u);  // t = 0.11 ... 0.2 appended
+  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_EQ(after[k], before[k]);
+  for (std::size_t k = 1; k < after.size(); ++k) {
+    EXPECT_EQ(std::count(after[k].begin(), after[k].end(), ','), 7) << after[k];
+    if (k > 1) {
+      EXPECT_GT(std::stod(after[k]), std::stod(after[k - 1]));
+    }
+  }
+  EXPECT_NEAR(std::stod(after.back()), 0.2, 1e-9);
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
