@@ -22,6 +22,15 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
   sub->add_option("--exe", o.executable, "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
 }
 
+void add_cluster_options(CLI::App* sub, PipelineOptions& o) {
+  sub->add_option("--only-case", o.only_case, "run this case's DEM, coarse-graining and analysis alone (one cluster task)");
+  sub->add_flag("--gather", o.gather, "calibrate, predict and report from the cases' finished steps, running none of "
+                                      "their DEM or analysis (the last job after the --only-case tasks)");
+  sub->add_option("--emit", o.emit, "KIND DIR: write the cluster scripts into DIR instead of running; KIND slurm "
+                                    "(a job array and a dependent report job) or commands (one line per case)")
+      ->expected(2);
+}
+
 std::optional<fs::path> find_case_file(const fs::path& relative) {
   if (fs::exists(fs::current_path() / relative)) return fs::current_path() / relative;
   std::error_code ec;
@@ -66,7 +75,15 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   if (!fs::exists(run.executable)) throw InputError("option --exe: " + run.executable.string() + " not found");
   run.out = fs::absolute(o.out);
   run.resume = o.resume;
+  run.only_case = o.only_case;
+  run.gather = o.gather;
   fs::create_directories(run.out);
+  if (!o.only_case.empty()) {
+    const auto outcome = run_sweep(spec, run);
+    const auto& c = outcome.cases.front();
+    std::cout << c.spec.name() << ": " << c.status << " (" << c.dir.string() << ")\n";
+    return c.ok() ? 0 : 1;
+  }
   std::cout << "grainbridge " << spec.name << ": " << spec.cases.size() << " case(s) into " << run.out.string() << "\n";
   auto outcome = run_sweep(spec, run);
   write_report(spec, run, outcome);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "coupling/pipeline/sweep_spec.hpp"
 
@@ -15,9 +16,14 @@ struct PipelineOptions {
   int threads = 0;
   long steps = 0;          // 0: the scene's full duration
   bool resume = false;
+  std::string only_case;                // run one case's DEM and analysis, no calibration or report
+  bool gather = false;                  // calibrate, predict and report from the cases' finished steps
+  std::vector<std::string> emit;        // {"slurm" | "commands", DIR}: write the cluster scripts instead
 };
 
 void add_pipeline_options(CLI::App* sub, PipelineOptions& options, bool out_required);
+// --only-case and --emit, which only `sweep` has.
+void add_cluster_options(CLI::App* sub, PipelineOptions& options);
 
 // Applies the command-line overrides, runs the sweep, writes the report and prints where it is.
 // Returns the exit status: 0 when every case succeeded, 1 otherwise (the report is written anyway).

@@ -121,7 +121,7 @@ void run_blocks(const StudySpec& spec, const StudyRun& run, const SweepSpec& swe
     SweepSpec block = sweep;
     set_option(block.coarse_grain_options, "--from", argument_text(level.window.from + b * width));
     set_option(block.coarse_grain_options, "--to", argument_text(level.window.from + (b + 1) * width));
-    const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true});
+    const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true, "", false});
     for (const auto& c : outcome.cases) {
       auto& per = level.blocks[c.spec.name()];
       if (c.theta_deg_dem) per["theta"].push_back(*c.theta_deg_dem);
@@ -157,7 +157,7 @@ Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& 
     }
     return level;
   }
-  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false});
+  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false});
   outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(), level.outcome.commands.end());
   // A level that differs only in the continuum's grid has the same fields, so the same blocks.
   const auto same_fields = done.find(fields_part(setting));

@@ -61,8 +61,9 @@ StepCost read_step_cost(const fs::path& done) {
 
 class CaseRunner {
  public:
-  CaseRunner(const SweepRun& run, CaseOutcome& outcome, std::vector<std::string>& commands)
-      : run_(run), outcome_(outcome), commands_(commands) {
+  // With run_missing false a step that has not succeeded before fails the case instead of running.
+  CaseRunner(const SweepRun& run, CaseOutcome& outcome, std::vector<std::string>& commands, bool run_missing = true)
+      : run_(run), outcome_(outcome), commands_(commands), run_missing_(run_missing) {
     fs::create_directories(outcome_.dir / "logs");
   }
 
@@ -74,10 +75,14 @@ class CaseRunner {
     args.insert(args.begin(), run_.executable.string());
     commands_.push_back(command_line(args));
     const fs::path done = outcome_.dir / "logs" / (name + ".done");
-    const bool keep = run_.resume || (name == "run" && run_.reuse_dem);
+    const bool keep = run_.resume || !run_missing_ || (name == "run" && run_.reuse_dem);
     if (keep && fs::exists(product) && fs::exists(done)) {
       outcome_.step_costs[name] = read_step_cost(done);
       return true;
+    }
+    if (!run_missing_) {
+      outcome_.status = "not finished at " + name + ": no " + done.string() + " (its task failed or has not run)";
+      return false;
     }
     fs::remove(done);
     const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
@@ -96,12 +101,13 @@ class CaseRunner {
   const SweepRun& run_;
   CaseOutcome& outcome_;
   std::vector<std::string>& commands_;
+  bool run_missing_;
 };
 
 void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c, std::vector<std::string>& commands) {
   fs::create_directories(c.dir);
   write_text_atomically(c.dir / "scene.toml", derived_scene(spec.base_scene, c.spec));
-  CaseRunner runner(run, c, commands);
+  CaseRunner runner(run, c, commands, !run.gather);
   std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out", (c.dir / "run").string()};
   if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
   if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
@@ -257,8 +263,17 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
     c.numbers = coupling::dimensionless_numbers(state);
     out.cases.push_back(c);
   }
+  if (!run.only_case.empty()) {
+    std::erase_if(out.cases, [&](const CaseOutcome& c) { return c.spec.name() != run.only_case; });
+    if (out.cases.empty()) {
+      std::string names;
+      for (const auto& s : spec.cases) names += (names.empty() ? "" : ", ") + s.name();
+      throw InputError("option --only-case: '" + run.only_case + "' is not a case of sweep '" + spec.name +
+                       "'; its cases: " + names);
+    }
+  }
   for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);
-  if (run.analysis_only) return out;
+  if (run.analysis_only || !run.only_case.empty()) return out;
   calibrate_on_train_cases(spec, run, out);
   for (auto& c : out.cases) predict_case(run, out, c, spec, out.commands);
   return out;

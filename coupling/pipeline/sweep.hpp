@@ -57,6 +57,8 @@ struct SweepRun {
   bool resume = false;               // keep steps whose outputs exist
   bool reuse_dem = false;            // keep a finished DEM run even without resume (a run shared by studies)
   bool analysis_only = false;        // stop after each case's analysis: no calibration, no prediction
+  std::string only_case;             // run this case's DEM and analysis alone (a cluster task); empty: all
+  bool gather = false;               // run no case's DEM or analysis: use the finished ones (after the tasks)
 };
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);

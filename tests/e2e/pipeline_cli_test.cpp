@@ -112,3 +112,82 @@ TEST(CalibrateCommand, AMissingFieldsFileIsExitTwo) {
   EXPECT_EQ(w.grainbridge("calibrate '" + (w.dir / "none.h5").string() + "' --rpm 15 --out '" + (w.dir / "r.toml").string() + "'"), 2);
   EXPECT_NE(w.output().find("none.h5"), std::string::npos) << w.output();
 }
+
+namespace {
+
+std::vector<std::string> file_lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+// A sweep spread over a scheduler: one resumable `--only-case` command per case, then the report
+// command, gives the report a local sweep gives.
+TEST(SweepCommand, EmittedCaseCommandsAndTheReportCommandGiveTheLocalReport) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string(), out = (w.dir / "out").string();
+  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
+                         "rpm = [20.0, 25.0, 30.0]\ntest_rpm = [20.0]\n";
+  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --emit commands '" + (w.dir / "cmd").string() + "'"), 0)
+      << w.output();
+  const auto commands = file_lines(w.dir / "cmd" / "commands.txt");
+  ASSERT_EQ(commands.size(), 6u);
+  EXPECT_NE(commands[0].find("--only-case 'gamma0_rpm20'"), std::string::npos) << commands[0];
+  EXPECT_NE(commands[0].find("--exe '" + (w.dir / "fake").string() + "'"), std::string::npos) << commands[0];
+  int failed = 0;
+  for (const auto& line : commands) {
+    const int status = std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + line + " > /dev/null 2>&1").c_str());
+    failed += WIFEXITED(status) && WEXITSTATUS(status) == 1;
+  }
+  EXPECT_EQ(failed, 2);  // the two 25 rpm runs fail, each in its own task
+  EXPECT_FALSE(fs::exists(w.dir / "out" / "report.json"));  // a task reports nothing
+  const auto report_line = file_lines(w.dir / "cmd" / "report_command.txt").at(0);
+  EXPECT_NE(report_line.find(" --gather"), std::string::npos) << report_line;
+  const auto runs_before = file_lines(w.dir / "calls.log").size();
+  const int status = std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + report_line + " > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const auto calls = file_lines(w.dir / "calls.log");
+  for (std::size_t k = runs_before; k < calls.size(); ++k)  // the report job runs no case step again
+    EXPECT_TRUE(calls[k].rfind("calibrate", 0) == 0 || calls[k].rfind("predict", 0) == 0) << calls[k];
+  std::ifstream in(w.dir / "out" / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["cases"].size(), 6u);
+  EXPECT_EQ(report["summary"]["cases_ok"].get<int>(), 4);
+  EXPECT_NEAR(report["fits"]["theta_vs_C_E"]["slope"].get<double>(), 10.0, 1e-9);
+  for (const auto& c : report["cases"]) {
+    if (c["directory"].get<std::string>().find("rpm25") == std::string::npos) continue;
+    EXPECT_NE(c["status"].get<std::string>().find("not finished at run"), std::string::npos) << c.dump();
+  }
+}
+
+TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string();
+  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [20.0, 30.0]\n";
+  const auto dir = w.dir / "slurm";
+  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + (w.dir / "out").string() + "' --threads 4 --emit slurm '" +
+                          dir.string() + "'"),
+            0)
+      << w.output();
+  std::ifstream in(dir / "cases.slurm");
+  const std::string cases{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_NE(cases.find("#SBATCH --array=0-3\n"), std::string::npos) << cases;
+  EXPECT_NE(cases.find("#SBATCH --cpus-per-task=4\n"), std::string::npos) << cases;
+  for (const char* name : {"'gamma0_rpm20'", "'gamma0_rpm30'", "'gamma0.073_rpm20'", "'gamma0.073_rpm30'"})
+    EXPECT_NE(cases.find(name), std::string::npos) << name;
+  EXPECT_NE(cases.find("--only-case \"${cases[$SLURM_ARRAY_TASK_ID]}\""), std::string::npos) << cases;
+  std::ifstream submit_in(dir / "submit.sh");
+  const std::string submit{std::istreambuf_iterator<char>(submit_in), {}};
+  EXPECT_NE(submit.find("--dependency=afterany:"), std::string::npos) << submit;
+  for (const char* file : {"cases.slurm", "report.slurm", "submit.sh"}) {
+    EXPECT_EQ(std::system(("bash -n '" + (dir / file).string() + "'").c_str()), 0) << file << ": not valid shell";
+    EXPECT_NE(fs::status(dir / file).permissions() & fs::perms::owner_exec, fs::perms::none) << file;
+  }
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out x --emit pbs '" + dir.string() + "'"), 2);
+  EXPECT_NE(w.output().find("option --emit"), std::string::npos) << w.output();
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out x --only-case gamma1_rpm1"), 2);
+  EXPECT_NE(w.output().find("its cases: gamma0_rpm20"), std::string::npos) << w.output();
+}
