@@ -182,6 +182,63 @@ TEST(RollingResistance, RollingSphereDeceleratesAtFiveSeventhsMuRGRR1) {
   EXPECT_NEAR(5.0 / 7.0 * 0.1 * 9.81, 0.70071, 1e-5);
 }
 
+// A sphere on an incline (gravity tilted by theta against the plane y = 0) with rolling friction
+// mu_r and enough sliding friction to roll without slip: the rolling torque holds it while
+// tan theta <= mu_r (torque balance about the centre, F_t r = M_r <= mu_r r F_n); above, it rolls
+// down at a = 5/7 g (sin theta - mu_r cos theta), the cap's constant torque against gravity's.
+TEST(RollingResistance, OnAnInclineTheSphereHoldsBelowMuRAndRollsAtTheCappedRateAboveRR2) {
+  const double mu_r = 0.1;
+  const Material m = material(6e8, 0.25, 2460, 0.9, 0.5, mu_r, RollingModel::epsd2);
+  const auto on_incline = [&](double theta) {
+    Scene s = resting_on_plane(m, Vec3::Zero(), Vec3::Zero());
+    s.gravity = 9.81 * Vec3(std::sin(theta), -std::cos(theta), 0);
+    return make(s);
+  };
+  Simulation held = on_incline(std::atan(0.5 * mu_r));
+  held.advance(static_cast<std::int64_t>(0.02 / held.time_step()));
+  const double x_held = held.particles().position[0].x();
+  held.advance(static_cast<std::int64_t>(0.05 / held.time_step()));
+  EXPECT_LT(std::abs(held.particles().position[0].x() - x_held), 1e-3 * r1);  // no creep down the slope
+  EXPECT_LT(held.particles().velocity[0].norm(), 1e-3);
+
+  const double theta = std::atan(2.0 * mu_r);
+  Simulation rolling = on_incline(theta);
+  rolling.advance(static_cast<std::int64_t>(0.005 / rolling.time_step()));
+  const double v0 = rolling.particles().velocity[0].x(), t0 = rolling.time();
+  rolling.advance(static_cast<std::int64_t>(0.03 / rolling.time_step()));
+  const double a = (rolling.particles().velocity[0].x() - v0) / (rolling.time() - t0);
+  const double expected = 5.0 / 7.0 * 9.81 * (std::sin(theta) - mu_r * std::cos(theta));
+  EXPECT_NEAR(a, expected, 0.01 * expected);
+  EXPECT_NEAR(-rolling.particles().angular_velocity[0].z() * r1, rolling.particles().velocity[0].x(),
+              0.01 * rolling.particles().velocity[0].x());  // rolling, not sliding
+}
+
+// EPSD's viscous term (Iwashita and Oda): below the cap the torque is the spring plus
+// eta_r 2 sqrt(I k_r) omega_r; at the cap the damping is switched off and the torque is the cap.
+TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
+  Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd);
+  rough.rolling_damping = 0.3;
+  const ContactParameters p = contact_parameters(rough, rough);
+  ContactKinematics k{};
+  k.n = Vec3::UnitX();
+  k.overlap = 1e-6;
+  k.r_eff = 0.5e-3;
+  k.m_eff = 0.5 * bead_mass;
+  const HertzNormal h = hertz_normal(k, p);
+  const double dt = 1e-8, inertia = 1.4e-10, omega = 1e-1;
+  k.omega_rel = Vec3(0, omega, 0);
+  const double k_r = 2.25 * h.k_n * 0.001 * 0.001 * k.r_eff * k.r_eff;
+  Vec3 m_old = Vec3::Zero();
+  const Vec3 torque = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, m_old);
+  const double spring = k_r * omega * dt, damping = 0.3 * 2.0 * std::sqrt(inertia * k_r) * omega;
+  EXPECT_NEAR(-torque.y(), spring + damping, 1e-12 * (spring + damping));
+  EXPECT_GT(damping, spring);  // the term is really there
+  k.omega_rel = Vec3(0, 1e9, 0);  // one step past the cap (k_r omega dt = 11 x the cap)
+  Vec3 capped = Vec3::Zero();
+  const Vec3 at_cap = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, capped);
+  EXPECT_NEAR(-at_cap.y(), 0.001 * k.r_eff * h.force, 1e-12 * 0.001 * k.r_eff * h.force);
+}
+
 TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   const Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001);
   const ContactParameters p = contact_parameters(rough, rough);
