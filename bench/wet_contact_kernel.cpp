@@ -66,7 +66,8 @@ Vec3 dry_force(PairSample& s, const ContactParameters& p, double dt) {
   ContactKinematics k;
   if (!kinematics(s, k) || k.overlap <= 0.0) return Vec3::Zero();
   const HertzNormal h = hertz_normal(k, p);
-  return h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi);
+  double lost = 0.0;
+  return h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
 }
 
 template <bool Lubricated>
@@ -81,7 +82,8 @@ Vec3 wet_force(PairSample& s, const ContactParameters& p, const LiquidProperties
   Vec3 force = Vec3::Zero();
   if (k.overlap > 0.0) {
     const HertzNormal h = hertz_normal(k, p);
-    force = h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi);
+    double lost = 0.0;
+    force = h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
   }
   if (s.bridged) {
     force -= s.bridge.force(gap) * k.n;

@@ -25,6 +25,22 @@ struct LiquidContext {
   double friction_total_weight = 1.0;  // 1: Coulomb and rolling caps use F_n total, 0: Hertz + damping only
 };
 
+// Energy a contact dissipated over the step (J), by where it went; summed per particle over the
+// run, they close the energy balance of energy.csv up to the integrator's own error.
+struct ContactLosses {
+  double normal_damping = 0.0;    // gamma_n v_n^2 dt
+  double tangential = 0.0;        // damping, or the spring energy the Coulomb cap cuts off
+  double rolling = 0.0;           // the rolling spring energy the cap cuts off, EPSD's viscous term
+  double lubrication = 0.0;       // c_n v_n^2 dt + c_t |v_t|^2 dt
+  double bridge_formation = 0.0;  // the potential a bridge starts with: energy(gap) at its birth
+  double total() const { return normal_damping + tangential + rolling + lubrication + bridge_formation; }
+  ContactLosses& operator+=(const ContactLosses& o) {
+    normal_damping += o.normal_damping, tangential += o.tangential, rolling += o.rolling;
+    lubrication += o.lubrication, bridge_formation += o.bridge_formation;
+    return *this;
+  }
+};
+
 struct ContactForces {
   double normal = 0.0;     // on i along n, all normal terms, positive = repulsive (N)
   double capillary = 0.0;  // attractive capillary magnitude contained in `normal` (N)
@@ -34,6 +50,7 @@ struct ContactForces {
   double elastic_energy = 0.0;  // 2/5 k_n delta^2 + 1/2 k_t |xi|^2 (J)
   double bridge_energy = 0.0;   // capillary potential, <= 0, zero at rupture (J)
   bool interacting = false;     // touching or bridged
+  ContactLosses losses;         // over dt (zero for the evaluation of the initial state, dt = 0)
 };
 
 // Energy stored in a contact: the Hertz spring and the tangential history spring.
@@ -54,17 +71,21 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   if constexpr (E::bridges) {
     const double gap = k.gap();
     const bool present = bridge_present_after(h.bridged, gap, birth, h.bridge.rupture_distance);
-    if (present && !h.bridged) h.bridge = form();
+    const bool forms = present && !h.bridged;
+    if (forms) h.bridge = form();
     h.bridged = present;
     if (present) {
       if constexpr (E::capillary) {
         f.capillary = h.bridge.force(gap);
         f.bridge_energy = -h.bridge.energy(gap);
         cohesive_normal -= f.capillary;
+        if (forms) f.losses.bridge_formation = -f.bridge_energy;
       }
       if constexpr (E::lubrication) {
-        cohesive_normal += lubrication_normal(k.r_eff, gap, k.v_n, liquid.properties);
+        const double viscous_normal = lubrication_normal(k.r_eff, gap, k.v_n, liquid.properties);
+        cohesive_normal += viscous_normal;
         viscous_tangential = lubrication_tangential(k.r_eff, gap, k.v_tc, liquid.properties);
+        f.losses.lubrication = -(viscous_normal * k.v_n + viscous_tangential.dot(k.v_tc)) * dt;
       }
     }
     f.interacting = present;
@@ -85,8 +106,10 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   const HertzNormal hertz = hertz_normal(k, p);
   double cap_normal = hertz.force;
   if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
-  const Vec3 spring = tangential_history(k, hertz, cap_normal, p.sliding_friction, dt, h.tangential);
-  const Vec3 rolling = rolling_resistance<E::rolling>(k, hertz, cap_normal, p, rolling_inertia_eff, dt, h.rolling);
+  const Vec3 spring = tangential_history(k, hertz, cap_normal, p.sliding_friction, dt, h.tangential, f.losses.tangential);
+  const Vec3 rolling =
+      rolling_resistance<E::rolling>(k, hertz, cap_normal, p, rolling_inertia_eff, dt, h.rolling, f.losses.rolling);
+  f.losses.normal_damping = hertz.gamma_n * k.v_n * k.v_n * dt;
   f.normal = hertz.force + cohesive_normal;
   f.tangential = spring + viscous_tangential;
   const Vec3 n_x_f = k.n.cross(f.tangential);

@@ -32,42 +32,63 @@ inline HertzNormal hertz_normal(const ContactKinematics& k, const ContactParamet
 
 inline double hertz_elastic_energy(const HertzNormal& h, double overlap) { return 0.4 * h.k_n * overlap * overlap; }
 
-// Section 4: advances the spring xi and returns the tangential force on i.
+// The energy a spring-and-dashpot term dissipated over dt: the work its force did against the
+// relative motion, less what went into its spring, -F.v dt - (E_after - E_before). It counts
+// damping, Coulomb slip and the spring energy a cap cuts off alike.
+inline double dissipated_work(const Vec3& force, const Vec3& velocity, double dt, double spring_before, double spring_after) {
+  return -force.dot(velocity) * dt - (spring_after - spring_before);
+}
+
+// Section 4: advances the spring xi and returns the tangential force on i; `lost` gets the energy
+// it dissipated over dt (dissipated_work, with the spring energy 1/2 k_t |xi|^2). The energy
+// before is taken at the step's start, k_t at the overlap delta + v_n dt of then (k_t ~ sqrt(delta)),
+// so the energy the spring gains or loses as its stiffness follows the overlap (which no force
+// term pays for) is booked here too.
 inline Vec3 tangential_history(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
-                               double sliding_friction, double dt, Vec3& xi) {
+                               double sliding_friction, double dt, Vec3& xi, double& lost) {
+  const double overlap_before = std::max(k.overlap + k.v_n * dt, 0.0);
+  const double before = 0.5 * h.k_t * std::sqrt(overlap_before / k.overlap) * xi.squaredNorm();
   xi += k.v_tc * dt;
   xi -= xi.dot(k.n) * k.n;
   const Vec3 elastic = -h.k_t * xi;
   const double limit = sliding_friction * std::abs(cap_normal_force);
   const double magnitude2 = elastic.squaredNorm();
+  Vec3 force = elastic - h.gamma_t * k.v_tc;
   if (magnitude2 > limit * limit) {
-    const Vec3 sliding = elastic * (limit / std::sqrt(magnitude2));
-    xi = -sliding / h.k_t;
-    return sliding;
+    force = elastic * (limit / std::sqrt(magnitude2));
+    xi = -force / h.k_t;
   }
-  return elastic - h.gamma_t * k.v_tc;
+  lost = dissipated_work(force, k.v_tc, dt, before, 0.5 * h.k_t * xi.squaredNorm());
+  return force;
 }
 
-// Section 5: advances the stored rolling torque M and returns the torque on i (j gets minus it).
+// Section 5: advances the stored rolling torque M and returns the torque on i (j gets minus it);
+// `lost` gets the energy it dissipated over dt (dissipated_work on the rolling rate, with the
+// spring energy |M|^2 / 2 k_r).
 template <RollingModel Model>
 inline Vec3 rolling_resistance(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
-                               const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old) {
+                               const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old, double& lost) {
+  lost = 0.0;
   if constexpr (Model == RollingModel::none) {
     return Vec3::Zero();
   } else {
     const Vec3 omega_r = k.omega_rel - k.omega_rel.dot(k.n) * k.n;
     const double r2 = k.r_eff * k.r_eff;
     const double k_r = Model == RollingModel::epsd2 ? h.k_t * r2 : 2.25 * h.k_n * p.rolling_friction * p.rolling_friction * r2;
+    const auto spring_energy = [&](const Vec3& m) { return k_r > 0.0 ? 0.5 * m.squaredNorm() / k_r : 0.0; };
+    const double before = spring_energy(m_old);
     Vec3 m = m_old + k_r * omega_r * dt;
     const double m_max = p.rolling_friction * k.r_eff * std::abs(cap_normal_force);
     const double magnitude2 = m.squaredNorm();
     const bool at_cap = magnitude2 > m_max * m_max;
     if (at_cap) m *= m_max / std::sqrt(magnitude2);
     m_old = m;
+    Vec3 torque = -m;
     if constexpr (Model == RollingModel::epsd) {
-      if (!at_cap) return -(m + p.rolling_damping * 2.0 * std::sqrt(inertia_eff * k_r) * omega_r);
+      if (!at_cap) torque -= p.rolling_damping * 2.0 * std::sqrt(inertia_eff * k_r) * omega_r;
     }
-    return -m;
+    lost = dissipated_work(torque, omega_r, dt, before, spring_energy(m));
+    return torque;
   }
 }
 

@@ -83,6 +83,12 @@ void write_particles(const h5::Location& g, const Simulation& sim) {
   g.write("mass", p.mass);
   g.write("fixed", p.fixed);
   write_vectors(g, "build_position", sim.neighbours().build_positions());
+  std::vector<double> losses;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const ContactLosses& l = sim.losses()[i];
+    losses.insert(losses.end(), {l.normal_damping, l.tangential, l.rolling, l.lubrication, l.bridge_formation});
+  }
+  g.write("losses", losses.data(), h5::Dims{p.size(), 5});
 }
 
 void write_pairs(const h5::Location& g, const Simulation& sim) {
@@ -195,6 +201,17 @@ void restore_walls(const h5::Location& g, Simulation& sim, const std::unordered_
   }
 }
 
+// The losses each particle has accumulated; a checkpoint from before they were kept starts at zero.
+void restore_losses(const h5::Location& g, Simulation& sim) {
+  if (!g.exists("losses")) return;
+  const auto values = read_column<double>(g, "losses", sim.particles().size());
+  if (values.size() != 5 * sim.particles().size()) g.fail("dataset 'losses': expected [particles][5]");
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    const double* v = values.data() + 5 * i;
+    sim.losses()[i] = ContactLosses{v[0], v[1], v[2], v[3], v[4]};
+  }
+}
+
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) {
@@ -227,6 +244,7 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
   c.initial_energy = f.double_attribute("initial_energy");
   c.max_overlap_ratio = f.double_attribute("max_overlap_ratio");
   sim.rebuild_neighbours_at(read_vectors(f.group("particles"), "build_position", sim.particles().size()));
+  restore_losses(f.group("particles"), sim);
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t i = 0; i < sim.particles().size(); ++i) index[sim.particles().id[i]] = i;
   restore_pairs(f.group("pairs"), sim, index);

@@ -25,13 +25,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 const char* const energy_header =
-    "time,kinetic_translational,kinetic_rotational,elastic,bridge,gravity_potential,wall_work,dissipated\n";
+    "time,kinetic_translational,kinetic_rotational,elastic,bridge,gravity_potential,wall_work,dissipated,"
+    "loss_normal_damping,loss_tangential,loss_rolling,loss_lubrication,loss_bridge_formation,residual\n";
 
 std::string energy_row(double t, const EnergyBreakdown& e) {
   std::ostringstream row;
   row.precision(10);
   row << t << ',' << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.elastic << ',' << e.bridge << ','
-      << e.gravity << ',' << e.wall_work << ',' << e.dissipated << '\n';
+      << e.gravity << ',' << e.wall_work << ',' << e.dissipated << ',' << e.losses.normal_damping << ','
+      << e.losses.tangential << ',' << e.losses.rolling << ',' << e.losses.lubrication << ',' << e.losses.bridge_formation
+      << ',' << e.residual << '\n';
   return row.str();
 }
 

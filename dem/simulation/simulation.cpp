@@ -65,6 +65,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
   wall_power_.assign(p_.size(), 0.0);
+  losses_.assign(p_.size(), ContactLosses{});
   particle_overlap_ratio_.assign(p_.size(), 0.0);
   clock_.drum_angle = 0.0;
   if (!options.initial_forces) return;
@@ -133,6 +134,7 @@ template <class E>
   Vec3 force = p_.mass[i] * gravity_;
   Vec3 torque = Vec3::Zero();
   double ratio = 0.0;
+  ContactLosses losses;
   for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
@@ -158,6 +160,7 @@ template <class E>
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
         kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_);
+    losses += f.losses;
     const Vec3 on_i = f.normal * kin.n + f.tangential;
     buffer_.entry[k] = {on_i, f.torque_j};
     buffer_.normal[k] = f.normal;
@@ -167,6 +170,7 @@ template <class E>
     force += on_i;
     torque += f.torque_i;
   }
+  losses_[i] += losses;
   p_.force[i] = force;
   p_.torque[i] = torque;
   particle_overlap_ratio_[i] = ratio;
@@ -216,6 +220,7 @@ template <class E>
     const ContactForces f = contact_forces<E>(
         kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
         [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_);
+    losses_[i] += f.losses;
     slot.frame_id = t.frame_id;
     slot.point = t.point;
     slot.force_normal = f.normal * kin.n;
@@ -425,8 +430,10 @@ EnergyBreakdown Simulation::energy() const {
       e.elastic += ps.elastic_energy;
       e.bridge += ps.bridge_energy;
     }
+  for (std::size_t i = 0; i < p_.owned; ++i) e.losses += losses_[i];
   e.wall_work = clock_.wall_work;
   e.dissipated = clock_.initial_energy + clock_.wall_work - mechanical_energy(e);
+  e.residual = e.dissipated - e.losses.total();
   return e;
 }
 

@@ -55,6 +55,8 @@ struct EnergyBreakdown {
   double gravity = 0.0;     // -sum m g.x
   double wall_work = 0.0;   // work done on the particles by the moving walls since t = 0
   double dissipated = 0.0;  // E(0) + wall_work - E(t)
+  ContactLosses losses;     // accumulated where they happen, since t = 0
+  double residual = 0.0;    // dissipated - losses.total(): what the accounting misses
 };
 
 struct Instability {
@@ -110,6 +112,8 @@ class Simulation {
   }
   const std::vector<WallSlot>& wall_slots() const { return wall_slots_; }
   int wall_slots_per_particle() const { return slots_per_particle_; }
+  std::vector<ContactLosses>& losses() { return losses_; }  // per particle (checkpoint)
+  const std::vector<ContactLosses>& losses() const { return losses_; }
   ClockState& clock() { return clock_; }
   const ClockState& clock() const { return clock_; }
   const Walls& walls() const { return walls_; }
@@ -170,6 +174,7 @@ class Simulation {
   std::vector<std::uint32_t> wall_used_;
   bool wall_used_stale_ = false;
   std::vector<double> wall_power_;
+  std::vector<ContactLosses> losses_;  // per particle since t = 0: its pairs (those it owns) and its walls
   std::vector<double> particle_overlap_ratio_;  // largest over the walls and the pairs i owns
   ClockState clock_;
   std::optional<Instability> instability_;

@@ -49,6 +49,9 @@ void expect_restart_continues_bit_for_bit(const Scene& s, std::int64_t n, const 
   }
   EXPECT_EQ(straight.clock().drum_angle, second.clock().drum_angle);
   EXPECT_EQ(straight.energy().dissipated, second.energy().dissipated);
+  EXPECT_GT(straight.energy().losses.total(), 0.0);
+  EXPECT_EQ(straight.energy().losses.total(), second.energy().losses.total());  // the losses travel too
+  EXPECT_EQ(straight.energy().residual, second.energy().residual);
 }
 
 TEST(Checkpoint, RestartContinuesBitForBit) { expect_restart_continues_bit_for_bit(rotating_drum(), 2400, "checkpoint.h5"); }

@@ -229,13 +229,14 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
   k.omega_rel = Vec3(0, omega, 0);
   const double k_r = 2.25 * h.k_n * 0.001 * 0.001 * k.r_eff * k.r_eff;
   Vec3 m_old = Vec3::Zero();
-  const Vec3 torque = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, m_old);
+  double lost = 0.0;
+  const Vec3 torque = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, m_old, lost);
   const double spring = k_r * omega * dt, damping = 0.3 * 2.0 * std::sqrt(inertia * k_r) * omega;
   EXPECT_NEAR(-torque.y(), spring + damping, 1e-12 * (spring + damping));
   EXPECT_GT(damping, spring);  // the term is really there
   k.omega_rel = Vec3(0, 1e9, 0);  // one step past the cap (k_r omega dt = 11 x the cap)
   Vec3 capped = Vec3::Zero();
-  const Vec3 at_cap = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, capped);
+  const Vec3 at_cap = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, capped, lost);
   EXPECT_NEAR(-at_cap.y(), 0.001 * k.r_eff * h.force, 1e-12 * 0.001 * k.r_eff * h.force);
 }
 
@@ -251,18 +252,19 @@ TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   const double dt = 1e-8, dtheta = 1e-9;
   k.omega_rel = Vec3(0, dtheta / dt, 0);
   Vec3 m_old = Vec3::Zero();
-  const Vec3 m = rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old);
+  double lost = 0.0;
+  const Vec3 m = rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old, lost);
   EXPECT_NEAR(-m.y(), h.k_t * k.r_eff * k.r_eff * dtheta, 1e-12 * std::abs(m.y()));
   EXPECT_NEAR(h.k_t * k.r_eff * k.r_eff, 0.30665, 1e-4);
   Vec3 m_epsd = Vec3::Zero();
-  rolling_resistance<RollingModel::epsd>(k, h, h.force, p, 0.0, dt, m_epsd);
+  rolling_resistance<RollingModel::epsd>(k, h, h.force, p, 0.0, dt, m_epsd, lost);
   EXPECT_NEAR(m_epsd.y(), 2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff * dtheta, 1e-12 * m_epsd.y());
   EXPECT_NEAR(2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff, 5.4e-7, 0.01 * 5.4e-7);
-  for (int n = 0; n < 2000; ++n) rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old);
+  for (int n = 0; n < 2000; ++n) rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old, lost);
   EXPECT_NEAR(m_old.norm(), 0.001 * k.r_eff * h.force, 1e-12);
   k.omega_rel = Vec3(1.0, 0, 0);  // twisting about n
   Vec3 twist = Vec3::Zero();
-  EXPECT_EQ(rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, twist).norm(), 0.0);
+  EXPECT_EQ(rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, twist, lost).norm(), 0.0);
 }
 
 TEST(TimeStep, RayleighTimeOfPaperBeadsT1) {

@@ -84,7 +84,7 @@ TEST_F(RunOutput, ARestartDropsATornLastRowAndContinuesTheFile) {
   ASSERT_EQ(after.size(), before.size() + 10u);  // t = 0.11 ... 0.2 appended
   for (std::size_t k = 0; k < before.size(); ++k) EXPECT_EQ(after[k], before[k]);
   for (std::size_t k = 1; k < after.size(); ++k) {
-    EXPECT_EQ(std::count(after[k].begin(), after[k].end(), ','), 7) << after[k];
+    EXPECT_EQ(std::count(after[k].begin(), after[k].end(), ','), std::count(after[0].begin(), after[0].end(), ',')) << after[k];
     if (k > 1) {
       EXPECT_GT(std::stod(after[k]), std::stod(after[k - 1]));
     }
