@@ -30,7 +30,7 @@ const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", 
                                           "theta_deg_dem", "h_max_dem", "h_max_continuum", "alpha", "dem_wall_time",
                                           "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory",
                                           "theta_deg_predicted", "h_max_continuum_dem_theta", "h_max_rel_error_dem_theta",
-                                          "prediction_error", "repose_angle_deg_dem"};
+                                          "prediction_error", "repose_angle_deg_dem", "flow_mode"};
 
 json case_json(const CaseOutcome& c, const fs::path& out) {
   return {{"surface_tension", c.spec.surface_tension},
@@ -55,7 +55,8 @@ json case_json(const CaseOutcome& c, const fs::path& out) {
           {"repose_angle_deg_dem", optional_json(c.repose_angle_deg_dem)},
           {"h_max_continuum_dem_theta", optional_json(c.h_max_continuum_dem_theta)},
           {"h_max_rel_error_dem_theta", optional_json(c.h_max_rel_error_dem_theta())},
-          {"prediction_error", c.prediction_error.empty() ? json(nullptr) : json(c.prediction_error)}};
+          {"prediction_error", c.prediction_error.empty() ? json(nullptr) : json(c.prediction_error)},
+          {"flow_mode", c.flow_mode ? json(*c.flow_mode) : json(nullptr)}};
 }
 
 struct ErrorStats {

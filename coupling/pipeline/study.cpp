@@ -204,10 +204,7 @@ Measured measure_case(const Level& level, const CaseOutcome& c, const std::strin
   if (o == "repose_angle") return from_blocks(c.repose_angle_deg_dem, blocks_of("repose_angle"));
   if (o == "h_max") return from_blocks(c.h_max_dem, blocks_of("h_max"));
   if (o == "h_max_continuum") return {c.h_max_continuum_dem_theta, std::nullopt, std::nullopt};
-  if (o == "alpha" && c.alpha) {
-    const auto a = read_json_file(c.dir / "analysis.json");
-    return from_interval(*c.alpha, a && a->contains("alpha_interval") ? (*a)["alpha_interval"] : json());
-  }
+  if (o == "alpha" && c.alpha) return from_interval(*c.alpha, c.alpha_interval ? json(*c.alpha_interval) : json());
   return {};
 }
 

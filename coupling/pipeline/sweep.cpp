@@ -8,6 +8,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "coupling/pipeline/child_process.hpp"
+#include "coupling/report/analysis_json.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
@@ -136,14 +137,21 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
   c.dem_wall_time = number_at(read_json_file(c.dir / "run" / "summary.json"), "wall_time");
-  const auto analysis = read_json_file(c.dir / "analysis.json");
-  // The flat-surface layer model takes the slope of the surface's central third; the paper's
-  // dynamic angle (the steepest local slope) is reported beside it.
-  c.theta_deg_dem = number_at(analysis, "surface_slope_deg");
-  c.repose_angle_deg_dem = number_at(analysis, "repose_angle_deg");
-  c.h_max_dem = number_at(analysis, "h_max");
-  c.alpha = number_at(analysis, "alpha");
-  if (c.ok() && !c.analysed()) c.status = "failed at analyze: analysis.json lacks repose_angle_deg or h_max";
+  if (!c.ok()) return;
+  try {
+    const auto analysis = coupling::report::read_run_record(c.dir / "analysis.json");
+    // The flat-surface layer model takes the slope of the surface's central third; the paper's
+    // dynamic angle (the steepest local slope) is reported beside it.
+    c.theta_deg_dem = analysis.surface_slope_deg;
+    c.repose_angle_deg_dem = analysis.theta_deg;
+    c.h_max_dem = analysis.h_max;
+    c.alpha = analysis.alpha;
+    c.alpha_interval = analysis.alpha_interval;
+    c.flow_mode = analysis.flow_mode;
+  } catch (const InputError& e) {
+    c.status = std::string("failed at analyze: ") + e.what();
+  }
+  if (c.ok() && !c.analysed()) c.status = "failed at analyze: analysis.json lacks surface_slope_deg";
 }
 
 bool has_dry_train_case(const std::vector<const CaseOutcome*>& train) {

@@ -1,6 +1,7 @@
 #pragma once
 // Runs a sweep case by case through this program's own subcommands (run, coarse-grain, analyze,
 // calibrate, predict) as child processes; a failed step marks its case and the sweep goes on.
+#include <array>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -29,6 +30,8 @@ struct CaseOutcome {
   std::optional<double> theta_deg_dem;         // surface slope of the central third (the model's theta)
   std::optional<double> repose_angle_deg_dem;  // the steepest local slope (the paper's dynamic angle)
   std::optional<double> h_max_dem, alpha, dem_wall_time;
+  std::optional<std::array<double, 2>> alpha_interval;  // its 95 % interval
+  std::optional<std::string> flow_mode;                 // analysis.json's flow_mode.mode
   // The prediction with theta from the calibrated theta(C_E) line, and with the DEM's own theta.
   std::optional<double> theta_deg_predicted, h_max_continuum, continuum_wall_time, h_max_continuum_dem_theta;
   std::map<std::string, StepCost> step_costs;  // by step name: run, coarse-grain, analyze, predict, ...

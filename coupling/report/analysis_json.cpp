@@ -112,6 +112,13 @@ void fill_record(const json& j, RunRecord& r, const Required& required) {
   r.We_paper = optional_number(j, "We_paper");
   r.C_E = optional_number(j, "C_E");
   r.alpha = optional_number(j, "alpha");
+  r.surface_slope_deg = optional_number(j, "surface_slope_deg");
+  if (j.contains("alpha_interval") && j["alpha_interval"].is_array() && j["alpha_interval"].size() == 2 &&
+      j["alpha_interval"][0].is_number() && j["alpha_interval"][1].is_number())
+    r.alpha_interval = std::array<double, 2>{j["alpha_interval"][0].get<double>(), j["alpha_interval"][1].get<double>()};
+  if (j.contains("flow_mode") && j["flow_mode"].is_object() && j["flow_mode"].contains("mode") &&
+      j["flow_mode"]["mode"].is_string())
+    r.flow_mode = j["flow_mode"]["mode"].get<std::string>();
 }
 
 RunRecord read_run_record(const std::filesystem::path& path) {

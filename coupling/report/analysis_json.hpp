@@ -1,6 +1,7 @@
 #pragma once
 // analysis.json (docs/analysis.md, "analysis.json"): writing it from the drum analysis, and reading
 // the per-run record the report tabulates.
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -23,6 +24,9 @@ nlohmann::json parameters_json(const coarse_grain::analysis::DrumAnalysisOptions
 struct RunRecord {
   std::string source;  // the analysis.json it came from
   std::optional<double> omega_rpm, surface_tension, Fr, Bo, We, We_paper, C_E, alpha;
+  std::optional<std::array<double, 2>> alpha_interval;
+  std::optional<double> surface_slope_deg;  // the central slope (the layer model's theta)
+  std::optional<std::string> flow_mode;
   double theta_deg = 0.0;  // repose_angle_deg
   double h_max = 0.0, h_max_d = 0.0;
 };
