@@ -25,15 +25,22 @@ Impact pair_hit(const Material& m, double approach, double steps_per_contact) {
   return record_impact(sim, pair_overlap);
 }
 
+// Two paper beads along x, 1 micron overlap, at rest.
+ContactKinematics pair_at_one_micron() {
+  ContactKinematics k{};
+  k.n = Vec3::UnitX();
+  k.overlap = 1e-6;
+  k.r_eff = 0.5e-3;
+  k.m_eff = 0.5 * bead_mass;
+  return k;
+}
+
 TEST(HertzMindlin, StiffnessAndDampingAtOneMicronMatchK1) {
   const ContactParameters p = contact_parameters(beads, beads);
   EXPECT_NEAR(p.y_eff, 3.2e10, 1e-6 * 3.2e10);
   EXPECT_NEAR(p.g_eff, 6.857143e9, 1e-6 * 6.857143e9);
   EXPECT_NEAR(p.beta, -0.0335184, 1e-6);
-  ContactKinematics k{};
-  k.overlap = 1e-6;
-  k.r_eff = 0.5e-3;
-  k.m_eff = 0.5 * bead_mass;
+  const ContactKinematics k = pair_at_one_micron();
   const HertzNormal h = hertz_normal(k, p);
   EXPECT_NEAR(h.k_n, 9.5406e5, 1e-4 * 9.5406e5);
   EXPECT_NEAR(h.k_t, 1.2266e6, 1e-4 * 1.2266e6);
@@ -219,11 +226,7 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
   Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001, RollingModel::epsd);
   rough.rolling_damping = 0.3;
   const ContactParameters p = contact_parameters(rough, rough);
-  ContactKinematics k{};
-  k.n = Vec3::UnitX();
-  k.overlap = 1e-6;
-  k.r_eff = 0.5e-3;
-  k.m_eff = 0.5 * bead_mass;
+  ContactKinematics k = pair_at_one_micron();
   const HertzNormal h = hertz_normal(k, p);
   const double dt = 1e-8, inertia = 1.4e-10, omega = 1e-1;
   k.omega_rel = Vec3(0, omega, 0);
@@ -243,11 +246,7 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
 TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   const Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001);
   const ContactParameters p = contact_parameters(rough, rough);
-  ContactKinematics k{};
-  k.n = Vec3::UnitX();
-  k.overlap = 1e-6;
-  k.r_eff = 0.5e-3;
-  k.m_eff = 0.5 * bead_mass;
+  ContactKinematics k = pair_at_one_micron();
   const HertzNormal h = hertz_normal(k, p);
   const double dt = 1e-8, dtheta = 1e-9;
   k.omega_rel = Vec3(0, dtheta / dt, 0);
