@@ -34,7 +34,7 @@ struct AnalyzeOptions {
   bool clusters_optional = false;  // frames taken from the input itself, or --clusters-optional: a reason, not an error
   bool no_clusters = false;        // the frames give the per-frame angles only
   std::string format = "auto";
-  std::optional<double> time_from, time_to;
+  std::optional<double> time_from, time_to, time_step;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
   double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (docs/analysis.md)
   double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity
@@ -93,6 +93,7 @@ coarse_grain::ReadOptions read_options(const AnalyzeOptions& o) {
   r.density = o.density;
   if (o.time_from) r.time_from = *o.time_from;
   if (o.time_to) r.time_to = *o.time_to;
+  r.time_step = o.time_step;
   return r;
 }
 
@@ -329,6 +330,8 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
   sub->add_option("--from", o->time_from, "first frame time (s)");
   sub->add_option("--to", o->time_to, "last frame time (s)");
+  sub->add_option("--time-step", o->time_step, "s per dump timestep, for dumps that store steps only (LIGGGHTS 3.8)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
   sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")->check(CLI::NonNegativeNumber);
   sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")->check(CLI::Range(0.0, 90.0));

@@ -18,6 +18,7 @@
 #include "dem/io/snapshot_writer.hpp"
 #include "coupling/report/plane_fields_file.hpp"
 #include "coupling/report/run_report.hpp"
+#include "tests/coupling/liggghts_dump_writer.hpp"
 #include "tests/png_image.hpp"
 
 namespace fs = std::filesystem;
@@ -313,7 +314,7 @@ namespace {
 
 // A square lattice of particles (spacing d, one layer) filling the drum section below a 30 degree
 // surface, sheared at eps_dot_s = 40 omega above an interface 6 d (normal) below the surface.
-void write_lattice_bed(const fs::path& path, double omega) {
+Frame lattice_bed(double omega) {
   const double t = std::tan(30.0 * std::numbers::pi / 180.0), drop = 6 * d / std::cos(30.0 * std::numbers::pi / 180.0);
   Frame frame;
   for (int i = -30; i <= 30; ++i)
@@ -329,6 +330,11 @@ void write_lattice_bed(const fs::path& path, double omega) {
       frame.radius.push_back(0.5 * d);
       frame.mass.push_back(2460 * std::numbers::pi / 6 * d * d * d);
     }
+  return frame;
+}
+
+void write_lattice_bed(const fs::path& path, double omega) {
+  Frame frame = lattice_bed(omega);
   dem::SnapshotWriter writer(path, "", false);
   for (int step = 0; step < 3; ++step) {
     frame.step = step, frame.time = 0.01 * step;
@@ -350,4 +356,35 @@ TEST(AnalyzeCommand, CoarseGrainsSnapshotsItselfAndSaysWhyThereAreNoClusters) {
   EXPECT_LT(json.at("repose_angle_deg").get<double>(), 30.0 + 4.0);
   EXPECT_NEAR(json.at("h_max_d").get<double>(), 6.5, 1.5);  // smoothing by w = 0.58 d widens the layer
   EXPECT_TRUE(json.contains("clusters_skipped"));          // three frames, no contacts
+}
+
+// A LIGGGHTS 3.8 dump holds steps, not times: --time-step turns them into times for --from, and
+// every frame's own surface gives the per-frame angles (here the same bed three times: no spread).
+// (test::write_liggghts writes one frame; three go into one dump file, as LIGGGHTS appends them.)
+TEST(AnalyzeCommand, MeasuresEveryFramesAnglesAndTakesDumpTimesFromTheTimeStep) {
+  const auto dump = scratch("lattice.dump"), out = scratch("lattice_frames.json");
+  Frame frame = lattice_bed(2 * std::numbers::pi * 20 / 60);
+  {
+    std::ofstream all(dump);
+    for (const std::int64_t step : {0, 1000, 2000}) {
+      frame.step = step;
+      test::write_liggghts(frame, scratch("one.dump"), scratch("one.pairs"));
+      all << std::ifstream(scratch("one.dump")).rdbuf();
+    }
+  }
+  const auto result = run("analyze " + dump.string() + " --format liggghts --time-step 1e-5 --from 0.01 --out " +
+                          out.string() + " --rpm 20 --surface-tension 0");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto json = read_json(out);
+  const auto& frames = json.at("frame_angles");
+  ASSERT_EQ(frames.at("time").size(), 2u);  // steps 1000 and 2000: 0.01 s and 0.02 s
+  EXPECT_NEAR(frames.at("time").at(0).get<double>(), 0.01, 1e-12);
+  for (const auto& slope : frames.at("surface_slope_deg")) EXPECT_NEAR(slope.get<double>(), 30.0, 1.0);
+  const auto& stats = frames.at("statistics").at("surface_slope_deg");
+  EXPECT_NEAR(stats.at("mean").get<double>(), json.at("surface_slope_deg").get<double>(), 1e-9);
+  EXPECT_NEAR(stats.at("standard_deviation").get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(json.at("straight_slope_deg").get<double>(), 30.0, 1.0);
+  // The bed under the sheared layer is at rest while the drum turns at 20 rpm: it slips.
+  EXPECT_EQ(json.at("flow_mode").at("mode"), "slipping") << json.at("flow_mode").dump();
+  EXPECT_LT(json.at("flow_mode").at("solid_body_ratio").get<double>(), 1e-3);  // the kernel tail of the layer
 }
