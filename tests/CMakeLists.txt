@@ -35,3 +35,9 @@ grainbridge_test_folder(continuum grainbridge_continuum)
 grainbridge_test_folder(coupling grainbridge_coupling)
 grainbridge_test_folder(stability grainbridge_coupling)
 grainbridge_test_folder(e2e grainbridge_coupling)
+
+# The frozen-force comparison with LIGGGHTS 3.8 (bench/cross_code/README.md): about ten seconds
+# where the Debian package liggghts is installed, skipped with a message (exit 77) where not.
+add_test(NAME CrossCode.FrozenForcesAgreeWithLiggghts
+         COMMAND sh ${PROJECT_SOURCE_DIR}/bench/cross_code/run.sh $<TARGET_FILE:grainbridge> ${CMAKE_BINARY_DIR}/cross_code_run)
+set_tests_properties(CrossCode.FrozenForcesAgreeWithLiggghts PROPERTIES SKIP_RETURN_CODE 77 LABELS cross_code)
