@@ -128,7 +128,7 @@ void for_each_dump_frame(const std::filesystem::path& path, const ReadOptions& o
                          const std::function<void(const Frame&)>& visit) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": no such file");
   TextLines lines(path);
-  PairDumpCursor contacts(options.contact_dumps);
+  PairDumpCursor contacts(options.contact_dumps, options.contact_columns);
   DumpBlock block;
   std::int64_t previous_step = std::numeric_limits<std::int64_t>::min();
   while (read_dump_block(lines, "ATOMS", block)) {

@@ -1,6 +1,7 @@
 #include "coarse_grain/readers/pair_dump.hpp"
 
 #include <algorithm>
+#include <map>
 
 #include "common/error.hpp"
 
@@ -12,9 +13,14 @@ using Names = std::vector<std::string>;
 using Columns = std::optional<std::array<std::size_t, 3>>;
 
 struct PairColumns {
-  std::size_t id1, id2;
+  std::size_t id1;
+  std::optional<std::size_t> id2, mesh_id;  // a wall dump has the mesh instead of a partner
   Columns force, normal, tangential, capillary, branch, x1, x2, contact_point;
   std::optional<std::size_t> bridge;
+  // The partner of row r: its id, or for the wall of mesh m the wall id -1000 - m.
+  std::int64_t partner(const DumpBlock& b, std::size_t r) const {
+    return id2 ? static_cast<std::int64_t>(b.at(r, *id2)) : -1000 - static_cast<std::int64_t>(b.at(r, *mesh_id));
+  }
 };
 
 [[noreturn]] void fail_at(const TextLines& lines, std::size_t line, const std::string& what) {
@@ -36,15 +42,16 @@ std::array<Names, 3> components(const std::string& a, const std::string& b) {
 PairColumns pair_columns(const DumpBlock& b, const TextLines& lines) {
   const auto id1 = find_column(b, {"id1", "id_i", "patom1", "atom1"});
   const auto id2 = find_column(b, {"id2", "id_j", "patom2", "atom2"});
-  if (!id1 || !id2) {
+  const auto mesh_id = find_column(b, {"mesh_id"});
+  if (!id1 || (!id2 && !mesh_id)) {
     const bool unnamed = std::all_of(b.columns.begin(), b.columns.end(), [](const std::string& c) { return c.starts_with("c_") || c.starts_with("C_"); });
     fail_at(lines, b.header_line,
             std::string("ITEM: ENTRIES has no column 'id1' and 'id2' (the partners' ids)") +
-                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): name them with "
-                           "`dump_modify ID colname` or rewrite the header, see docs/snapshot-format.md"
+                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): give the compute with "
+                           "--contact-columns, e.g. 'pair/gran/local:id,force,delta' (docs/coarse-graining.md)"
                          : ""));
   }
-  PairColumns c{*id1, *id2, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  PairColumns c{*id1, id2, mesh_id, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   c.force = triple(b, lines, "force", {Names{"fx", "force_x"}, Names{"fy", "force_y"}, Names{"fz", "force_z"}});
   c.normal = triple(b, lines, "normal force", components("fn", "force_normal"));
   c.tangential = triple(b, lines, "tangential force", components("ft", "force_tangential"));
@@ -74,7 +81,7 @@ const Vec3* position_of(const Frame& f, std::int64_t id) {
 Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Frame& f, const TextLines& lines) {
   if (c.branch) return at3(b, r, *c.branch);
   if (c.x1 && c.x2) return at3(b, r, *c.x1) - at3(b, r, *c.x2);
-  const auto i = static_cast<std::int64_t>(b.at(r, c.id1)), j = static_cast<std::int64_t>(b.at(r, c.id2));
+  const auto i = static_cast<std::int64_t>(b.at(r, c.id1)), j = c.partner(b, r);
   const Vec3* xi = position_of(f, i);
   if (!xi) fail_at(lines, b.first_row_line + r, "particle id " + std::to_string(i) + " is not in the particle dump at this TIMESTEP");
   if (const Vec3* xj = position_of(f, j)) return *xi - *xj;
@@ -88,7 +95,7 @@ FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& l
   const PairColumns c = pair_columns(b, lines);
   FrameContacts out;
   for (std::size_t r = 0; r < b.rows; ++r) {
-    out.pairs.push_back({static_cast<std::int64_t>(b.at(r, c.id1)), static_cast<std::int64_t>(b.at(r, c.id2))});
+    out.pairs.push_back({static_cast<std::int64_t>(b.at(r, c.id1)), c.partner(b, r)});
     const Vec3 branch = branch_of(b, c, r, f, lines);
     out.branch.push_back(branch);
     Vec3 fn, ft;
@@ -110,9 +117,70 @@ FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& l
   return out;
 }
 
+std::vector<std::string> split(const std::string& text, char at) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t k = 0; k <= text.size(); ++k)
+    if (k == text.size() || text[k] == at) parts.push_back(text.substr(start, k - start)), start = k + 1;
+  return parts;
+}
+
+std::vector<std::string> numbered(const std::string& stem, std::size_t n) {
+  std::vector<std::string> names;
+  for (std::size_t k = 1; k <= n; ++k) names.push_back(stem + std::to_string(k));
+  return names;
+}
+
 }  // namespace
 
-PairDumpCursor::PairDumpCursor(std::vector<std::filesystem::path> paths) : paths_(std::move(paths)) {
+std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns, const std::string& source) {
+  const auto fail = [&](const std::string& what) {
+    throw InputError(source + ": --contact-columns '" + spec + "': " + what);
+  };
+  const auto colon = spec.find(':');
+  const std::string style = spec.substr(0, colon);
+  if (style != "pair/gran/local" && style != "wall/gran/local")
+    fail("expected the compute style pair/gran/local or wall/gran/local, optionally with ':' and its keywords");
+  const bool wall = style == "wall/gran/local";
+  static const std::vector<std::string> order = {"pos", "vel", "id", "force", "force_normal", "force_tangential",
+                                                 "torque", "history", "contactArea", "delta", "heatFlux"};
+  std::vector<std::string> keywords = {"pos", "vel", "id", "force", "torque", "history", "contactArea"};
+  if (colon != std::string::npos) keywords = split(spec.substr(colon + 1), ',');
+  for (const auto& k : keywords)
+    if (std::find(order.begin(), order.end(), k) == order.end())
+      fail("unknown keyword '" + k + "'; LIGGGHTS 3.8 knows pos, vel, id, force, force_normal, force_tangential, "
+           "torque, history, contactArea, delta, heatFlux");
+  const auto has = [&](const std::string& k) { return std::find(keywords.begin(), keywords.end(), k) != keywords.end(); };
+  const std::map<std::string, std::vector<std::string>> names = {
+      {"pos", wall ? std::vector<std::string>{"cpx", "cpy", "cpz", "x1", "y1", "z1"}
+                   : std::vector<std::string>{"x1", "y1", "z1", "x2", "y2", "z2"}},
+      {"vel", wall ? std::vector<std::string>{"wall_vx", "wall_vy", "wall_vz", "vx1", "vy1", "vz1"}
+                   : std::vector<std::string>{"vx1", "vy1", "vz1", "vx2", "vy2", "vz2"}},
+      {"id", wall ? std::vector<std::string>{"mesh_id", "triangle_id", "id1"} : std::vector<std::string>{"id1", "id2", "periodic"}},
+      {"force", {"fx", "fy", "fz"}},
+      {"force_normal", {"fnx", "fny", "fnz"}},
+      {"force_tangential", {"ftx", "fty", "ftz"}},
+      {"torque", {"tqx", "tqy", "tqz"}},
+      {"contactArea", {"contact_area"}},
+      {"delta", {"delta"}},
+      {"heatFlux", {"heat_flux"}}};
+  std::size_t fixed = 0;
+  for (const auto& k : order)
+    if (has(k) && k != "history") fixed += names.at(k).size();
+  if (columns < fixed || (!has("history") && columns != fixed))
+    fail("the keywords give " + std::to_string(fixed) + " columns" + (has("history") ? " before the history" : "") +
+         ", the dump has " + std::to_string(columns));
+  std::vector<std::string> out;
+  for (const auto& k : order) {
+    if (!has(k)) continue;
+    const auto add = k == "history" ? numbered("history", columns - fixed) : names.at(k);
+    out.insert(out.end(), add.begin(), add.end());
+  }
+  return out;
+}
+
+PairDumpCursor::PairDumpCursor(std::vector<std::filesystem::path> paths, std::string column_spec)
+    : paths_(std::move(paths)), column_spec_(std::move(column_spec)) {
   for (const auto& p : paths_)
     if (!std::filesystem::is_regular_file(p)) throw InputError(p.string() + ": no such contact dump");
 }
@@ -136,6 +204,7 @@ void PairDumpCursor::attach(Frame& frame) {
   if (!have_block_ || block_.step != frame.step)
     throw InputError(paths_.front().string() + (paths_.size() > 1 ? " (and the other contact dumps)" : "") +
                      ": no entries for TIMESTEP " + std::to_string(frame.step) + " of the particle dump");
+  if (!column_spec_.empty()) block_.columns = contact_column_names(column_spec_, block_.columns.size(), lines_->file());
   frame.contacts = to_contacts(block_, frame, *lines_);
   have_block_ = false;
 }

@@ -21,7 +21,7 @@ namespace cg = coarse_grain;
 
 struct CoarseGrainArguments {
   std::vector<std::string> inputs, contact_dumps, line_origin, line_direction;
-  std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab;
+  std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab, contact_columns;
   std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension, contact_angle_deg, depth, z_min,
       z_max, strip_width, time_step;
   std::optional<int> threads;
@@ -80,6 +80,7 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
   read.time_from = s.time_from;
   read.time_to = s.time_to;
   for (const auto& p : a.contact_dumps) read.contact_dumps.emplace_back(p);
+  read.contact_columns = a.contact_columns;
   return s;
 }
 
@@ -125,6 +126,9 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option("--density", a.density, "particle density (kg/m^3) for dumps without a mass column");
   sub->add_option("--time-step", a.time_step, "s per dump timestep, for dumps that store steps only");
   sub->add_option("--contacts", a.contact_dumps, "pair-local dumps with the contacts, matched by timestep");
+  sub->add_option("--contact-columns", a.contact_columns,
+                  "names for unnamed c_ID[k] columns: the LIGGGHTS compute, e.g. pair/gran/local, wall/gran/local, "
+                  "or pair/gran/local:id,force,delta with its keywords");
   sub->add_option("--surface-tension", a.surface_tension,
                   "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)");
   sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")->check(CLI::Range(0.0, 90.0));
