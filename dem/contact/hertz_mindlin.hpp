@@ -75,8 +75,8 @@ inline Vec3 rolling_resistance(const ContactKinematics& k, const HertzNormal& h,
     const Vec3 omega_r = k.omega_rel - k.omega_rel.dot(k.n) * k.n;
     const double r2 = k.r_eff * k.r_eff;
     const double k_r = Model == RollingModel::epsd2 ? h.k_t * r2 : 2.25 * h.k_n * p.rolling_friction * p.rolling_friction * r2;
-    const auto spring_energy = [&](const Vec3& m) { return k_r > 0.0 ? 0.5 * m.squaredNorm() / k_r : 0.0; };
-    const double before = spring_energy(m_old);
+    const double half_compliance = k_r > 0.0 ? 0.5 / k_r : 0.0;  // spring energy |M|^2 / 2 k_r
+    const double before = half_compliance * m_old.squaredNorm();
     Vec3 m = m_old + k_r * omega_r * dt;
     const double m_max = p.rolling_friction * k.r_eff * std::abs(cap_normal_force);
     const double magnitude2 = m.squaredNorm();
@@ -87,7 +87,7 @@ inline Vec3 rolling_resistance(const ContactKinematics& k, const HertzNormal& h,
     if constexpr (Model == RollingModel::epsd) {
       if (!at_cap) torque -= p.rolling_damping * 2.0 * std::sqrt(inertia_eff * k_r) * omega_r;
     }
-    lost = dissipated_work(torque, omega_r, dt, before, spring_energy(m));
+    lost = dissipated_work(torque, omega_r, dt, before, half_compliance * m.squaredNorm());
     return torque;
   }
 }
