@@ -47,8 +47,9 @@ PairColumns pair_columns(const DumpBlock& b, const TextLines& lines) {
     const bool unnamed = std::all_of(b.columns.begin(), b.columns.end(), [](const std::string& c) { return c.starts_with("c_") || c.starts_with("C_"); });
     fail_at(lines, b.header_line,
             std::string("ITEM: ENTRIES has no column 'id1' and 'id2' (the partners' ids)") +
-                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): give the compute with "
-                           "--contact-columns, e.g. 'pair/gran/local:id,force,delta' (docs/coarse-graining.md)"
+                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): for LIGGGHTS give the compute with "
+                           "--contact-columns, e.g. 'pair/gran/local:id,force,delta'; in LAMMPS name them with "
+                           "`dump_modify ID colname` (docs/snapshot-format.md)"
                          : ""));
   }
   PairColumns c{*id1, id2, mesh_id, {}, {}, {}, {}, {}, {}, {}, {}, {}};
