@@ -38,6 +38,8 @@ const std::vector<KnobInfo>& study_knobs() {
        "the load that caps friction and rolling: 0 the contact force, 1 the total normal force", true},
       {"wall_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the mantle and lifters: 0 off, 1 on", true},
       {"end_plate_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the end plates: 0 off, 1 on", true},
+      {"drum_radius_d", "d", KnobStage::dem, Bounds::positive(), R::largest,
+       "drum radius in mean diameters; the bead count follows R^2 so that the fill stays (depth and lifters kept)"},
   };
   return knobs;
 }
@@ -122,6 +124,7 @@ std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& wi
   if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
   if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
   if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
+  if (drum && scene.packing && knob == "drum_radius_d") return drum->radius / scene.mean_diameter();
   return std::nullopt;
 }
 
@@ -141,6 +144,7 @@ void read_base(StudySpec& spec) {
   spec.window.to = std::min(spec.steady.to, option_value(cg, "--to").value_or(spec.steady.to));
   for (const auto& k : study_knobs())
     if (const auto v = base_value(scene, spec.window, k.name)) spec.base_values[k.name] = *v;
+  if (scene.drum && scene.packing) spec.drum = StudySpec::Drum{scene.drum->walls.radius, scene.mean_diameter(), scene.packing->count};
 }
 
 // Every DEM level is parsed as the scene it makes, so a level the scene refuses (a time step past
@@ -239,8 +243,13 @@ toml::table& table_of(toml::table& scene, const char* name) {
   return *scene.get_as<toml::table>(name);
 }
 
-void apply_dem_knob(toml::table& scene, const std::string& knob, double v) {
-  if (knob == "youngs_modulus") {
+void apply_dem_knob(toml::table& scene, const StudySpec& spec, const std::string& knob, double v) {
+  if (knob == "drum_radius_d") {
+    if (!spec.drum) throw InputError("knob drum_radius_d: the base scene has no [drum] with a generated [particles] packing");
+    const double scale = v * spec.drum->mean_diameter / spec.drum->radius;
+    table_of(scene, "drum").insert_or_assign("radius", v * spec.drum->mean_diameter);
+    table_of(scene, "particles").insert_or_assign("count", std::llround(static_cast<double>(spec.drum->count) * scale * scale));
+  } else if (knob == "youngs_modulus") {
     for (const char* name : {"material", "walls_material"})
       if (auto* t = scene.get_as<toml::table>(name)) t->insert_or_assign("youngs_modulus", v);
   } else if (knob == "rayleigh_fraction") {
@@ -260,7 +269,7 @@ void apply_dem_knob(toml::table& scene, const std::string& knob, double v) {
 std::string study_scene(const StudySpec& spec, const StudySetting& setting) {
   const auto dem = dem_part(setting);
   const auto edit = [&](toml::table& scene) {
-    for (const auto& [knob, value] : dem) apply_dem_knob(scene, knob, value);
+    for (const auto& [knob, value] : dem) apply_dem_knob(scene, spec, knob, value);
     table_of(scene, "output").insert_or_assign("vtk", false);
   };
   return edited_scene(spec.pipeline.base_scene, edit, "study level " + setting_name(dem) + ", no VTK output");

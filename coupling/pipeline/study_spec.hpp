@@ -54,6 +54,12 @@ struct StudySpec {
   SteadyWindow window;  // the base averaging window: [coarse_grain] from/to within it, else all of it
   // The base scene's own value of each knob it fixes (the window: the base window's length).
   std::map<std::string, double> base_values;
+  // The base drum that drum_radius_d scales: radius (m), the beads' mean diameter (m) and count.
+  struct Drum {
+    double radius = 0.0, mean_diameter = 0.0;
+    std::int64_t count = 0;
+  };
+  std::optional<Drum> drum;  // a drum scene with a generated packing
 };
 
 // Every observable a study can report: theta, repose_angle, h_max, alpha, mu_s, mu_2, I_0,

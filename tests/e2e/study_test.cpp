@@ -6,13 +6,15 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <algorithm>
+#include <fstream>
+#include <numbers>
 #include <set>
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
 #include "coupling/pipeline/study.hpp"
+#include "dem/scene/scene.hpp"
 #include "tests/png_image.hpp"
 #include "program.hpp"
 
@@ -86,6 +88,25 @@ TEST_F(StudySpecTest, BadInputsNameTheKey) {
   // The scene's steady part is 0.1 s: a longer window cannot be averaged.
   EXPECT_NE(error_of("[[knob]]\nname = \"window\"\nlevels = [0.05, 0.5]\n").find("key 'knob[0].levels'"), std::string::npos);
   EXPECT_NE(error_of("[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.5]\n").find("key 'knob[0].levels'"), std::string::npos);
+}
+
+// The drum-size knob: a level's drum has the radius asked for in mean diameters and the bead
+// count that keeps the fill fraction, the largest drum being the reference.
+TEST_F(StudySpecTest, TheDrumSizeKnobScalesTheRadiusAndTheCountTogether) {
+  const auto s = read_study_spec(spec("[[knob]]\nname = \"drum_radius_d\"\nlevels = [8.0, 10.0]\n"));
+  ASSERT_EQ(s.knobs.size(), 1u);
+  EXPECT_EQ(s.knobs[0].reference, 10.0);
+  const double d = s.drum->mean_diameter;
+  EXPECT_NEAR(s.base_values.at("drum_radius_d"), 0.02 / d, 1e-9);
+  const auto base = grainbridge::dem::parse_scene(s.pipeline.base_scene);
+  const auto small = grainbridge::dem::parse_scene_text(grainbridge::pipeline::study_scene(s, {{"drum_radius_d", 8.0}}), "level");
+  EXPECT_NEAR(small.drum->walls.radius, 8.0 * d, 1e-15);
+  const auto fill = [](const grainbridge::dem::Scene& scene) {
+    const double r = scene.drum->walls.radius;
+    return scene.solid_volume() / (std::numbers::pi * r * r * scene.drum->walls.depth);
+  };
+  EXPECT_NEAR(fill(small), fill(base), 0.005 * fill(base));  // the count is rounded to whole beads
+  EXPECT_LT(small.packing->count, base.packing->count);
 }
 
 TEST(StudySpecFile, TheShippedStudiesParse) {
