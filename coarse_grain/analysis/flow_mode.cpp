@@ -13,12 +13,12 @@ namespace grainbridge::coarse_grain::analysis {
 namespace {
 
 // Linear interpolation between order statistics (the "type 7" quantile).
-double quantile(std::vector<double> sorted, double q) {
-  std::sort(sorted.begin(), sorted.end());
-  const double h = q * static_cast<double>(sorted.size() - 1);
+double quantile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const double h = q * static_cast<double>(values.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(h));
-  const auto hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+  const auto hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
 std::optional<double> mean_crossing_period(std::span<const double> times, std::span<const double> values, double mean) {

@@ -62,7 +62,6 @@ ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, 
   ReposeAngle result;
   result.surface_slope_deg = degrees(orientation * central->slope);
   result.local = local_slopes(surface, options.half_window_d * mean_diameter, orientation);
-  result.stations = static_cast<int>(result.local.size());
   if (result.local.empty())
     throw InputError("free surface: shorter than one slope window of +-" + std::to_string(options.half_window_d) + " d");
   const auto steepest = std::max_element(result.local.begin(), result.local.end(),

@@ -28,8 +28,9 @@ struct ReposeAngle {
   double straight_slope_deg = 0.0;  // least-squares slope of the straight part
   double straight_from = 0.0, straight_to = 0.0;  // m, x extent of the straight part
   double x_at_maximum = 0.0;        // m, where the maximum local slope sits
-  int stations = 0;                 // surface points whose full window lies on the surface
-  std::vector<LocalSlope> local;    // the local slope at every station, increasing x
+  // The local slope at every station (a surface point whose full window lies on the surface),
+  // increasing x.
+  std::vector<LocalSlope> local;
 };
 
 // Slopes are taken positive in the direction the surface rises on average, so a drum turning

@@ -163,7 +163,7 @@ FrameAngles frame_angles(const AnalyzeOptions& o) {
 
 nlohmann::json series_json(const ca::AngleSeriesStatistics& s) {
   return {{"mean", s.mean_deg}, {"standard_deviation", s.standard_deviation_deg}, {"p05", s.p05_deg},
-          {"p95", s.p95_deg}, {"spread", s.spread_deg()}, {"period", s.period ? nlohmann::json(*s.period) : nlohmann::json()},
+          {"p95", s.p95_deg}, {"spread", s.spread_deg()}, {"period", report::optional_json(s.period)},
           {"rising_share", s.rising_share}, {"rise_rate", s.rise_rate}, {"fall_rate", s.fall_rate}};
 }
 
@@ -197,14 +197,14 @@ nlohmann::json flow_mode_json(const AnalyzeOptions& o, const report::PlaneFields
   in.solid_body_ratio = ca::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
                                              a.surface.bed_solid_fraction, below_layer, omega);
   const auto mode = ca::classify_flow_mode(in, o.flow_mode);
-  const auto optional = [](const auto& value) { return value ? nlohmann::json(*value) : nlohmann::json(); };
+  std::optional<double> spread, rising, period, toe, head;
+  if (const auto& series = in.slope_series) spread = series->spread_deg(), rising = series->rising_share, period = series->period;
+  if (in.shape) toe = in.shape->toe_slope_deg, head = in.shape->head_slope_deg;
+  using report::optional_json;
   return {{"mode", mode.mode}, {"reason", mode.reason}, {"rotational_froude", in.rotational_froude},
-          {"solid_body_ratio", optional(in.solid_body_ratio)},
-          {"slope_spread_deg", in.slope_series ? nlohmann::json(in.slope_series->spread_deg()) : nlohmann::json()},
-          {"rising_share", in.slope_series ? nlohmann::json(in.slope_series->rising_share) : nlohmann::json()},
-          {"avalanche_period", in.slope_series ? optional(in.slope_series->period) : nlohmann::json()},
-          {"toe_slope_deg", in.shape ? nlohmann::json(in.shape->toe_slope_deg) : nlohmann::json()},
-          {"head_slope_deg", in.shape ? nlohmann::json(in.shape->head_slope_deg) : nlohmann::json()}};
+          {"solid_body_ratio", optional_json(in.solid_body_ratio)}, {"slope_spread_deg", optional_json(spread)},
+          {"rising_share", optional_json(rising)}, {"avalanche_period", optional_json(period)},
+          {"toe_slope_deg", optional_json(toe)}, {"head_slope_deg", optional_json(head)}};
 }
 
 // h_max with the interface threshold halved and doubled (docs/analysis.md).

@@ -19,11 +19,8 @@ using nlohmann::json;
 
 namespace {
 
-json optional_json(const std::optional<double>& v) {
-  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
-}
-
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+using coupling::report::finite_or_null;
+using coupling::report::optional_json;
 
 // The columns of report.csv, in the order of docs/pipeline.md, then the diagnostics.
 const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role",

@@ -10,9 +10,11 @@ namespace grainbridge::coupling::report {
 namespace ca = coarse_grain::analysis;
 using nlohmann::json;
 
-namespace {
-
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json optional_json(const std::optional<double>& v) { return v ? finite_or_null(*v) : json(nullptr); }
+
+namespace {
 
 json points_json(const ca::Polyline& line) {
   json out = json::array();

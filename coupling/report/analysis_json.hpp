@@ -13,6 +13,10 @@
 namespace grainbridge::coupling::report {
 
 // Fr, Bo, We, We_paper (labelled), C_E and lambda; an infinite We (dry) is written as null.
+// A number, or null when it is absent or not finite (JSON has no inf or NaN).
+nlohmann::json finite_or_null(double value);
+nlohmann::json optional_json(const std::optional<double>& value);
+
 nlohmann::json numbers_json(const DimensionlessNumbers& numbers, double lambda);
 nlohmann::json drum_state_json(const DrumState& state);
 

@@ -10,8 +10,6 @@ using nlohmann::json;
 
 namespace {
 
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
 json line_json(const std::optional<LineWithR2>& line) {
   if (!line) return nullptr;
   return {{"slope", line->slope}, {"intercept", line->intercept}, {"r_squared", line->r_squared}, {"points", line->points}};

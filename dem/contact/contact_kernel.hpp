@@ -29,8 +29,8 @@ struct LiquidContext {
 // run, they close the energy balance of energy.csv up to the integrator's own error.
 struct ContactLosses {
   double normal_damping = 0.0;    // gamma_n v_n^2 dt
-  double tangential = 0.0;        // damping, or the spring energy the Coulomb cap cuts off
-  double rolling = 0.0;           // the rolling spring energy the cap cuts off, EPSD's viscous term
+  double tangential = 0.0;        // -F_t.v_t dt less the spring's gain: damping, slip, stiffness change
+  double rolling = 0.0;           // the same for the rolling torque on the rolling rate
   double lubrication = 0.0;       // c_n v_n^2 dt + c_t |v_t|^2 dt
   double bridge_formation = 0.0;  // the potential a bridge starts with: energy(gap) at its birth
   double total() const { return normal_damping + tangential + rolling + lubrication + bridge_formation; }
