@@ -1,36 +1,42 @@
 #!/bin/sh
-# Block errors of the time-averaged drum angles (bench/cross_code/README.md, "The drum"): each of the
-# four runs of run_drum.sh analysed again in 1 s blocks by the same command with --from/--to; the
-# error of a 4 s mean is the blocks' standard deviation / sqrt(blocks).
+# Block errors of the time-averaged drum angles (bench/cross_code/README.md, "The drum"): each run
+# of run_drum.sh analysed again in 1 s blocks by the same command with --from/--to; the error of the
+# window's mean is the blocks' standard deviation / sqrt(blocks). The per-frame pass (--frames) is left
+# out: the mean-surface angles do not depend on it.
 #   block_errors.sh [GRAINBRIDGE [SCRATCH]]     (SCRATCH as given to run_drum.sh)
+#   DRUM_FROM, DRUM_TO (whole seconds, default 2 and 6), DRUM_CASES (default "dry wet")
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 gb=${1:-grainbridge}
 out=${2:-${CROSS_CODE_DRUM:-/tmp/cross_code_drum}}
 python=${PYTHON:-/usr/bin/python3}
 export OMP_NUM_THREADS=1
+first=${DRUM_FROM:-2}; first=${first%.*}
+last=$(( ${DRUM_TO:-6} - 1 ))
+cases=${DRUM_CASES:-dry wet}
 mkdir -p "$out/results/blocks"
-for c in dry wet; do
+for c in $cases; do
   g=0; [ "$c" = wet ] && g=0.073
   for code in gb lig; do
     if [ $code = gb ]; then input="$out/gb_$c/snapshots.h5"; else input="$out/lig_$c/drum.dump"; fi
-    for b in 2 3 4 5; do
+    for b in $(seq "$first" "$last"); do
       nice -n 10 "$gb" analyze "$input" --out "$out/results/blocks/analysis_${code}_${c}_$b.json" --rpm 15 \
-        --surface-tension $g --drum-radius 0.048 --from $b --to $b.995 --frames "$input" --no-clusters \
+        --surface-tension $g --drum-radius 0.048 --from $b --to $b.995 --no-clusters \
         > "$out/results/blocks/${code}_${c}_$b.log" 2>&1
     done
   done
 done
-"$python" - "$out/results" <<'PY'
+"$python" - "$out/results" "$first" "$last" "$cases" <<'PY'
 import csv, glob, json, math, os, sys
 import numpy as np
 res = sys.argv[1]
+blocks = range(int(sys.argv[2]), int(sys.argv[3]) + 1)
 rows = []
-for c in ("dry", "wet"):
+for c in sys.argv[4].split():
     per = {}
     for code in ("gb", "lig"):
         vals = {}
-        for b in (2, 3, 4, 5):
+        for b in blocks:
             a = json.load(open(os.path.join(res, "blocks", f"analysis_{code}_{c}_{b}.json")))
             for k in ("surface_slope_deg", "repose_angle_deg", "straight_slope_deg", "h_max_d"):
                 vals.setdefault(k, []).append(a[k])

@@ -7,7 +7,8 @@
 # numbers go to SCRATCH/results/ (drum.csv, timings.csv, blocks.csv, analysis_*.json) and are printed.
 # Everything runs single-threaded under nice, one job at a time: about 35 minutes (grainbridge 4-6
 # min per run, LIGGGHTS 9-14, analyses 3). DRUM_DURATION (s of rotation, default 5.5) and DRUM_FROM (first
-# analysed time, default 2.0) shorten it for a smoke test. Dumps and snapshots (~1 GB) stay in SCRATCH.
+# analysed time, default 2.0) shorten it for a smoke test or lengthen the window; DRUM_CASES (default
+# "dry wet") runs one case alone. Dumps and snapshots (~1 GB per 6 s) stay in SCRATCH.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/../common.sh"
@@ -15,6 +16,7 @@ cross_code_setup run_drum.sh "${1:-grainbridge}"
 out=${2:-${CROSS_CODE_DRUM:-/tmp/cross_code_drum}}
 duration=${DRUM_DURATION:-5.5}
 from=${DRUM_FROM:-2.0}
+cases=${DRUM_CASES:-dry wet}
 dt=2e-5
 settle=0.5
 settle_steps=25000                                        # settle / dt
@@ -40,7 +42,7 @@ n=$(grep -c '^[0-9]* 1 ' "$out/drum.data" || true)
 n=${n:-3125}
 steps=$((settle_steps + run_steps))
 
-for c in dry wet; do
+for c in $cases; do
   echo "grainbridge $c ..."
   t0=$(now)
   nice -n 10 "$gb" run "$out/drum_$c.toml" --out "$out/gb_$c" --threads 1 > "$out/gb_$c.log" 2>&1 ||
@@ -51,7 +53,7 @@ for c in dry wet; do
   tail -1 "$out/gb_$c.log"
 done
 
-for c in dry wet; do
+for c in $cases; do
   echo "LIGGGHTS $c ..."
   wet=0; [ "$c" = wet ] && wet=1
   mkdir -p "$out/lig_$c"
@@ -70,7 +72,7 @@ for c in dry wet; do
 done
 
 # the same analysis command for all four runs: only the input and gamma differ
-for c in dry wet; do
+for c in $cases; do
   g=0; [ "$c" = wet ] && g=0.073
   for code in gb lig; do
     if [ $code = gb ]; then input="$out/gb_$c/snapshots.h5"; else input="$out/lig_$c/drum.dump"; fi
@@ -81,7 +83,7 @@ for c in dry wet; do
       { echo "analyze failed on $input, see $out/analyze_${code}_$c.log" >&2; exit 1; }
   done
 done
-"$python" "$here/summarize_drum.py" "$out/results"
-# block errors of the 4 s means (1 s blocks; about 2 minutes); only for the full-length run
-if [ "$duration" = 5.5 ] && [ "$from" = 2.0 ]; then sh "$here/block_errors.sh" "$gb" "$out"; fi
+"$python" "$here/summarize_drum.py" "$out/results" --cases "$cases"
+# block errors of the time means (1 s blocks from DRUM_FROM to the end; about 30 s per block)
+DRUM_FROM=$from DRUM_TO=$("$python" -c "print(int($settle + $duration))") DRUM_CASES=$cases sh "$here/block_errors.sh" "$gb" "$out"
 echo "results: $out/results (drum.csv, timings.csv, blocks.csv, analysis_*.json, analyze_commands.txt)"

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Table of the cross-code drum (bench/cross_code/README.md, "The drum").
 
-    summarize_drum.py RESULTS_DIR [--correlation-time 0.05]
+    summarize_drum.py RESULTS_DIR [--correlation-time 0.05] [--cases "dry wet"]
 
-Reads RESULTS_DIR/analysis_{gb,lig}_{dry,wet}.json (grainbridge analyze) and timings.csv, prints
+Reads RESULTS_DIR/analysis_{gb,lig}_{CASE}.json (grainbridge analyze) and timings.csv, prints
 the four runs, the differences grainbridge - LIGGGHTS and the timings, and writes
 RESULTS_DIR/drum.csv. Statistical error of a per-frame mean: standard deviation / sqrt(N_indep),
 N_indep = window / correlation time (0.05 s, docs/analysis.md), also shown with the correlation
@@ -68,15 +68,17 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("results")
     ap.add_argument("--correlation-time", type=float, default=0.05)
+    ap.add_argument("--cases", default="dry wet", help="space-separated, as run_drum.sh's DRUM_CASES")
     o = ap.parse_args()
+    cases = o.cases.split()
     rows = []
-    for case in ("dry", "wet"):
+    for case in cases:
         for code in ("gb", "lig"):
             path = os.path.join(o.results, f"analysis_{code}_{case}.json")
             with open(path) as f:
                 rows.append(run_row({"gb": "grainbridge", "lig": "liggghts"}[code], case, json.load(f),
                                     o.correlation_time))
-    for case in ("dry", "wet"):
+    for case in cases:
         g = next(r for r in rows if r["case"] == case and r["code"] == "grainbridge")
         l = next(r for r in rows if r["case"] == case and r["code"] == "liggghts")
         d = {"code": "difference gb-lig", "case": case}
