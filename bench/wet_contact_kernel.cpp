@@ -15,6 +15,8 @@
 namespace grainbridge::dem {
 namespace {
 
+constexpr CohesionModel soulie = CohesionModel::soulie;
+
 struct PairSample {
   Vec3 x_i, x_j, v_i, v_j, w_i, w_j;
   double r_i, r_j, m_i, m_j;
@@ -65,9 +67,9 @@ bool kinematics(const PairSample& s, ContactKinematics& k) {
 Vec3 dry_force(PairSample& s, const ContactParameters& p, double dt) {
   ContactKinematics k;
   if (!kinematics(s, k) || k.overlap <= 0.0) return Vec3::Zero();
-  const HertzNormal h = hertz_normal(k, p);
+  const NormalContact h = hertz_normal(k, p);
   double lost = 0.0;
-  return h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+  return h.force * k.n + tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
 }
 
 template <bool Lubricated>
@@ -81,12 +83,12 @@ Vec3 wet_force(PairSample& s, const ContactParameters& p, const LiquidProperties
   if (s.bridged && !was_bridged) s.bridge = form_bridge(s.r_i, s.r_j, liquid);
   Vec3 force = Vec3::Zero();
   if (k.overlap > 0.0) {
-    const HertzNormal h = hertz_normal(k, p);
+    const NormalContact h = hertz_normal(k, p);
     double lost = 0.0;
-    force = h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+    force = h.force * k.n + tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
   }
   if (s.bridged) {
-    force -= s.bridge.force(gap) * k.n;
+    force -= s.bridge.force(soulie, gap) * k.n;
     if constexpr (Lubricated)
       force += lubrication_normal(k.r_eff, gap, k.v_n, liquid) * k.n +
                lubrication_tangential(k.r_eff, gap, k.v_tc, liquid);
@@ -125,7 +127,7 @@ void BM_CapillaryForceOnly(benchmark::State& state) {
   for (std::size_t k = 0; k < gaps.size(); ++k) gaps[k] = 0.2e-3 * k / gaps.size();
   for (auto _ : state) {
     double sum = 0;
-    for (double gap : gaps) sum += bridge.force(gap);
+    for (double gap : gaps) sum += bridge.force(soulie, gap);
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

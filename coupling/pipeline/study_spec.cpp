@@ -38,6 +38,8 @@ const std::vector<KnobInfo>& study_knobs() {
        "the load that caps friction and rolling: 0 the contact force, 1 the total normal force", true},
       {"wall_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the mantle and lifters: 0 off, 1 on", true},
       {"end_plate_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the end plates: 0 off, 1 on", true},
+      {"bridge_law", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
+       "the capillary force law ([contact] cohesion): 0 Soulie et al. (2006), 1 Willett et al. (2000)", true},
       {"drum_radius_d", "d", KnobStage::dem, Bounds::positive(), R::largest,
        "drum radius in mean diameters; the bead count follows R^2 so that the fill stays (depth and lifters kept)"},
   };
@@ -124,6 +126,7 @@ std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& wi
   if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
   if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
   if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
+  if (knob == "bridge_law") return scene.contact.cohesion == dem::CohesionModel::willett ? 1.0 : 0.0;
   if (drum && scene.packing && knob == "drum_radius_d") return drum->radius / scene.mean_diameter();
   return std::nullopt;
 }
@@ -259,6 +262,8 @@ void apply_dem_knob(toml::table& scene, const StudySpec& spec, const std::string
     table_of(scene, "liquid").insert_or_assign(knob, v == 0.0 ? "contact" : "total");
   } else if (knob == "wall_bridges" || knob == "end_plate_bridges") {
     table_of(scene, "drum").insert_or_assign(knob, v != 0.0);
+  } else if (knob == "bridge_law") {
+    table_of(scene, "contact").insert_or_assign("cohesion", v == 0.0 ? "soulie" : "willett");
   } else {  // bridge_share, film_thickness_ratio, viscosity
     table_of(scene, "liquid").insert_or_assign(knob, v);
   }

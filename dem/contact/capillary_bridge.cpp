@@ -19,22 +19,45 @@ CapillaryBridge soulie_bridge(double v_bridge, double r_2, double r_mean,
   const double b = (-0.148 * log_v - 0.96) * theta * theta - 0.0082 * log_v + 0.48;
   CapillaryBridge bridge;
   bridge.prefactor = std::numbers::pi * liquid.surface_tension * r_mean;
-  bridge.a_over_r2 = a / r_2;
+  bridge.gap_scale = a / r_2;
   bridge.exp_b = std::exp(b);
   bridge.c = 0.0018 * log_v + 0.078;
   bridge.rupture_distance = (1.0 + theta / 2.0) * std::cbrt(v_bridge);
   return bridge;
 }
 
+// Willett et al. (2000), eq. 16 in the form MercuryDPM uses, for bridge volume v_bridge and the
+// harmonic radius 2 r_i r_j / (r_i + r_j); rupture after Lian et al. (1993), as for Soulie.
+CapillaryBridge willett_bridge(double v_bridge, double r_harmonic, const LiquidProperties& liquid) {
+  CapillaryBridge bridge;
+  bridge.prefactor = 2.0 * std::numbers::pi * r_harmonic * liquid.surface_tension * std::cos(liquid.contact_angle);
+  bridge.gap_scale = std::sqrt(r_harmonic / v_bridge);
+  bridge.rupture_distance = (1.0 + liquid.contact_angle / 2.0) * std::cbrt(v_bridge);
+  return bridge;
+}
+
+CapillaryBridge law_bridge(double v_bridge, double r_soulie_2, double r_soulie_mean, double r_willett,
+                           const LiquidProperties& liquid) {
+  if (liquid.law == CohesionModel::willett) return willett_bridge(v_bridge, r_willett, liquid);
+  return soulie_bridge(v_bridge, r_soulie_2, r_soulie_mean, liquid);
+}
+
+// The integral of 1 / (1 + 1.05 S + 2.5 S^2) dS: the quadratic has no real root (1.05^2 < 10).
+double willett_primitive(double scaled) {
+  const double q = std::sqrt(4.0 * 2.5 - 1.05 * 1.05);
+  return 2.0 / q * std::atan((2.0 * 2.5 * scaled + 1.05) / q);
+}
+
 }  // namespace
 
-double CapillaryBridge::energy(double gap) const {
+double CapillaryBridge::energy(CohesionModel law, double gap) const {
   const double s = std::max(gap, 0.0);
   const double d = rupture_distance;
   const double pulled_apart =
-      prefactor * (c * (d - s) + exp_b * (std::exp(a_over_r2 * d) - std::exp(a_over_r2 * s)) /
-                                     a_over_r2);
-  return pulled_apart + force(0.0) * std::max(-gap, 0.0);
+      law == CohesionModel::willett
+          ? prefactor / gap_scale * (willett_primitive(gap_scale * d) - willett_primitive(gap_scale * s))
+          : prefactor * (c * (d - s) + exp_b * (std::exp(gap_scale * d) - std::exp(gap_scale * s)) / gap_scale);
+  return pulled_apart + force(law, 0.0) * std::max(-gap, 0.0);
 }
 
 double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid) {
@@ -48,7 +71,8 @@ double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid) {
 }
 
 CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid) {
-  return soulie_bridge(bridge_volume(r_i, r_j, liquid), std::max(r_i, r_j), std::sqrt(r_i * r_j), liquid);
+  return law_bridge(bridge_volume(r_i, r_j, liquid), std::max(r_i, r_j), std::sqrt(r_i * r_j), 2.0 * r_i * r_j / (r_i + r_j),
+                    liquid);
 }
 
 double wall_bridge_volume(double r_i, const LiquidProperties& liquid) {
@@ -56,7 +80,7 @@ double wall_bridge_volume(double r_i, const LiquidProperties& liquid) {
 }
 
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid) {
-  return soulie_bridge(wall_bridge_volume(r_i, liquid), r_i, r_i, liquid);
+  return law_bridge(wall_bridge_volume(r_i, liquid), r_i, r_i, 2.0 * r_i, liquid);
 }
 
 double birth_distance(double r_i, double r_j, const LiquidProperties& liquid) {

@@ -1,6 +1,7 @@
 #pragma once
-// Capillary (liquid) bridge between two grains or a grain and a wall: Soulie et al. (2006) force
-// law with the paper's volume, birth and rupture rules (docs/wet-physics.md).
+// Capillary (liquid) bridge between two grains or a grain and a wall: the Soulie et al. (2006) or
+// the Willett et al. (2000) force law with the paper's volume, birth and rupture rules
+// (docs/wet-physics.md).
 // Everything that depends on the bridge volume is computed once, when the bridge forms, and kept
 // in CapillaryBridge; force() is the only part evaluated every step.
 
@@ -8,6 +9,8 @@
 #include <cmath>
 
 #include <Eigen/Core>
+
+#include "dem/contact/contact_models.hpp"
 
 namespace grainbridge::dem {
 
@@ -28,34 +31,49 @@ struct LiquidProperties {
   double film_thickness_ratio = 0.007;  // film thickness / radius
   double viscosity = 0;               // Pa s; 0: no lubrication force
   double min_separation_ratio = 1e-3;   // s_min / R* of the lubrication force
+  CohesionModel law = CohesionModel::soulie;  // [contact] cohesion: soulie or willett
 };
 
 // Constants of one bridge, fixed for its life (computed once when it forms; cached in the pair
-// history).
+// history). Their meaning depends on the law:
+//   soulie:  F = prefactor (c + exp_b e^(gap_scale s)), prefactor = pi gamma sqrt(r_i r_j),
+//            gap_scale = a / R_2;
+//   willett: F = prefactor / (1 + 1.05 S + 2.5 S^2), S = gap_scale s, prefactor = 2 pi R gamma
+//            cos theta with R = 2 r_i r_j / (r_i + r_j), gap_scale = sqrt(R / V_b); exp_b = c = 0.
 struct CapillaryBridge {
-  double prefactor = 0;  // pi gamma sqrt(r_i r_j) (N)
-  double a_over_r2 = 0;  // Soulie a / R_2 (1/m)
-  double exp_b = 0;      // e^b
+  double prefactor = 0;  // N
+  double gap_scale = 0;  // 1/m
+  double exp_b = 0;
   double c = 0;
   double rupture_distance = 0;  // D_rupt (m)
 
   // Attractive magnitude (N). The gap is clamped at 0: an overlapping pair feels the contact value.
+  template <CohesionModel Law>
   double force(double gap) const {
-    return prefactor * (c + exp_b * std::exp(a_over_r2 * std::max(gap, 0.0)));
+    const double s = std::max(gap, 0.0);
+    if constexpr (Law == CohesionModel::willett) {
+      const double scaled = gap_scale * s;
+      return prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
+    } else {
+      return prefactor * (c + exp_b * std::exp(gap_scale * s));
+    }
+  }
+  double force(CohesionModel law, double gap) const {
+    return law == CohesionModel::willett ? force<CohesionModel::willett>(gap) : force<CohesionModel::soulie>(gap);
   }
 
   // Work needed to pull the pair from `gap` to rupture (J): the integral of force() from gap to
   // D_rupt. While overlapping the force is constant, so the overlap adds force(0) * overlap; this
   // keeps -energy() a potential of force() over the whole life of the bridge.
-  double energy(double gap) const;
+  double energy(CohesionModel law, double gap) const;
 };
 
-// V_b by the bridge_volume rule (share: share (V_liq_i + V_liq_j)), R_2 = the larger radius,
-// Soulie a, b, c.
+// V_b by the bridge_volume rule (share: share (V_liq_i + V_liq_j)) and the constants of the
+// liquid's law (Soulie: R_2 = the larger radius; Willett: R = 2 r_i r_j / (r_i + r_j)).
 double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid);
 CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid);
-// Wall variant: r_j := r_i in the Soulie law, the wall holds no liquid; V_b = share V_liq_i, or
-// V_liq_i / 2 by the geometric rule.
+// Wall variant: the wall holds no liquid; V_b = share V_liq_i, or V_liq_i / 2 by the geometric rule.
+// Soulie takes r_j := r_i; Willett takes the sphere-plane R = 2 r_i, as MercuryDPM does.
 double wall_bridge_volume(double r_i, const LiquidProperties& liquid);
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid);
 

@@ -12,12 +12,15 @@
 
 namespace grainbridge::dem {
 
-template <RollingModel Rolling, bool Capillary, bool Lubrication>
+// The sub-models of one kernel (dem/contact/contact_models.hpp).
+template <NormalModel Normal, RollingModel Rolling, CohesionModel Cohesion, bool Lubrication>
 struct Effects {
+  static constexpr NormalModel normal = Normal;
   static constexpr RollingModel rolling = Rolling;
-  static constexpr bool capillary = Capillary;
+  static constexpr CohesionModel cohesion = Cohesion;
+  static constexpr bool capillary = Cohesion != CohesionModel::none;
   static constexpr bool lubrication = Lubrication;
-  static constexpr bool bridges = Capillary || Lubrication;
+  static constexpr bool bridges = capillary || Lubrication;
 };
 
 struct LiquidContext {
@@ -53,9 +56,9 @@ struct ContactForces {
   ContactLosses losses;         // over dt (zero for the evaluation of the initial state, dt = 0)
 };
 
-// Energy stored in a contact: the Hertz spring and the tangential history spring.
-inline double contact_elastic_energy(const HertzNormal& hertz, double overlap, const PairHistory& h) {
-  return hertz_elastic_energy(hertz, overlap) + 0.5 * hertz.k_t * h.tangential.squaredNorm();
+// Energy stored in a contact: the normal spring and the tangential history spring.
+inline double contact_elastic_energy(NormalModel model, const NormalContact& normal, double overlap, const PairHistory& h) {
+  return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * h.tangential.squaredNorm();
 }
 
 // `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
@@ -76,8 +79,8 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
     h.bridged = present;
     if (present) {
       if constexpr (E::capillary) {
-        f.capillary = h.bridge.force(gap);
-        f.bridge_energy = -h.bridge.energy(gap);
+        f.capillary = h.bridge.template force<E::cohesion>(gap);
+        f.bridge_energy = -h.bridge.energy(E::cohesion, gap);
         cohesive_normal -= f.capillary;
         if (forms) f.losses.bridge_formation = -f.bridge_energy;
       }
@@ -103,19 +106,20 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
     }
     return f;
   }
-  const HertzNormal hertz = hertz_normal(k, p);
-  double cap_normal = hertz.force;
+  const NormalContact normal = normal_contact<E::normal>(k, p);
+  double cap_normal = normal.force;
   if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
-  const Vec3 spring = tangential_history(k, hertz, cap_normal, p.sliding_friction, dt, h.tangential, f.losses.tangential);
+  const Vec3 spring =
+      tangential_history<E::normal>(k, normal, cap_normal, p.sliding_friction, dt, h.tangential, f.losses.tangential);
   const Vec3 rolling =
-      rolling_resistance<E::rolling>(k, hertz, cap_normal, p, rolling_inertia_eff, dt, h.rolling, f.losses.rolling);
-  f.losses.normal_damping = hertz.gamma_n * k.v_n * k.v_n * dt;
-  f.normal = hertz.force + cohesive_normal;
+      rolling_resistance<E::rolling>(k, normal, cap_normal, p, rolling_inertia_eff, dt, h.rolling, f.losses.rolling);
+  f.losses.normal_damping = normal.gamma_n * k.v_n * k.v_n * dt;
+  f.normal = normal.force + cohesive_normal;
   f.tangential = spring + viscous_tangential;
   const Vec3 n_x_f = k.n.cross(f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
   f.torque_j = -k.c_j * n_x_f - rolling;
-  f.elastic_energy = contact_elastic_energy(hertz, k.overlap, h);
+  f.elastic_energy = contact_elastic_energy(E::normal, normal, k.overlap, h);
   f.interacting = true;
   return f;
 }

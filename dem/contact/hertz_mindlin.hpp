@@ -1,6 +1,7 @@
 #pragma once
-// Hertz normal force with viscoelastic damping, tangential history spring with Coulomb cap and
-// EPSD/EPSD2 rolling resistance, exactly as LIGGGHTS computes them (docs/dem.md, "Model choices").
+// The normal sub-models (Hertz with viscoelastic damping, Hooke's linear spring-dashpot), the
+// tangential history spring with Coulomb cap and EPSD/EPSD2 rolling resistance, exactly as
+// LIGGGHTS computes them (docs/dem.md, "Model choices" and "Contact sub-models").
 #include <cmath>
 
 #include "dem/contact/contact_kinematics.hpp"
@@ -10,16 +11,17 @@ namespace grainbridge::dem {
 
 inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
 
-struct HertzNormal {
-  double k_n;    // (4/3) Y* sqrt(R* delta)
-  double k_t;    // 8 G* sqrt(R* delta)
+// The normal force of one contact and the stiffnesses the tangential and rolling terms take from it.
+struct NormalContact {
+  double k_n;    // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant
+  double k_t;    // Hertz: 8 G* sqrt(R* delta); Hooke: k_n
   double gamma_n;
   double gamma_t;
   double force;  // k_n delta - gamma_n v_n (section 3; may be slightly negative, limitForce off)
 };
 
-inline HertzNormal hertz_normal(const ContactKinematics& k, const ContactParameters& p) {
-  HertzNormal h;
+inline NormalContact hertz_normal(const ContactKinematics& k, const ContactParameters& p) {
+  NormalContact h;
   const double a = std::sqrt(k.r_eff * k.overlap);
   h.k_n = 4.0 / 3.0 * p.y_eff * a;
   h.k_t = 8.0 * p.g_eff * a;
@@ -30,7 +32,41 @@ inline HertzNormal hertz_normal(const ContactKinematics& k, const ContactParamet
   return h;
 }
 
-inline double hertz_elastic_energy(const HertzNormal& h, double overlap) { return 0.4 * h.k_n * overlap * overlap; }
+// Hooke's k_n: the scene's stiffness, or LIGGGHTS' choice for a characteristic impact speed v,
+// 16/15 sqrt(R*) Y* (15 m* v^2 / (16 sqrt(R*) Y*))^(1/5), which gives Hertz's largest overlap at v.
+inline double hooke_stiffness(double r_eff, double m_eff, const ContactParameters& p) {
+  if (p.hooke_stiffness > 0.0) return p.hooke_stiffness;
+  const double y_root_r = p.y_eff * std::sqrt(r_eff);
+  const double v = p.characteristic_velocity;
+  return 16.0 / 15.0 * y_root_r * std::pow(15.0 * m_eff * v * v / (16.0 * y_root_r), 0.2);
+}
+
+// Linear spring-dashpot as LIGGGHTS model hooke: k_t = k_n and gamma_t = gamma_n, with
+// gamma_n = -2 beta sqrt(m* k_n), the damping under which a free collision restitutes exactly e.
+inline NormalContact hooke_normal(const ContactKinematics& k, const ContactParameters& p) {
+  NormalContact h;
+  h.k_n = hooke_stiffness(k.r_eff, k.m_eff, p);
+  h.k_t = h.k_n;
+  h.gamma_n = -2.0 * p.beta * std::sqrt(k.m_eff * h.k_n);
+  h.gamma_t = h.gamma_n;
+  h.force = h.k_n * k.overlap - h.gamma_n * k.v_n;
+  return h;
+}
+
+template <NormalModel Model>
+inline NormalContact normal_contact(const ContactKinematics& k, const ContactParameters& p) {
+  if constexpr (Model == NormalModel::hooke) return hooke_normal(k, p);
+  else return hertz_normal(k, p);
+}
+
+inline NormalContact normal_contact(NormalModel model, const ContactKinematics& k, const ContactParameters& p) {
+  return model == NormalModel::hooke ? hooke_normal(k, p) : hertz_normal(k, p);
+}
+
+// The normal spring's energy: 2/5 k_n delta^2 for Hertz (k_n ~ delta^1/2), 1/2 k_n delta^2 for Hooke.
+inline double normal_elastic_energy(NormalModel model, const NormalContact& h, double overlap) {
+  return (model == NormalModel::hooke ? 0.5 : 0.4) * h.k_n * overlap * overlap;
+}
 
 // The energy a spring-and-dashpot term dissipated over dt: the work its force did against the
 // relative motion, less what went into its spring, -F.v dt - (E_after - E_before). It counts
@@ -41,13 +77,15 @@ inline double dissipated_work(const Vec3& force, const Vec3& velocity, double dt
 
 // Section 4: advances the spring xi and returns the tangential force on i; `lost` gets the energy
 // it dissipated over dt (dissipated_work, with the spring energy 1/2 k_t |xi|^2). The energy
-// before is taken at the step's start, k_t at the overlap delta + v_n dt of then (k_t ~ sqrt(delta)),
-// so the energy the spring gains or loses as its stiffness follows the overlap (which no force
-// term pays for) is booked here too.
-inline Vec3 tangential_history(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
+// before is taken at the step's start, for Hertz with k_t at the overlap delta + v_n dt of then
+// (k_t ~ sqrt(delta)), so the energy the spring gains or loses as its stiffness follows the overlap
+// (which no force term pays for) is booked here too. Hooke's k_t is constant.
+template <NormalModel Model>
+inline Vec3 tangential_history(const ContactKinematics& k, const NormalContact& h, double cap_normal_force,
                                double sliding_friction, double dt, Vec3& xi, double& lost) {
-  const double overlap_before = std::max(k.overlap + k.v_n * dt, 0.0);
-  const double before = 0.5 * h.k_t * std::sqrt(overlap_before / k.overlap) * xi.squaredNorm();
+  double stiffening = 1.0;  // k_t(before) / k_t
+  if constexpr (Model == NormalModel::hertz) stiffening = std::sqrt(std::max(k.overlap + k.v_n * dt, 0.0) / k.overlap);
+  const double before = 0.5 * h.k_t * stiffening * xi.squaredNorm();
   xi += k.v_tc * dt;
   xi -= xi.dot(k.n) * k.n;
   const Vec3 elastic = -h.k_t * xi;
@@ -66,7 +104,7 @@ inline Vec3 tangential_history(const ContactKinematics& k, const HertzNormal& h,
 // `lost` gets the energy it dissipated over dt (dissipated_work on the rolling rate, with the
 // spring energy |M|^2 / 2 k_r).
 template <RollingModel Model>
-inline Vec3 rolling_resistance(const ContactKinematics& k, const HertzNormal& h, double cap_normal_force,
+inline Vec3 rolling_resistance(const ContactKinematics& k, const NormalContact& h, double cap_normal_force,
                                const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old, double& lost) {
   lost = 0.0;
   if constexpr (Model == RollingModel::none) {

@@ -47,13 +47,4 @@ HertzImpact hertz_impact(double r_eff, double m_eff, double y_eff, double approa
   return h;
 }
 
-std::string rolling_model_name(RollingModel m) {
-  switch (m) {
-    case RollingModel::none: return "none";
-    case RollingModel::epsd: return "epsd";
-    case RollingModel::epsd2: return "epsd2";
-  }
-  return "none";
-}
-
 }  // namespace grainbridge::dem

@@ -1,11 +1,9 @@
 #pragma once
 // Material properties and the effective pair parameters LIGGGHTS precomputes
 // (docs/dem.md, "Model choices"; LIGGGHTS [L-hertz]).
-#include <string>
+#include "dem/contact/contact_models.hpp"
 
 namespace grainbridge::dem {
-
-enum class RollingModel { none, epsd, epsd2 };
 
 struct Material {
   double youngs_modulus = 6.0e10;  // Pa
@@ -26,6 +24,9 @@ struct ContactParameters {
   double sliding_friction = 0.0;
   double rolling_friction = 0.0;
   double rolling_damping = 0.0;
+  NormalModel normal = NormalModel::hertz;
+  double hooke_stiffness = 0.0;          // k_n (N/m); 0: from the characteristic velocity
+  double characteristic_velocity = 0.0;  // m/s: the Hooke k_n that matches Hertz at this impact speed
 };
 
 double effective_youngs_modulus(const Material& a, const Material& b);
@@ -44,7 +45,5 @@ struct HertzImpact {
   double duration = 0.0;     // s
 };
 HertzImpact hertz_impact(double r_eff, double m_eff, double y_eff, double approach_speed);
-
-std::string rolling_model_name(RollingModel m);
 
 }  // namespace grainbridge::dem

@@ -44,7 +44,7 @@ struct HistoryColumns {
     rolling.push_back(h.rolling);
     bridged.push_back(h.bridged ? 1 : 0);
     const CapillaryBridge& b = h.bridge;
-    bridge.insert(bridge.end(), {b.prefactor, b.a_over_r2, b.exp_b, b.c, b.rupture_distance});
+    bridge.insert(bridge.end(), {b.prefactor, b.gap_scale, b.exp_b, b.c, b.rupture_distance});
   }
   void write(const h5::Location& g) const {
     write_vectors(g, "tangential", tangential);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/capillary_scale.hpp"
+#include "dem/contact/hertz_mindlin.hpp"
 #include "dem/contact/material.hpp"
 #include "dem/scene/scene.hpp"
 
@@ -31,24 +32,42 @@ double impact_speed(const Scene& s) {
   return std::max(std::sqrt(2.0 * g * height) + wall_speed, given);
 }
 
+ContactParameters hooke_parameters(const Scene& s, const Material& other) {
+  ContactParameters p = contact_parameters(s.material, other);
+  p.hooke_stiffness = s.contact.stiffness;
+  p.characteristic_velocity = s.contact.characteristic_velocity;
+  return p;
+}
+
+// Largest overlap of an undamped impact at speed v: Hertz, or v sqrt(m*/k_n) for Hooke.
+double impact_overlap(const Scene& s, const Material& other, double r_eff, double m_eff, double v) {
+  if (s.contact.normal == NormalModel::hooke)
+    return v * std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, hooke_parameters(s, other)));
+  return hertz_impact(r_eff, m_eff, effective_youngs_modulus(s.material, other), v).max_overlap;
+}
+
+// Overlap under a static pull F between two grains of radius r.
+double static_overlap(const Scene& s, double r, double m, double pull) {
+  if (s.contact.normal == NormalModel::hooke) return pull / hooke_stiffness(0.5 * r, 0.5 * m, hooke_parameters(s, s.material));
+  const double y_pair = effective_youngs_modulus(s.material, s.material);
+  return std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)), 2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)
+}
+
 }  // namespace
 
 OverlapEstimate expected_overlap(const Scene& s) {
   OverlapEstimate e;
   const double r = s.min_radius();
   const double mass = s.material.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  const double y_pair = effective_youngs_modulus(s.material, s.material);
-  const double y_wall = effective_youngs_modulus(s.material, s.walls_material.value_or(s.material));
   e.impact_speed = impact_speed(s);
   if (e.impact_speed > 0.0) {
-    const double pair = hertz_impact(0.5 * r, 0.5 * mass, y_pair, e.impact_speed).max_overlap;
-    const double wall = hertz_impact(r, mass, y_wall, e.impact_speed).max_overlap;
+    const double pair = impact_overlap(s, s.material, 0.5 * r, 0.5 * mass, e.impact_speed);
+    const double wall = impact_overlap(s, s.wall_material(), r, mass, e.impact_speed);
     e.impact_ratio = std::max(pair, wall) / r;
   }
   if (s.liquid && s.liquid->properties.surface_tension > 0.0) {
     const double pull = capillary_force_scale(s.liquid->properties.surface_tension, 2.0 * r, s.liquid->properties.contact_angle);
-    const double static_overlap = std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)), 2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)
-    e.bridge_ratio = static_overlap / r;
+    e.bridge_ratio = static_overlap(s, r, mass, pull) / r;
   }
   e.limit = std::clamp(OverlapEstimate::factor * (e.impact_ratio + e.bridge_ratio), OverlapEstimate::floor, OverlapEstimate::cap);
   return e;
@@ -62,7 +81,8 @@ std::string describe_overlap_guard(const Scene& s, bool derived) {
     return out.str();
   }
   const auto e = expected_overlap(s);
-  out << "max_overlap_ratio = " << e.limit << "  # derived: " << OverlapEstimate::factor << " x (Hertz impact at "
+  out << "max_overlap_ratio = " << e.limit << "  # derived: " << OverlapEstimate::factor << " x ("
+      << (s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz") << " impact at "
       << e.impact_speed << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio
       << "), within [" << OverlapEstimate::floor << ", " << OverlapEstimate::cap << "]";
   return out.str();

@@ -1,5 +1,6 @@
 #include "dem/scene/scene.hpp"
 
+#include "dem/contact/hertz_mindlin.hpp"
 #include "dem/contact/lubrication.hpp"
 #include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/plausibility.hpp"
@@ -105,6 +106,22 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   return l;
 }
 
+ContactSettings parse_contact(const TomlTable& t) {
+  ContactSettings c;
+  c.normal = t.choice("normal", "hertz", {"hertz", "hooke"}) == "hooke" ? NormalModel::hooke : NormalModel::hertz;
+  const bool stiffness = t.has("stiffness"), velocity = t.has("characteristic_velocity");
+  if (c.normal == NormalModel::hertz && (stiffness || velocity))
+    t.fail(stiffness ? "stiffness" : "characteristic_velocity", "no Hooke parameter with normal = \"hertz\" (set normal = \"hooke\")");
+  if (c.normal == NormalModel::hooke && stiffness == velocity)
+    t.fail(stiffness ? "characteristic_velocity" : "normal",
+           "normal = \"hooke\" with exactly one of stiffness (k_n, N/m) and characteristic_velocity (m/s)");
+  c.stiffness = t.number("stiffness", 0.0, Bounds::positive());
+  c.characteristic_velocity = t.number("characteristic_velocity", 0.0, Bounds::positive());
+  c.cohesion = t.choice("cohesion", "soulie", {"soulie", "willett"}) == "willett" ? CohesionModel::willett : CohesionModel::soulie;
+  t.finish();
+  return c;
+}
+
 DrumSettings parse_drum(const TomlTable& t, bool wall_bridges_default) {
   DrumSettings d;
   DrumWalls& w = d.walls;
@@ -179,6 +196,12 @@ void check_consistency(const TomlTable& root, const Scene& s) {
         << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
+  if (s.time.step && *s.time.step > max_rayleigh_fraction * s.hooke_time_limit()) {
+    std::ostringstream msg;
+    msg << "a step of at most " << max_rayleigh_fraction << " sqrt(m*/k_n) of the Hooke spring ("
+        << max_rayleigh_fraction * s.hooke_time_limit() << " s for the smallest particle), got " << *s.time.step;
+    root.table("time")->fail("step", msg.str());
+  }
   if (s.time.step && *s.time.step > s.lubrication_time_limit()) {
     std::ostringstream msg;
     msg << "a step below the lubrication stability limit " << s.lubrication_time_limit()
@@ -194,9 +217,13 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   s.name = root.string("name", std::filesystem::path(source).stem().string());
   if (auto t = root.table("material")) s.material = parse_material(*t);
   if (auto t = root.table("walls_material")) s.walls_material = parse_material(*t);
+  with_table(root, "contact", [&](const TomlTable& t) { s.contact = parse_contact(t); });
   if (auto t = root.table("particles")) parse_particles(*t, s);
   else root.fail("particles", "a [particles] table (a generated packing or an explicit list)");
-  with_table(root, "liquid", [&](const TomlTable& t) { s.liquid = parse_liquid(t); });
+  with_table(root, "liquid", [&](const TomlTable& t) {
+    s.liquid = parse_liquid(t);
+    s.liquid->properties.law = s.contact.cohesion;
+  });
   with_table(root, "gravity", [&](const TomlTable& t) {
     s.gravity = t.vector3("acceleration", Vec3(0.0, -9.81, 0.0));
     t.finish();
@@ -258,7 +285,7 @@ void write_material(std::ostream& out, const std::string& table, const Material&
       << "restitution = " << number_text(m.restitution) << "\n"
       << "sliding_friction = " << number_text(m.sliding_friction) << "\n"
       << "rolling_friction = " << number_text(m.rolling_friction) << "\n"
-      << "rolling_model = " << quoted(rolling_model_name(m.rolling_model)) << "\n"
+      << "rolling_model = " << quoted(std::string(rolling_model_name(m.rolling_model))) << "\n"
       << "rolling_damping = " << number_text(m.rolling_damping) << "\n";
 }
 
@@ -285,6 +312,13 @@ void write_liquid(std::ostream& out, const LiquidSettings& l) {
       << "\nviscosity = " << number_text(p.viscosity) << "\nmin_separation_ratio = " << number_text(p.min_separation_ratio)
       << "\nfriction_normal_force = "
       << (l.friction_normal_force == FrictionNormalForce::total ? "\"total\"" : "\"contact\"") << "\n";
+}
+
+void write_contact(std::ostream& out, const ContactSettings& c) {
+  out << "\n[contact]\nnormal = " << quoted(std::string(normal_model_name(c.normal))) << "\n";
+  if (c.stiffness > 0.0) out << "stiffness = " << number_text(c.stiffness) << "\n";
+  if (c.characteristic_velocity > 0.0) out << "characteristic_velocity = " << number_text(c.characteristic_velocity) << "\n";
+  out << "cohesion = " << quoted(std::string(cohesion_model_name(c.cohesion))) << "\n";
 }
 
 void write_drum(std::ostream& out, const DrumSettings& d) {
@@ -340,9 +374,22 @@ double Scene::lubrication_time_limit() const {
                   lubrication_critical_time_step(r, m, liquid->properties));
 }
 
+double Scene::hooke_time_limit() const {
+  if (contact.normal != NormalModel::hooke) return std::numeric_limits<double>::infinity();
+  const double r = min_radius();
+  const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * material.density;
+  auto limit = [&](const Material& other, double r_eff, double m_eff) {
+    ContactParameters p = contact_parameters(material, other);
+    p.hooke_stiffness = contact.stiffness;
+    p.characteristic_velocity = contact.characteristic_velocity;
+    return std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, p));
+  };
+  return std::min(limit(material, 0.5 * r, 0.5 * m), limit(wall_material(), r, m));
+}
+
 double Scene::time_step() const {
   if (time.step) return *time.step;
-  return time.rayleigh_fraction * std::min(rayleigh_time(), lubrication_time_limit());
+  return time.rayleigh_fraction * std::min({rayleigh_time(), lubrication_time_limit(), hooke_time_limit()});
 }
 
 Scene parse_scene(const std::filesystem::path& path) {
@@ -358,6 +405,7 @@ std::string resolved_toml(const Scene& s) {
   out << "# resolved scene: every default written out\nname = " << quoted(s.name) << "\n";
   write_material(out, "material", s.material);
   if (s.walls_material) write_material(out, "walls_material", *s.walls_material);
+  write_contact(out, s.contact);
   write_particles(out, s);
   if (s.liquid) write_liquid(out, *s.liquid);
   if (s.gravity != Vec3::Zero()) out << "\n[gravity]\nacceleration = " << vector_text(s.gravity) << "\n";

@@ -49,6 +49,15 @@ struct LiquidPreset {
 // easo/capillary/viscous: docs/wet-physics.md); std::out_of_range for any other name.
 LiquidPreset liquid_preset(const std::string& name);
 
+// [contact]: the normal and cohesion sub-models (dem/contact/contact_models.hpp); rolling is
+// [material] rolling_model, lubrication follows [liquid] viscosity.
+struct ContactSettings {
+  NormalModel normal = NormalModel::hertz;
+  double stiffness = 0.0;                // Hooke k_n (N/m); 0: from characteristic_velocity
+  double characteristic_velocity = 0.0;  // m/s, LIGGGHTS' way of choosing the Hooke k_n
+  CohesionModel cohesion = CohesionModel::soulie;  // the bridge law, when [liquid] has surface tension
+};
+
 struct DrumSettings {
   DrumWalls walls;
   double speed_rpm = 15.0;
@@ -74,6 +83,7 @@ struct Scene {
   std::string source;  // the file it came from
   Material material;
   std::optional<Material> walls_material;
+  ContactSettings contact;
   std::optional<GeneratedPacking> packing;
   std::vector<ExplicitParticle> particles;
   std::optional<LiquidSettings> liquid;
@@ -102,7 +112,10 @@ struct Scene {
   // Stability limit of the explicit lubrication damper (infinite without viscosity); it can be
   // far below the Rayleigh time for viscous liquids on soft grains.
   double lubrication_time_limit() const;
-  // "auto": rayleigh_fraction x the smaller of the Rayleigh time and the lubrication limit.
+  // 1 / omega = sqrt(m* / k_n) of the stiffest Hooke contact of the smallest particle (infinite for Hertz).
+  double hooke_time_limit() const;
+  // "auto": rayleigh_fraction x the smallest of the Rayleigh time, the lubrication limit and the
+  // Hooke limit.
   double time_step() const;
   bool wet() const { return liquid.has_value(); }
 };

@@ -125,6 +125,9 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& status, st
   for (const EffectReport& e : sim.effects())
     if (e.on) effects.push_back(e.name);
   j["effects"] = effects;
+  nlohmann::json models;
+  for (const SubModel* m : chosen_sub_models(sim.models())) models[std::string(m->kind)] = m->name;
+  j["contact_models"] = models;
   j["max_overlap_ratio"] = sim.clock().max_overlap_ratio;
   const Timing& t = sim.timing();
   j["timing"] = {{"neighbours", t.neighbours}, {"pairs", t.pairs}, {"walls_and_sums", t.walls}, {"integration", t.integration}};
@@ -149,8 +152,11 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
 
   Simulation sim = options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
   const bool resumed = options.restart.has_value();
-  if (options.explain)
+  if (options.explain) {
     for (const EffectReport& e : sim.effects()) log << e.name << ": " << (e.on ? "on" : "off") << ", " << e.reason << "\n";
+    for (const SubModel* m : chosen_sub_models(sim.models()))
+      log << m->kind << " model " << m->name << ": " << m->explain << "; keeps " << m->history << "\n";
+  }
 
   const double dt = sim.time_step();
   const double end_time = scene.time.settle + scene.time.duration;
@@ -226,11 +232,16 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
       << "time_step = " << scene.time_step() << "  # s = " << scene.time_step() / scene.rayleigh_time()
       << " Rayleigh times\n";
   const double wall_speed = scene.drum ? std::abs(scene.drum_omega()) * scene.drum->walls.radius : 0.0;
-  for (double v : {0.1, 1.0, 2.0 * wall_speed}) {
-    if (v <= 0.0) continue;
-    const HertzImpact h = hertz_impact(0.5 * r_min, 0.5 * mass, y_eff, v);
-    out << "hertz_contact_time_at_" << v << "_m_per_s = " << h.duration << "  # s, " << h.duration / scene.time_step()
-        << " steps\n";
+  if (scene.contact.normal == NormalModel::hooke) {
+    const double duration = M_PI * scene.hooke_time_limit();
+    out << "hooke_contact_time = " << duration << "  # s, undamped, " << duration / scene.time_step() << " steps\n";
+  } else {
+    for (double v : {0.1, 1.0, 2.0 * wall_speed}) {
+      if (v <= 0.0) continue;
+      const HertzImpact h = hertz_impact(0.5 * r_min, 0.5 * mass, y_eff, v);
+      out << "hertz_contact_time_at_" << v << "_m_per_s = " << h.duration << "  # s, " << h.duration / scene.time_step()
+          << " steps\n";
+    }
   }
   const double steps = (scene.time.settle + scene.time.duration) / scene.time_step();
   out << "steps = " << std::llround(std::ceil(steps)) << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";

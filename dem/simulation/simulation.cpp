@@ -47,20 +47,25 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   walls_ = Walls(scene.drum ? std::optional<DrumWalls>(scene.drum->walls) : std::nullopt, scene.planes);
   pair_params_ = contact_parameters(scene.material, scene.material);
   wall_params_ = contact_parameters(scene.material, scene.wall_material());
+  for (ContactParameters* p : {&pair_params_, &wall_params_}) {
+    p->normal = scene.contact.normal;
+    p->hooke_stiffness = scene.contact.stiffness;
+    p->characteristic_velocity = scene.contact.characteristic_velocity;
+  }
   dt_ = scene.time_step();
   gravity_ = scene.gravity;
   rolling_ = scene.material.rolling_friction > 0.0 ? scene.material.rolling_model : RollingModel::none;
   if (scene.liquid) {
     liquid_.properties = scene.liquid->properties;
     liquid_.friction_total_weight = scene.liquid->friction_normal_force == FrictionNormalForce::total ? 1.0 : 0.0;
-    capillary_ = liquid_.properties.surface_tension > 0.0 || options.force_bridge_kernel;
+    if (liquid_.properties.surface_tension > 0.0 || options.force_bridge_kernel) cohesion_ = liquid_.properties.law;
     lubrication_ = liquid_.properties.viscosity > 0.0 || options.force_bridge_kernel;
   }
-  if (capillary_ || lubrication_) {
+  if (cohesion_ != CohesionModel::none || lubrication_) {
     bridge_reach_ = max_rupture_distance(p_.max_radius(), liquid_.properties);
     wall_bridge_reach_ = form_wall_bridge(p_.max_radius(), liquid_.properties).rupture_distance;
   }
-  kernel_ = select_kernel(rolling_, capillary_, lubrication_);
+  kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
@@ -88,19 +93,12 @@ double Simulation::drum_omega_at(double t) const { return t > scene_.time.settle
 
 WallState Simulation::wall_state() const { return {clock_.drum_angle, drum_omega_at(clock_.time), clock_.time}; }
 
-Simulation::ForceKernel Simulation::select_kernel(RollingModel rolling, bool capillary, bool lubrication) {
-  auto with_rolling = [&]<RollingModel R>() -> ForceKernel {
-    if (capillary && lubrication) return &Simulation::compute_forces<Effects<R, true, true>>;
-    if (capillary) return &Simulation::compute_forces<Effects<R, true, false>>;
-    if (lubrication) return &Simulation::compute_forces<Effects<R, false, true>>;
-    return &Simulation::compute_forces<Effects<R, false, false>>;
-  };
-  switch (rolling) {
-    case RollingModel::epsd: return with_rolling.template operator()<RollingModel::epsd>();
-    case RollingModel::epsd2: return with_rolling.template operator()<RollingModel::epsd2>();
-    case RollingModel::none: break;
-  }
-  return with_rolling.template operator()<RollingModel::none>();
+Simulation::ForceKernel Simulation::select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
+                                                  bool lubrication) {
+  return dispatch_models(normal, rolling, cohesion, lubrication,
+                         []<NormalModel N, RollingModel R, CohesionModel C, bool L>() -> ForceKernel {
+                           return &Simulation::compute_forces<Effects<N, R, C, L>>;
+                         });
 }
 
 namespace {
@@ -398,13 +396,13 @@ Simulation::PairState Simulation::pair_state(std::size_t i, std::size_t k) const
   ContactKinematics kin;
   if (!pair_kinematics(bi, bj, kin)) return s;
   const PairHistory& h = list_.history(k);
-  if (capillary_ && h.bridged) {
-    s.capillary = h.bridge.force(kin.gap());
-    s.bridge_energy = -h.bridge.energy(kin.gap());
+  if (cohesion_ != CohesionModel::none && h.bridged) {
+    s.capillary = h.bridge.force(cohesion_, kin.gap());
+    s.bridge_energy = -h.bridge.energy(cohesion_, kin.gap());
   }
   if (kin.overlap > 0.0) {
-    const HertzNormal hertz = hertz_normal(kin, pair_params_);
-    s.elastic_energy = contact_elastic_energy(hertz, kin.overlap, h);
+    const NormalContact normal = normal_contact(pair_params_.normal, kin, pair_params_);
+    s.elastic_energy = contact_elastic_energy(pair_params_.normal, normal, kin.overlap, h);
   }
   return s;
 }
@@ -498,15 +496,17 @@ std::vector<EffectReport> Simulation::effects() const {
   out.push_back({"planes", !scene_.planes.empty(),
                  scene_.planes.empty() ? "the scene has no [[walls]]" : "the scene lists [[walls]]"});
   out.push_back({"rolling_resistance", rolling_ != RollingModel::none,
-                 rolling_ != RollingModel::none ? "material.rolling_model = \"" + rolling_model_name(rolling_) + "\""
+                 rolling_ != RollingModel::none ? "material.rolling_model = \"" + std::string(rolling_model_name(rolling_)) + "\""
                  : scene_.material.rolling_model == RollingModel::none ? "material.rolling_model = \"none\""
                                                                        : "material.rolling_friction = 0"});
   const std::string preset = has_liquid && scene_.liquid->preset != "none"
                                  ? " (preset \"" + scene_.liquid->preset + "\": " + liquid_preset(scene_.liquid->preset).summary + ")"
                                  : "";
-  out.push_back({"capillary", capillary_,
+  const bool capillary = cohesion_ != CohesionModel::none;
+  out.push_back({"capillary", capillary,
                  !has_liquid ? "the scene has no [liquid] table"
-                 : capillary_ ? "liquid.surface_tension > 0" + preset
+                 : capillary ? "liquid.surface_tension > 0, contact.cohesion = \"" + std::string(cohesion_model_name(cohesion_)) +
+                                   "\"" + preset
                               : "liquid.surface_tension = 0"});
   out.push_back({"lubrication", lubrication_,
                  !has_liquid ? "the scene has no [liquid] table"

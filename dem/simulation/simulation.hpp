@@ -124,6 +124,7 @@ class Simulation {
   const std::optional<Instability>& instability() const { return instability_; }
   const Timing& timing() const { return timing_; }
   std::vector<EffectReport> effects() const;
+  ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
   EnergyBreakdown energy() const;
   Frame frame() const;
@@ -141,7 +142,7 @@ class Simulation {
   template <class E> void pair_row(std::size_t i);
   template <class E> void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
   using ForceKernel = void (Simulation::*)(bool);
-  static ForceKernel select_kernel(RollingModel rolling, bool capillary, bool lubrication);
+  static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion, bool lubrication);
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
@@ -162,7 +163,8 @@ class Simulation {
   double dt_ = 0.0;
   double spring_dt_ = 0.0;  // what the springs advance by in this evaluation: dt_, or 0 for the initial state
   Vec3 gravity_ = Vec3::Zero();
-  bool capillary_ = false, lubrication_ = false;
+  CohesionModel cohesion_ = CohesionModel::none;
+  bool lubrication_ = false;
   RollingModel rolling_ = RollingModel::none;
   ForceKernel kernel_ = nullptr;
   NeighbourList list_;

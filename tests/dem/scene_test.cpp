@@ -86,6 +86,17 @@ const Malformed malformed[] = {
      "[[particles.list]]\nposition = [0.5, 0.0, 0.003]\nradius = 1e-3", "inside the drum"},
     {"no particles", "[particles]\ncount = 100\ndiameter = 2.0e-3", "", "key 'particles'"},
     {"not TOML", "[material]", "[material", "not valid TOML"},
+    {"unknown normal model", "[time]", "[contact]\nnormal = \"dmt\"\n[time]", "key 'contact.normal'"},
+    {"Hooke without a stiffness", "[time]", "[contact]\nnormal = \"hooke\"\n[time]", "exactly one of stiffness"},
+    {"Hooke with two stiffnesses", "[time]",
+     "[contact]\nnormal = \"hooke\"\nstiffness = 100.0\ncharacteristic_velocity = 1.0\n[time]",
+     "key 'contact.characteristic_velocity'"},
+    {"a Hooke key with Hertz", "[time]", "[contact]\nstiffness = 100.0\n[time]", "key 'contact.stiffness'"},
+    {"negative Hooke stiffness", "[time]", "[contact]\nnormal = \"hooke\"\nstiffness = -1.0\n[time]",
+     "key 'contact.stiffness'"},
+    {"unknown cohesion law", "[time]", "[contact]\ncohesion = \"rabinovich\"\n[time]", "key 'contact.cohesion'"},
+    {"Hooke step above 0.3 sqrt(m/k)", "[time]\nstep = \"auto\"",
+     "[contact]\nnormal = \"hooke\"\nstiffness = 1.0e6\n[time]\nstep = 1.0e-5", "sqrt(m*/k_n) of the Hooke spring"},
 };
 
 std::string variant(const Malformed& m) {

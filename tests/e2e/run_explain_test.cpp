@@ -1,6 +1,6 @@
 // `grainbridge run --explain`: every effect with on/off and its reason (a preset named beside the
-// capillary force), and the summary.json a run leaves: status, step count, the simulated time as
-// steps x time step, the effects that ran and a positive speed.
+// capillary force), the contact sub-models, and the summary.json a run leaves: status, step count,
+// the simulated time as steps x time step, the effects and models that ran and a positive speed.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -32,8 +32,10 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   const auto log = program::read(dir / "log.txt");
   ASSERT_EQ(status, 0) << log;
   for (const char* line : {"gravity: on", "drum_rotation: on", "lifters: on", "rolling_resistance: on",
-                           "capillary: on, liquid.surface_tension > 0 (preset \"liggghts_easo\": bridge_volume = \"geometric\"",
-                           "lubrication: off, liquid.viscosity = 0", "planes: off"})
+                           "capillary: on, liquid.surface_tension > 0, contact.cohesion = \"soulie\" (preset "
+                           "\"liggghts_easo\": bridge_volume = \"geometric\"",
+                           "lubrication: off, liquid.viscosity = 0", "planes: off", "normal model hertz: Hertz spring",
+                           "tangential model mindlin:", "rolling model epsd2:", "cohesion model soulie: Soulie et al."})
     EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
 
   std::ifstream in(dir / "run" / "summary.json");
@@ -48,5 +50,7 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_NE(std::find(effects.begin(), effects.end(), "capillary"), effects.end()) << effects;
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
   EXPECT_EQ(summary["threads"].get<int>(), 1);
+  const nlohmann::json models = {{"normal", "hertz"}, {"tangential", "mindlin"}, {"rolling", "epsd2"}, {"cohesion", "soulie"}};
+  EXPECT_EQ(summary["contact_models"], models);
   fs::remove_all(dir);
 }
