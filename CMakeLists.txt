@@ -62,18 +62,25 @@ grainbridge_module(grainbridge_coarse_grain coarse_grain)
 target_link_libraries(grainbridge_coarse_grain PUBLIC grainbridge_common OpenMP::OpenMP_CXX
                                                       ${VTK_LIBRARIES} ZLIB::ZLIB)
 
+grainbridge_module(grainbridge_analysis analysis)
+target_link_libraries(grainbridge_analysis PUBLIC grainbridge_coarse_grain)
+
 grainbridge_module(grainbridge_continuum continuum)
 target_link_libraries(grainbridge_continuum PUBLIC grainbridge_common PRIVATE PkgConfig::PETSC)
 
 grainbridge_module(grainbridge_coupling coupling)
-get_target_property(coupling_sources grainbridge_coupling SOURCES)
-list(FILTER coupling_sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
-set_target_properties(grainbridge_coupling PROPERTIES SOURCES "${coupling_sources}")
-target_link_libraries(grainbridge_coupling PUBLIC grainbridge_dem grainbridge_coarse_grain
-                                                  grainbridge_continuum CLI11::CLI11)
+target_link_libraries(grainbridge_coupling PUBLIC grainbridge_dem grainbridge_analysis grainbridge_continuum
+                                                  CLI11::CLI11)  # the options sweep and demo share
 
-add_executable(grainbridge coupling/cli/main.cpp)
-target_link_libraries(grainbridge PRIVATE grainbridge_coupling)
+# The program: one file per command in app/, main.cpp apart.
+grainbridge_module(grainbridge_app app)
+get_target_property(app_sources grainbridge_app SOURCES)
+list(FILTER app_sources EXCLUDE REGEX ".*/app/main\\.cpp$")
+set_target_properties(grainbridge_app PROPERTIES SOURCES "${app_sources}")
+target_link_libraries(grainbridge_app PUBLIC grainbridge_coupling CLI11::CLI11)
+
+add_executable(grainbridge app/main.cpp)
+target_link_libraries(grainbridge PRIVATE grainbridge_app)
 grainbridge_warnings(grainbridge)
 
 enable_testing()

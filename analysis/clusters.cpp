@@ -1,4 +1,4 @@
-#include "coarse_grain/analysis/clusters.hpp"
+#include "analysis/clusters.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +8,11 @@
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
-Grid mean_velocity_grid(const Grid& area, double cell) {
+coarse_grain::Grid mean_velocity_grid(const coarse_grain::Grid& area, double cell) {
   if (!(cell > 0.0)) throw InputError("mean velocity grid: expected a cell size > 0 m");
-  Grid g = area;
+  coarse_grain::Grid g = area;
   for (int a = 0; a < 2; ++a) {
     const double length = area.spacing[a] * area.n[a];
     g.n[a] = std::max(1, static_cast<int>(std::round(length / cell)));
@@ -21,7 +21,7 @@ Grid mean_velocity_grid(const Grid& area, double cell) {
   return g;
 }
 
-CellMeanVelocity::CellMeanVelocity(const Grid& grid)
+CellMeanVelocity::CellMeanVelocity(const coarse_grain::Grid& grid)
     : grid_(grid), sum_(grid.size(), Vec3::Zero()), count_(grid.size(), 0) {}
 
 std::optional<std::size_t> CellMeanVelocity::cell_of(const Vec3& position) const {
@@ -129,4 +129,4 @@ void locate_clusters(std::vector<Cluster>& clusters, const Polyline& surface, co
   }
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

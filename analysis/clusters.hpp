@@ -7,25 +7,25 @@
 #include <cstdint>
 #include <vector>
 
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 #include "coarse_grain/grid.hpp"
 #include "common/frame.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 // Mean particle velocity per cell of a 2D (x, y) grid, accumulated over frames.
 class CellMeanVelocity {
  public:
-  explicit CellMeanVelocity(const Grid& grid);
+  explicit CellMeanVelocity(const coarse_grain::Grid& grid);
   void accumulate(const Frame& frame);
   int frames() const { return frames_; }
   // The cell's mean; std::nullopt outside the grid or in a cell no particle visited.
   std::optional<Vec3> at(const Vec3& position) const;
   std::optional<std::size_t> cell_of(const Vec3& position) const;
-  const Grid& grid() const { return grid_; }
+  const coarse_grain::Grid& grid() const { return grid_; }
 
  private:
-  Grid grid_;
+  coarse_grain::Grid grid_;
   std::vector<Vec3> sum_;
   std::vector<std::int64_t> count_;
   int frames_ = 0;
@@ -33,7 +33,7 @@ class CellMeanVelocity {
 
 // A grid over the same (x, y) area with square cells of about `cell` (m): the paper's 2 d mesh
 // for the local mean velocity.
-Grid mean_velocity_grid(const Grid& area, double cell);
+coarse_grain::Grid mean_velocity_grid(const coarse_grain::Grid& area, double cell);
 
 struct ClusterOptions {
   double surface_tension = 0.0;   // N/m
@@ -66,4 +66,4 @@ void locate_clusters(std::vector<Cluster>& clusters, const Polyline& surface, co
 std::vector<std::vector<std::size_t>> dbscan_on_graph(std::size_t n, const std::vector<std::array<std::size_t, 2>>& edges,
                                                       int min_points);
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,10 +1,10 @@
-#include "coarse_grain/analysis/drum_analysis.hpp"
+#include "analysis/drum_analysis.hpp"
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
-DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
+DrumFieldAnalysis analyse_drum_fields(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                       std::span<const double> shear_strain_rate, std::span<const double> velocity,
                                       double mean_diameter, const DrumAnalysisOptions& options) {
   if (!(mean_diameter > 0.0)) throw InputError("drum analysis: expected a mean particle diameter > 0 m");
@@ -18,7 +18,7 @@ DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> 
   return a;
 }
 
-FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
+FlowLayer find_flow_layer(const coarse_grain::Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
                           const DrumFieldAnalysis& a, const DrumAnalysisOptions& options, double critical_factor) {
   auto interface = options.interface;
   interface.critical_factor = critical_factor;
@@ -30,7 +30,7 @@ FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain
 }
 
 ClusterStatistics analyse_clusters(const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,
-                                   const Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
+                                   const coarse_grain::Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
                                    const PowerLawOptions& power_law) {
   CellMeanVelocity mean_velocity(grid);
   for_each_frame([&](const Frame& frame) { mean_velocity.accumulate(frame); });
@@ -52,4 +52,4 @@ ClusterStatistics analyse_clusters(const std::function<void(const std::function<
   return stats;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -6,13 +6,13 @@
 #include <span>
 #include <vector>
 
-#include "coarse_grain/analysis/clusters.hpp"
-#include "coarse_grain/analysis/flow_depth.hpp"
-#include "coarse_grain/analysis/free_surface.hpp"
-#include "coarse_grain/analysis/power_law.hpp"
-#include "coarse_grain/analysis/repose_angle.hpp"
+#include "analysis/clusters.hpp"
+#include "analysis/flow_depth.hpp"
+#include "analysis/free_surface.hpp"
+#include "analysis/power_law.hpp"
+#include "analysis/repose_angle.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 struct DrumAnalysisOptions {
   FreeSurfaceOptions surface;
@@ -32,7 +32,7 @@ struct DrumFieldAnalysis {
 };
 
 // `velocity` ([j][i][3], m/s) lets the interface find layers under a cohesive plug; may be empty.
-DrumFieldAnalysis analyse_drum_fields(const Grid& grid, std::span<const double> solid_fraction,
+DrumFieldAnalysis analyse_drum_fields(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                       std::span<const double> shear_strain_rate, std::span<const double> velocity,
                                       double mean_diameter, const DrumAnalysisOptions& options);
 
@@ -43,7 +43,7 @@ struct FlowLayer {
 
 // The interface and flow depth below the surface of `a` with the threshold at `critical_factor` x omega
 // (the other options as given): analyse_drum_fields' own layer, and its sensitivity to the threshold.
-FlowLayer find_flow_layer(const Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
+FlowLayer find_flow_layer(const coarse_grain::Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
                           const DrumFieldAnalysis& a, const DrumAnalysisOptions& options, double critical_factor);
 
 struct ClusterStatistics {
@@ -58,7 +58,7 @@ struct ClusterStatistics {
 // clusters of every frame and places them against the lines of the field analysis.
 // `for_each_frame(visit)` replays the frames each time it is called.
 ClusterStatistics analyse_clusters(const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,
-                                   const Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
+                                   const coarse_grain::Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
                                    const PowerLawOptions& power_law = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

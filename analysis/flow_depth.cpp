@@ -1,17 +1,17 @@
-#include "coarse_grain/analysis/flow_depth.hpp"
+#include "analysis/flow_depth.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "coarse_grain/analysis/free_surface.hpp"
+#include "analysis/free_surface.hpp"
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 namespace {
 
 // Height where |eps| crosses `level` between cell rows j (value a) and j + 1 (value b).
-double crossing_height(const Grid& grid, int i, int j, double a, double b, double level) {
+double crossing_height(const coarse_grain::Grid& grid, int i, int j, double a, double b, double level) {
   const double t = (a - level) / (a - b);
   return grid.point(i, j).y() + t * grid.spacing[1];
 }
@@ -29,7 +29,7 @@ struct PlugTest {
   Point2 downhill = Point2::Zero();  // unit vector along the surface, towards its lower end
   double min_speed = 0.0;            // m/s
 
-  bool slides(const Grid& grid, int i, int from_j, int to_j) const {
+  bool slides(const coarse_grain::Grid& grid, int i, int from_j, int to_j) const {
     if (velocity.empty()) return false;
     int cells = 0;
     for (int j = from_j; j <= to_j; ++j) {
@@ -45,7 +45,7 @@ struct PlugTest {
 
 // Walks down from the surface: through the plug (low shear, possibly above eps_crit), into the
 // shear band, and out of the flowing layer where |eps| drops below eps_crit.
-ColumnRegions column_regions(const Grid& grid, std::span<const double> eps, int i, double surface_y,
+ColumnRegions column_regions(const coarse_grain::Grid& grid, std::span<const double> eps, int i, double surface_y,
                              const InterfaceOptions& options, double critical, const PlugTest& plug) {
   const auto rate = [&](int j) {
     const double v = std::abs(eps[grid.index(i, j)]);
@@ -84,7 +84,7 @@ const char* shear_frame_dataset(ShearFrame frame) {
 
 double shear_frame_scale(ShearFrame frame) { return frame == ShearFrame::lab ? 1.0 : 0.5; }
 
-FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
+FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
                               const InterfaceOptions& options, std::span<const double> velocity) {
   check_plane_field(grid, shear_strain_rate, "shear_strain_rate");
   if (!velocity.empty() && velocity.size() != 3 * grid.size())
@@ -128,4 +128,4 @@ FlowDepth measure_flow_depth(const Polyline& interface, const Polyline& surface,
   return depth;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

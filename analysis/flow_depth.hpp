@@ -6,10 +6,10 @@
 #include <limits>
 #include <span>
 
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 #include "coarse_grain/grid.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 // The frame of the shear strain rate eps_dot_s. `lab`: the paper's 1/2 (dv_x/dy + dv_y/dx) in the
 // drum's (x, y) axes, which for shear parallel to a surface at angle theta is (gamma_dot / 2) cos 2 theta:
@@ -46,7 +46,7 @@ struct FlowRegions {
 // Columns without a flowing layer below the surface (|eps_dot_s| never reaches eps_crit) give no
 // point. `velocity` ([j][i][3], m/s) is optional; without it a start below the skin is never a plug.
 // InputError when omega is not positive or a field does not match the grid.
-FlowRegions find_flow_regions(const Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
+FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
                               const InterfaceOptions& options, std::span<const double> velocity = {});
 
 struct FlowDepthOptions {
@@ -64,4 +64,4 @@ struct FlowDepth {
 FlowDepth measure_flow_depth(const Polyline& interface, const Polyline& surface, double mean_diameter,
                              const FlowDepthOptions& options = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,4 +1,4 @@
-#include "coarse_grain/analysis/flow_mode.hpp"
+#include "analysis/flow_mode.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 namespace {
 
@@ -92,7 +92,7 @@ SurfaceShape surface_shape(const Polyline& surface, const ReposeAngle& angles) {
   return {band_slope(surface, angles, 0.10, 0.35), band_slope(surface, angles, 0.65, 0.90)};
 }
 
-std::optional<double> solid_body_ratio(const Grid& grid, std::span<const double> solid_fraction,
+std::optional<double> solid_body_ratio(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                        std::span<const double> velocity, const Polyline& surface,
                                        double bed_solid_fraction, double depth_below_surface, double omega) {
   if (velocity.size() != 3 * grid.size() || solid_fraction.size() != grid.size()) return std::nullopt;
@@ -138,4 +138,4 @@ FlowMode classify_flow_mode(const FlowModeInputs& in, const FlowModeOptions& o) 
                                         : std::string("no surface shape"))};
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -6,10 +6,10 @@
 #include <span>
 #include <string>
 
-#include "coarse_grain/analysis/repose_angle.hpp"
+#include "analysis/repose_angle.hpp"
 #include "coarse_grain/grid.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 struct AngleSeriesStatistics {
   int frames = 0;
@@ -42,7 +42,7 @@ SurfaceShape surface_shape(const Polyline& surface, const ReposeAngle& angles);
 // omega r about the axis (x = y = 0): sum |v_theta| / sum omega r over the cells with
 // phi >= 0.8 phi_bed lying deeper than depth_below_surface under the free surface.
 // std::nullopt without velocity or without such cells.
-std::optional<double> solid_body_ratio(const Grid& grid, std::span<const double> solid_fraction,
+std::optional<double> solid_body_ratio(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                        std::span<const double> velocity, const Polyline& surface,
                                        double bed_solid_fraction, double depth_below_surface, double omega);
 
@@ -69,4 +69,4 @@ struct FlowMode {
 
 FlowMode classify_flow_mode(const FlowModeInputs& inputs, const FlowModeOptions& options = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,4 +1,4 @@
-#include "coarse_grain/analysis/free_surface.hpp"
+#include "analysis/free_surface.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
-void check_plane_field(const Grid& grid, std::span<const double> field, const char* name) {
+void check_plane_field(const coarse_grain::Grid& grid, std::span<const double> field, const char* name) {
   if (grid.n[2] != 1 || grid.n[0] < 2 || grid.n[1] < 2)
     throw InputError(std::string("analysis of '") + name + "': expected a 2D (x, y) grid of at least 2 x 2 cells");
   if (field.size() != grid.size())
@@ -32,7 +32,7 @@ namespace {
 // Top of the densest run of cells at or above `level` in column i, interpolated linearly to the
 // crossing with the cell above. Runs are weighted by their summed solid fraction, so a particle
 // flying above the bed (a short, dilute run) never wins over the bed itself.
-std::optional<double> column_surface(const Grid& grid, std::span<const double> phi, int i, double level) {
+std::optional<double> column_surface(const coarse_grain::Grid& grid, std::span<const double> phi, int i, double level) {
   int best_top = -1;
   double best_mass = 0.0, mass = 0.0;
   for (int j = 0; j < grid.n[1]; ++j) {
@@ -72,7 +72,7 @@ Polyline longest_continuous_piece(const std::vector<std::optional<Point2>>& colu
 
 }  // namespace
 
-FreeSurface extract_free_surface(const Grid& grid, std::span<const double> solid_fraction,
+FreeSurface extract_free_surface(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                  const FreeSurfaceOptions& options) {
   check_plane_field(grid, solid_fraction, "solid_fraction");
   FreeSurface surface;
@@ -87,4 +87,4 @@ FreeSurface extract_free_surface(const Grid& grid, std::span<const double> solid
   return surface;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

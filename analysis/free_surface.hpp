@@ -3,10 +3,10 @@
 // (docs/analysis.md), extracted column by column on a 2D (x, y) grid.
 #include <span>
 
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 #include "coarse_grain/grid.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 struct FreeSurfaceOptions {
   double level_fraction = 0.5;  // iso-line at level_fraction * bed value
@@ -24,12 +24,12 @@ struct FreeSurface {
   double level = 0.0;           // the iso-value used
 };
 
-// Cells of a 2D field: values indexed [j][i] as in Grid::index. InputError on a size mismatch.
-void check_plane_field(const Grid& grid, std::span<const double> field, const char* name);
+// Cells of a 2D field: values indexed [j][i] as in coarse_grain::Grid::index. InputError on a size mismatch.
+void check_plane_field(const coarse_grain::Grid& grid, std::span<const double> field, const char* name);
 
 double bed_solid_fraction(std::span<const double> solid_fraction, double percentile);
 
-FreeSurface extract_free_surface(const Grid& grid, std::span<const double> solid_fraction,
+FreeSurface extract_free_surface(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
                                  const FreeSurfaceOptions& options = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,4 +1,4 @@
-#include "coupling/report/plane_fields_file.hpp"
+#include "analysis/plane_fields.hpp"
 
 #include "coarse_grain/coarse_grainer.hpp"
 #include "coarse_grain/fields/fields.hpp"
@@ -6,13 +6,13 @@
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
 
-namespace grainbridge::coupling::report {
+namespace grainbridge::analysis {
 
 namespace {
 
 // eps_dot_s from the values of the frame's dataset.
-std::vector<double> in_frame(std::vector<double> values, coarse_grain::analysis::ShearFrame frame) {
-  for (double& e : values) e *= coarse_grain::analysis::shear_frame_scale(frame);
+std::vector<double> in_frame(std::vector<double> values, ShearFrame frame) {
+  for (double& e : values) e *= analysis::shear_frame_scale(frame);
   return values;
 }
 
@@ -33,11 +33,11 @@ std::vector<double> array(const coarse_grain::Fields& fields, const std::filesys
 }
 
 PlaneFields plane_fields(const coarse_grain::Fields& fields, const std::filesystem::path& source,
-                         coarse_grain::analysis::ShearFrame frame) {
+                         ShearFrame frame) {
   PlaneFields out;
   out.grid = fields.grid;
   out.solid_fraction = array(fields, source, "solid_fraction", 1);
-  out.shear_strain_rate = in_frame(array(fields, source, coarse_grain::analysis::shear_frame_dataset(frame), 1), frame);
+  out.shear_strain_rate = in_frame(array(fields, source, analysis::shear_frame_dataset(frame), 1), frame);
   if (fields.has("velocity")) out.velocity = array(fields, source, "velocity", 3);
   out.mean_diameter = optional_parameter(fields, "mean_diameter");
   out.surface_tension = optional_parameter(fields, "surface_tension");
@@ -51,7 +51,7 @@ bool is_fields_file(const std::filesystem::path& path) {
   return h5::File::open(path).exists("fields");
 }
 
-PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::analysis::ShearFrame frame) {
+PlaneFields read_plane_fields(const std::filesystem::path& path, ShearFrame frame) {
   const auto fields = coarse_grain::read_fields(path);
   if (fields.grid.resolved_dimensions != 2)
     throw InputError(path.string() + ": the drum analysis expects 2D (x, y) fields (coarse-grain with --coordinates xy), found " +
@@ -84,9 +84,9 @@ coarse_grain::FrameSummary summarise_frames(const std::vector<std::filesystem::p
 
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d, coarse_grain::analysis::ShearFrame frame) {
+                                      double width_d, ShearFrame frame) {
   namespace cg = coarse_grain;
-  auto settings = plane_settings(read, width_d, {"solid_fraction", cg::analysis::shear_frame_dataset(frame), "velocity"});
+  auto settings = plane_settings(read, width_d, {"solid_fraction", shear_frame_dataset(frame), "velocity"});
   settings.surface_tension = surface_tension;
   const auto summary = summarise_frames(inputs, read);
   cg::CoarseGrainer grainer(cg::resolve(settings, summary));
@@ -112,4 +112,4 @@ double for_each_frame_solid_fraction(const std::vector<std::filesystem::path>& i
   return summary.mean_diameter();
 }
 
-}  // namespace grainbridge::coupling::report
+}  // namespace grainbridge::analysis

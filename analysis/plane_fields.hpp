@@ -8,11 +8,11 @@
 #include <optional>
 #include <vector>
 
-#include "coarse_grain/analysis/flow_depth.hpp"
+#include "analysis/flow_depth.hpp"
 #include "coarse_grain/grid.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 
-namespace grainbridge::coupling::report {
+namespace grainbridge::analysis {
 
 struct PlaneFields {
   coarse_grain::Grid grid;
@@ -27,14 +27,14 @@ struct PlaneFields {
 bool is_fields_file(const std::filesystem::path& path);
 
 // InputError naming the file and the missing or malformed dataset (e.g. a 3D or 1D grid).
-PlaneFields read_plane_fields(const std::filesystem::path& path, coarse_grain::analysis::ShearFrame frame);
+PlaneFields read_plane_fields(const std::filesystem::path& path, ShearFrame frame);
 
 // Coarse-grains particle files (our snapshots, LIGGGHTS/LAMMPS dumps) into the plane fields of the
 // analysis: Gaussian kernel of width width_d mean diameters in the (x, y) cross-section, averaged
 // over z, with the coarse-grainer's default grid. InputError when no frame lies in the window.
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
                                       const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d, coarse_grain::analysis::ShearFrame frame);
+                                      double width_d, ShearFrame frame);
 
 using FrameSolidFractionVisit =
     std::function<void(double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction)>;
@@ -45,4 +45,4 @@ double for_each_frame_solid_fraction(const std::vector<std::filesystem::path>& i
                                      const coarse_grain::ReadOptions& read, double width_d,
                                      const FrameSolidFractionVisit& visit);
 
-}  // namespace grainbridge::coupling::report
+}  // namespace grainbridge::analysis

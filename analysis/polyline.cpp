@@ -1,10 +1,10 @@
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 std::optional<LineFit> fit_line(std::span<const Point2> points) {
   const double n = static_cast<double>(points.size());
@@ -49,4 +49,4 @@ std::optional<double> ray_crossing(const Polyline& line, const Point2& origin, c
   return best;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

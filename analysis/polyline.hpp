@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 using Point2 = Eigen::Vector2d;
 using Polyline = std::vector<Point2>;  // ordered by increasing x
@@ -25,4 +25,4 @@ std::optional<double> height_at(const Polyline& line, double x);
 // The first crossing of the ray origin + s direction (s > 0) with the polyline; returns s.
 std::optional<double> ray_crossing(const Polyline& line, const Point2& origin, const Point2& direction);
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,4 +1,4 @@
-#include "coarse_grain/analysis/power_law.hpp"
+#include "analysis/power_law.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 double hurwitz_zeta(double s, double q) {
   constexpr int direct_terms = 12;
@@ -121,4 +121,4 @@ PowerLawFit fit_power_law(std::span<const std::int64_t> sizes, const PowerLawOpt
   return best;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 // Hurwitz zeta function zeta(s, q) = sum_{k>=0} (k + q)^-s for s > 1, q > 0 (Euler-Maclaurin).
 double hurwitz_zeta(double s, double q);
@@ -31,4 +31,4 @@ double power_law_alpha(std::span<const std::int64_t> tail, std::int64_t n_min, c
 // InputError when fewer than min_tail sizes are >= 1.
 PowerLawFit fit_power_law(std::span<const std::int64_t> sizes, const PowerLawOptions& options = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -1,4 +1,4 @@
-#include "coarse_grain/analysis/repose_angle.hpp"
+#include "analysis/repose_angle.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 namespace {
 
@@ -71,4 +71,4 @@ ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, 
   return result;
 }
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

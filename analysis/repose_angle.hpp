@@ -5,9 +5,9 @@
 // slope of the surface's straight part (the line a reader of the paper's profiles fits).
 #include <vector>
 
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 
-namespace grainbridge::coarse_grain::analysis {
+namespace grainbridge::analysis {
 
 struct ReposeOptions {
   double half_window_d = 2.5;         // local fit over x0 +- half_window_d * d
@@ -37,4 +37,4 @@ struct ReposeAngle {
 // either way gives a positive angle. InputError when the surface is too short for one window.
 ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, const ReposeOptions& options = {});
 
-}  // namespace grainbridge::coarse_grain::analysis
+}  // namespace grainbridge::analysis

@@ -8,22 +8,21 @@
 #include <string>
 #include <vector>
 
-#include "coarse_grain/analysis/drum_analysis.hpp"
-#include "coarse_grain/analysis/flow_mode.hpp"
+#include "analysis/drum_analysis.hpp"
+#include "analysis/flow_mode.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
-#include "coupling/cli/shear_frame_option.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "app/commands.hpp"
+#include "app/shear_frame_option.hpp"
+#include "common/scales.hpp"
 #include "coupling/report/analysis_json.hpp"
-#include "coupling/report/plane_fields_file.hpp"
+#include "analysis/plane_fields.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::cli {
 
 namespace fs = std::filesystem;
-namespace ca = coarse_grain::analysis;
 namespace report = coupling::report;
 
 namespace {
@@ -39,10 +38,10 @@ struct AnalyzeOptions {
   double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (docs/analysis.md)
   double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity
   double contact_angle_deg = 0.0;
-  ca::DrumAnalysisOptions analysis;
-  ca::ClusterOptions clusters;
-  ca::PowerLawOptions power_law;
-  ca::FlowModeOptions flow_mode;
+  analysis::DrumAnalysisOptions analysis;
+  analysis::ClusterOptions clusters;
+  analysis::PowerLawOptions power_law;
+  analysis::FlowModeOptions flow_mode;
 };
 
 // What a run directory's resolved.toml tells about the drum, for the options not given; read as
@@ -75,9 +74,9 @@ double drum_radius(const AnalyzeOptions& o, double mean_diameter) {
   return o.drum_radius.value_or(48.0 * mean_diameter);  // the paper's drum (96 r_p) when not given
 }
 
-std::optional<coupling::DrumState> drum_state(const AnalyzeOptions& o, double mean_diameter) {
+std::optional<grainbridge::DrumState> drum_state(const AnalyzeOptions& o, double mean_diameter) {
   if (!o.omega_rpm || !o.surface_tension) return std::nullopt;
-  coupling::DrumState s;
+  grainbridge::DrumState s;
   s.omega_rpm = *o.omega_rpm;
   s.surface_tension = *o.surface_tension;
   s.particle_radius = 0.5 * mean_diameter;
@@ -97,7 +96,7 @@ coarse_grain::ReadOptions read_options(const AnalyzeOptions& o) {
   return r;
 }
 
-nlohmann::json power_law_json(const ca::PowerLawFit& p, double confidence) {
+nlohmann::json power_law_json(const analysis::PowerLawFit& p, double confidence) {
   return {{"alpha_error", p.alpha_error}, {"confidence", confidence}, {"n_min", p.n_min}, {"n_max", p.n_max},
           {"tail_count", p.tail_count}, {"sample_count", p.sample_count}, {"ks_distance", p.ks_distance},
           {"method", "discrete MLE, N_min by KS distance (Clauset, Shalizi, Newman 2009)"}};
@@ -106,7 +105,7 @@ nlohmann::json power_law_json(const ca::PowerLawFit& p, double confidence) {
 // Clusters from the frames. Frames the user named must give them; frames taken implicitly (the
 // particle input itself) may not (no contacts, too few frames), and then the reason is recorded.
 void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOptions& o, const coarse_grain::Grid& grid,
-                  const ca::DrumFieldAnalysis& fields) {
+                  const analysis::DrumFieldAnalysis& fields) {
   if (!o.surface_tension) {
     if (o.clusters_optional) return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
     throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
@@ -117,10 +116,10 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
   const auto replay = [&](const std::function<void(const Frame&)>& visit) {
     coarse_grain::for_each_frame(o.frames, reading, visit);
   };
-  const auto velocity_grid = ca::mean_velocity_grid(grid, o.velocity_cell_d * *o.mean_diameter);
-  std::optional<ca::ClusterStatistics> stats;
+  const auto velocity_grid = analysis::mean_velocity_grid(grid, o.velocity_cell_d * *o.mean_diameter);
+  std::optional<analysis::ClusterStatistics> stats;
   try {
-    stats = ca::analyse_clusters(replay, velocity_grid, fields, o.clusters, o.power_law);
+    stats = analysis::analyse_clusters(replay, velocity_grid, fields, o.clusters, o.power_law);
   } catch (const InputError& e) {
     if (!o.clusters_optional) throw;
     return void(out["clusters_skipped"] = e.what());
@@ -147,8 +146,8 @@ FrameAngles frame_angles(const AnalyzeOptions& o) {
   FrameAngles angles;
   const auto visit = [&](double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction) {
     try {
-      const auto surface = ca::extract_free_surface(grid, solid_fraction, o.analysis.surface);
-      const auto r = ca::measure_repose_angle(surface.points, *o.mean_diameter, o.analysis.repose);
+      const auto surface = analysis::extract_free_surface(grid, solid_fraction, o.analysis.surface);
+      const auto r = analysis::measure_repose_angle(surface.points, *o.mean_diameter, o.analysis.repose);
       angles.time.push_back(time);
       angles.repose_angle.push_back(r.repose_angle_deg);
       angles.surface_slope.push_back(r.surface_slope_deg);
@@ -157,46 +156,46 @@ FrameAngles frame_angles(const AnalyzeOptions& o) {
       ++angles.skipped;
     }
   };
-  report::for_each_frame_solid_fraction(o.frames, read_options(o), o.width_d, visit);
+  analysis::for_each_frame_solid_fraction(o.frames, read_options(o), o.width_d, visit);
   return angles;
 }
 
-nlohmann::json series_json(const ca::AngleSeriesStatistics& s) {
+nlohmann::json series_json(const analysis::AngleSeriesStatistics& s) {
   return {{"mean", s.mean_deg}, {"standard_deviation", s.standard_deviation_deg}, {"p05", s.p05_deg},
           {"p95", s.p95_deg}, {"spread", s.spread_deg()}, {"period", report::optional_json(s.period)},
           {"rising_share", s.rising_share}, {"rise_rate", s.rise_rate}, {"fall_rate", s.fall_rate}};
 }
 
 // The per-frame angles, their statistics, and the series the flow mode reads (nullopt: too few).
-std::optional<ca::AngleSeriesStatistics> add_frame_angles(nlohmann::json& out, const AnalyzeOptions& o) {
+std::optional<analysis::AngleSeriesStatistics> add_frame_angles(nlohmann::json& out, const AnalyzeOptions& o) {
   const auto angles = frame_angles(o);
   out["frame_angles"] = {{"time", angles.time}, {"repose_angle_deg", angles.repose_angle},
                          {"surface_slope_deg", angles.surface_slope}, {"straight_slope_deg", angles.straight_slope},
                          {"frames_skipped", angles.skipped}};
   if (angles.time.size() < 2) return std::nullopt;
   auto& stats = out["frame_angles"]["statistics"];
-  stats["repose_angle_deg"] = series_json(ca::summarise_angle_series(angles.time, angles.repose_angle));
-  stats["straight_slope_deg"] = series_json(ca::summarise_angle_series(angles.time, angles.straight_slope));
-  const auto slope = ca::summarise_angle_series(angles.time, angles.surface_slope);
+  stats["repose_angle_deg"] = series_json(analysis::summarise_angle_series(angles.time, angles.repose_angle));
+  stats["straight_slope_deg"] = series_json(analysis::summarise_angle_series(angles.time, angles.straight_slope));
+  const auto slope = analysis::summarise_angle_series(angles.time, angles.surface_slope);
   stats["surface_slope_deg"] = series_json(slope);
   return slope;
 }
 
-nlohmann::json flow_mode_json(const AnalyzeOptions& o, const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
-                              std::optional<ca::AngleSeriesStatistics> slope_series) {
+nlohmann::json flow_mode_json(const AnalyzeOptions& o, const analysis::PlaneFields& fields, const analysis::DrumFieldAnalysis& a,
+                              std::optional<analysis::AngleSeriesStatistics> slope_series) {
   const double omega = o.analysis.interface.omega, d = *o.mean_diameter;
-  ca::FlowModeInputs in;
-  in.rotational_froude = omega * omega * drum_radius(o, d) / coupling::standard_gravity;
+  analysis::FlowModeInputs in;
+  in.rotational_froude = omega * omega * drum_radius(o, d) / grainbridge::standard_gravity;
   in.slope_series = slope_series;
   try {
-    in.shape = ca::surface_shape(a.surface.points, a.repose);
+    in.shape = analysis::surface_shape(a.surface.points, a.repose);
   } catch (const InputError&) {
     in.shape.reset();  // a surface too short for the bands: the mode is decided without its shape
   }
   const double below_layer = std::max(a.depth.h_max, 2.0 * d) + 2.0 * d;
-  in.solid_body_ratio = ca::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
+  in.solid_body_ratio = analysis::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
                                              a.surface.bed_solid_fraction, below_layer, omega);
-  const auto mode = ca::classify_flow_mode(in, o.flow_mode);
+  const auto mode = analysis::classify_flow_mode(in, o.flow_mode);
   std::optional<double> spread, rising, period, toe, head;
   if (const auto& series = in.slope_series) spread = series->spread_deg(), rising = series->rising_share, period = series->period;
   if (in.shape) toe = in.shape->toe_slope_deg, head = in.shape->head_slope_deg;
@@ -208,9 +207,9 @@ nlohmann::json flow_mode_json(const AnalyzeOptions& o, const report::PlaneFields
 }
 
 // h_max with the interface threshold halved and doubled (docs/analysis.md).
-nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca::DrumFieldAnalysis& a,
-                                     const ca::DrumAnalysisOptions& options) {
-  const auto row = [&](double factor, const ca::FlowRegions& regions, const ca::FlowDepth& depth) {
+nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields, const analysis::DrumFieldAnalysis& a,
+                                     const analysis::DrumAnalysisOptions& options) {
+  const auto row = [&](double factor, const analysis::FlowRegions& regions, const analysis::FlowDepth& depth) {
     return nlohmann::json{{"critical_factor", factor}, {"h_max", depth.h_max}, {"h_max_d", depth.h_max / a.mean_diameter},
                           {"interface_points", regions.interface.size()}};
   };
@@ -221,7 +220,7 @@ nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca
       rows.push_back(row(factor, a.regions, a.depth));  // the analysis' own layer
       continue;
     }
-    const auto layer = ca::find_flow_layer(fields.grid, fields.shear_strain_rate, fields.velocity, a, options, scale * factor);
+    const auto layer = analysis::find_flow_layer(fields.grid, fields.shear_strain_rate, fields.velocity, a, options, scale * factor);
     rows.push_back(row(scale * factor, layer.regions, layer.depth));
   }
   return rows;
@@ -230,11 +229,11 @@ nlohmann::json interface_sensitivity(const report::PlaneFields& fields, const ca
 nlohmann::json analyze(AnalyzeOptions o) {
   if (fs::is_directory(o.input)) resolve_run_directory(o);
   if (!fs::exists(o.input)) throw InputError(o.input.string() + ": no such file or directory");
-  report::PlaneFields fields;
-  if (report::is_fields_file(o.input)) {
-    fields = report::read_plane_fields(o.input, o.analysis.shear_frame);
+  analysis::PlaneFields fields;
+  if (analysis::is_fields_file(o.input)) {
+    fields = analysis::read_plane_fields(o.input, o.analysis.shear_frame);
   } else {  // particle frames: coarse-grain them here, and find their clusters
-    fields = report::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d,
+    fields = analysis::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d,
                                                o.analysis.shear_frame);
     if (o.frames.empty()) o.frames.push_back(o.input), o.clusters_optional = true;
   }
@@ -242,9 +241,9 @@ nlohmann::json analyze(AnalyzeOptions o) {
   if (!o.surface_tension) o.surface_tension = fields.surface_tension;
   if (!o.mean_diameter) throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");
   if (!o.omega_rpm) throw InputError("--rpm: expected the drum rotation rate (rpm), needed for eps_crit = 10 omega");
-  o.analysis.interface.omega = coupling::rpm_to_rad_per_s(*o.omega_rpm);
+  o.analysis.interface.omega = grainbridge::rpm_to_rad_per_s(*o.omega_rpm);
 
-  const auto result = ca::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
+  const auto result = analysis::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
                                               fields.velocity, *o.mean_diameter, o.analysis);
   auto out = report::fields_analysis_json(result);
   out["interface_sensitivity"] = interface_sensitivity(fields, result, o.analysis);
@@ -253,10 +252,10 @@ nlohmann::json analyze(AnalyzeOptions o) {
   if (o.surface_tension) out["surface_tension"] = *o.surface_tension;
   auto parameters = report::parameters_json(o.analysis);
   if (const auto state = drum_state(o, *o.mean_diameter)) {
-    out.update(report::numbers_json(coupling::dimensionless_numbers(*state), coupling::paper_lambda));
+    out.update(report::numbers_json(grainbridge::dimensionless_numbers(*state), grainbridge::paper_lambda));
     out["drum"] = report::drum_state_json(*state);
   }
-  std::optional<ca::AngleSeriesStatistics> slope_series;
+  std::optional<analysis::AngleSeriesStatistics> slope_series;
   if (!o.frames.empty()) {
     slope_series = add_frame_angles(out, o);
     if (!o.no_clusters) add_clusters(out, parameters, o, fields.grid, result);

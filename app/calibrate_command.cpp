@@ -8,8 +8,8 @@
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
-#include "coupling/cli/commands.hpp"
-#include "coupling/cli/shear_frame_option.hpp"
+#include "app/commands.hpp"
+#include "app/shear_frame_option.hpp"
 
 namespace grainbridge::cli {
 

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "coupling/cli/commands.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "app/commands.hpp"
+#include "common/scales.hpp"
 #include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/run.hpp"
@@ -16,7 +16,7 @@ namespace {
 
 void print_dimensionless(const dem::Scene& scene, std::ostream& out) {
   if (!scene.drum) return;
-  coupling::DrumState s;
+  grainbridge::DrumState s;
   s.omega_rpm = std::abs(scene.drum->speed_rpm);
   s.surface_tension = scene.liquid ? scene.liquid->properties.surface_tension : 0.0;
   s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
@@ -24,9 +24,9 @@ void print_dimensionless(const dem::Scene& scene, std::ostream& out) {
   s.particle_radius = 0.5 * scene.mean_diameter();
   s.density = scene.material.density;
   if (scene.gravity.norm() > 0.0) s.gravity = scene.gravity.norm();
-  const auto n = coupling::dimensionless_numbers(s);
+  const auto n = grainbridge::dimensionless_numbers(s);
   out << "Fr = " << n.Fr << "\nBo = " << n.Bo << "\nWe = " << n.We << "  # SI\nWe_paper = " << n.We_paper
-      << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + " << coupling::paper_lambda
+      << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + " << grainbridge::paper_lambda
       << " Fr\n";
 }
 

@@ -11,7 +11,7 @@
 #include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 
 namespace grainbridge::cli {
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "coupling/pipeline/pipeline_command.hpp"
 
 namespace grainbridge::cli {

@@ -7,7 +7,7 @@
 #include "coarse_grain/readers/dump_block.hpp"
 #include "common/error.hpp"
 #include "common/snapshot_layout.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 
 namespace grainbridge::cli {
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace grainbridge;

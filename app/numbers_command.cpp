@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "coupling/cli/commands.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "app/commands.hpp"
+#include "common/scales.hpp"
 #include "coupling/report/analysis_json.hpp"
 
 namespace grainbridge::cli {
@@ -14,15 +14,15 @@ namespace grainbridge::cli {
 namespace {
 
 struct NumbersOptions {
-  coupling::DrumState state;
+  grainbridge::DrumState state;
   std::optional<double> drum_radius;
-  double lambda = coupling::paper_lambda;
+  double lambda = grainbridge::paper_lambda;
 };
 
 nlohmann::json numbers_output(const NumbersOptions& o) {
-  coupling::DrumState s = o.state;
+  grainbridge::DrumState s = o.state;
   s.drum_radius = o.drum_radius.value_or(96.0 * s.particle_radius);  // the paper's drum: R = 96 r_p
-  auto out = coupling::report::numbers_json(coupling::dimensionless_numbers(s, o.lambda), o.lambda);
+  auto out = coupling::report::numbers_json(grainbridge::dimensionless_numbers(s, o.lambda), o.lambda);
   out["inputs"] = coupling::report::drum_state_json(s);
   return out;
 }

@@ -14,8 +14,8 @@
 #include "common/error.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "coupling/cli/commands.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "app/commands.hpp"
+#include "common/scales.hpp"
 #include "coupling/report/figures.hpp"
 
 namespace grainbridge::cli {
@@ -38,8 +38,8 @@ struct PredictOptions {
 
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-coupling::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o, double lambda) {
-  coupling::DrumState state;
+grainbridge::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o, double lambda) {
+  grainbridge::DrumState state;
   state.omega_rpm = o.rpm;
   state.surface_tension = o.surface_tension;
   state.drum_radius = p.drum_radius;
@@ -47,7 +47,7 @@ coupling::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, con
   state.density = p.grains.density;
   state.contact_angle_deg = p.contact_angle / deg;
   state.gravity = p.gravity;
-  return coupling::dimensionless_numbers(state, lambda);
+  return grainbridge::dimensionless_numbers(state, lambda);
 }
 
 json parameters_json(const continuum::RheologyFile& file, const continuum::LayerProblem& p, const PredictOptions& o) {
@@ -95,20 +95,20 @@ std::string profile_csv(const continuum::LayerSolution& s) {
 // file's [theta] line in C_E with the file's lambda).
 struct PointProblem {
   continuum::LayerProblem problem;
-  coupling::DimensionlessNumbers numbers;
+  grainbridge::DimensionlessNumbers numbers;
   double theta_deg = 0.0;
 };
 
 PointProblem point_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
   PointProblem out{file.problem, {}, 0.0};
-  out.numbers = numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : coupling::paper_lambda);
+  out.numbers = numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : grainbridge::paper_lambda);
   if (!o.theta_deg && !file.theta_fit)
     throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
   out.theta_deg = o.theta_deg ? *o.theta_deg : file.theta_fit->theta_deg(out.numbers.C_E);
   if (!(out.theta_deg > 0.0 && out.theta_deg < 90.0))
     throw InputError("theta = " + std::to_string(out.theta_deg) + " deg: expected an angle in (0, 90) deg");
   out.problem.theta = out.theta_deg * deg;
-  out.problem.omega = coupling::rpm_to_rad_per_s(o.rpm);
+  out.problem.omega = grainbridge::rpm_to_rad_per_s(o.rpm);
   out.problem.surface_tension = o.surface_tension;
   out.problem.cells = o.cells;
   return out;

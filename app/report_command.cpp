@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
 

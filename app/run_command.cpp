@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/run.hpp"
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "common/error.hpp"
-#include "coupling/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/study.hpp"
 

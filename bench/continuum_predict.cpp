@@ -9,7 +9,7 @@
 #include "common/error.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 
 namespace {
 
@@ -20,12 +20,12 @@ LayerProblem paper_drum(double gamma, double omega_rpm, int cells) {
   static const auto file =
       read_rheology_file(std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/rheology/jop_glass_beads.toml");
   LayerProblem p = file.problem;
-  grainbridge::coupling::DrumState state;
+  grainbridge::DrumState state;
   state.omega_rpm = omega_rpm;
   state.surface_tension = gamma;
-  const double C_E = grainbridge::coupling::dimensionless_numbers(state).C_E;
+  const double C_E = grainbridge::dimensionless_numbers(state).C_E;
   p.surface_tension = gamma;
-  p.omega = grainbridge::coupling::rpm_to_rad_per_s(omega_rpm);
+  p.omega = grainbridge::rpm_to_rad_per_s(omega_rpm);
   p.theta = file.theta_fit->theta_deg(C_E) * std::numbers::pi / 180.0;
   p.cells = cells;
   return p;

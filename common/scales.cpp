@@ -1,11 +1,10 @@
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-namespace grainbridge::coupling {
-
+namespace grainbridge {
 
 double weber_paper_convention(double we_si) {
   const double rpm_per_rad_s = 60.0 / (2.0 * std::numbers::pi);
@@ -26,4 +25,4 @@ DimensionlessNumbers dimensionless_numbers(const DrumState& s, double lambda) {
   return n;
 }
 
-}  // namespace grainbridge::coupling
+}  // namespace grainbridge

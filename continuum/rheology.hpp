@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/capillary_scale.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::continuum {
 
@@ -72,7 +72,7 @@ class Rheology {
   virtual std::string describe() const = 0;
 };
 
-// c or sigma_c follow from the capillary stress scale sigma* = F0/d^2 (Pa) of common/capillary_scale.hpp.
+// c or sigma_c follow from the capillary stress scale sigma* = F0/d^2 (Pa) of common/scales.hpp.
 std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains, double capillary_stress);
 
 }  // namespace grainbridge::continuum

@@ -30,11 +30,12 @@ endfunction()
 
 grainbridge_test_folder(common grainbridge_common)
 grainbridge_test_folder(dem grainbridge_dem)
-grainbridge_test_folder(coarse_grain grainbridge_coarse_grain)
+grainbridge_test_folder(coarse_grain grainbridge_analysis)  # the fields' shear frames are the analysis'
+grainbridge_test_folder(analysis grainbridge_analysis)
 grainbridge_test_folder(continuum grainbridge_continuum)
-grainbridge_test_folder(coupling grainbridge_coupling)
+grainbridge_test_folder(coupling grainbridge_app)
 grainbridge_test_folder(stability grainbridge_coupling)
-grainbridge_test_folder(e2e grainbridge_coupling)
+grainbridge_test_folder(e2e grainbridge_app)
 
 # The frozen-force comparison with LIGGGHTS 3.8 (bench/cross_code/README.md): about ten seconds
 # where the Debian package liggghts is installed, skipped with a message (exit 77) where not.

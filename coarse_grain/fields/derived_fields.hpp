@@ -10,7 +10,7 @@
 #include "coarse_grain/accumulation/sums.hpp"
 #include "coarse_grain/coordinates/coordinates.hpp"
 #include "coarse_grain/fields/fields.hpp"
-#include "common/capillary_scale.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::coarse_grain {
 

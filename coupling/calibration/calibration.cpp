@@ -8,7 +8,7 @@
 #include "coupling/calibration/calibration_output.hpp"
 #include "coupling/calibration/layer_deficit.hpp"
 #include "coupling/calibration/levenberg_marquardt.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 #include "coupling/report/fits.hpp"
 
 namespace grainbridge::calibration {
@@ -31,7 +31,7 @@ double capillary_contact_angle(const CalibrationOptions& options, const FieldsCe
 
 CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& options) {
   FieldsCellsOptions read;
-  read.omega = coupling::rpm_to_rad_per_s(input.omega_rpm);
+  read.omega = grainbridge::rpm_to_rad_per_s(input.omega_rpm);
   read.interface_factor = options.selection.interface_factor;
   read.shear_frame = options.shear_frame;
   read.particle_diameter = options.particle_diameter;
@@ -94,13 +94,13 @@ std::optional<Estimate> mean_of(const std::vector<CaseCalibration>& cases, doubl
 }
 
 ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, double theta_deg) {
-  coupling::DrumState state;
+  grainbridge::DrumState state;
   state.omega_rpm = c.input.omega_rpm;
   state.surface_tension = c.input.surface_tension;
   state.drum_radius = drum.radius;
   state.particle_radius = 0.5 * c.particle_diameter;
   state.density = c.particle_density;
-  const auto numbers = coupling::dimensionless_numbers(state);
+  const auto numbers = grainbridge::dimensionless_numbers(state);
   return {numbers.Bo, numbers.Fr, theta_deg};
 }
 
@@ -153,7 +153,7 @@ void fit_slope_deficits(CalibrationResult& result) {
   for (auto& c : result.cases) {
     if (!c.input.theta_deg || !c.input.h_max) continue;
     DeficitCase d{file.problem, *c.input.h_max};
-    d.problem.omega = coupling::rpm_to_rad_per_s(c.input.omega_rpm);
+    d.problem.omega = grainbridge::rpm_to_rad_per_s(c.input.omega_rpm);
     d.problem.surface_tension = c.input.surface_tension;
     d.problem.theta = *c.input.theta_deg * std::numbers::pi / 180.0;
     inputs.push_back(d);
@@ -208,11 +208,11 @@ ThetaLine fit_theta_line(const std::vector<ThetaPoint>& points, ThetaLine fallba
     for (const auto& p : points) x.push_back(std::sqrt(p.bond) + lambda * p.froude);
     return x;
   };
-  const auto paper = coupling::report::fit_line_r2(c_e(coupling::paper_lambda), theta);
+  const auto paper = coupling::report::fit_line_r2(c_e(grainbridge::paper_lambda), theta);
   if (!paper) return line;
   line.r_squared_paper = paper->r_squared;
   coupling::report::LineWithR2 used = *paper;
-  line.lambda = coupling::paper_lambda;
+  line.lambda = grainbridge::paper_lambda;
   line.lambda_fitted = false;
   const auto free = coupling::report::fit_lambda(theta, bond, froude);
   if (free && free->lambda >= 0.0 && free->lambda <= 100.0) {

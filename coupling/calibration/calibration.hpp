@@ -60,7 +60,7 @@ struct Unmeasured {
 
 struct CalibrationOptions {
   SelectionCriteria selection;          // omega, d and phi_bed are set per case
-  coarse_grain::analysis::ShearFrame shear_frame = coarse_grain::analysis::ShearFrame::invariant;  // of eps_s
+  analysis::ShearFrame shear_frame = analysis::ShearFrame::invariant;  // of eps_s
   double wall_distance_widths = 3.0;    // cells kept > this many CG widths from the mantle
   std::optional<double> contact_angle_deg;  // of F0; default: the fields files' own, else 0
   double particle_diameter = 0.0;       // 0: from the fields file

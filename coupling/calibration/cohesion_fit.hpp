@@ -2,7 +2,7 @@
 // Form A cohesion (docs/calibration.md, "Fits"): tau = mu(I) P + c with the dry mu(I) held fixed, so c
 // is a weighted mean; and the independent effective-stress estimate from the capillary stress
 // (Badetti et al. 2018): c = sigma^cap_12 - mu sigma^cap_22 in the same cells.
-#include "common/capillary_scale.hpp"
+#include "common/scales.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 #include "coupling/calibration/mu_i_fit.hpp"
 

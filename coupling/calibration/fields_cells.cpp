@@ -84,7 +84,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto p = read_field(root, path, "pressure", 1);
   const auto tau = read_field(root, path, "shear_stress", 1);
   const auto inertial = read_field(root, path, "inertial_number", 1);
-  const bool lab = options.shear_frame == coarse_grain::analysis::ShearFrame::lab;
+  const bool lab = options.shear_frame == analysis::ShearFrame::lab;
   const auto eps_lab = lab ? read_field(root, path, "shear_strain_rate_paper", 1) : std::vector<double>{};
   const auto phi = read_field(root, path, "solid_fraction", 1);
   const auto p_err = read_optional(root, path, "pressure_error", 1, out.notes);
@@ -119,7 +119,7 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
     c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
                                        : coarse_grain::shear_rate_of(&strain_rate[9 * k], 2);
-    c.shear_strain_rate = lab ? eps_lab[k] : coarse_grain::analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
+    c.shear_strain_rate = lab ? eps_lab[k] : analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
     if (!velocity.empty()) {
       c.velocity_x = velocity[3 * k];
       c.velocity_y = velocity[3 * k + 1];

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "coarse_grain/analysis/flow_depth.hpp"
+#include "analysis/flow_depth.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 
 namespace grainbridge::calibration {
@@ -16,7 +16,7 @@ namespace grainbridge::calibration {
 struct FieldsCellsOptions {
   double omega = 0.0;                    // rad/s of the case
   double interface_factor = 10.0;        // eps_crit = interface_factor * omega
-  coarse_grain::analysis::ShearFrame shear_frame = coarse_grain::analysis::ShearFrame::invariant;  // of eps_s
+  analysis::ShearFrame shear_frame = analysis::ShearFrame::invariant;  // of eps_s
   double particle_diameter = 0.0;        // m; 0: the file's mean_diameter attribute
   double particle_density = 0.0;         // kg/m^3; 0: the file's particle_density attribute
   double drum_radius = 0.0;              // m; 0: no wall distance

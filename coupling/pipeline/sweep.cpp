@@ -268,7 +268,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
     c.spec = s;
     c.dir = run.out / "cases" / s.name();
     const auto state = drum_state(spec.base_scene, s);
-    c.numbers = coupling::dimensionless_numbers(state);
+    c.numbers = grainbridge::dimensionless_numbers(state);
     out.cases.push_back(c);
   }
   if (!run.only_case.empty()) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 #include "coupling/pipeline/sweep_spec.hpp"
 
 namespace grainbridge::pipeline {
@@ -26,7 +26,7 @@ struct CaseOutcome {
   SweepCase spec;
   std::filesystem::path dir;
   std::string status = "ok";  // or "failed at STEP (exit N): message"
-  coupling::DimensionlessNumbers numbers;
+  grainbridge::DimensionlessNumbers numbers;
   std::optional<double> theta_deg_dem;         // surface slope of the central third (the model's theta)
   std::optional<double> repose_angle_deg_dem;  // the steepest local slope (the paper's dynamic angle)
   std::optional<double> h_max_dem, alpha, dem_wall_time;

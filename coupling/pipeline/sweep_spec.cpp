@@ -168,9 +168,9 @@ std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
 
 // The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline
 // never sees a drum different from the one simulated.
-coupling::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
+grainbridge::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
   const auto scene = dem::parse_scene(base_scene);
-  coupling::DrumState s;
+  grainbridge::DrumState s;
   s.omega_rpm = c.omega_rpm;
   s.surface_tension = c.surface_tension;
   if (scene.drum) s.drum_radius = scene.drum->walls.radius;

@@ -9,7 +9,7 @@
 
 #include "common/toml_input.hpp"
 #include "coupling/calibration/calibration.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -54,7 +54,7 @@ std::string edited_scene(const std::filesystem::path& base_scene, const std::fun
                          const std::string& change);
 
 // The drum state of a case, from the scene's [drum], [particles] and [material] tables.
-coupling::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);
+grainbridge::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);
 
 // The drum of the scene for the rheology file: radius, depth, lifters, and the fill fraction as
 // bulk volume (dem::Scene::solid_volume() / 0.6) over the drum volume.

@@ -7,7 +7,6 @@
 
 namespace grainbridge::coupling::report {
 
-namespace ca = coarse_grain::analysis;
 using nlohmann::json;
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -16,7 +15,7 @@ json optional_json(const std::optional<double>& v) { return v ? finite_or_null(*
 
 namespace {
 
-json points_json(const ca::Polyline& line) {
+json points_json(const analysis::Polyline& line) {
   json out = json::array();
   for (const auto& p : line) out.push_back({p.x(), p.y()});
   return out;
@@ -51,7 +50,7 @@ json drum_state_json(const DrumState& s) {
           {"gravity", s.gravity}};
 }
 
-json fields_analysis_json(const ca::DrumFieldAnalysis& a) {
+json fields_analysis_json(const analysis::DrumFieldAnalysis& a) {
   return {{"repose_angle_deg", a.repose.repose_angle_deg},
           {"surface_slope_deg", a.repose.surface_slope_deg},
           {"x_at_repose_angle", a.repose.x_at_maximum},
@@ -73,7 +72,7 @@ json fields_analysis_json(const ca::DrumFieldAnalysis& a) {
           {"flow_depth", points_json(a.depth.profile)}};
 }
 
-json clusters_json(const ca::ClusterStatistics& stats, double mean_diameter) {
+json clusters_json(const analysis::ClusterStatistics& stats, double mean_diameter) {
   std::size_t in_band = 0;
   double depth_sum = 0.0;
   for (const auto& c : stats.clusters) in_band += c.in_shear_band, depth_sum += c.depth_below_surface;
@@ -88,14 +87,14 @@ json clusters_json(const ca::ClusterStatistics& stats, double mean_diameter) {
   return out;
 }
 
-json parameters_json(const ca::DrumAnalysisOptions& o) {
+json parameters_json(const analysis::DrumAnalysisOptions& o) {
   return {{"level_fraction", o.surface.level_fraction},
           {"bed_percentile", o.surface.bed_percentile},
           {"half_window_d", o.repose.half_window_d},
           {"central_fraction", o.repose.central_fraction},
           {"omega", o.interface.omega},
           {"critical_factor", o.interface.critical_factor},
-          {"shear_frame", ca::shear_frame_name(o.shear_frame)},
+          {"shear_frame", analysis::shear_frame_name(o.shear_frame)},
           {"shear_band_fraction", o.interface.shear_band_fraction},
           {"max_skin_depth_d", o.max_skin_depth_d},
           {"segment_length_d", o.depth.segment_length_d}};

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "coarse_grain/analysis/drum_analysis.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "analysis/drum_analysis.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::coupling::report {
 
@@ -20,9 +20,9 @@ nlohmann::json optional_json(const std::optional<double>& value);
 nlohmann::json numbers_json(const DimensionlessNumbers& numbers, double lambda);
 nlohmann::json drum_state_json(const DrumState& state);
 
-nlohmann::json fields_analysis_json(const coarse_grain::analysis::DrumFieldAnalysis& analysis);
-nlohmann::json clusters_json(const coarse_grain::analysis::ClusterStatistics& stats, double mean_diameter);
-nlohmann::json parameters_json(const coarse_grain::analysis::DrumAnalysisOptions& options);
+nlohmann::json fields_analysis_json(const analysis::DrumFieldAnalysis& analysis);
+nlohmann::json clusters_json(const analysis::ClusterStatistics& stats, double mean_diameter);
+nlohmann::json parameters_json(const analysis::DrumAnalysisOptions& options);
 
 // One row of the report.
 struct RunRecord {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "coarse_grain/analysis/polyline.hpp"
+#include "analysis/polyline.hpp"
 #include "common/error.hpp"
 
 namespace grainbridge::coupling::report {
@@ -32,9 +32,9 @@ double sum_of_squares_about_mean(std::span<const double> v) {
 
 std::optional<LineWithR2> fit_line_r2(std::span<const double> x, std::span<const double> y) {
   check_same_length(x, y);
-  std::vector<coarse_grain::analysis::Point2> points;
+  std::vector<analysis::Point2> points;
   for (std::size_t k = 0; k < x.size(); ++k) points.emplace_back(x[k], y[k]);
-  const auto line = coarse_grain::analysis::fit_line(points);
+  const auto line = analysis::fit_line(points);
   if (!line) return std::nullopt;
   double residual = 0.0;
   for (std::size_t k = 0; k < x.size(); ++k) residual += std::pow(y[k] - line->slope * x[k] - line->intercept, 2);

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "common/capillary_scale.hpp"
+#include "common/scales.hpp"
 #include "dem/contact/hertz_mindlin.hpp"
 #include "dem/contact/material.hpp"
 #include "dem/scene/scene.hpp"

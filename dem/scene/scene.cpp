@@ -14,7 +14,7 @@
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
-#include "common/units.hpp"
+#include "common/scales.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {

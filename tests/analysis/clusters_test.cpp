@@ -8,12 +8,12 @@
 #include <random>
 #include <vector>
 
-#include "coarse_grain/analysis/clusters.hpp"
-#include "coarse_grain/analysis/power_law.hpp"
+#include "analysis/clusters.hpp"
+#include "analysis/power_law.hpp"
 #include "common/error.hpp"
 
 using namespace grainbridge::coarse_grain;
-using namespace grainbridge::coarse_grain::analysis;
+using namespace grainbridge::analysis;
 using grainbridge::Frame;
 
 namespace {

@@ -6,11 +6,11 @@
 #include <numbers>
 #include <vector>
 
-#include "coarse_grain/analysis/flow_mode.hpp"
+#include "analysis/flow_mode.hpp"
 #include "common/error.hpp"
 
 using namespace grainbridge::coarse_grain;
-using namespace grainbridge::coarse_grain::analysis;
+using namespace grainbridge::analysis;
 
 namespace {
 

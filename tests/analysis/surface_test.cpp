@@ -6,13 +6,13 @@
 #include <numbers>
 #include <vector>
 
-#include "coarse_grain/analysis/flow_depth.hpp"
-#include "coarse_grain/analysis/free_surface.hpp"
-#include "coarse_grain/analysis/repose_angle.hpp"
+#include "analysis/flow_depth.hpp"
+#include "analysis/free_surface.hpp"
+#include "analysis/repose_angle.hpp"
 #include "common/error.hpp"
 
 using namespace grainbridge::coarse_grain;
-using namespace grainbridge::coarse_grain::analysis;
+using namespace grainbridge::analysis;
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "cg_frames.hpp"
-#include "coarse_grain/analysis/flow_depth.hpp"
+#include "analysis/flow_depth.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
@@ -171,7 +171,7 @@ TEST(DerivedFields, SimpleShearGivesTheShearRate) {
 // Shear parallel to a line at angle theta, V = rate (n . x) t with t = (cos, sin), n = (-sin, cos):
 // the paper's lab-frame eps_s is (rate / 2) cos 2 theta, the invariant frame's shear_rate / 2 is rate / 2.
 TEST(DerivedFields, LabFrameShearRateIsHalfTheRateTimesCosTwoTheta) {
-  namespace ca = cg::analysis;
+  namespace ca = grainbridge::analysis;
   const double rate = 40.0;
   for (const double theta_deg : {30.0, 45.0}) {
     const double th = theta_deg * std::numbers::pi / 180.0;

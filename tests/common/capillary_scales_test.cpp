@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "common/capillary_scale.hpp"
+#include "common/scales.hpp"
 
 using grainbridge::capillary_force_scale;
 using grainbridge::capillary_stress_scale;

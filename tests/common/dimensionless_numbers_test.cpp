@@ -1,10 +1,10 @@
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-using namespace grainbridge::coupling;
+using namespace grainbridge;
 
 // Reference values computed by hand (r_p = 1.01 mm, R = 96 r_p, rho = 2460 kg/m^3).
 TEST(DimensionlessNumbers, ReproducesThePapersStrongCohesionCase) {

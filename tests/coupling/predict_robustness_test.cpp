@@ -11,7 +11,7 @@
 #include "common/error.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge {
 namespace {
@@ -30,14 +30,14 @@ TEST(PredictRobustness, PaperRangeConvergesOrFailsWithTheDocumentedReason) {
   for (double gamma = 0.0; gamma <= 0.3 + 1e-12; gamma += 0.05) {
     for (double rpm = 5.0; rpm <= 40.0 + 1e-12; rpm += 5.0) {
       continuum::LayerProblem p = file.problem;
-      coupling::DrumState state;
+      grainbridge::DrumState state;
       state.omega_rpm = rpm;
       state.surface_tension = gamma;
       state.drum_radius = p.drum_radius;
       state.particle_radius = 0.5 * p.grains.diameter;
       state.density = p.grains.density;
-      p.theta = file.theta_fit->theta_deg(coupling::dimensionless_numbers(state).C_E) * M_PI / 180.0;
-      p.omega = coupling::rpm_to_rad_per_s(rpm);
+      p.theta = file.theta_fit->theta_deg(grainbridge::dimensionless_numbers(state).C_E) * M_PI / 180.0;
+      p.omega = grainbridge::rpm_to_rad_per_s(rpm);
       p.surface_tension = gamma;
       p.cells = 100;
       try {

@@ -4,9 +4,10 @@
 #include <cmath>
 #include <vector>
 
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 #include "coupling/report/fits.hpp"
 
+using namespace grainbridge;
 using namespace grainbridge::coupling;
 using namespace grainbridge::coupling::report;
 

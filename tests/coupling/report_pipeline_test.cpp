@@ -16,7 +16,7 @@
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
 #include "dem/io/snapshot_writer.hpp"
-#include "coupling/report/plane_fields_file.hpp"
+#include "analysis/plane_fields.hpp"
 #include "coupling/report/run_report.hpp"
 #include "tests/coupling/liggghts_dump_writer.hpp"
 #include "tests/png_image.hpp"
@@ -179,8 +179,8 @@ TEST(AnalyzeCommand, NamesTheMissingDatasetAndTheMissingRate) {
   const auto missing_lab = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
   EXPECT_EQ(missing_lab.status, 2);
   EXPECT_NE(missing_lab.output.find("shear_strain_rate_paper"), std::string::npos) << missing_lab.output;
-  for (const auto frame : {coarse_grain::analysis::ShearFrame::invariant, coarse_grain::analysis::ShearFrame::lab})
-    EXPECT_THROW(coupling::report::read_plane_fields(fields, frame), InputError);
+  for (const auto frame : {analysis::ShearFrame::invariant, analysis::ShearFrame::lab})
+    EXPECT_THROW(analysis::read_plane_fields(fields, frame), InputError);
 
   const auto good = scratch("good.h5");
   write_fields(good);

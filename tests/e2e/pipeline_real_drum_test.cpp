@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
-#include "coupling/dimensionless_numbers.hpp"
+#include "common/scales.hpp"
 #include "coupling/pipeline/sweep_spec.hpp"
 
 namespace fs = std::filesystem;
@@ -67,7 +67,7 @@ TEST(SweepEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   const auto& r = report["cases"][0];
   EXPECT_TRUE(r["theta_deg_dem"].is_number());
   EXPECT_TRUE(r["dem_wall_time"].is_number());
-  EXPECT_NEAR(r["C_E"].get<double>(), std::sqrt(r["Bo"].get<double>()) + grainbridge::coupling::paper_lambda * r["Fr"].get<double>(), 1e-9);
+  EXPECT_NEAR(r["C_E"].get<double>(), std::sqrt(r["Bo"].get<double>()) + grainbridge::paper_lambda * r["Fr"].get<double>(), 1e-9);
   if (r["status"] == "ok") EXPECT_TRUE(r["h_max_continuum"].is_number());
   else EXPECT_TRUE(r["status"].get<std::string>().rfind("failed at predict", 0) == 0 ||
                    r["status"].get<std::string>().rfind("not predicted", 0) == 0)
