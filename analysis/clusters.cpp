@@ -44,11 +44,14 @@ std::optional<Vec3> CellMeanVelocity::at(const Vec3& position) const {
   return sum_[*c] / static_cast<double>(count_[*c]);
 }
 
-std::vector<std::vector<std::size_t>> dbscan_on_graph(std::size_t n, const std::vector<std::array<std::size_t, 2>>& edges,
+std::vector<std::vector<std::size_t>> dbscan_on_graph(std::size_t n,
+                                                      const std::vector<std::array<std::size_t, 2>>& edges,
                                                       int min_points) {
   std::vector<std::vector<std::size_t>> neighbours(n);
   for (const auto& [a, b] : edges) neighbours[a].push_back(b), neighbours[b].push_back(a);
-  const auto is_core = [&](std::size_t p) { return static_cast<int>(neighbours[p].size()) + 1 >= min_points; };
+  const auto is_core = [&](std::size_t p) {
+    return static_cast<int>(neighbours[p].size()) + 1 >= min_points;
+  };
   constexpr std::size_t unassigned = static_cast<std::size_t>(-1);
   std::vector<std::size_t> label(n, unassigned);
   std::vector<std::vector<std::size_t>> clusters;
@@ -78,7 +81,8 @@ bool fluctuations_aligned(const Vec3& a, const Vec3& b, double min_cos) {
 }
 
 double force_threshold(const ClusterOptions& o) {
-  return o.surface_tension > 0.0 ? o.force_factor * o.surface_tension * o.particle_radius : o.dry_force_threshold;
+  return o.surface_tension > 0.0 ? o.force_factor * o.surface_tension * o.particle_radius
+                                 : o.dry_force_threshold;
 }
 
 }  // namespace
@@ -86,8 +90,9 @@ double force_threshold(const ClusterOptions& o) {
 std::vector<Cluster> find_clusters(const Frame& frame, const CellMeanVelocity& mean_velocity,
                                    const ClusterOptions& options) {
   if (mean_velocity.frames() < options.min_frames)
-    throw InputError("clusters: the local mean velocity needs at least " + std::to_string(options.min_frames) +
-                     " frames, got " + std::to_string(mean_velocity.frames()));
+    throw InputError("clusters: the local mean velocity needs at least " +
+                     std::to_string(options.min_frames) + " frames, got " +
+                     std::to_string(mean_velocity.frames()));
   if (frame.contacts.size() == 0 || frame.contacts.force_normal.size() != frame.contacts.size())
     throw InputError("clusters: expected contacts with normal forces in frame " + std::to_string(frame.step));
   std::unordered_map<std::int64_t, std::size_t> index_of;

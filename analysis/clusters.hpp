@@ -36,19 +36,19 @@ class CellMeanVelocity {
 coarse_grain::Grid mean_velocity_grid(const coarse_grain::Grid& area, double cell);
 
 struct ClusterOptions {
-  double surface_tension = 0.0;   // N/m
-  double particle_radius = 0.0;   // m, r_p of the force threshold
-  double force_factor = 10.0;     // candidate when |F_n| >= force_factor * gamma * r_p
-  double max_angle_deg = 60.0;    // kept when angle(v_f,i, v_f,j) <= this
-  int min_points = 2;             // DBSCAN: a core particle has >= min_points - 1 kept contacts
-  int min_frames = 100;           // v_m must be averaged over at least this many frames
+  double surface_tension = 0.0;  // N/m
+  double particle_radius = 0.0;  // m, r_p of the force threshold
+  double force_factor = 10.0;    // candidate when |F_n| >= force_factor * gamma * r_p
+  double max_angle_deg = 60.0;   // kept when angle(v_f,i, v_f,j) <= this
+  int min_points = 2;            // DBSCAN: a core particle has >= min_points - 1 kept contacts
+  int min_frames = 100;          // v_m must be averaged over at least this many frames
   // Without cohesion (gamma = 0) the paper's threshold is zero; then this force (N) is used.
   double dry_force_threshold = 0.0;
 };
 
 struct Cluster {
-  std::vector<std::int64_t> ids;  // particle ids
-  Vec3 centroid = Vec3::Zero();   // m
+  std::vector<std::int64_t> ids;     // particle ids
+  Vec3 centroid = Vec3::Zero();      // m
   double depth_below_surface = 0.0;  // m, vertical, from the centroid to the free surface
   bool in_shear_band = false;        // centroid between the shear-band top and the interface
 };
@@ -63,7 +63,8 @@ void locate_clusters(std::vector<Cluster>& clusters, const Polyline& surface, co
 
 // DBSCAN on a graph of n nodes with the given undirected edges; returns the clusters as node
 // lists (noise is left out). Exposed for testing.
-std::vector<std::vector<std::size_t>> dbscan_on_graph(std::size_t n, const std::vector<std::array<std::size_t, 2>>& edges,
+std::vector<std::vector<std::size_t>> dbscan_on_graph(std::size_t n,
+                                                      const std::vector<std::array<std::size_t, 2>>& edges,
                                                       int min_points);
 
 }  // namespace grainbridge::analysis

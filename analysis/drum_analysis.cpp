@@ -5,21 +5,24 @@
 namespace grainbridge::analysis {
 
 DrumFieldAnalysis analyse_drum_fields(const coarse_grain::Grid& grid, std::span<const double> solid_fraction,
-                                      std::span<const double> shear_strain_rate, std::span<const double> velocity,
-                                      double mean_diameter, const DrumAnalysisOptions& options) {
+                                      std::span<const double> shear_strain_rate,
+                                      std::span<const double> velocity, double mean_diameter,
+                                      const DrumAnalysisOptions& options) {
   if (!(mean_diameter > 0.0)) throw InputError("drum analysis: expected a mean particle diameter > 0 m");
   DrumFieldAnalysis a;
   a.mean_diameter = mean_diameter;
   a.surface = extract_free_surface(grid, solid_fraction, options.surface);
   a.repose = measure_repose_angle(a.surface.points, mean_diameter, options.repose);
-  auto layer = find_flow_layer(grid, shear_strain_rate, velocity, a, options, options.interface.critical_factor);
+  auto layer =
+      find_flow_layer(grid, shear_strain_rate, velocity, a, options, options.interface.critical_factor);
   a.regions = std::move(layer.regions);
   a.depth = std::move(layer.depth);
   return a;
 }
 
-FlowLayer find_flow_layer(const coarse_grain::Grid& grid, std::span<const double> shear_strain_rate, std::span<const double> velocity,
-                          const DrumFieldAnalysis& a, const DrumAnalysisOptions& options, double critical_factor) {
+FlowLayer find_flow_layer(const coarse_grain::Grid& grid, std::span<const double> shear_strain_rate,
+                          std::span<const double> velocity, const DrumFieldAnalysis& a,
+                          const DrumAnalysisOptions& options, double critical_factor) {
   auto interface = options.interface;
   interface.critical_factor = critical_factor;
   interface.max_skin_depth = options.max_skin_depth_d * a.mean_diameter;
@@ -29,9 +32,10 @@ FlowLayer find_flow_layer(const coarse_grain::Grid& grid, std::span<const double
   return layer;
 }
 
-ClusterStatistics analyse_clusters(const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,
-                                   const coarse_grain::Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
-                                   const PowerLawOptions& power_law) {
+ClusterStatistics analyse_clusters(
+    const std::function<void(const std::function<void(const Frame&)>&)>& for_each_frame,
+    const coarse_grain::Grid& grid, const DrumFieldAnalysis& fields, const ClusterOptions& options,
+    const PowerLawOptions& power_law) {
   CellMeanVelocity mean_velocity(grid);
   for_each_frame([&](const Frame& frame) { mean_velocity.accumulate(frame); });
   ClusterStatistics stats;
@@ -40,7 +44,8 @@ ClusterStatistics analyse_clusters(const std::function<void(const std::function<
     if (frame.contacts.size() == 0) return;
     auto found = find_clusters(frame, mean_velocity, options);
     locate_clusters(found, fields.surface.points, fields.regions.shear_band_top, fields.regions.interface);
-    for (auto& c : found) stats.sizes.push_back(static_cast<std::int64_t>(c.ids.size())), stats.clusters.push_back(std::move(c));
+    for (auto& c : found)
+      stats.sizes.push_back(static_cast<std::int64_t>(c.ids.size())), stats.clusters.push_back(std::move(c));
     ++stats.frames_searched;
   });
   if (stats.frames_searched == 0) throw InputError("clusters: no frame holds contacts with forces");

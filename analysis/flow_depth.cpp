@@ -45,8 +45,9 @@ struct PlugTest {
 
 // Walks down from the surface: through the plug (low shear, possibly above eps_crit), into the
 // shear band, and out of the flowing layer where |eps| drops below eps_crit.
-ColumnRegions column_regions(const coarse_grain::Grid& grid, std::span<const double> eps, int i, double surface_y,
-                             const InterfaceOptions& options, double critical, const PlugTest& plug) {
+ColumnRegions column_regions(const coarse_grain::Grid& grid, std::span<const double> eps, int i,
+                             double surface_y, const InterfaceOptions& options, double critical,
+                             const PlugTest& plug) {
   const auto rate = [&](int j) {
     const double v = std::abs(eps[grid.index(i, j)]);
     return std::isfinite(v) ? v : 0.0;  // no data is no flow
@@ -67,8 +68,8 @@ ColumnRegions column_regions(const coarse_grain::Grid& grid, std::span<const dou
   const double band_level = std::max(critical, options.shear_band_fraction * column_max);
   for (int j = start; j > bottom; --j) {
     if (rate(j) < band_level) continue;
-    out.shear_band_top = j == top ? grid.point(i, j).y()
-                                  : crossing_height(grid, i, j, rate(j), rate(j + 1), band_level);
+    out.shear_band_top =
+        j == top ? grid.point(i, j).y() : crossing_height(grid, i, j, rate(j), rate(j + 1), band_level);
     break;
   }
   return out;
@@ -84,26 +85,31 @@ const char* shear_frame_dataset(ShearFrame frame) {
 
 double shear_frame_scale(ShearFrame frame) { return frame == ShearFrame::lab ? 1.0 : 0.5; }
 
-FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
-                              const InterfaceOptions& options, std::span<const double> velocity) {
+FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface,
+                              std::span<const double> shear_strain_rate, const InterfaceOptions& options,
+                              std::span<const double> velocity) {
   check_plane_field(grid, shear_strain_rate, "shear_strain_rate");
   if (!velocity.empty() && velocity.size() != 3 * grid.size())
     throw InputError("flow-solid interface: expected 3 velocity components per grid point");
-  if (!(options.omega > 0.0)) throw InputError("flow-solid interface: expected omega > 0 rad/s (the drum rotation rate)");
+  if (!(options.omega > 0.0))
+    throw InputError("flow-solid interface: expected omega > 0 rad/s (the drum rotation rate)");
   FlowRegions regions;
   regions.critical_rate = options.critical_factor * options.omega;
   PlugTest plug;
   if (surface.size() >= 2) {
     const Point2 chord = surface.back() - surface.front();
-    plug = {velocity, (chord.y() > 0.0 ? -chord : chord).normalized(), regions.critical_rate * grid.spacing[1]};
+    plug = {velocity, (chord.y() > 0.0 ? -chord : chord).normalized(),
+            regions.critical_rate * grid.spacing[1]};
   }
   for (int i = 0; i < grid.n[0]; ++i) {
     const double x = grid.point(i, 0).x();
     const auto surface_y = height_at(surface, x);
     if (!surface_y) continue;
     ++regions.surface_columns;
-    const auto column = column_regions(grid, shear_strain_rate, i, *surface_y, options, regions.critical_rate, plug);
-    if (column.interface) regions.interface.emplace_back(x, *column.interface), regions.plug_columns += column.under_plug;
+    const auto column =
+        column_regions(grid, shear_strain_rate, i, *surface_y, options, regions.critical_rate, plug);
+    if (column.interface)
+      regions.interface.emplace_back(x, *column.interface), regions.plug_columns += column.under_plug;
     if (column.shear_band_top) regions.shear_band_top.emplace_back(x, *column.shear_band_top);
   }
   return regions;

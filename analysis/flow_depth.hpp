@@ -25,9 +25,9 @@ const char* shear_frame_dataset(ShearFrame frame);
 double shear_frame_scale(ShearFrame frame);  // eps_dot_s = scale * dataset value
 
 struct InterfaceOptions {
-  double omega = 0.0;                 // rad/s, drum rotation rate
-  double critical_factor = 10.0;      // eps_crit = critical_factor * omega
-  double shear_band_fraction = 0.5;   // shear band: |eps_dot_s| >= this share of the column maximum
+  double omega = 0.0;                // rad/s, drum rotation rate
+  double critical_factor = 10.0;     // eps_crit = critical_factor * omega
+  double shear_band_fraction = 0.5;  // shear band: |eps_dot_s| >= this share of the column maximum
   // The flowing layer must start within this depth (m) below the surface (a dilute skin above it
   // may shear less); deeper starts are noise at the drum wall, not a layer. Infinite: anywhere.
   // With a velocity field, a deeper start is still a layer when everything above it moves downhill:
@@ -36,8 +36,8 @@ struct InterfaceOptions {
 };
 
 struct FlowRegions {
-  Polyline interface;       // flowing layer above, solid-body rotation below
-  Polyline shear_band_top;  // plug zone above, shear band below (down to the interface)
+  Polyline interface;          // flowing layer above, solid-body rotation below
+  Polyline shear_band_top;     // plug zone above, shear band below (down to the interface)
   double critical_rate = 0.0;  // 1/s
   int surface_columns = 0;     // grid columns under the free surface, the interface's possible points
   int plug_columns = 0;        // interface points whose layer starts below the skin under a moving plug
@@ -46,16 +46,17 @@ struct FlowRegions {
 // Columns without a flowing layer below the surface (|eps_dot_s| never reaches eps_crit) give no
 // point. `velocity` ([j][i][3], m/s) is optional; without it a start below the skin is never a plug.
 // InputError when omega is not positive or a field does not match the grid.
-FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface, std::span<const double> shear_strain_rate,
-                              const InterfaceOptions& options, std::span<const double> velocity = {});
+FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& surface,
+                              std::span<const double> shear_strain_rate, const InterfaceOptions& options,
+                              std::span<const double> velocity = {});
 
 struct FlowDepthOptions {
   double segment_length_d = 10.0;  // local interface segment, in mean diameters
 };
 
 struct FlowDepth {
-  Polyline profile;   // (x of the interface station, h)
-  double h_max = 0.0; // m
+  Polyline profile;    // (x of the interface station, h)
+  double h_max = 0.0;  // m
   double x_at_h_max = 0.0;
 };
 

@@ -21,7 +21,8 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-std::optional<double> mean_crossing_period(std::span<const double> times, std::span<const double> values, double mean) {
+std::optional<double> mean_crossing_period(std::span<const double> times, std::span<const double> values,
+                                           double mean) {
   std::vector<double> upward;
   for (std::size_t k = 1; k < values.size(); ++k) {
     if (!(values[k - 1] < mean && values[k] >= mean)) continue;
@@ -32,7 +33,8 @@ std::optional<double> mean_crossing_period(std::span<const double> times, std::s
   return (upward.back() - upward.front()) / static_cast<double>(upward.size() - 1);
 }
 
-void add_rise_and_fall(AngleSeriesStatistics& s, std::span<const double> times, std::span<const double> values) {
+void add_rise_and_fall(AngleSeriesStatistics& s, std::span<const double> times,
+                       std::span<const double> values) {
   int rising = 0, falling = 0;
   double rise = 0.0, fall = 0.0;
   for (std::size_t k = 2; k + 1 < values.size(); ++k) {
@@ -58,8 +60,9 @@ double band_slope(const Polyline& surface, const ReposeAngle& angles, double fro
     const double share = rises_with_x ? (s.x - x0) / (x1 - x0) : (x1 - s.x) / (x1 - x0);
     if (share >= from && share <= to) sum += s.angle_deg, ++count;
   }
-  if (count == 0) throw InputError("surface shape: no slope station between " + std::to_string(from) + " and " +
-                                   std::to_string(to) + " of the surface");
+  if (count == 0)
+    throw InputError("surface shape: no slope station between " + std::to_string(from) + " and " +
+                     std::to_string(to) + " of the surface");
   return sum / count;
 }
 
@@ -71,7 +74,8 @@ std::string fixed(double value, int digits = 2) {
 
 }  // namespace
 
-AngleSeriesStatistics summarise_angle_series(std::span<const double> times, std::span<const double> angles_deg) {
+AngleSeriesStatistics summarise_angle_series(std::span<const double> times,
+                                             std::span<const double> angles_deg) {
   if (times.size() != angles_deg.size()) throw InputError("angle series: times and angles differ in length");
   if (angles_deg.size() < 2) throw InputError("angle series: expected at least 2 frames");
   AngleSeriesStatistics s;
@@ -102,7 +106,8 @@ std::optional<double> solid_body_ratio(const coarse_grain::Grid& grid, std::span
       const auto c = grid.index(i, j);
       const auto p = grid.point(i, j);
       const auto top = height_at(surface, p.x());
-      if (solid_fraction[c] < 0.8 * bed_solid_fraction || !top || p.y() > *top - depth_below_surface) continue;
+      if (solid_fraction[c] < 0.8 * bed_solid_fraction || !top || p.y() > *top - depth_below_surface)
+        continue;
       const double r = std::hypot(p.x(), p.y());
       if (r <= 0.0) continue;
       bed_speed += std::abs(-p.y() * velocity[3 * c] + p.x() * velocity[3 * c + 1]) / r;
@@ -119,23 +124,29 @@ FlowMode classify_flow_mode(const FlowModeInputs& in, const FlowModeOptions& o) 
   if (in.rotational_froude >= o.cataracting_froude)
     return {"cataracting", froude + " >= " + fixed(o.cataracting_froude)};
   if (in.solid_body_ratio && *in.solid_body_ratio < o.slipping_ratio)
-    return {"slipping", "the bed turns at " + fixed(*in.solid_body_ratio) + " of the drum's speed < " + fixed(o.slipping_ratio)};
+    return {"slipping", "the bed turns at " + fixed(*in.solid_body_ratio) + " of the drum's speed < " +
+                            fixed(o.slipping_ratio)};
   const auto* series = in.slope_series ? &*in.slope_series : nullptr;
-  const std::string swing = series ? "the per-frame slope swings " + fixed(series->spread_deg()) + " deg (p95 - p05) and rises " +
+  const std::string swing = series ? "the per-frame slope swings " + fixed(series->spread_deg()) +
+                                         " deg (p95 - p05) and rises " +
                                          fixed(100.0 * series->rising_share, 0) + " % of the time"
                                    : "";
   if (series && series->period && series->spread_deg() >= o.slumping_spread_deg &&
       series->rising_share >= o.slumping_rising_share)
-    return {"slumping", swing + " (>= " + fixed(o.slumping_spread_deg) + " deg and " + fixed(100.0 * o.slumping_rising_share, 0) +
-                            " %), period " + fixed(*series->period, 3) + " s"};
-  const std::string steady = series ? swing + ": no avalanche cycle; " : "no per-frame angles (steady flow assumed); ";
+    return {"slumping", swing + " (>= " + fixed(o.slumping_spread_deg) + " deg and " +
+                            fixed(100.0 * o.slumping_rising_share, 0) + " %), period " +
+                            fixed(*series->period, 3) + " s"};
+  const std::string steady =
+      series ? swing + ": no avalanche cycle; " : "no per-frame angles (steady flow assumed); ";
   if (in.shape && in.shape->curvature_deg() >= o.cascading_curvature_deg)
     return {"cascading", steady + "S shape: head " + fixed(in.shape->head_slope_deg) + " deg, toe " +
-                             fixed(in.shape->toe_slope_deg) + " deg, difference >= " + fixed(o.cascading_curvature_deg) + " deg"};
-  return {"rolling", steady + (in.shape ? "no S shape: head " + fixed(in.shape->head_slope_deg) + " deg, toe " +
-                                              fixed(in.shape->toe_slope_deg) + " deg, difference < " +
-                                              fixed(o.cascading_curvature_deg) + " deg"
-                                        : std::string("no surface shape"))};
+                             fixed(in.shape->toe_slope_deg) +
+                             " deg, difference >= " + fixed(o.cascading_curvature_deg) + " deg"};
+  return {"rolling",
+          steady + (in.shape ? "no S shape: head " + fixed(in.shape->head_slope_deg) + " deg, toe " +
+                                   fixed(in.shape->toe_slope_deg) + " deg, difference < " +
+                                   fixed(o.cascading_curvature_deg) + " deg"
+                             : std::string("no surface shape"))};
 }
 
 }  // namespace grainbridge::analysis

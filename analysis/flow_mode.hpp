@@ -24,7 +24,8 @@ struct AngleSeriesStatistics {
 };
 
 // InputError for fewer than 2 values or sizes that differ; times increasing.
-AngleSeriesStatistics summarise_angle_series(std::span<const double> times, std::span<const double> angles_deg);
+AngleSeriesStatistics summarise_angle_series(std::span<const double> times,
+                                             std::span<const double> angles_deg);
 
 // The surface's ends are read clear of the drum wall, where the iso-line bends into the mantle:
 // the toe band runs from 10 % to 35 % of the surface's x extent from its lower end, the head band
@@ -47,18 +48,18 @@ std::optional<double> solid_body_ratio(const coarse_grain::Grid& grid, std::span
                                        double bed_solid_fraction, double depth_below_surface, double omega);
 
 struct FlowModeInputs {
-  double rotational_froude = 0.0;  // omega^2 R / g
+  double rotational_froude = 0.0;                     // omega^2 R / g
   std::optional<AngleSeriesStatistics> slope_series;  // per-frame central slope
   std::optional<SurfaceShape> shape;                  // of the mean surface
   std::optional<double> solid_body_ratio;             // bed speed / (omega r) below the layer
 };
 
 struct FlowModeOptions {
-  double centrifuging_froude = 1.0;   // the bed's outer layer is held to the wall
-  double cataracting_froude = 0.3;    // grains are thrown clear of the bed
-  double slipping_ratio = 0.5;        // the bed turns at less than half the drum's speed
-  double slumping_spread_deg = 4.0;   // avalanches: the per-frame slope swings this much
-  double slumping_rising_share = 0.65;  // ... rising for at least this share of the time
+  double centrifuging_froude = 1.0;       // the bed's outer layer is held to the wall
+  double cataracting_froude = 0.3;        // grains are thrown clear of the bed
+  double slipping_ratio = 0.5;            // the bed turns at less than half the drum's speed
+  double slumping_spread_deg = 4.0;       // avalanches: the per-frame slope swings this much
+  double slumping_rising_share = 0.65;    // ... rising for at least this share of the time
   double cascading_curvature_deg = 10.0;  // S shape: the head this much steeper than the toe
 };
 

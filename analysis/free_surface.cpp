@@ -11,7 +11,8 @@ namespace grainbridge::analysis {
 
 void check_plane_field(const coarse_grain::Grid& grid, std::span<const double> field, const char* name) {
   if (grid.n[2] != 1 || grid.n[0] < 2 || grid.n[1] < 2)
-    throw InputError(std::string("analysis of '") + name + "': expected a 2D (x, y) grid of at least 2 x 2 cells");
+    throw InputError(std::string("analysis of '") + name +
+                     "': expected a 2D (x, y) grid of at least 2 x 2 cells");
   if (field.size() != grid.size())
     throw InputError(std::string("field '") + name + "': expected " + std::to_string(grid.size()) +
                      " values (ny x nx), got " + std::to_string(field.size()));
@@ -32,7 +33,8 @@ namespace {
 // Top of the densest run of cells at or above `level` in column i, interpolated linearly to the
 // crossing with the cell above. Runs are weighted by their summed solid fraction, so a particle
 // flying above the bed (a short, dilute run) never wins over the bed itself.
-std::optional<double> column_surface(const coarse_grain::Grid& grid, std::span<const double> phi, int i, double level) {
+std::optional<double> column_surface(const coarse_grain::Grid& grid, std::span<const double> phi, int i,
+                                     double level) {
   int best_top = -1;
   double best_mass = 0.0, mass = 0.0;
   for (int j = 0; j < grid.n[1]; ++j) {
@@ -76,8 +78,8 @@ FreeSurface extract_free_surface(const coarse_grain::Grid& grid, std::span<const
                                  const FreeSurfaceOptions& options) {
   check_plane_field(grid, solid_fraction, "solid_fraction");
   FreeSurface surface;
-  surface.bed_solid_fraction = options.bed_solid_fraction.value_or(
-      bed_solid_fraction(solid_fraction, options.bed_percentile));
+  surface.bed_solid_fraction =
+      options.bed_solid_fraction.value_or(bed_solid_fraction(solid_fraction, options.bed_percentile));
   surface.level = options.level_fraction * surface.bed_solid_fraction;
   std::vector<std::optional<Point2>> columns(grid.n[0]);
   for (int i = 0; i < grid.n[0]; ++i)

@@ -9,8 +9,8 @@
 namespace grainbridge::analysis {
 
 struct FreeSurfaceOptions {
-  double level_fraction = 0.5;  // iso-line at level_fraction * bed value
-  double bed_percentile = 0.9;  // bed value = this percentile of the non-empty cells
+  double level_fraction = 0.5;               // iso-line at level_fraction * bed value
+  double bed_percentile = 0.9;               // bed value = this percentile of the non-empty cells
   std::optional<double> bed_solid_fraction;  // overrides the percentile when given
   // A step larger than this (in cells of y) between neighbouring columns ends a piece: 6 cells is a
   // local slope of 80.5 deg, steeper than any rolling or cohesive surface measured here (a steep
@@ -19,9 +19,9 @@ struct FreeSurfaceOptions {
 };
 
 struct FreeSurface {
-  Polyline points;              // one point per column of the bed, increasing x
+  Polyline points;  // one point per column of the bed, increasing x
   double bed_solid_fraction = 0.0;
-  double level = 0.0;           // the iso-value used
+  double level = 0.0;  // the iso-value used
 };
 
 // Cells of a 2D field: values indexed [j][i] as in coarse_grain::Grid::index. InputError on a size mismatch.

@@ -22,13 +22,15 @@ std::optional<double> optional_parameter(const coarse_grain::Fields& fields, con
   return it->second;
 }
 
-std::vector<double> array(const coarse_grain::Fields& fields, const std::filesystem::path& path, const std::string& name,
-                          int components) {
-  if (!fields.has(name)) throw InputError(path.string() + ": /fields: dataset '" + name + "': missing; the analysis needs it");
+std::vector<double> array(const coarse_grain::Fields& fields, const std::filesystem::path& path,
+                          const std::string& name, int components) {
+  if (!fields.has(name))
+    throw InputError(path.string() + ": /fields: dataset '" + name + "': missing; the analysis needs it");
   const auto& a = fields.at(name);
   if (a.components != components)
-    throw InputError(path.string() + ": /fields: dataset '" + name + "': expected " + std::to_string(components) +
-                     " component(s) per grid point, found " + std::to_string(a.components));
+    throw InputError(path.string() + ": /fields: dataset '" + name + "': expected " +
+                     std::to_string(components) + " component(s) per grid point, found " +
+                     std::to_string(a.components));
   return a.values;
 }
 
@@ -54,8 +56,10 @@ bool is_fields_file(const std::filesystem::path& path) {
 PlaneFields read_plane_fields(const std::filesystem::path& path, ShearFrame frame) {
   const auto fields = coarse_grain::read_fields(path);
   if (fields.grid.resolved_dimensions != 2)
-    throw InputError(path.string() + ": the drum analysis expects 2D (x, y) fields (coarse-grain with --coordinates xy), found " +
-                     std::to_string(fields.grid.resolved_dimensions) + "D");
+    throw InputError(
+        path.string() +
+        ": the drum analysis expects 2D (x, y) fields (coarse-grain with --coordinates xy), found " +
+        std::to_string(fields.grid.resolved_dimensions) + "D");
   return plane_fields(fields, path, frame);
 }
 
@@ -83,8 +87,9 @@ coarse_grain::FrameSummary summarise_frames(const std::vector<std::filesystem::p
 }  // namespace
 
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
-                                      const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d, ShearFrame frame) {
+                                      const coarse_grain::ReadOptions& read,
+                                      std::optional<double> surface_tension, double width_d,
+                                      ShearFrame frame) {
   namespace cg = coarse_grain;
   auto settings = plane_settings(read, width_d, {"solid_fraction", shear_frame_dataset(frame), "velocity"});
   settings.surface_tension = surface_tension;

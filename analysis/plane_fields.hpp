@@ -4,8 +4,8 @@
 // "FIELDS.h5 layout") or coarse-grained from particle frames.
 #include <filesystem>
 #include <functional>
-#include <span>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "analysis/flow_depth.hpp"
@@ -16,11 +16,11 @@ namespace grainbridge::analysis {
 
 struct PlaneFields {
   coarse_grain::Grid grid;
-  std::vector<double> solid_fraction;           // [j][i]
-  std::vector<double> shear_strain_rate;        // [j][i], 1/s: eps_dot_s in the frame asked for
-  std::vector<double> velocity;                 // [j][i][3], m/s; empty when the file has none
-  std::optional<double> mean_diameter;          // m, from the /fields attributes when present
-  std::optional<double> surface_tension;        // N/m, idem
+  std::vector<double> solid_fraction;     // [j][i]
+  std::vector<double> shear_strain_rate;  // [j][i], 1/s: eps_dot_s in the frame asked for
+  std::vector<double> velocity;           // [j][i][3], m/s; empty when the file has none
+  std::optional<double> mean_diameter;    // m, from the /fields attributes when present
+  std::optional<double> surface_tension;  // N/m, idem
 };
 
 // True if the file is HDF5 with a /fields group.
@@ -33,8 +33,9 @@ PlaneFields read_plane_fields(const std::filesystem::path& path, ShearFrame fram
 // analysis: Gaussian kernel of width width_d mean diameters in the (x, y) cross-section, averaged
 // over z, with the coarse-grainer's default grid. InputError when no frame lies in the window.
 PlaneFields coarse_grain_plane_fields(const std::vector<std::filesystem::path>& inputs,
-                                      const coarse_grain::ReadOptions& read, std::optional<double> surface_tension,
-                                      double width_d, ShearFrame frame);
+                                      const coarse_grain::ReadOptions& read,
+                                      std::optional<double> surface_tension, double width_d,
+                                      ShearFrame frame);
 
 using FrameSolidFractionVisit =
     std::function<void(double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction)>;

@@ -41,7 +41,7 @@ std::optional<double> ray_crossing(const Polyline& line, const Point2& origin, c
     const double denom = direction.x() * edge.y() - direction.y() * edge.x();
     if (std::abs(denom) < 1e-300) continue;
     const Point2 w = line[k] - origin;
-    const double s = (w.x() * edge.y() - w.y() * edge.x()) / denom;       // along the ray
+    const double s = (w.x() * edge.y() - w.y() * edge.x()) / denom;            // along the ray
     const double t = (w.x() * direction.y() - w.y() * direction.x()) / denom;  // along the edge
     if (s > 0.0 && t >= 0.0 && t <= 1.0) best = std::min(best, s);
   }

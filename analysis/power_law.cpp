@@ -13,8 +13,8 @@ namespace grainbridge::analysis {
 double hurwitz_zeta(double s, double q) {
   constexpr int direct_terms = 12;
   // B_2j / (2j)! for j = 1..6
-  constexpr std::array<double, 6> bernoulli_over_factorial{1.0 / 12, -1.0 / 720, 1.0 / 30240, -1.0 / 1209600,
-                                                           1.0 / 47900160, -691.0 / 1307674368000.0};
+  constexpr std::array<double, 6> bernoulli_over_factorial{
+      1.0 / 12, -1.0 / 720, 1.0 / 30240, -1.0 / 1209600, 1.0 / 47900160, -691.0 / 1307674368000.0};
   double sum = 0.0;
   for (int k = 0; k < direct_terms; ++k) sum += std::pow(q + k, -s);
   const double N = q + direct_terms;
@@ -42,8 +42,10 @@ double maximise(F f, double lo, double hi) {
   double a = hi - ratio * (hi - lo), b = lo + ratio * (hi - lo);
   double fa = f(a), fb = f(b);
   for (int iteration = 0; iteration < 200 && hi - lo > 1e-10; ++iteration) {
-    if (fa < fb) lo = a, a = b, fa = fb, b = lo + ratio * (hi - lo), fb = f(b);
-    else hi = b, b = a, fb = fa, a = hi - ratio * (hi - lo), fa = f(a);
+    if (fa < fb)
+      lo = a, a = b, fa = fb, b = lo + ratio * (hi - lo), fb = f(b);
+    else
+      hi = b, b = a, fb = fa, a = hi - ratio * (hi - lo), fa = f(a);
   }
   return 0.5 * (lo + hi);
 }
@@ -81,11 +83,13 @@ double normal_quantile(double confidence) {
 
 }  // namespace
 
-double power_law_alpha(std::span<const std::int64_t> tail, std::int64_t n_min, const PowerLawOptions& options) {
+double power_law_alpha(std::span<const std::int64_t> tail, std::int64_t n_min,
+                       const PowerLawOptions& options) {
   double sum_log = 0.0;
   for (auto size : tail) sum_log += std::log(static_cast<double>(size));
   const double n = static_cast<double>(tail.size());
-  return maximise([&](double a) { return log_likelihood(a, n, sum_log, n_min); }, options.alpha_lo, options.alpha_hi);
+  return maximise([&](double a) { return log_likelihood(a, n, sum_log, n_min); }, options.alpha_lo,
+                  options.alpha_hi);
 }
 
 PowerLawFit fit_power_law(std::span<const std::int64_t> sizes, const PowerLawOptions& options) {
@@ -114,7 +118,8 @@ PowerLawFit fit_power_law(std::span<const std::int64_t> sizes, const PowerLawOpt
   if (best.tail_count == 0) throw InputError("power law: every cluster has the same size, no slope to fit");
   best.n_max = sorted.back();
   best.sample_count = sorted.size();
-  best.alpha_error = 1.0 / std::sqrt(static_cast<double>(best.tail_count) * fisher_information(best.alpha, best.n_min));
+  best.alpha_error =
+      1.0 / std::sqrt(static_cast<double>(best.tail_count) * fisher_information(best.alpha, best.n_min));
   const double z = normal_quantile(options.confidence);
   best.alpha_lo = best.alpha - z * best.alpha_error;
   best.alpha_hi = best.alpha + z * best.alpha_error;

@@ -11,14 +11,14 @@ namespace grainbridge::analysis {
 double hurwitz_zeta(double s, double q);
 
 struct PowerLawOptions {
-  int min_tail = 10;          // N_min candidates keep at least this many sizes in the tail
-  double confidence = 0.95;   // two-sided, normal approximation with the Fisher information
+  int min_tail = 10;         // N_min candidates keep at least this many sizes in the tail
+  double confidence = 0.95;  // two-sided, normal approximation with the Fisher information
   double alpha_lo = 1.0 + 1e-6, alpha_hi = 10.0;  // search bracket
 };
 
 struct PowerLawFit {
   double alpha = 0.0;
-  double alpha_error = 0.0;  // standard error from the Fisher information at the estimate
+  double alpha_error = 0.0;               // standard error from the Fisher information at the estimate
   double alpha_lo = 0.0, alpha_hi = 0.0;  // confidence interval
   std::int64_t n_min = 0, n_max = 0;      // fitted range of sizes
   std::size_t tail_count = 0, sample_count = 0;
@@ -26,7 +26,8 @@ struct PowerLawFit {
 };
 
 // Maximum-likelihood alpha for the sizes >= n_min (exposed for tests and a fixed N_min).
-double power_law_alpha(std::span<const std::int64_t> tail, std::int64_t n_min, const PowerLawOptions& options = {});
+double power_law_alpha(std::span<const std::int64_t> tail, std::int64_t n_min,
+                       const PowerLawOptions& options = {});
 
 // InputError when fewer than min_tail sizes are >= 1.
 PowerLawFit fit_power_law(std::span<const std::int64_t> sizes, const PowerLawOptions& options = {});

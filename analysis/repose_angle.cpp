@@ -35,12 +35,16 @@ std::vector<LocalSlope> local_slopes(const Polyline& surface, double half_window
 
 // Grows a run of stations from the one nearest the middle while the local slope stays within the
 // tolerance of the central slope, and fits a line over the points the run covers.
-void measure_straight_part(ReposeAngle& r, const Polyline& surface, double orientation, double tolerance_deg) {
+void measure_straight_part(ReposeAngle& r, const Polyline& surface, double orientation,
+                           double tolerance_deg) {
   const double middle = 0.5 * (surface.front().x() + surface.back().x());
-  const auto nearest = std::min_element(r.local.begin(), r.local.end(), [&](const LocalSlope& a, const LocalSlope& b) {
-    return std::abs(a.x - middle) < std::abs(b.x - middle);
-  });
-  const auto straight = [&](const LocalSlope& s) { return std::abs(s.angle_deg - r.surface_slope_deg) <= tolerance_deg; };
+  const auto nearest =
+      std::min_element(r.local.begin(), r.local.end(), [&](const LocalSlope& a, const LocalSlope& b) {
+        return std::abs(a.x - middle) < std::abs(b.x - middle);
+      });
+  const auto straight = [&](const LocalSlope& s) {
+    return std::abs(s.angle_deg - r.surface_slope_deg) <= tolerance_deg;
+  };
   auto first = nearest, last = nearest;
   while (first != r.local.begin() && straight(*(first - 1))) --first;
   while (last + 1 != r.local.end() && straight(*(last + 1))) ++last;
@@ -51,7 +55,8 @@ void measure_straight_part(ReposeAngle& r, const Polyline& surface, double orien
 
 }  // namespace
 
-ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, const ReposeOptions& options) {
+ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter,
+                                 const ReposeOptions& options) {
   if (surface.size() < 3) throw InputError("free surface: expected at least 3 points to measure a slope");
   const double x0 = surface.front().x(), x1 = surface.back().x();
   const double margin = 0.5 * (1.0 - options.central_fraction) * (x1 - x0);
@@ -63,9 +68,11 @@ ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, 
   result.surface_slope_deg = degrees(orientation * central->slope);
   result.local = local_slopes(surface, options.half_window_d * mean_diameter, orientation);
   if (result.local.empty())
-    throw InputError("free surface: shorter than one slope window of +-" + std::to_string(options.half_window_d) + " d");
-  const auto steepest = std::max_element(result.local.begin(), result.local.end(),
-                                         [](const LocalSlope& a, const LocalSlope& b) { return a.angle_deg < b.angle_deg; });
+    throw InputError("free surface: shorter than one slope window of +-" +
+                     std::to_string(options.half_window_d) + " d");
+  const auto steepest =
+      std::max_element(result.local.begin(), result.local.end(),
+                       [](const LocalSlope& a, const LocalSlope& b) { return a.angle_deg < b.angle_deg; });
   result.repose_angle_deg = steepest->angle_deg, result.x_at_maximum = steepest->x;
   measure_straight_part(result, surface, orientation, options.straight_tolerance_deg);
   return result;

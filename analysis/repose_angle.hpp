@@ -23,11 +23,11 @@ struct LocalSlope {
 };
 
 struct ReposeAngle {
-  double repose_angle_deg = 0.0;    // maximum local slope (the paper's theta)
-  double surface_slope_deg = 0.0;   // least-squares slope of the central part
-  double straight_slope_deg = 0.0;  // least-squares slope of the straight part
+  double repose_angle_deg = 0.0;                  // maximum local slope (the paper's theta)
+  double surface_slope_deg = 0.0;                 // least-squares slope of the central part
+  double straight_slope_deg = 0.0;                // least-squares slope of the straight part
   double straight_from = 0.0, straight_to = 0.0;  // m, x extent of the straight part
-  double x_at_maximum = 0.0;        // m, where the maximum local slope sits
+  double x_at_maximum = 0.0;                      // m, where the maximum local slope sits
   // The local slope at every station (a surface point whose full window lies on the surface),
   // increasing x.
   std::vector<LocalSlope> local;
@@ -35,6 +35,7 @@ struct ReposeAngle {
 
 // Slopes are taken positive in the direction the surface rises on average, so a drum turning
 // either way gives a positive angle. InputError when the surface is too short for one window.
-ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter, const ReposeOptions& options = {});
+ReposeAngle measure_repose_angle(const Polyline& surface, double mean_diameter,
+                                 const ReposeOptions& options = {});
 
 }  // namespace grainbridge::analysis

@@ -10,14 +10,14 @@
 
 #include "analysis/drum_analysis.hpp"
 #include "analysis/flow_mode.hpp"
+#include "analysis/plane_fields.hpp"
+#include "app/commands.hpp"
+#include "app/shear_frame_option.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "app/commands.hpp"
-#include "app/shear_frame_option.hpp"
 #include "common/scales.hpp"
 #include "coupling/report/analysis_json.hpp"
-#include "analysis/plane_fields.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::cli {
@@ -30,12 +30,13 @@ namespace {
 struct AnalyzeOptions {
   fs::path input, out;
   std::vector<fs::path> frames;
-  bool clusters_optional = false;  // frames taken from the input itself, or --clusters-optional: a reason, not an error
-  bool no_clusters = false;        // the frames give the per-frame angles only
+  bool clusters_optional =
+      false;  // frames taken from the input itself, or --clusters-optional: a reason, not an error
+  bool no_clusters = false;  // the frames give the per-frame angles only
   std::string format = "auto";
   std::optional<double> time_from, time_to, time_step;
   std::optional<double> omega_rpm, surface_tension, density, drum_radius, mean_diameter;
-  double width_d = 0.58;  // Gaussian width of the paper's 2 d bins (docs/analysis.md)
+  double width_d = 0.58;         // Gaussian width of the paper's 2 d bins (docs/analysis.md)
   double velocity_cell_d = 2.0;  // the paper's 2 d mesh for the local mean velocity
   double contact_angle_deg = 0.0;
   analysis::DrumAnalysisOptions analysis;
@@ -64,7 +65,8 @@ void resolve_run_directory(AnalyzeOptions& o) {
   for (const char* name : {"fields.h5", "FIELDS.h5"})
     if (fs::exists(dir / name)) o.input = dir / name;
   if (o.input == dir && fs::exists(dir / "snapshots.h5")) o.input = dir / "snapshots.h5";
-  if (o.input == dir) throw InputError(dir.string() + ": expected fields.h5 or snapshots.h5 in the run directory");
+  if (o.input == dir)
+    throw InputError(dir.string() + ": expected fields.h5 or snapshots.h5 in the run directory");
   if (o.frames.empty() && fs::exists(dir / "snapshots.h5"))
     o.frames.push_back(dir / "snapshots.h5"), o.clusters_optional = true;
   if (fs::exists(dir / "resolved.toml")) fill_from_scene(o, dir / "resolved.toml");
@@ -97,17 +99,23 @@ coarse_grain::ReadOptions read_options(const AnalyzeOptions& o) {
 }
 
 nlohmann::json power_law_json(const analysis::PowerLawFit& p, double confidence) {
-  return {{"alpha_error", p.alpha_error}, {"confidence", confidence}, {"n_min", p.n_min}, {"n_max", p.n_max},
-          {"tail_count", p.tail_count}, {"sample_count", p.sample_count}, {"ks_distance", p.ks_distance},
+  return {{"alpha_error", p.alpha_error},
+          {"confidence", confidence},
+          {"n_min", p.n_min},
+          {"n_max", p.n_max},
+          {"tail_count", p.tail_count},
+          {"sample_count", p.sample_count},
+          {"ks_distance", p.ks_distance},
           {"method", "discrete MLE, N_min by KS distance (Clauset, Shalizi, Newman 2009)"}};
 }
 
 // Clusters from the frames. Frames the user named must give them; frames taken implicitly (the
 // particle input itself) may not (no contacts, too few frames), and then the reason is recorded.
-void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOptions& o, const coarse_grain::Grid& grid,
-                  const analysis::DrumFieldAnalysis& fields) {
+void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOptions& o,
+                  const coarse_grain::Grid& grid, const analysis::DrumFieldAnalysis& fields) {
   if (!o.surface_tension) {
-    if (o.clusters_optional) return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
+    if (o.clusters_optional)
+      return void(out["clusters_skipped"] = "no surface tension (--surface-tension) known");
     throw InputError("--surface-tension: expected gamma (N/m) for the cluster force threshold");
   }
   o.clusters.surface_tension = *o.surface_tension;
@@ -131,9 +139,12 @@ void add_clusters(nlohmann::json& out, nlohmann::json& parameters, AnalyzeOption
     out["alpha_interval"] = {p->alpha_lo, p->alpha_hi};
     out["power_law"] = power_law_json(*p, o.power_law.confidence);
   }
-  parameters.update({{"force_factor", o.clusters.force_factor}, {"max_angle_deg", o.clusters.max_angle_deg},
-                     {"min_points", o.clusters.min_points}, {"min_frames", o.clusters.min_frames},
-                     {"velocity_cell_d", o.velocity_cell_d}, {"min_tail", o.power_law.min_tail}});
+  parameters.update({{"force_factor", o.clusters.force_factor},
+                     {"max_angle_deg", o.clusters.max_angle_deg},
+                     {"min_points", o.clusters.min_points},
+                     {"min_frames", o.clusters.min_frames},
+                     {"velocity_cell_d", o.velocity_cell_d},
+                     {"min_tail", o.power_law.min_tail}});
 }
 
 struct FrameAngles {
@@ -144,7 +155,8 @@ struct FrameAngles {
 // The angles of each frame's own free surface, each frame coarse-grained alone.
 FrameAngles frame_angles(const AnalyzeOptions& o) {
   FrameAngles angles;
-  const auto visit = [&](double time, const coarse_grain::Grid& grid, std::span<const double> solid_fraction) {
+  const auto visit = [&](double time, const coarse_grain::Grid& grid,
+                         std::span<const double> solid_fraction) {
     try {
       const auto surface = analysis::extract_free_surface(grid, solid_fraction, o.analysis.surface);
       const auto r = analysis::measure_repose_angle(surface.points, *o.mean_diameter, o.analysis.repose);
@@ -161,27 +173,38 @@ FrameAngles frame_angles(const AnalyzeOptions& o) {
 }
 
 nlohmann::json series_json(const analysis::AngleSeriesStatistics& s) {
-  return {{"mean", s.mean_deg}, {"standard_deviation", s.standard_deviation_deg}, {"p05", s.p05_deg},
-          {"p95", s.p95_deg}, {"spread", s.spread_deg()}, {"period", report::optional_json(s.period)},
-          {"rising_share", s.rising_share}, {"rise_rate", s.rise_rate}, {"fall_rate", s.fall_rate}};
+  return {{"mean", s.mean_deg},
+          {"standard_deviation", s.standard_deviation_deg},
+          {"p05", s.p05_deg},
+          {"p95", s.p95_deg},
+          {"spread", s.spread_deg()},
+          {"period", report::optional_json(s.period)},
+          {"rising_share", s.rising_share},
+          {"rise_rate", s.rise_rate},
+          {"fall_rate", s.fall_rate}};
 }
 
 // The per-frame angles, their statistics, and the series the flow mode reads (nullopt: too few).
-std::optional<analysis::AngleSeriesStatistics> add_frame_angles(nlohmann::json& out, const AnalyzeOptions& o) {
+std::optional<analysis::AngleSeriesStatistics> add_frame_angles(nlohmann::json& out,
+                                                                const AnalyzeOptions& o) {
   const auto angles = frame_angles(o);
-  out["frame_angles"] = {{"time", angles.time}, {"repose_angle_deg", angles.repose_angle},
-                         {"surface_slope_deg", angles.surface_slope}, {"straight_slope_deg", angles.straight_slope},
+  out["frame_angles"] = {{"time", angles.time},
+                         {"repose_angle_deg", angles.repose_angle},
+                         {"surface_slope_deg", angles.surface_slope},
+                         {"straight_slope_deg", angles.straight_slope},
                          {"frames_skipped", angles.skipped}};
   if (angles.time.size() < 2) return std::nullopt;
   auto& stats = out["frame_angles"]["statistics"];
   stats["repose_angle_deg"] = series_json(analysis::summarise_angle_series(angles.time, angles.repose_angle));
-  stats["straight_slope_deg"] = series_json(analysis::summarise_angle_series(angles.time, angles.straight_slope));
+  stats["straight_slope_deg"] =
+      series_json(analysis::summarise_angle_series(angles.time, angles.straight_slope));
   const auto slope = analysis::summarise_angle_series(angles.time, angles.surface_slope);
   stats["surface_slope_deg"] = series_json(slope);
   return slope;
 }
 
-nlohmann::json flow_mode_json(const AnalyzeOptions& o, const analysis::PlaneFields& fields, const analysis::DrumFieldAnalysis& a,
+nlohmann::json flow_mode_json(const AnalyzeOptions& o, const analysis::PlaneFields& fields,
+                              const analysis::DrumFieldAnalysis& a,
                               std::optional<analysis::AngleSeriesStatistics> slope_series) {
   const double omega = o.analysis.interface.omega, d = *o.mean_diameter;
   analysis::FlowModeInputs in;
@@ -193,24 +216,35 @@ nlohmann::json flow_mode_json(const AnalyzeOptions& o, const analysis::PlaneFiel
     in.shape.reset();  // a surface too short for the bands: the mode is decided without its shape
   }
   const double below_layer = std::max(a.depth.h_max, 2.0 * d) + 2.0 * d;
-  in.solid_body_ratio = analysis::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
-                                             a.surface.bed_solid_fraction, below_layer, omega);
+  in.solid_body_ratio =
+      analysis::solid_body_ratio(fields.grid, fields.solid_fraction, fields.velocity, a.surface.points,
+                                 a.surface.bed_solid_fraction, below_layer, omega);
   const auto mode = analysis::classify_flow_mode(in, o.flow_mode);
   std::optional<double> spread, rising, period, toe, head;
-  if (const auto& series = in.slope_series) spread = series->spread_deg(), rising = series->rising_share, period = series->period;
+  if (const auto& series = in.slope_series)
+    spread = series->spread_deg(), rising = series->rising_share, period = series->period;
   if (in.shape) toe = in.shape->toe_slope_deg, head = in.shape->head_slope_deg;
   using report::optional_json;
-  return {{"mode", mode.mode}, {"reason", mode.reason}, {"rotational_froude", in.rotational_froude},
-          {"solid_body_ratio", optional_json(in.solid_body_ratio)}, {"slope_spread_deg", optional_json(spread)},
-          {"rising_share", optional_json(rising)}, {"avalanche_period", optional_json(period)},
-          {"toe_slope_deg", optional_json(toe)}, {"head_slope_deg", optional_json(head)}};
+  return {{"mode", mode.mode},
+          {"reason", mode.reason},
+          {"rotational_froude", in.rotational_froude},
+          {"solid_body_ratio", optional_json(in.solid_body_ratio)},
+          {"slope_spread_deg", optional_json(spread)},
+          {"rising_share", optional_json(rising)},
+          {"avalanche_period", optional_json(period)},
+          {"toe_slope_deg", optional_json(toe)},
+          {"head_slope_deg", optional_json(head)}};
 }
 
 // h_max with the interface threshold halved and doubled (docs/analysis.md).
-nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields, const analysis::DrumFieldAnalysis& a,
+nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields,
+                                     const analysis::DrumFieldAnalysis& a,
                                      const analysis::DrumAnalysisOptions& options) {
-  const auto row = [&](double factor, const analysis::FlowRegions& regions, const analysis::FlowDepth& depth) {
-    return nlohmann::json{{"critical_factor", factor}, {"h_max", depth.h_max}, {"h_max_d", depth.h_max / a.mean_diameter},
+  const auto row = [&](double factor, const analysis::FlowRegions& regions,
+                       const analysis::FlowDepth& depth) {
+    return nlohmann::json{{"critical_factor", factor},
+                          {"h_max", depth.h_max},
+                          {"h_max_d", depth.h_max / a.mean_diameter},
                           {"interface_points", regions.interface.size()}};
   };
   const double factor = options.interface.critical_factor;
@@ -220,7 +254,8 @@ nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields, const 
       rows.push_back(row(factor, a.regions, a.depth));  // the analysis' own layer
       continue;
     }
-    const auto layer = analysis::find_flow_layer(fields.grid, fields.shear_strain_rate, fields.velocity, a, options, scale * factor);
+    const auto layer = analysis::find_flow_layer(fields.grid, fields.shear_strain_rate, fields.velocity, a,
+                                                 options, scale * factor);
     rows.push_back(row(scale * factor, layer.regions, layer.depth));
   }
   return rows;
@@ -234,17 +269,20 @@ nlohmann::json analyze(AnalyzeOptions o) {
     fields = analysis::read_plane_fields(o.input, o.analysis.shear_frame);
   } else {  // particle frames: coarse-grain them here, and find their clusters
     fields = analysis::coarse_grain_plane_fields({o.input}, read_options(o), o.surface_tension, o.width_d,
-                                               o.analysis.shear_frame);
+                                                 o.analysis.shear_frame);
     if (o.frames.empty()) o.frames.push_back(o.input), o.clusters_optional = true;
   }
   if (!o.mean_diameter) o.mean_diameter = fields.mean_diameter;
   if (!o.surface_tension) o.surface_tension = fields.surface_tension;
-  if (!o.mean_diameter) throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");
-  if (!o.omega_rpm) throw InputError("--rpm: expected the drum rotation rate (rpm), needed for eps_crit = 10 omega");
+  if (!o.mean_diameter)
+    throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");
+  if (!o.omega_rpm)
+    throw InputError("--rpm: expected the drum rotation rate (rpm), needed for eps_crit = 10 omega");
   o.analysis.interface.omega = grainbridge::rpm_to_rad_per_s(*o.omega_rpm);
 
-  const auto result = analysis::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
-                                              fields.velocity, *o.mean_diameter, o.analysis);
+  const auto result =
+      analysis::analyse_drum_fields(fields.grid, fields.solid_fraction, fields.shear_strain_rate,
+                                    fields.velocity, *o.mean_diameter, o.analysis);
   auto out = report::fields_analysis_json(result);
   out["interface_sensitivity"] = interface_sensitivity(fields, result, o.analysis);
   out["input"] = o.input.string();
@@ -271,75 +309,109 @@ nlohmann::json analyze(AnalyzeOptions o) {
 
 void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
   auto& a = o.analysis;
-  sub->add_option("--level-fraction", a.surface.level_fraction, "free surface at this share of the bed solid fraction")
-      ->capture_default_str()->check(CLI::Range(0.05, 0.95));
-  sub->add_option("--bed-percentile", a.surface.bed_percentile, "bed solid fraction = this percentile of filled cells")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--level-fraction", a.surface.level_fraction,
+                  "free surface at this share of the bed solid fraction")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 0.95));
+  sub->add_option("--bed-percentile", a.surface.bed_percentile,
+                  "bed solid fraction = this percentile of filled cells")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--window-d", a.repose.half_window_d, "local slope fit over +- this many d")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--central-fraction", a.repose.central_fraction, "share of the surface for the mean slope")
-      ->capture_default_str()->check(CLI::Range(0.05, 1.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 1.0));
   sub->add_option("--straight-tolerance-deg", a.repose.straight_tolerance_deg,
                   "straight part: local slopes within this of the central slope")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--slumping-spread-deg", o.flow_mode.slumping_spread_deg,
                   "flow mode: slumping when the per-frame slope's p95 - p05 reaches this")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--cascading-curvature-deg", o.flow_mode.cascading_curvature_deg,
                   "flow mode: cascading when the surface's head is this much steeper than its toe")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--critical-factor", a.interface.critical_factor, "interface at |eps_dot_s| = factor * omega (rad/s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--critical-factor", a.interface.critical_factor,
+                  "interface at |eps_dot_s| = factor * omega (rad/s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   add_shear_frame_option(sub, a.shear_frame);
   sub->add_option("--shear-band-fraction", a.interface.shear_band_fraction,
                   "shear band where |eps_dot_s| >= this share of the column maximum")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  sub->add_option("--skin-d", a.max_skin_depth_d, "the flowing layer starts within this many d below the surface")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--skin-d", a.max_skin_depth_d,
+                  "the flowing layer starts within this many d below the surface")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--segment-d", a.depth.segment_length_d, "interface segment for the normal, in d")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   auto& c = o.clusters;
   sub->add_option("--force-factor", c.force_factor, "cluster contacts: |F_n| >= factor * gamma * r_p")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--max-angle-deg", c.max_angle_deg, "cluster contacts: angle between fluctuations <= this")
-      ->capture_default_str()->check(CLI::Range(0.0, 180.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
   sub->add_option("--min-points", c.min_points, "DBSCAN minimum points of a core particle (itself included)")
-      ->capture_default_str()->check(CLI::Range(2, 1000));
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
   sub->add_option("--min-frames", c.min_frames, "frames the local mean velocity must average")
-      ->capture_default_str()->check(CLI::Range(1, 1000000000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000000));
   sub->add_option("--velocity-cell-d", o.velocity_cell_d, "cell of the local mean velocity, in d")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--min-tail", o.power_law.min_tail, "power law: fewest cluster sizes in the fitted tail")
-      ->capture_default_str()->check(CLI::Range(2, 1000000000));
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000000000));
   sub->add_option("--confidence", o.power_law.confidence, "confidence level of the alpha interval")
-      ->capture_default_str()->check(CLI::Range(0.5, 0.999));
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 0.999));
 }
 
 }  // namespace
 
 void add_analyze_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<AnalyzeOptions>();
-  auto* sub = app.add_subcommand("analyze", "free surface, angle of repose, flow depth, clusters -> analysis.json");
-  sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy), snapshots.h5, a dump, or a run directory")->required();
+  auto* sub =
+      app.add_subcommand("analyze", "free surface, angle of repose, flow depth, clusters -> analysis.json");
+  sub->add_option("INPUT", o->input, "fields file (FIELDS.h5, xy), snapshots.h5, a dump, or a run directory")
+      ->required();
   sub->add_option("--out", o->out, "analysis.json to write")->required();
-  sub->add_option("--frames", o->frames, "particle files with contacts for the clusters (snapshots.h5 or dumps)");
+  sub->add_option("--frames", o->frames,
+                  "particle files with contacts for the clusters (snapshots.h5 or dumps)");
   sub->add_flag("--clusters-optional", o->clusters_optional,
-                "frames that cannot give clusters (too few, no contacts) are noted under clusters_skipped, not an error");
+                "frames that cannot give clusters (too few, no contacts) are noted under clusters_skipped, "
+                "not an error");
   sub->add_flag("--no-clusters", o->no_clusters, "use the frames for the per-frame angles only");
-  sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")->capture_default_str();
+  sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")
+      ->capture_default_str();
   sub->add_option("--from", o->time_from, "first frame time (s)");
   sub->add_option("--to", o->time_to, "last frame time (s)");
-  sub->add_option("--time-step", o->time_step, "s per dump timestep, for dumps that store steps only (LIGGGHTS 3.8)")
+  sub->add_option("--time-step", o->time_step,
+                  "s per dump timestep, for dumps that store steps only (LIGGGHTS 3.8)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
-  sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")->check(CLI::NonNegativeNumber);
-  sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")->check(CLI::Range(0.0, 90.0));
-  sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")->check(CLI::PositiveNumber);
-  sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")->check(CLI::PositiveNumber);
-  sub->add_option("--mean-diameter", o->mean_diameter, "mean particle diameter d (m), default from the fields file")
+  sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")
+      ->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--mean-diameter", o->mean_diameter,
+                  "mean particle diameter d (m), default from the fields file")
       ->check(CLI::PositiveNumber);
   sub->add_option("--width-d", o->width_d, "CG width (mean diameters) when INPUT holds particles")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   add_analysis_options(sub, *o);
   sub->callback([o, &exit_code] {
     const auto result = analyze(*o);

@@ -3,13 +3,13 @@
 #include <iostream>
 #include <memory>
 
-#include "common/error.hpp"
+#include "app/commands.hpp"
+#include "app/shear_frame_option.hpp"
 #include "coarse_grain/fields/fields.hpp"
+#include "common/error.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
-#include "app/commands.hpp"
-#include "app/shear_frame_option.hpp"
 
 namespace grainbridge::cli {
 
@@ -26,11 +26,14 @@ struct CalibrateArgs {
 };
 
 // One value for every file, or a single value for all of them.
-double per_file(const std::vector<double>& values, std::size_t k) { return values.size() == 1 ? values[0] : values.at(k); }
+double per_file(const std::vector<double>& values, std::size_t k) {
+  return values.size() == 1 ? values[0] : values.at(k);
+}
 
 void check_counts(const std::vector<double>& values, std::size_t files, const char* option) {
   if (!values.empty() && values.size() != 1 && values.size() != files)
-    throw InputError(std::string("option ") + option + ": expected one value or one per fields file (" + std::to_string(files) + ")");
+    throw InputError(std::string("option ") + option + ": expected one value or one per fields file (" +
+                     std::to_string(files) + ")");
 }
 
 double surface_tension_from_file(const std::string& path) {
@@ -60,58 +63,78 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   const std::size_t n = a.fields.size();
   check_counts(a.surface_tension, n, "--surface-tension");
   check_counts(a.rpm, n, "--rpm");
-  if (!a.theta_deg.empty() && a.theta_deg.size() != n) throw InputError("option --theta-deg: expected one value per fields file");
-  if (!a.h_max.empty() && a.h_max.size() != n) throw InputError("option --h-max: expected one value per fields file");
+  if (!a.theta_deg.empty() && a.theta_deg.size() != n)
+    throw InputError("option --theta-deg: expected one value per fields file");
+  if (!a.h_max.empty() && a.h_max.size() != n)
+    throw InputError("option --h-max: expected one value per fields file");
   if (a.rpm.empty()) throw InputError("option --rpm: required (the drum speed of the fields, rpm)");
   std::vector<cal::CaseInput> cases;
   for (std::size_t k = 0; k < n; ++k) {
     cal::CaseInput c;
     c.fields = a.fields[k];
-    c.surface_tension = a.surface_tension.empty() ? surface_tension_from_file(a.fields[k]) : per_file(a.surface_tension, k);
+    c.surface_tension =
+        a.surface_tension.empty() ? surface_tension_from_file(a.fields[k]) : per_file(a.surface_tension, k);
     c.omega_rpm = per_file(a.rpm, k);
     if (!a.theta_deg.empty()) c.theta_deg = a.theta_deg[k];
     if (!a.h_max.empty()) c.h_max = a.h_max[k];
     cases.push_back(c);
   }
-  if (!a.dry.empty()) cases.push_back({a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
+  if (!a.dry.empty())
+    cases.push_back(
+        {a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
   return cases;
 }
 
 void print_summary(const cal::CalibrationResult& r, const std::string& out, const std::string& json) {
   for (const auto& c : r.cases) {
-    std::cout << c.input.fields.string() << ": gamma = " << c.input.surface_tension << " N/m, " << c.input.omega_rpm
-              << " rpm: " << c.selection.selected << " of " << c.selection.cells << " cells used";
-    if (c.cohesion) std::cout << ", c = " << c.cohesion->c.value << " +- " << c.cohesion->c.half_width_95 << " Pa";
+    std::cout << c.input.fields.string() << ": gamma = " << c.input.surface_tension << " N/m, "
+              << c.input.omega_rpm << " rpm: " << c.selection.selected << " of " << c.selection.cells
+              << " cells used";
+    if (c.cohesion)
+      std::cout << ", c = " << c.cohesion->c.value << " +- " << c.cohesion->c.half_width_95 << " Pa";
     std::cout << "\n";
-    for (const auto& w : c.selection.warnings) std::cerr << "grainbridge: warning: " << c.input.fields.string() << ": " << w << "\n";
+    for (const auto& w : c.selection.warnings)
+      std::cerr << "grainbridge: warning: " << c.input.fields.string() << ": " << w << "\n";
   }
-  std::cout << "mu_s = " << r.mu_i.mu_s << ", mu_2 = " << r.mu_i.mu_2 << ", I_0 = " << r.mu_i.I_0 << ", kappa_c = " << r.kappa_c.value
-            << "\nwrote " << out << " and " << json << "\n";
+  std::cout << "mu_s = " << r.mu_i.mu_s << ", mu_2 = " << r.mu_i.mu_2 << ", I_0 = " << r.mu_i.I_0
+            << ", kappa_c = " << r.kappa_c.value << "\nwrote " << out << " and " << json << "\n";
 }
 
 void add_options(CLI::App* sub, CalibrateArgs& a) {
-  sub->add_option("fields", a.fields, "coarse-grained fields files (xy)")->required()->check(CLI::ExistingFile);
+  sub->add_option("fields", a.fields, "coarse-grained fields files (xy)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--out", a.out, "rheology TOML to write")->required();
   sub->add_option("--json", a.json, "calibration report (default: calibration.json beside --out)");
-  sub->add_option("--dry", a.dry, "fields of a dry case (surface tension 0) for the mu(I) fit")->check(CLI::ExistingFile);
+  sub->add_option("--dry", a.dry, "fields of a dry case (surface tension 0) for the mu(I) fit")
+      ->check(CLI::ExistingFile);
   sub->add_option("--dry-rpm", a.dry_rpm, "drum speed of the --dry case (default: that of the first file)");
-  sub->add_option("--mu-from", a.mu_from, "hold mu_s, mu_2, I_0 from this rheology file when no case is dry")->check(CLI::ExistingFile);
-  sub->add_option("--surface-tension", a.surface_tension, "N/m, one or one per file (default: the file's attribute)");
+  sub->add_option("--mu-from", a.mu_from, "hold mu_s, mu_2, I_0 from this rheology file when no case is dry")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--surface-tension", a.surface_tension,
+                  "N/m, one or one per file (default: the file's attribute)");
   sub->add_option("--rpm", a.rpm, "drum speed, rpm, one or one per file")->required();
   sub->add_option("--theta-deg", a.theta_deg, "measured surface slope per file (deg): the theta-vs-C_E line");
   sub->add_option("--h-max", a.h_max, "the DEM's h_max per file (m): the layer model's slope deficit");
   auto& o = a.options;
   auto& s = o.selection;
-  sub->add_option("--interface-factor", s.interface_factor, "flowing: |eps_s| > this x omega")->capture_default_str();
+  sub->add_option("--interface-factor", s.interface_factor, "flowing: |eps_s| > this x omega")
+      ->capture_default_str();
   add_shear_frame_option(sub, o.shear_frame);
-  sub->add_option("--shear-rate-factor", s.shear_rate_factor, "flowing: gamma_dot > this x omega")->capture_default_str();
-  sub->add_option("--surface-distance-d", s.surface_distance_d, "diameters below the free surface")->capture_default_str();
+  sub->add_option("--shear-rate-factor", s.shear_rate_factor, "flowing: gamma_dot > this x omega")
+      ->capture_default_str();
+  sub->add_option("--surface-distance-d", s.surface_distance_d, "diameters below the free surface")
+      ->capture_default_str();
   sub->add_option("--bed-fraction", s.bed_fraction, "phi > this x phi_bed")->capture_default_str();
-  sub->add_option("--interface-distance-d", s.interface_distance_d, "diameters above the interface")->capture_default_str();
+  sub->add_option("--interface-distance-d", s.interface_distance_d, "diameters above the interface")
+      ->capture_default_str();
   sub->add_option("--min-inertial-number", s.min_inertial_number, "I above this")->capture_default_str();
-  sub->add_option("--max-mu-error", s.max_mu_relative_error, "relative block error of mu below this")->capture_default_str();
-  sub->add_option("--wall-distance-widths", o.wall_distance_widths, "CG widths from the mantle and bulges")->capture_default_str();
-  sub->add_option("--max-fit-iterations", o.max_fit_iterations, "Levenberg-Marquardt iterations of the mu(I) fit")
+  sub->add_option("--max-mu-error", s.max_mu_relative_error, "relative block error of mu below this")
+      ->capture_default_str();
+  sub->add_option("--wall-distance-widths", o.wall_distance_widths, "CG widths from the mantle and bulges")
+      ->capture_default_str();
+  sub->add_option("--max-fit-iterations", o.max_fit_iterations,
+                  "Levenberg-Marquardt iterations of the mu(I) fit")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--particle-diameter", o.particle_diameter, "m (default: the file's mean_diameter)");
@@ -136,7 +159,8 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
     if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
     const auto result = cal::calibrate(case_inputs(a), a.options);
     const std::filesystem::path out(a.out);
-    const std::filesystem::path json = a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
+    const std::filesystem::path json =
+        a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
     cal::write_calibration(result, out, json);
     if (!result.ok()) throw RunError(result.failure + " (selection per case in " + json.string() + ")");
     print_summary(result, out.string(), json.string());

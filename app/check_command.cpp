@@ -26,15 +26,16 @@ void print_dimensionless(const dem::Scene& scene, std::ostream& out) {
   if (scene.gravity.norm() > 0.0) s.gravity = scene.gravity.norm();
   const auto n = grainbridge::dimensionless_numbers(s);
   out << "Fr = " << n.Fr << "\nBo = " << n.Bo << "\nWe = " << n.We << "  # SI\nWe_paper = " << n.We_paper
-      << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + " << grainbridge::paper_lambda
-      << " Fr\n";
+      << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + "
+      << grainbridge::paper_lambda << " Fr\n";
 }
 
 }  // namespace
 
 void add_check_command(CLI::App& app, int& exit_code) {
   auto scene_path = std::make_shared<std::string>();
-  auto* sub = app.add_subcommand("check", "validate a scene; print it resolved, with time step, Rayleigh time, Fr, Bo, We, C_E");
+  auto* sub = app.add_subcommand(
+      "check", "validate a scene; print it resolved, with time step, Rayleigh time, Fr, Bo, We, C_E");
   sub->add_option("SCENE", *scene_path, "scene file (TOML)")->required();
   sub->callback([scene_path, &exit_code] {
     const dem::Scene scene = dem::parse_scene(*scene_path);

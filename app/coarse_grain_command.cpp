@@ -1,17 +1,17 @@
 // `grainbridge coarse-grain INPUT... --out FIELDS.h5`: particle frames (our snapshots or other
 // codes' dumps) to time-averaged continuum fields. Two passes over the input: the first finds the
 // bounding box and the mean diameter (defaults are in diameters), the second coarse-grains.
-#include <numbers>
 #include <iostream>
+#include <numbers>
 #include <optional>
 
+#include "app/commands.hpp"
 #include "coarse_grain/coarse_grainer.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 #include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
-#include "app/commands.hpp"
 
 namespace grainbridge::cli {
 
@@ -22,8 +22,8 @@ namespace cg = coarse_grain;
 struct CoarseGrainArguments {
   std::vector<std::string> inputs, contact_dumps, line_origin, line_direction;
   std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab, contact_columns;
-  std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension, contact_angle_deg, depth, z_min,
-      z_max, strip_width, time_step;
+  std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension,
+      contact_angle_deg, depth, z_min, z_max, strip_width, time_step;
   std::optional<int> threads;
 };
 
@@ -45,9 +45,12 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
     const auto table = root.table("coarse_grain");
     if (!table) throw InputError(a.config + ": expected a [coarse_grain] table");
     cg::read_settings(*table, s);
-    if (a.format == "auto") a.format = table->choice("format", "auto", {"auto", "grainbridge", "liggghts", "lammps"});
-    if (!a.density && table->has("density")) a.density = table->required_number("density", Bounds::positive());
-    if (!a.time_step && table->has("time_step")) a.time_step = table->required_number("time_step", Bounds::positive());
+    if (a.format == "auto")
+      a.format = table->choice("format", "auto", {"auto", "grainbridge", "liggghts", "lammps"});
+    if (!a.density && table->has("density"))
+      a.density = table->required_number("density", Bounds::positive());
+    if (!a.time_step && table->has("time_step"))
+      a.time_step = table->required_number("time_step", Bounds::positive());
     if (a.vti.empty()) a.vti = table->string("vti", "");
     table->finish();
   }
@@ -97,26 +100,32 @@ void run(CoarseGrainArguments& a) {
   cg::write_fields(fields, a.out);
   if (!a.vti.empty()) cg::write_fields_vti(fields, a.vti);
   const auto& g = fields.grid;
-  std::cout << "coarse-grained " << grainer.frames() << " frames on " << g.n[0] << " x " << g.n[1] << " x " << g.n[2]
-            << " points (" << cg::kernel_name(grainer.config().kernel) << ", width " << grainer.config().width
-            << " m) -> " << a.out << "\n";
+  std::cout << "coarse-grained " << grainer.frames() << " frames on " << g.n[0] << " x " << g.n[1] << " x "
+            << g.n[2] << " points (" << cg::kernel_name(grainer.config().kernel) << ", width "
+            << grainer.config().width << " m) -> " << a.out << "\n";
 }
 
 }  // namespace
 
 void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
-  auto* sub = app.add_subcommand("coarse-grain", "coarse-grain particle frames into continuum fields (FIELDS.h5)");
+  auto* sub =
+      app.add_subcommand("coarse-grain", "coarse-grain particle frames into continuum fields (FIELDS.h5)");
   auto args = std::make_shared<CoarseGrainArguments>();
   auto& a = *args;
-  sub->add_option("inputs", a.inputs, "snapshots.h5, run directories' snapshot files or LIGGGHTS/LAMMPS dumps")
+  sub->add_option("inputs", a.inputs,
+                  "snapshots.h5, run directories' snapshot files or LIGGGHTS/LAMMPS dumps")
       ->required();
   sub->add_option("--out", a.out, "output fields file (HDF5)")->required();
-  sub->add_option("--config", a.config, "TOML file with a [coarse_grain] table (options given here override it)");
+  sub->add_option("--config", a.config,
+                  "TOML file with a [coarse_grain] table (options given here override it)");
   sub->add_option("--kernel", a.kernel, "gauss | lucy | heaviside (default gauss)");
-  auto* width = sub->add_option("--width", a.width, "kernel width in m (Gauss w, Lucy support c, Heaviside bin)");
-  sub->add_option("--width-d", a.width_d, "kernel width in mean diameters (default 0.5 / 1.7 / 2)")->excludes(width);
+  auto* width =
+      sub->add_option("--width", a.width, "kernel width in m (Gauss w, Lucy support c, Heaviside bin)");
+  sub->add_option("--width-d", a.width_d, "kernel width in mean diameters (default 0.5 / 1.7 / 2)")
+      ->excludes(width);
   auto* spacing = sub->add_option("--spacing", a.spacing, "grid spacing in m");
-  sub->add_option("--spacing-d", a.spacing_d, "grid spacing in mean diameters (default w/2; one bin for heaviside)")
+  sub->add_option("--spacing-d", a.spacing_d,
+                  "grid spacing in mean diameters (default w/2; one bin for heaviside)")
       ->excludes(spacing);
   sub->add_option("--coordinates", a.coordinates, "xy (cross-section averaged over z, default) | xyz | line");
   sub->add_option("--fields", a.fields, "comma-separated field names (default: all the data supports)");
@@ -126,15 +135,18 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option("--density", a.density, "particle density (kg/m^3) for dumps without a mass column");
   sub->add_option("--time-step", a.time_step, "s per dump timestep, for dumps that store steps only");
   sub->add_option("--contacts", a.contact_dumps, "pair-local dumps with the contacts, matched by timestep");
-  sub->add_option("--contact-columns", a.contact_columns,
-                  "names for unnamed c_ID[k] columns: the LIGGGHTS compute, e.g. pair/gran/local, wall/gran/local, "
-                  "or pair/gran/local:id,force,delta with its keywords");
+  sub->add_option(
+      "--contact-columns", a.contact_columns,
+      "names for unnamed c_ID[k] columns: the LIGGGHTS compute, e.g. pair/gran/local, wall/gran/local, "
+      "or pair/gran/local:id,force,delta with its keywords");
   sub->add_option("--surface-tension", a.surface_tension,
                   "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)");
-  sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")
+      ->check(CLI::Range(0.0, 90.0));
   sub->add_option("--vti", a.vti, "also write the fields as VTK image data for ParaView");
   sub->add_option("--slab", a.slab, "whole (default) | core: |z - T/2| < T/2 - 2d");
-  sub->add_option("--depth", a.depth, "drum depth T in m (end plates at 0 and T; default: the particles' z extent)");
+  sub->add_option("--depth", a.depth,
+                  "drum depth T in m (end plates at 0 and T; default: the particles' z extent)");
   sub->add_option("--z-min", a.z_min, "lower end of the averaging slab (m)");
   sub->add_option("--z-max", a.z_max, "upper end of the averaging slab (m)");
   sub->add_option("--line-origin", a.line_origin, "X Y: a point of the profile line (m)")->expected(2);

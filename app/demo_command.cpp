@@ -3,8 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 #include "coupling/pipeline/pipeline_command.hpp"
 
 namespace grainbridge::cli {
@@ -32,10 +32,14 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   };
   auto args = std::make_shared<Args>();
   args->options.out = "demo-out";
-  auto* sub = app.add_subcommand("demo", "a small study on the quick drums: DEM, CG, analysis, calibration on 4 cases, prediction of 2 held out");
+  auto* sub = app.add_subcommand("demo",
+                                 "a small study on the quick drums: DEM, CG, analysis, calibration on 4 "
+                                 "cases, prediction of 2 held out");
   pipeline::add_pipeline_options(sub, args->options, false);
-  sub->add_option("--scene", args->scene, "scene (default: that of cases/sweeps/demo.toml)")->check(CLI::ExistingFile);
-  sub->add_option("--rheology", args->rheology, "rheology file for the fallbacks of what calibration cannot measure")
+  sub->add_option("--scene", args->scene, "scene (default: that of cases/sweeps/demo.toml)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--rheology", args->rheology,
+                  "rheology file for the fallbacks of what calibration cannot measure")
       ->check(CLI::ExistingFile);
   sub->callback([args, &exit_code] {
     exit_code = pipeline::run_and_report(demo_spec(args->scene, args->rheology), args->options);

@@ -4,10 +4,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/commands.hpp"
 #include "coarse_grain/readers/dump_block.hpp"
 #include "common/error.hpp"
 #include "common/snapshot_layout.hpp"
-#include "app/commands.hpp"
 
 namespace grainbridge::cli {
 
@@ -29,16 +29,19 @@ std::string attribute_text(const h5::Location& loc, const std::string& name) {
     case H5T_STRING: {
       std::string v = loc.string_attribute(name);
       const auto lines = std::count(v.begin(), v.end(), '\n');
-      if (v.size() > 60 || lines > 0) return "text, " + std::to_string(v.size()) + " characters, " + std::to_string(lines) + " lines";
+      if (v.size() > 60 || lines > 0)
+        return "text, " + std::to_string(v.size()) + " characters, " + std::to_string(lines) + " lines";
       return "\"" + v + "\"";
     }
-    case H5T_INTEGER: return std::to_string(loc.int_attribute(name));
+    case H5T_INTEGER:
+      return std::to_string(loc.int_attribute(name));
     case H5T_FLOAT: {
       std::ostringstream s;
       s << loc.double_attribute(name);
       return s.str();
     }
-    default: return "(other type)";
+    default:
+      return "(other type)";
   }
 }
 
@@ -60,7 +63,8 @@ bool is_group(const h5::Location& loc, const std::string& name) {
 
 // The object tree with shapes and attributes, for files of any layout.
 void print_tree(std::ostream& out, const h5::Location& loc, const std::string& indent) {
-  for (const auto& a : attribute_names(loc)) out << indent << "@" << a << " = " << attribute_text(loc, a) << "\n";
+  for (const auto& a : attribute_names(loc))
+    out << indent << "@" << a << " = " << attribute_text(loc, a) << "\n";
   for (const auto& name : loc.children()) {
     if (is_group(loc, name)) {
       out << indent << name << "/\n";
@@ -75,7 +79,8 @@ void describe_snapshots(std::ostream& out, const h5::Location& file) {
   const std::size_t frames = layout::committed_frames(file);
   const std::size_t rows = file.exists(layout::commit_step) ? file.shape(layout::commit_step).at(0) : 0;
   out << "kind: grainbridge snapshots\n";
-  out << "frames: " << frames << (rows > frames ? "  (the last frame was interrupted and is not counted)" : "") << "\n";
+  out << "frames: " << frames
+      << (rows > frames ? "  (the last frame was interrupted and is not counted)" : "") << "\n";
   if (frames > 0) {
     const auto times = file.read_rows<double>(layout::time("position"), 0, frames).data;
     const auto steps = file.read_rows<std::int64_t>(layout::commit_step, 0, frames).data;
@@ -115,9 +120,10 @@ std::string dump_rows_item(const fs::path& path) {
     if (line.starts_with("ITEM: ATOMS")) return "ATOMS";
     if (line.starts_with("ITEM: ENTRIES")) return "ENTRIES";
   }
-  throw InputError(path.string() +
-                   ": not a snapshots.h5 (HDF5) nor a LIGGGHTS/LAMMPS text dump (no 'ITEM: ATOMS' or 'ITEM: ENTRIES' "
-                   "header near the start)");
+  throw InputError(
+      path.string() +
+      ": not a snapshots.h5 (HDF5) nor a LIGGGHTS/LAMMPS text dump (no 'ITEM: ATOMS' or 'ITEM: ENTRIES' "
+      "header near the start)");
 }
 
 void describe_dump(std::ostream& out, const fs::path& path) {
@@ -132,13 +138,15 @@ void describe_dump(std::ostream& out, const fs::path& path) {
     min_rows = std::min(min_rows, block.rows);
     max_rows = std::max(max_rows, block.rows);
   }
-  out << "kind: LIGGGHTS/LAMMPS " << (item == "ATOMS" ? "particle dump (dump custom)" : "pair dump (dump local)") << "\n";
+  out << "kind: LIGGGHTS/LAMMPS "
+      << (item == "ATOMS" ? "particle dump (dump custom)" : "pair dump (dump local)") << "\n";
   out << "frames: " << frames << "\n";
   if (frames == 0) return;
   out << (item == "ATOMS" ? "particles: " : "entries: ") << min_rows;
   if (max_rows != min_rows) out << " .. " << max_rows;
   out << "\n";
-  out << "steps: " << first.step << " .. " << last_step << "  (times: TIMESTEP x the time step, give it with --time-step)\n";
+  out << "steps: " << first.step << " .. " << last_step
+      << "  (times: TIMESTEP x the time step, give it with --time-step)\n";
   out << "columns:";
   for (const auto& c : first.columns) out << " " << c;
   out << "\n";
@@ -147,9 +155,11 @@ void describe_dump(std::ostream& out, const fs::path& path) {
 }  // namespace
 
 void add_inspect_command(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("inspect", "Show what a snapshots.h5, checkpoint.h5, fields file or LIGGGHTS/LAMMPS dump holds");
+  auto* sub = app.add_subcommand(
+      "inspect", "Show what a snapshots.h5, checkpoint.h5, fields file or LIGGGHTS/LAMMPS dump holds");
   static std::string file;
-  sub->add_option("FILE", file, "snapshots.h5, checkpoint.h5, a fields file or a text dump (.gz too)")->required();
+  sub->add_option("FILE", file, "snapshots.h5, checkpoint.h5, a fields file or a text dump (.gz too)")
+      ->required();
   sub->callback([&exit_code] {
     const fs::path path = file;
     if (!fs::is_regular_file(path)) throw InputError(file + ": no such file");

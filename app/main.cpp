@@ -1,8 +1,8 @@
 // grainbridge: wet granular flow in rotating drums, from DEM to a continuum prediction.
 #include <iostream>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace grainbridge;

@@ -33,15 +33,20 @@ void add_numbers_command(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<NumbersOptions>();
   auto* sub = app.add_subcommand("numbers", "Fr, Bo, We (SI and the paper's rpm convention) and C_E as JSON");
   auto& s = options->state;
-  sub->add_option("--rpm", s.omega_rpm, "drum rotation rate (rpm)")->required()->check(CLI::NonNegativeNumber);
+  sub->add_option("--rpm", s.omega_rpm, "drum rotation rate (rpm)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--surface-tension", s.surface_tension, "liquid surface tension gamma (N/m), 0 = dry")
       ->required()
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--radius", options->drum_radius, "drum inner radius R (m); default 96 r_p")->check(CLI::PositiveNumber);
+  sub->add_option("--radius", options->drum_radius, "drum inner radius R (m); default 96 r_p")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--particle-radius", s.particle_radius, "particle radius r_p (m)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  sub->add_option("--density", s.density, "particle density (kg/m^3)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--density", s.density, "particle density (kg/m^3)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--contact-angle-deg", s.contact_angle_deg, "liquid contact angle (degrees)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0));

@@ -10,12 +10,12 @@
 #include <numbers>
 #include <sstream>
 
+#include "app/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "app/commands.hpp"
-#include "common/scales.hpp"
 #include "coupling/report/figures.hpp"
 
 namespace grainbridge::cli {
@@ -32,13 +32,14 @@ struct PredictOptions {
   int cells = 200;
   std::string out;
   bool map = false;
-  std::vector<double> map_rpm{5.0, 30.0, 40.0};              // MIN MAX N
+  std::vector<double> map_rpm{5.0, 30.0, 40.0};               // MIN MAX N
   std::vector<double> map_surface_tension{0.0, 0.146, 25.0};  // N/m
 };
 
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-grainbridge::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o, double lambda) {
+grainbridge::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, const PredictOptions& o,
+                                              double lambda) {
   grainbridge::DrumState state;
   state.omega_rpm = o.rpm;
   state.surface_tension = o.surface_tension;
@@ -50,31 +51,47 @@ grainbridge::DimensionlessNumbers numbers_for(const continuum::LayerProblem& p, 
   return grainbridge::dimensionless_numbers(state, lambda);
 }
 
-json parameters_json(const continuum::RheologyFile& file, const continuum::LayerProblem& p, const PredictOptions& o) {
+json parameters_json(const continuum::RheologyFile& file, const continuum::LayerProblem& p,
+                     const PredictOptions& o) {
   const auto& r = p.rheology;
-  json rheology = {{"model", file.model}, {"mu_s", r.dry.mu_s}, {"mu_2", r.dry.mu_2}, {"I_0", r.dry.I_0},
-                   {"kappa_c", r.kappa_c}, {"kappa_p", r.kappa_p}};
+  json rheology = {{"model", file.model}, {"mu_s", r.dry.mu_s},   {"mu_2", r.dry.mu_2},
+                   {"I_0", r.dry.I_0},    {"kappa_c", r.kappa_c}, {"kappa_p", r.kappa_p}};
   for (const auto& row : r.table)
-    rheology["table"].push_back({{"eta", row.eta}, {"mu_s", row.coefficients.mu_s},
-                                 {"mu_2", row.coefficients.mu_2}, {"I_0", row.coefficients.I_0}});
-  json out = {
-      {"rheology_file", o.rheology},
-      {"rheology", rheology},
-      {"layer",
-       {{"phi_layer", p.phi_layer}, {"phi_bed", p.phi_bed}, {"chi", p.chi}, {"mu_w", p.mu_w}, {"slope_deficit", p.slope_deficit}, {"slope_deficit_bond", p.slope_deficit_bond}, {"slope_deficit_froude", p.slope_deficit_froude}, {"slope_deficit_total", p.total_slope_deficit()},
-        {"closure", p.closure == continuum::FrictionClosure::T1 ? "T1" : "T2"}, {"inertia", p.inertia},
-        {"scheme", p.scheme == continuum::SourceScheme::trapezoid ? "trapezoid" : "implicit_euler"},
-        {"upstream_offset", p.upstream_offset}, {"h_min_d", p.h_min_d}}},
-      {"drum",
-       {{"radius", p.drum_radius}, {"depth", p.drum_depth}, {"fill_fraction", p.fill_fraction},
-        {"particle_diameter", p.grains.diameter}, {"density", p.grains.density},
-        {"contact_angle_deg", p.contact_angle / deg}, {"gravity", p.gravity}}},
-      {"rpm", o.rpm},
-      {"surface_tension", o.surface_tension},
-      {"cells", p.cells},
-      {"version", GRAINBRIDGE_VERSION}};
+    rheology["table"].push_back({{"eta", row.eta},
+                                 {"mu_s", row.coefficients.mu_s},
+                                 {"mu_2", row.coefficients.mu_2},
+                                 {"I_0", row.coefficients.I_0}});
+  json out = {{"rheology_file", o.rheology},
+              {"rheology", rheology},
+              {"layer",
+               {{"phi_layer", p.phi_layer},
+                {"phi_bed", p.phi_bed},
+                {"chi", p.chi},
+                {"mu_w", p.mu_w},
+                {"slope_deficit", p.slope_deficit},
+                {"slope_deficit_bond", p.slope_deficit_bond},
+                {"slope_deficit_froude", p.slope_deficit_froude},
+                {"slope_deficit_total", p.total_slope_deficit()},
+                {"closure", p.closure == continuum::FrictionClosure::T1 ? "T1" : "T2"},
+                {"inertia", p.inertia},
+                {"scheme", p.scheme == continuum::SourceScheme::trapezoid ? "trapezoid" : "implicit_euler"},
+                {"upstream_offset", p.upstream_offset},
+                {"h_min_d", p.h_min_d}}},
+              {"drum",
+               {{"radius", p.drum_radius},
+                {"depth", p.drum_depth},
+                {"fill_fraction", p.fill_fraction},
+                {"particle_diameter", p.grains.diameter},
+                {"density", p.grains.density},
+                {"contact_angle_deg", p.contact_angle / deg},
+                {"gravity", p.gravity}}},
+              {"rpm", o.rpm},
+              {"surface_tension", o.surface_tension},
+              {"cells", p.cells},
+              {"version", GRAINBRIDGE_VERSION}};
   if (file.theta_fit)
-    out["theta_fit"] = {{"intercept_deg", file.theta_fit->intercept_deg}, {"slope_deg", file.theta_fit->slope_deg},
+    out["theta_fit"] = {{"intercept_deg", file.theta_fit->intercept_deg},
+                        {"slope_deg", file.theta_fit->slope_deg},
                         {"lambda", file.theta_fit->lambda}};
   return out;
 }
@@ -84,8 +101,8 @@ std::string profile_csv(const continuum::LayerSolution& s) {
   csv << "s,h,u_mean,u_surface,plug_depth\n";
   char line[160];
   for (std::size_t i = 0; i < s.s.size(); ++i) {
-    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g\n", s.s[i], s.h[i], s.u_mean[i], s.u_surface[i],
-                  s.plug_depth[i]);
+    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g\n", s.s[i], s.h[i], s.u_mean[i],
+                  s.u_surface[i], s.plug_depth[i]);
     csv << line;
   }
   return csv.str();
@@ -101,7 +118,8 @@ struct PointProblem {
 
 PointProblem point_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
   PointProblem out{file.problem, {}, 0.0};
-  out.numbers = numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : grainbridge::paper_lambda);
+  out.numbers =
+      numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : grainbridge::paper_lambda);
   if (!o.theta_deg && !file.theta_fit)
     throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
   out.theta_deg = o.theta_deg ? *o.theta_deg : file.theta_fit->theta_deg(out.numbers.C_E);
@@ -120,13 +138,19 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
   const auto point = point_problem(file, o);
   const auto& problem = point.problem;
   const auto& numbers = point.numbers;
-  json report = {{"theta_deg", point.theta_deg}, {"theta_source", o.theta_deg ? "option" : "fit"},
-                 {"Fr", numbers.Fr}, {"Bo", numbers.Bo}, {"C_E", numbers.C_E},
-                 {"We", finite_or_null(numbers.We)}, {"We_paper", finite_or_null(numbers.We_paper)},
+  json report = {{"theta_deg", point.theta_deg},
+                 {"theta_source", o.theta_deg ? "option" : "fit"},
+                 {"Fr", numbers.Fr},
+                 {"Bo", numbers.Bo},
+                 {"C_E", numbers.C_E},
+                 {"We", finite_or_null(numbers.We)},
+                 {"We_paper", finite_or_null(numbers.We_paper)},
                  {"parameters", parameters_json(file, problem, o)}};
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   continuum::LayerSolution solution;
   try {
     solution = continuum::DrumLayerModel(petsc_options).solve(problem);
@@ -140,31 +164,40 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
     throw;
   }
   const double d = problem.grains.diameter;
-  report.update({{"h_max", solution.h_max}, {"h_max_d", solution.h_max / d}, {"s_at_h_max", solution.s_at_h_max},
-                 {"s_start", solution.s_start}, {"converged", solution.converged},
-                 {"converged_reason", solution.converged_reason}, {"snes_iterations", solution.snes_iterations},
+  report.update({{"h_max", solution.h_max},
+                 {"h_max_d", solution.h_max / d},
+                 {"s_at_h_max", solution.s_at_h_max},
+                 {"s_start", solution.s_start},
+                 {"converged", solution.converged},
+                 {"converged_reason", solution.converged_reason},
+                 {"snes_iterations", solution.snes_iterations},
                  {"residual_norm_initial", solution.residual_norm_initial},
                  {"residual_norm_final", solution.residual_norm_final},
                  {"inlet", solution.inlet_from_rest ? "from_rest" : "local_equilibrium"},
                  {"warnings", solution.warnings}});
   for (const auto& warning : solution.warnings) std::cerr << "grainbridge: warning: " << warning << "\n";
   for (const auto& step : solution.steps)
-    report["continuation"].push_back({{"chi", step.chi}, {"cohesion_fraction", step.cohesion_fraction},
-                                      {"h_max", step.h_max}, {"snes_iterations", step.snes_iterations}});
+    report["continuation"].push_back({{"chi", step.chi},
+                                      {"cohesion_fraction", step.cohesion_fraction},
+                                      {"h_max", step.h_max},
+                                      {"snes_iterations", step.snes_iterations}});
   write_text_atomically(dir / "profile.csv", profile_csv(solution));
   report["wall_time"] = elapsed();
   write_text_atomically(dir / "prediction.json", report.dump(2) + "\n");
-  std::cout << "h_max = " << solution.h_max << " m (" << solution.h_max / d << " d) at s = " << solution.s_at_h_max
-            << " m, theta = " << point.theta_deg << " deg; wrote " << (dir / "prediction.json").string() << "\n";
+  std::cout << "h_max = " << solution.h_max << " m (" << solution.h_max / d
+            << " d) at s = " << solution.s_at_h_max << " m, theta = " << point.theta_deg << " deg; wrote "
+            << (dir / "prediction.json").string() << "\n";
 }
 
 // MIN MAX N: N evenly spaced values (N = 1: MIN).
 std::vector<double> levels(const std::vector<double>& range, const char* option) {
   if (range.size() != 3 || !(range[2] >= 1.0) || range[2] != std::floor(range[2]) || range[1] < range[0])
-    throw InputError(std::string("option ") + option + ": expected MIN MAX N with MIN <= MAX and N a whole number >= 1");
+    throw InputError(std::string("option ") + option +
+                     ": expected MIN MAX N with MIN <= MAX and N a whole number >= 1");
   const int n = static_cast<int>(range[2]);
   std::vector<double> out;
-  for (int k = 0; k < n; ++k) out.push_back(n == 1 ? range[0] : range[0] + (range[1] - range[0]) * k / (n - 1));
+  for (int k = 0; k < n; ++k)
+    out.push_back(n == 1 ? range[0] : range[0] + (range[1] - range[0]) * k / (n - 1));
   return out;
 }
 
@@ -182,7 +215,8 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
   const auto gammas = levels(o.map_surface_tension, "--map-surface-tension");
   for (double w : rpms)
     if (!(w > 0.0)) throw InputError("option --map-rpm: expected speeds > 0 rpm");
-  if (gammas.front() < 0.0) throw InputError("option --map-surface-tension: expected surface tensions >= 0 N/m");
+  if (gammas.front() < 0.0)
+    throw InputError("option --map-surface-tension: expected surface tensions >= 0 N/m");
   const continuum::DrumLayerModel model(petsc_options);
   std::ostringstream csv;
   csv << "rpm,surface_tension,Fr,Bo,C_E,theta_deg,h_max,h_max_d,converged,wall_time,error\n";
@@ -201,12 +235,13 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
       } catch (const RunError& e) {
         error = e.what();
       }
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
       char line[256];
       const double h = error.empty() ? solution.h_max : std::nan("");
-      std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%.4g,", rpm, gamma, point.numbers.Fr,
-                    point.numbers.Bo, point.numbers.C_E, point.theta_deg, h, h / point.problem.grains.diameter,
-                    error.empty() && solution.converged ? 1 : 0, wall);
+      std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%.4g,", rpm, gamma,
+                    point.numbers.Fr, point.numbers.Bo, point.numbers.C_E, point.theta_deg, h,
+                    h / point.problem.grains.diameter, error.empty() && solution.converged ? 1 : 0, wall);
       csv << line << (error.empty() ? "" : csv_field(error)) << "\n";
     }
   const std::filesystem::path dir(o.out);
@@ -215,7 +250,8 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::size_t points = rpms.size() * gammas.size();
   std::cout << "map: " << solved << " of " << points << " points solved in " << total << " s ("
-            << 1e3 * total / static_cast<double>(points) << " ms per point); wrote " << (dir / "map.csv").string() << "\n";
+            << 1e3 * total / static_cast<double>(points) << " ms per point); wrote "
+            << (dir / "map.csv").string() << "\n";
   coupling::report::FigureRequest figure;
   figure.script = coupling::report::find_figure_script("predict_map.py");
   figure.report_json = dir / "map.csv";
@@ -235,21 +271,29 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
   auto* sub = app.add_subcommand("predict",
                                  "continuum prediction of the flowing layer (mu(I) with cohesion, PETSc); "
                                  "further arguments such as -snes_monitor are passed to PETSc");
-  sub->add_option("--rheology", options->rheology, "rheology TOML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--rheology", options->rheology, "rheology TOML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   auto* rpm = sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
-  auto* gamma = sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")
-                    ->check(CLI::NonNegativeNumber);
+  auto* gamma =
+      sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")
+          ->check(CLI::NonNegativeNumber);
   sub->add_option("--theta-deg", options->theta_deg,
                   "dynamic angle of the free surface (deg); default: the file's [theta] fit in C_E");
   sub->add_option("--cells", options->cells, "grid cells N along the surface (default 200)")
       ->check(CLI::Range(4, 1000000));
-  sub->add_option("--out", options->out, "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
+  sub->add_option("--out", options->out,
+                  "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
       ->required();
-  auto* map = sub->add_flag("--map", options->map, "solve a (surface tension, rpm) grid in one process: map.csv and map.png");
+  auto* map = sub->add_flag("--map", options->map,
+                            "solve a (surface tension, rpm) grid in one process: map.csv and map.png");
   sub->add_option("--map-rpm", options->map_rpm, "MIN MAX N: the map's speeds (rpm; default 5 30 40)")
-      ->expected(3)->needs(map);
+      ->expected(3)
+      ->needs(map);
   sub->add_option("--map-surface-tension", options->map_surface_tension,
-                  "MIN MAX N: the map's surface tensions (N/m; default 0 0.146 25)")->expected(3)->needs(map);
+                  "MIN MAX N: the map's surface tensions (N/m; default 0 0.146 25)")
+      ->expected(3)
+      ->needs(map);
   rpm->excludes(map);
   gamma->excludes(map);
   sub->allow_extras();

@@ -5,8 +5,8 @@
 #include <optional>
 #include <vector>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
 
@@ -28,8 +28,8 @@ struct ReportOptions {
 fs::path analysis_file(const fs::path& run) {
   if (!fs::is_directory(run)) return run;
   if (!fs::exists(run / "analysis.json"))
-    throw InputError(run.string() + ": expected analysis.json in the run directory (grainbridge analyze " + run.string() +
-                     " --out " + (run / "analysis.json").string() + ")");
+    throw InputError(run.string() + ": expected analysis.json in the run directory (grainbridge analyze " +
+                     run.string() + " --out " + (run / "analysis.json").string() + ")");
   return run / "analysis.json";
 }
 
@@ -38,7 +38,8 @@ void make_report(const ReportOptions& o) {
   for (const auto& run : o.runs) records.push_back(report::read_run_record(analysis_file(run)));
   const auto built = report::build_report(std::move(records));
   report::write_report(built, o.out);
-  std::cout << "wrote " << (o.out / "report.csv").string() << " and " << (o.out / "report.json").string() << "\n";
+  std::cout << "wrote " << (o.out / "report.csv").string() << " and " << (o.out / "report.json").string()
+            << "\n";
   if (o.no_figures) return;
   report::FigureRequest figures;
   figures.report_json = o.out / "report.json";
@@ -53,8 +54,11 @@ void make_report(const ReportOptions& o) {
 
 void add_report_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReportOptions>();
-  auto* sub = app.add_subcommand("report", "table, fits (theta vs C_E, lambda, Pearson h_max-alpha) and figures over runs");
-  sub->add_option("RUNS", o->runs, "analysis.json files or run directories holding one")->required()->check(CLI::ExistingPath);
+  auto* sub = app.add_subcommand(
+      "report", "table, fits (theta vs C_E, lambda, Pearson h_max-alpha) and figures over runs");
+  sub->add_option("RUNS", o->runs, "analysis.json files or run directories holding one")
+      ->required()
+      ->check(CLI::ExistingPath);
   sub->add_option("--out", o->out, "directory for report.csv, report.json and the PNG figures")->required();
   sub->add_option("--fields", o->fields, "a fields file for the eps_dot_s map with surface and interface")
       ->check(CLI::ExistingFile);

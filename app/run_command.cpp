@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/run.hpp"
 
@@ -24,11 +24,13 @@ struct RunArguments {
 
 void add_run_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<RunArguments>();
-  auto* sub = app.add_subcommand("run", "run a DEM scene (snapshots, VTK, energy.csv, checkpoint.h5, summary.json)");
+  auto* sub =
+      app.add_subcommand("run", "run a DEM scene (snapshots, VTK, energy.csv, checkpoint.h5, summary.json)");
   sub->add_option("SCENE", a->scene, "scene file (TOML)")->required();
   sub->add_option("--out", a->out, "output directory (default: the scene's output.directory)");
   sub->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
-  sub->add_option("--steps", a->steps, "run exactly N steps from where the run starts")->check(CLI::NonNegativeNumber);
+  sub->add_option("--steps", a->steps, "run exactly N steps from where the run starts")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--restart", a->restart, "continue from this checkpoint.h5");
   sub->add_flag("--explain", a->explain, "print which effects are on and off, and why");
   sub->callback([a, &exit_code] {

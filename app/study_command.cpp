@@ -3,8 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/study.hpp"
 
@@ -17,24 +17,31 @@ void add_study_command(CLI::App& app, int& exit_code) {
     bool resume = false;
   };
   auto args = std::make_shared<Args>();
-  auto* sub = app.add_subcommand("study", "accuracy against cost: run each knob's levels (modulus, time step, window, CG, grid) and advise");
+  auto* sub = app.add_subcommand(
+      "study",
+      "accuracy against cost: run each knob's levels (modulus, time step, window, CG, grid) and advise");
   sub->add_option("SPEC", args->spec, "study spec (TOML)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out, "output directory (study.csv, study.json, advice.txt, pareto_*.png, levels/)")->required();
+  sub->add_option("--out", args->out,
+                  "output directory (study.csv, study.json, advice.txt, pareto_*.png, levels/)")
+      ->required();
   sub->add_option("--threads", args->threads, "DEM threads per run (default: the run's default)");
   sub->add_flag("--resume", args->resume, "keep the steps whose outputs already exist in --out");
-  sub->add_option("--exe", args->executable, "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
+  sub->add_option("--exe", args->executable,
+                  "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
   sub->callback([args, &exit_code] {
     auto spec = pipeline::read_study_spec(args->spec);
     if (args->threads > 0) spec.pipeline.threads = args->threads;
     pipeline::StudyRun run;
-    run.executable = args->executable.empty() ? pipeline::pipeline_executable() : std::filesystem::path(args->executable);
-    if (!std::filesystem::exists(run.executable)) throw InputError("option --exe: " + run.executable.string() + " not found");
+    run.executable =
+        args->executable.empty() ? pipeline::pipeline_executable() : std::filesystem::path(args->executable);
+    if (!std::filesystem::exists(run.executable))
+      throw InputError("option --exe: " + run.executable.string() + " not found");
     run.out = std::filesystem::absolute(args->out);
     run.resume = args->resume;
     std::filesystem::create_directories(run.out);
     const auto levels = pipeline::study_settings(spec).size();
-    std::cout << "grainbridge study " << spec.name << ": up to " << levels << " level(s) of " << spec.pipeline.cases.size()
-              << " case(s) into " << run.out.string() << std::endl;
+    std::cout << "grainbridge study " << spec.name << ": up to " << levels << " level(s) of "
+              << spec.pipeline.cases.size() << " case(s) into " << run.out.string() << std::endl;
     auto outcome = pipeline::run_study(spec, run);
     pipeline::write_study_report(spec, run, outcome);
     std::cout << pipeline::study_advice(spec, outcome) << "results: " << (run.out / "study.csv").string()

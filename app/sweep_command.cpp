@@ -3,8 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "common/error.hpp"
 #include "app/commands.hpp"
+#include "common/error.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/cluster_scripts.hpp"
 #include "coupling/pipeline/pipeline_command.hpp"
@@ -18,7 +18,8 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
     pipeline::PipelineOptions options;
   };
   auto args = std::make_shared<Args>();
-  auto* sub = app.add_subcommand("sweep", "run a (surface tension x rpm) sweep: DEM, CG, analysis, calibration, prediction, report");
+  auto* sub = app.add_subcommand(
+      "sweep", "run a (surface tension x rpm) sweep: DEM, CG, analysis, calibration, prediction, report");
   sub->add_option("SPEC", args->spec, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
   pipeline::add_pipeline_options(sub, args->options, true);
   pipeline::add_cluster_options(sub, args->options);

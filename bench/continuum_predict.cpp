@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "common/scales.hpp"
 
 namespace {
 
@@ -45,7 +45,8 @@ void BM_Sweep1000(benchmark::State& state) {
     for (int i = 0; i < 25; ++i) {
       for (int j = 0; j < 40; ++j) {
         try {
-          benchmark::DoNotOptimize(model.solve(paper_drum(0.146 * i / 24.0, 10.0 + 15.0 * j / 39.0, 200)).h_max);
+          benchmark::DoNotOptimize(
+              model.solve(paper_drum(0.146 * i / 24.0, 10.0 + 15.0 * j / 39.0, 200)).h_max);
         } catch (const grainbridge::RunError&) {
           ++failed;
         }

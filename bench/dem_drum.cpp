@@ -1,9 +1,9 @@
-// Particle-timesteps per second of the dry DEM (dense box and the drum cases), 1 and 2 threads, 1e3 to 1e5 particles, with
-// the time split (pairs, neighbour list, walls + sums + second kick, integration) and the contacts per particle as counters.
-// The drum cases are timed on a settled bed with the drum turning: the first run settles each drum (softened modulus,
-// then the case's own, a few minutes for the paper drum) and keeps the state as a checkpoint beside this program; later
-// runs read it back.
-// Run once: build-NAME/bench/dem_drum   (or --benchmark_filter=DenseBox)
+// Particle-timesteps per second of the dry DEM (dense box and the drum cases), 1 and 2 threads, 1e3 to 1e5
+// particles, with the time split (pairs, neighbour list, walls + sums + second kick, integration) and the
+// contacts per particle as counters. The drum cases are timed on a settled bed with the drum turning: the
+// first run settles each drum (softened modulus, then the case's own, a few minutes for the paper drum) and
+// keeps the state as a checkpoint beside this program; later runs read it back. Run once:
+// build-NAME/bench/dem_drum   (or --benchmark_filter=DenseBox)
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -55,7 +55,9 @@ Scene dense_box(std::int64_t count, double youngs_modulus) {
   return s;
 }
 
-Scene case_file(const char* name) { return parse_scene(std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/" + name); }
+Scene case_file(const char* name) {
+  return parse_scene(std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/" + name);
+}
 
 // The case's scene with the drum turning from t = 0 (a timed step then sees moving walls).
 Scene turning(Scene s) {
@@ -89,9 +91,9 @@ void quench(Simulation& sim, std::int64_t steps, std::int64_t every) {
   }
 }
 
-// Lets the generated packing fall and settle in the still drum with a softened modulus, then stiffens it in steps of
-// about 100x, quenching at each, so that the case's own modulus finds overlaps it can relax without popping. The last
-// stage runs `target` itself (drum turning).
+// Lets the generated packing fall and settle in the still drum with a softened modulus, then stiffens it in
+// steps of about 100x, quenching at each, so that the case's own modulus finds overlaps it can relax without
+// popping. The last stage runs `target` itself (drum turning).
 Simulation settle(const Scene& target) {
   constexpr double soft = 1e7, fall_time = 0.25;  // Pa, s: the lattice collapses and the bed comes to rest
   Scene still = target;
@@ -100,7 +102,7 @@ Simulation settle(const Scene& target) {
   auto sim = std::make_unique<Simulation>(s, scene_particles(s));
   advance_or_throw(*sim, static_cast<std::int64_t>(std::ceil(fall_time / sim->time_step())));
   quench(*sim, 2000, 20);
-  for (double e = 100.0 * s.material.youngs_modulus; ; e *= 100.0) {
+  for (double e = 100.0 * s.material.youngs_modulus;; e *= 100.0) {
     const bool last = e >= target.material.youngs_modulus;
     s = last ? target : with_modulus(still, e, 0.1);
     ParticleStore carried = sim->particles();
@@ -115,7 +117,8 @@ Simulation settle(const Scene& target) {
 std::string cache_key(const Scene& scene) {
   constexpr int recipe = 1;  // raise when settle() changes
   std::uint64_t h = 1469598103934665603ull;
-  for (const char c : resolved_toml(scene) + std::to_string(recipe)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  for (const char c : resolved_toml(scene) + std::to_string(recipe))
+    h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
   return text;
@@ -124,8 +127,9 @@ std::string cache_key(const Scene& scene) {
 // The settled bed of a drum case, settled once and then read from a checkpoint beside the benchmark.
 Simulation settled_drum(const char* name) {
   const Scene scene = turning(case_file(name));
-  const std::filesystem::path cache = std::filesystem::path(GRAINBRIDGE_BENCH_DIR) /
-                                      (std::filesystem::path(name).stem().string() + "_settled_" + cache_key(scene) + ".h5");
+  const std::filesystem::path cache =
+      std::filesystem::path(GRAINBRIDGE_BENCH_DIR) /
+      (std::filesystem::path(name).stem().string() + "_settled_" + cache_key(scene) + ".h5");
   if (std::filesystem::exists(cache)) {
     try {
       return read_checkpoint(cache, scene);
@@ -153,8 +157,8 @@ void run(benchmark::State& state, Simulation sim) {
   const double n = static_cast<double>(sim.particles().size());
   state.SetItemsProcessed(static_cast<std::int64_t>(steps * n));
   const Timing& t = sim.timing();
-  const double total = (t.pairs - before.pairs) + (t.neighbours - before.neighbours) + (t.walls - before.walls) +
-                       (t.integration - before.integration);
+  const double total = (t.pairs - before.pairs) + (t.neighbours - before.neighbours) +
+                       (t.walls - before.walls) + (t.integration - before.integration);
   state.counters["particles"] = n;
   state.counters["share_pairs"] = (t.pairs - before.pairs) / total;
   state.counters["share_neighbours"] = (t.neighbours - before.neighbours) / total;
@@ -168,7 +172,9 @@ void run(benchmark::State& state, Simulation sim) {
   if (sim.instability()) state.SkipWithError(sim.instability()->reason.c_str());
 }
 
-void run(benchmark::State& state, const Scene& scene) { run(state, Simulation(scene, scene_particles(scene))); }
+void run(benchmark::State& state, const Scene& scene) {
+  run(state, Simulation(scene, scene_particles(scene)));
+}
 
 void DenseBox(benchmark::State& state) { run(state, dense_box(state.range(0), 6e10)); }
 // The drum cases settled (a bed at rest, drum turning): the contacts of a dense flow.
@@ -183,6 +189,16 @@ void sizes(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(DenseBox)->Apply(sizes)->MinTime(1.0)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(QuickDrumCase)->Args({0, 1})->Args({0, 2})->MinTime(1.0)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(PaperDrumCase)->Args({0, 1})->Args({0, 2})->MinTime(1.0)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(QuickDrumCase)
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->MinTime(1.0)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(PaperDrumCase)
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->MinTime(1.0)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -2,11 +2,11 @@
 // (Hertz-Mindlin only) over the same pairs. The spec allows the wet kernel 1.5x the dry cost.
 // Pairs mimic a dense wet bed of 2 mm beads: half touching, half separated within the bridge
 // range, all bridged in the wet case.
-#include <random>
-#include <vector>
+#include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>  // cross(), used by contact_kinematics.hpp
-#include <benchmark/benchmark.h>
+#include <random>
+#include <vector>
 
 #include "dem/contact/capillary_bridge.hpp"
 #include "dem/contact/hertz_mindlin.hpp"
@@ -69,7 +69,8 @@ Vec3 dry_force(PairSample& s, const ContactParameters& p, double dt) {
   if (!kinematics(s, k) || k.overlap <= 0.0) return Vec3::Zero();
   const NormalContact h = hertz_normal(k, p);
   double lost = 0.0;
-  return h.force * k.n + tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+  return h.force * k.n +
+         tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
 }
 
 template <bool Lubricated>
@@ -85,7 +86,8 @@ Vec3 wet_force(PairSample& s, const ContactParameters& p, const LiquidProperties
   if (k.overlap > 0.0) {
     const NormalContact h = hertz_normal(k, p);
     double lost = 0.0;
-    force = h.force * k.n + tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+    force = h.force * k.n +
+            tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
   }
   if (s.bridged) {
     force -= s.bridge.force(soulie, gap) * k.n;

@@ -3,12 +3,11 @@
 // every neighbour (and the walls) touches in both runs and the wet run adds a bridge to each.
 // The spec allows the wet step 1.5x the dry one. A second case (`near`) leaves 0.5-20 um gaps:
 // the wet block bridges every neighbour while the dry one has few contacts, an upper bound.
+#include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <random>
 #include <sstream>
-
-#include <benchmark/benchmark.h>
 
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/simulation.hpp"
@@ -61,7 +60,12 @@ void BM_SimulationStep(benchmark::State& state) {
   state.SetLabel(std::string(wet ? "wet" : "dry") + (squeezed ? " squeezed" : " near"));
 }
 
-BENCHMARK(BM_SimulationStep)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulationStep)
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace grainbridge::dem

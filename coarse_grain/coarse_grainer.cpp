@@ -25,10 +25,11 @@ std::vector<std::string> unique(const std::vector<std::string>& names) {
 void check_grid(const Grid& grid, const Coordinates& coordinates) {
   if (grid.resolved_dimensions != coordinates.dimension())
     throw InputError("coarse-graining grid: resolves " + std::to_string(grid.resolved_dimensions) +
-                     " dimensions, but the coordinates '" + coordinate_name(coordinates.kind()) + "' resolve " +
-                     std::to_string(coordinates.dimension()));
+                     " dimensions, but the coordinates '" + coordinate_name(coordinates.kind()) +
+                     "' resolve " + std::to_string(coordinates.dimension()));
   for (int a = 0; a < 3; ++a)
-    if (grid.n[a] < 1 || !(grid.spacing[a] > 0.0)) throw InputError("coarse-graining grid: expected positive counts and spacings");
+    if (grid.n[a] < 1 || !(grid.spacing[a] > 0.0))
+      throw InputError("coarse-graining grid: expected positive counts and spacings");
   for (int a = coordinates.dimension(); a < 3; ++a)
     if (grid.n[a] != 1) throw InputError("coarse-graining grid: an averaged direction must have one cell");
 }
@@ -67,8 +68,9 @@ std::size_t doubles_per_point(unsigned needs) {
 void check_memory(const Grid& grid, unsigned needs) {
   const double bytes = 2.0 * grid.size() * doubles_per_point(needs) * sizeof(double);
   if (bytes > max_sums_bytes)
-    throw InputError("coarse-graining grid: " + std::to_string(grid.n[0]) + " x " + std::to_string(grid.n[1]) + " x " +
-                     std::to_string(grid.n[2]) + " points would need " + std::to_string(bytes / 1e9) +
+    throw InputError("coarse-graining grid: " + std::to_string(grid.n[0]) + " x " +
+                     std::to_string(grid.n[1]) + " x " + std::to_string(grid.n[2]) + " points would need " +
+                     std::to_string(bytes / 1e9) +
                      " GB for the sums; give a coarser --spacing, fewer --fields or a smaller region");
 }
 
@@ -85,15 +87,17 @@ CoarseGrainer::CoarseGrainer(CoarseGrainConfig config)
   check_grid(config_.grid, config_.coordinates);
   config_.fields = unique(config_.fields);
   check_field_names(config_.fields);
-  if (std::count(config_.fields.begin(), config_.fields.end(), "reduced_pressure") && !config_.surface_tension)
+  if (std::count(config_.fields.begin(), config_.fields.end(), "reduced_pressure") &&
+      !config_.surface_tension)
     throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
   needs_ = sums_needed(config_.fields.empty() ? field_names() : config_.fields);
   check_memory(config_.grid, needs_);
   block_ = Sums(needs_, config_.grid.size());
   total_ = Sums(needs_, config_.grid.size());
   block_size_ = config_.block_frames > 0 ? config_.block_frames
-                : config_.expected_frames ? std::max<std::size_t>(1, *config_.expected_frames / default_blocks)
-                                          : 1;
+                : config_.expected_frames
+                    ? std::max<std::size_t>(1, *config_.expected_frames / default_blocks)
+                    : 1;
   spread_ = std::make_shared<BlockSpread>();
 }
 
@@ -182,7 +186,8 @@ Fields CoarseGrainer::finish() {
 void CoarseGrainer::add_errors(Fields& fields) const {
   if (blocks_ < 2) return;
   for (const auto& [name, v] : spread_->fields)
-    if (fields.has(name)) fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
+    if (fields.has(name))
+      fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
 }
 
 void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx) const {
@@ -195,7 +200,8 @@ void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx)
   if (ctx.surface_tension) {
     p["surface_tension"] = *ctx.surface_tension;
     p["contact_angle"] = ctx.contact_angle;
-    p["capillary_force_scale"] = capillary_force_scale(*ctx.surface_tension, ctx.mean_diameter, ctx.contact_angle);
+    p["capillary_force_scale"] =
+        capillary_force_scale(*ctx.surface_tension, ctx.mean_diameter, ctx.contact_angle);
   }
   p["z_min"] = c.z_min();
   p["z_max"] = c.z_max();

@@ -34,7 +34,7 @@ struct CoarseGrainConfig {
   std::optional<double> particle_density;  // kg/m^3
   std::optional<double> surface_tension;   // N/m, enables reduced_pressure
   double contact_angle = 0.0;              // rad, of the capillary force scale
-  int threads = 0;  // 0: the OpenMP default
+  int threads = 0;                         // 0: the OpenMP default
   // Frames per block for the errors; 0: expected_frames / 8 (so 8 blocks), or 1 if not known.
   std::size_t block_frames = 0;
   std::optional<std::size_t> expected_frames;

@@ -11,8 +11,8 @@ namespace grainbridge::coarse_grain {
 using Vec3 = Eigen::Vector3d;
 
 struct Grid {
-  Vec3 origin = Vec3::Zero();  // lower corner (m)
-  Vec3 spacing = Vec3::Ones(); // cell size (m)
+  Vec3 origin = Vec3::Zero();   // lower corner (m)
+  Vec3 spacing = Vec3::Ones();  // cell size (m)
   std::array<int, 3> n{1, 1, 1};
   int resolved_dimensions = 2;  // 2: (x, y) averaged over z; 3: (x, y, z)
 

@@ -1,7 +1,7 @@
 #include "coarse_grain/settings.hpp"
 
-#include <numbers>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -12,27 +12,34 @@ namespace {
 
 double default_width_d(KernelType kernel) {
   switch (kernel) {
-    case KernelType::gauss: return 0.5;
-    case KernelType::lucy: return 1.7;      // docs/coarse-graining.md, "Kernels"
-    case KernelType::heaviside: return 2.0;  // the paper's 2 d bins
+    case KernelType::gauss:
+      return 0.5;
+    case KernelType::lucy:
+      return 1.7;  // docs/coarse-graining.md, "Kernels"
+    case KernelType::heaviside:
+      return 2.0;  // the paper's 2 d bins
   }
   return 0.5;
 }
 
 double in_metres(const std::optional<double>& metres, const std::optional<double>& diameters, double d,
                  const char* name) {
-  if (metres && diameters) throw InputError(std::string("--") + name + " and --" + name + "-d: expected only one of them");
+  if (metres && diameters)
+    throw InputError(std::string("--") + name + " and --" + name + "-d: expected only one of them");
   if (metres) return *metres;
   return *diameters * d;
 }
 
 Coordinates make_coordinates(const CoarseGrainSettings& s, const FrameSummary& summary, double d) {
   double z0 = s.depth ? 0.0 : summary.extent_lo.z(), z1 = s.depth ? *s.depth : summary.extent_hi.z();
-  if (s.slab == "core") z0 += 2.0 * d, z1 -= 2.0 * d;
-  else if (s.slab != "whole") throw InputError("slab '" + s.slab + "': expected whole or core");
+  if (s.slab == "core")
+    z0 += 2.0 * d, z1 -= 2.0 * d;
+  else if (s.slab != "whole")
+    throw InputError("slab '" + s.slab + "': expected whole or core");
   if (s.z_min) z0 = *s.z_min;
   if (s.z_max) z1 = *s.z_max;
-  if (!(z1 > z0)) throw InputError("averaging slab: z_max must exceed z_min (the core slab needs a depth above 4 d)");
+  if (!(z1 > z0))
+    throw InputError("averaging slab: z_max must exceed z_min (the core slab needs a depth above 4 d)");
   return Coordinates(s.coordinates, z0, z1, s.line);
 }
 
@@ -44,7 +51,8 @@ void FrameSummary::add(const Frame& frame) {
     const Vec3& x = frame.position[p];
     const double r = p < frame.radius.size() ? frame.radius[p] : 0.0;
     lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-    extent_lo = extent_lo.cwiseMin(x - Vec3::Constant(r)), extent_hi = extent_hi.cwiseMax(x + Vec3::Constant(r));
+    extent_lo = extent_lo.cwiseMin(x - Vec3::Constant(r)),
+    extent_hi = extent_hi.cwiseMax(x + Vec3::Constant(r));
     max_radius = std::max(max_radius, r);
     diameter_sum += 2.0 * r;
   }
@@ -56,7 +64,8 @@ double FrameSummary::mean_diameter() const {
   return diameter_sum / particles;
 }
 
-Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& hi, double margin, double spacing) {
+Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& hi, double margin,
+                   double spacing) {
   Grid grid;
   const int dim = coordinates.dimension();
   grid.resolved_dimensions = dim;
@@ -77,8 +86,11 @@ Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& h
     grid.spacing[a] = spacing;
     grid.n[a] = std::max(1, static_cast<int>(std::ceil((r_hi[a] - r_lo[a] + 2.0 * margin) / spacing)));
   }
-  if (dim < 3) grid.origin.z() = coordinates.z_min(), grid.spacing.z() = coordinates.z_max() - coordinates.z_min();
-  if (dim == 1) grid.origin.y() = -0.5 * coordinates.line().strip_width, grid.spacing.y() = coordinates.line().strip_width;
+  if (dim < 3)
+    grid.origin.z() = coordinates.z_min(), grid.spacing.z() = coordinates.z_max() - coordinates.z_min();
+  if (dim == 1)
+    grid.origin.y() = -0.5 * coordinates.line().strip_width,
+    grid.spacing.y() = coordinates.line().strip_width;
   return grid;
 }
 
@@ -86,10 +98,11 @@ CoarseGrainConfig resolve(const CoarseGrainSettings& s, const FrameSummary& summ
   const double d = summary.mean_diameter();
   CoarseGrainConfig c;
   c.kernel = s.kernel;
-  c.width = (s.width || s.width_d) ? in_metres(s.width, s.width_d, d, "width") : default_width_d(s.kernel) * d;
+  c.width =
+      (s.width || s.width_d) ? in_metres(s.width, s.width_d, d, "width") : default_width_d(s.kernel) * d;
   c.coordinates = make_coordinates(s, summary, d);
   const Kernel kernel(c.kernel, c.width, c.coordinates.dimension());
-  const double spacing = (s.spacing || s.spacing_d) ? in_metres(s.spacing, s.spacing_d, d, "spacing")
+  const double spacing = (s.spacing || s.spacing_d)          ? in_metres(s.spacing, s.spacing_d, d, "spacing")
                          : s.kernel == KernelType::heaviside ? c.width
                                                              : 0.5 * kernel.equivalent_gauss_width();
   if (!(spacing > 0.0)) throw InputError("grid spacing: expected a positive length");
@@ -117,7 +130,8 @@ void read_settings(const TomlTable& t, CoarseGrainSettings& s) {
   const auto optional_length = [&](const char* key, std::optional<double>& target) {
     if (t.has(key)) target = t.required_number(key, Bounds::positive());
   };
-  if (t.has("kernel")) s.kernel = parse_kernel_type(t.choice("kernel", "gauss", {"gauss", "lucy", "heaviside"}));
+  if (t.has("kernel"))
+    s.kernel = parse_kernel_type(t.choice("kernel", "gauss", {"gauss", "lucy", "heaviside"}));
   optional_length("width", s.width);
   optional_length("width_d", s.width_d);
   optional_length("spacing", s.spacing);
@@ -125,8 +139,10 @@ void read_settings(const TomlTable& t, CoarseGrainSettings& s) {
   optional_length("depth", s.depth);
   optional_length("surface_tension", s.surface_tension);
   if (t.has("contact_angle_deg"))
-    s.contact_angle = t.required_number("contact_angle_deg", Bounds::closed(0.0, 90.0)) * std::numbers::pi / 180.0;
-  if (t.has("coordinates")) s.coordinates = parse_coordinate_kind(t.choice("coordinates", "xy", {"xy", "xyz", "line"}));
+    s.contact_angle =
+        t.required_number("contact_angle_deg", Bounds::closed(0.0, 90.0)) * std::numbers::pi / 180.0;
+  if (t.has("coordinates"))
+    s.coordinates = parse_coordinate_kind(t.choice("coordinates", "xy", {"xy", "xyz", "line"}));
   s.slab = t.choice("slab", s.slab, {"whole", "core"});
   if (t.has("z_min")) s.z_min = t.required_number("z_min");
   if (t.has("z_max")) s.z_max = t.required_number("z_max");

@@ -21,13 +21,13 @@ struct CoarseGrainSettings {
   std::optional<double> width, width_d;      // m, or mean diameters
   std::optional<double> spacing, spacing_d;  // m, or mean diameters
   CoordinateKind coordinates = CoordinateKind::xy;
-  std::string slab = "whole";                // "whole" | "core" (|z - T/2| < T/2 - 2d)
-  std::optional<double> depth;               // m, drum depth T (end plates at 0 and T)
-  std::optional<double> z_min, z_max;        // m, explicit slab
-  Line line;                                 // for coordinates = line
-  std::vector<std::string> fields;           // empty: all the data supports
-  std::optional<double> surface_tension;     // N/m
-  double contact_angle = 0.0;                // rad, with the surface tension: F0 = pi gamma d cos(theta_C)
+  std::string slab = "whole";             // "whole" | "core" (|z - T/2| < T/2 - 2d)
+  std::optional<double> depth;            // m, drum depth T (end plates at 0 and T)
+  std::optional<double> z_min, z_max;     // m, explicit slab
+  Line line;                              // for coordinates = line
+  std::vector<std::string> fields;        // empty: all the data supports
+  std::optional<double> surface_tension;  // N/m
+  double contact_angle = 0.0;             // rad, with the surface tension: F0 = pi gamma d cos(theta_C)
   double time_from = -std::numeric_limits<double>::infinity();
   double time_to = std::numeric_limits<double>::infinity();
   int threads = 0;
@@ -35,7 +35,7 @@ struct CoarseGrainSettings {
 
 // What the frames hold, gathered in a first pass over them.
 struct FrameSummary {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());   // particle centres
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());  // particle centres
   Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
   double max_radius = 0.0, diameter_sum = 0.0;
   Vec3 extent_lo = lo, extent_hi = hi;  // including the radii
@@ -47,7 +47,8 @@ struct FrameSummary {
 CoarseGrainConfig resolve(const CoarseGrainSettings& settings, const FrameSummary& summary);
 
 // A grid of the given spacing for the coordinates, covering [lo, hi] (space) widened by margin.
-Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& hi, double margin, double spacing);
+Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& hi, double margin,
+                   double spacing);
 
 // Reads the keys of a [coarse_grain] table into settings (unknown keys are errors).
 void read_settings(const TomlTable& table, CoarseGrainSettings& settings);

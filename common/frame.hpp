@@ -22,16 +22,16 @@ inline constexpr bool is_wall(std::int64_t partner) { return partner < 0; }
 
 struct FrameContacts {
   std::vector<std::array<std::int64_t, 2>> pairs;  // particle ids (i, j); j < 0: a wall
-  std::vector<Vec3> branch;            // x_i - x_j; for a wall: x_i - contact point
-  std::vector<Vec3> force_normal;      // on i, along the normal, all normal terms (N)
-  std::vector<Vec3> force_tangential;  // on i (N)
-  std::vector<Vec3> force_capillary;   // on i, the capillary part of force_normal (N); may be empty
-  std::vector<std::uint8_t> bridge;    // 1 while a liquid bridge holds the pair
+  std::vector<Vec3> branch;                        // x_i - x_j; for a wall: x_i - contact point
+  std::vector<Vec3> force_normal;                  // on i, along the normal, all normal terms (N)
+  std::vector<Vec3> force_tangential;              // on i (N)
+  std::vector<Vec3> force_capillary;  // on i, the capillary part of force_normal (N); may be empty
+  std::vector<std::uint8_t> bridge;   // 1 while a liquid bridge holds the pair
   std::size_t size() const { return pairs.size(); }
 };
 
 struct Frame {
-  double time = 0.0;      // s
+  double time = 0.0;  // s
   std::int64_t step = 0;
   std::vector<std::int64_t> id;
   std::vector<Vec3> position;          // m

@@ -34,9 +34,7 @@ void Handle::reset() {
   id_ = H5I_INVALID_HID;
 }
 
-void Location::fail(const std::string& what) const {
-  throw InputError(file_ + ": " + path_ + ": " + what);
-}
+void Location::fail(const std::string& what) const { throw InputError(file_ + ": " + path_ + ": " + what); }
 
 bool Location::exists(const std::string& name) const {
   // H5Lexists needs every intermediate link to exist, so test the path one segment at a time.
@@ -96,7 +94,8 @@ void Location::write(const std::string& name, const T* data, const Dims& dims, b
   }
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle d(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(), plist.id(), H5P_DEFAULT), H5Dclose);
+  Handle d(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(), plist.id(), H5P_DEFAULT),
+           H5Dclose);
   if (!d.valid()) fail("cannot create dataset '" + name + "'");
   if (total > 0 && H5Dwrite(d.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail("cannot write dataset '" + name + "'");
@@ -128,7 +127,8 @@ void Location::create_extendible(const std::string& name, const Dims& inner, hsi
   H5Pset_chunk(plist.id(), static_cast<int>(chunk.size()), chunk.data());
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle d(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(), plist.id(), H5P_DEFAULT), H5Dclose);
+  Handle d(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(), plist.id(), H5P_DEFAULT),
+           H5Dclose);
   if (!d.valid()) fail("cannot create dataset '" + name + "'");
 }
 
@@ -171,16 +171,17 @@ Array<T> Location::read_rows(const std::string& name, hsize_t first, hsize_t cou
   start[0] = first;
   H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, out.dims.data(), nullptr);
   Handle mem_space(H5Screate_simple(static_cast<int>(out.dims.size()), out.dims.data(), nullptr), H5Sclose);
-  if (total > 0 && H5Dread(d.id(), native_type<T>(), mem_space.id(), file_space.id(), H5P_DEFAULT, out.data.data()) < 0)
+  if (total > 0 &&
+      H5Dread(d.id(), native_type<T>(), mem_space.id(), file_space.id(), H5P_DEFAULT, out.data.data()) < 0)
     fail("cannot read dataset '" + name + "' (truncated or wrong type?)");
   return out;
 }
 
-#define GRAINBRIDGE_H5_INSTANTIATE(T)                                                                 \
-  template void Location::write<T>(const std::string&, const T*, const Dims&, bool) const;           \
-  template Array<T> Location::read<T>(const std::string&) const;                                      \
-  template void Location::create_extendible<T>(const std::string&, const Dims&, hsize_t) const;       \
-  template void Location::append<T>(const std::string&, const T*, hsize_t) const;                     \
+#define GRAINBRIDGE_H5_INSTANTIATE(T)                                                           \
+  template void Location::write<T>(const std::string&, const T*, const Dims&, bool) const;      \
+  template Array<T> Location::read<T>(const std::string&) const;                                \
+  template void Location::create_extendible<T>(const std::string&, const Dims&, hsize_t) const; \
+  template void Location::append<T>(const std::string&, const T*, hsize_t) const;               \
   template Array<T> Location::read_rows<T>(const std::string&, hsize_t, hsize_t) const;
 GRAINBRIDGE_H5_INSTANTIATE(double)
 GRAINBRIDGE_H5_INSTANTIATE(float)
@@ -210,13 +211,15 @@ void Location::set_attribute(const std::string& name, const std::string& value) 
 void Location::set_attribute(const std::string& name, double value) const {
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle a = create_attribute(id(), name, H5T_NATIVE_DOUBLE, space.id());
-  if (!a.valid() || H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &value) < 0) fail("cannot write attribute '" + name + "'");
+  if (!a.valid() || H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &value) < 0)
+    fail("cannot write attribute '" + name + "'");
 }
 
 void Location::set_attribute(const std::string& name, std::int64_t value) const {
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle a = create_attribute(id(), name, H5T_NATIVE_INT64, space.id());
-  if (!a.valid() || H5Awrite(a.id(), H5T_NATIVE_INT64, &value) < 0) fail("cannot write attribute '" + name + "'");
+  if (!a.valid() || H5Awrite(a.id(), H5T_NATIVE_INT64, &value) < 0)
+    fail("cannot write attribute '" + name + "'");
 }
 
 bool Location::has_attribute(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
@@ -275,7 +278,8 @@ bool is_hdf5(const std::filesystem::path& path) {
 
 File File::create(const std::filesystem::path& path) {
   hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError(path.string() + ": cannot create the HDF5 file (directory missing or not writable?)");
+  if (f < 0)
+    throw InputError(path.string() + ": cannot create the HDF5 file (directory missing or not writable?)");
   return File(Handle(f, H5Fclose), path.string(), "/");
 }
 

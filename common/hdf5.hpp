@@ -30,13 +30,32 @@ class Handle {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
-template <class T> hid_t native_type();
-template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> inline hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
-template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> inline hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
-template <> inline hid_t native_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+template <class T>
+hid_t native_type();
+template <>
+inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+inline hid_t native_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+inline hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+inline hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+inline hid_t native_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+inline hid_t native_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
 
 using Dims = std::vector<hsize_t>;
 
@@ -49,30 +68,37 @@ struct Array {
 // A group or a file: anything that holds named objects.
 class Location {
  public:
-  Location(Handle h, std::string file, std::string path) : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
+  Location(Handle h, std::string file, std::string path)
+      : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
   hid_t id() const { return h_.id(); }
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
 
-  bool exists(const std::string& name) const;  // a relative path, intermediate groups checked
-  Location group(const std::string& name) const;         // open, InputError if absent
-  Location create_group(const std::string& name) const;  // creates missing parents
-  Location require_group(const std::string& name) const; // open or create
+  bool exists(const std::string& name) const;             // a relative path, intermediate groups checked
+  Location group(const std::string& name) const;          // open, InputError if absent
+  Location create_group(const std::string& name) const;   // creates missing parents
+  Location require_group(const std::string& name) const;  // open or create
 
-  template <class T> void write(const std::string& name, const T* data, const Dims& dims, bool compress = false) const;
-  template <class T> void write(const std::string& name, const std::vector<T>& data) const {
+  template <class T>
+  void write(const std::string& name, const T* data, const Dims& dims, bool compress = false) const;
+  template <class T>
+  void write(const std::string& name, const std::vector<T>& data) const {
     write(name, data.data(), Dims{data.size()});
   }
-  template <class T> Array<T> read(const std::string& name) const;
+  template <class T>
+  Array<T> read(const std::string& name) const;
   Dims shape(const std::string& name) const;
 
   // Extendible along axis 0 with `inner` trailing dimensions; appends one slab per call.
-  template <class T> void create_extendible(const std::string& name, const Dims& inner, hsize_t chunk_rows) const;
-  template <class T> void append(const std::string& name, const T* data, hsize_t rows) const;
+  template <class T>
+  void create_extendible(const std::string& name, const Dims& inner, hsize_t chunk_rows) const;
+  template <class T>
+  void append(const std::string& name, const T* data, hsize_t rows) const;
   // Shrinks (or grows) axis 0 of an extendible dataset.
   void resize_rows(const std::string& name, hsize_t rows) const;
   // Reads rows [first, first + count) of a dataset along axis 0.
-  template <class T> Array<T> read_rows(const std::string& name, hsize_t first, hsize_t count) const;
+  template <class T>
+  Array<T> read_rows(const std::string& name, hsize_t first, hsize_t count) const;
 
   void set_attribute(const std::string& name, const std::string& value) const;
   void set_attribute(const std::string& name, double value) const;

@@ -20,17 +20,19 @@ inline double capillary_stress_scale(double surface_tension, double diameter, do
   return capillary_force_scale(surface_tension, diameter, contact_angle) / (diameter * diameter);
 }
 
-inline constexpr double rpm_to_rad_per_s(double omega_rpm) { return omega_rpm * 2.0 * std::numbers::pi / 60.0; }
+inline constexpr double rpm_to_rad_per_s(double omega_rpm) {
+  return omega_rpm * 2.0 * std::numbers::pi / 60.0;
+}
 
 inline constexpr double standard_gravity = 9.81;  // m/s^2, the paper's value
-inline constexpr double paper_lambda = 12.0;       // C_E = Bo^(1/2) + 12 Fr
+inline constexpr double paper_lambda = 12.0;      // C_E = Bo^(1/2) + 12 Fr
 
 struct DrumState {
   double omega_rpm = 15.0;
-  double surface_tension = 0.0;     // N/m
-  double drum_radius = 0.09696;     // m (96 r_p)
-  double particle_radius = 1.01e-3; // m
-  double density = 2460.0;          // kg/m^3
+  double surface_tension = 0.0;      // N/m
+  double drum_radius = 0.09696;      // m (96 r_p)
+  double particle_radius = 1.01e-3;  // m
+  double density = 2460.0;           // kg/m^3
   double contact_angle_deg = 0.0;
   double gravity = standard_gravity;
 };

@@ -96,14 +96,15 @@ inline std::size_t committed_frames(const h5::Location& file) {
 
 inline std::vector<Vec3> as_vectors(const h5::Array<double>& a) {
   std::vector<Vec3> out(a.data.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(a.data[3 * i], a.data[3 * i + 1], a.data[3 * i + 2]);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = Vec3(a.data[3 * i], a.data[3 * i + 1], a.data[3 * i + 2]);
   return out;
 }
 
 inline void check_particles(const h5::Location& file, const std::string& name, std::size_t expected) {
   if (file.shape(name).at(1) != expected)
-    file.fail("'" + name + "' has " + std::to_string(file.shape(name).at(1)) + " particles, '" +
-              value("id") + "' " + std::to_string(expected));
+    file.fail("'" + name + "' has " + std::to_string(file.shape(name).at(1)) + " particles, '" + value("id") +
+              "' " + std::to_string(expected));
 }
 
 inline FrameContacts read_contacts(const h5::Location& file, std::size_t frame) {
@@ -117,7 +118,8 @@ inline FrameContacts read_contacts(const h5::Location& file, std::size_t frame) 
   };
   const auto pairs =
       file.read_rows<std::int64_t>(contact_pairs, static_cast<hsize_t>(first), static_cast<hsize_t>(count));
-  for (std::size_t k = 0; k + 1 < pairs.data.size(); k += 2) c.pairs.push_back({pairs.data[k], pairs.data[k + 1]});
+  for (std::size_t k = 0; k + 1 < pairs.data.size(); k += 2)
+    c.pairs.push_back({pairs.data[k], pairs.data[k + 1]});
   c.branch = as_vectors(rows(contact_vector("branch")));
   c.force_normal = as_vectors(rows(contact_vector("force_normal")));
   c.force_tangential = as_vectors(rows(contact_vector("force_tangential")));
@@ -135,7 +137,8 @@ inline Frame read_frame(const h5::Location& file, std::size_t f) {
   frame.step = file.read_rows<std::int64_t>(commit_step, f, 1).data.at(0);
   frame.id = file.read_rows<std::int64_t>(value("id"), f, 1).data;
   const std::size_t n = frame.id.size();
-  std::vector<Vec3>* vector_targets[] = {&frame.position, &frame.velocity, &frame.angular_velocity, &frame.force};
+  std::vector<Vec3>* vector_targets[] = {&frame.position, &frame.velocity, &frame.angular_velocity,
+                                         &frame.force};
   for (std::size_t k = 0; k < vector_fields.size(); ++k) {
     const std::string name = value(vector_fields[k]);
     check_particles(file, name, n);
@@ -150,6 +153,5 @@ inline Frame read_frame(const h5::Location& file, std::size_t f) {
   frame.contacts = read_contacts(file, f);
   return frame;
 }
-
 
 }  // namespace grainbridge::snapshot_layout

@@ -90,7 +90,8 @@ std::optional<double> TomlTable::number_or_auto(std::string_view key, std::optio
   return to_number(key, *n, bounds);
 }
 
-std::int64_t TomlTable::integer(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+std::int64_t TomlTable::integer(std::string_view key, std::int64_t fallback, std::int64_t lo,
+                                std::int64_t hi) const {
   const toml::node* n = node(key);
   if (!n) return fallback;
   const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -114,7 +115,8 @@ std::string TomlTable::string(std::string_view key, std::string fallback) const 
   return n->as_string()->get();
 }
 
-std::string TomlTable::choice(std::string_view key, std::string fallback, const std::vector<std::string>& choices) const {
+std::string TomlTable::choice(std::string_view key, std::string fallback,
+                              const std::vector<std::string>& choices) const {
   const std::string v = string(key, std::move(fallback));
   for (const auto& c : choices)
     if (c == v) return v;
@@ -131,9 +133,12 @@ Eigen::Vector3d TomlTable::vector3(std::string_view key, Eigen::Vector3d fallbac
   Eigen::Vector3d v;
   for (int k = 0; k < 3; ++k) {
     const toml::node& e = *a->get(k);
-    if (e.is_floating_point()) v[k] = e.as_floating_point()->get();
-    else if (e.is_integer()) v[k] = static_cast<double>(e.as_integer()->get());
-    else fail(key, "an array of 3 numbers");
+    if (e.is_floating_point())
+      v[k] = e.as_floating_point()->get();
+    else if (e.is_integer())
+      v[k] = static_cast<double>(e.as_integer()->get());
+    else
+      fail(key, "an array of 3 numbers");
     if (!std::isfinite(v[k])) fail(key, "an array of 3 finite numbers");
   }
   return v;
@@ -157,8 +162,8 @@ std::vector<double> TomlTable::numbers(std::string_view key, Bounds bounds) cons
     const auto v = e.value<double>();
     if (!v || !std::isfinite(*v) || !bounds.contains(*v)) {
       const auto line = e.source().begin.line;
-      throw InputError(*file_ + (line > 0 ? ":" + std::to_string(line) : "") + ": key '" + prefix_ + std::string(key) +
-                       "': expected an array, each " + bounds.describe());
+      throw InputError(*file_ + (line > 0 ? ":" + std::to_string(line) : "") + ": key '" + prefix_ +
+                       std::string(key) + "': expected an array, each " + bounds.describe());
     }
     out.push_back(*v);
   }
@@ -222,8 +227,8 @@ TomlDocument TomlDocument::parse(std::string_view text, std::string name) {
   try {
     doc.table_ = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError(name + ":" + std::to_string(e.source().begin.line) + ": not valid TOML: " +
-                     std::string(e.description()));
+    throw InputError(name + ":" + std::to_string(e.source().begin.line) +
+                     ": not valid TOML: " + std::string(e.description()));
   }
   return doc;
 }

@@ -43,7 +43,8 @@ class TomlTable {
   bool boolean(std::string_view key, bool fallback) const;
   std::string string(std::string_view key, std::string fallback) const;
   // A string that must be one of `choices`.
-  std::string choice(std::string_view key, std::string fallback, const std::vector<std::string>& choices) const;
+  std::string choice(std::string_view key, std::string fallback,
+                     const std::vector<std::string>& choices) const;
   Eigen::Vector3d vector3(std::string_view key, Eigen::Vector3d fallback) const;
   Eigen::Vector3d required_vector3(std::string_view key) const;
   // An array of numbers, each within `bounds`; empty when the key is absent.
@@ -52,7 +53,8 @@ class TomlTable {
   // An array of strings; empty when the key is absent.
   std::vector<std::string> strings(std::string_view key) const;
   // "auto" or a number: returns nullopt for "auto".
-  std::optional<double> number_or_auto(std::string_view key, std::optional<double> fallback, Bounds bounds) const;
+  std::optional<double> number_or_auto(std::string_view key, std::optional<double> fallback,
+                                       Bounds bounds) const;
 
   std::optional<TomlTable> table(std::string_view key) const;
   std::vector<TomlTable> array_of_tables(std::string_view key) const;

@@ -12,8 +12,9 @@ namespace grainbridge::continuum {
 DrumGeometry DrumGeometry::from_fill(double radius, double f) {
   if (!(radius > 0.0)) throw InputError("drum radius: expected a number > 0, got " + std::to_string(radius));
   if (f > 0.5)
-    throw InputError("fill fraction " + std::to_string(f) +
-                     " is above one half: the flat-surface layer model needs f <= 0.5 (docs/continuum.md, Rheology file)");
+    throw InputError(
+        "fill fraction " + std::to_string(f) +
+        " is above one half: the flat-surface layer model needs f <= 0.5 (docs/continuum.md, Rheology file)");
   if (!(f > 0.0)) throw InputError("fill fraction: expected a number in (0, 0.5], got " + std::to_string(f));
   // (alpha - sin alpha) / (2 pi) increases monotonically on (0, 2 pi): bisection.
   double lo = 0.0, hi = 2.0 * std::numbers::pi;

@@ -1,6 +1,6 @@
 #pragma once
-// Flat-surface geometry and rigid-bed kinematics of a partly filled drum (docs/continuum.md, "What is solved").
-// s runs along the free-surface chord from the upper end (s = -L) to the toe (s = +L); h is the
+// Flat-surface geometry and rigid-bed kinematics of a partly filled drum (docs/continuum.md, "What is
+// solved"). s runs along the free-surface chord from the upper end (s = -L) to the toe (s = +L); h is the
 // layer thickness normal to the chord.
 namespace grainbridge::continuum {
 

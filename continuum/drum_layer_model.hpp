@@ -9,7 +9,7 @@
 
 namespace grainbridge::continuum {
 
-enum class FrictionClosure { T1, T2 };         // uniform-layer inverse, or Bagnold mu(I_b) + c/P
+enum class FrictionClosure { T1, T2 };                  // uniform-layer inverse, or Bagnold mu(I_b) + c/P
 enum class SourceScheme { trapezoid, implicit_euler };  // 6.2
 // First guess handed to SNES: the discrete equations marched node by node from the upstream end
 // (exact for this triangular system; SNES then only polishes), or the pointwise local-equilibrium
@@ -24,13 +24,13 @@ struct LayerProblem {
   double drum_radius = 0.09696;  // m
   double drum_depth = 0.0303;    // m, W of the sidewall term mu_w h / W
   double fill_fraction = 0.30;
-  double omega = 1.5708;         // rad/s
-  double theta = 0.4887;         // rad, dynamic angle (an input, 5.6)
+  double omega = 1.5708;  // rad/s
+  double theta = 0.4887;  // rad, dynamic angle (an input, 5.6)
   double phi_layer = 0.55;
   double phi_bed = 0.60;
-  double chi = 1.25;             // velocity-profile shape factor
-  bool inertia = true;           // false: local equilibrium (chi = 0)
-  double mu_w = 0.0;             // sidewall friction coefficient
+  double chi = 1.25;    // velocity-profile shape factor
+  bool inertia = true;  // false: local equilibrium (chi = 0)
+  double mu_w = 0.0;    // sidewall friction coefficient
   // Driving the layer balance lacks, in units of the slope: S = g h cos(theta) [tan(theta) - delta
   // - T_b - mu_w h / W], delta = slope_deficit + slope_deficit_bond Bo^(1/2) + slope_deficit_froude
   // Fr. 0 is the thin-layer model; `calibrate` fits delta to the training cases' h_max
@@ -42,7 +42,8 @@ struct LayerProblem {
   double bond_number() const;  // gamma cos(theta_C) / (rho_p g r_p^2)
   double froude_number() const { return omega * omega * drum_radius / gravity; }
   double total_slope_deficit() const {
-    return slope_deficit + slope_deficit_bond * std::sqrt(bond_number()) + slope_deficit_froude * froude_number();
+    return slope_deficit + slope_deficit_bond * std::sqrt(bond_number()) +
+           slope_deficit_froude * froude_number();
   }
   FrictionClosure closure = FrictionClosure::T1;
   SourceScheme scheme = SourceScheme::trapezoid;
@@ -62,11 +63,11 @@ struct ContinuationStep {
 
 struct LayerSolution {
   std::vector<double> s, h, u_mean, u_surface, plug_depth;
-  double h_max = 0.0;       // m (parabolic interpolation about the largest node)
-  double s_at_h_max = 0.0;  // m
-  double s_start = 0.0;     // first node: -(1 - epsilon) L, or further down if the cohesive layer
-                            // has no local equilibrium there
-  bool inlet_from_rest = false;  // the upper end had no local equilibrium: the layer starts at rest
+  double h_max = 0.0;                 // m (parabolic interpolation about the largest node)
+  double s_at_h_max = 0.0;            // m
+  double s_start = 0.0;               // first node: -(1 - epsilon) L, or further down if the cohesive layer
+                                      // has no local equilibrium there
+  bool inlet_from_rest = false;       // the upper end had no local equilibrium: the layer starts at rest
   std::vector<std::string> warnings;  // where the answer deserves a second look, and why
   bool converged = false;
   int snes_iterations = 0;

@@ -44,8 +44,8 @@ struct AppCtx {
   double ds = 0.0;
   double h_inlet = 0.0;
   SourceScheme scheme = SourceScheme::trapezoid;
-  double length_scale = 1.0;    // d: rows are made dimensionless
-  double residual_scale = 1.0;  // g d
+  double length_scale = 1.0;                   // d: rows are made dimensionless
+  double residual_scale = 1.0;                 // g d
   std::vector<double> flux_term, source_term;  // per node, reused
 };
 
@@ -68,8 +68,8 @@ PetscErrorCode FormFunctionLocal(DMDALocalInfo* info, PetscScalar* h, PetscScala
       r[0] = (h[0] - ctx->h_inlet) / ctx->length_scale;
       continue;
     }
-    r[i] = momentum_row(ctx->flux_term[i], ctx->flux_term[i - 1], ctx->source_term[i], ctx->source_term[i - 1],
-                        ctx->ds, ctx->scheme) /
+    r[i] = momentum_row(ctx->flux_term[i], ctx->flux_term[i - 1], ctx->source_term[i],
+                        ctx->source_term[i - 1], ctx->ds, ctx->scheme) /
            ctx->residual_scale;
   }
   if (!finite) PetscCall(FlagDomainError(info->da));
@@ -94,7 +94,8 @@ PetscErrorCode FormJacobianLocal(DMDALocalInfo* info, PetscScalar* h, Mat J, Mat
   auto* ctx = static_cast<AppCtx*>(ptr);
   const double weight = ctx->scheme == SourceScheme::trapezoid ? 0.5 : 1.0;
   NodeSlopes upstream;
-  if (info->xs > 0) upstream = node_slopes(*ctx->physics, ctx->s0 + (info->xs - 1) * ctx->ds, h[info->xs - 1]);
+  if (info->xs > 0)
+    upstream = node_slopes(*ctx->physics, ctx->s0 + (info->xs - 1) * ctx->ds, h[info->xs - 1]);
   for (PetscInt i = info->xs; i < info->xs + info->xm; ++i) {
     const NodeSlopes here = node_slopes(*ctx->physics, ctx->s0 + static_cast<double>(i) * ctx->ds, h[i]);
     MatStencil row{};
@@ -171,7 +172,8 @@ class SteadySolver {
     PetscCall(DMDASNESSetJacobianLocal(da_, reinterpret_cast<DMDASNESJacobian>(FormJacobianLocal), &ctx_));
     PetscCall(SNESSetType(snes_, SNESVINEWTONRSLS));
     // Rows are O(1) (source scale g d); round-off in F differences grows like sqrt(N).
-    PetscCall(SNESSetTolerances(snes_, 1e-10 * std::sqrt(static_cast<double>(grid_.nodes())), 1e-10, 1e-14, 50, 10000));
+    PetscCall(SNESSetTolerances(snes_, 1e-10 * std::sqrt(static_cast<double>(grid_.nodes())), 1e-10, 1e-14,
+                                50, 10000));
     PetscCall(use_backtracking_newton_with_lu(snes_));
     PetscCall(SNESSetFromOptions(snes_));
     PetscCall(DMCreateGlobalVector(da_, &x_));
@@ -189,7 +191,8 @@ class SteadySolver {
     PetscBool variational = PETSC_FALSE;
     PetscCall(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(snes_), &variational, SNESVINEWTONRSLS,
                                         SNESVINEWTONSSLS, ""));
-    if (variational) PetscCall(SNESVISetVariableBounds(snes_, lower_, upper_));  // else FormFunction guards h > 0
+    if (variational)
+      PetscCall(SNESVISetVariableBounds(snes_, lower_, upper_));  // else FormFunction guards h > 0
     PetscFunctionReturn(0);
   }
 
@@ -239,7 +242,8 @@ LayerSolution DrumLayerModel::solve(const LayerProblem& problem) const {
   ensure_petsc(options_);
   const Grid grid = make_grid(problem);
   SteadySolver solver(problem, grid);
-  const StageFunction stage = [&](const LayerPhysics& physics, const std::vector<double>& guess, double h_inlet) {
+  const StageFunction stage = [&](const LayerPhysics& physics, const std::vector<double>& guess,
+                                  double h_inlet) {
     solver.set_state(guess);
     StageResult result = solver.solve(physics, h_inlet);
     result.h = solver.state();

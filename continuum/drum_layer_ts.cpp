@@ -1,5 +1,5 @@
-/* Transient thin-layer model of the drum's flowing layer (docs/continuum.md, "What is solved"), relaxed to its
-   steady state with PETSc TS.
+/* Transient thin-layer model of the drum's flowing layer (docs/continuum.md, "What is solved"), relaxed to
+   its steady state with PETSc TS.
 
    Unknowns h (thickness) and m = h u_mean (volume flux) on the nodes of a 1D DMDA with dof 2:
        dh/dt + dm/ds = E,                 E = dq/ds along h(s), q = q(s, h) of the rigid bed,
@@ -95,7 +95,8 @@ NodeSlopes node_slopes(const LayerPhysics& physics, double s, double h, double m
           (physics.source_for_flux(m + dm, h) - physics.source_for_flux(m - dm, h)) / (2.0 * dm)};
 }
 
-PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Field* udot, Field* f, void* ptr) {
+PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Field* udot, Field* f,
+                                  void* ptr) {
   PetscFunctionBeginUser;
   const auto* ctx = static_cast<TsCtx*>(ptr);
   const LayerPhysics& physics = *ctx->physics;
@@ -115,7 +116,8 @@ PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
       f[0].m = (u[0].m - here.q) / ctx->flux_scale;
     } else {
       f[i].h = (udot[i].h + ((u[i].m - u[i - 1].m) - (here.q - up.q)) / grid.ds) / ctx->mass_scale;
-      f[i].m = (udot[i].m - momentum_row(here.F, up.F, here.S, up.S, grid.ds, ctx->scheme)) / ctx->momentum_scale;
+      f[i].m =
+          (udot[i].m - momentum_row(here.F, up.F, here.S, up.S, grid.ds, ctx->scheme)) / ctx->momentum_scale;
     }
     up = here;
     if (!std::isfinite(f[i].h) || !std::isfinite(f[i].m)) {
@@ -126,8 +128,8 @@ PetscErrorCode FormIFunctionLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Field*, PetscReal shift, Mat J, Mat P,
-                                  void* ptr) {
+PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Field*, PetscReal shift, Mat J,
+                                  Mat P, void* ptr) {
   PetscFunctionBeginUser;
   const auto* ctx = static_cast<TsCtx*>(ptr);
   const LayerPhysics& physics = *ctx->physics;
@@ -156,12 +158,12 @@ PetscErrorCode FormIJacobianLocal(DMDALocalInfo* info, PetscReal, Field* u, Fiel
       cols[2].i = cols[3].i = i;
       cols[1].c = cols[3].c = 1;
       // Slot h: dh_i/dt + [(m_i - m_{i-1}) - (q_i - q_{i-1})] / ds.
-      const PetscScalar h_row[4] = {up.q_h / ds / cs, -1.0 / ds / cs, (shift - here.q_h / ds) / cs, 1.0 / ds / cs};
+      const PetscScalar h_row[4] = {up.q_h / ds / cs, -1.0 / ds / cs, (shift - here.q_h / ds) / cs,
+                                    1.0 / ds / cs};
       // Slot m: dm_i/dt - momentum_row, momentum_row = w S_i + (1 - w) S_{i-1} - (F_i - F_{i-1}) / ds.
-      const PetscScalar m_row[4] = {-((1.0 - weight) * up.S_h + up.F_h / ds) / ms,
-                                    -((1.0 - weight) * up.S_m + up.F_m / ds) / ms,
-                                    (here.F_h / ds - weight * here.S_h) / ms,
-                                    (shift + here.F_m / ds - weight * here.S_m) / ms};
+      const PetscScalar m_row[4] = {
+          -((1.0 - weight) * up.S_h + up.F_h / ds) / ms, -((1.0 - weight) * up.S_m + up.F_m / ds) / ms,
+          (here.F_h / ds - weight * here.S_h) / ms, (shift + here.F_m / ds - weight * here.S_m) / ms};
       PetscCall(MatSetValuesStencil(P, 1, &row_h, 4, cols, h_row, INSERT_VALUES));
       PetscCall(MatSetValuesStencil(P, 1, &row_m, 4, cols, m_row, INSERT_VALUES));
     }
@@ -229,8 +231,8 @@ PetscErrorCode Relax(const LayerPhysics& physics, const Grid& grid, double h_inl
   PetscCall(TSCreate(PETSC_COMM_SELF, &ts));
   PetscCall(TSSetDM(ts, da));
   PetscCall(TSSetApplicationContext(ts, &ctx));
-  PetscCall(DMDATSSetIFunctionLocal(da, INSERT_VALUES, reinterpret_cast<DMDATSIFunctionLocal>(FormIFunctionLocal),
-                                    &ctx));
+  PetscCall(DMDATSSetIFunctionLocal(da, INSERT_VALUES,
+                                    reinterpret_cast<DMDATSIFunctionLocal>(FormIFunctionLocal), &ctx));
   PetscCall(DMDATSSetIJacobianLocal(da, reinterpret_cast<DMDATSIJacobianLocal>(FormIJacobianLocal), &ctx));
   SNES snes = nullptr;
   PetscCall(TSGetSNES(ts, &snes));
@@ -239,7 +241,8 @@ PetscErrorCode Relax(const LayerPhysics& physics, const Grid& grid, double h_inl
   PetscCall(TSSetMaxSNESFailures(ts, -1));
   // Rows are dimensionless as in the steady solve, with its round-off allowance (sqrt(N)); no
   // step-length test: a stage that barely moves must still satisfy its residual.
-  PetscCall(SNESSetTolerances(snes, 1e-10 * std::sqrt(static_cast<double>(grid.nodes())), 1e-10, 0.0, 50, 10000));
+  PetscCall(
+      SNESSetTolerances(snes, 1e-10 * std::sqrt(static_cast<double>(grid.nodes())), 1e-10, 0.0, 50, 10000));
   PetscCall(use_backtracking_newton_with_lu(snes));
   PetscCall(TSSetType(ts, TSBEULER));
   TSAdapt adapt = nullptr;

@@ -11,12 +11,12 @@ namespace grainbridge::continuum {
 namespace {
 
 // 16-point Gauss-Legendre rule on [-1, 1] (positive half; the rule is symmetric).
-constexpr std::array<double, 8> gl_nodes = {
-    0.0950125098376375, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
-    0.7554044083550030, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499};
-constexpr std::array<double, 8> gl_weights = {
-    0.1894506104550686, 0.1826034150449236, 0.1691565193950026, 0.1495959888165768,
-    0.1246289712555340, 0.0951585116824926, 0.0622535239386477, 0.0271524594117540};
+constexpr std::array<double, 8> gl_nodes = {0.0950125098376375, 0.2816035507792589, 0.4580167776572274,
+                                            0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                                            0.9445750230732326, 0.9894009349916499};
+constexpr std::array<double, 8> gl_weights = {0.1894506104550686, 0.1826034150449236, 0.1691565193950026,
+                                              0.1495959888165768, 0.1246289712555340, 0.0951585116824926,
+                                              0.0622535239386477, 0.0271524594117540};
 
 template <class F>
 double gauss_legendre_unit(F f) {  // integral of f(y) over y in [0, 1]
@@ -31,7 +31,8 @@ double gauss_legendre_unit(F f) {  // integral of f(y) over y in [0, 1]
 InclinedLayer::InclinedLayer(const Rheology& rheology, double solid_fraction, double particle_density,
                              double normal_gravity)
     : rheology_(rheology), pressure_gradient_(solid_fraction * particle_density * normal_gravity) {
-  if (!(pressure_gradient_ > 0.0)) throw InputError("inclined layer: expected phi, rho_p and g cos(theta) > 0");
+  if (!(pressure_gradient_ > 0.0))
+    throw InputError("inclined layer: expected phi, rho_p and g cos(theta) > 0");
 }
 
 double InclinedLayer::plug_depth(double t) const { return rheology_.yield_pressure(t) / pressure_gradient_; }
@@ -111,7 +112,10 @@ double InclinedLayer::friction_for_flux(double q, double h) const {
   for (int k = 0; k < 200; ++k) {
     const auto [flux_t, slope] = flux_and_slope(h, t);
     const double f = flux_t - q;
-    if (f > 0.0) hi = t; else lo = t;
+    if (f > 0.0)
+      hi = t;
+    else
+      lo = t;
     const bool newton = std::isfinite(f) && std::isfinite(slope) && slope > 0.0;
     double next = newton ? t - f / slope : 0.5 * (lo + hi);
     // Newton converges quadratically: a step below 1e-13 t leaves t within round-off of the root.

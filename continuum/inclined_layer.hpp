@@ -10,7 +10,8 @@ namespace grainbridge::continuum {
 class InclinedLayer {
  public:
   // normal_gravity = g cos(theta): it sets the pressure scale, t sets the driving.
-  InclinedLayer(const Rheology& rheology, double solid_fraction, double particle_density, double normal_gravity);
+  InclinedLayer(const Rheology& rheology, double solid_fraction, double particle_density,
+                double normal_gravity);
 
   double pressure(double depth) const { return pressure_gradient_ * depth; }
   // Depth of the unsheared surface plug, 0 without cohesion, +inf if the layer never yields.

@@ -16,7 +16,8 @@ constexpr double rad_to_deg = 180.0 / std::numbers::pi;
 void check_problem(const LayerProblem& p) {
   if (!(p.phi_layer > 0.0 && p.phi_layer <= 1.0 && p.phi_bed > 0.0 && p.phi_bed <= 1.0))
     throw InputError("layer: expected 0 < phi_layer, phi_bed <= 1");
-  if (!(p.theta > 0.0 && p.theta < 0.5 * std::numbers::pi)) throw InputError("theta: expected an angle in (0, 90) deg");
+  if (!(p.theta > 0.0 && p.theta < 0.5 * std::numbers::pi))
+    throw InputError("theta: expected an angle in (0, 90) deg");
   if (!(p.omega > 0.0)) throw InputError("rotation rate: expected omega > 0");
   if (!(p.chi >= 0.0)) throw InputError("layer.chi: expected a number >= 0");
   if (!(p.mu_w >= 0.0)) throw InputError("layer.mu_w: expected a number >= 0");
@@ -26,7 +27,8 @@ void check_problem(const LayerProblem& p) {
                      std::to_string(std::tan(p.theta)) + " (the layer must keep some driving)");
   if (p.mu_w > 0.0 && !(p.drum_depth > 0.0)) throw InputError("drum.depth: expected a number > 0");
   if (!(p.surface_tension >= 0.0)) throw InputError("surface tension: expected a number >= 0");
-  if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5)) throw InputError("upstream offset: expected (0, 0.5)");
+  if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5))
+    throw InputError("upstream offset: expected (0, 0.5)");
   if (p.cells < 4) throw InputError("cells: expected at least 4");
 }
 
@@ -41,11 +43,11 @@ LayerPhysics::LayerPhysics(const LayerProblem& problem, double cohesion_fraction
     : problem_(problem), chi_(chi) {
   check_problem(problem);
   deficit_ = problem.total_slope_deficit();
-  sigma_star_ = cohesion_fraction *
-                capillary_stress_scale(problem.surface_tension, problem.grains.diameter, problem.contact_angle);
+  sigma_star_ = cohesion_fraction * capillary_stress_scale(problem.surface_tension, problem.grains.diameter,
+                                                           problem.contact_angle);
   rheology_ = make_rheology(problem.rheology, problem.grains, sigma_star_);
-  bed_ = {DrumGeometry::from_fill(problem.drum_radius, problem.fill_fraction), problem.omega, problem.phi_layer,
-          problem.phi_bed};
+  bed_ = {DrumGeometry::from_fill(problem.drum_radius, problem.fill_fraction), problem.omega,
+          problem.phi_layer, problem.phi_bed};
   layer_ = std::make_unique<InclinedLayer>(*rheology_, problem.phi_layer, problem.grains.density,
                                            problem.gravity * std::cos(problem.theta));
 }
@@ -88,7 +90,10 @@ LayerPhysics::EquilibriumBracket LayerPhysics::equilibrium_bracket(double s) con
   for (int k = 1; k <= samples; ++k) {
     out.h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
     out.f_next = excess_slope(s, out.h_next);
-    if ((out.f_next >= 0.0) != (out.f_prev >= 0.0)) { out.found = true; break; }
+    if ((out.f_next >= 0.0) != (out.f_prev >= 0.0)) {
+      out.found = true;
+      break;
+    }
     out.h_prev = out.h_next;
     out.f_prev = out.f_next;
   }
@@ -110,7 +115,8 @@ EquilibriumResult LayerPhysics::equilibrium(double s) const {
 
 LayerPhysics::SurfaceAndPlug LayerPhysics::surface_and_plug(double s, double h) const {
   const double q = flux(s, h), t = basal_friction_for_flux(q, h);
-  const double u_s = problem_.closure == FrictionClosure::T2 ? 5.0 / 3.0 * q / h : layer_->surface_velocity(h, t);
+  const double u_s =
+      problem_.closure == FrictionClosure::T2 ? 5.0 / 3.0 * q / h : layer_->surface_velocity(h, t);
   return {u_s, std::min(h, layer_->plug_depth(t))};
 }
 
@@ -123,7 +129,8 @@ std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerP
         << p.rheology.dry.mu_2 << ")";
   else
     out << "is too shallow for the cohesion: no layer at s = " << s
-        << " m can carry the flux from the bed (it is thinner than its cohesive plug or below the stop angle)";
+        << " m can carry the flux from the bed (it is thinner than its cohesive plug or below the stop "
+           "angle)";
   return out.str();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Pointwise terms of the drum layer equations (docs/continuum.md, "What is solved"), shared by the SNES and TS
-// solvers. With F = chi q^2 / h and S = g h cos(theta) [tan(theta) - T_b(q, h) - mu_w h / W] the
-// steady momentum balance reads dF/ds = S, q = q(s, h) from the rigid bed.
+// Pointwise terms of the drum layer equations (docs/continuum.md, "What is solved"), shared by the SNES and
+// TS solvers. With F = chi q^2 / h and S = g h cos(theta) [tan(theta) - T_b(q, h) - mu_w h / W] the steady
+// momentum balance reads dF/ds = S, q = q(s, h) from the rigid bed.
 #include <memory>
 #include <optional>
 

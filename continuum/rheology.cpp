@@ -25,7 +25,8 @@ double inertial_time_factor(double pressure, const Grains& grains) {
 // Form A: tau = mu(I) P + c.
 class CohesiveStress final : public Rheology {
  public:
-  CohesiveStress(MuICoefficients mu, Grains grains, double cohesion) : mu_(mu), grains_(grains), c_(cohesion) {}
+  CohesiveStress(MuICoefficients mu, Grains grains, double cohesion)
+      : mu_(mu), grains_(grains), c_(cohesion) {}
   double yield_ratio(double p) const override { return mu_.mu_s + c_ / p; }
   double limit_ratio(double p) const override { return mu_.mu_2 + c_ / p; }
   double shear_rate(double p, double tau) const override {
@@ -36,8 +37,7 @@ class CohesiveStress final : public Rheology {
   }
   RateAndSlope shear_rate_and_dtau(double p, double tau) const override {
     const double mu = (tau - c_) / p, time_factor = inertial_time_factor(p, grains_);
-    return {mu_.inertial_number(mu) * time_factor,
-            mu_.inertial_number_dmu(mu) / p * time_factor};
+    return {mu_.inertial_number(mu) * time_factor, mu_.inertial_number_dmu(mu) / p * time_factor};
   }
   double yield_pressure(double t) const override {
     if (t <= mu_.mu_s) return infinity;
@@ -61,7 +61,8 @@ class CohesiveStress final : public Rheology {
 // Form B: tau = mu(I_eff) P_eff, P_eff = P + sigma_c.
 class EffectivePressure final : public Rheology {
  public:
-  EffectivePressure(MuICoefficients mu, Grains grains, double sigma_c) : mu_(mu), grains_(grains), sigma_c_(sigma_c) {}
+  EffectivePressure(MuICoefficients mu, Grains grains, double sigma_c)
+      : mu_(mu), grains_(grains), sigma_c_(sigma_c) {}
   double yield_ratio(double p) const override { return mu_.mu_s * (p + sigma_c_) / p; }
   double limit_ratio(double p) const override { return mu_.mu_2 * (p + sigma_c_) / p; }
   double shear_rate(double p, double tau) const override {
@@ -117,7 +118,8 @@ class Tabulated final : public Rheology {
     const auto lo = hi - 1;
     const double w = (eta - lo->eta) / (hi->eta - lo->eta);
     const auto mix = [w](double a, double b) { return a + w * (b - a); };
-    return {mix(lo->coefficients.mu_s, hi->coefficients.mu_s), mix(lo->coefficients.mu_2, hi->coefficients.mu_2),
+    return {mix(lo->coefficients.mu_s, hi->coefficients.mu_s),
+            mix(lo->coefficients.mu_2, hi->coefficients.mu_2),
             mix(lo->coefficients.I_0, hi->coefficients.I_0)};
   }
 
@@ -170,19 +172,27 @@ double Rheology::stress_ratio_for_shear_rate(double p, double target) const {
   double t = 0.5 * (lo + hi);
   for (int k = 0; k < 200; ++k) {
     const double f = shear_rate(p, t * p) - target;
-    if (f > 0.0) hi = t; else lo = t;
+    if (f > 0.0)
+      hi = t;
+    else
+      lo = t;
     if (hi - lo <= 1e-15 * std::abs(hi)) break;
     const double slope = shear_rate_dtau(p, t * p) * p;
     double next = (std::isfinite(f) && slope > 0.0 && std::isfinite(slope)) ? t - f / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - t) <= 1e-15 * std::abs(t)) { t = next; break; }
+    if (std::abs(next - t) <= 1e-15 * std::abs(t)) {
+      t = next;
+      break;
+    }
     t = next;
   }
   return t;
 }
 
-std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains, double capillary_stress) {
-  if (!(grains.diameter > 0.0 && grains.density > 0.0)) throw InputError("grains: expected diameter and density > 0");
+std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains,
+                                        double capillary_stress) {
+  if (!(grains.diameter > 0.0 && grains.density > 0.0))
+    throw InputError("grains: expected diameter and density > 0");
   switch (spec.form) {
     case RheologyForm::cohesive_stress:
       check_coefficients(spec.dry, "rheology");

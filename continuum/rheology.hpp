@@ -37,8 +37,8 @@ struct CohesionRow {
 struct RheologySpec {
   RheologyForm form = RheologyForm::cohesive_stress;
   MuICoefficients dry;
-  double kappa_c = 0.0;  // form A
-  double kappa_p = 0.0;  // form B
+  double kappa_c = 0.0;            // form A
+  double kappa_p = 0.0;            // form B
   std::vector<CohesionRow> table;  // form C, sorted by eta
 };
 
@@ -73,6 +73,7 @@ class Rheology {
 };
 
 // c or sigma_c follow from the capillary stress scale sigma* = F0/d^2 (Pa) of common/scales.hpp.
-std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains, double capillary_stress);
+std::unique_ptr<Rheology> make_rheology(const RheologySpec& spec, const Grains& grains,
+                                        double capillary_stress);
 
 }  // namespace grainbridge::continuum

@@ -27,7 +27,8 @@ void read_rheology(const TomlTable& t, RheologyFile& out) {
     const auto rows = t.array_of_tables("table");
     if (rows.empty()) t.fail("table", "at least one [[rheology.table]] row with eta, mu_s, mu_2, I_0");
     for (const auto& row : rows) {
-      spec.table.push_back({row.required_number("eta", Bounds::non_negative()), read_coefficients(row, spec.dry)});
+      spec.table.push_back(
+          {row.required_number("eta", Bounds::non_negative()), read_coefficients(row, spec.dry)});
       if (spec.table.size() > 1 && !(spec.table.back().eta > spec.table[spec.table.size() - 2].eta))
         row.fail("eta", "rows sorted by strictly increasing eta");
       row.finish();
@@ -66,7 +67,8 @@ void read_drum(const TomlTable& t, LayerProblem& p) {
   p.drum_depth = t.number("depth", p.drum_depth, Bounds::positive());
   p.fill_fraction = t.number("fill_fraction", p.fill_fraction, Bounds::positive());
   if (p.fill_fraction > 0.5)
-    t.fail("fill_fraction", "a fill fraction <= 0.5 (above one half the flat-surface layer model has a critical point)");
+    t.fail("fill_fraction",
+           "a fill fraction <= 0.5 (above one half the flat-surface layer model has a critical point)");
   p.grains.diameter = t.number("particle_diameter", p.grains.diameter, Bounds::positive());
   p.grains.density = t.number("density", p.grains.density, Bounds::positive());
   p.contact_angle = t.number("contact_angle_deg", 0.0, Bounds::closed(0.0, 90.0)) * deg;

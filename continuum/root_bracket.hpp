@@ -15,11 +15,13 @@ double illinois_root(F f, double a, double fa, double b, double fb, double rel_t
     const double fc = f(c);
     if (fc == 0.0) return c;
     if ((fc < 0.0) == (fa < 0.0)) {
-      a = c; fa = fc;
+      a = c;
+      fa = fc;
       if (side == -1) fb *= 0.5;
       side = -1;
     } else {
-      b = c; fb = fc;
+      b = c;
+      fb = fc;
       if (side == 1) fa *= 0.5;
       side = 1;
     }

@@ -1,8 +1,8 @@
 #include "continuum/steady_profile.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -14,9 +14,12 @@ namespace {
 bool has_cohesion(const LayerProblem& p) {
   if (p.surface_tension <= 0.0) return false;
   switch (p.rheology.form) {
-    case RheologyForm::cohesive_stress: return p.rheology.kappa_c > 0.0;
-    case RheologyForm::effective_pressure: return p.rheology.kappa_p > 0.0;
-    case RheologyForm::tabulated: return true;
+    case RheologyForm::cohesive_stress:
+      return p.rheology.kappa_c > 0.0;
+    case RheologyForm::effective_pressure:
+      return p.rheology.kappa_p > 0.0;
+    case RheologyForm::tabulated:
+      return true;
   }
   return false;
 }
@@ -101,7 +104,8 @@ struct Continuation {
             ? flat_guess(grid)
             : local_equilibrium_profile(LayerPhysics(problem, fraction, 0.0), grid);
     if (!run(0.0, fraction)) return false;
-    if (chi_target > 0.0 && !ramp(0.0, chi_target, 4, [&](double chi) { return run(chi, fraction); })) return false;
+    if (chi_target > 0.0 && !ramp(0.0, chi_target, 4, [&](double chi) { return run(chi, fraction); }))
+      return false;
     return fraction >= 1.0 || ramp(fraction, 1.0, 4, [&](double f) { return run(chi_target, f); });
   }
 };
@@ -150,7 +154,8 @@ void check_layer_flows(const LayerProblem& problem, const Grid& grid, const std:
 
 }  // namespace
 
-std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme, double h_inlet) {
+std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme,
+                          double h_inlet) {
   std::vector<double> h(grid.nodes());
   h[0] = h_inlet;
   double F_up = physics.momentum_flux(grid.s0, h_inlet), S_up = physics.source(grid.s0, h_inlet);
@@ -241,7 +246,8 @@ LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, co
   return out;
 }
 
-LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid, const StageFunction& stage) {
+LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid,
+                                      const StageFunction& stage) {
   LayerSolution out;
   Continuation c{problem, grid, stage, out, {}, {}};
   const double chi_target = problem.inertia ? problem.chi : 0.0;
@@ -259,7 +265,8 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
     std::ostringstream msg;
     msg << "SNES did not converge at chi = " << c.failed_chi << ", cohesion fraction " << c.failed_fraction
         << " of the target: " << c.last.reason;
-    if (problem.initial_guess == InitialGuess::marching) msg << " (from the marched guess: " << direct.reason << ")";
+    if (problem.initial_guess == InitialGuess::marching)
+      msg << " (from the marched guess: " << direct.reason << ")";
     throw RunError(msg.str());
   }
   check_layer_flows(problem, grid, c.h);
@@ -268,7 +275,8 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
   if (result.inlet_from_rest && LayerPhysics(problem, 1.0, 0.0).equilibrium_failure(0.0))
     result.warnings.push_back(
         "no thin layer is in local equilibrium even at the centre: the layer accelerates along its whole "
-        "length and only its momentum sets h_max (a slope this steep is near cascading; compare with the DEM)");
+        "length and only its momentum sets h_max (a slope this steep is near cascading; compare with the "
+        "DEM)");
   result.converged = true;
   result.snes_iterations = out.snes_iterations;
   result.residual_norm_initial = c.last.residual_norm_initial;

@@ -37,9 +37,9 @@ Grid make_grid(const LayerProblem& problem);
 // condition (local equilibrium missing, or a from-rest inlet without inertia).
 std::optional<double> inlet_thickness(const LayerPhysics& physics, const Grid& grid);
 
-// Row i >= 1 of the discrete momentum balance (docs/continuum.md, "What is solved") from the node terms F and S,
-// signed so that it increases with its own h_i (dF/dh < 0, dS/dh > 0), as the variational
-// inequality solver expects: at a bound the row then says which way the layer wants to go.
+// Row i >= 1 of the discrete momentum balance (docs/continuum.md, "What is solved") from the node terms F and
+// S, signed so that it increases with its own h_i (dF/dh < 0, dS/dh > 0), as the variational inequality
+// solver expects: at a bound the row then says which way the layer wants to go.
 inline double momentum_row(double F, double F_up, double S, double S_up, double ds, SourceScheme scheme) {
   const double source = scheme == SourceScheme::trapezoid ? 0.5 * (S + S_up) : S;
   return source - (F - F_up) / ds;
@@ -63,7 +63,8 @@ struct StageResult {
 using StageFunction =
     std::function<StageResult(const LayerPhysics& physics, const std::vector<double>& guess, double h_inlet)>;
 
-LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid, const StageFunction& stage);
+LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& grid,
+                                      const StageFunction& stage);
 
 // The largest thickness of a profile h on the grid, by parabolic interpolation about the largest node.
 struct ProfilePeak {

@@ -14,9 +14,10 @@ struct Image {
 };
 
 inline Image read(const std::filesystem::path& png) {
-  const std::string command = "/usr/bin/python3 -c \"import sys, matplotlib.image as m; a = m.imread(sys.argv[1]); "
-                              "print(a.shape[0], a.shape[1], float(a[..., :3].std()))\" '" +
-                              png.string() + "' 2>/dev/null";
+  const std::string command =
+      "/usr/bin/python3 -c \"import sys, matplotlib.image as m; a = m.imread(sys.argv[1]); "
+      "print(a.shape[0], a.shape[1], float(a[..., :3].std()))\" '" +
+      png.string() + "' 2>/dev/null";
   Image image;
   if (FILE* pipe = ::popen(command.c_str(), "r")) {
     image.read = std::fscanf(pipe, "%d %d %lf", &image.height, &image.width, &image.spread) == 3;

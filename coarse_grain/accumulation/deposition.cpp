@@ -55,7 +55,8 @@ struct RowLists {
 // Calls visit(source, i, j, k) for every source and grid point of its box, parallel over grid
 // rows (j, k); inside a row, sources come in their order. Returns the number of visits.
 template <class Visit>
-std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threads, RowLists& lists, Visit&& visit) {
+std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threads, RowLists& lists,
+                      Visit&& visit) {
   const int rows = grid.n[1] * grid.n[2];
   std::vector<std::size_t>& start = lists.start;
   start.assign(rows + 1, 0);
@@ -72,7 +73,8 @@ std::uint64_t scatter(const Grid& grid, const std::vector<Box>& boxes, int threa
     const Box& b = boxes[s];
     if (b.empty()) continue;
     for (int k = b.lo[2]; k <= b.hi[2]; ++k)
-      for (int j = b.lo[1]; j <= b.hi[1]; ++j) members[fill[k * grid.n[1] + j]++] = static_cast<std::uint32_t>(s);
+      for (int j = b.lo[1]; j <= b.hi[1]; ++j)
+        members[fill[k * grid.n[1] + j]++] = static_cast<std::uint32_t>(s);
   }
   std::uint64_t visits = 0;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads) reduction(+ : visits)
@@ -153,7 +155,8 @@ void check_frame(const Frame& f) {
     throw InputError("frame at step " + std::to_string(f.step) +
                      ": expected id, position, velocity, radius and mass for every particle");
   const auto& c = f.contacts;
-  if (c.branch.size() != c.size() || c.force_normal.size() != c.size() || c.force_tangential.size() != c.size() ||
+  if (c.branch.size() != c.size() || c.force_normal.size() != c.size() ||
+      c.force_tangential.size() != c.size() ||
       (!c.force_capillary.empty() && c.force_capillary.size() != c.size()))
     throw InputError("frame at step " + std::to_string(f.step) +
                      ": expected branch, normal and tangential force for every contact");
@@ -174,7 +177,8 @@ std::uint64_t deposit_arms(std::vector<ContactSource>& arms, const Kernel& kerne
     if (psi == 0.0) return;
     const std::size_t g = grid.index(i, j, k);
     if (!sums.contact.empty()) add_outer(&sums.contact[9 * g], arm.force, arm.arm, psi);
-    if (!sums.capillary.empty() && arm.has_capillary) add_outer(&sums.capillary[9 * g], arm.capillary_force, arm.arm, psi);
+    if (!sums.capillary.empty() && arm.has_capillary)
+      add_outer(&sums.capillary[9 * g], arm.capillary_force, arm.arm, psi);
   });
 }
 
@@ -201,13 +205,18 @@ struct Deposition::Buffers {
 };
 
 Deposition::Deposition(const Kernel& kernel, const Coordinates& coordinates, const Grid& grid, int threads)
-    : kernel_(kernel), coordinates_(coordinates), grid_(grid), threads_(threads), buffers_(std::make_unique<Buffers>()) {}
+    : kernel_(kernel),
+      coordinates_(coordinates),
+      grid_(grid),
+      threads_(threads),
+      buffers_(std::make_unique<Buffers>()) {}
 Deposition::~Deposition() = default;
 Deposition::Deposition(Deposition&&) noexcept = default;
 
 void Deposition::add(const Frame& frame, Sums& sums) {
   check_frame(frame);
-  if (sums.needs & (need::mass | need::volume | need::momentum | need::momentum_flux)) add_particles(frame, sums);
+  if (sums.needs & (need::mass | need::volume | need::momentum | need::momentum_flux))
+    add_particles(frame, sums);
   if (frame.contacts.size() > 0) saw_contacts_ = true;
   if (!frame.contacts.force_capillary.empty()) saw_capillary_ = true;
   if (sums.needs & (need::contact | need::capillary | need::boundary)) add_contacts(frame, sums);
@@ -249,8 +258,13 @@ void Deposition::add_contacts(const Frame& frame, Sums& sums) {
   // One particle's side of a contact: force f on particle p, arm from p's centre to `end`.
   const auto add_arm = [&](std::size_t p, const Vec3& f, const Vec3& f_cap, const Vec3& arm) {
     if (stresses)
-      arms.push_back({coordinates_.resolve_point(frame.position[p]), -coordinates_.resolve_vector(arm),
-                      f, f_cap, arm, {}, f_cap.squaredNorm() > 0.0});
+      arms.push_back({coordinates_.resolve_point(frame.position[p]),
+                      -coordinates_.resolve_vector(arm),
+                      f,
+                      f_cap,
+                      arm,
+                      {},
+                      f_cap.squaredNorm() > 0.0});
   };
   const auto add_boundary = [&](const Vec3& point, const Vec3& f, Boundary b) {
     if (boundaries) forces.push_back({coordinates_.resolve_point(point), f, b});

@@ -1,6 +1,6 @@
 #pragma once
-// The primitive sums of coarse-graining (docs/coarse-graining.md, "Fields"): kernel-weighted sums per grid point,
-// before division by the averaged measure and by the number of frames. Only the sums that the
+// The primitive sums of coarse-graining (docs/coarse-graining.md, "Fields"): kernel-weighted sums per grid
+// point, before division by the averaged measure and by the number of frames. Only the sums that the
 // requested fields need are allocated and filled.
 #include <array>
 #include <cstddef>

@@ -15,9 +15,12 @@ CoordinateKind parse_coordinate_kind(const std::string& name) {
 
 std::string coordinate_name(CoordinateKind kind) {
   switch (kind) {
-    case CoordinateKind::xy: return "xy";
-    case CoordinateKind::xyz: return "xyz";
-    case CoordinateKind::line: return "line";
+    case CoordinateKind::xy:
+      return "xy";
+    case CoordinateKind::xyz:
+      return "xyz";
+    case CoordinateKind::line:
+      return "line";
   }
   return "?";
 }
@@ -29,7 +32,8 @@ Coordinates::Coordinates(CoordinateKind kind, double z_min, double z_max, Line l
     line_.origin.z() = 0.0;
     line_.direction.z() = 0.0;
     const double n = line_.direction.norm();
-    if (!(n > 0.0) || !std::isfinite(n)) throw InputError("line direction: expected a non-zero (x, y) vector");
+    if (!(n > 0.0) || !std::isfinite(n))
+      throw InputError("line direction: expected a non-zero (x, y) vector");
     line_.direction /= n;
     if (!(line_.strip_width > 0.0)) throw InputError("line strip width: expected a positive length in m");
   }
@@ -38,18 +42,24 @@ Coordinates::Coordinates(CoordinateKind kind, double z_min, double z_max, Line l
 
 double Coordinates::averaged_measure() const {
   switch (kind_) {
-    case CoordinateKind::xy: return z_max_ - z_min_;
-    case CoordinateKind::xyz: return 1.0;
-    case CoordinateKind::line: return (z_max_ - z_min_) * line_.strip_width;
+    case CoordinateKind::xy:
+      return z_max_ - z_min_;
+    case CoordinateKind::xyz:
+      return 1.0;
+    case CoordinateKind::line:
+      return (z_max_ - z_min_) * line_.strip_width;
   }
   return 1.0;
 }
 
 Eigen::Vector3d Coordinates::resolve_vector(const Eigen::Vector3d& v) const {
   switch (kind_) {
-    case CoordinateKind::xy: return {v.x(), v.y(), 0.0};
-    case CoordinateKind::xyz: return v;
-    case CoordinateKind::line: return {v.dot(line_.direction), 0.0, 0.0};
+    case CoordinateKind::xy:
+      return {v.x(), v.y(), 0.0};
+    case CoordinateKind::xyz:
+      return v;
+    case CoordinateKind::line:
+      return {v.dot(line_.direction), 0.0, 0.0};
   }
   return v;
 }
@@ -61,7 +71,8 @@ Eigen::Vector3d Coordinates::resolve_point(const Eigen::Vector3d& x) const {
 
 bool Coordinates::selects(const Eigen::Vector3d& x) const {
   if (kind_ != CoordinateKind::xyz && !(x.z() >= z_min_ && x.z() <= z_max_)) return false;
-  if (kind_ == CoordinateKind::line) return std::abs((x - line_.origin).dot(across_)) <= 0.5 * line_.strip_width;
+  if (kind_ == CoordinateKind::line)
+    return std::abs((x - line_.origin).dot(across_)) <= 0.5 * line_.strip_width;
   return true;
 }
 

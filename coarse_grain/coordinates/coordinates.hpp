@@ -1,6 +1,6 @@
 #pragma once
-// Which directions the fields resolve and which are averaged out (docs/coarse-graining.md, "Coordinates"): the drum
-// cross-section (x, y) averaged over an axial slab, full 3D, or a 1D profile along a line in the
+// Which directions the fields resolve and which are averaged out (docs/coarse-graining.md, "Coordinates"):
+// the drum cross-section (x, y) averaged over an axial slab, full 3D, or a 1D profile along a line in the
 // cross-section (averaged over a strip across it and over the slab). Particles outside the
 // selection (slab, strip) are left out; their forces on selected particles become boundary terms.
 #include <Eigen/Core>
@@ -14,8 +14,8 @@ CoordinateKind parse_coordinate_kind(const std::string& name);  // "xy" | "xyz" 
 std::string coordinate_name(CoordinateKind kind);
 
 struct Line {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();     // m, a point of the line (z ignored)
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitY(); // in the cross-section (z ignored)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // m, a point of the line (z ignored)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();  // in the cross-section (z ignored)
   double strip_width = 0.0;                              // m, full width across the line
 };
 

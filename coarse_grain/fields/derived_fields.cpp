@@ -69,13 +69,19 @@ std::set<std::string> closure(const std::vector<std::string>& names) {
   return all;
 }
 
-FieldArray make(std::size_t points, int components) { return {components, std::vector<double>(points * components, 0.0)}; }
+FieldArray make(std::size_t points, int components) {
+  return {components, std::vector<double>(points * components, 0.0)};
+}
 
-Matrix3 tensor_at(const FieldArray& f, std::size_t g) { return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&f.values[9 * g]); }
+Matrix3 tensor_at(const FieldArray& f, std::size_t g) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&f.values[9 * g]);
+}
 void set_tensor(FieldArray& f, std::size_t g, const Matrix3& t) {
   Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&f.values[9 * g]) = t;
 }
-Vec3 vector_at(const FieldArray& f, std::size_t g) { return Vec3(f.values[3 * g], f.values[3 * g + 1], f.values[3 * g + 2]); }
+Vec3 vector_at(const FieldArray& f, std::size_t g) {
+  return Vec3(f.values[3 * g], f.values[3 * g + 1], f.values[3 * g + 2]);
+}
 
 // Pressure and shear stress in the plane of the stress: (x, y) unless all three axes are resolved.
 int stress_plane(const Coordinates& c) { return c.kind() == CoordinateKind::xyz ? 3 : 2; }
@@ -123,11 +129,20 @@ class Derivation {
     if (name == "stress_capillary") return scaled(sums_.capillary, 9);
     if (name == "stress") return sum_of(out_.at("stress_kinetic"), out_.at("stress_contact"));
     if (name == "strain_rate") return strain_rate();
-    if (name == "shear_rate") return per_point(1, [&](std::size_t g) { return shear_rate_of(&out_.at("strain_rate").values[9 * g], plane_); });
+    if (name == "shear_rate")
+      return per_point(
+          1, [&](std::size_t g) { return shear_rate_of(&out_.at("strain_rate").values[9 * g], plane_); });
     if (name == "shear_strain_rate_paper") return paper_shear_rate();
-    if (name == "pressure") return per_point(1, [&](std::size_t g) { return mean_normal(tensor_at(out_.at("stress"), g), plane_) / plane_; });
-    if (name == "shear_stress") return per_point(1, [&](std::size_t g) { return deviatoric_magnitude(tensor_at(out_.at("stress"), g), plane_); });
-    if (name == "stress_ratio") return per_point(1, [&](std::size_t g) { return positive_ratio(out_.at("shear_stress").at(g), out_.at("pressure").at(g)); });
+    if (name == "pressure")
+      return per_point(
+          1, [&](std::size_t g) { return mean_normal(tensor_at(out_.at("stress"), g), plane_) / plane_; });
+    if (name == "shear_stress")
+      return per_point(
+          1, [&](std::size_t g) { return deviatoric_magnitude(tensor_at(out_.at("stress"), g), plane_); });
+    if (name == "stress_ratio")
+      return per_point(1, [&](std::size_t g) {
+        return positive_ratio(out_.at("shear_stress").at(g), out_.at("pressure").at(g));
+      });
     if (name == "inertial_number") return inertial_number();
     if (name == "reduced_pressure") return reduced_pressure();
     if (name == "granular_temperature") return granular_temperature();
@@ -194,7 +209,8 @@ class Derivation {
         for (int i = 0; i < c_.grid.n[0]; ++i) {
           Matrix3 L = Matrix3::Zero();
           for (int axis = 0; axis < dim; ++axis)
-            L += axis_derivative(v, c_.grid, axis, {i, j, k}) * c_.coordinates.axis_direction(axis).transpose();
+            L += axis_derivative(v, c_.grid, axis, {i, j, k}) *
+                 c_.coordinates.axis_direction(axis).transpose();
           set_tensor(f, c_.grid.index(i, j, k), 0.5 * (L + L.transpose()));
         }
     return f;
@@ -214,8 +230,10 @@ class Derivation {
   }
 
   FieldArray reduced_pressure() {
-    if (!c_.surface_tension) throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
-    const double scale = c_.mean_diameter * c_.mean_diameter / capillary_force_scale(*c_.surface_tension, c_.mean_diameter, c_.contact_angle);
+    if (!c_.surface_tension)
+      throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
+    const double scale = c_.mean_diameter * c_.mean_diameter /
+                         capillary_force_scale(*c_.surface_tension, c_.mean_diameter, c_.contact_angle);
     return per_point(1, [&](std::size_t g) { return out_.at("pressure").at(g) * scale; });
   }
 
@@ -270,7 +288,8 @@ bool needs_contacts(const std::string& name) {
 bool needs_capillary(const std::string& name) { return sums_needed({name}) & need::capillary; }
 
 double shear_rate_of(const double* strain_rate, int plane) {
-  return 2.0 * deviatoric_magnitude(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(strain_rate), plane);
+  return 2.0 * deviatoric_magnitude(
+                   Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(strain_rate), plane);
 }
 
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,

@@ -1,7 +1,8 @@
 #pragma once
-// From time-averaged primitive sums to the named fields of docs/coarse-graining.md ("Fields"): ratios, kinetic stress, strain rate by central differences, pressure, shear stress,
-// stress ratio, inertial number, reduced pressure, granular temperature, boundary forces.
-// Stresses are compression-positive. Where the density is zero the ratios are NaN.
+// From time-averaged primitive sums to the named fields of docs/coarse-graining.md ("Fields"): ratios,
+// kinetic stress, strain rate by central differences, pressure, shear stress, stress ratio, inertial number,
+// reduced pressure, granular temperature, boundary forces. Stresses are compression-positive. Where the
+// density is zero the ratios are NaN.
 #include <map>
 #include <optional>
 #include <string>
@@ -17,8 +18,8 @@ namespace grainbridge::coarse_grain {
 struct DerivationContext {
   Grid grid;
   Coordinates coordinates;
-  double mean_diameter = 0.0;     // m
-  double particle_density = 0.0;  // kg/m^3
+  double mean_diameter = 0.0;             // m
+  double particle_density = 0.0;          // kg/m^3
   std::optional<double> surface_tension;  // N/m
   double contact_angle = 0.0;             // rad
 };
@@ -41,6 +42,5 @@ double shear_rate_of(const double* strain_rate, int plane);
 // `mean` holds the sums divided by the number of frames (not yet by the averaged measure).
 std::map<std::string, FieldArray> derive_fields(const Sums& mean, const DerivationContext& context,
                                                 const std::vector<std::string>& wanted);
-
 
 }  // namespace grainbridge::coarse_grain

@@ -20,18 +20,34 @@ struct FieldArray {
 struct Fields {
   Grid grid;
   std::map<std::string, FieldArray> arrays;
-  std::map<std::string, double> parameters;       // numeric CG parameters (width, d, ...)
-  std::map<std::string, std::string> labels;      // kernel, coordinates, pressure definition, ...
+  std::map<std::string, double> parameters;   // numeric CG parameters (width, d, ...)
+  std::map<std::string, std::string> labels;  // kernel, coordinates, pressure definition, ...
 
   bool has(const std::string& name) const { return arrays.count(name) != 0; }
   const FieldArray& at(const std::string& name) const;  // InputError naming the field if absent
 };
 
 // The attributes of /fields that read_fields() restores.
-inline constexpr const char* parameter_names[] = {
-    "width", "cutoff", "mean_diameter", "particle_density", "surface_tension", "contact_angle", "capillary_force_scale",
-    "z_min", "z_max", "averaged_measure", "frames", "blocks", "block_frames", "time_first", "time_last",
-    "line_origin_x", "line_origin_y", "line_direction_x", "line_direction_y", "strip_width"};
+inline constexpr const char* parameter_names[] = {"width",
+                                                  "cutoff",
+                                                  "mean_diameter",
+                                                  "particle_density",
+                                                  "surface_tension",
+                                                  "contact_angle",
+                                                  "capillary_force_scale",
+                                                  "z_min",
+                                                  "z_max",
+                                                  "averaged_measure",
+                                                  "frames",
+                                                  "blocks",
+                                                  "block_frames",
+                                                  "time_first",
+                                                  "time_last",
+                                                  "line_origin_x",
+                                                  "line_origin_y",
+                                                  "line_direction_x",
+                                                  "line_direction_y",
+                                                  "strip_width"};
 inline constexpr const char* label_names[] = {"kernel", "coordinates", "pressure_definition",
                                               "stress_convention", "undefined_values"};
 

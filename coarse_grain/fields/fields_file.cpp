@@ -37,7 +37,8 @@ void write_grid(const h5::Location& root, const Grid& grid) {
   root.set_attribute("resolved_dimensions", static_cast<std::int64_t>(grid.resolved_dimensions));
 }
 
-void write_array(const h5::Location& root, const std::string& name, const FieldArray& array, const Grid& grid) {
+void write_array(const h5::Location& root, const std::string& name, const FieldArray& array,
+                 const Grid& grid) {
   h5::Dims dims = spatial_dims(grid);
   if (array.components == 3) dims.push_back(3);
   if (array.components == 9) dims.insert(dims.end(), {3, 3});
@@ -63,7 +64,8 @@ void read_axis(const h5::Location& grid_group, int axis, Grid& grid) {
 Grid read_grid(const h5::Location& root) {
   Grid grid;
   if (!root.has_attribute("resolved_dimensions")) {
-    if (!root.exists("grid")) root.fail("group 'grid': missing, expected the cell-centre coordinates x, y (and z)");
+    if (!root.exists("grid"))
+      root.fail("group 'grid': missing, expected the cell-centre coordinates x, y (and z)");
     const auto g = root.group("grid");
     grid.resolved_dimensions = 0;
     for (int a = 0; a < 3 && g.exists(axis_names[a]); ++a) read_axis(g, a, grid), ++grid.resolved_dimensions;
@@ -71,12 +73,14 @@ Grid read_grid(const h5::Location& root) {
     return grid;
   }
   grid.resolved_dimensions = static_cast<int>(root.int_attribute("resolved_dimensions"));
-  if (grid.resolved_dimensions < 1 || grid.resolved_dimensions > 3) root.fail("attribute 'resolved_dimensions': expected 1, 2 or 3");
+  if (grid.resolved_dimensions < 1 || grid.resolved_dimensions > 3)
+    root.fail("attribute 'resolved_dimensions': expected 1, 2 or 3");
   for (int a = 0; a < 3; ++a) {
     grid.origin[a] = root.double_attribute(std::string("origin_") + axis_names[a]);
     grid.spacing[a] = root.double_attribute(std::string("spacing_") + axis_names[a]);
     grid.n[a] = static_cast<int>(root.int_attribute(std::string("n_") + axis_names[a]));
-    if (grid.n[a] < 1) root.fail(std::string("attribute 'n_") + axis_names[a] + "': expected a positive count");
+    if (grid.n[a] < 1)
+      root.fail(std::string("attribute 'n_") + axis_names[a] + "': expected a positive count");
   }
   return grid;
 }

@@ -18,25 +18,34 @@ double gauss_prefactor(double w, int dimension) {
   const double e = std::exp(-4.5);
   const double erf3 = std::erf(3.0 / std::sqrt(2.0));
   switch (dimension) {
-    case 1: return 1.0 / (std::sqrt(2.0 * pi) * w * erf3);
-    case 2: return 1.0 / (2.0 * pi * w * w * (1.0 - e));
-    default: return 1.0 / (std::pow(2.0 * pi, 1.5) * w * w * w * (erf3 - std::sqrt(2.0 / pi) * 3.0 * e));
+    case 1:
+      return 1.0 / (std::sqrt(2.0 * pi) * w * erf3);
+    case 2:
+      return 1.0 / (2.0 * pi * w * w * (1.0 - e));
+    default:
+      return 1.0 / (std::pow(2.0 * pi, 1.5) * w * w * w * (erf3 - std::sqrt(2.0 / pi) * 3.0 * e));
   }
 }
 
 double lucy_prefactor(double c, int dimension) {
   switch (dimension) {
-    case 1: return 5.0 / (4.0 * c);
-    case 2: return 5.0 / (pi * c * c);
-    default: return 105.0 / (16.0 * pi * c * c * c);
+    case 1:
+      return 5.0 / (4.0 * c);
+    case 2:
+      return 5.0 / (pi * c * c);
+    default:
+      return 105.0 / (16.0 * pi * c * c * c);
   }
 }
 
 double prefactor_for(KernelType type, double width, int dimension) {
   switch (type) {
-    case KernelType::gauss: return gauss_prefactor(width, dimension);
-    case KernelType::lucy: return lucy_prefactor(width, dimension);
-    case KernelType::heaviside: return 1.0 / std::pow(width, dimension);
+    case KernelType::gauss:
+      return gauss_prefactor(width, dimension);
+    case KernelType::lucy:
+      return lucy_prefactor(width, dimension);
+    case KernelType::heaviside:
+      return 1.0 / std::pow(width, dimension);
   }
   return 0.0;
 }
@@ -102,16 +111,20 @@ KernelType parse_kernel_type(const std::string& name) {
 
 std::string kernel_name(KernelType type) {
   switch (type) {
-    case KernelType::gauss: return "gauss";
-    case KernelType::lucy: return "lucy";
-    case KernelType::heaviside: return "heaviside";
+    case KernelType::gauss:
+      return "gauss";
+    case KernelType::lucy:
+      return "lucy";
+    case KernelType::heaviside:
+      return "heaviside";
   }
   return "?";
 }
 
 Kernel::Kernel(KernelType type, double width, int dimension)
     : type_(type), width_(width), dimension_(dimension) {
-  if (!(width > 0.0) || !std::isfinite(width)) throw InputError("kernel width: expected a positive length in m");
+  if (!(width > 0.0) || !std::isfinite(width))
+    throw InputError("kernel width: expected a positive length in m");
   if (dimension < 1 || dimension > 3) throw InputError("kernel dimension: expected 1, 2 or 3");
   prefactor_ = prefactor_for(type, width, dimension);
   reach_ = type == KernelType::gauss ? 3.0 * width : type == KernelType::lucy ? width : 0.5 * width;
@@ -121,12 +134,14 @@ Kernel::Kernel(KernelType type, double width, int dimension)
 
 double Kernel::equivalent_gauss_width() const {
   switch (type_) {
-    case KernelType::gauss: return width_;
+    case KernelType::gauss:
+      return width_;
     case KernelType::lucy: {
       const double per_width[] = {3.24, 3.35, 2.0 * std::sqrt(3.0)};  // c / w, section 2.1
       return width_ / per_width[dimension_ - 1];
     }
-    case KernelType::heaviside: return width_ / std::sqrt(12.0);
+    case KernelType::heaviside:
+      return width_ / std::sqrt(12.0);
   }
   return width_;
 }
@@ -166,9 +181,12 @@ LineSegment Kernel::prepare(const Eigen::Vector3d& segment) const {
 double Kernel::line_integral(const Eigen::Vector3d& r, const LineSegment& line) const {
   if (line.degenerate) return value(r - 0.5 * line.segment);
   switch (type_) {
-    case KernelType::gauss: return gauss_line(r, line);
-    case KernelType::lucy: return lucy_line(r, line);
-    case KernelType::heaviside: return heaviside_line(r, line.segment);
+    case KernelType::gauss:
+      return gauss_line(r, line);
+    case KernelType::lucy:
+      return lucy_line(r, line);
+    case KernelType::heaviside:
+      return heaviside_line(r, line.segment);
   }
   return 0.0;
 }

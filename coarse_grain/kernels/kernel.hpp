@@ -1,7 +1,7 @@
 #pragma once
-// Coarse-graining kernels phi of width w in D resolved dimensions (docs/coarse-graining.md, "Kernels"), normalised
-// to integral 1 over their support, and the kernel averaged along a branch line.
-// Arguments are vectors in resolved coordinates: only the first D components are read.
+// Coarse-graining kernels phi of width w in D resolved dimensions (docs/coarse-graining.md, "Kernels"),
+// normalised to integral 1 over their support, and the kernel averaged along a branch line. Arguments are
+// vectors in resolved coordinates: only the first D components are read.
 #include <Eigen/Core>
 #include <string>
 

@@ -1,8 +1,8 @@
 #include "coarse_grain/readers/dump_block.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 
 namespace grainbridge::coarse_grain {
 
@@ -53,12 +53,15 @@ void read_rows(TextLines& lines, DumpBlock& block) {
   std::string line;
   for (std::size_t r = 0; r < block.rows; ++r) {
     if (!lines.next(line))
-      lines.fail("the file ends after " + std::to_string(r) + " of " + std::to_string(block.rows) + " rows (truncated dump?)");
+      lines.fail("the file ends after " + std::to_string(r) + " of " + std::to_string(block.rows) +
+                 " rows (truncated dump?)");
     if (r == 0) block.first_row_line = lines.line_number();
     const auto words = split_words(line);
     if (words.size() != n)
-      lines.fail("expected " + std::to_string(n) + " columns as the header names, found " + std::to_string(words.size()));
-    for (std::size_t c = 0; c < n; ++c) block.values[r * n + c] = parse_number(lines, words[c], "column '" + block.columns[c] + "'");
+      lines.fail("expected " + std::to_string(n) + " columns as the header names, found " +
+                 std::to_string(words.size()));
+    for (std::size_t c = 0; c < n; ++c)
+      block.values[r * n + c] = parse_number(lines, words[c], "column '" + block.columns[c] + "'");
   }
 }
 
@@ -80,7 +83,8 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
       break;
     }
   }
-  if (!line.starts_with("ITEM: TIMESTEP")) lines.fail("expected 'ITEM: TIMESTEP', found '" + line.substr(0, 40) + "'");
+  if (!line.starts_with("ITEM: TIMESTEP"))
+    lines.fail("expected 'ITEM: TIMESTEP', found '" + line.substr(0, 40) + "'");
   block.step = parse_count(lines, "ITEM: TIMESTEP");
   bool have_count = false;
   while (true) {
@@ -93,8 +97,8 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
     } else if (line.starts_with("ITEM: " + rows_item)) {
       break;
     } else {
-      lines.fail("expected 'ITEM: NUMBER OF ...', 'ITEM: BOX BOUNDS' or 'ITEM: " + rows_item + " ...', found '" +
-                 line.substr(0, 40) + "'");
+      lines.fail("expected 'ITEM: NUMBER OF ...', 'ITEM: BOX BOUNDS' or 'ITEM: " + rows_item +
+                 " ...', found '" + line.substr(0, 40) + "'");
     }
   }
   if (!have_count) lines.fail("'ITEM: " + rows_item + "' before 'ITEM: NUMBER OF ...'");

@@ -18,7 +18,7 @@ struct DumpBlock {
   std::size_t header_line = 0;       // line of the ITEM: ATOMS / ENTRIES header
   std::size_t first_row_line = 0;
   std::size_t rows = 0;
-  std::vector<double> values;        // rows x columns, row-major
+  std::vector<double> values;  // rows x columns, row-major
   std::array<double, 3> box_lo{0, 0, 0}, box_hi{1, 1, 1};
   double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
 };

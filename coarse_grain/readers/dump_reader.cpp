@@ -26,7 +26,8 @@ struct AtomColumns {
 };
 
 [[noreturn]] void missing(const DumpBlock& b, TextLines& lines, const std::string& what) {
-  throw InputError(lines.file() + ":" + std::to_string(b.header_line) + ": ITEM: ATOMS has no column " + what);
+  throw InputError(lines.file() + ":" + std::to_string(b.header_line) + ": ITEM: ATOMS has no column " +
+                   what);
 }
 
 std::size_t require(const DumpBlock& b, TextLines& lines, const Names& names) {
@@ -34,8 +35,10 @@ std::size_t require(const DumpBlock& b, TextLines& lines, const Names& names) {
   missing(b, lines, "'" + names.front() + "'");
 }
 
-std::optional<std::array<std::size_t, 3>> triple(const DumpBlock& b, TextLines& lines, const std::array<Names, 3>& names) {
-  std::array<std::optional<std::size_t>, 3> c{find_column(b, names[0]), find_column(b, names[1]), find_column(b, names[2])};
+std::optional<std::array<std::size_t, 3>> triple(const DumpBlock& b, TextLines& lines,
+                                                 const std::array<Names, 3>& names) {
+  std::array<std::optional<std::size_t>, 3> c{find_column(b, names[0]), find_column(b, names[1]),
+                                              find_column(b, names[2])};
   if (!c[0] && !c[1] && !c[2]) return std::nullopt;
   for (int d = 0; d < 3; ++d)
     if (!c[d]) missing(b, lines, "'" + names[d].front() + "' (the other components are there)");
@@ -85,15 +88,19 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
     missing(b, lines, "'mass', and no particle density was given (--density RHO) to compute it");
   std::vector<std::size_t> order(b.rows);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return b.at(i, c.id) < b.at(j, c.id); });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return b.at(i, c.id) < b.at(j, c.id); });
   Frame f;
   f.step = b.step;
   f.time = frame_time(b, options, lines.file());
   for (std::size_t r : order) {
     const double id = b.at(r, c.id);
-    if (id != std::floor(id)) throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) + ": column 'id': not an integer");
+    if (id != std::floor(id))
+      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
+                       ": column 'id': not an integer");
     if (!f.id.empty() && static_cast<std::int64_t>(id) == f.id.back())
-      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) + ": column 'id': duplicate id " + std::to_string(f.id.back()));
+      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
+                       ": column 'id': duplicate id " + std::to_string(f.id.back()));
     f.id.push_back(static_cast<std::int64_t>(id));
     Vec3 x = row_vector(b, r, c.x);
     if (c.scaled)
@@ -107,7 +114,8 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
       throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) + ": column '" +
                        (c.radius ? "radius" : "diameter") + "': expected a positive value");
     f.radius.push_back(radius);
-    f.mass.push_back(c.mass ? b.at(r, *c.mass) : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * *options.density);
+    f.mass.push_back(c.mass ? b.at(r, *c.mass)
+                            : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * *options.density);
   }
   return f;
 }

@@ -19,7 +19,8 @@ struct PairColumns {
   std::optional<std::size_t> bridge;
   // The partner of row r: its id, or for the wall of mesh m the wall id -1000 - m.
   std::int64_t partner(const DumpBlock& b, std::size_t r) const {
-    return id2 ? static_cast<std::int64_t>(b.at(r, *id2)) : -1000 - static_cast<std::int64_t>(b.at(r, *mesh_id));
+    return id2 ? static_cast<std::int64_t>(b.at(r, *id2))
+               : -1000 - static_cast<std::int64_t>(b.at(r, *mesh_id));
   }
 };
 
@@ -27,11 +28,14 @@ struct PairColumns {
   throw InputError(lines.file() + ":" + std::to_string(line) + ": " + what);
 }
 
-Columns triple(const DumpBlock& b, const TextLines& lines, const std::string& what, const std::array<Names, 3>& names) {
-  std::array<std::optional<std::size_t>, 3> c{find_column(b, names[0]), find_column(b, names[1]), find_column(b, names[2])};
+Columns triple(const DumpBlock& b, const TextLines& lines, const std::string& what,
+               const std::array<Names, 3>& names) {
+  std::array<std::optional<std::size_t>, 3> c{find_column(b, names[0]), find_column(b, names[1]),
+                                              find_column(b, names[2])};
   if (!c[0] && !c[1] && !c[2]) return std::nullopt;
   for (int d = 0; d < 3; ++d)
-    if (!c[d]) fail_at(lines, b.header_line, "ITEM: ENTRIES has no column '" + names[d].front() + "' of the " + what);
+    if (!c[d])
+      fail_at(lines, b.header_line, "ITEM: ENTRIES has no column '" + names[d].front() + "' of the " + what);
   return std::array<std::size_t, 3>{*c[0], *c[1], *c[2]};
 }
 
@@ -44,26 +48,33 @@ PairColumns pair_columns(const DumpBlock& b, const TextLines& lines) {
   const auto id2 = find_column(b, {"id2", "id_j", "patom2", "atom2"});
   const auto mesh_id = find_column(b, {"mesh_id"});
   if (!id1 || (!id2 && !mesh_id)) {
-    const bool unnamed = std::all_of(b.columns.begin(), b.columns.end(), [](const std::string& c) { return c.starts_with("c_") || c.starts_with("C_"); });
-    fail_at(lines, b.header_line,
-            std::string("ITEM: ENTRIES has no column 'id1' and 'id2' (the partners' ids)") +
-                (unnamed ? "; the columns are unnamed compute outputs (c_ID[k]): for LIGGGHTS give the compute with "
-                           "--contact-columns, e.g. 'pair/gran/local:id,force,delta'; in LAMMPS name them with "
-                           "`dump_modify ID colname` (docs/snapshot-format.md)"
-                         : ""));
+    const bool unnamed = std::all_of(b.columns.begin(), b.columns.end(), [](const std::string& c) {
+      return c.starts_with("c_") || c.starts_with("C_");
+    });
+    fail_at(
+        lines, b.header_line,
+        std::string("ITEM: ENTRIES has no column 'id1' and 'id2' (the partners' ids)") +
+            (unnamed
+                 ? "; the columns are unnamed compute outputs (c_ID[k]): for LIGGGHTS give the compute with "
+                   "--contact-columns, e.g. 'pair/gran/local:id,force,delta'; in LAMMPS name them with "
+                   "`dump_modify ID colname` (docs/snapshot-format.md)"
+                 : ""));
   }
   PairColumns c{*id1, id2, mesh_id, {}, {}, {}, {}, {}, {}, {}, {}, {}};
-  c.force = triple(b, lines, "force", {Names{"fx", "force_x"}, Names{"fy", "force_y"}, Names{"fz", "force_z"}});
+  c.force =
+      triple(b, lines, "force", {Names{"fx", "force_x"}, Names{"fy", "force_y"}, Names{"fz", "force_z"}});
   c.normal = triple(b, lines, "normal force", components("fn", "force_normal"));
   c.tangential = triple(b, lines, "tangential force", components("ft", "force_tangential"));
   c.capillary = triple(b, lines, "capillary force", components("fc", "force_capillary"));
-  c.branch = triple(b, lines, "branch vector", {Names{"bx", "branch_x"}, Names{"by", "branch_y"}, Names{"bz", "branch_z"}});
+  c.branch = triple(b, lines, "branch vector",
+                    {Names{"bx", "branch_x"}, Names{"by", "branch_y"}, Names{"bz", "branch_z"}});
   c.x1 = triple(b, lines, "first position", {Names{"x1"}, Names{"y1"}, Names{"z1"}});
   c.x2 = triple(b, lines, "second position", {Names{"x2"}, Names{"y2"}, Names{"z2"}});
   c.contact_point = triple(b, lines, "contact point", components("cp", "contact_point"));
   c.bridge = find_column(b, {"bridge"});
   if (!c.force && !c.normal)
-    fail_at(lines, b.header_line, "ITEM: ENTRIES has no force columns: expected 'fx fy fz' or 'fnx fny fnz' (with 'ftx fty ftz')");
+    fail_at(lines, b.header_line,
+            "ITEM: ENTRIES has no force columns: expected 'fx fy fz' or 'fnx fny fnz' (with 'ftx fty ftz')");
   if (c.normal && !c.tangential && !c.force)
     fail_at(lines, b.header_line, "ITEM: ENTRIES has 'fnx fny fnz' but neither 'ftx fty ftz' nor 'fx fy fz'");
   return c;
@@ -79,17 +90,21 @@ const Vec3* position_of(const Frame& f, std::int64_t id) {
   return it != f.id.end() && *it == id ? &f.position[static_cast<std::size_t>(it - f.id.begin())] : nullptr;
 }
 
-Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Frame& f, const TextLines& lines) {
+Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Frame& f,
+               const TextLines& lines) {
   if (c.branch) return at3(b, r, *c.branch);
   if (c.x1 && c.x2) return at3(b, r, *c.x1) - at3(b, r, *c.x2);
   const auto i = static_cast<std::int64_t>(b.at(r, c.id1)), j = c.partner(b, r);
   const Vec3* xi = position_of(f, i);
-  if (!xi) fail_at(lines, b.first_row_line + r, "particle id " + std::to_string(i) + " is not in the particle dump at this TIMESTEP");
+  if (!xi)
+    fail_at(lines, b.first_row_line + r,
+            "particle id " + std::to_string(i) + " is not in the particle dump at this TIMESTEP");
   if (const Vec3* xj = position_of(f, j)) return *xi - *xj;
   if (c.contact_point) return *xi - at3(b, r, *c.contact_point);
-  fail_at(lines, b.first_row_line + r, "partner id " + std::to_string(j) +
-                                           " is not a particle of this TIMESTEP and there is no contact point "
-                                           "(cpx cpy cpz) to place the wall contact");
+  fail_at(lines, b.first_row_line + r,
+          "partner id " + std::to_string(j) +
+              " is not a particle of this TIMESTEP and there is no contact point "
+              "(cpx cpy cpz) to place the wall contact");
 }
 
 FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& lines) {
@@ -134,30 +149,38 @@ std::vector<std::string> numbered(const std::string& stem, std::size_t n) {
 
 }  // namespace
 
-std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns, const std::string& source) {
+std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns,
+                                              const std::string& source) {
   const auto fail = [&](const std::string& what) {
     throw InputError(source + ": --contact-columns '" + spec + "': " + what);
   };
   const auto colon = spec.find(':');
   const std::string style = spec.substr(0, colon);
   if (style != "pair/gran/local" && style != "wall/gran/local")
-    fail("expected the compute style pair/gran/local or wall/gran/local, optionally with ':' and its keywords");
+    fail(
+        "expected the compute style pair/gran/local or wall/gran/local, optionally with ':' and its "
+        "keywords");
   const bool wall = style == "wall/gran/local";
-  static const std::vector<std::string> order = {"pos", "vel", "id", "force", "force_normal", "force_tangential",
-                                                 "torque", "history", "contactArea", "delta", "heatFlux"};
+  static const std::vector<std::string> order = {
+      "pos",    "vel",     "id",          "force", "force_normal", "force_tangential",
+      "torque", "history", "contactArea", "delta", "heatFlux"};
   std::vector<std::string> keywords = {"pos", "vel", "id", "force", "torque", "history", "contactArea"};
   if (colon != std::string::npos) keywords = split(spec.substr(colon + 1), ',');
   for (const auto& k : keywords)
     if (std::find(order.begin(), order.end(), k) == order.end())
-      fail("unknown keyword '" + k + "'; LIGGGHTS 3.8 knows pos, vel, id, force, force_normal, force_tangential, "
+      fail("unknown keyword '" + k +
+           "'; LIGGGHTS 3.8 knows pos, vel, id, force, force_normal, force_tangential, "
            "torque, history, contactArea, delta, heatFlux");
-  const auto has = [&](const std::string& k) { return std::find(keywords.begin(), keywords.end(), k) != keywords.end(); };
+  const auto has = [&](const std::string& k) {
+    return std::find(keywords.begin(), keywords.end(), k) != keywords.end();
+  };
   const std::map<std::string, std::vector<std::string>> names = {
       {"pos", wall ? std::vector<std::string>{"cpx", "cpy", "cpz", "x1", "y1", "z1"}
                    : std::vector<std::string>{"x1", "y1", "z1", "x2", "y2", "z2"}},
       {"vel", wall ? std::vector<std::string>{"wall_vx", "wall_vy", "wall_vz", "vx1", "vy1", "vz1"}
                    : std::vector<std::string>{"vx1", "vy1", "vz1", "vx2", "vy2", "vz2"}},
-      {"id", wall ? std::vector<std::string>{"mesh_id", "triangle_id", "id1"} : std::vector<std::string>{"id1", "id2", "periodic"}},
+      {"id", wall ? std::vector<std::string>{"mesh_id", "triangle_id", "id1"}
+                  : std::vector<std::string>{"id1", "id2", "periodic"}},
       {"force", {"fx", "fy", "fz"}},
       {"force_normal", {"fnx", "fny", "fnz"}},
       {"force_tangential", {"ftx", "fty", "ftz"}},
@@ -169,8 +192,8 @@ std::vector<std::string> contact_column_names(const std::string& spec, std::size
   for (const auto& k : order)
     if (has(k) && k != "history") fixed += names.at(k).size();
   if (columns < fixed || (!has("history") && columns != fixed))
-    fail("the keywords give " + std::to_string(fixed) + " columns" + (has("history") ? " before the history" : "") +
-         ", the dump has " + std::to_string(columns));
+    fail("the keywords give " + std::to_string(fixed) + " columns" +
+         (has("history") ? " before the history" : "") + ", the dump has " + std::to_string(columns));
   std::vector<std::string> out;
   for (const auto& k : order) {
     if (!has(k)) continue;
@@ -205,7 +228,8 @@ void PairDumpCursor::attach(Frame& frame) {
   if (!have_block_ || block_.step != frame.step)
     throw InputError(paths_.front().string() + (paths_.size() > 1 ? " (and the other contact dumps)" : "") +
                      ": no entries for TIMESTEP " + std::to_string(frame.step) + " of the particle dump");
-  if (!column_spec_.empty()) block_.columns = contact_column_names(column_spec_, block_.columns.size(), lines_->file());
+  if (!column_spec_.empty())
+    block_.columns = contact_column_names(column_spec_, block_.columns.size(), lines_->file());
   frame.contacts = to_contacts(block_, frame, *lines_);
   have_block_ = false;
 }

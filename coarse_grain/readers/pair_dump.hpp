@@ -22,7 +22,8 @@ namespace grainbridge::coarse_grain {
 // heat_flux. Walls: cpx cpy cpz (the contact point) then x1.. for pos, the wall's then the
 // particle's velocity, mesh_id triangle_id id1 for id, the rest as for pairs.
 // InputError naming `source` for an unknown style or keyword, or a column count that does not fit.
-std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns, const std::string& source);
+std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns,
+                                              const std::string& source);
 
 class PairDumpCursor {
  public:

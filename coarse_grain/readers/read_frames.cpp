@@ -13,9 +13,10 @@ DumpFormat detect(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": no such file");
   if (h5::is_hdf5(path)) return DumpFormat::grainbridge;
   if (looks_like_dump(path)) return DumpFormat::liggghts;
-  throw InputError(path.string() +
-                   ": unknown format: expected a grainbridge snapshots.h5 (HDF5) or a LIGGGHTS/LAMMPS text dump "
-                   "starting with 'ITEM: TIMESTEP'");
+  throw InputError(
+      path.string() +
+      ": unknown format: expected a grainbridge snapshots.h5 (HDF5) or a LIGGGHTS/LAMMPS text dump "
+      "starting with 'ITEM: TIMESTEP'");
 }
 
 }  // namespace

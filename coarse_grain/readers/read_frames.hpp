@@ -16,10 +16,10 @@ enum class DumpFormat { automatic, grainbridge, liggghts, lammps };
 
 struct ReadOptions {
   DumpFormat format = DumpFormat::automatic;
-  std::optional<double> density;  // kg/m^3, for dumps without a mass column
+  std::optional<double> density;                                // kg/m^3, for dumps without a mass column
   double time_from = -std::numeric_limits<double>::infinity();  // s, inclusive
   double time_to = std::numeric_limits<double>::infinity();     // s, inclusive
-  std::optional<double> time_step;  // s per dump timestep, for dumps that store steps only
+  std::optional<double> time_step;                   // s per dump timestep, for dumps that store steps only
   std::vector<std::filesystem::path> contact_dumps;  // pair-local dumps matched by timestep
   // Names for the unnamed c_ID[k] columns of the contact dumps (pair_dump.hpp,
   // contact_column_names); empty: the dumps' own column names.

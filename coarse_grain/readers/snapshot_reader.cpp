@@ -7,7 +7,6 @@ namespace grainbridge::coarse_grain {
 
 namespace layout = snapshot_layout;
 
-
 std::size_t for_each_snapshot_frame(const std::filesystem::path& path, const ReadOptions& options,
                                     const std::function<void(const Frame&)>& visit) {
   const h5::Location file = layout::open_snapshots(path);

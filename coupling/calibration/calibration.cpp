@@ -4,11 +4,11 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "common/scales.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration_output.hpp"
 #include "coupling/calibration/layer_deficit.hpp"
 #include "coupling/calibration/levenberg_marquardt.hpp"
-#include "common/scales.hpp"
 #include "coupling/report/fits.hpp"
 
 namespace grainbridge::calibration {
@@ -19,13 +19,16 @@ namespace fs = std::filesystem;
 
 // The contact angle of F0 (rad): the one given, else the one the fields were coarse-grained with,
 // so that kappa_c and the fields' reduced pressure share one scale. Both, and different: an error.
-double capillary_contact_angle(const CalibrationOptions& options, const FieldsCells& fields, const fs::path& path) {
-  const auto given = options.contact_angle_deg ? std::optional(*options.contact_angle_deg * std::numbers::pi / 180.0)
-                                               : std::nullopt;
+double capillary_contact_angle(const CalibrationOptions& options, const FieldsCells& fields,
+                               const fs::path& path) {
+  const auto given = options.contact_angle_deg
+                         ? std::optional(*options.contact_angle_deg * std::numbers::pi / 180.0)
+                         : std::nullopt;
   if (given && fields.contact_angle && std::abs(*given - *fields.contact_angle) > 1e-9)
     throw InputError(path.string() + ": coarse-grained with contact angle " +
-                     std::to_string(*fields.contact_angle * 180.0 / std::numbers::pi) + " deg, --contact-angle-deg gives " +
-                     std::to_string(*options.contact_angle_deg) + ": the capillary scales would differ");
+                     std::to_string(*fields.contact_angle * 180.0 / std::numbers::pi) +
+                     " deg, --contact-angle-deg gives " + std::to_string(*options.contact_angle_deg) +
+                     ": the capillary scales would differ");
   return given.value_or(fields.contact_angle.value_or(0.0));
 }
 
@@ -43,7 +46,8 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   criteria.omega = read.omega;
   criteria.particle_diameter = fields.particle_diameter;
   criteria.phi_bed = fields.phi_bed;
-  criteria.wall_distance = options.wall_distance_widths * (fields.width > 0.0 ? fields.width : fields.particle_diameter);
+  criteria.wall_distance =
+      options.wall_distance_widths * (fields.width > 0.0 ? fields.width : fields.particle_diameter);
   auto selection = select_cells(fields.cells, criteria);
   CaseCalibration out;
   out.input = input;
@@ -55,8 +59,10 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   out.phi_bed = fields.phi_bed;
   out.phi_layer = fields.phi_layer;
   out.contact_angle = capillary_contact_angle(options, fields, input.fields);
-  out.stress_scale = capillary_stress_scale(input.surface_tension, fields.particle_diameter, out.contact_angle);
-  out.layer = measure_layer(fields.cells, {options.drum.depth, read.omega, criteria.wall_distance, fields.particle_diameter});
+  out.stress_scale =
+      capillary_stress_scale(input.surface_tension, fields.particle_diameter, out.contact_angle);
+  out.layer = measure_layer(
+      fields.cells, {options.drum.depth, read.omega, criteria.wall_distance, fields.particle_diameter});
   out.selected = std::move(selection.cells);
   return out;
 }
@@ -106,20 +112,23 @@ ThetaPoint theta_point(const CaseCalibration& c, const DrumDescription& drum, do
 
 void fit_cases(CalibrationResult& result, const CalibrationOptions& options, bool has_dry) {
   static const std::string narrow_range_hint =
-      ": the cells' inertial numbers span too narrow a range to fix mu_s, mu_2 and I_0 together; calibrate on dry "
+      ": the cells' inertial numbers span too narrow a range to fix mu_s, mu_2 and I_0 together; calibrate "
+      "on dry "
       "cases at two or more rotation rates, or hold mu(I) with --mu-from";
   if (has_dry) {
     result.dry = fit_dry_cases(result.cases, options.max_fit_iterations);
     result.mu_i = result.dry->law;
     if (!result.dry->converged)
       throw RunError("the dry mu(I) fit did not converge in " + std::to_string(result.dry->iterations) +
-                     " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells" + narrow_range_hint);
+                     " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells" +
+                     narrow_range_hint);
     // mu_s and I_0 are fitted as logarithms, so a law the cells do not constrain runs towards zero
     // instead of failing: say so rather than write a rheology file no one can use.
     const auto& law = result.dry->law;
     if (law.mu_s < 1e-3 || law.I_0 < 1e-6)
-      throw RunError("the dry mu(I) fit ran to a degenerate law (mu_s = " + std::to_string(law.mu_s) + ", I_0 = " +
-                     std::to_string(law.I_0) + ") over " + std::to_string(result.dry->cells) + " cells" + narrow_range_hint);
+      throw RunError("the dry mu(I) fit ran to a degenerate law (mu_s = " + std::to_string(law.mu_s) +
+                     ", I_0 = " + std::to_string(law.I_0) + ") over " + std::to_string(result.dry->cells) +
+                     " cells" + narrow_range_hint);
   } else {
     result.mu_i = *options.held_mu_i;
   }
@@ -225,7 +234,8 @@ ThetaLine fit_theta_line(const std::vector<ThetaPoint>& points, ThetaLine fallba
   line.r_squared = used.r_squared;
   const auto x = c_e(line.lambda);
   double sum = 0.0;
-  for (std::size_t k = 0; k < x.size(); ++k) sum += std::pow(theta[k] - used.intercept - used.slope * x[k], 2);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sum += std::pow(theta[k] - used.intercept - used.slope * x[k], 2);
   line.rms_deg = std::sqrt(sum / static_cast<double>(x.size()));
   line.fitted = true;
   return line;
@@ -248,9 +258,12 @@ CalibrationResult calibrate(const std::vector<CaseInput>& inputs, const Calibrat
   if (inputs.empty()) throw InputError("calibrate: no fields files given");
   CalibrationResult result;
   for (const auto& input : inputs) result.cases.push_back(select_case(input, options));
-  const bool has_dry = std::any_of(inputs.begin(), inputs.end(), [](const CaseInput& c) { return c.surface_tension == 0.0; });
+  const bool has_dry =
+      std::any_of(inputs.begin(), inputs.end(), [](const CaseInput& c) { return c.surface_tension == 0.0; });
   if (!has_dry && !options.held_mu_i)
-    throw InputError("calibrate: no dry case (surface tension 0) to fit mu(I): give --dry FIELDS_DRY.h5 or --mu-from RHEOLOGY.toml");
+    throw InputError(
+        "calibrate: no dry case (surface tension 0) to fit mu(I): give --dry FIELDS_DRY.h5 or --mu-from "
+        "RHEOLOGY.toml");
   result.particle_diameter = result.cases.front().particle_diameter;
   result.particle_density = result.cases.front().particle_density;
   result.contact_angle = shared_contact_angle(result.cases);

@@ -38,9 +38,9 @@ struct ThetaLine {
   double slope_deg = 3.0;
   double lambda = 12.0;
   bool lambda_fitted = false;
-  double r_squared = 0.0;         // of the line used
-  double r_squared_paper = 0.0;   // of the line with lambda = 12
-  double rms_deg = 0.0;           // residual RMS of the line used
+  double r_squared = 0.0;        // of the line used
+  double r_squared_paper = 0.0;  // of the line with lambda = 12
+  double rms_deg = 0.0;          // residual RMS of the line used
   bool fitted = false;
   int cases = 0;
 };
@@ -59,16 +59,16 @@ struct Unmeasured {
 };
 
 struct CalibrationOptions {
-  SelectionCriteria selection;          // omega, d and phi_bed are set per case
+  SelectionCriteria selection;  // omega, d and phi_bed are set per case
   analysis::ShearFrame shear_frame = analysis::ShearFrame::invariant;  // of eps_s
-  double wall_distance_widths = 3.0;    // cells kept > this many CG widths from the mantle
+  double wall_distance_widths = 3.0;        // cells kept > this many CG widths from the mantle
   std::optional<double> contact_angle_deg;  // of F0; default: the fields files' own, else 0
-  double particle_diameter = 0.0;       // 0: from the fields file
-  double particle_density = 0.0;        // 0: from the fields file
+  double particle_diameter = 0.0;           // 0: from the fields file
+  double particle_density = 0.0;            // 0: from the fields file
   DrumDescription drum;
-  std::optional<MuI> held_mu_i;         // mu(I) from a rheology file when no case is dry
+  std::optional<MuI> held_mu_i;  // mu(I) from a rheology file when no case is dry
   Unmeasured unmeasured;
-  int max_fit_iterations = 500;         // Levenberg-Marquardt iterations of the dry mu(I) fit
+  int max_fit_iterations = 500;  // Levenberg-Marquardt iterations of the dry mu(I) fit
 };
 
 struct CaseCalibration {
@@ -77,20 +77,20 @@ struct CaseCalibration {
   std::vector<std::string> notes;
   double particle_diameter = 0.0, particle_density = 0.0;
   double phi_bed = 0.0, phi_layer = 0.0;
-  double stress_scale = 0.0;               // sigma* (Pa), 0 when dry
-  double contact_angle = 0.0;              // rad, theta_C of sigma*
-  std::optional<CohesionFit> cohesion;     // wet cases
+  double stress_scale = 0.0;            // sigma* (Pa), 0 when dry
+  double contact_angle = 0.0;           // rad, theta_C of sigma*
+  std::optional<CohesionFit> cohesion;  // wet cases
   std::optional<Estimate> capillary_cohesion;
-  LayerMeasures layer;                     // chi and mu_w of this case
-  std::optional<double> slope_deficit;     // delta matching this case's h_max (needs theta_deg and h_max)
+  LayerMeasures layer;                  // chi and mu_w of this case
+  std::optional<double> slope_deficit;  // delta matching this case's h_max (needs theta_deg and h_max)
   Cells selected;
 };
 
 struct CalibrationResult {
   std::vector<CaseCalibration> cases;
-  std::optional<DryFit> dry;     // absent when mu(I) was held from a file
-  MuI mu_i;                      // fitted or held
-  Estimate kappa_c;              // inverse-variance mean over the wet cases (0 when all dry)
+  std::optional<DryFit> dry;                   // absent when mu(I) was held from a file
+  MuI mu_i;                                    // fitted or held
+  Estimate kappa_c;                            // inverse-variance mean over the wet cases (0 when all dry)
   std::optional<Estimate> phi_layer, phi_bed;  // mean over the cases that measured them (interval: 2+ cases)
   ThetaLine theta;
   std::optional<Estimate> chi, mu_w;  // pooled over the cases that measured them

@@ -16,7 +16,8 @@ double or_default(double v, double fallback) { return std::isfinite(v) ? v : fal
 std::string interval_comment(const Estimate& e) {
   if (std::isnan(e.half_width_95)) return "  # one case: no interval";
   std::ostringstream s;
-  s << std::setprecision(4) << "  # 95 % interval [" << e.value - e.half_width_95 << ", " << e.value + e.half_width_95 << "]";
+  s << std::setprecision(4) << "  # 95 % interval [" << e.value - e.half_width_95 << ", "
+    << e.value + e.half_width_95 << "]";
   return s.str();
 }
 
@@ -24,12 +25,17 @@ std::string measured_or_fallback(const char* key, const std::optional<Estimate>&
                                  const char* from, const std::string& source) {
   std::ostringstream s;
   s << std::setprecision(6) << key << " = ";
-  if (measured) s << measured->value << "  # measured from " << from << ";" << interval_comment(*measured).substr(3) << "\n";
-  else s << fallback << "  # not measured, fallback " << source << "\n";
+  if (measured)
+    s << measured->value << "  # measured from " << from << ";" << interval_comment(*measured).substr(3)
+      << "\n";
+  else
+    s << fallback << "  # not measured, fallback " << source << "\n";
   return s.str();
 }
 
-nlohmann::json optional_estimate(const std::optional<Estimate>& e) { return e ? estimate_json(*e) : nlohmann::json(nullptr); }
+nlohmann::json optional_estimate(const std::optional<Estimate>& e) {
+  return e ? estimate_json(*e) : nlohmann::json(nullptr);
+}
 
 nlohmann::json named_counts(const std::vector<std::pair<std::string, int>>& counts) {
   nlohmann::json j = nlohmann::json::object();
@@ -56,9 +62,13 @@ nlohmann::json case_json(const CaseCalibration& c) {
     j["kappa_c"] = estimate_json(c.cohesion->kappa_c);
     j["residual_rms_mu"] = c.cohesion->residual_rms_mu;
   }
-  j["layer"] = {{"chi", optional_estimate(c.layer.chi)}, {"chi_columns", c.layer.chi_columns},
-                {"slope_deficit", c.slope_deficit ? nlohmann::json(*c.slope_deficit) : nlohmann::json(nullptr)},
-                {"mu_w", optional_estimate(c.layer.mu_w)}, {"mu_w_cells", c.layer.mu_w_cells}, {"notes", c.layer.notes}};
+  j["layer"] = {
+      {"chi", optional_estimate(c.layer.chi)},
+      {"chi_columns", c.layer.chi_columns},
+      {"slope_deficit", c.slope_deficit ? nlohmann::json(*c.slope_deficit) : nlohmann::json(nullptr)},
+      {"mu_w", optional_estimate(c.layer.mu_w)},
+      {"mu_w_cells", c.layer.mu_w_cells},
+      {"notes", c.layer.notes}};
   j["c_capillary"] = c.capillary_cohesion ? estimate_json(*c.capillary_cohesion) : nlohmann::json(nullptr);
   return j;
 }
@@ -72,36 +82,45 @@ nlohmann::json estimate_json(const Estimate& e) {
 std::string rheology_toml(const CalibrationResult& r) {
   std::ostringstream s;
   s << std::setprecision(6);
-  s << "# Calibrated by `grainbridge calibrate` from " << r.cases.size() << " case(s); intervals and cells per case\n"
+  s << "# Calibrated by `grainbridge calibrate` from " << r.cases.size()
+    << " case(s); intervals and cells per case\n"
     << "# are in calibration.json beside this file.\n\n";
   s << "[rheology]\nmodel = \"" << (r.cohesive ? "mu_i_cohesive" : "mu_i") << "\"\n";
   const bool fitted = r.dry.has_value();
-  s << "mu_s = " << r.mu_i.mu_s << (fitted ? interval_comment(r.dry->mu_s) : "  # held from the given rheology file") << "\n";
+  s << "mu_s = " << r.mu_i.mu_s
+    << (fitted ? interval_comment(r.dry->mu_s) : "  # held from the given rheology file") << "\n";
   s << "mu_2 = " << r.mu_i.mu_2 << (fitted ? interval_comment(r.dry->mu_2) : "") << "\n";
   s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
   if (r.cohesive) s << "kappa_c = " << r.kappa_c.value << interval_comment(r.kappa_c) << "\n";
   s << "\n";
   s << "[layer]\n"
-    << measured_or_fallback("phi_layer", r.phi_layer, default_phi_layer, "the flowing cells (mean over the cases)",
-                            "(no flowing cells)")
-    << measured_or_fallback("phi_bed", r.phi_bed, default_phi_bed, "the dense non-flowing cells (mean over the cases)",
-                            "(no bed cells)")
-    << measured_or_fallback("chi", r.chi, r.unmeasured.chi, "velocity profiles across the layer", r.unmeasured.source)
+    << measured_or_fallback("phi_layer", r.phi_layer, default_phi_layer,
+                            "the flowing cells (mean over the cases)", "(no flowing cells)")
+    << measured_or_fallback("phi_bed", r.phi_bed, default_phi_bed,
+                            "the dense non-flowing cells (mean over the cases)", "(no bed cells)")
+    << measured_or_fallback("chi", r.chi, r.unmeasured.chi, "velocity profiles across the layer",
+                            r.unmeasured.source)
     << measured_or_fallback("mu_w", r.mu_w, r.unmeasured.mu_w, "end-plate wall forces", r.unmeasured.source)
-    << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)", "(thin layer)")
-    << measured_or_fallback("slope_deficit_bond", r.slope_deficit_bond, 0.0, "the training cases' h_max (per Bo^1/2)",
+    << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)",
                             "(thin layer)")
-    << measured_or_fallback("slope_deficit_froude", r.slope_deficit_froude, 0.0, "the training cases' h_max (per Fr)",
-                            "(thin layer)")
+    << measured_or_fallback("slope_deficit_bond", r.slope_deficit_bond, 0.0,
+                            "the training cases' h_max (per Bo^1/2)", "(thin layer)")
+    << measured_or_fallback("slope_deficit_froude", r.slope_deficit_froude, 0.0,
+                            "the training cases' h_max (per Fr)", "(thin layer)")
     << "closure = \"T1\"\ninertia = true\n\n";
-  s << "[drum]  # the drum the cases ran in, as given to calibrate; d and rho_p from the fields files\nradius = "
+  s << "[drum]  # the drum the cases ran in, as given to calibrate; d and rho_p from the fields "
+       "files\nradius = "
     << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
     << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density
-    << "\ncontact_angle_deg = " << r.contact_angle * 180.0 / std::numbers::pi << "  # theta_C of kappa_c's sigma*\n\n";
-  s << "[theta]" << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases" : "  # not fitted: " + r.unmeasured.source)
-    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg << "\nlambda = " << r.theta.lambda
-    << (r.theta.lambda_fitted ? "  # fitted" : "  # the paper's") << "  # R^2 = " << r.theta.r_squared
-    << ", R^2 with lambda = 12: " << r.theta.r_squared_paper << ", rms " << r.theta.rms_deg << " deg\n";
+    << "\ncontact_angle_deg = " << r.contact_angle * 180.0 / std::numbers::pi
+    << "  # theta_C of kappa_c's sigma*\n\n";
+  s << "[theta]"
+    << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases"
+                       : "  # not fitted: " + r.unmeasured.source)
+    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg
+    << "\nlambda = " << r.theta.lambda << (r.theta.lambda_fitted ? "  # fitted" : "  # the paper's")
+    << "  # R^2 = " << r.theta.r_squared << ", R^2 with lambda = 12: " << r.theta.r_squared_paper << ", rms "
+    << r.theta.rms_deg << " deg\n";
   return s.str();
 }
 
@@ -113,8 +132,10 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
     j["mu_s"] = estimate_json(r.dry->mu_s);
     j["mu_2"] = estimate_json(r.dry->mu_2);
     j["I_0"] = estimate_json(r.dry->I_0);
-    j["dry_fit"] = {{"cells", r.dry->cells}, {"residual_rms_mu", r.dry->residual_rms_mu},
-                    {"iterations", r.dry->iterations}, {"converged", r.dry->converged}};
+    j["dry_fit"] = {{"cells", r.dry->cells},
+                    {"residual_rms_mu", r.dry->residual_rms_mu},
+                    {"iterations", r.dry->iterations},
+                    {"converged", r.dry->converged}};
   } else {
     j["mu_s"] = estimate_json({r.mu_i.mu_s, 0.0});
     j["mu_2"] = estimate_json({r.mu_i.mu_2, 0.0});
@@ -124,16 +145,24 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   j["kappa_c"] = estimate_json(r.kappa_c);
   j["phi_layer"] = r.phi_layer ? estimate_json(*r.phi_layer) : nlohmann::json(nullptr);
   j["phi_bed"] = r.phi_bed ? estimate_json(*r.phi_bed) : nlohmann::json(nullptr);
-  j["theta"] = {{"intercept_deg", r.theta.intercept_deg}, {"slope_deg", r.theta.slope_deg}, {"lambda", r.theta.lambda},
-                {"lambda_fitted", r.theta.lambda_fitted}, {"r_squared", r.theta.r_squared},
-                {"r_squared_lambda_12", r.theta.r_squared_paper}, {"rms_deg", r.theta.rms_deg},
-                {"cases", r.theta.cases}, {"fitted", r.theta.fitted}};
+  j["theta"] = {{"intercept_deg", r.theta.intercept_deg},
+                {"slope_deg", r.theta.slope_deg},
+                {"lambda", r.theta.lambda},
+                {"lambda_fitted", r.theta.lambda_fitted},
+                {"r_squared", r.theta.r_squared},
+                {"r_squared_lambda_12", r.theta.r_squared_paper},
+                {"rms_deg", r.theta.rms_deg},
+                {"cases", r.theta.cases},
+                {"fitted", r.theta.fitted}};
   j["chi"] = optional_estimate(r.chi);
   j["slope_deficit"] = {{"constant", optional_estimate(r.slope_deficit)},
                         {"per_bond_root", optional_estimate(r.slope_deficit_bond)},
-                        {"per_froude", optional_estimate(r.slope_deficit_froude)}, {"cases", r.slope_deficit_cases}};
+                        {"per_froude", optional_estimate(r.slope_deficit_froude)},
+                        {"cases", r.slope_deficit_cases}};
   j["mu_w"] = optional_estimate(r.mu_w);
-  j["fallbacks"] = {{"chi", r.unmeasured.chi}, {"mu_w", r.unmeasured.mu_w}, {"source", r.unmeasured.source},
+  j["fallbacks"] = {{"chi", r.unmeasured.chi},
+                    {"mu_w", r.unmeasured.mu_w},
+                    {"source", r.unmeasured.source},
                     {"used_for", nlohmann::json::array()}};
   if (!r.chi) j["fallbacks"]["used_for"].push_back("chi");
   if (!r.mu_w) j["fallbacks"]["used_for"].push_back("mu_w");

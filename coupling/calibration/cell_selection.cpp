@@ -24,12 +24,18 @@ std::vector<Criterion> criteria_of(const SelectionCriteria& s) {
   auto above = [](double limit) { return [limit](double v) { return v > limit; }; };
   return {
       {"positive_pressure", [](const CellSample& c) { return c.pressure; }, above(0.0)},
-      {"flowing_eps_s", [](const CellSample& c) { return std::abs(c.shear_strain_rate); }, above(s.interface_factor * s.omega)},
-      {"flowing_shear_rate", [](const CellSample& c) { return c.shear_rate; }, above(s.shear_rate_factor * s.omega)},
-      {"surface_distance", [](const CellSample& c) { return c.distance_to_surface; }, above(s.surface_distance_d * d)},
-      {"bed_solid_fraction", [](const CellSample& c) { return c.solid_fraction; }, above(s.bed_fraction * s.phi_bed)},
-      {"interface_distance", [](const CellSample& c) { return c.distance_to_interface; }, above(s.interface_distance_d * d)},
-      {"inertial_number", [](const CellSample& c) { return c.inertial_number; }, above(s.min_inertial_number)},
+      {"flowing_eps_s", [](const CellSample& c) { return std::abs(c.shear_strain_rate); },
+       above(s.interface_factor * s.omega)},
+      {"flowing_shear_rate", [](const CellSample& c) { return c.shear_rate; },
+       above(s.shear_rate_factor * s.omega)},
+      {"surface_distance", [](const CellSample& c) { return c.distance_to_surface; },
+       above(s.surface_distance_d * d)},
+      {"bed_solid_fraction", [](const CellSample& c) { return c.solid_fraction; },
+       above(s.bed_fraction * s.phi_bed)},
+      {"interface_distance", [](const CellSample& c) { return c.distance_to_interface; },
+       above(s.interface_distance_d * d)},
+      {"inertial_number", [](const CellSample& c) { return c.inertial_number; },
+       above(s.min_inertial_number)},
       {"wall_distance", [](const CellSample& c) { return c.distance_to_wall; }, above(s.wall_distance)},
       {"mu_error", mu_relative_error, [limit = s.max_mu_relative_error](double v) { return v < limit; }},
   };
@@ -64,7 +70,8 @@ Selection select_cells(const Cells& cells, const SelectionCriteria& s) {
     if (not_applied.count(c.name)) out.report.not_applied.emplace_back(c.name, not_applied[c.name]);
   }
   if (out.report.selected < few_cells_warning) {
-    out.report.warnings.push_back("only " + std::to_string(out.report.selected) + " cells survive the selection (fewer than " +
+    out.report.warnings.push_back("only " + std::to_string(out.report.selected) +
+                                  " cells survive the selection (fewer than " +
                                   std::to_string(few_cells_warning) + " makes the fit unreliable)");
   }
   return out;

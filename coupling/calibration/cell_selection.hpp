@@ -1,6 +1,6 @@
 #pragma once
-// Which cells enter the fit (docs/calibration.md, "Cell selection"). Each criterion is a parameter; a criterion whose
-// input is unknown for a cell (NaN distance, missing error) is skipped and counted as such.
+// Which cells enter the fit (docs/calibration.md, "Cell selection"). Each criterion is a parameter; a
+// criterion whose input is unknown for a cell (NaN distance, missing error) is skipped and counted as such.
 #include <string>
 #include <vector>
 
@@ -9,22 +9,22 @@
 namespace grainbridge::calibration {
 
 struct SelectionCriteria {
-  double omega = 0.0;                   // rad/s, drum rotation
-  double interface_factor = 10.0;       // |eps_s| > interface_factor * omega (paper's interface)
-  double shear_rate_factor = 20.0;      // gamma_dot > shear_rate_factor * omega
-  double particle_diameter = 2.0e-3;    // m
-  double surface_distance_d = 2.0;      // zeta > this many d below the free surface
-  double bed_fraction = 0.8;            // phi > bed_fraction * phi_bed
-  double phi_bed = 0.6;                 // solid fraction of the bed
-  double interface_distance_d = 2.0;    // > this many d from the flow-solid interface
+  double omega = 0.0;                 // rad/s, drum rotation
+  double interface_factor = 10.0;     // |eps_s| > interface_factor * omega (paper's interface)
+  double shear_rate_factor = 20.0;    // gamma_dot > shear_rate_factor * omega
+  double particle_diameter = 2.0e-3;  // m
+  double surface_distance_d = 2.0;    // zeta > this many d below the free surface
+  double bed_fraction = 0.8;          // phi > bed_fraction * phi_bed
+  double phi_bed = 0.6;               // solid fraction of the bed
+  double interface_distance_d = 2.0;  // > this many d from the flow-solid interface
   double min_inertial_number = 1e-3;
   double wall_distance = 0.0;           // m, 3 w for a CG width w
   double max_mu_relative_error = 0.10;  // block-error of mu = tau/P
 };
 
 struct SelectionReport {
-  int cells = 0;       // cells offered
-  int selected = 0;    // cells that passed every criterion
+  int cells = 0;     // cells offered
+  int selected = 0;  // cells that passed every criterion
   // cells removed by each criterion (a cell failing several counts for the first), and the
   // criteria that could not be applied to some cells for lack of input
   std::vector<std::pair<std::string, int>> rejected_by;

@@ -3,24 +3,27 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/error.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "coarse_grain/fields/fields.hpp"
+#include "common/error.hpp"
 
 namespace grainbridge::calibration {
 
 namespace {
 
 // A dataset over the xy grid with `components` values per point (1, 3, or 9 for a 3x3 tensor).
-std::vector<double> read_field(const coarse_grain::Fields& fields, const std::filesystem::path& path, const std::string& name,
-                               int components) {
+std::vector<double> read_field(const coarse_grain::Fields& fields, const std::filesystem::path& path,
+                               const std::string& name, int components) {
   if (!fields.has(name))
     throw InputError(path.string() + ": /fields: dataset '" + name +
                      "': missing, calibration needs it (coarse-grain with --fields including it)");
   const auto& a = fields.at(name);
   if (a.components != components)
     throw InputError(path.string() + ": /fields: dataset '" + name + "': expected [ny][nx]" +
-                     std::string(components == 9 ? "[3][3]" : components == 3 ? "[3]" : "") + " over the xy grid");
+                     std::string(components == 9   ? "[3][3]"
+                                 : components == 3 ? "[3]"
+                                                   : "") +
+                     " over the xy grid");
   return a.values;
 }
 
@@ -41,7 +44,8 @@ PlaneStress plane(const std::vector<double>& tensor, std::size_t k) {
   return {tensor[9 * k + 0], tensor[9 * k + 4], 0.5 * (tensor[9 * k + 1] + tensor[9 * k + 3])};
 }
 
-// gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (docs/calibration.md, "Input: FIELDS.h5").
+// gamma_dot = 2 sqrt(((Dxx - Dyy)/2)^2 + Dxy^2) from the strain-rate tensor (docs/calibration.md, "Input:
+// FIELDS.h5").
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -64,7 +68,8 @@ void set_distances(Cells& cells, const std::vector<bool>& from, const std::vecto
   for (std::size_t k = 0; k < cells.size(); ++k) {
     if (!from[k]) continue;
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t b : boundary) best = std::min(best, std::hypot(cells[k].x - cells[b].x, cells[k].y - cells[b].y));
+    for (std::size_t b : boundary)
+      best = std::min(best, std::hypot(cells[k].x - cells[b].x, cells[k].y - cells[b].y));
     cells[k].*distance = boundary.empty() ? unknown : best;
   }
 }
@@ -77,9 +82,12 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   out.particle_diameter = parameter_or(root, "mean_diameter", options.particle_diameter);
   out.particle_density = parameter_or(root, "particle_density", options.particle_density);
   out.width = parameter_or(root, "width", 0.0);
-  if (const auto it = root.parameters.find("contact_angle"); it != root.parameters.end()) out.contact_angle = it->second;
-  if (out.particle_diameter <= 0.0) throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
-  if (out.particle_density <= 0.0) throw InputError(path.string() + ": no particle_density attribute: give --density");
+  if (const auto it = root.parameters.find("contact_angle"); it != root.parameters.end())
+    out.contact_angle = it->second;
+  if (out.particle_diameter <= 0.0)
+    throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
+  if (out.particle_density <= 0.0)
+    throw InputError(path.string() + ": no particle_density attribute: give --density");
 
   const auto p = read_field(root, path, "pressure", 1);
   const auto tau = read_field(root, path, "shear_stress", 1);
@@ -94,8 +102,10 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   const auto cap = read_optional(root, path, "stress_capillary", 9, out.notes);
   const auto velocity = read_optional(root, path, "velocity", 3, out.notes);
   const auto boundary_force = read_optional(root, path, "boundary_force", 3, out.notes);
-  const auto shear_rate = root.has("shear_rate") ? read_field(root, path, "shear_rate", 1) : std::vector<double>{};
-  if (stress.empty()) out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
+  const auto shear_rate =
+      root.has("shear_rate") ? read_field(root, path, "shear_rate", 1) : std::vector<double>{};
+  if (stress.empty())
+    out.notes.push_back("capillary stress projected on its own shear direction (co-axial assumption)");
 
   const auto& grid = root.grid;
   const std::size_t nx = static_cast<std::size_t>(grid.n[0]), ny = static_cast<std::size_t>(grid.n[1]);
@@ -117,8 +127,10 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
     if (!cap.empty()) c.capillary = plane(cap, k);
     c.has_capillary = !cap.empty() && std::isfinite(c.capillary.xx) && std::isfinite(c.capillary.xy);
     c.stress = stress.empty() ? c.capillary : plane(stress, k);
-    c.shear_rate = !shear_rate.empty() ? shear_rate[k] : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) / out.particle_diameter
-                                       : coarse_grain::shear_rate_of(&strain_rate[9 * k], 2);
+    c.shear_rate = !shear_rate.empty()   ? shear_rate[k]
+                   : strain_rate.empty() ? c.inertial_number * std::sqrt(c.pressure / out.particle_density) /
+                                               out.particle_diameter
+                                         : coarse_grain::shear_rate_of(&strain_rate[9 * k], 2);
     c.shear_strain_rate = lab ? eps_lab[k] : analysis::shear_frame_scale(options.shear_frame) * c.shear_rate;
     if (!velocity.empty()) {
       c.velocity_x = velocity[3 * k];
@@ -128,7 +140,8 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
       c.boundary_force_x = boundary_force[3 * k];
       c.boundary_force_y = boundary_force[3 * k + 1];
     }
-    if (options.drum_radius > 0.0) c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
+    if (options.drum_radius > 0.0)
+      c.distance_to_wall = options.drum_radius - options.lifter_diameter - std::hypot(c.x, c.y);
   }
   const double phi_max = [&] {
     std::vector<double> v;
@@ -159,11 +172,13 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   out.phi_layer = layer_n > 0 ? layer_sum / layer_n : std::nan("");
   std::vector<bool> empty(dense.size());
   std::transform(dense.begin(), dense.end(), empty.begin(), [](bool d) { return !d; });
-  set_distances(out.cells, dense, empty, static_cast<int>(nx), static_cast<int>(ny), &CellSample::distance_to_surface);
-  set_distances(out.cells, flowing, bed, static_cast<int>(nx), static_cast<int>(ny), &CellSample::distance_to_interface);
+  set_distances(out.cells, dense, empty, static_cast<int>(nx), static_cast<int>(ny),
+                &CellSample::distance_to_surface);
+  set_distances(out.cells, flowing, bed, static_cast<int>(nx), static_cast<int>(ny),
+                &CellSample::distance_to_interface);
   std::erase_if(out.cells, [](const CellSample& c) {
-    return !std::isfinite(c.pressure) || !std::isfinite(c.shear_stress) || !std::isfinite(c.inertial_number) ||
-           c.solid_fraction <= 0.0;
+    return !std::isfinite(c.pressure) || !std::isfinite(c.shear_stress) ||
+           !std::isfinite(c.inertial_number) || c.solid_fraction <= 0.0;
   });
   return out;
 }

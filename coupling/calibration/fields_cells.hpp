@@ -14,24 +14,24 @@
 namespace grainbridge::calibration {
 
 struct FieldsCellsOptions {
-  double omega = 0.0;                    // rad/s of the case
-  double interface_factor = 10.0;        // eps_crit = interface_factor * omega
+  double omega = 0.0;                                                  // rad/s of the case
+  double interface_factor = 10.0;                                      // eps_crit = interface_factor * omega
   analysis::ShearFrame shear_frame = analysis::ShearFrame::invariant;  // of eps_s
-  double particle_diameter = 0.0;        // m; 0: the file's mean_diameter attribute
-  double particle_density = 0.0;         // kg/m^3; 0: the file's particle_density attribute
-  double drum_radius = 0.0;              // m; 0: no wall distance
-  double lifter_diameter = 0.0;          // m, bulges protrude this far from the mantle
+  double particle_diameter = 0.0;  // m; 0: the file's mean_diameter attribute
+  double particle_density = 0.0;   // kg/m^3; 0: the file's particle_density attribute
+  double drum_radius = 0.0;        // m; 0: no wall distance
+  double lifter_diameter = 0.0;    // m, bulges protrude this far from the mantle
 };
 
 struct FieldsCells {
-  Cells cells;                  // every grid point with finite, positive-density data
+  Cells cells;  // every grid point with finite, positive-density data
   double particle_diameter = 0.0;
   double particle_density = 0.0;
-  double width = 0.0;           // CG kernel width from the file, 0 if not recorded
+  double width = 0.0;                   // CG kernel width from the file, 0 if not recorded
   std::optional<double> contact_angle;  // rad, of the file's capillary force scale when it records one
-  double phi_bed = 0.0;         // median solid fraction of the non-flowing dense cells
-  double phi_layer = 0.0;       // mean solid fraction of the flowing cells below the surface
-  std::vector<std::string> notes;  // what was missing or assumed
+  double phi_bed = 0.0;                 // median solid fraction of the non-flowing dense cells
+  double phi_layer = 0.0;               // mean solid fraction of the flowing cells below the surface
+  std::vector<std::string> notes;       // what was missing or assumed
 };
 
 // InputError naming the file and dataset when a required dataset is missing or misshaped.

@@ -12,7 +12,8 @@ namespace grainbridge::calibration {
 namespace {
 
 // Model h_max at delta, or nullopt where the model has no flowing solution.
-std::optional<double> model_h_max(const DeficitCase& c, double delta, const continuum::DrumLayerModel& model) {
+std::optional<double> model_h_max(const DeficitCase& c, double delta,
+                                  const continuum::DrumLayerModel& model) {
   continuum::LayerProblem p = c.problem;
   p.slope_deficit = delta;
   p.slope_deficit_bond = 0.0;
@@ -63,8 +64,10 @@ std::optional<double> matching_slope_deficit(const DeficitCase& c, std::string& 
   }
   std::ostringstream msg;
   msg << "no slope deficit in [" << lo << ", " << hi << "] gives the DEM's h_max = " << c.h_max_dem << " m";
-  if (std::isfinite(h_min)) msg << " (the model's h_max spans " << h_min << " to " << h_max << " m where it solves)";
-  else msg << " (the model solves nowhere on that range)";
+  if (std::isfinite(h_min))
+    msg << " (the model's h_max spans " << h_min << " to " << h_max << " m where it solves)";
+  else
+    msg << " (the model solves nowhere on that range)";
   why = msg.str();
   return std::nullopt;
 }
@@ -78,13 +81,15 @@ bool spread(const std::vector<double>& v) {
 }
 
 // Least squares of y on a constant and the given columns; 95 % intervals from the residual.
-std::vector<Estimate> least_squares(const std::vector<std::vector<double>>& columns, const std::vector<double>& y) {
+std::vector<Estimate> least_squares(const std::vector<std::vector<double>>& columns,
+                                    const std::vector<double>& y) {
   const auto n = static_cast<Eigen::Index>(y.size()), m = static_cast<Eigen::Index>(columns.size() + 1);
   Eigen::MatrixXd a(n, m);
   Eigen::VectorXd b(n);
   for (Eigen::Index k = 0; k < n; ++k) {
     a(k, 0) = 1.0;
-    for (Eigen::Index j = 1; j < m; ++j) a(k, j) = columns[static_cast<std::size_t>(j - 1)][static_cast<std::size_t>(k)];
+    for (Eigen::Index j = 1; j < m; ++j)
+      a(k, j) = columns[static_cast<std::size_t>(j - 1)][static_cast<std::size_t>(k)];
     b(k) = y[static_cast<std::size_t>(k)];
   }
   const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(b);
@@ -118,7 +123,8 @@ DeficitFit fit_slope_deficit(const std::vector<DeficitCase>& cases) {
   fit.cases = static_cast<int>(y.size());
   if (y.empty()) throw RunError("slope deficit: the layer model matches the DEM's h_max on no training case");
   std::vector<std::vector<double>> columns;
-  bool use_bond = spread(bond) && fit.cases >= 3, use_froude = spread(froude) && fit.cases >= (use_bond ? 4 : 3);
+  bool use_bond = spread(bond) && fit.cases >= 3,
+       use_froude = spread(froude) && fit.cases >= (use_bond ? 4 : 3);
   if (use_bond) columns.push_back(bond);
   if (use_froude) columns.push_back(froude);
   const auto estimates = least_squares(columns, y);

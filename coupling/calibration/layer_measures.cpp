@@ -70,7 +70,8 @@ std::optional<Estimate> sample_mean(const std::vector<double>& v) {
   if (v.size() < 2) return Estimate{mean, 0.0};
   double var = 0.0;
   for (double x : v) var += (x - mean) * (x - mean) / static_cast<double>(v.size() - 1);
-  return Estimate{mean, student_t_95(static_cast<int>(v.size()) - 1) * std::sqrt(var / static_cast<double>(v.size()))};
+  return Estimate{
+      mean, student_t_95(static_cast<int>(v.size()) - 1) * std::sqrt(var / static_cast<double>(v.size()))};
 }
 
 LayerMeasures measure_layer(const Cells& cells, const LayerMeasureOptions& o) {
@@ -100,7 +101,8 @@ LayerMeasures measure_layer(const Cells& cells, const LayerMeasureOptions& o) {
     const double slip_x = c.velocity_x + plate_omega * c.y, slip_y = c.velocity_y - plate_omega * c.x;
     const double speed = std::hypot(slip_x, slip_y);
     if (!(speed > 0.0)) continue;
-    const int band = std::clamp(static_cast<int>(bands * (c.x - extent.lo) / (extent.hi - extent.lo)), 0, bands - 1);
+    const int band =
+        std::clamp(static_cast<int>(bands * (c.x - extent.lo) / (extent.hi - extent.lo)), 0, bands - 1);
     traction[band] -= (c.boundary_force_x * slip_x + c.boundary_force_y * slip_y) / speed;
     pressure[band] += c.pressure;
     ++out.mu_w_cells;
@@ -113,7 +115,9 @@ LayerMeasures measure_layer(const Cells& cells, const LayerMeasureOptions& o) {
   for (int b = 0; b < bands; ++b)
     if (pressure[b] > 0.0) per_band.push_back(o.drum_depth * traction[b] / (2.0 * pressure[b]));
   out.mu_w = per_band.size() >= 2 ? sample_mean(per_band) : std::nullopt;
-  if (!out.mu_w) out.notes.push_back("mu_w: no flowing cells with wall forces away from the mantle (fields lack boundary_force?)");
+  if (!out.mu_w)
+    out.notes.push_back(
+        "mu_w: no flowing cells with wall forces away from the mantle (fields lack boundary_force?)");
   return out;
 }
 

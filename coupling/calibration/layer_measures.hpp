@@ -17,10 +17,10 @@
 namespace grainbridge::calibration {
 
 struct LayerMeasureOptions {
-  double drum_depth = 0.0;          // W (m)
-  double omega = 0.0;               // rad/s, the plates' rotation rate
-  double wall_distance = 0.0;       // m: cells at least this far from the mantle and bulges
-  double particle_diameter = 2e-3;  // m
+  double drum_depth = 0.0;              // W (m)
+  double omega = 0.0;                   // rad/s, the plates' rotation rate
+  double wall_distance = 0.0;           // m: cells at least this far from the mantle and bulges
+  double particle_diameter = 2e-3;      // m
   double central_fraction = 1.0 / 3.0;  // of the layer's x extent, about its middle
 };
 

@@ -50,7 +50,8 @@ LevenbergMarquardtResult levenberg_marquardt(const LeastSquaresProblem& problem,
       const double chi2_trial = r_trial.squaredNorm();
       if (finite_chi_square(chi2_trial) && chi2_trial <= chi2) {
         const double decrease = chi2 - chi2_trial;
-        const bool small_step = step.norm() <= options.relative_tolerance * (p.norm() + options.relative_tolerance);
+        const bool small_step =
+            step.norm() <= options.relative_tolerance * (p.norm() + options.relative_tolerance);
         p = trial;
         r = r_trial;
         chi2 = chi2_trial;
@@ -74,7 +75,8 @@ LevenbergMarquardtResult levenberg_marquardt(const LeastSquaresProblem& problem,
 Eigen::MatrixXd parameter_covariance(const Eigen::MatrixXd& jacobian, double chi_square) {
   const auto n = jacobian.rows();
   const auto m = jacobian.cols();
-  const double variance = n > m ? chi_square / static_cast<double>(n - m) : std::numeric_limits<double>::quiet_NaN();
+  const double variance =
+      n > m ? chi_square / static_cast<double>(n - m) : std::numeric_limits<double>::quiet_NaN();
   const Eigen::MatrixXd jtj = jacobian.transpose() * jacobian;
   return jtj.completeOrthogonalDecomposition().pseudoInverse() * variance;
 }

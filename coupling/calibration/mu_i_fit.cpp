@@ -9,7 +9,8 @@
 namespace grainbridge::calibration {
 
 double shear_stress_sigma(const CellSample& cell) {
-  return std::isfinite(cell.shear_stress_error) && cell.shear_stress_error > 0.0 ? cell.shear_stress_error : 1.0;
+  return std::isfinite(cell.shear_stress_error) && cell.shear_stress_error > 0.0 ? cell.shear_stress_error
+                                                                                 : 1.0;
 }
 
 namespace {
@@ -70,7 +71,8 @@ double mu_residual_rms(const Cells& cells, const MuI& law, double cohesion) {
 }
 
 DryFit fit_mu_i(const Cells& cells, int max_iterations) {
-  if (cells.size() < 4) throw RunError("mu(I) fit needs at least 4 selected cells, got " + std::to_string(cells.size()));
+  if (cells.size() < 4)
+    throw RunError("mu(I) fit needs at least 4 selected cells, got " + std::to_string(cells.size()));
   LeastSquaresProblem problem;
   problem.residuals = [&](const Eigen::VectorXd& theta) { return residuals(cells, law_from(theta)); };
   problem.jacobian = [&](const Eigen::VectorXd& theta) {

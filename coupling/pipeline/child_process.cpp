@@ -49,7 +49,9 @@ int wait_for(pid_t pid, StepResult& result) {
     if (errno != EINTR) return 127;
   }
   result.peak_memory_bytes = usage.ru_maxrss * 1024L;  // Linux reports kilobytes
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   result.cpu_time = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
@@ -81,8 +83,10 @@ StepResult run_step(const std::vector<std::string>& argv, const fs::path& log) {
   StepResult result;
   result.exit_code = spawned == 0 ? wait_for(pid, result) : 127;
   result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (spawned != 0) result.last_error = "cannot start " + argv.front();
-  else if (result.exit_code != 0) result.last_error = last_line(log);
+  if (spawned != 0)
+    result.last_error = "cannot start " + argv.front();
+  else if (result.exit_code != 0)
+    result.last_error = last_line(log);
   return result;
 }
 

@@ -24,8 +24,8 @@ std::string quoted(const std::string& text) {
 std::string sweep_arguments(const fs::path& spec_file, const PipelineOptions& o) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
   const fs::path steps = fs::absolute(o.executable.empty() ? pipeline_executable() : fs::path(o.executable));
-  std::string line = quoted(self.string()) + " sweep " + quoted(fs::absolute(spec_file).string()) + " --out " +
-                     quoted(fs::absolute(o.out).string()) + " --resume";
+  std::string line = quoted(self.string()) + " sweep " + quoted(fs::absolute(spec_file).string()) +
+                     " --out " + quoted(fs::absolute(o.out).string()) + " --resume";
   if (o.steps > 0) line += " --steps " + std::to_string(o.steps);
   if (steps != self) line += " --exe " + quoted(steps.string());
   return line;
@@ -33,15 +33,18 @@ std::string sweep_arguments(const fs::path& spec_file, const PipelineOptions& o)
 
 void write_script(const fs::path& path, const std::string& text) {
   write_text_atomically(path, text);
-  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
 }
 
-std::vector<fs::path> emit_slurm(const SweepSpec& spec, const fs::path& spec_file, const PipelineOptions& o, const fs::path& dir) {
+std::vector<fs::path> emit_slurm(const SweepSpec& spec, const fs::path& spec_file, const PipelineOptions& o,
+                                 const fs::path& dir) {
   const int threads = o.threads > 0 ? o.threads : (spec.threads > 0 ? spec.threads : 1);
   const fs::path logs = fs::absolute(o.out) / "logs";
   std::ostringstream cases;
   cases << "#!/bin/bash\n"
-        << "# grainbridge sweep '" << spec.name << "': one case per array task (written by sweep --emit slurm).\n"
+        << "# grainbridge sweep '" << spec.name
+        << "': one case per array task (written by sweep --emit slurm).\n"
         << "# Each task is resumable: resubmitting re-runs only the steps without a .done file.\n"
         << "#SBATCH --job-name=gb-" << spec.name << "\n"
         << "#SBATCH --array=0-" << spec.cases.size() - 1 << "\n"
@@ -50,18 +53,23 @@ std::vector<fs::path> emit_slurm(const SweepSpec& spec, const fs::path& spec_fil
         << "set -eu\ncases=(";
   for (const auto& c : spec.cases) cases << " " << quoted(c.name());
   cases << " )\nexport OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-" << threads << "}\"\n"
-        << "exec " << sweep_arguments(spec_file, o) << " --threads \"$OMP_NUM_THREADS\" --only-case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n";
+        << "exec " << sweep_arguments(spec_file, o)
+        << " --threads \"$OMP_NUM_THREADS\" --only-case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n";
   std::ostringstream report;
   report << "#!/bin/bash\n"
-         << "# grainbridge sweep '" << spec.name << "': calibration, predictions and the report, once every case\n"
+         << "# grainbridge sweep '" << spec.name
+         << "': calibration, predictions and the report, once every case\n"
          << "# task has ended (failed cases are reported as failed, as in a local sweep).\n"
          << "#SBATCH --job-name=gb-" << spec.name << "-report\n"
          << "#SBATCH --cpus-per-task=1\n"
          << "#SBATCH --output=" << (logs / "slurm-report-%j.out").string() << "\n"
          << "set -eu\nexec " << report_command(spec_file, o) << "\n";
   const std::string submit =
-      "#!/bin/sh\n# Submits the case array, then the report job to start after every task has ended.\nset -eu\n"
-      "here=$(cd \"$(dirname \"$0\")\" && pwd)\nmkdir -p " + quoted(logs.string()) + "\n"
+      "#!/bin/sh\n# Submits the case array, then the report job to start after every task has ended.\nset "
+      "-eu\n"
+      "here=$(cd \"$(dirname \"$0\")\" && pwd)\nmkdir -p " +
+      quoted(logs.string()) +
+      "\n"
       "array=$(sbatch --parsable \"$here/cases.slurm\")\n"
       "sbatch --dependency=afterany:\"${array%%;*}\" \"$here/report.slurm\"\n";
   write_script(dir / "cases.slurm", cases.str());
@@ -70,7 +78,8 @@ std::vector<fs::path> emit_slurm(const SweepSpec& spec, const fs::path& spec_fil
   return {dir / "cases.slurm", dir / "report.slurm", dir / "submit.sh"};
 }
 
-std::vector<fs::path> emit_commands(const SweepSpec& spec, const fs::path& spec_file, const PipelineOptions& o, const fs::path& dir) {
+std::vector<fs::path> emit_commands(const SweepSpec& spec, const fs::path& spec_file,
+                                    const PipelineOptions& o, const fs::path& dir) {
   std::string lines;
   for (const auto& c : spec.cases) lines += case_command(spec_file, o, c.name()) + "\n";
   write_text_atomically(dir / "commands.txt", lines);
@@ -90,8 +99,9 @@ std::string report_command(const fs::path& spec_file, const PipelineOptions& o) 
   return sweep_arguments(spec_file, o) + " --gather";
 }
 
-std::vector<fs::path> emit_cluster_scripts(const SweepSpec& spec, const fs::path& spec_file, const PipelineOptions& o,
-                                           const std::string& kind, const fs::path& dir) {
+std::vector<fs::path> emit_cluster_scripts(const SweepSpec& spec, const fs::path& spec_file,
+                                           const PipelineOptions& o, const std::string& kind,
+                                           const fs::path& dir) {
   if (kind != "slurm" && kind != "commands")
     throw InputError("option --emit: expected KIND DIR with KIND slurm or commands, found '" + kind + "'");
   if (spec.cases.empty()) throw InputError("sweep '" + spec.name + "': no cases");

@@ -14,20 +14,26 @@ namespace grainbridge::pipeline {
 namespace fs = std::filesystem;
 
 void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) {
-  auto* out = sub->add_option("--out", o.out, "output directory (report.json, report.csv, README.txt, cases/)");
+  auto* out =
+      sub->add_option("--out", o.out, "output directory (report.json, report.csv, README.txt, cases/)");
   if (out_required) out->required();
   sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)");
-  sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")->check(CLI::PositiveNumber);
+  sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--resume", o.resume, "keep the steps whose outputs already exist in --out");
-  sub->add_option("--exe", o.executable, "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
+  sub->add_option("--exe", o.executable,
+                  "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
 }
 
 void add_cluster_options(CLI::App* sub, PipelineOptions& o) {
-  sub->add_option("--only-case", o.only_case, "run this case's DEM, coarse-graining and analysis alone (one cluster task)");
-  sub->add_flag("--gather", o.gather, "calibrate, predict and report from the cases' finished steps, running none of "
-                                      "their DEM or analysis (the last job after the --only-case tasks)");
-  sub->add_option("--emit", o.emit, "KIND DIR: write the cluster scripts into DIR instead of running; KIND slurm "
-                                    "(a job array and a dependent report job) or commands (one line per case)")
+  sub->add_option("--only-case", o.only_case,
+                  "run this case's DEM, coarse-graining and analysis alone (one cluster task)");
+  sub->add_flag("--gather", o.gather,
+                "calibrate, predict and report from the cases' finished steps, running none of "
+                "their DEM or analysis (the last job after the --only-case tasks)");
+  sub->add_option("--emit", o.emit,
+                  "KIND DIR: write the cluster scripts into DIR instead of running; KIND slurm "
+                  "(a job array and a dependent report job) or commands (one line per case)")
       ->expected(2);
 }
 
@@ -54,15 +60,17 @@ std::string cell(const std::optional<double>& v, double scale, int precision) {
 std::string prediction_table(const SweepOutcome& o) {
   std::ostringstream s;
   s << std::left << std::setw(22) << "case" << std::setw(6) << "role" << std::right << std::setw(6) << "C_E"
-    << std::setw(10) << "theta DEM" << std::setw(10) << "theta fit" << std::setw(11) << "h_max DEM" << std::setw(11)
-    << "h_max cont" << std::setw(8) << "error" << std::setw(13) << "(DEM theta)" << "  status\n";
+    << std::setw(10) << "theta DEM" << std::setw(10) << "theta fit" << std::setw(11) << "h_max DEM"
+    << std::setw(11) << "h_max cont" << std::setw(8) << "error" << std::setw(13) << "(DEM theta)"
+    << "  status\n";
   for (const auto& c : o.cases) {
     const auto d = c.numbers.C_E > 0.0 ? std::optional<double>(c.numbers.C_E) : std::nullopt;
-    s << std::left << std::setw(22) << c.spec.name() << std::setw(6) << c.spec.role << std::right << std::setw(6)
-      << cell(d, 1.0, 2) << std::setw(10) << cell(c.theta_deg_dem, 1.0, 1) << std::setw(10)
-      << cell(c.theta_deg_predicted, 1.0, 1) << std::setw(9) << cell(c.h_max_dem, 1e3, 2) << "mm" << std::setw(9)
-      << cell(c.h_max_continuum, 1e3, 2) << "mm" << std::setw(7) << cell(c.h_max_rel_error(), 100.0, 1) << "%"
-      << std::setw(12) << cell(c.h_max_rel_error_dem_theta(), 100.0, 1) << "%  " << c.status << "\n";
+    s << std::left << std::setw(22) << c.spec.name() << std::setw(6) << c.spec.role << std::right
+      << std::setw(6) << cell(d, 1.0, 2) << std::setw(10) << cell(c.theta_deg_dem, 1.0, 1) << std::setw(10)
+      << cell(c.theta_deg_predicted, 1.0, 1) << std::setw(9) << cell(c.h_max_dem, 1e3, 2) << "mm"
+      << std::setw(9) << cell(c.h_max_continuum, 1e3, 2) << "mm" << std::setw(7)
+      << cell(c.h_max_rel_error(), 100.0, 1) << "%" << std::setw(12)
+      << cell(c.h_max_rel_error_dem_theta(), 100.0, 1) << "%  " << c.status << "\n";
   }
   return s.str();
 }
@@ -72,7 +80,8 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   if (o.steps > 0) spec.steps = o.steps;
   SweepRun run;
   run.executable = o.executable.empty() ? pipeline_executable() : fs::path(o.executable);
-  if (!fs::exists(run.executable)) throw InputError("option --exe: " + run.executable.string() + " not found");
+  if (!fs::exists(run.executable))
+    throw InputError("option --exe: " + run.executable.string() + " not found");
   run.out = fs::absolute(o.out);
   run.resume = o.resume;
   run.only_case = o.only_case;
@@ -84,14 +93,16 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
     std::cout << c.spec.name() << ": " << c.status << " (" << c.dir.string() << ")\n";
     return c.ok() ? 0 : 1;
   }
-  std::cout << "grainbridge " << spec.name << ": " << spec.cases.size() << " case(s) into " << run.out.string() << "\n";
+  std::cout << "grainbridge " << spec.name << ": " << spec.cases.size() << " case(s) into "
+            << run.out.string() << "\n";
   auto outcome = run_sweep(spec, run);
   write_report(spec, run, outcome);
   int failed = 0;
   for (const auto& c : outcome.cases) failed += c.ok() ? 0 : 1;
   std::cout << prediction_table(outcome);
   std::cout << "rheology: " << outcome.rheology_source << " (" << outcome.calibration_status << ")\n"
-            << "results: " << (run.out / "report.json").string() << ", report.csv, README.txt (figures " << outcome.figures << ")\n";
+            << "results: " << (run.out / "report.json").string() << ", report.csv, README.txt (figures "
+            << outcome.figures << ")\n";
   return failed == 0 ? 0 : 1;
 }
 

@@ -14,11 +14,11 @@ struct PipelineOptions {
   std::string out;
   std::string executable;  // default: $GRAINBRIDGE_PIPELINE_EXE or this program
   int threads = 0;
-  long steps = 0;          // 0: the scene's full duration
+  long steps = 0;  // 0: the scene's full duration
   bool resume = false;
-  std::string only_case;                // run one case's DEM and analysis, no calibration or report
-  bool gather = false;                  // calibrate, predict and report from the cases' finished steps
-  std::vector<std::string> emit;        // {"slurm" | "commands", DIR}: write the cluster scripts instead
+  std::string only_case;          // run one case's DEM and analysis, no calibration or report
+  bool gather = false;            // calibrate, predict and report from the cases' finished steps
+  std::vector<std::string> emit;  // {"slurm" | "commands", DIR}: write the cluster scripts instead
 };
 
 void add_pipeline_options(CLI::App* sub, PipelineOptions& options, bool out_required);

@@ -48,8 +48,9 @@ struct Level {
 StudySetting normalized(const StudySpec& spec, StudySetting s) {
   for (auto it = s.begin(); it != s.end();) {
     const auto base = spec.base_values.find(it->first);
-    const bool same = base != spec.base_values.end() &&
-                      std::abs(base->second - it->second) <= 1e-12 * std::max(std::abs(base->second), std::abs(it->second));
+    const bool same =
+        base != spec.base_values.end() &&
+        std::abs(base->second - it->second) <= 1e-12 * std::max(std::abs(base->second), std::abs(it->second));
     it = same ? s.erase(it) : std::next(it);
   }
   return s;
@@ -57,19 +58,24 @@ StudySetting normalized(const StudySpec& spec, StudySetting s) {
 
 void set_option(std::vector<std::string>& options, const std::string& flag, const std::string& value) {
   auto it = std::find(options.begin(), options.end(), flag);
-  if (it != options.end() && it + 1 != options.end()) *(it + 1) = value;
-  else options.insert(options.end(), {flag, value});
+  if (it != options.end() && it + 1 != options.end())
+    *(it + 1) = value;
+  else
+    options.insert(options.end(), {flag, value});
 }
 
 // The sweep a level runs: its scene, and the coarse-graining window, width and spacing and the
 // continuum grid it sets.
-SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::path& scene, const SteadyWindow& window) {
+SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::path& scene,
+                      const SteadyWindow& window) {
   SweepSpec out = spec.pipeline;
   out.base_scene = scene;
   set_option(out.coarse_grain_options, "--from", argument_text(window.from));
   set_option(out.coarse_grain_options, "--to", argument_text(window.to));
-  if (auto it = s.find("cg_width_d"); it != s.end()) set_option(out.coarse_grain_options, "--width-d", argument_text(it->second));
-  if (auto it = s.find("cg_spacing_d"); it != s.end()) set_option(out.coarse_grain_options, "--spacing-d", argument_text(it->second));
+  if (auto it = s.find("cg_width_d"); it != s.end())
+    set_option(out.coarse_grain_options, "--width-d", argument_text(it->second));
+  if (auto it = s.find("cg_spacing_d"); it != s.end())
+    set_option(out.coarse_grain_options, "--spacing-d", argument_text(it->second));
   if (auto it = s.find("continuum_cells"); it != s.end())
     set_option(out.predict_options, "--cells", std::to_string(static_cast<long>(it->second)));
   return out;
@@ -96,8 +102,8 @@ void print_progress(std::size_t index, std::size_t count, const Level& level) {
       std::cout << c.status;
       continue;
     }
-    std::cout << std::fixed << std::setprecision(1) << "theta " << c.theta_deg_dem.value_or(NAN) << " deg, h_max "
-              << 1e3 * c.h_max_dem.value_or(NAN) << " mm";
+    std::cout << std::fixed << std::setprecision(1) << "theta " << c.theta_deg_dem.value_or(NAN)
+              << " deg, h_max " << 1e3 * c.h_max_dem.value_or(NAN) << " mm";
     if (const auto it = c.step_costs.find("run"); it != c.step_costs.end())
       std::cout << " (DEM " << std::setprecision(0) << it->second.wall_time << " s)";
   }
@@ -132,7 +138,8 @@ void run_blocks(const StudySpec& spec, const StudyRun& run, const SweepSpec& swe
 }
 
 Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& setting,
-                std::map<StudySetting, fs::path>& dem_owner, const std::map<StudySetting, Level>& done, StudyOutcome& outcome) {
+                std::map<StudySetting, fs::path>& dem_owner, const std::map<StudySetting, Level>& done,
+                StudyOutcome& outcome) {
   Level level;
   level.setting = setting;
   level.dir = run.out / "levels" / setting_name(setting);
@@ -158,15 +165,20 @@ Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& 
     return level;
   }
   level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false});
-  outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(), level.outcome.commands.end());
+  outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(),
+                          level.outcome.commands.end());
   // A level that differs only in the continuum's grid has the same fields, so the same blocks.
   const auto same_fields = done.find(fields_part(setting));
-  if (same_fields != done.end()) level.blocks = same_fields->second.blocks;
-  else run_blocks(spec, run, sweep, level);
+  if (same_fields != done.end())
+    level.blocks = same_fields->second.blocks;
+  else
+    run_blocks(spec, run, sweep, level);
   return level;
 }
 
-bool calibrated_observable(const std::string& o) { return o == "mu_s" || o == "mu_2" || o == "I_0" || o == "kappa_c"; }
+bool calibrated_observable(const std::string& o) {
+  return o == "mu_s" || o == "mu_2" || o == "I_0" || o == "kappa_c";
+}
 
 struct Measured {
   std::optional<double> estimate, error, error_interval;
@@ -204,15 +216,18 @@ Measured measure_case(const Level& level, const CaseOutcome& c, const std::strin
   if (o == "repose_angle") return from_blocks(c.repose_angle_deg_dem, blocks_of("repose_angle"));
   if (o == "h_max") return from_blocks(c.h_max_dem, blocks_of("h_max"));
   if (o == "h_max_continuum") return {c.h_max_continuum_dem_theta, std::nullopt, std::nullopt};
-  if (o == "alpha" && c.alpha) return from_interval(*c.alpha, c.alpha_interval ? json(*c.alpha_interval) : json());
+  if (o == "alpha" && c.alpha)
+    return from_interval(*c.alpha, c.alpha_interval ? json(*c.alpha_interval) : json());
   return {};
 }
 
 Measured measure_calibrated(const Level& level, const std::string& o) {
   const auto& cal = level.outcome.calibration;
-  if (!cal.is_object() || !cal.contains(o) || !cal[o].is_object() || !cal[o].contains("value") || !cal[o]["value"].is_number())
+  if (!cal.is_object() || !cal.contains(o) || !cal[o].is_object() || !cal[o].contains("value") ||
+      !cal[o]["value"].is_number())
     return {};
-  return from_interval(cal[o]["value"].get<double>(), cal[o].contains("interval95") ? cal[o]["interval95"] : json());
+  return from_interval(cal[o]["value"].get<double>(),
+                       cal[o].contains("interval95") ? cal[o]["interval95"] : json());
 }
 
 StepCost step_cost(const CaseOutcome& c, const std::string& step) {
@@ -234,16 +249,21 @@ void add_case_cost(StudyRow& row, const Level& level, const CaseOutcome& c, bool
     row.wall_time += dem.wall_time * level.dem_fraction;
     row.cpu_time += dem.cpu_time * level.dem_fraction;
   }
-  for (const auto& step : steps) row.wall_time += step_cost(c, step).wall_time, row.cpu_time += step_cost(c, step).cpu_time;
-  for (const auto& [step, cost] : c.step_costs) row.peak_memory_bytes = std::max(row.peak_memory_bytes, cost.peak_memory_bytes);
+  for (const auto& step : steps)
+    row.wall_time += step_cost(c, step).wall_time, row.cpu_time += step_cost(c, step).cpu_time;
+  for (const auto& [step, cost] : c.step_costs)
+    row.peak_memory_bytes = std::max(row.peak_memory_bytes, cost.peak_memory_bytes);
   const auto summary = read_json_file(c.dir / "run" / "summary.json");
-  if (summary && summary->contains("particle_steps_per_second") && (*summary)["particle_steps_per_second"].is_number()) {
+  if (summary && summary->contains("particle_steps_per_second") &&
+      (*summary)["particle_steps_per_second"].is_number()) {
     const double rate = (*summary)["particle_steps_per_second"].get<double>();
-    row.particle_steps_per_second = row.particle_steps_per_second ? std::min(*row.particle_steps_per_second, rate) : rate;
+    row.particle_steps_per_second =
+        row.particle_steps_per_second ? std::min(*row.particle_steps_per_second, rate) : rate;
   }
 }
 
-std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, double value, const Level& level) {
+std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, double value,
+                                 const Level& level) {
   std::vector<StudyRow> rows;
   const auto base_row = [&](const std::string& o, const std::string& case_name) {
     StudyRow r;
@@ -288,12 +308,15 @@ std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, d
 void attach_references(std::vector<StudyRow>& rows) {
   for (auto& r : rows) {
     const auto ref = std::find_if(rows.begin(), rows.end(), [&](const StudyRow& x) {
-      return x.reference_level && x.knob == r.knob && x.observable == r.observable && x.case_name == r.case_name;
+      return x.reference_level && x.knob == r.knob && x.observable == r.observable &&
+             x.case_name == r.case_name;
     });
     if (ref == rows.end() || !ref->estimate) continue;
     r.reference = ref->estimate;
-    if (r.reference_level) r.difference_error = 0.0;
-    else if (r.error && ref->error) r.difference_error = std::hypot(*r.error, *ref->error);
+    if (r.reference_level)
+      r.difference_error = 0.0;
+    else if (r.error && ref->error)
+      r.difference_error = std::hypot(*r.error, *ref->error);
   }
 }
 

@@ -21,15 +21,17 @@ struct StudyRow {
   std::string observable;
   std::string case_name;
   std::optional<double> estimate;
-  std::optional<double> error;           // standard error (block averages, or the fit's interval / 1.96)
-  std::optional<double> error_interval;  // half-width of the 95 % interval of the estimate
-  std::optional<double> reference;       // the estimate at the knob's reference level
-  std::optional<double> difference() const;           // estimate - reference
-  std::optional<double> difference_error;             // standard error of the difference
-  std::optional<double> scaled_difference() const;    // |difference|, relative to |reference| for relative observables
-  double wall_time = 0.0;        // s: what the level costs for this observable (DEM scaled to the simulated time used)
-  double dem_wall_time = 0.0;    // s: the DEM's share of wall_time
-  double cpu_time = 0.0;         // s: the same cost in CPU time, all threads
+  std::optional<double> error;               // standard error (block averages, or the fit's interval / 1.96)
+  std::optional<double> error_interval;      // half-width of the 95 % interval of the estimate
+  std::optional<double> reference;           // the estimate at the knob's reference level
+  std::optional<double> difference() const;  // estimate - reference
+  std::optional<double> difference_error;    // standard error of the difference
+  std::optional<double> scaled_difference()
+      const;  // |difference|, relative to |reference| for relative observables
+  double wall_time =
+      0.0;  // s: what the level costs for this observable (DEM scaled to the simulated time used)
+  double dem_wall_time = 0.0;  // s: the DEM's share of wall_time
+  double cpu_time = 0.0;       // s: the same cost in CPU time, all threads
   std::optional<double> particle_steps_per_second;
   long peak_memory_bytes = 0;
   std::string status = "ok";

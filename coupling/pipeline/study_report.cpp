@@ -45,8 +45,10 @@ std::string observable_unit(const std::string& o) {
 std::string tolerance_text(const StudySpec& spec, const std::string& o) {
   std::ostringstream s;
   const double t = spec.tolerance.at(o);
-  if (relative_observable(o)) s << std::setprecision(3) << 100.0 * t << " %";
-  else s << std::setprecision(3) << t << (observable_unit(o).empty() ? "" : " " + observable_unit(o));
+  if (relative_observable(o))
+    s << std::setprecision(3) << 100.0 * t << " %";
+  else
+    s << std::setprecision(3) << t << (observable_unit(o).empty() ? "" : " " + observable_unit(o));
   return s.str();
 }
 
@@ -62,8 +64,10 @@ std::string difference_text(const StudyRow& r) {
   std::ostringstream s;
   const auto d = r.difference().value_or(NAN);
   if (relative_observable(r.observable)) {
-    s << std::showpos << std::fixed << std::setprecision(1) << 100.0 * d / *r.reference << std::noshowpos << " %";
-    if (r.difference_error) s << " +- " << std::setprecision(1) << 196.0 * *r.difference_error / std::abs(*r.reference);
+    s << std::showpos << std::fixed << std::setprecision(1) << 100.0 * d / *r.reference << std::noshowpos
+      << " %";
+    if (r.difference_error)
+      s << " +- " << std::setprecision(1) << 196.0 * *r.difference_error / std::abs(*r.reference);
   } else {
     s << std::showpos << std::fixed << std::setprecision(2) << d << std::noshowpos;
     if (r.difference_error) s << " +- " << std::setprecision(2) << 1.96 * *r.difference_error;
@@ -87,8 +91,8 @@ std::string sensitivity_line(const std::vector<const StudyRow*>& rows, const Stu
     if (r == &reference || !r->difference()) continue;
     const bool resolved = r->difference_error && std::abs(*r->difference()) > 1.96 * *r->difference_error;
     s << " " << level_text(r->knob, r->value) << " changes it by " << difference_text(*r) << " against "
-      << level_text(reference.knob, reference.value) << (resolved ? " (beyond its 95 % interval)" : " (within its 95 % interval)")
-      << ";";
+      << level_text(reference.knob, reference.value)
+      << (resolved ? " (beyond its 95 % interval)" : " (within its 95 % interval)") << ";";
   }
   std::string out = s.str();
   out.back() = '.';
@@ -97,7 +101,8 @@ std::string sensitivity_line(const std::vector<const StudyRow*>& rows, const Stu
 
 // One sentence: the cheapest level within the tolerance, or the nearest when none is cheaper.
 std::string advice_line(const StudySpec& spec, const std::vector<const StudyRow*>& rows) {
-  const auto ref = std::find_if(rows.begin(), rows.end(), [](const StudyRow* r) { return r->reference_level; });
+  const auto ref =
+      std::find_if(rows.begin(), rows.end(), [](const StudyRow* r) { return r->reference_level; });
   const StudyRow& reference = **ref;
   if (knob_info(reference.knob).reference == DefaultReference::base) return sensitivity_line(rows, reference);
   const StudyRow* cheapest = nullptr;
@@ -109,23 +114,30 @@ std::string advice_line(const StudySpec& spec, const std::vector<const StudyRow*
   if (!cheapest || cheapest == &reference || cheapest->wall_time >= reference.wall_time) {
     const StudyRow* nearest = nullptr;
     for (const auto* r : rows)
-      if (r != &reference && r->scaled_difference() && (!nearest || *r->scaled_difference() < *nearest->scaled_difference()))
+      if (r != &reference && r->scaled_difference() &&
+          (!nearest || *r->scaled_difference() < *nearest->scaled_difference()))
         nearest = r;
     s << "no cheaper level stays within " << tolerance_text(spec, reference.observable) << " of " << versus;
-    if (nearest) s << "; the nearest, " << level_text(nearest->knob, nearest->value) << ", differs by " << difference_text(*nearest);
+    if (nearest)
+      s << "; the nearest, " << level_text(nearest->knob, nearest->value) << ", differs by "
+        << difference_text(*nearest);
     return s.str() + ".";
   }
-  s << level_text(cheapest->knob, cheapest->value) << " keeps it within " << tolerance_text(spec, reference.observable)
-    << " of " << versus << " (" << difference_text(*cheapest) << ")";
+  s << level_text(cheapest->knob, cheapest->value) << " keeps it within "
+    << tolerance_text(spec, reference.observable) << " of " << versus << " (" << difference_text(*cheapest)
+    << ")";
   if (cheapest->wall_time > 0.0 && reference.wall_time < 1.05 * cheapest->wall_time)
     s << " at the same cost (" << seconds(cheapest->wall_time) << ")";
   else if (cheapest->wall_time > 0.0)
-    s << " at " << std::fixed << std::setprecision(1) << reference.wall_time / cheapest->wall_time << " times less cost ("
-      << seconds(cheapest->wall_time) << " against " << seconds(reference.wall_time) << ")";
-  if (cheapest->difference_error && 1.96 * *cheapest->difference_error >
-                                        spec.tolerance.at(reference.observable) *
-                                            (relative_observable(reference.observable) ? std::abs(*reference.estimate) : 1.0))
-    s << "; not resolved: the 95 % interval of the difference is wider than the tolerance, so the statistics, not the knob, bound it";
+    s << " at " << std::fixed << std::setprecision(1) << reference.wall_time / cheapest->wall_time
+      << " times less cost (" << seconds(cheapest->wall_time) << " against " << seconds(reference.wall_time)
+      << ")";
+  if (cheapest->difference_error &&
+      1.96 * *cheapest->difference_error >
+          spec.tolerance.at(reference.observable) *
+              (relative_observable(reference.observable) ? std::abs(*reference.estimate) : 1.0))
+    s << "; not resolved: the 95 % interval of the difference is wider than the tolerance, so the "
+         "statistics, not the knob, bound it";
   return s.str() + ".";
 }
 
@@ -139,9 +151,10 @@ std::string continuum_cost_lines(const std::string& knob, const StudyOutcome& o)
     });
     if (dem == o.rows.end() || !dem->estimate) continue;
     const double continuum = r.wall_time - dem->wall_time;
-    s << "  " << r.case_name << " at " << level_text(r.knob, r.value) << ": the DEM took " << seconds(dem->dem_wall_time)
-      << ", the continuum solve " << seconds(continuum);
-    if (continuum > 0.0) s << " (" << std::fixed << std::setprecision(0) << dem->dem_wall_time / continuum << " times less)";
+    s << "  " << r.case_name << " at " << level_text(r.knob, r.value) << ": the DEM took "
+      << seconds(dem->dem_wall_time) << ", the continuum solve " << seconds(continuum);
+    if (continuum > 0.0)
+      s << " (" << std::fixed << std::setprecision(0) << dem->dem_wall_time / continuum << " times less)";
     s << "; its h_max is " << std::showpos << std::fixed << std::setprecision(1)
       << 100.0 * (*r.estimate - *dem->estimate) / *dem->estimate << std::noshowpos << " % from the DEM's.\n";
   }
@@ -149,7 +162,9 @@ std::string continuum_cost_lines(const std::string& knob, const StudyOutcome& o)
 }
 
 json row_json(const StudySpec& spec, const StudyRow& r) {
-  const auto opt = [](const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); };
+  const auto opt = [](const std::optional<double>& v) {
+    return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+  };
   const auto w = within(spec, r);
   return {{"knob", r.knob},
           {"value", r.value},
@@ -177,10 +192,27 @@ json row_json(const StudySpec& spec, const StudyRow& r) {
 }  // namespace
 
 const std::vector<std::string>& study_csv_columns() {
-  static const std::vector<std::string> columns = {
-      "knob", "value", "reference_level", "observable", "case", "estimate", "error", "error_interval", "reference",
-      "difference", "difference_error", "scaled_difference", "tolerance", "relative", "within_tolerance", "wall_time",
-      "dem_wall_time", "cpu_time", "particle_steps_per_second", "peak_memory_bytes", "status"};
+  static const std::vector<std::string> columns = {"knob",
+                                                   "value",
+                                                   "reference_level",
+                                                   "observable",
+                                                   "case",
+                                                   "estimate",
+                                                   "error",
+                                                   "error_interval",
+                                                   "reference",
+                                                   "difference",
+                                                   "difference_error",
+                                                   "scaled_difference",
+                                                   "tolerance",
+                                                   "relative",
+                                                   "within_tolerance",
+                                                   "wall_time",
+                                                   "dem_wall_time",
+                                                   "cpu_time",
+                                                   "particle_steps_per_second",
+                                                   "peak_memory_bytes",
+                                                   "status"};
   return columns;
 }
 
@@ -193,10 +225,14 @@ std::string study_csv(const StudySpec& spec, const StudyOutcome& o) {
     for (std::size_t k = 0; k < study_csv_columns().size(); ++k) {
       const auto& v = j.at(study_csv_columns()[k]);
       s << (k ? "," : "");
-      if (v.is_string()) s << csv_text(v.get<std::string>());
-      else if (v.is_boolean()) s << (v.get<bool>() ? "true" : "false");
-      else if (v.is_number_integer()) s << v.get<long>();
-      else if (v.is_number()) s << csv_number(v.get<double>());
+      if (v.is_string())
+        s << csv_text(v.get<std::string>());
+      else if (v.is_boolean())
+        s << (v.get<bool>() ? "true" : "false");
+      else if (v.is_number_integer())
+        s << v.get<long>();
+      else if (v.is_number())
+        s << csv_number(v.get<double>());
     }
     s << "\n";
   }
@@ -205,32 +241,42 @@ std::string study_csv(const StudySpec& spec, const StudyOutcome& o) {
 
 std::string study_advice(const StudySpec& spec, const StudyOutcome& o) {
   std::ostringstream s;
-  s << "What accuracy costs: study '" << spec.name << "' (" << spec.pipeline.base_scene.filename().string() << ")\n"
+  s << "What accuracy costs: study '" << spec.name << "' (" << spec.pipeline.base_scene.filename().string()
+    << ")\n"
     << "Each knob is varied alone from the base; every level is compared with its knob's reference level.\n"
     << "Tolerances:";
   for (const auto& obs : spec.observables) s << " " << obs << " " << tolerance_text(spec, obs) << ";";
-  s << "\nCost: wall time on this machine of the DEM (for the simulated time the level needs), the fields and\n"
+  s << "\nCost: wall time on this machine of the DEM (for the simulated time the level needs), the fields "
+       "and\n"
     << "the analysis, plus the calibration or the continuum solve for the observables that need them.\n";
   for (const auto& knob : spec.knobs) {
-    s << "\n" << knob.name << " (" << knob_info(knob.name).meaning << "), reference " << level_text(knob.name, knob.reference) << ":\n";
+    s << "\n"
+      << knob.name << " (" << knob_info(knob.name).meaning << "), reference "
+      << level_text(knob.name, knob.reference) << ":\n";
     for (const auto& obs : spec.observables) {
       std::vector<std::string> cases;
       for (const auto& r : o.rows)
-        if (r.knob == knob.name && r.observable == obs && std::find(cases.begin(), cases.end(), r.case_name) == cases.end())
+        if (r.knob == knob.name && r.observable == obs &&
+            std::find(cases.begin(), cases.end(), r.case_name) == cases.end())
           cases.push_back(r.case_name);
       for (const auto& c : cases) {
         std::vector<const StudyRow*> rows;
         for (const auto& r : o.rows)
           if (r.knob == knob.name && r.observable == obs && r.case_name == c) rows.push_back(&r);
-        const bool has_reference = std::any_of(rows.begin(), rows.end(), [](const StudyRow* r) { return r->reference_level && r->estimate; });
-        if (has_reference) s << advice_line(spec, rows) << "\n";
-        else s << "  " << obs << " (" << c << "): not measured at the reference level.\n";
+        const bool has_reference = std::any_of(
+            rows.begin(), rows.end(), [](const StudyRow* r) { return r->reference_level && r->estimate; });
+        if (has_reference)
+          s << advice_line(spec, rows) << "\n";
+        else
+          s << "  " << obs << " (" << c << "): not measured at the reference level.\n";
       }
     }
   }
   const auto cost = continuum_cost_lines(spec.knobs.front().name, o);
   if (!cost.empty())
-    s << "\nDEM against continuum, at " << level_text(spec.knobs.front().name, spec.knobs.front().reference) << ":\n" << cost;
+    s << "\nDEM against continuum, at " << level_text(spec.knobs.front().name, spec.knobs.front().reference)
+      << ":\n"
+      << cost;
   return s.str();
 }
 
@@ -239,8 +285,11 @@ void write_study_report(const StudySpec& spec, const StudyRun& run, StudyOutcome
   json rows = json::array();
   for (const auto& r : o.rows) rows.push_back(row_json(spec, r));
   json commands = o.commands;
-  const json report{{"study", spec.name}, {"description", spec.description}, {"spec", fs::absolute(spec.file).string()},
-                    {"rows", rows}, {"commands", commands}};
+  const json report{{"study", spec.name},
+                    {"description", spec.description},
+                    {"spec", fs::absolute(spec.file).string()},
+                    {"rows", rows},
+                    {"commands", commands}};
   write_text_atomically(run.out / "study.json", report.dump(1) + "\n");
   write_text_atomically(run.out / "advice.txt", study_advice(spec, o));
   coupling::report::FigureRequest figures;
@@ -249,8 +298,9 @@ void write_study_report(const StudySpec& spec, const StudyRun& run, StudyOutcome
   figures.script = coupling::report::find_figure_script("study_figures.py");
   figures.log = run.out / "logs" / "figures.log";
   fs::create_directories(run.out / "logs");
-  const auto why_not = figures.script ? coupling::report::draw_figures(figures)
-                                      : std::optional<std::string>("scripts/figures/study_figures.py not found");
+  const auto why_not = figures.script
+                           ? coupling::report::draw_figures(figures)
+                           : std::optional<std::string>("scripts/figures/study_figures.py not found");
   o.figures = why_not ? "not drawn: " + *why_not : "written";
 }
 

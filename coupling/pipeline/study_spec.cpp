@@ -21,27 +21,34 @@ const std::vector<KnobInfo>& study_knobs() {
   static const std::vector<KnobInfo> knobs = {
       {"youngs_modulus", "Pa", KnobStage::dem, Bounds::positive(), R::largest,
        "Young's modulus of the grains and the walls (the time step follows through the Rayleigh time)"},
-      {"rayleigh_fraction", "", KnobStage::dem, Bounds::open_closed(0.0, dem::max_rayleigh_fraction), R::smallest,
-       "the time step as a fraction of the Rayleigh time"},
+      {"rayleigh_fraction", "", KnobStage::dem, Bounds::open_closed(0.0, dem::max_rayleigh_fraction),
+       R::smallest, "the time step as a fraction of the Rayleigh time"},
       {"window", "s", KnobStage::coarse_grain, Bounds::positive(), R::largest,
        "simulated seconds averaged, from the start of the steady state (a shorter run)"},
-      {"cg_width_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest, "coarse-graining width in diameters"},
-      {"cg_spacing_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest, "coarse-graining grid spacing in diameters"},
+      {"cg_width_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest,
+       "coarse-graining width in diameters"},
+      {"cg_spacing_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest,
+       "coarse-graining grid spacing in diameters"},
       {"continuum_cells", "", KnobStage::continuum, Bounds::closed(8.0, 100000.0), R::largest,
        "cells of the continuum layer model along the surface"},
       // Wet model choices (docs/wet-physics.md): the reference is the base scene's choice.
-      {"bridge_share", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "share of each grain's liquid in one bridge"},
+      {"bridge_share", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
+       "share of each grain's liquid in one bridge"},
       {"film_thickness_ratio", "", KnobStage::dem, Bounds::non_negative(), R::base,
        "film thickness over the radius: the birth distance (0: bridges born on contact)"},
-      {"viscosity", "Pa s", KnobStage::dem, Bounds::non_negative(), R::base, "liquid viscosity (0: no lubrication force)"},
+      {"viscosity", "Pa s", KnobStage::dem, Bounds::non_negative(), R::base,
+       "liquid viscosity (0: no lubrication force)"},
       {"friction_normal_force", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
        "the load that caps friction and rolling: 0 the contact force, 1 the total normal force", true},
-      {"wall_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the mantle and lifters: 0 off, 1 on", true},
-      {"end_plate_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base, "bridges with the end plates: 0 off, 1 on", true},
+      {"wall_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
+       "bridges with the mantle and lifters: 0 off, 1 on", true},
+      {"end_plate_bridges", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
+       "bridges with the end plates: 0 off, 1 on", true},
       {"bridge_law", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,
        "the capillary force law ([contact] cohesion): 0 Soulie et al. (2006), 1 Willett et al. (2000)", true},
       {"drum_radius_d", "d", KnobStage::dem, Bounds::positive(), R::largest,
-       "drum radius in mean diameters; the bead count follows R^2 so that the fill stays (depth and lifters kept)"},
+       "drum radius in mean diameters; the bead count follows R^2 so that the fill stays (depth and lifters "
+       "kept)"},
   };
   return knobs;
 }
@@ -53,8 +60,8 @@ const KnobInfo& knob_info(const std::string& name) {
 }
 
 const std::vector<std::string>& study_observables() {
-  static const std::vector<std::string> names = {"theta", "repose_angle", "h_max", "alpha", "mu_s",
-                                                 "mu_2", "I_0", "kappa_c", "h_max_continuum"};
+  static const std::vector<std::string> names = {"theta", "repose_angle", "h_max",   "alpha",          "mu_s",
+                                                 "mu_2",  "I_0",          "kappa_c", "h_max_continuum"};
   return names;
 }
 
@@ -91,19 +98,23 @@ StudyKnob read_knob(const TomlTable& t, const std::map<std::string, double>& bas
   knob.name = t.string("name", "");
   const auto names = knob_names();
   if (std::find(names.begin(), names.end(), knob.name) == names.end())
-    t.fail("name", "one of " + known_list(names) + (knob.name.empty() ? " (the key is required)" : ", got \"" + knob.name + "\""));
+    t.fail("name", "one of " + known_list(names) +
+                       (knob.name.empty() ? " (the key is required)" : ", got \"" + knob.name + "\""));
   const auto& info = knob_info(knob.name);
   knob.levels = t.numbers("levels", info.bounds);
   if (knob.levels.empty()) t.fail("levels", "an array of at least one level, each " + info.bounds.describe());
   for (double v : knob.levels) {
-    if (knob.name == "continuum_cells" && v != std::round(v)) t.fail("levels", "whole numbers of cells, got " + number_text(v));
-    if (info.switch_knob && v != 0.0 && v != 1.0) t.fail("levels", "0 or 1 (" + info.meaning + "), got " + number_text(v));
+    if (knob.name == "continuum_cells" && v != std::round(v))
+      t.fail("levels", "whole numbers of cells, got " + number_text(v));
+    if (info.switch_knob && v != 0.0 && v != 1.0)
+      t.fail("levels", "0 or 1 (" + info.meaning + "), got " + number_text(v));
   }
   const auto [lo, hi] = std::minmax_element(knob.levels.begin(), knob.levels.end());
   double fallback = info.reference == DefaultReference::largest ? *hi : *lo;
   if (info.reference == DefaultReference::base) {
     const auto base = base_values.find(knob.name);
-    if (base == base_values.end() && !t.has("reference")) t.fail("reference", "a reference level: the base scene sets no " + knob.name);
+    if (base == base_values.end() && !t.has("reference"))
+      t.fail("reference", "a reference level: the base scene sets no " + knob.name);
     if (base != base_values.end()) fallback = base->second;
   }
   knob.reference = t.number("reference", fallback, info.bounds);
@@ -113,7 +124,8 @@ StudyKnob read_knob(const TomlTable& t, const std::map<std::string, double>& bas
   return knob;
 }
 
-std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& window, const std::string& knob) {
+std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& window,
+                                 const std::string& knob) {
   const auto* liquid = scene.liquid ? &*scene.liquid : nullptr;
   const auto* drum = scene.drum ? &scene.drum->walls : nullptr;
   if (knob == "youngs_modulus" && scene.material.youngs_modulus == scene.wall_material().youngs_modulus)
@@ -123,7 +135,8 @@ std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& wi
   if (liquid && knob == "bridge_share") return liquid->properties.bridge_share;
   if (liquid && knob == "film_thickness_ratio") return liquid->properties.film_thickness_ratio;
   if (liquid && knob == "viscosity") return liquid->properties.viscosity;
-  if (liquid && knob == "friction_normal_force") return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
+  if (liquid && knob == "friction_normal_force")
+    return liquid->friction_normal_force == dem::FrictionNormalForce::total ? 1.0 : 0.0;
   if (drum && knob == "wall_bridges") return drum->wall_bridges ? 1.0 : 0.0;
   if (drum && knob == "end_plate_bridges") return drum->end_plate_bridges ? 1.0 : 0.0;
   if (knob == "bridge_law") return scene.contact.cohesion == dem::CohesionModel::willett ? 1.0 : 0.0;
@@ -147,7 +160,8 @@ void read_base(StudySpec& spec) {
   spec.window.to = std::min(spec.steady.to, option_value(cg, "--to").value_or(spec.steady.to));
   for (const auto& k : study_knobs())
     if (const auto v = base_value(scene, spec.window, k.name)) spec.base_values[k.name] = *v;
-  if (scene.drum && scene.packing) spec.drum = StudySpec::Drum{scene.drum->walls.radius, scene.mean_diameter(), scene.packing->count};
+  if (scene.drum && scene.packing)
+    spec.drum = StudySpec::Drum{scene.drum->walls.radius, scene.mean_diameter(), scene.packing->count};
 }
 
 // Every DEM level is parsed as the scene it makes, so a level the scene refuses (a time step past
@@ -158,13 +172,16 @@ void check_levels_against_scene(const StudySpec& spec, const std::vector<TomlTab
     const auto& knob = spec.knobs[k];
     for (double level : knob.levels) {
       if (knob.name == "window" && level > window.length() * (1.0 + 1e-9))
-        tables[k].fail("levels", "windows of at most the base window, " + number_text(window.length()) + " s (from " +
-                                     number_text(window.from) + " s to " + number_text(window.to) + " s), got " + number_text(level));
+        tables[k].fail("levels", "windows of at most the base window, " + number_text(window.length()) +
+                                     " s (from " + number_text(window.from) + " s to " +
+                                     number_text(window.to) + " s), got " + number_text(level));
       if (knob_info(knob.name).stage != KnobStage::dem) continue;
       try {
-        (void)dem::parse_scene_text(study_scene(spec, {{knob.name, level}}), spec.pipeline.base_scene.string());
+        (void)dem::parse_scene_text(study_scene(spec, {{knob.name, level}}),
+                                    spec.pipeline.base_scene.string());
       } catch (const InputError& e) {
-        tables[k].fail("levels", "levels the scene accepts; at " + knob.name + " = " + number_text(level) + ": " + e.what());
+        tables[k].fail("levels", "levels the scene accepts; at " + knob.name + " = " + number_text(level) +
+                                     ": " + e.what());
       }
     }
   }
@@ -198,7 +215,8 @@ StudySpec read_study_spec(const fs::path& path) {
   spec.blocks = static_cast<int>(root.integer("blocks", spec.blocks, 1, 64));
   for (const auto& o : spec.observables) spec.tolerance[o] = default_tolerance(o);
   if (const auto t = root.table("tolerance")) {
-    for (const auto& o : spec.observables) spec.tolerance[o] = t->number(o, spec.tolerance[o], Bounds::positive());
+    for (const auto& o : spec.observables)
+      spec.tolerance[o] = t->number(o, spec.tolerance[o], Bounds::positive());
     t->finish();
   }
   read_pipeline_tables(root, spec.pipeline);
@@ -208,7 +226,8 @@ StudySpec read_study_spec(const fs::path& path) {
   for (const auto& t : knob_tables) {
     spec.knobs.push_back(read_knob(t, spec.base_values));
     for (std::size_t k = 0; k + 1 < spec.knobs.size(); ++k)
-      if (spec.knobs[k].name == spec.knobs.back().name) t.fail("name", "each knob once, got \"" + spec.knobs.back().name + "\" twice");
+      if (spec.knobs[k].name == spec.knobs.back().name)
+        t.fail("name", "each knob once, got \"" + spec.knobs.back().name + "\" twice");
   }
   root.finish();
   check_levels_against_scene(spec, knob_tables);
@@ -248,10 +267,13 @@ toml::table& table_of(toml::table& scene, const char* name) {
 
 void apply_dem_knob(toml::table& scene, const StudySpec& spec, const std::string& knob, double v) {
   if (knob == "drum_radius_d") {
-    if (!spec.drum) throw InputError("knob drum_radius_d: the base scene has no [drum] with a generated [particles] packing");
+    if (!spec.drum)
+      throw InputError(
+          "knob drum_radius_d: the base scene has no [drum] with a generated [particles] packing");
     const double scale = v * spec.drum->mean_diameter / spec.drum->radius;
     table_of(scene, "drum").insert_or_assign("radius", v * spec.drum->mean_diameter);
-    table_of(scene, "particles").insert_or_assign("count", std::llround(static_cast<double>(spec.drum->count) * scale * scale));
+    table_of(scene, "particles")
+        .insert_or_assign("count", std::llround(static_cast<double>(spec.drum->count) * scale * scale));
   } else if (knob == "youngs_modulus") {
     for (const char* name : {"material", "walls_material"})
       if (auto* t = scene.get_as<toml::table>(name)) t->insert_or_assign("youngs_modulus", v);

@@ -44,8 +44,8 @@ std::optional<double> number_at(const std::optional<json>& j, const char* key) {
 }
 
 std::string step_cost_line(const StepCost& cost) {
-  return "wall_time " + argument_text(cost.wall_time) + " s, cpu_time " + argument_text(cost.cpu_time) + " s, peak_memory " +
-         std::to_string(cost.peak_memory_bytes) + " bytes";
+  return "wall_time " + argument_text(cost.wall_time) + " s, cpu_time " + argument_text(cost.cpu_time) +
+         " s, peak_memory " + std::to_string(cost.peak_memory_bytes) + " bytes";
 }
 
 // The cost line of a done file ("wall_time T s, cpu_time C s, peak_memory M bytes"); zero for older files.
@@ -55,15 +55,16 @@ StepCost read_step_cost(const fs::path& done) {
   std::getline(in, command);
   std::getline(in, line);
   StepCost cost;
-  std::sscanf(line.c_str(), "wall_time %lf s, cpu_time %lf s, peak_memory %ld bytes", &cost.wall_time, &cost.cpu_time,
-              &cost.peak_memory_bytes);
+  std::sscanf(line.c_str(), "wall_time %lf s, cpu_time %lf s, peak_memory %ld bytes", &cost.wall_time,
+              &cost.cpu_time, &cost.peak_memory_bytes);
   return cost;
 }
 
 class CaseRunner {
  public:
   // With run_missing false a step that has not succeeded before fails the case instead of running.
-  CaseRunner(const SweepRun& run, CaseOutcome& outcome, std::vector<std::string>& commands, bool run_missing = true)
+  CaseRunner(const SweepRun& run, CaseOutcome& outcome, std::vector<std::string>& commands,
+             bool run_missing = true)
       : run_(run), outcome_(outcome), commands_(commands), run_missing_(run_missing) {
     fs::create_directories(outcome_.dir / "logs");
   }
@@ -71,7 +72,8 @@ class CaseRunner {
   // Runs one step unless the case already failed (or, with resume, the step succeeded before: its
   // product exists and logs/NAME.done records the success; a failed step may leave a product).
   // A failed step fails the case unless it is optional (a diagnosis).
-  bool step(const std::string& name, std::vector<std::string> args, const fs::path& product, bool optional = false) {
+  bool step(const std::string& name, std::vector<std::string> args, const fs::path& product,
+            bool optional = false) {
     if (!outcome_.ok()) return false;
     args.insert(args.begin(), run_.executable.string());
     commands_.push_back(command_line(args));
@@ -82,19 +84,21 @@ class CaseRunner {
       return true;
     }
     if (!run_missing_) {
-      outcome_.status = "not finished at " + name + ": no " + done.string() + " (its task failed or has not run)";
+      outcome_.status =
+          "not finished at " + name + ": no " + done.string() + " (its task failed or has not run)";
       return false;
     }
     fs::remove(done);
     const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
     if (result.exit_code == 0 && fs::exists(product)) {
       outcome_.step_costs[name] = {result.wall_time, result.cpu_time, result.peak_memory_bytes};
-      write_text_atomically(done, command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n");
+      write_text_atomically(done,
+                            command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n");
       return true;
     }
     if (optional) return false;
-    outcome_.status = "failed at " + name + " (exit " + std::to_string(result.exit_code) + "): " +
-                      (result.exit_code == 0 ? product.string() + " not written" : result.last_error);
+    outcome_.status = "failed at " + name + " (exit " + std::to_string(result.exit_code) +
+                      "): " + (result.exit_code == 0 ? product.string() + " not written" : result.last_error);
     return false;
   }
 
@@ -105,31 +109,44 @@ class CaseRunner {
   bool run_missing_;
 };
 
-void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c, std::vector<std::string>& commands) {
+void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c,
+                          std::vector<std::string>& commands) {
   fs::create_directories(c.dir);
   write_text_atomically(c.dir / "scene.toml", derived_scene(spec.base_scene, c.spec));
   CaseRunner runner(run, c, commands, !run.gather);
-  std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out", (c.dir / "run").string()};
+  std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out",
+                                    (c.dir / "run").string()};
   if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
   if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
   runner.step("run", run_args, c.dir / "run" / "summary.json");
   // All the fields the data supports: calibration and analysis read different ones.
-  std::vector<std::string> cg{"coarse-grain", (c.dir / "run" / "snapshots.h5").string(), "--out", (c.dir / "fields.h5").string(),
+  std::vector<std::string> cg{"coarse-grain",  (c.dir / "run" / "snapshots.h5").string(),
+                              "--out",         (c.dir / "fields.h5").string(),
                               "--coordinates", "xy"};
   if (c.spec.surface_tension > 0.0) {
     cg.insert(cg.end(), {"--surface-tension", argument_text(c.spec.surface_tension)});
     // The fields record theta_C with F0; calibrate takes it from them, so both use one scale.
     const double contact_angle_deg = drum_state(spec.base_scene, c.spec).contact_angle_deg;
-    if (contact_angle_deg > 0.0) cg.insert(cg.end(), {"--contact-angle-deg", argument_text(contact_angle_deg)});
+    if (contact_angle_deg > 0.0)
+      cg.insert(cg.end(), {"--contact-angle-deg", argument_text(contact_angle_deg)});
   }
   cg.insert(cg.end(), spec.coarse_grain_options.begin(), spec.coarse_grain_options.end());
   const auto from = std::find(cg.begin(), cg.end(), "--from");
-  const std::string steady_from = from != cg.end() && from + 1 != cg.end() ? *(from + 1) : argument_text(steady_window(spec.base_scene).from);
+  const std::string steady_from = from != cg.end() && from + 1 != cg.end()
+                                      ? *(from + 1)
+                                      : argument_text(steady_window(spec.base_scene).from);
   if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
-  std::vector<std::string> analyze{"analyze", (c.dir / "fields.h5").string(), "--out", (c.dir / "analysis.json").string(),
-                                   "--rpm", argument_text(c.spec.omega_rpm), "--surface-tension", argument_text(c.spec.surface_tension),
-                                   "--drum-radius", argument_text(drum_description(spec.base_scene).radius)};
+  std::vector<std::string> analyze{"analyze",
+                                   (c.dir / "fields.h5").string(),
+                                   "--out",
+                                   (c.dir / "analysis.json").string(),
+                                   "--rpm",
+                                   argument_text(c.spec.omega_rpm),
+                                   "--surface-tension",
+                                   argument_text(c.spec.surface_tension),
+                                   "--drum-radius",
+                                   argument_text(drum_description(spec.base_scene).radius)};
   // The per-frame angles and the flow mode from the same steady frames; clusters for wet cases only
   // (dry ones have no bridge-force threshold).
   analyze.insert(analyze.end(), {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from,
@@ -155,7 +172,8 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
 }
 
 bool has_dry_train_case(const std::vector<const CaseOutcome*>& train) {
-  return std::any_of(train.begin(), train.end(), [](const CaseOutcome* c) { return c->spec.surface_tension == 0.0; });
+  return std::any_of(train.begin(), train.end(),
+                     [](const CaseOutcome* c) { return c->spec.surface_tension == 0.0; });
 }
 
 void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepOutcome& out) {
@@ -173,11 +191,14 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
       theta.push_back(argument_text(*c->theta_deg_dem));
       h_max.push_back(argument_text(*c->h_max_dem));
     }
-    for (const auto* list : {&gamma, &rpm, &theta, &h_max}) args.insert(args.end(), list->begin(), list->end());
+    for (const auto* list : {&gamma, &rpm, &theta, &h_max})
+      args.insert(args.end(), list->begin(), list->end());
     const auto drum = drum_description(spec.base_scene);
-    args.insert(args.end(), {"--drum-radius", argument_text(drum.radius), "--drum-depth", argument_text(drum.depth), "--fill-fraction",
-                             argument_text(drum.fill_fraction), "--lifter-diameter", argument_text(drum.lifter_diameter), "--out",
-                             (run.out / "rheology.toml").string(), "--json", (run.out / "calibration.json").string()});
+    args.insert(args.end(),
+                {"--drum-radius", argument_text(drum.radius), "--drum-depth", argument_text(drum.depth),
+                 "--fill-fraction", argument_text(drum.fill_fraction), "--lifter-diameter",
+                 argument_text(drum.lifter_diameter), "--out", (run.out / "rheology.toml").string(), "--json",
+                 (run.out / "calibration.json").string()});
     if (spec.rheology) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
     args.insert(args.end(), spec.calibrate_options.begin(), spec.calibrate_options.end());
     out.commands.push_back(command_line(args));
@@ -192,7 +213,8 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
     }
     out.calibration_status = "failed (exit " + std::to_string(result.exit_code) + "): " + result.last_error;
   } else {
-    out.calibration_status = train.empty() ? "no successful train case" : "no dry train case and no rheology file to hold mu(I)";
+    out.calibration_status =
+        train.empty() ? "no successful train case" : "no dry train case and no rheology file to hold mu(I)";
   }
   out.rheology = spec.rheology.value_or(fs::path());
   out.rheology_source = spec.rheology ? "given" : "none";
@@ -206,8 +228,10 @@ struct PredictionRead {
 
 PredictionRead read_prediction(const fs::path& file) {
   const auto j = read_json_file(file);
-  PredictionRead out{number_at(j, "h_max"), number_at(j, "wall_time"), number_at(j, "theta_deg"), std::nullopt, ""};
-  if (j && j->contains("converged") && (*j)["converged"].is_boolean()) out.converged = (*j)["converged"].get<bool>();
+  PredictionRead out{number_at(j, "h_max"), number_at(j, "wall_time"), number_at(j, "theta_deg"),
+                     std::nullopt, ""};
+  if (j && j->contains("converged") && (*j)["converged"].is_boolean())
+    out.converged = (*j)["converged"].get<bool>();
   if (j && j->contains("error") && (*j)["error"].is_string()) out.error = (*j)["error"].get<std::string>();
   return out;
 }
@@ -223,15 +247,24 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
     return;
   }
   CaseRunner runner(run, c, commands);
-  const auto predict = [&](const std::string& name, const fs::path& dir, std::optional<double> theta, bool optional) {
-    std::vector<std::string> args{"predict", "--rheology", out.rheology.string(), "--rpm", argument_text(c.spec.omega_rpm),
-                                  "--surface-tension", argument_text(c.spec.surface_tension), "--out", dir.string()};
+  const auto predict = [&](const std::string& name, const fs::path& dir, std::optional<double> theta,
+                           bool optional) {
+    std::vector<std::string> args{"predict",
+                                  "--rheology",
+                                  out.rheology.string(),
+                                  "--rpm",
+                                  argument_text(c.spec.omega_rpm),
+                                  "--surface-tension",
+                                  argument_text(c.spec.surface_tension),
+                                  "--out",
+                                  dir.string()};
     if (theta) args.insert(args.end(), {"--theta-deg", argument_text(*theta)});
     args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
     runner.step(name, args, dir / "prediction.json", optional);
     return read_prediction(dir / "prediction.json");
   };
-  c.h_max_continuum_dem_theta = predict("predict-dem-theta", c.dir / "predict_dem_theta", c.theta_deg_dem, true).h_max;
+  c.h_max_continuum_dem_theta =
+      predict("predict-dem-theta", c.dir / "predict_dem_theta", c.theta_deg_dem, true).h_max;
   const auto line = predict("predict", c.dir / "predict", std::nullopt, false);
   c.theta_deg_predicted = line.theta_deg;
   c.h_max_continuum = line.h_max;
@@ -254,7 +287,9 @@ std::optional<double> relative_error(const std::optional<double>& model, const s
 }
 }  // namespace
 
-std::optional<double> CaseOutcome::h_max_rel_error() const { return relative_error(h_max_continuum, h_max_dem); }
+std::optional<double> CaseOutcome::h_max_rel_error() const {
+  return relative_error(h_max_continuum, h_max_dem);
+}
 
 std::optional<double> CaseOutcome::h_max_rel_error_dem_theta() const {
   return relative_error(h_max_continuum_dem_theta, h_max_dem);

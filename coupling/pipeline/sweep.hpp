@@ -39,29 +39,29 @@ struct CaseOutcome {
   std::optional<bool> converged;
   bool ok() const { return status == "ok"; }
   bool analysed() const { return theta_deg_dem.has_value() && h_max_dem.has_value(); }
-  std::optional<double> h_max_rel_error() const;  // (model - DEM) / DEM with theta from the line
+  std::optional<double> h_max_rel_error() const;            // (model - DEM) / DEM with theta from the line
   std::optional<double> h_max_rel_error_dem_theta() const;  // the same with the DEM's theta
 };
 
 struct SweepOutcome {
   std::vector<CaseOutcome> cases;
-  std::filesystem::path rheology;      // the file every case was predicted with
-  std::string rheology_source;         // "calibrated" | "given" | "none"
-  nlohmann::json calibration;          // calibration.json when calibrated
+  std::filesystem::path rheology;  // the file every case was predicted with
+  std::string rheology_source;     // "calibrated" | "given" | "none"
+  nlohmann::json calibration;      // calibration.json when calibrated
   std::string calibration_status = "ok";
   StepCost calibration_cost;
-  std::vector<std::string> commands;   // every command line run, in order
-  std::string figures;                 // "written" or why not
+  std::vector<std::string> commands;  // every command line run, in order
+  std::string figures;                // "written" or why not
 };
 
 struct SweepRun {
   std::filesystem::path executable;  // pipeline_executable() by default
   std::filesystem::path out;
-  bool resume = false;               // keep steps whose outputs exist
-  bool reuse_dem = false;            // keep a finished DEM run even without resume (a run shared by studies)
-  bool analysis_only = false;        // stop after each case's analysis: no calibration, no prediction
-  std::string only_case;             // run this case's DEM and analysis alone (a cluster task); empty: all
-  bool gather = false;               // run no case's DEM or analysis: use the finished ones (after the tasks)
+  bool resume = false;         // keep steps whose outputs exist
+  bool reuse_dem = false;      // keep a finished DEM run even without resume (a run shared by studies)
+  bool analysis_only = false;  // stop after each case's analysis: no calibration, no prediction
+  std::string only_case;       // run this case's DEM and analysis alone (a cluster task); empty: all
+  bool gather = false;         // run no case's DEM or analysis: use the finished ones (after the tasks)
 };
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);

@@ -47,8 +47,8 @@ std::vector<std::string> coarse_grain_options(const TomlTable& t) {
 
 std::vector<std::string> calibrate_options(const TomlTable& t) {
   std::vector<std::string> out;
-  for (const char* key : {"shear_rate_factor", "surface_distance_d", "bed_fraction",
-                          "interface_distance_d", "min_inertial_number", "max_mu_error", "wall_distance_widths"}) {
+  for (const char* key : {"shear_rate_factor", "surface_distance_d", "bed_fraction", "interface_distance_d",
+                          "min_inertial_number", "max_mu_error", "wall_distance_widths"}) {
     std::string flag = std::string("--") + key;
     std::replace(flag.begin(), flag.end(), '_', '-');
     option(out, flag, optional_number(t, key, Bounds::positive()));
@@ -59,7 +59,8 @@ std::vector<std::string> calibrate_options(const TomlTable& t) {
 // [interface]: one definition of the flow-solid interface for both the analysis and the calibration.
 void interface_options(const TomlTable& t, SweepSpec& spec) {
   const std::string frame = t.choice("shear_frame", "invariant", {"invariant", "lab"});
-  for (auto* options : {&spec.analyze_options, &spec.calibrate_options}) options->insert(options->end(), {"--shear-frame", frame});
+  for (auto* options : {&spec.analyze_options, &spec.calibrate_options})
+    options->insert(options->end(), {"--shear-frame", frame});
   const auto factor = optional_number(t, "critical_factor", Bounds::positive());
   option(spec.analyze_options, "--critical-factor", factor);
   option(spec.calibrate_options, "--interface-factor", factor);
@@ -68,16 +69,21 @@ void interface_options(const TomlTable& t, SweepSpec& spec) {
 
 }  // namespace
 
-std::string SweepCase::name() const { return "gamma" + number_text(surface_tension) + "_rpm" + number_text(omega_rpm); }
+std::string SweepCase::name() const {
+  return "gamma" + number_text(surface_tension) + "_rpm" + number_text(omega_rpm);
+}
 
 std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::vector<double>& rpm,
-                                  const std::vector<double>& test_rpm, const std::vector<double>& test_gamma) {
+                                  const std::vector<double>& test_rpm,
+                                  const std::vector<double>& test_gamma) {
   auto contains = [](const std::vector<double>& v, double x) {
-    return std::any_of(v.begin(), v.end(), [x](double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); });
+    return std::any_of(v.begin(), v.end(),
+                       [x](double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); });
   };
   std::vector<SweepCase> cases;
   for (double g : gamma)
-    for (double w : rpm) cases.push_back({g, w, contains(test_rpm, w) || contains(test_gamma, g) ? "test" : "train"});
+    for (double w : rpm)
+      cases.push_back({g, w, contains(test_rpm, w) || contains(test_gamma, g) ? "test" : "train"});
   return cases;
 }
 
@@ -101,7 +107,8 @@ void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
     t->finish();
   }
   if (const auto t = root.table("predict")) {
-    if (t->has("cells")) spec.predict_options = {"--cells", std::to_string(t->integer("cells", 200, 8, 100000))};
+    if (t->has("cells"))
+      spec.predict_options = {"--cells", std::to_string(t->integer("cells", 200, 8, 100000))};
     t->finish();
   }
 }
@@ -115,10 +122,12 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   spec.description = root.string("description", "");
   if (!root.has("base_scene")) root.fail("base_scene", "the scene file the cases derive from");
   spec.base_scene = dir / root.string("base_scene", "");
-  if (!fs::exists(spec.base_scene)) root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
+  if (!fs::exists(spec.base_scene))
+    root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
   if (root.has("rheology")) {
     spec.rheology = dir / root.string("rheology", "");
-    if (!fs::exists(*spec.rheology)) root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
+    if (!fs::exists(*spec.rheology))
+      root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
   }
   const auto grid = root.table("grid");
   if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
@@ -135,7 +144,8 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   return spec;
 }
 
-std::string edited_scene(const fs::path& base_scene, const std::function<void(toml::table&)>& edit, const std::string& change) {
+std::string edited_scene(const fs::path& base_scene, const std::function<void(toml::table&)>& edit,
+                         const std::string& change) {
   toml::table scene;
   try {
     scene = toml::parse_file(base_scene.string());
@@ -152,7 +162,8 @@ std::string edited_scene(const fs::path& base_scene, const std::function<void(to
 std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
   const auto edit = [&](toml::table& scene) {
     auto* drum = scene.get_as<toml::table>("drum");
-    if (!drum) throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
+    if (!drum)
+      throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
     drum->insert_or_assign("speed_rpm", c.omega_rpm);
     if (c.surface_tension == 0.0) {
       scene.erase("liquid");
@@ -162,8 +173,8 @@ std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
     }
   };
   return edited_scene(base_scene, edit,
-                      "[liquid].surface_tension = " + number_text(c.surface_tension) + " N/m, [drum].speed_rpm = " +
-                          number_text(c.omega_rpm));
+                      "[liquid].surface_tension = " + number_text(c.surface_tension) +
+                          " N/m, [drum].speed_rpm = " + number_text(c.omega_rpm));
 }
 
 // The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline
@@ -190,7 +201,8 @@ calibration::DrumDescription drum_description(const fs::path& base_scene) {
   d.lifter_diameter = walls.lifters > 0 ? walls.lifter_diameter : 0.0;
   constexpr double bulk_solid_fraction = 0.6;
   if (walls.depth > 0.0)
-    d.fill_fraction = scene.solid_volume() / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
+    d.fill_fraction =
+        scene.solid_volume() / bulk_solid_fraction / (std::numbers::pi * d.radius * d.radius * d.depth);
   return d;
 }
 

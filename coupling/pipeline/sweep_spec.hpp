@@ -7,17 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "common/scales.hpp"
 #include "common/toml_input.hpp"
 #include "coupling/calibration/calibration.hpp"
-#include "common/scales.hpp"
 
 namespace grainbridge::pipeline {
 
 struct SweepCase {
   double surface_tension = 0.0;  // N/m
   double omega_rpm = 15.0;
-  std::string role = "train";   // "train" | "test"
-  std::string name() const;      // gamma0.073_rpm15
+  std::string role = "train";  // "train" | "test"
+  std::string name() const;    // gamma0.073_rpm15
 };
 
 struct SweepSpec {
@@ -26,8 +26,8 @@ struct SweepSpec {
   std::filesystem::path base_scene;
   std::optional<std::filesystem::path> rheology;  // mu(I) source and fallback for prediction
   std::vector<SweepCase> cases;
-  int threads = 0;                     // 0: the run's default
-  std::optional<long> steps;           // DEM steps per case (a shortened run)
+  int threads = 0;                                // 0: the run's default
+  std::optional<long> steps;                      // DEM steps per case (a shortened run)
   std::vector<std::string> coarse_grain_options;  // extra options, e.g. {"--width-d", "1"}
   std::vector<std::string> analyze_options;
   std::vector<std::string> calibrate_options;
@@ -43,15 +43,16 @@ void read_pipeline_tables(const TomlTable& root, SweepSpec& spec);
 // The cases of a grid: every (gamma, rpm) pair; test if its rpm is in test_rpm or its gamma in
 // test_surface_tension.
 std::vector<SweepCase> grid_cases(const std::vector<double>& surface_tension, const std::vector<double>& rpm,
-                                  const std::vector<double>& test_rpm, const std::vector<double>& test_surface_tension);
+                                  const std::vector<double>& test_rpm,
+                                  const std::vector<double>& test_surface_tension);
 
 // The base scene with [liquid].surface_tension and [drum].speed_rpm replaced (no [liquid] when
 // gamma = 0: the case is dry), as TOML text.
 std::string derived_scene(const std::filesystem::path& base_scene, const SweepCase& c);
 
 // The base scene's TOML after `edit`, headed by a comment line saying what was changed.
-std::string edited_scene(const std::filesystem::path& base_scene, const std::function<void(toml::table&)>& edit,
-                         const std::string& change);
+std::string edited_scene(const std::filesystem::path& base_scene,
+                         const std::function<void(toml::table&)>& edit, const std::string& change);
 
 // The drum state of a case, from the scene's [drum], [particles] and [material] tables.
 grainbridge::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);

@@ -30,13 +30,14 @@ std::optional<double> optional_number(const json& j, const char* key) {
 }  // namespace
 
 json numbers_json(const DimensionlessNumbers& n, double lambda) {
-  return {{"Fr", n.Fr},
-          {"Bo", n.Bo},
-          {"We", finite_or_null(n.We)},
-          {"We_paper", finite_or_null(n.We_paper)},
-          {"We_paper_convention", "omega inserted in rpm, as the paper computes it: We_paper = (60/2pi)^2 We"},
-          {"C_E", n.C_E},
-          {"lambda", lambda}};
+  return {
+      {"Fr", n.Fr},
+      {"Bo", n.Bo},
+      {"We", finite_or_null(n.We)},
+      {"We_paper", finite_or_null(n.We_paper)},
+      {"We_paper_convention", "omega inserted in rpm, as the paper computes it: We_paper = (60/2pi)^2 We"},
+      {"C_E", n.C_E},
+      {"lambda", lambda}};
 }
 
 json drum_state_json(const DrumState& s) {
@@ -65,9 +66,10 @@ json fields_analysis_json(const analysis::DrumFieldAnalysis& a) {
           {"critical_shear_rate", a.regions.critical_rate},
           {"surface", points_json(a.surface.points)},
           {"interface", points_json(a.regions.interface)},
-          {"interface_columns", {{"surface", a.regions.surface_columns},
-                                 {"interface", a.regions.interface.size()},
-                                 {"under_plug", a.regions.plug_columns}}},
+          {"interface_columns",
+           {{"surface", a.regions.surface_columns},
+            {"interface", a.regions.interface.size()},
+            {"under_plug", a.regions.plug_columns}}},
           {"shear_band_top", points_json(a.regions.shear_band_top)},
           {"flow_depth", points_json(a.depth.profile)}};
 }
@@ -77,13 +79,14 @@ json clusters_json(const analysis::ClusterStatistics& stats, double mean_diamete
   double depth_sum = 0.0;
   for (const auto& c : stats.clusters) in_band += c.in_shear_band, depth_sum += c.depth_below_surface;
   const double count = static_cast<double>(stats.clusters.size());
-  json out = {{"sizes", stats.sizes},
-              {"count", stats.clusters.size()},
-              {"frames_averaged", stats.frames_averaged},
-              {"frames_searched", stats.frames_searched},
-              {"in_shear_band_fraction", count > 0 ? json(in_band / count) : json(nullptr)},
-              {"mean_depth_below_surface", count > 0 ? json(depth_sum / count) : json(nullptr)},
-              {"mean_depth_below_surface_d", count > 0 ? json(depth_sum / count / mean_diameter) : json(nullptr)}};
+  json out = {
+      {"sizes", stats.sizes},
+      {"count", stats.clusters.size()},
+      {"frames_averaged", stats.frames_averaged},
+      {"frames_searched", stats.frames_searched},
+      {"in_shear_band_fraction", count > 0 ? json(in_band / count) : json(nullptr)},
+      {"mean_depth_below_surface", count > 0 ? json(depth_sum / count) : json(nullptr)},
+      {"mean_depth_below_surface_d", count > 0 ? json(depth_sum / count / mean_diameter) : json(nullptr)}};
   return out;
 }
 
@@ -116,7 +119,8 @@ void fill_record(const json& j, RunRecord& r, const Required& required) {
   r.surface_slope_deg = optional_number(j, "surface_slope_deg");
   if (j.contains("alpha_interval") && j["alpha_interval"].is_array() && j["alpha_interval"].size() == 2 &&
       j["alpha_interval"][0].is_number() && j["alpha_interval"][1].is_number())
-    r.alpha_interval = std::array<double, 2>{j["alpha_interval"][0].get<double>(), j["alpha_interval"][1].get<double>()};
+    r.alpha_interval =
+        std::array<double, 2>{j["alpha_interval"][0].get<double>(), j["alpha_interval"][1].get<double>()};
   if (j.contains("flow_mode") && j["flow_mode"].is_object() && j["flow_mode"].contains("mode") &&
       j["flow_mode"]["mode"].is_string())
     r.flow_mode = j["flow_mode"]["mode"].get<std::string>();
@@ -133,7 +137,8 @@ RunRecord read_run_record(const std::filesystem::path& path) {
   }
   const auto required = [&](const char* key) {
     const auto v = optional_number(j, key);
-    if (!v) throw InputError(path.string() + ": key '" + key + "': expected a number (is this an analysis.json?)");
+    if (!v)
+      throw InputError(path.string() + ": key '" + key + "': expected a number (is this an analysis.json?)");
     return *v;
   };
   RunRecord r;

@@ -22,7 +22,8 @@ int shell(const std::string& command) { return std::system((command + " >/dev/nu
 
 std::optional<fs::path> find_figure_script(const std::string& name) {
   const fs::path relative = fs::path("scripts") / "figures" / name;
-  if (const char* env = std::getenv("GRAINBRIDGE_FIGURES_SCRIPT"); name == "paper_figures.py" && env && fs::exists(env))
+  if (const char* env = std::getenv("GRAINBRIDGE_FIGURES_SCRIPT");
+      name == "paper_figures.py" && env && fs::exists(env))
     return fs::path(env);
   std::error_code ec;
   fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
@@ -34,11 +35,12 @@ std::optional<fs::path> find_figure_script(const std::string& name) {
 
 std::optional<std::string> draw_figures(const FigureRequest& r) {
   if (!fs::exists(r.python)) return r.python + " not found";
-  if (shell(quoted(r.python) + " -c 'import matplotlib, numpy'") != 0) return "matplotlib or numpy missing for " + r.python;
+  if (shell(quoted(r.python) + " -c 'import matplotlib, numpy'") != 0)
+    return "matplotlib or numpy missing for " + r.python;
   const auto script = r.script ? r.script : find_figure_script();
   if (!script || !fs::exists(*script)) return "the figure script under scripts/figures/ was not found";
-  std::string command = quoted(r.python) + " " + quoted(script->string()) + " " + quoted(r.report_json.string()) +
-                        " --out " + quoted(r.out_dir.string());
+  std::string command = quoted(r.python) + " " + quoted(script->string()) + " " +
+                        quoted(r.report_json.string()) + " --out " + quoted(r.out_dir.string());
   if (r.fields_file) command += " --fields " + quoted(r.fields_file->string());
   const std::string output = r.log ? " > " + quoted(r.log->string()) + " 2>&1" : " 1>&2";
   if (std::system((command + output).c_str()) != 0)

@@ -12,7 +12,7 @@ struct FigureRequest {
   std::filesystem::path report_json;  // written by write_report (or the data the script draws)
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> fields_file;  // adds the eps_dot_s map with the lines
-  std::optional<std::filesystem::path> script;        // default: found beside the program
+  std::optional<std::filesystem::path> script;       // default: found beside the program
   std::string python = "/usr/bin/python3";
   std::optional<std::filesystem::path> log;  // the script's output; default: standard error
 };

@@ -37,7 +37,8 @@ std::optional<LineWithR2> fit_line_r2(std::span<const double> x, std::span<const
   const auto line = analysis::fit_line(points);
   if (!line) return std::nullopt;
   double residual = 0.0;
-  for (std::size_t k = 0; k < x.size(); ++k) residual += std::pow(y[k] - line->slope * x[k] - line->intercept, 2);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    residual += std::pow(y[k] - line->slope * x[k] - line->intercept, 2);
   const double total = sum_of_squares_about_mean(y);
   return LineWithR2{line->slope, line->intercept, total > 0.0 ? 1.0 - residual / total : 1.0, x.size()};
 }

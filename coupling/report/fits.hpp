@@ -1,6 +1,6 @@
 #pragma once
-// Fits across runs (docs/analysis.md, "grainbridge report"): theta against C_E as a line with R^2, the lambda in
-// C_E = Bo^(1/2) + lambda Fr that makes that line collapse the runs best, and Pearson's r.
+// Fits across runs (docs/analysis.md, "grainbridge report"): theta against C_E as a line with R^2, the lambda
+// in C_E = Bo^(1/2) + lambda Fr that makes that line collapse the runs best, and Pearson's r.
 #include <optional>
 #include <span>
 

@@ -12,7 +12,10 @@ namespace {
 
 json line_json(const std::optional<LineWithR2>& line) {
   if (!line) return nullptr;
-  return {{"slope", line->slope}, {"intercept", line->intercept}, {"r_squared", line->r_squared}, {"points", line->points}};
+  return {{"slope", line->slope},
+          {"intercept", line->intercept},
+          {"r_squared", line->r_squared},
+          {"points", line->points}};
 }
 
 std::string csv_cell(const std::optional<double>& v) {
@@ -47,7 +50,8 @@ RunReport build_report(std::vector<RunRecord> runs) {
   report.theta_vs_C_E = fit_line_r2(x, y);
 
   x.clear(), y.clear();
-  for (const auto* r : runs_with(report.runs, Bo, Fr)) x.push_back(*r->Bo), z.push_back(*r->Fr), y.push_back(r->theta_deg);
+  for (const auto* r : runs_with(report.runs, Bo, Fr))
+    x.push_back(*r->Bo), z.push_back(*r->Fr), y.push_back(r->theta_deg);
   report.lambda_fit = fit_lambda(y, x, z);
 
   x.clear(), y.clear();
@@ -62,23 +66,30 @@ std::string report_csv(const RunReport& report) {
   out << "run,omega_rpm,gamma,Fr,Bo,We,We_paper,C_E,theta,h_max,h_max_d,alpha\n";
   for (const auto& r : report.runs)
     out << '"' << r.source << '"' << ',' << csv_cell(r.omega_rpm) << ',' << csv_cell(r.surface_tension) << ','
-        << csv_cell(r.Fr) << ',' << csv_cell(r.Bo) << ',' << csv_cell(r.We) << ',' << csv_cell(r.We_paper) << ','
-        << csv_cell(r.C_E) << ',' << csv_cell(r.theta_deg) << ',' << csv_cell(r.h_max) << ',' << csv_cell(r.h_max_d)
-        << ',' << csv_cell(r.alpha) << '\n';
+        << csv_cell(r.Fr) << ',' << csv_cell(r.Bo) << ',' << csv_cell(r.We) << ',' << csv_cell(r.We_paper)
+        << ',' << csv_cell(r.C_E) << ',' << csv_cell(r.theta_deg) << ',' << csv_cell(r.h_max) << ','
+        << csv_cell(r.h_max_d) << ',' << csv_cell(r.alpha) << '\n';
   return out.str();
 }
 
 json report_json(const RunReport& report) {
   json runs = json::array();
   for (const auto& r : report.runs)
-    runs.push_back({{"source", r.source}, {"omega_rpm", optional_json(r.omega_rpm)},
-                    {"gamma", optional_json(r.surface_tension)}, {"Fr", optional_json(r.Fr)},
-                    {"Bo", optional_json(r.Bo)}, {"We", optional_json(r.We)},
-                    {"We_paper", optional_json(r.We_paper)}, {"C_E", optional_json(r.C_E)},
-                    {"theta", r.theta_deg}, {"h_max", r.h_max}, {"h_max_d", r.h_max_d},
+    runs.push_back({{"source", r.source},
+                    {"omega_rpm", optional_json(r.omega_rpm)},
+                    {"gamma", optional_json(r.surface_tension)},
+                    {"Fr", optional_json(r.Fr)},
+                    {"Bo", optional_json(r.Bo)},
+                    {"We", optional_json(r.We)},
+                    {"We_paper", optional_json(r.We_paper)},
+                    {"C_E", optional_json(r.C_E)},
+                    {"theta", r.theta_deg},
+                    {"h_max", r.h_max},
+                    {"h_max_d", r.h_max_d},
                     {"alpha", optional_json(r.alpha)}});
   json lambda = nullptr;
-  if (report.lambda_fit) lambda = {{"lambda", report.lambda_fit->lambda}, {"line", line_json(report.lambda_fit->line)}};
+  if (report.lambda_fit)
+    lambda = {{"lambda", report.lambda_fit->lambda}, {"line", line_json(report.lambda_fit->line)}};
   return {{"runs", runs},
           {"fits",
            {{"theta_vs_C_E", line_json(report.theta_vs_C_E)},

@@ -23,11 +23,30 @@ using coupling::report::finite_or_null;
 using coupling::report::optional_json;
 
 // The columns of report.csv, in the order of docs/pipeline.md, then the diagnostics.
-const std::vector<std::string> columns = {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role",
-                                          "theta_deg_dem", "h_max_dem", "h_max_continuum", "alpha", "dem_wall_time",
-                                          "continuum_wall_time", "h_max_rel_error", "converged", "status", "directory",
-                                          "theta_deg_predicted", "h_max_continuum_dem_theta", "h_max_rel_error_dem_theta",
-                                          "prediction_error", "repose_angle_deg_dem", "flow_mode"};
+const std::vector<std::string> columns = {"surface_tension",
+                                          "rpm",
+                                          "Fr",
+                                          "Bo",
+                                          "We",
+                                          "We_paper",
+                                          "C_E",
+                                          "role",
+                                          "theta_deg_dem",
+                                          "h_max_dem",
+                                          "h_max_continuum",
+                                          "alpha",
+                                          "dem_wall_time",
+                                          "continuum_wall_time",
+                                          "h_max_rel_error",
+                                          "converged",
+                                          "status",
+                                          "directory",
+                                          "theta_deg_predicted",
+                                          "h_max_continuum_dem_theta",
+                                          "h_max_rel_error_dem_theta",
+                                          "prediction_error",
+                                          "repose_angle_deg_dem",
+                                          "flow_mode"};
 
 json case_json(const CaseOutcome& c, const fs::path& out) {
   return {{"surface_tension", c.spec.surface_tension},
@@ -67,7 +86,8 @@ bool matches(const CaseOutcome& c, Wetness w) {
   return w == Wetness::any || (w == Wetness::dry) == (c.spec.surface_tension == 0.0);
 }
 
-ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string& role, Wetness wetness = Wetness::any,
+ErrorStats error_stats(const std::vector<CaseOutcome>& cases, const std::string& role,
+                       Wetness wetness = Wetness::any,
                        std::optional<double> (CaseOutcome::*error)() const = &CaseOutcome::h_max_rel_error) {
   ErrorStats s;
   double sum_abs = 0.0, sum = 0.0, max_abs = 0.0;
@@ -115,7 +135,8 @@ json summary_json(const SweepOutcome& o) {
     for (const auto& [name, w] : {std::pair{"dry", Wetness::dry}, std::pair{"wet", Wetness::wet}}) {
       const auto line = error_stats(o.cases, role, w);
       const auto own = error_stats(o.cases, role, w, &CaseOutcome::h_max_rel_error_dem_theta);
-      by_kind[std::string(role) + "_" + name] = {{"cases", line.cases}, {"max_abs", optional_json(line.max_abs)},
+      by_kind[std::string(role) + "_" + name] = {{"cases", line.cases},
+                                                 {"max_abs", optional_json(line.max_abs)},
                                                  {"mean_abs", optional_json(line.mean_abs)},
                                                  {"max_abs_dem_theta", optional_json(own.max_abs)}};
     }
@@ -148,19 +169,26 @@ std::string readme(const SweepSpec& spec, const SweepRun& run, const SweepOutcom
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   s << "grainbridge pipeline: " << spec.name << "\n" << std::string(20 + spec.name.size(), '=') << "\n\n";
   if (!spec.description.empty()) s << spec.description << "\n\n";
-  s << "Finished " << std::put_time(std::gmtime(&now), "%Y-%m-%d %H:%M:%S UTC") << " with " << run.executable.string() << ".\n"
+  s << "Finished " << std::put_time(std::gmtime(&now), "%Y-%m-%d %H:%M:%S UTC") << " with "
+    << run.executable.string() << ".\n"
     << "Base scene: " << spec.base_scene.string() << "\n"
-    << "Cases: " << o.cases.size() << " (surface tension x drum speed); each in cases/<name>/ with its scene.toml,\n"
+    << "Cases: " << o.cases.size()
+    << " (surface tension x drum speed); each in cases/<name>/ with its scene.toml,\n"
     << "run/ (DEM output), fields.h5 (coarse-grained), analysis.json, predict/ and logs/.\n\n"
-    << "Rheology used for the predictions: " << (o.rheology.empty() ? std::string("none") : o.rheology.string()) << " ("
-    << o.rheology_source << "; calibration " << o.calibration_status << ").\n"
-    << "Predictions take theta from the calibrated theta(C_E) line (theta_deg_predicted), as a prediction for a\n"
+    << "Rheology used for the predictions: "
+    << (o.rheology.empty() ? std::string("none") : o.rheology.string()) << " (" << o.rheology_source
+    << "; calibration " << o.calibration_status << ").\n"
+    << "Predictions take theta from the calibrated theta(C_E) line (theta_deg_predicted), as a prediction "
+       "for a\n"
     << "new (gamma, omega) must; h_max_continuum_dem_theta is the same model at the DEM's own theta, which\n"
     << "tests the rheology and the layer model without the angle.\n\n"
     << "Files: report.json (cases, calibration, summary), report.csv (one row per case), figures ("
-    << o.figures << ").\nh_max_rel_error = (h_max_continuum - h_max_dem) / h_max_dem; the summary means are of |error|.\n\n"
+    << o.figures
+    << ").\nh_max_rel_error = (h_max_continuum - h_max_dem) / h_max_dem; the summary means are of "
+       "|error|.\n\n"
     << "Case status:\n";
-  for (const auto& c : o.cases) s << "  " << c.spec.name() << " [" << c.spec.role << "]: " << c.status << "\n";
+  for (const auto& c : o.cases)
+    s << "  " << c.spec.name() << " [" << c.spec.role << "]: " << c.status << "\n";
   s << "\nCommands run:\n";
   for (const auto& c : o.commands) s << "  " << c << "\n";
   return s.str();

@@ -11,8 +11,7 @@ double liquid_volume(double r, const LiquidProperties& liquid) {
 
 // Soulie et al. (2006) coefficients for bridge volume v_bridge, larger radius r_2 and
 // geometric-mean radius r_mean = sqrt(r_i r_j); rupture after Lian et al. (1993).
-CapillaryBridge soulie_bridge(double v_bridge, double r_2, double r_mean,
-                              const LiquidProperties& liquid) {
+CapillaryBridge soulie_bridge(double v_bridge, double r_2, double r_mean, const LiquidProperties& liquid) {
   const double theta = liquid.contact_angle;
   const double log_v = std::log(v_bridge / (r_2 * r_2 * r_2));
   const double a = -1.1 * std::exp(-0.53 * log_v);
@@ -30,7 +29,8 @@ CapillaryBridge soulie_bridge(double v_bridge, double r_2, double r_mean,
 // harmonic radius 2 r_i r_j / (r_i + r_j); rupture after Lian et al. (1993), as for Soulie.
 CapillaryBridge willett_bridge(double v_bridge, double r_harmonic, const LiquidProperties& liquid) {
   CapillaryBridge bridge;
-  bridge.prefactor = 2.0 * std::numbers::pi * r_harmonic * liquid.surface_tension * std::cos(liquid.contact_angle);
+  bridge.prefactor =
+      2.0 * std::numbers::pi * r_harmonic * liquid.surface_tension * std::cos(liquid.contact_angle);
   bridge.gap_scale = std::sqrt(r_harmonic / v_bridge);
   bridge.rupture_distance = (1.0 + liquid.contact_angle / 2.0) * std::cbrt(v_bridge);
   return bridge;
@@ -56,7 +56,8 @@ double CapillaryBridge::energy(CohesionModel law, double gap) const {
   const double pulled_apart =
       law == CohesionModel::willett
           ? prefactor / gap_scale * (willett_primitive(gap_scale * d) - willett_primitive(gap_scale * s))
-          : prefactor * (c * (d - s) + exp_b * (std::exp(gap_scale * d) - std::exp(gap_scale * s)) / gap_scale);
+          : prefactor *
+                (c * (d - s) + exp_b * (std::exp(gap_scale * d) - std::exp(gap_scale * s)) / gap_scale);
   return pulled_apart + force(law, 0.0) * std::max(-gap, 0.0);
 }
 
@@ -71,12 +72,13 @@ double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid) {
 }
 
 CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liquid) {
-  return law_bridge(bridge_volume(r_i, r_j, liquid), std::max(r_i, r_j), std::sqrt(r_i * r_j), 2.0 * r_i * r_j / (r_i + r_j),
-                    liquid);
+  return law_bridge(bridge_volume(r_i, r_j, liquid), std::max(r_i, r_j), std::sqrt(r_i * r_j),
+                    2.0 * r_i * r_j / (r_i + r_j), liquid);
 }
 
 double wall_bridge_volume(double r_i, const LiquidProperties& liquid) {
-  return (liquid.bridge_volume == BridgeVolume::share ? liquid.bridge_share : 0.5) * liquid_volume(r_i, liquid);
+  return (liquid.bridge_volume == BridgeVolume::share ? liquid.bridge_share : 0.5) *
+         liquid_volume(r_i, liquid);
 }
 
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid) {

@@ -5,10 +5,9 @@
 // Everything that depends on the bridge volume is computed once, when the bridge forms, and kept
 // in CapillaryBridge; force() is the only part evaluated every step.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Core>
 
 #include "dem/contact/contact_models.hpp"
 
@@ -23,14 +22,14 @@ using Vec3 = Eigen::Vector3d;
 enum class BridgeVolume { share, geometric };
 
 struct LiquidProperties {
-  double surface_tension = 0;         // N/m
-  double contact_angle = 0;           // rad
-  double volume_fraction = 0.02;      // liquid volume / grain volume
-  double bridge_share = 0.05;         // share of each partner's liquid held by one bridge
+  double surface_tension = 0;     // N/m
+  double contact_angle = 0;       // rad
+  double volume_fraction = 0.02;  // liquid volume / grain volume
+  double bridge_share = 0.05;     // share of each partner's liquid held by one bridge
   BridgeVolume bridge_volume = BridgeVolume::share;
-  double film_thickness_ratio = 0.007;  // film thickness / radius
-  double viscosity = 0;               // Pa s; 0: no lubrication force
-  double min_separation_ratio = 1e-3;   // s_min / R* of the lubrication force
+  double film_thickness_ratio = 0.007;        // film thickness / radius
+  double viscosity = 0;                       // Pa s; 0: no lubrication force
+  double min_separation_ratio = 1e-3;         // s_min / R* of the lubrication force
   CohesionModel law = CohesionModel::soulie;  // [contact] cohesion: soulie or willett
 };
 
@@ -59,7 +58,8 @@ struct CapillaryBridge {
     }
   }
   double force(CohesionModel law, double gap) const {
-    return law == CohesionModel::willett ? force<CohesionModel::willett>(gap) : force<CohesionModel::soulie>(gap);
+    return law == CohesionModel::willett ? force<CohesionModel::willett>(gap)
+                                         : force<CohesionModel::soulie>(gap);
   }
 
   // Work needed to pull the pair from `gap` to rupture (J): the integral of force() from gap to

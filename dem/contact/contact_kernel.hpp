@@ -45,8 +45,8 @@ struct ContactLosses {
 };
 
 struct ContactForces {
-  double normal = 0.0;     // on i along n, all normal terms, positive = repulsive (N)
-  double capillary = 0.0;  // attractive capillary magnitude contained in `normal` (N)
+  double normal = 0.0;             // on i along n, all normal terms, positive = repulsive (N)
+  double capillary = 0.0;          // attractive capillary magnitude contained in `normal` (N)
   Vec3 tangential = Vec3::Zero();  // on i (N), spring/friction plus viscous
   Vec3 torque_i = Vec3::Zero();
   Vec3 torque_j = Vec3::Zero();
@@ -57,7 +57,8 @@ struct ContactForces {
 };
 
 // Energy stored in a contact: the normal spring and the tangential history spring.
-inline double contact_elastic_energy(NormalModel model, const NormalContact& normal, double overlap, const PairHistory& h) {
+inline double contact_elastic_energy(NormalModel model, const NormalContact& normal, double overlap,
+                                     const PairHistory& h) {
   return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * h.tangential.squaredNorm();
 }
 
@@ -109,10 +110,10 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   const NormalContact normal = normal_contact<E::normal>(k, p);
   double cap_normal = normal.force;
   if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
-  const Vec3 spring =
-      tangential_history<E::normal>(k, normal, cap_normal, p.sliding_friction, dt, h.tangential, f.losses.tangential);
-  const Vec3 rolling =
-      rolling_resistance<E::rolling>(k, normal, cap_normal, p, rolling_inertia_eff, dt, h.rolling, f.losses.rolling);
+  const Vec3 spring = tangential_history<E::normal>(k, normal, cap_normal, p.sliding_friction, dt,
+                                                    h.tangential, f.losses.tangential);
+  const Vec3 rolling = rolling_resistance<E::rolling>(k, normal, cap_normal, p, rolling_inertia_eff, dt,
+                                                      h.rolling, f.losses.rolling);
   f.losses.normal_damping = normal.gamma_n * k.v_n * k.v_n * dt;
   f.normal = normal.force + cohesive_normal;
   f.tangential = spring + viscous_tangential;

@@ -9,14 +9,14 @@
 namespace grainbridge::dem {
 
 struct ContactKinematics {
-  Vec3 n;          // unit normal, from j (or the wall) towards i
-  double overlap;  // delta = r_i + r_j - r (> 0 touching); the surface gap is -overlap
-  double v_n;      // (v_i - v_j).n, negative while approaching
-  Vec3 v_tc;       // relative tangential velocity of the contact points
-  Vec3 omega_rel;  // omega_i - omega_j (wall: (c_i / r_i) omega_i), for rolling resistance
-  double c_i, c_j; // lever arms r - max(delta, 0)/2 (full radius while separated)
-  double r_eff;    // R*
-  double m_eff;    // m*
+  Vec3 n;           // unit normal, from j (or the wall) towards i
+  double overlap;   // delta = r_i + r_j - r (> 0 touching); the surface gap is -overlap
+  double v_n;       // (v_i - v_j).n, negative while approaching
+  Vec3 v_tc;        // relative tangential velocity of the contact points
+  Vec3 omega_rel;   // omega_i - omega_j (wall: (c_i / r_i) omega_i), for rolling resistance
+  double c_i, c_j;  // lever arms r - max(delta, 0)/2 (full radius while separated)
+  double r_eff;     // R*
+  double m_eff;     // m*
   double gap() const { return -overlap; }
 };
 

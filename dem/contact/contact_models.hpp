@@ -68,11 +68,12 @@ using LubricationChoice = Choice<false, true>;
 
 // f.template operator()<Normal, Rolling, Cohesion, Lubrication>() for the models chosen.
 template <class F>
-auto dispatch_models(NormalModel normal, RollingModel rolling, CohesionModel cohesion, bool lubrication, F&& f) {
-  return std::visit(
-      [&](auto n, auto r, auto c, auto l) { return f.template operator()<n.value, r.value, c.value, l.value>(); },
-      NormalChoice::of(normal), RollingChoice::of(rolling), CohesionChoice::of(cohesion),
-      LubricationChoice::of(lubrication));
+auto dispatch_models(NormalModel normal, RollingModel rolling, CohesionModel cohesion, bool lubrication,
+                     F&& f) {
+  return std::visit([&](auto n, auto r, auto c,
+                        auto l) { return f.template operator()<n.value, r.value, c.value, l.value>(); },
+                    NormalChoice::of(normal), RollingChoice::of(rolling), CohesionChoice::of(cohesion),
+                    LubricationChoice::of(lubrication));
 }
 
 }  // namespace grainbridge::dem

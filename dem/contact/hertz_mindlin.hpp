@@ -13,8 +13,8 @@ inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
 
 // The normal force of one contact and the stiffnesses the tangential and rolling terms take from it.
 struct NormalContact {
-  double k_n;    // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant
-  double k_t;    // Hertz: 8 G* sqrt(R* delta); Hooke: k_n
+  double k_n;  // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant
+  double k_t;  // Hertz: 8 G* sqrt(R* delta); Hooke: k_n
   double gamma_n;
   double gamma_t;
   double force;  // k_n delta - gamma_n v_n (section 3; may be slightly negative, limitForce off)
@@ -55,11 +55,14 @@ inline NormalContact hooke_normal(const ContactKinematics& k, const ContactParam
 
 template <NormalModel Model>
 inline NormalContact normal_contact(const ContactKinematics& k, const ContactParameters& p) {
-  if constexpr (Model == NormalModel::hooke) return hooke_normal(k, p);
-  else return hertz_normal(k, p);
+  if constexpr (Model == NormalModel::hooke)
+    return hooke_normal(k, p);
+  else
+    return hertz_normal(k, p);
 }
 
-inline NormalContact normal_contact(NormalModel model, const ContactKinematics& k, const ContactParameters& p) {
+inline NormalContact normal_contact(NormalModel model, const ContactKinematics& k,
+                                    const ContactParameters& p) {
   return model == NormalModel::hooke ? hooke_normal(k, p) : hertz_normal(k, p);
 }
 
@@ -71,7 +74,8 @@ inline double normal_elastic_energy(NormalModel model, const NormalContact& h, d
 // The energy a spring-and-dashpot term dissipated over dt: the work its force did against the
 // relative motion, less what went into its spring, -F.v dt - (E_after - E_before). It counts
 // damping, Coulomb slip and the spring energy a cap cuts off alike.
-inline double dissipated_work(const Vec3& force, const Vec3& velocity, double dt, double spring_before, double spring_after) {
+inline double dissipated_work(const Vec3& force, const Vec3& velocity, double dt, double spring_before,
+                              double spring_after) {
   return -force.dot(velocity) * dt - (spring_after - spring_before);
 }
 
@@ -84,7 +88,8 @@ template <NormalModel Model>
 inline Vec3 tangential_history(const ContactKinematics& k, const NormalContact& h, double cap_normal_force,
                                double sliding_friction, double dt, Vec3& xi, double& lost) {
   double stiffening = 1.0;  // k_t(before) / k_t
-  if constexpr (Model == NormalModel::hertz) stiffening = std::sqrt(std::max(k.overlap + k.v_n * dt, 0.0) / k.overlap);
+  if constexpr (Model == NormalModel::hertz)
+    stiffening = std::sqrt(std::max(k.overlap + k.v_n * dt, 0.0) / k.overlap);
   const double before = 0.5 * h.k_t * stiffening * xi.squaredNorm();
   xi += k.v_tc * dt;
   xi -= xi.dot(k.n) * k.n;
@@ -105,14 +110,17 @@ inline Vec3 tangential_history(const ContactKinematics& k, const NormalContact& 
 // spring energy |M|^2 / 2 k_r).
 template <RollingModel Model>
 inline Vec3 rolling_resistance(const ContactKinematics& k, const NormalContact& h, double cap_normal_force,
-                               const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old, double& lost) {
+                               const ContactParameters& p, double inertia_eff, double dt, Vec3& m_old,
+                               double& lost) {
   lost = 0.0;
   if constexpr (Model == RollingModel::none) {
     return Vec3::Zero();
   } else {
     const Vec3 omega_r = k.omega_rel - k.omega_rel.dot(k.n) * k.n;
     const double r2 = k.r_eff * k.r_eff;
-    const double k_r = Model == RollingModel::epsd2 ? h.k_t * r2 : 2.25 * h.k_n * p.rolling_friction * p.rolling_friction * r2;
+    const double k_r = Model == RollingModel::epsd2
+                           ? h.k_t * r2
+                           : 2.25 * h.k_n * p.rolling_friction * p.rolling_friction * r2;
     const double half_compliance = k_r > 0.0 ? 0.5 / k_r : 0.0;  // spring energy |M|^2 / 2 k_r
     const double before = half_compliance * m_old.squaredNorm();
     Vec3 m = m_old + k_r * omega_r * dt;

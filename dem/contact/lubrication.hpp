@@ -16,18 +16,15 @@ inline double lubrication_gap(double r_eff, double gap, const LiquidProperties& 
 }
 
 // Scalar along n, positive = repulsive: -6 pi mu R*^2 v_n / s_eff (v_n < 0 while approaching).
-inline double lubrication_normal(double r_eff, double gap, double v_n,
-                                 const LiquidProperties& liquid) {
+inline double lubrication_normal(double r_eff, double gap, double v_n, const LiquidProperties& liquid) {
   const double s_eff = lubrication_gap(r_eff, gap, liquid);
   return -6.0 * std::numbers::pi * liquid.viscosity * r_eff * r_eff * v_n / s_eff;
 }
 
 // Damping coefficient of the tangential force (N s/m): 6 pi mu R* [(8/15) ln(R*/s_eff) + 0.9588].
-inline double lubrication_tangential_coefficient(double r_eff, double gap,
-                                                 const LiquidProperties& liquid) {
+inline double lubrication_tangential_coefficient(double r_eff, double gap, const LiquidProperties& liquid) {
   const double s_eff = lubrication_gap(r_eff, gap, liquid);
-  return 6.0 * std::numbers::pi * liquid.viscosity * r_eff *
-         (8.0 / 15.0 * std::log(r_eff / s_eff) + 0.9588);
+  return 6.0 * std::numbers::pi * liquid.viscosity * r_eff * (8.0 / 15.0 * std::log(r_eff / s_eff) + 0.9588);
 }
 
 // Force on i from the relative tangential velocity of the contact points v_tc (section 1).

@@ -7,7 +7,9 @@
 namespace grainbridge::dem {
 
 double effective_youngs_modulus(const Material& a, const Material& b) {
-  auto compliance = [](const Material& m) { return (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus; };
+  auto compliance = [](const Material& m) {
+    return (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus;
+  };
   return 1.0 / (compliance(a) + compliance(b));
 }
 
@@ -36,12 +38,14 @@ ContactParameters contact_parameters(const Material& a, const Material& b) {
 
 double rayleigh_time(double radius, const Material& m) {
   const double shear_modulus = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
-  return std::numbers::pi * radius * std::sqrt(m.density / shear_modulus) / (0.1631 * m.poisson_ratio + 0.8766);
+  return std::numbers::pi * radius * std::sqrt(m.density / shear_modulus) /
+         (0.1631 * m.poisson_ratio + 0.8766);
 }
 
 HertzImpact hertz_impact(double r_eff, double m_eff, double y_eff, double approach_speed) {
   HertzImpact h;
-  h.max_overlap = std::pow(15.0 * m_eff * approach_speed * approach_speed / (16.0 * y_eff * std::sqrt(r_eff)), 0.4);
+  h.max_overlap =
+      std::pow(15.0 * m_eff * approach_speed * approach_speed / (16.0 * y_eff * std::sqrt(r_eff)), 0.4);
   h.max_force = 4.0 / 3.0 * y_eff * std::sqrt(r_eff) * std::pow(h.max_overlap, 1.5);
   h.duration = 2.9432 * h.max_overlap / approach_speed;
   return h;

@@ -8,7 +8,7 @@ namespace grainbridge::dem {
 struct Material {
   double youngs_modulus = 6.0e10;  // Pa
   double poisson_ratio = 0.25;
-  double density = 2460.0;         // kg/m^3
+  double density = 2460.0;  // kg/m^3
   double restitution = 0.9;
   double sliding_friction = 0.5;
   double rolling_friction = 0.001;

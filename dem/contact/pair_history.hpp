@@ -12,7 +12,9 @@ struct PairHistory {
   CapillaryBridge bridge{};        // constants fixed when the bridge formed
   bool bridged = false;
 
-  bool holds_state() const { return bridged || tangential.squaredNorm() > 0.0 || rolling.squaredNorm() > 0.0; }
+  bool holds_state() const {
+    return bridged || tangential.squaredNorm() > 0.0 || rolling.squaredNorm() > 0.0;
+  }
 };
 
 }  // namespace grainbridge::dem

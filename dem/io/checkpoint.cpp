@@ -30,7 +30,8 @@ std::vector<Vec3> read_vectors(const h5::Location& g, const std::string& name, s
 template <class T>
 std::vector<T> read_column(const h5::Location& g, const std::string& name, std::size_t rows) {
   h5::Array<T> a = g.read<T>(name);
-  if (a.dims.empty() || a.dims[0] != rows) g.fail("dataset '" + name + "' should have " + std::to_string(rows) + " rows");
+  if (a.dims.empty() || a.dims[0] != rows)
+    g.fail("dataset '" + name + "' should have " + std::to_string(rows) + " rows");
   return std::move(a.data);
 }
 
@@ -86,7 +87,8 @@ void write_particles(const h5::Location& g, const Simulation& sim) {
   std::vector<double> losses;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const ContactLosses& l = sim.losses()[i];
-    losses.insert(losses.end(), {l.normal_damping, l.tangential, l.rolling, l.lubrication, l.bridge_formation});
+    losses.insert(losses.end(),
+                  {l.normal_damping, l.tangential, l.rolling, l.lubrication, l.bridge_formation});
   }
   g.write("losses", losses.data(), h5::Dims{p.size(), 5});
 }
@@ -168,7 +170,8 @@ ParticleStore read_particles(const h5::Location& g) {
   return p;
 }
 
-void restore_pairs(const h5::Location& g, Simulation& sim, const std::unordered_map<std::int64_t, std::size_t>& index) {
+void restore_pairs(const h5::Location& g, Simulation& sim,
+                   const std::unordered_map<std::int64_t, std::size_t>& index) {
   const h5::Array<std::int64_t> ids = g.read<std::int64_t>("ids");
   const std::size_t rows = ids.dims.empty() ? 0 : ids.dims[0];
   const HistoryColumns h = HistoryColumns::read(g, rows);
@@ -182,7 +185,8 @@ void restore_pairs(const h5::Location& g, Simulation& sim, const std::unordered_
   }
 }
 
-void restore_walls(const h5::Location& g, Simulation& sim, const std::unordered_map<std::int64_t, std::size_t>& index) {
+void restore_walls(const h5::Location& g, Simulation& sim,
+                   const std::unordered_map<std::int64_t, std::size_t>& index) {
   const auto particle = g.read<std::int64_t>("particle").data;
   const auto rows = particle.size();
   const auto slot = read_column<std::int64_t>(g, "slot", rows);
@@ -226,7 +230,8 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) 
 }
 
 Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene) {
-  if (!h5::is_hdf5(path)) throw InputError(path.string() + ": not an HDF5 checkpoint (missing or wrong file)");
+  if (!h5::is_hdf5(path))
+    throw InputError(path.string() + ": not an HDF5 checkpoint (missing or wrong file)");
   const h5::File f = h5::File::open(path);
   if (!f.has_attribute("format") || f.string_attribute("format") != format_name)
     f.fail("not a grainbridge checkpoint (attribute 'format' missing)");

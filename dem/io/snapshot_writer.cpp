@@ -24,10 +24,10 @@ using h5::Handle;
 
 namespace {
 
-constexpr hsize_t series_chunk = 1024;          // rows of the small per-frame datasets
-constexpr hsize_t contact_chunk = 16384;        // contact rows per chunk
-constexpr hsize_t max_particle_chunk = 65536;   // particles per chunk of a value dataset
-constexpr unsigned deflate_level = 1;           // fast: snapshots are written during the run
+constexpr hsize_t series_chunk = 1024;         // rows of the small per-frame datasets
+constexpr hsize_t contact_chunk = 16384;       // contact rows per chunk
+constexpr hsize_t max_particle_chunk = 65536;  // particles per chunk of a value dataset
+constexpr unsigned deflate_level = 1;          // fast: snapshots are written during the run
 
 Handle latest_format_fapl() {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
@@ -54,8 +54,9 @@ void create_series(hid_t file, const std::string& name, const Dims& inner, hsize
   }
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle d(H5Dcreate2(file, name.c_str(), h5::native_type<T>(), space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
-           H5Dclose);
+  Handle d(
+      H5Dcreate2(file, name.c_str(), h5::native_type<T>(), space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
+      H5Dclose);
   if (!d.valid()) throw RunError("snapshots: cannot create dataset '" + name + "'");
 }
 
@@ -107,7 +108,8 @@ struct SnapshotWriter::Impl {
   void resize(const std::string& name, hsize_t rows);
   void create_layout(const Frame& first);
   hid_t dataset(const std::string& name);
-  template <class T> void append(const std::string& name, const T* data, hsize_t rows);
+  template <class T>
+  void append(const std::string& name, const T* data, hsize_t rows);
   void write_particles(const Frame& frame);
   void write_contacts(const Frame& frame);
   void write_time_stamps(const Frame& frame, bool commit);
@@ -173,10 +175,13 @@ void SnapshotWriter::Impl::sync() {
 void SnapshotWriter::Impl::write_particles(const Frame& frame) {
   std::vector<std::size_t> order(frame.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return frame.id[a] < frame.id[b]; });
-  const std::vector<Vec3>* vectors[] = {&frame.position, &frame.velocity, &frame.angular_velocity, &frame.force};
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return frame.id[a] < frame.id[b]; });
+  const std::vector<Vec3>* vectors[] = {&frame.position, &frame.velocity, &frame.angular_velocity,
+                                        &frame.force};
   for (std::size_t k = 0; k < layout::vector_fields.size(); ++k) {
-    if (vectors[k]->size() != frame.size()) fail(layout::vector_fields[k] + " has the wrong number of particles");
+    if (vectors[k]->size() != frame.size())
+      fail(layout::vector_fields[k] + " has the wrong number of particles");
     append(layout::value(layout::vector_fields[k]), flatten(by_order(*vectors[k], order)).data(), 1);
   }
   if (frame.radius.size() != frame.size() || frame.mass.size() != frame.size())
@@ -189,7 +194,8 @@ void SnapshotWriter::Impl::write_particles(const Frame& frame) {
 void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
   const FrameContacts& c = frame.contacts;
   const hsize_t m = c.size();
-  if (c.branch.size() != m || c.force_normal.size() != m || c.force_tangential.size() != m || c.bridge.size() != m)
+  if (c.branch.size() != m || c.force_normal.size() != m || c.force_tangential.size() != m ||
+      c.bridge.size() != m)
     fail("contact arrays of different lengths");
   std::vector<std::int64_t> pairs;
   pairs.reserve(2 * m);
@@ -199,8 +205,10 @@ void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
   append(layout::contact_vector("force_normal"), flatten(c.force_normal).data(), m);
   append(layout::contact_vector("force_tangential"), flatten(c.force_tangential).data(), m);
   // Dry contacts have no capillary part: stored as zeros, so the table has one shape for all runs.
-  if (!c.force_capillary.empty() && c.force_capillary.size() != m) fail("contact arrays of different lengths");
-  const std::vector<Vec3> capillary = c.force_capillary.empty() ? std::vector<Vec3>(m, Vec3::Zero()) : c.force_capillary;
+  if (!c.force_capillary.empty() && c.force_capillary.size() != m)
+    fail("contact arrays of different lengths");
+  const std::vector<Vec3> capillary =
+      c.force_capillary.empty() ? std::vector<Vec3>(m, Vec3::Zero()) : c.force_capillary;
   append(layout::contact_vector("force_capillary"), flatten(capillary).data(), m);
   append(layout::contact_bridge, c.bridge.data(), m);
   const auto start = static_cast<std::int64_t>(contact_rows), count = static_cast<std::int64_t>(m);
@@ -231,8 +239,9 @@ void SnapshotWriter::Impl::plan_resume(std::int64_t resume_after_step) {
     while (keep < committed && (resume_after_step < 0 || steps[keep] <= resume_after_step)) ++keep;
   }
   if (keep > 0) {
-    contact_rows = static_cast<hsize_t>(existing.read_rows<std::int64_t>(layout::contact_frame_start, keep - 1, 1).data[0] +
-                                        existing.read_rows<std::int64_t>(layout::contact_frame_count, keep - 1, 1).data[0]);
+    contact_rows = static_cast<hsize_t>(
+        existing.read_rows<std::int64_t>(layout::contact_frame_start, keep - 1, 1).data[0] +
+        existing.read_rows<std::int64_t>(layout::contact_frame_count, keep - 1, 1).data[0]);
     particles = existing.shape(layout::value("id")).at(1);
   }
   frames = keep;

@@ -43,7 +43,8 @@ class PvdIndex {
   void add(double time, const std::string& file) {
     entries_.push_back({time, file});
     std::ostringstream xml;
-    xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+           "byte_order=\"LittleEndian\">\n"
            "  <Collection>\n";
     xml.precision(17);
     for (const auto& e : entries_)
@@ -188,8 +189,10 @@ struct VtkSeriesWriter::Impl {
 VtkSeriesWriter::VtkSeriesWriter(const fs::path& output_directory, bool append, double resume_after_time) {
   std::error_code ec;
   fs::create_directories(output_directory / "vtk", ec);
-  if (ec) throw RunError((output_directory / "vtk").string() + ": cannot create the directory: " + ec.message());
-  impl_ = std::make_unique<Impl>(Impl{output_directory, PvdIndex(output_directory / "particles.pvd", append, resume_after_time),
+  if (ec)
+    throw RunError((output_directory / "vtk").string() + ": cannot create the directory: " + ec.message());
+  impl_ = std::make_unique<Impl>(Impl{output_directory,
+                                      PvdIndex(output_directory / "particles.pvd", append, resume_after_time),
                                       PvdIndex(output_directory / "drum.pvd", append, resume_after_time)});
 }
 

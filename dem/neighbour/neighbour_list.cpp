@@ -1,9 +1,9 @@
 #include "dem/neighbour/neighbour_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <omp.h>
 
 namespace grainbridge::dem {
 
@@ -24,7 +24,8 @@ void NeighbourList::bin_particles(const std::vector<Vec3>& positions, double bin
   }
   const Vec3 extent = hi - lo;
   const double cells_wanted = max_cells_per_particle * static_cast<double>(n) + 64.0;
-  while ((std::floor(extent.x() / bin) + 1) * (std::floor(extent.y() / bin) + 1) * (std::floor(extent.z() / bin) + 1) >
+  while ((std::floor(extent.x() / bin) + 1) * (std::floor(extent.y() / bin) + 1) *
+             (std::floor(extent.z() / bin) + 1) >
          cells_wanted)
     bin *= 1.5;
   bin_ = bin;
@@ -36,7 +37,8 @@ void NeighbourList::bin_particles(const std::vector<Vec3>& positions, double bin
   for (std::size_t i = 0; i < n; ++i) {
     std::int64_t c[3];
     for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>((positions[i][a] - origin_[a]) / bin), 0, dims_[a] - 1);
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>((positions[i][a] - origin_[a]) / bin), 0,
+                                      dims_[a] - 1);
     cell_of_[i] = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
     ++cell_start_[cell_of_[i] + 1];
   }
@@ -46,7 +48,8 @@ void NeighbourList::bin_particles(const std::vector<Vec3>& positions, double bin
   for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& positions, const NeighbourSettings& s) {
+void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& positions,
+                          const NeighbourSettings& s) {
   const std::size_t n = p.size();
   const double r_max = p.max_radius();
   const double cutoff_max = 2.0 * r_max + s.reach + s.skin;
@@ -60,7 +63,8 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
     const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
     const Vec3 xi = positions[i];
     for (std::int64_t z = std::max<std::int64_t>(cz - span, 0); z <= std::min(cz + span, dims_[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(cy - span, 0); y <= std::min(cy + span, dims_[1] - 1); ++y) {
+      for (std::int64_t y = std::max<std::int64_t>(cy - span, 0); y <= std::min(cy + span, dims_[1] - 1);
+           ++y) {
         // The cells of one row are consecutive: one run of cell_particles_.
         const std::int64_t row = (z * dims_[1] + y) * dims_[0];
         const std::uint32_t first = cell_start_[row + std::max<std::int64_t>(cx - span, 0)];

@@ -5,8 +5,8 @@
 
 namespace grainbridge::dem {
 
-void ParticleStore::add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r, double density,
-                        bool is_fixed) {
+void ParticleStore::add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r,
+                        double density, bool is_fixed) {
   const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   id.push_back(pid);
   position.push_back(x);

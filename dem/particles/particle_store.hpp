@@ -14,20 +14,21 @@ inline constexpr std::int64_t parallel_threshold = 512;
 
 struct ParticleStore {
   std::vector<std::int64_t> id;
-  std::vector<Vec3> position;          // m
-  std::vector<Vec3> velocity;          // m/s
-  std::vector<Vec3> angular_velocity;  // rad/s
-  std::vector<Vec3> force;             // N
-  std::vector<Vec3> torque;            // N m
-  std::vector<double> radius;          // m
-  std::vector<double> mass;            // kg
-  std::vector<double> inverse_mass;    // 1/kg, 0 for a fixed particle
-  std::vector<double> inverse_inertia; // 1/(kg m^2), solid sphere I = 0.4 m r^2; 0 when fixed
+  std::vector<Vec3> position;           // m
+  std::vector<Vec3> velocity;           // m/s
+  std::vector<Vec3> angular_velocity;   // rad/s
+  std::vector<Vec3> force;              // N
+  std::vector<Vec3> torque;             // N m
+  std::vector<double> radius;           // m
+  std::vector<double> mass;             // kg
+  std::vector<double> inverse_mass;     // 1/kg, 0 for a fixed particle
+  std::vector<double> inverse_inertia;  // 1/(kg m^2), solid sphere I = 0.4 m r^2; 0 when fixed
   std::vector<std::uint8_t> fixed;
   std::size_t owned = 0;
 
   std::size_t size() const { return id.size(); }
-  void add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r, double density, bool is_fixed);
+  void add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r, double density,
+           bool is_fixed);
   double max_radius() const;
   double min_radius() const;
 };

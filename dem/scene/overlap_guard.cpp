@@ -25,7 +25,8 @@ double impact_speed(const Scene& s) {
   } else if (!s.particles.empty() && g > 0.0) {
     const Vec3 down = s.gravity / g;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& p : s.particles) lo = std::min(lo, p.position.dot(down)), hi = std::max(hi, p.position.dot(down));
+    for (const auto& p : s.particles)
+      lo = std::min(lo, p.position.dot(down)), hi = std::max(hi, p.position.dot(down));
     height = hi - lo;
   }
   for (const auto& p : s.particles) given = std::max(given, 2.0 * p.velocity.norm());
@@ -48,9 +49,11 @@ double impact_overlap(const Scene& s, const Material& other, double r_eff, doubl
 
 // Overlap under a static pull F between two grains of radius r.
 double static_overlap(const Scene& s, double r, double m, double pull) {
-  if (s.contact.normal == NormalModel::hooke) return pull / hooke_stiffness(0.5 * r, 0.5 * m, hooke_parameters(s, s.material));
+  if (s.contact.normal == NormalModel::hooke)
+    return pull / hooke_stiffness(0.5 * r, 0.5 * m, hooke_parameters(s, s.material));
   const double y_pair = effective_youngs_modulus(s.material, s.material);
-  return std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)), 2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)
+  return std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)),
+                  2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)
 }
 
 }  // namespace
@@ -66,10 +69,12 @@ OverlapEstimate expected_overlap(const Scene& s) {
     e.impact_ratio = std::max(pair, wall) / r;
   }
   if (s.liquid && s.liquid->properties.surface_tension > 0.0) {
-    const double pull = capillary_force_scale(s.liquid->properties.surface_tension, 2.0 * r, s.liquid->properties.contact_angle);
+    const double pull = capillary_force_scale(s.liquid->properties.surface_tension, 2.0 * r,
+                                              s.liquid->properties.contact_angle);
     e.bridge_ratio = static_overlap(s, r, mass, pull) / r;
   }
-  e.limit = std::clamp(OverlapEstimate::factor * (e.impact_ratio + e.bridge_ratio), OverlapEstimate::floor, OverlapEstimate::cap);
+  e.limit = std::clamp(OverlapEstimate::factor * (e.impact_ratio + e.bridge_ratio), OverlapEstimate::floor,
+                       OverlapEstimate::cap);
   return e;
 }
 
@@ -82,9 +87,9 @@ std::string describe_overlap_guard(const Scene& s, bool derived) {
   }
   const auto e = expected_overlap(s);
   out << "max_overlap_ratio = " << e.limit << "  # derived: " << OverlapEstimate::factor << " x ("
-      << (s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz") << " impact at "
-      << e.impact_speed << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio
-      << "), within [" << OverlapEstimate::floor << ", " << OverlapEstimate::cap << "]";
+      << (s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz") << " impact at " << e.impact_speed
+      << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio << "), within ["
+      << OverlapEstimate::floor << ", " << OverlapEstimate::cap << "]";
   return out.str();
 }
 

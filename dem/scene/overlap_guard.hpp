@@ -11,10 +11,13 @@ namespace grainbridge::dem {
 struct Scene;
 
 struct OverlapEstimate {
-  double impact_speed = 0.0;  // m/s: a fall over the drum's diameter (or the particles' extent) plus the wall speed, or twice the fastest given particle
-  double impact_ratio = 0.0;  // delta / r of a Hertz impact at that speed, the smallest grain on a wall or a grain
-  double bridge_ratio = 0.0;  // delta / r of two grains held in contact by one bridge's pull F0 = 2 pi gamma r cos(theta_C)
-  double limit = 0.0;         // max(floor, factor x (impact + bridge)), at most cap
+  double impact_speed = 0.0;  // m/s: a fall over the drum's diameter (or the particles' extent) plus the wall
+                              // speed, or twice the fastest given particle
+  double impact_ratio =
+      0.0;  // delta / r of a Hertz impact at that speed, the smallest grain on a wall or a grain
+  double bridge_ratio =
+      0.0;  // delta / r of two grains held in contact by one bridge's pull F0 = 2 pi gamma r cos(theta_C)
+  double limit = 0.0;  // max(floor, factor x (impact + bridge)), at most cap
 
   static constexpr double floor = 0.05, factor = 2.0, cap = 0.5;
 };

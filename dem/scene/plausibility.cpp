@@ -63,14 +63,17 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
     if (drum && drum->has("speed_rpm")) {
       std::ostringstream fr;
       fr << "Fr = omega^2 R / g = " << froude;
-      if (froude > max_froude) refuse(*drum, "speed_rpm", "a speed with Fr = omega^2 R / g <= 10", froude);
-      else if (froude > 1.0) warnings.push_back(drum->where("speed_rpm") + ": " + fr.str() + " > 1: the drum centrifuges");
+      if (froude > max_froude)
+        refuse(*drum, "speed_rpm", "a speed with Fr = omega^2 R / g <= 10", froude);
+      else if (froude > 1.0)
+        warnings.push_back(drum->where("speed_rpm") + ": " + fr.str() + " > 1: the drum centrifuges");
     }
   }
   if (const auto liquid = root.table("liquid"); liquid && liquid->has("volume_fraction") && scene.liquid &&
                                                 scene.liquid->properties.volume_fraction > 0.1)
-    warnings.push_back(liquid->where("volume_fraction") +
-                       ": above 0.1 the liquid is no longer pendular; the bridge law assumes isolated bridges");
+    warnings.push_back(
+        liquid->where("volume_fraction") +
+        ": above 0.1 the liquid is no longer pendular; the bridge law assumes isolated bridges");
   return warnings;
 }
 

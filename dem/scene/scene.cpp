@@ -1,21 +1,20 @@
 #include "dem/scene/scene.hpp"
 
-#include "dem/contact/hertz_mindlin.hpp"
-#include "dem/contact/lubrication.hpp"
-#include "dem/scene/overlap_guard.hpp"
-#include "dem/scene/plausibility.hpp"
-
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
-#include "common/toml_input.hpp"
 #include "common/scales.hpp"
+#include "common/toml_input.hpp"
+#include "dem/contact/hertz_mindlin.hpp"
+#include "dem/contact/lubrication.hpp"
+#include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/packing.hpp"
+#include "dem/scene/plausibility.hpp"
 
 namespace grainbridge::dem {
 
@@ -30,7 +29,9 @@ Material parse_material(const TomlTable& t) {
   m.sliding_friction = t.number("sliding_friction", m.sliding_friction, Bounds::non_negative());
   m.rolling_friction = t.number("rolling_friction", m.rolling_friction, Bounds::non_negative());
   const std::string model = t.choice("rolling_model", "epsd2", {"epsd2", "epsd", "none"});
-  m.rolling_model = model == "epsd" ? RollingModel::epsd : model == "none" ? RollingModel::none : RollingModel::epsd2;
+  m.rolling_model = model == "epsd"   ? RollingModel::epsd
+                    : model == "none" ? RollingModel::none
+                                      : RollingModel::epsd2;
   m.rolling_damping = t.number("rolling_damping", m.rolling_damping, Bounds::non_negative());
   t.finish();
   return m;
@@ -40,7 +41,8 @@ void parse_particles(const TomlTable& t, Scene& s) {
   const auto list = t.array_of_tables("list");
   const bool generated = t.has("count");
   if (generated == !list.empty())
-    t.fail(generated ? "list" : "count", "either 'count' (a generated packing) or [[particles.list]], not both");
+    t.fail(generated ? "list" : "count",
+           "either 'count' (a generated packing) or [[particles.list]], not both");
   if (generated) {
     GeneratedPacking g;
     g.count = t.integer("count", 0, 1, 100'000'000);
@@ -70,9 +72,10 @@ LiquidPreset liquid_preset(const std::string& name) {
     // easo splits the liquid geometrically (0.0670 of each grain's liquid for equal spheres); a
     // bridge is born on contact; the caps see the contact force; wall/gran walls carry no bridge
     // unless their model names the cohesion.
-    return {BridgeVolume::geometric, 0.0, FrictionNormalForce::contact, false,
-            "bridge_volume = \"geometric\", film_thickness_ratio = 0 (born on contact), friction_normal_force = "
-            "\"contact\", [drum] wall_bridges = false, [[walls]] bridges = false"};
+    return {
+        BridgeVolume::geometric, 0.0, FrictionNormalForce::contact, false,
+        "bridge_volume = \"geometric\", film_thickness_ratio = 0 (born on contact), friction_normal_force = "
+        "\"contact\", [drum] wall_bridges = false, [[walls]] bridges = false"};
   throw std::out_of_range("unknown liquid preset " + name);
 }
 
@@ -99,25 +102,28 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   p.viscosity = t.number("viscosity", 0.0, Bounds::non_negative());
   p.min_separation_ratio = t.number("min_separation_ratio", p.min_separation_ratio, Bounds::positive());
   const std::string cap = preset.friction_normal_force == FrictionNormalForce::contact ? "contact" : "total";
-  l.friction_normal_force =
-      t.choice("friction_normal_force", cap, {"total", "contact"}) == "contact" ? FrictionNormalForce::contact
-                                                                              : FrictionNormalForce::total;
+  l.friction_normal_force = t.choice("friction_normal_force", cap, {"total", "contact"}) == "contact"
+                                ? FrictionNormalForce::contact
+                                : FrictionNormalForce::total;
   t.finish();
   return l;
 }
 
 ContactSettings parse_contact(const TomlTable& t) {
   ContactSettings c;
-  c.normal = t.choice("normal", "hertz", {"hertz", "hooke"}) == "hooke" ? NormalModel::hooke : NormalModel::hertz;
+  c.normal =
+      t.choice("normal", "hertz", {"hertz", "hooke"}) == "hooke" ? NormalModel::hooke : NormalModel::hertz;
   const bool stiffness = t.has("stiffness"), velocity = t.has("characteristic_velocity");
   if (c.normal == NormalModel::hertz && (stiffness || velocity))
-    t.fail(stiffness ? "stiffness" : "characteristic_velocity", "no Hooke parameter with normal = \"hertz\" (set normal = \"hooke\")");
+    t.fail(stiffness ? "stiffness" : "characteristic_velocity",
+           "no Hooke parameter with normal = \"hertz\" (set normal = \"hooke\")");
   if (c.normal == NormalModel::hooke && stiffness == velocity)
     t.fail(stiffness ? "characteristic_velocity" : "normal",
            "normal = \"hooke\" with exactly one of stiffness (k_n, N/m) and characteristic_velocity (m/s)");
   c.stiffness = t.number("stiffness", 0.0, Bounds::positive());
   c.characteristic_velocity = t.number("characteristic_velocity", 0.0, Bounds::positive());
-  c.cohesion = t.choice("cohesion", "soulie", {"soulie", "willett"}) == "willett" ? CohesionModel::willett : CohesionModel::soulie;
+  c.cohesion = t.choice("cohesion", "soulie", {"soulie", "willett"}) == "willett" ? CohesionModel::willett
+                                                                                  : CohesionModel::soulie;
   t.finish();
   return c;
 }
@@ -153,8 +159,8 @@ PlaneWall parse_wall(const TomlTable& t, bool bridges_default) {
 
 void parse_time(const TomlTable& t, Scene& s) {
   s.time.step = t.number_or_auto("step", std::nullopt, Bounds::positive());
-  s.time.rayleigh_fraction =
-      t.number("rayleigh_fraction", s.time.rayleigh_fraction, Bounds::open_closed(0.0, max_rayleigh_fraction));
+  s.time.rayleigh_fraction = t.number("rayleigh_fraction", s.time.rayleigh_fraction,
+                                      Bounds::open_closed(0.0, max_rayleigh_fraction));
   s.time.settle = t.number("settle", s.time.settle, Bounds::non_negative());
   s.time.duration = t.number("duration", s.time.duration, Bounds::non_negative());
   t.finish();
@@ -165,7 +171,8 @@ void parse_output(const TomlTable& t, Scene& s) {
   s.output.snapshot_interval = t.number("snapshot_interval", s.output.snapshot_interval, Bounds::positive());
   s.output.vtk = t.boolean("vtk", s.output.vtk);
   if (t.has("vtk_interval")) s.output.vtk_interval = t.number("vtk_interval", 0.0, Bounds::positive());
-  s.output.checkpoint_interval = t.number("checkpoint_interval", s.output.checkpoint_interval, Bounds::positive());
+  s.output.checkpoint_interval =
+      t.number("checkpoint_interval", s.output.checkpoint_interval, Bounds::positive());
   t.finish();
 }
 
@@ -178,10 +185,12 @@ void with_table(const TomlTable& root, std::string_view key, F&& f) {
 void check_consistency(const TomlTable& root, const Scene& s) {
   if (s.packing && !s.drum) root.fail("particles.count", "a [drum] to fill (a generated packing needs one)");
   if (s.packing) {
-    const std::size_t capacity = packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread)).size();
+    const std::size_t capacity =
+        packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread)).size();
     if (static_cast<std::size_t>(s.packing->count) > capacity)
-      root.table("particles")->fail("count", "at most " + std::to_string(capacity) +
-                                                 " particles, the most that fit without overlap inside this drum");
+      root.table("particles")
+          ->fail("count", "at most " + std::to_string(capacity) +
+                              " particles, the most that fit without overlap inside this drum");
   }
   if (s.drum) {
     const Walls walls(s.drum->walls, {});
@@ -191,21 +200,25 @@ void check_consistency(const TomlTable& root, const Scene& s) {
   }
   if (s.time.step && *s.time.step > max_rayleigh_fraction * s.rayleigh_time()) {
     std::ostringstream msg;
-    msg << "a step of at most " << max_rayleigh_fraction << " Rayleigh times (" << max_rayleigh_fraction * s.rayleigh_time()
-        << " s for the smallest particle; explicit integration of Hertz contacts is unstable beyond that), got "
+    msg << "a step of at most " << max_rayleigh_fraction << " Rayleigh times ("
+        << max_rayleigh_fraction * s.rayleigh_time()
+        << " s for the smallest particle; explicit integration of Hertz contacts is unstable beyond that), "
+           "got "
         << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
   if (s.time.step && *s.time.step > max_rayleigh_fraction * s.hooke_time_limit()) {
     std::ostringstream msg;
     msg << "a step of at most " << max_rayleigh_fraction << " sqrt(m*/k_n) of the Hooke spring ("
-        << max_rayleigh_fraction * s.hooke_time_limit() << " s for the smallest particle), got " << *s.time.step;
+        << max_rayleigh_fraction * s.hooke_time_limit() << " s for the smallest particle), got "
+        << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
   if (s.time.step && *s.time.step > s.lubrication_time_limit()) {
     std::ostringstream msg;
     msg << "a step below the lubrication stability limit " << s.lubrication_time_limit()
-        << " s (2 m*/c at the minimum gap; the viscous damper creates energy beyond it), got " << *s.time.step;
+        << " s (2 m*/c at the minimum gap; the viscous damper creates energy beyond it), got "
+        << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
 }
@@ -218,8 +231,10 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   if (auto t = root.table("material")) s.material = parse_material(*t);
   if (auto t = root.table("walls_material")) s.walls_material = parse_material(*t);
   with_table(root, "contact", [&](const TomlTable& t) { s.contact = parse_contact(t); });
-  if (auto t = root.table("particles")) parse_particles(*t, s);
-  else root.fail("particles", "a [particles] table (a generated packing or an explicit list)");
+  if (auto t = root.table("particles"))
+    parse_particles(*t, s);
+  else
+    root.fail("particles", "a [particles] table (a generated packing or an explicit list)");
   with_table(root, "liquid", [&](const TomlTable& t) {
     s.liquid = parse_liquid(t);
     s.liquid->properties.law = s.contact.cohesion;
@@ -230,7 +245,8 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   });
   const bool wall_bridges_default = liquid_preset(s.liquid ? s.liquid->preset : "none").wall_bridges;
   with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t, wall_bridges_default); });
-  for (const TomlTable& t : root.array_of_tables("walls")) s.planes.push_back(parse_wall(t, wall_bridges_default));
+  for (const TomlTable& t : root.array_of_tables("walls"))
+    s.planes.push_back(parse_wall(t, wall_bridges_default));
   with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
   with_table(root, "guard", [&](const TomlTable& t) {
     s.max_overlap_ratio_given = t.has("max_overlap_ratio");
@@ -293,31 +309,36 @@ void write_particles(std::ostream& out, const Scene& s) {
   out << "\n[particles]\n";
   if (s.packing)
     out << "count = " << s.packing->count << "\ndiameter = " << number_text(s.packing->diameter)
-        << "\nsize_spread = " << number_text(s.packing->size_spread) << "\nseed = " << s.packing->seed << "\n";
+        << "\nsize_spread = " << number_text(s.packing->size_spread) << "\nseed = " << s.packing->seed
+        << "\n";
   for (const ExplicitParticle& p : s.particles)
-    out << "\n[[particles.list]]\nposition = " << vector_text(p.position) << "\nvelocity = " << vector_text(p.velocity)
-        << "\nangular_velocity = " << vector_text(p.angular_velocity) << "\nradius = " << number_text(p.radius)
-        << "\nfixed = " << (p.fixed ? "true" : "false") << "\n";
+    out << "\n[[particles.list]]\nposition = " << vector_text(p.position)
+        << "\nvelocity = " << vector_text(p.velocity)
+        << "\nangular_velocity = " << vector_text(p.angular_velocity)
+        << "\nradius = " << number_text(p.radius) << "\nfixed = " << (p.fixed ? "true" : "false") << "\n";
 }
 
 void write_liquid(std::ostream& out, const LiquidSettings& l) {
   const LiquidProperties& p = l.properties;
   out << "\n[liquid]\n";
-  if (l.preset != "none") out << "preset = \"" << l.preset << "\"  # sets: " << liquid_preset(l.preset).summary << "\n";
+  if (l.preset != "none")
+    out << "preset = \"" << l.preset << "\"  # sets: " << liquid_preset(l.preset).summary << "\n";
   out << "surface_tension = " << number_text(p.surface_tension)
       << "\ncontact_angle_deg = " << number_text(l.contact_angle_deg)
-      << "\nvolume_fraction = " << number_text(p.volume_fraction) << "\nbridge_share = " << number_text(p.bridge_share)
+      << "\nvolume_fraction = " << number_text(p.volume_fraction)
+      << "\nbridge_share = " << number_text(p.bridge_share)
       << "\nbridge_volume = " << (p.bridge_volume == BridgeVolume::geometric ? "\"geometric\"" : "\"share\"")
       << "\nfilm_thickness_ratio = " << number_text(p.film_thickness_ratio)
-      << "\nviscosity = " << number_text(p.viscosity) << "\nmin_separation_ratio = " << number_text(p.min_separation_ratio)
-      << "\nfriction_normal_force = "
+      << "\nviscosity = " << number_text(p.viscosity)
+      << "\nmin_separation_ratio = " << number_text(p.min_separation_ratio) << "\nfriction_normal_force = "
       << (l.friction_normal_force == FrictionNormalForce::total ? "\"total\"" : "\"contact\"") << "\n";
 }
 
 void write_contact(std::ostream& out, const ContactSettings& c) {
   out << "\n[contact]\nnormal = " << quoted(std::string(normal_model_name(c.normal))) << "\n";
   if (c.stiffness > 0.0) out << "stiffness = " << number_text(c.stiffness) << "\n";
-  if (c.characteristic_velocity > 0.0) out << "characteristic_velocity = " << number_text(c.characteristic_velocity) << "\n";
+  if (c.characteristic_velocity > 0.0)
+    out << "characteristic_velocity = " << number_text(c.characteristic_velocity) << "\n";
   out << "cohesion = " << quoted(std::string(cohesion_model_name(c.cohesion))) << "\n";
 }
 
@@ -325,8 +346,9 @@ void write_drum(std::ostream& out, const DrumSettings& d) {
   const DrumWalls& w = d.walls;
   out << "\n[drum]\nradius = " << number_text(w.radius) << "\ndepth = " << number_text(w.depth)
       << "\nspeed_rpm = " << number_text(d.speed_rpm) << "\nlifters = " << w.lifters
-      << "\nlifter_diameter = " << number_text(w.lifter_diameter) << "\nend_plates = " << std::boolalpha << w.end_plates
-      << "\nwall_bridges = " << w.wall_bridges << "\nend_plate_bridges = " << w.end_plate_bridges << "\n";
+      << "\nlifter_diameter = " << number_text(w.lifter_diameter) << "\nend_plates = " << std::boolalpha
+      << w.end_plates << "\nwall_bridges = " << w.wall_bridges
+      << "\nend_plate_bridges = " << w.end_plate_bridges << "\n";
 }
 
 }  // namespace
@@ -411,17 +433,20 @@ std::string resolved_toml(const Scene& s) {
   if (s.gravity != Vec3::Zero()) out << "\n[gravity]\nacceleration = " << vector_text(s.gravity) << "\n";
   if (s.drum) write_drum(out, *s.drum);
   for (const PlaneWall& w : s.planes)
-    out << "\n[[walls]]\ntype = \"plane\"\npoint = " << vector_text(w.point) << "\nnormal = " << vector_text(w.normal)
-        << "\nvelocity = " << vector_text(w.velocity) << "\nbridges = " << (w.bridges ? "true" : "false") << "\n";
+    out << "\n[[walls]]\ntype = \"plane\"\npoint = " << vector_text(w.point)
+        << "\nnormal = " << vector_text(w.normal) << "\nvelocity = " << vector_text(w.velocity)
+        << "\nbridges = " << (w.bridges ? "true" : "false") << "\n";
   out << "\n[time]\nstep = " << (s.time.step ? number_text(*s.time.step) : "\"auto\"")
-      << "\nrayleigh_fraction = " << number_text(s.time.rayleigh_fraction) << "\nsettle = " << number_text(s.time.settle)
-      << "\nduration = " << number_text(s.time.duration) << "\n";
+      << "\nrayleigh_fraction = " << number_text(s.time.rayleigh_fraction)
+      << "\nsettle = " << number_text(s.time.settle) << "\nduration = " << number_text(s.time.duration)
+      << "\n";
   out << "\n[guard]\nmax_overlap_ratio = " << number_text(s.max_overlap_ratio) << "\n";
   if (s.allow_implausible) out << "\n[checks]\nallow_implausible = true\n";
   out << "\n[neighbour]\nskin = " << number_text(s.neighbour_skin()) << "\n";
   if (s.bin_size) out << "bin_size = " << number_text(*s.bin_size) << "\n";
   out << "\n[output]\ndirectory = " << quoted(s.output.directory)
-      << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha << s.output.vtk
+      << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha
+      << s.output.vtk
       << "\nvtk_interval = " << number_text(s.output.vtk_interval.value_or(s.output.snapshot_interval))
       << "\ncheckpoint_interval = " << number_text(s.output.checkpoint_interval) << "\n";
   return out.str();

@@ -23,8 +23,8 @@ struct ExplicitParticle {
 
 struct GeneratedPacking {
   std::int64_t count = 0;
-  double diameter = 2.0e-3;  // m, mean
-  double size_spread = 0.05; // diameters uniform on [d(1-s), d(1+s)]
+  double diameter = 2.0e-3;   // m, mean
+  double size_spread = 0.05;  // diameters uniform on [d(1-s), d(1+s)]
   std::uint64_t seed = 1;
 };
 
@@ -40,10 +40,10 @@ struct LiquidSettings {
 // The defaults a [liquid] preset sets; keys given in the scene override them.
 struct LiquidPreset {
   BridgeVolume bridge_volume = BridgeVolume::share;  // with bridge_share 0.05: the paper's rule
-  double film_thickness_ratio = 0.007;  // bridges born within the film
+  double film_thickness_ratio = 0.007;               // bridges born within the film
   FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
-  bool wall_bridges = true;             // the default of [drum].wall_bridges and [[walls]].bridges
-  std::string summary;                  // what it sets, for check and --explain
+  bool wall_bridges = true;  // the default of [drum].wall_bridges and [[walls]].bridges
+  std::string summary;       // what it sets, for check and --explain
 };
 // "none" (this project's defaults) or "liggghts_easo" (LIGGGHTS 3.8 cohesion
 // easo/capillary/viscous: docs/wet-physics.md); std::out_of_range for any other name.
@@ -53,8 +53,8 @@ LiquidPreset liquid_preset(const std::string& name);
 // [material] rolling_model, lubrication follows [liquid] viscosity.
 struct ContactSettings {
   NormalModel normal = NormalModel::hertz;
-  double stiffness = 0.0;                // Hooke k_n (N/m); 0: from characteristic_velocity
-  double characteristic_velocity = 0.0;  // m/s, LIGGGHTS' way of choosing the Hooke k_n
+  double stiffness = 0.0;                          // Hooke k_n (N/m); 0: from characteristic_velocity
+  double characteristic_velocity = 0.0;            // m/s, LIGGGHTS' way of choosing the Hooke k_n
   CohesionModel cohesion = CohesionModel::soulie;  // the bridge law, when [liquid] has surface tension
 };
 
@@ -64,10 +64,10 @@ struct DrumSettings {
 };
 
 struct TimeSettings {
-  std::optional<double> step;      // nullopt: auto
+  std::optional<double> step;  // nullopt: auto
   double rayleigh_fraction = 0.1;
-  double settle = 1.0;             // s
-  double duration = 10.0;          // s
+  double settle = 1.0;     // s
+  double duration = 10.0;  // s
 };
 
 struct OutputSettings {
@@ -75,7 +75,7 @@ struct OutputSettings {
   double snapshot_interval = 0.02;  // s
   bool vtk = true;
   std::optional<double> vtk_interval;  // s; nullopt: every snapshot
-  double checkpoint_interval = 1.0;  // s
+  double checkpoint_interval = 1.0;    // s
 };
 
 struct Scene {
@@ -95,8 +95,8 @@ struct Scene {
   bool max_overlap_ratio_given = false;
   bool allow_implausible = false;     // [checks]: implausible values warn instead of failing
   std::vector<std::string> warnings;  // from parse_scene: values near an edge of validity
-  std::optional<double> skin;       // [neighbour], m; nullopt: 0.1 mean diameter
-  std::optional<double> bin_size;   // [neighbour], m
+  std::optional<double> skin;         // [neighbour], m; nullopt: 0.1 mean diameter
+  std::optional<double> bin_size;     // [neighbour], m
   OutputSettings output;
 
   const Material& wall_material() const { return walls_material ? *walls_material : material; }

@@ -31,10 +31,10 @@ const char* const energy_header =
 std::string energy_row(double t, const EnergyBreakdown& e) {
   std::ostringstream row;
   row.precision(10);
-  row << t << ',' << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.elastic << ',' << e.bridge << ','
-      << e.gravity << ',' << e.wall_work << ',' << e.dissipated << ',' << e.losses.normal_damping << ','
-      << e.losses.tangential << ',' << e.losses.rolling << ',' << e.losses.lubrication << ',' << e.losses.bridge_formation
-      << ',' << e.residual << '\n';
+  row << t << ',' << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.elastic << ','
+      << e.bridge << ',' << e.gravity << ',' << e.wall_work << ',' << e.dissipated << ','
+      << e.losses.normal_damping << ',' << e.losses.tangential << ',' << e.losses.rolling << ','
+      << e.losses.lubrication << ',' << e.losses.bridge_formation << ',' << e.residual << '\n';
   return row.str();
 }
 
@@ -58,7 +58,8 @@ std::string previous_energy_rows(const std::filesystem::path& path, double until
 class EnergyLog {
  public:
   EnergyLog(std::filesystem::path path, bool resumed, double until) : path_(std::move(path)) {
-    write_text_atomically(path_, energy_header + (resumed ? previous_energy_rows(path_, until) : std::string()));
+    write_text_atomically(path_,
+                          energy_header + (resumed ? previous_energy_rows(path_, until) : std::string()));
     file_.open(path_, std::ios::app);
     if (!file_) throw RunError(path_.string() + ": cannot open for appending");
   }
@@ -81,7 +82,8 @@ std::optional<DrumGeometry> drum_geometry(const Simulation& sim) {
 
 class Progress {
  public:
-  Progress(std::ostream& log, double end_time) : log_(log), end_(end_time), tty_(::isatty(STDERR_FILENO) != 0) {}
+  Progress(std::ostream& log, double end_time)
+      : log_(log), end_(end_time), tty_(::isatty(STDERR_FILENO) != 0) {}
   void update(const Simulation& sim, std::int64_t steps_done, Clock::time_point start) {
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
@@ -91,10 +93,12 @@ class Progress {
     const double rate = steps_done / std::max(elapsed, 1e-9);
     const double eta = (end_ - sim.time()) / sim.time_step() / std::max(rate, 1e-9);
     std::ostringstream line;
-    line << std::fixed << std::setprecision(4) << "t = " << sim.time() << " s of " << end_ << " s, " << std::setprecision(0)
-         << rate << " steps/s, ETA " << eta << " s";
-    if (tty_) log_ << '\r' << line.str() << "   " << std::flush;
-    else log_ << line.str() << std::endl;
+    line << std::fixed << std::setprecision(4) << "t = " << sim.time() << " s of " << end_ << " s, "
+         << std::setprecision(0) << rate << " steps/s, ETA " << eta << " s";
+    if (tty_)
+      log_ << '\r' << line.str() << "   " << std::flush;
+    else
+      log_ << line.str() << std::endl;
   }
   void finish() {
     if (tty_) log_ << std::endl;
@@ -107,8 +111,8 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
-nlohmann::json summary_json(const Simulation& sim, const std::string& status, std::int64_t steps_done, double wall_time,
-                            int threads) {
+nlohmann::json summary_json(const Simulation& sim, const std::string& status, std::int64_t steps_done,
+                            double wall_time, int threads) {
   nlohmann::json j;
   j["scene"] = sim.scene().name;
   j["status"] = status;
@@ -120,7 +124,8 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& status, st
   j["simulated_time"] = sim.time();
   j["wall_time"] = wall_time;
   j["threads"] = threads;
-  j["particle_steps_per_second"] = wall_time > 0 ? static_cast<double>(steps_done) * sim.particles().owned / wall_time : 0.0;
+  j["particle_steps_per_second"] =
+      wall_time > 0 ? static_cast<double>(steps_done) * sim.particles().owned / wall_time : 0.0;
   nlohmann::json effects = nlohmann::json::array();
   for (const EffectReport& e : sim.effects())
     if (e.on) effects.push_back(e.name);
@@ -130,7 +135,10 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& status, st
   j["contact_models"] = models;
   j["max_overlap_ratio"] = sim.clock().max_overlap_ratio;
   const Timing& t = sim.timing();
-  j["timing"] = {{"neighbours", t.neighbours}, {"pairs", t.pairs}, {"walls_and_sums", t.walls}, {"integration", t.integration}};
+  j["timing"] = {{"neighbours", t.neighbours},
+                 {"pairs", t.pairs},
+                 {"walls_and_sums", t.walls},
+                 {"integration", t.integration}};
   return j;
 }
 
@@ -150,10 +158,12 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const std::string resolved = resolved_toml(scene);
   write_text_atomically(out / "resolved.toml", resolved);
 
-  Simulation sim = options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
+  Simulation sim =
+      options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
   const bool resumed = options.restart.has_value();
   if (options.explain) {
-    for (const EffectReport& e : sim.effects()) log << e.name << ": " << (e.on ? "on" : "off") << ", " << e.reason << "\n";
+    for (const EffectReport& e : sim.effects())
+      log << e.name << ": " << (e.on ? "on" : "off") << ", " << e.reason << "\n";
     for (const SubModel* m : chosen_sub_models(sim.models()))
       log << m->kind << " model " << m->name << ": " << m->explain << "; keeps " << m->history << "\n";
   }
@@ -161,7 +171,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const double dt = sim.time_step();
   const double end_time = scene.time.settle + scene.time.duration;
   const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(end_time / dt - 1e-9));
-  const std::int64_t to_run = options.steps ? *options.steps : std::max<std::int64_t>(total_steps - sim.steps(), 0);
+  const std::int64_t to_run =
+      options.steps ? *options.steps : std::max<std::int64_t>(total_steps - sim.steps(), 0);
 
   SnapshotWriter snapshots(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
   std::optional<VtkSeriesWriter> vtk;
@@ -183,8 +194,10 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     next = k + 1;
     return true;
   };
-  std::int64_t next_snapshot = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.snapshot_interval)) + 1;
-  std::int64_t next_checkpoint = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
+  std::int64_t next_snapshot =
+      static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.snapshot_interval)) + 1;
+  std::int64_t next_checkpoint =
+      static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
   const double vtk_interval = scene.output.vtk_interval.value_or(scene.output.snapshot_interval);
   std::int64_t next_vtk = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / vtk_interval)) + 1;
   if (!resumed) write_frame(true, true);
@@ -208,12 +221,14 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;
     if (state_is_finite(sim)) write_frame(true, true);
-    write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
+    write_text_atomically(out / "summary.json",
+                          summary_json(sim, status, done, wall, threads).dump(2) + "\n");
     throw RunError(status + " (summary in " + (out / "summary.json").string() +
                    "; the last good state is the last periodic checkpoint.h5, if one was written)");
   }
   if (to_run == 0) write_checkpoint_and_energy();
-  const std::string status = sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";
+  const std::string status =
+      sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";
   write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
   log << status << ": " << done << " steps, t = " << sim.time() << " s, " << wall << " s wall clock, "
       << (wall > 0 ? done * static_cast<double>(sim.particles().owned) / wall : 0.0) << " particle-steps/s\n";
@@ -224,7 +239,8 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
   const Material& m = scene.material;
   const double mass = m.density * 4.0 / 3.0 * M_PI * r_min * r_min * r_min;
   const double y_eff = effective_youngs_modulus(m, m);
-  const std::int64_t count = scene.packing ? scene.packing->count : static_cast<std::int64_t>(scene.particles.size());
+  const std::int64_t count =
+      scene.packing ? scene.packing->count : static_cast<std::int64_t>(scene.particles.size());
   out << "# derived numbers\n"
       << "particles = " << count << "\n"
       << "radius_range = [" << r_min << ", " << r_max << "]  # m\n"
@@ -234,17 +250,19 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
   const double wall_speed = scene.drum ? std::abs(scene.drum_omega()) * scene.drum->walls.radius : 0.0;
   if (scene.contact.normal == NormalModel::hooke) {
     const double duration = M_PI * scene.hooke_time_limit();
-    out << "hooke_contact_time = " << duration << "  # s, undamped, " << duration / scene.time_step() << " steps\n";
+    out << "hooke_contact_time = " << duration << "  # s, undamped, " << duration / scene.time_step()
+        << " steps\n";
   } else {
     for (double v : {0.1, 1.0, 2.0 * wall_speed}) {
       if (v <= 0.0) continue;
       const HertzImpact h = hertz_impact(0.5 * r_min, 0.5 * mass, y_eff, v);
-      out << "hertz_contact_time_at_" << v << "_m_per_s = " << h.duration << "  # s, " << h.duration / scene.time_step()
-          << " steps\n";
+      out << "hertz_contact_time_at_" << v << "_m_per_s = " << h.duration << "  # s, "
+          << h.duration / scene.time_step() << " steps\n";
     }
   }
   const double steps = (scene.time.settle + scene.time.duration) / scene.time_step();
-  out << "steps = " << std::llround(std::ceil(steps)) << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";
+  out << "steps = " << std::llround(std::ceil(steps))
+      << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";
   if (scene.drum) {
     const DrumWalls& w = scene.drum->walls;
     out << "fill_solid_volume_fraction = " << scene.solid_volume() / (M_PI * w.radius * w.radius * w.depth)

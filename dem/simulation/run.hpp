@@ -12,8 +12,8 @@ namespace grainbridge::dem {
 
 struct RunOptions {
   std::filesystem::path output_directory;
-  int threads = 0;                             // 0: all cores
-  std::optional<std::int64_t> steps;           // run exactly this many steps
+  int threads = 0;                    // 0: all cores
+  std::optional<std::int64_t> steps;  // run exactly this many steps
   std::optional<std::filesystem::path> restart;
   bool explain = false;
 };

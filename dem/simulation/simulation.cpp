@@ -15,7 +15,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 constexpr double never = -std::numeric_limits<double>::infinity();  // birth distance of a dry surface
 
@@ -36,8 +38,8 @@ ParticleStore scene_particles(const Scene& scene) {
   ParticleStore p;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const ExplicitParticle& e = list[k];
-    p.add(static_cast<std::int64_t>(k), e.position, e.velocity, e.angular_velocity, e.radius, scene.material.density,
-          e.fixed);
+    p.add(static_cast<std::int64_t>(k), e.position, e.velocity, e.angular_velocity, e.radius,
+          scene.material.density, e.fixed);
   }
   return p;
 }
@@ -57,8 +59,10 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   rolling_ = scene.material.rolling_friction > 0.0 ? scene.material.rolling_model : RollingModel::none;
   if (scene.liquid) {
     liquid_.properties = scene.liquid->properties;
-    liquid_.friction_total_weight = scene.liquid->friction_normal_force == FrictionNormalForce::total ? 1.0 : 0.0;
-    if (liquid_.properties.surface_tension > 0.0 || options.force_bridge_kernel) cohesion_ = liquid_.properties.law;
+    liquid_.friction_total_weight =
+        scene.liquid->friction_normal_force == FrictionNormalForce::total ? 1.0 : 0.0;
+    if (liquid_.properties.surface_tension > 0.0 || options.force_bridge_kernel)
+      cohesion_ = liquid_.properties.law;
     lubrication_ = liquid_.properties.viscosity > 0.0 || options.force_bridge_kernel;
   }
   if (cohesion_ != CohesionModel::none || lubrication_) {
@@ -89,12 +93,16 @@ void Simulation::rebuild_neighbours_at(const std::vector<Vec3>& build_positions)
   buffer_.resize(list_.pairs());
 }
 
-double Simulation::drum_omega_at(double t) const { return t > scene_.time.settle ? scene_.drum_omega() : 0.0; }
+double Simulation::drum_omega_at(double t) const {
+  return t > scene_.time.settle ? scene_.drum_omega() : 0.0;
+}
 
-WallState Simulation::wall_state() const { return {clock_.drum_angle, drum_omega_at(clock_.time), clock_.time}; }
+WallState Simulation::wall_state() const {
+  return {clock_.drum_angle, drum_omega_at(clock_.time), clock_.time};
+}
 
-Simulation::ForceKernel Simulation::select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
-                                                  bool lubrication) {
+Simulation::ForceKernel Simulation::select_kernel(NormalModel normal, RollingModel rolling,
+                                                  CohesionModel cohesion, bool lubrication) {
   return dispatch_models(normal, rolling, cohesion, lubrication,
                          []<NormalModel N, RollingModel R, CohesionModel C, bool L>() -> ForceKernel {
                            return &Simulation::compute_forces<Effects<N, R, C, L>>;
@@ -157,7 +165,8 @@ template <class E>
     const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, h, pair_params_, liquid_, inertia, birth, [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_);
+        kin, h, pair_params_, liquid_, inertia, birth,
+        [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_);
     losses += f.losses;
     const Vec3 on_i = f.normal * kin.n + f.tangential;
     buffer_.entry[k] = {on_i, f.torque_j};
@@ -204,7 +213,7 @@ template <class E>
         break;
       }
     if (s < 0) {
-      s = std::countr_zero(~used);  // the first free slot
+      s = std::countr_zero(~used);           // the first free slot
       if (s >= slots_per_particle_) return;  // cannot happen: max_touches() bounds the surfaces
       slots[s] = WallSlot{};
       slots[s].key = t.key;
@@ -258,14 +267,16 @@ template <class E>
 // one thread, whatever the schedule, and every sum runs in list order: the result does not depend
 // on the thread count.
 template <class E>
-void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad, Clock::time_point& t_pairs) {
+void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
+                             Clock::time_point& t_pairs) {
   const auto owned = static_cast<std::int64_t>(p_.owned);
 #pragma omp for schedule(dynamic, 256)
   for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
 #pragma omp master
   t_pairs = Clock::now();
 #pragma omp for schedule(dynamic, 512) reduction(max : worst, bad)
-  for (std::int64_t i = 0; i < owned; ++i) particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+  for (std::int64_t i = 0; i < owned; ++i)
+    particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
 }
 
 // With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
@@ -355,7 +366,8 @@ std::int64_t Simulation::advance(std::int64_t n) {
 }
 
 std::vector<double> Simulation::full_overlap_ratios() const {
-  std::vector<double> ratio(particle_overlap_ratio_.begin(), particle_overlap_ratio_.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  std::vector<double> ratio(particle_overlap_ratio_.begin(),
+                            particle_overlap_ratio_.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   for (std::size_t i = 0; i < p_.owned; ++i)
     for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
       const std::size_t j = list_.partner(k);
@@ -376,11 +388,13 @@ void Simulation::report_instability() {
       reason = "left the domain";
     else if (overlap_ratio[i] > scene_.max_overlap_ratio)
       reason = "overlap " + std::to_string(overlap_ratio[i]) + " of the radius exceeds max_overlap_ratio " +
-               std::to_string(scene_.max_overlap_ratio) + " (time step too large, or particles too fast or inserted overlapping)";
+               std::to_string(scene_.max_overlap_ratio) +
+               " (time step too large, or particles too fast or inserted overlapping)";
     if (reason.empty()) continue;
     std::ostringstream what;
     what.precision(9);
-    what << "particle " << p_.id[i] << " " << reason << " at step " << clock_.step << ", t = " << clock_.time << " s";
+    what << "particle " << p_.id[i] << " " << reason << " at step " << clock_.step << ", t = " << clock_.time
+         << " s";
     instability_ = Instability{what.str(), p_.id[i], clock_.step, clock_.time};
     return;
   }
@@ -412,7 +426,8 @@ EnergyBreakdown Simulation::energy() const {
   for (std::size_t i = 0; i < p_.owned; ++i) {
     if (!p_.fixed[i]) {
       e.kinetic_translational += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
-      e.kinetic_rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.angular_velocity[i].squaredNorm();
+      e.kinetic_rotational +=
+          0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.angular_velocity[i].squaredNorm();
     }
     e.gravity -= p_.mass[i] * gravity_.dot(p_.position[i]);
     const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
@@ -446,13 +461,14 @@ Frame Simulation::frame() const {
   f.id.assign(p_.id.begin(), p_.id.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.position.assign(p_.position.begin(), p_.position.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.velocity.assign(p_.velocity.begin(), p_.velocity.begin() + static_cast<std::ptrdiff_t>(p_.owned));
-  f.angular_velocity.assign(p_.angular_velocity.begin(), p_.angular_velocity.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.angular_velocity.assign(p_.angular_velocity.begin(),
+                            p_.angular_velocity.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.force.assign(p_.force.begin(), p_.force.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.radius.assign(p_.radius.begin(), p_.radius.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.mass.assign(p_.mass.begin(), p_.mass.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   FrameContacts& c = f.contacts;
-  auto add = [&](std::int64_t a, std::int64_t b, const Vec3& branch, const Vec3& fn, const Vec3& ft, const Vec3& fc,
-                 bool bridged) {
+  auto add = [&](std::int64_t a, std::int64_t b, const Vec3& branch, const Vec3& fn, const Vec3& ft,
+                 const Vec3& fc, bool bridged) {
     c.pairs.push_back({a, b});
     c.branch.push_back(branch);
     c.force_normal.push_back(fn);
@@ -468,7 +484,8 @@ Frame Simulation::frame() const {
       const Vec3 n = branch.normalized();
       const Vec3 fn = buffer_.normal[k] * n;
       const Vec3 on_i = buffer_.entry[k].force;
-      add(p_.id[i], p_.id[j], branch, fn, on_i - fn, -pair_state(i, k).capillary * n, list_.history(k).bridged);
+      add(p_.id[i], p_.id[j], branch, fn, on_i - fn, -pair_state(i, k).capillary * n,
+          list_.history(k).bridged);
     }
     const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
     for (int s = 0; s < slots_per_particle_; ++s) {
@@ -484,32 +501,36 @@ Frame Simulation::frame() const {
 std::vector<EffectReport> Simulation::effects() const {
   std::vector<EffectReport> out;
   const bool has_liquid = scene_.liquid.has_value();
-  out.push_back({"gravity", gravity_ != Vec3::Zero(),
-                 gravity_ != Vec3::Zero() ? "[gravity] acceleration is set" : "the scene has no [gravity] table"});
+  out.push_back(
+      {"gravity", gravity_ != Vec3::Zero(),
+       gravity_ != Vec3::Zero() ? "[gravity] acceleration is set" : "the scene has no [gravity] table"});
   out.push_back({"drum_rotation", scene_.drum && scene_.drum_omega() != 0.0,
-                 !scene_.drum ? "the scene has no [drum] table"
-                              : scene_.drum_omega() != 0.0 ? "drum.speed_rpm is non-zero (starts after time.settle)"
-                                                           : "drum.speed_rpm = 0"});
+                 !scene_.drum                 ? "the scene has no [drum] table"
+                 : scene_.drum_omega() != 0.0 ? "drum.speed_rpm is non-zero (starts after time.settle)"
+                                              : "drum.speed_rpm = 0"});
   out.push_back({"lifters", scene_.drum && scene_.drum->walls.lifters > 0,
-                 !scene_.drum ? "the scene has no [drum] table"
-                              : scene_.drum->walls.lifters > 0 ? "drum.lifters > 0" : "drum.lifters = 0"});
+                 !scene_.drum                     ? "the scene has no [drum] table"
+                 : scene_.drum->walls.lifters > 0 ? "drum.lifters > 0"
+                                                  : "drum.lifters = 0"});
   out.push_back({"planes", !scene_.planes.empty(),
                  scene_.planes.empty() ? "the scene has no [[walls]]" : "the scene lists [[walls]]"});
   out.push_back({"rolling_resistance", rolling_ != RollingModel::none,
-                 rolling_ != RollingModel::none ? "material.rolling_model = \"" + std::string(rolling_model_name(rolling_)) + "\""
+                 rolling_ != RollingModel::none
+                     ? "material.rolling_model = \"" + std::string(rolling_model_name(rolling_)) + "\""
                  : scene_.material.rolling_model == RollingModel::none ? "material.rolling_model = \"none\""
                                                                        : "material.rolling_friction = 0"});
   const std::string preset = has_liquid && scene_.liquid->preset != "none"
-                                 ? " (preset \"" + scene_.liquid->preset + "\": " + liquid_preset(scene_.liquid->preset).summary + ")"
+                                 ? " (preset \"" + scene_.liquid->preset +
+                                       "\": " + liquid_preset(scene_.liquid->preset).summary + ")"
                                  : "";
   const bool capillary = cohesion_ != CohesionModel::none;
   out.push_back({"capillary", capillary,
                  !has_liquid ? "the scene has no [liquid] table"
-                 : capillary ? "liquid.surface_tension > 0, contact.cohesion = \"" + std::string(cohesion_model_name(cohesion_)) +
-                                   "\"" + preset
-                              : "liquid.surface_tension = 0"});
+                 : capillary ? "liquid.surface_tension > 0, contact.cohesion = \"" +
+                                   std::string(cohesion_model_name(cohesion_)) + "\"" + preset
+                             : "liquid.surface_tension = 0"});
   out.push_back({"lubrication", lubrication_,
-                 !has_liquid ? "the scene has no [liquid] table"
+                 !has_liquid    ? "the scene has no [liquid] table"
                  : lubrication_ ? "liquid.viscosity > 0"
                                 : "liquid.viscosity = 0"});
   return out;

@@ -135,14 +135,18 @@ class Simulation {
  private:
   // Forces on every particle; with `whole_step` the whole step around them (the kicks and the
   // drift fused into the passes over the particles).
-  template <class E> void compute_forces(bool whole_step);
+  template <class E>
+  void compute_forces(bool whole_step);
   template <class E>
   void force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
                    std::chrono::steady_clock::time_point& t_pairs);
-  template <class E> void pair_row(std::size_t i);
-  template <class E> void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
+  template <class E>
+  void pair_row(std::size_t i);
+  template <class E>
+  void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
   using ForceKernel = void (Simulation::*)(bool);
-  static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion, bool lubrication);
+  static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
+                                   bool lubrication);
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {

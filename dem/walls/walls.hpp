@@ -20,7 +20,7 @@ struct DrumWalls {
   int lifters = 0;
   double lifter_diameter = 0.0;
   bool end_plates = true;
-  bool wall_bridges = true;       // mantle and lifters carry capillary bridges
+  bool wall_bridges = true;  // mantle and lifters carry capillary bridges
   bool end_plate_bridges = false;
 };
 
@@ -86,7 +86,9 @@ class Walls {
   std::vector<double> lifter_base_angle_;
 };
 
-inline Vec3 drum_surface_velocity(double omega, const Vec3& p) { return Vec3(-omega * p.y(), omega * p.x(), 0.0); }
+inline Vec3 drum_surface_velocity(double omega, const Vec3& p) {
+  return Vec3(-omega * p.y(), omega * p.x(), 0.0);
+}
 
 template <class Visit>
 void Walls::near(const Vec3& x, double r, double reach, const WallFrame& f, Visit&& visit) const {
@@ -120,8 +122,8 @@ void Walls::near(const Vec3& x, double r, double reach, const WallFrame& f, Visi
         if (overlap > -reach && dist > 0.0) {
           const Vec3 n = diff / dist;
           const Vec3 point = axis + lifter_r * n;
-          visit(WallTouch{lifter_key(k), wall_id::lifter, n, overlap, point, drum_surface_velocity(s.drum_omega, point),
-                          d.wall_bridges});
+          visit(WallTouch{lifter_key(k), wall_id::lifter, n, overlap, point,
+                          drum_surface_velocity(s.drum_omega, point), d.wall_bridges});
         }
       }
     }
@@ -131,8 +133,9 @@ void Walls::near(const Vec3& x, double r, double reach, const WallFrame& f, Visi
         visit(WallTouch{wall_id::end_plate_front, wall_id::end_plate_front, Vec3::UnitZ(), r - x.z(), front,
                         drum_surface_velocity(s.drum_omega, front), d.end_plate_bridges});
       if (r - (d.depth - x.z()) > -reach)
-        visit(WallTouch{wall_id::end_plate_back, wall_id::end_plate_back, -Vec3::UnitZ(), r - (d.depth - x.z()), back,
-                        drum_surface_velocity(s.drum_omega, back), d.end_plate_bridges});
+        visit(WallTouch{wall_id::end_plate_back, wall_id::end_plate_back, -Vec3::UnitZ(),
+                        r - (d.depth - x.z()), back, drum_surface_velocity(s.drum_omega, back),
+                        d.end_plate_bridges});
     }
   }
   for (std::size_t k = 0; k < planes_.size(); ++k) {

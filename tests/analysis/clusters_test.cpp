@@ -1,5 +1,7 @@
 // The cluster pipeline (force threshold, aligned velocity fluctuations, DBSCAN) on a frame with
 // planted clusters of known sizes, and the discrete power-law fit on samples of a known law.
+#include "analysis/clusters.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 #include <vector>
 
-#include "analysis/clusters.hpp"
 #include "analysis/power_law.hpp"
 #include "common/error.hpp"
 
@@ -81,12 +82,12 @@ TEST(Clusters, RecoversPlantedClustersOfKnownSizesExactly) {
   const auto a = planted.add_chain(3, 0.0);
   const auto b = planted.add_chain(5, 120.0);
   const auto c = planted.add_chain(8, 240.0);
-  planted.add_contact(a, b, strong);   // strong but the fluctuations are 120 degrees apart
+  planted.add_contact(a, b, strong);  // strong but the fluctuations are 120 degrees apart
   planted.add_contact(b + 4, c, strong);
   const auto weak_left = static_cast<std::int64_t>(planted.frame.size());
   planted.add_particle(0.05 * direction_deg(0.0));
   planted.add_particle(0.05 * direction_deg(10.0));
-  planted.add_contact(weak_left, weak_left + 1, weak);  // aligned but below 10 gamma r_p
+  planted.add_contact(weak_left, weak_left + 1, weak);                    // aligned but below 10 gamma r_p
   planted.add_contact(c + 7, grainbridge::wall_id::drum_mantle, strong);  // walls never join
   const auto cut_off = static_cast<std::int64_t>(planted.frame.size());
   planted.add_particle(0.05 * direction_deg(-25.0 + 61.0));  // 61 degrees from a + 2 (at -25)
@@ -103,7 +104,8 @@ TEST(Clusters, NeedTheMeanVelocityOverAtLeastTheRequiredFrames) {
   PlantedFrame planted;
   planted.add_chain(3, 0.0);
   const ClusterOptions options{.surface_tension = gamma_liquid, .particle_radius = r_p};
-  EXPECT_THROW(find_clusters(planted.frame, steady_flow(planted.frame, 99), options), grainbridge::InputError);
+  EXPECT_THROW(find_clusters(planted.frame, steady_flow(planted.frame, 99), options),
+               grainbridge::InputError);
   EXPECT_NO_THROW(find_clusters(planted.frame, steady_flow(planted.frame, 100), options));
 }
 
@@ -111,8 +113,9 @@ TEST(Clusters, AreLocatedBelowTheSurfaceAndInTheShearBand) {
   std::vector<Cluster> clusters(2);
   clusters[0].centroid = Vec3(0.0, -0.004, 0.0);
   clusters[1].centroid = Vec3(0.0, -0.015, 0.0);
-  const Polyline surface{{-1.0, 0.0}, {1.0, 0.0}}, band_top{{-1.0, -0.005}, {1.0, -0.005}},
-      interface{{-1.0, -0.02}, {1.0, -0.02}};
+  const Polyline surface{{-1.0, 0.0}, {1.0, 0.0}}, band_top{{-1.0, -0.005}, {1.0, -0.005}}, interface {
+    {-1.0, -0.02}, { 1.0, -0.02 }
+  };
   locate_clusters(clusters, surface, band_top, interface);
   EXPECT_NEAR(clusters[0].depth_below_surface, 0.004, 1e-15);
   EXPECT_FALSE(clusters[0].in_shear_band);
@@ -146,7 +149,8 @@ namespace {
 std::vector<std::int64_t> power_law_sample(double alpha, std::int64_t n_min, int count, std::uint64_t seed) {
   std::vector<double> survival;
   const double norm = hurwitz_zeta(alpha, static_cast<double>(n_min));
-  for (std::int64_t n = n_min; n < 100000; ++n) survival.push_back(hurwitz_zeta(alpha, static_cast<double>(n)) / norm);
+  for (std::int64_t n = n_min; n < 100000; ++n)
+    survival.push_back(hurwitz_zeta(alpha, static_cast<double>(n)) / norm);
   std::mt19937_64 rng(seed);
   std::vector<std::int64_t> out;
   for (int k = 0; k < count; ++k) {

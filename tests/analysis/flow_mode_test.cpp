@@ -1,12 +1,13 @@
 // The per-frame angle statistics, the straight part of the surface, the surface shape, the bed's
 // solid-body ratio and the flow-mode decision, on series and fields whose answers are known.
+#include "analysis/flow_mode.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
-#include "analysis/flow_mode.hpp"
 #include "common/error.hpp"
 
 using namespace grainbridge::coarse_grain;
@@ -42,7 +43,8 @@ Series sawtooth(double omega_deg, double amplitude, double dt, int drop, int fra
 Series sine(double amplitude, double period, double dt, int frames) {
   Series s;
   for (int k = 0; k < frames; ++k)
-    s.time.push_back(k * dt), s.angle.push_back(30.0 + 0.5 * amplitude * std::sin(2 * std::numbers::pi * k * dt / period));
+    s.time.push_back(k * dt),
+        s.angle.push_back(30.0 + 0.5 * amplitude * std::sin(2 * std::numbers::pi * k * dt / period));
   return s;
 }
 
@@ -62,7 +64,8 @@ TEST(AngleSeries, MeanAndSampleDeviationAreExact) {
   EXPECT_NEAR(s.standard_deviation_deg, std::sqrt(5.0 / 3.0), 1e-14);
   EXPECT_NEAR(s.p05_deg, 1.15, 1e-12);  // type-7 quantile: 1 + 0.05 * 3
   EXPECT_NEAR(s.p95_deg, 3.85, 1e-12);
-  EXPECT_THROW(summarise_angle_series(std::vector<double>{0.0}, std::vector<double>{1.0}), grainbridge::InputError);
+  EXPECT_THROW(summarise_angle_series(std::vector<double>{0.0}, std::vector<double>{1.0}),
+               grainbridge::InputError);
   EXPECT_THROW(summarise_angle_series(t, std::vector<double>{1, 2}), grainbridge::InputError);
 }
 

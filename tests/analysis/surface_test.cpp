@@ -16,7 +16,7 @@ using namespace grainbridge::analysis;
 
 namespace {
 
-constexpr double d = 2.02e-3;     // mean diameter (m)
+constexpr double d = 2.02e-3;  // mean diameter (m)
 constexpr double phi_bed = 0.6;
 constexpr double omega = 1.5708;  // rad/s, 15 rpm
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
@@ -123,7 +123,8 @@ TEST(FlowDepth, EqualsTheNormalDistanceBetweenParallelLines) {
   const Curve surface_line = [&](double x) { return slope * x; };
   const Curve interface_line = [&](double x) { return slope * x - H / std::cos(rad(35.0)); };
   const auto surface = extract_free_surface(g, bed(g, surface_line));
-  const auto regions = find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
+  const auto regions =
+      find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
   ASSERT_GT(regions.interface.size(), 50u);
   for (const auto& p : regions.interface) EXPECT_NEAR(p.y(), interface_line(p.x()), 1e-9);
   const auto depth = measure_flow_depth(regions.interface, surface.points, d);
@@ -140,7 +141,8 @@ TEST(FlowDepth, IsMeasuredPerpendicularToTheLocalInterface) {
   const Curve surface_line = [&](double x) { return c * x + e; };
   const Curve interface_line = [&](double x) { return a * x + b; };
   const auto surface = extract_free_surface(g, bed(g, surface_line));
-  const auto regions = find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
+  const auto regions =
+      find_flow_regions(g, surface.points, sheared_layer(g, interface_line), {.omega = omega});
   const auto depth = measure_flow_depth(regions.interface, surface.points, d);
   ASSERT_GT(depth.profile.size(), 20u);
   double h_max = 0.0;
@@ -160,7 +162,8 @@ TEST(FlowRegions, SplitsThePlugFromTheShearBand) {
   for (int j = 0; j < g.n[1]; ++j)
     for (int i = 0; i < g.n[0]; ++i)
       if (g.point(i, j).y() > -3 * d) eps[g.index(i, j)] = -12 * omega;
-  const auto regions = find_flow_regions(g, extract_free_surface(g, bed(g, surface_line)).points, eps, {.omega = omega});
+  const auto regions =
+      find_flow_regions(g, extract_free_surface(g, bed(g, surface_line)).points, eps, {.omega = omega});
   ASSERT_FALSE(regions.shear_band_top.empty());
   for (const auto& p : regions.shear_band_top) EXPECT_NEAR(p.y(), -3 * d, g.spacing.y());
   for (const auto& p : regions.interface) EXPECT_NEAR(p.y(), -10 * d, 1e-9);
@@ -169,8 +172,10 @@ TEST(FlowRegions, SplitsThePlugFromTheShearBand) {
 TEST(FlowRegions, RejectsAFieldOfTheWrongSizeAndAMissingRotationRate) {
   const Grid g = drum_section();
   const auto surface = extract_free_surface(g, bed(g, [](double) { return 0.0; })).points;
-  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(10), {.omega = omega}), grainbridge::InputError);
-  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(g.size()), {.omega = 0.0}), grainbridge::InputError);
+  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(10), {.omega = omega}),
+               grainbridge::InputError);
+  EXPECT_THROW(find_flow_regions(g, surface, std::vector<double>(g.size()), {.omega = 0.0}),
+               grainbridge::InputError);
   EXPECT_THROW(extract_free_surface(g, std::vector<double>(g.size(), 0.0)), grainbridge::InputError);
 }
 
@@ -182,7 +187,8 @@ TEST(FlowRegions, IgnoreShearThatStartsDeeperThanTheSkinBelowTheSurface) {
       if (g.point(i, j).y() < -20 * d && g.point(i, j).y() > -25 * d) eps[g.index(i, j)] = 30 * omega;
   const auto surface = extract_free_surface(g, bed(g, [](double) { return 0.0; })).points;
   EXPECT_FALSE(find_flow_regions(g, surface, eps, {.omega = omega}).interface.empty());
-  EXPECT_TRUE(find_flow_regions(g, surface, eps, {.omega = omega, .max_skin_depth = 2 * d}).interface.empty());
+  EXPECT_TRUE(
+      find_flow_regions(g, surface, eps, {.omega = omega, .max_skin_depth = 2 * d}).interface.empty());
 }
 
 // A cohesive plug 4 d thick (shear below eps_crit) rides on a shear band down to 10 d, on a 35 deg
@@ -196,12 +202,14 @@ TEST(FlowRegions, ALayerUnderAPlugThatSlidesDownhillCountsAndOneUnderTheTurningB
   auto eps = sheared_layer(g, interface_line);
   for (int j = 0; j < g.n[1]; ++j)
     for (int i = 0; i < g.n[0]; ++i)
-      if (g.point(i, j).y() > surface_line(g.point(i, j).x()) - 4 * d / std::cos(rad(35.0))) eps[g.index(i, j)] = 5 * omega;
+      if (g.point(i, j).y() > surface_line(g.point(i, j).x()) - 4 * d / std::cos(rad(35.0)))
+        eps[g.index(i, j)] = 5 * omega;
   const auto surface = extract_free_surface(g, bed(g, surface_line)).points;
   const Point2 downhill = -Point2(1.0, slope).normalized();
   const auto moving = [&](double speed) {
     std::vector<double> v(3 * g.size());
-    for (std::size_t k = 0; k < g.size(); ++k) v[3 * k] = speed * downhill.x(), v[3 * k + 1] = speed * downhill.y();
+    for (std::size_t k = 0; k < g.size(); ++k)
+      v[3 * k] = speed * downhill.x(), v[3 * k + 1] = speed * downhill.y();
     return v;
   };
   const InterfaceOptions options{.omega = omega, .max_skin_depth = 2 * d};
@@ -215,5 +223,6 @@ TEST(FlowRegions, ALayerUnderAPlugThatSlidesDownhillCountsAndOneUnderTheTurningB
 
   EXPECT_TRUE(find_flow_regions(g, surface, eps, options, moving(-0.1)).interface.empty());
   EXPECT_TRUE(find_flow_regions(g, surface, eps, options).interface.empty());  // no velocity: no plug test
-  EXPECT_THROW(find_flow_regions(g, surface, eps, options, std::vector<double>(g.size())), grainbridge::InputError);
+  EXPECT_THROW(find_flow_regions(g, surface, eps, options, std::vector<double>(g.size())),
+               grainbridge::InputError);
 }

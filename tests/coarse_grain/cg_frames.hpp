@@ -14,7 +14,8 @@ inline double sphere_mass(double radius, double density) {
   return density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
 }
 
-inline void add_particle(Frame& f, const Vec3& x, double radius, double density, const Vec3& v = Vec3::Zero()) {
+inline void add_particle(Frame& f, const Vec3& x, double radius, double density,
+                         const Vec3& v = Vec3::Zero()) {
   f.id.push_back(static_cast<std::int64_t>(f.id.size()));
   f.position.push_back(x);
   f.velocity.push_back(v);
@@ -26,8 +27,9 @@ inline void add_particle(Frame& f, const Vec3& x, double radius, double density,
 
 // f: force on i (normal part and, optionally, its capillary share); branch: x_i - x_j, or
 // x_i - contact point for a wall (j < 0).
-inline void add_contact(Frame& f, std::int64_t i, std::int64_t j, const Vec3& branch, const Vec3& force_normal,
-                        const Vec3& force_tangential = Vec3::Zero(), const Vec3& force_capillary = Vec3::Zero()) {
+inline void add_contact(Frame& f, std::int64_t i, std::int64_t j, const Vec3& branch,
+                        const Vec3& force_normal, const Vec3& force_tangential = Vec3::Zero(),
+                        const Vec3& force_capillary = Vec3::Zero()) {
   auto& c = f.contacts;
   c.pairs.push_back({i, j});
   c.branch.push_back(branch);
@@ -44,7 +46,8 @@ inline Frame random_frame(int n, const Vec3& lo, const Vec3& hi, unsigned seed, 
   Frame f;
   for (int p = 0; p < n; ++p) {
     const Vec3 x = lo + Vec3(u(gen), u(gen), u(gen)).cwiseProduct(hi - lo);
-    add_particle(f, x, radius * (0.9 + 0.2 * u(gen)), 2500.0, Vec3(2 * u(gen) - 1, 2 * u(gen) - 1, 2 * u(gen) - 1));
+    add_particle(f, x, radius * (0.9 + 0.2 * u(gen)), 2500.0,
+                 Vec3(2 * u(gen) - 1, 2 * u(gen) - 1, 2 * u(gen) - 1));
   }
   return f;
 }

@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 int run(const std::string& arguments) {
-  const int status = std::system((std::string(GRAINBRIDGE_BINARY) + " " + arguments + " >/dev/null 2>&1").c_str());
+  const int status =
+      std::system((std::string(GRAINBRIDGE_BINARY) + " " + arguments + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -25,13 +26,15 @@ fs::path write_dump(const fs::path& dir) {
   const fs::path path = dir / "lattice.liggghts";
   std::ofstream out(path);
   for (int step : {0, 1000}) {
-    out << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n300\nITEM: BOX BOUNDS pp pp pp\n0 0.02\n0 0.02\n0 0.006\n"
+    out << "ITEM: TIMESTEP\n"
+        << step << "\nITEM: NUMBER OF ATOMS\n300\nITEM: BOX BOUNDS pp pp pp\n0 0.02\n0 0.02\n0 0.006\n"
         << "ITEM: ATOMS id type x y z vx vy vz radius\n";
     int id = 1;
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < 10; ++j)
         for (int i = 0; i < 10; ++i)
-          out << id++ << " 1 " << (i + 0.5) * 2e-3 << " " << (j + 0.5) * 2e-3 << " " << (k + 0.5) * 2e-3 << " 0.1 0 0 0.001\n";
+          out << id++ << " 1 " << (i + 0.5) * 2e-3 << " " << (j + 0.5) * 2e-3 << " " << (k + 0.5) * 2e-3
+              << " 0.1 0 0 0.001\n";
   }
   return path;
 }
@@ -41,7 +44,8 @@ fs::path write_dump(const fs::path& dir) {
 class CoarseGrainCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(fs::exists(GRAINBRIDGE_BINARY)) << GRAINBRIDGE_BINARY << ": the program these tests run is missing";
+    ASSERT_TRUE(fs::exists(GRAINBRIDGE_BINARY))
+        << GRAINBRIDGE_BINARY << ": the program these tests run is missing";
     dir = fs::temp_directory_path() / ("grainbridge_cg_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     dump = write_dump(dir);
@@ -52,8 +56,10 @@ class CoarseGrainCommand : public ::testing::Test {
 
 TEST_F(CoarseGrainCommand, WritesBinnedFieldsThatHoldTheTotalMass) {
   const fs::path out = dir / "FIELDS.h5";
-  ASSERT_EQ(run("coarse-grain " + dump.string() + " --density 2500 --time-step 1e-5 --kernel heaviside --fields "
-                "density,velocity --out " + out.string() + " --vti " + (dir / "f.vti").string()),
+  ASSERT_EQ(run("coarse-grain " + dump.string() +
+                " --density 2500 --time-step 1e-5 --kernel heaviside --fields "
+                "density,velocity --out " +
+                out.string() + " --vti " + (dir / "f.vti").string()),
             0);
   const auto fields = cg::read_fields(out);
   double mass = 0;
@@ -74,6 +80,8 @@ TEST_F(CoarseGrainCommand, BadInputExitsWithStatusTwo) {
   EXPECT_EQ(run("coarse-grain " + dump.string() + " --density 2500 --fields stress_contact" + out), 2);
   EXPECT_EQ(run("coarse-grain " + (dir / "missing.dump").string() + out), 2);
   std::ofstream(dir / "cg.toml") << "[coarse_grain]\nwidht = 1e-3\n";
-  EXPECT_EQ(run("coarse-grain " + dump.string() + " --density 2500 --config " + (dir / "cg.toml").string() + out), 2);
+  EXPECT_EQ(
+      run("coarse-grain " + dump.string() + " --density 2500 --config " + (dir / "cg.toml").string() + out),
+      2);
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }

@@ -1,11 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <numeric>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <numeric>
 
 #include "cg_frames.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
@@ -76,7 +75,8 @@ TEST(CoarseGrainMomentum, GridIntegralOfMomentumDensityIsTheTotalMomentum) {
   const Frame f = random_frame(400, Vec3::Zero(), Vec3(20 * d, 20 * d, 10 * d), 12);
   Vec3 p = Vec3::Zero();
   for (std::size_t k = 0; k < f.size(); ++k) p += f.mass[k] * f.velocity[k];
-  const auto fields = coarse_grain({f}, config_for(f, settings(cg::KernelType::heaviside, {"density", "velocity"})));
+  const auto fields =
+      coarse_grain({f}, config_for(f, settings(cg::KernelType::heaviside, {"density", "velocity"})));
   const auto& rho = fields.at("density");
   const auto& v = fields.at("velocity");
   for (int a = 0; a < 3; ++a) {
@@ -131,7 +131,8 @@ TEST(CoarseGrainSolidFraction, FaceCentredCubicLatticeGivesItsPackingFraction) {
     for (int i = 0; i < fields.grid.n[0]; ++i) {
       const Vec3 x = fields.grid.point(i, j);
       if (x.x() < 4 * d || x.x() > cells * a - 4 * d || x.y() < 4 * d || x.y() > cells * a - 4 * d) continue;
-      EXPECT_NEAR(fields.at("solid_fraction").at(fields.grid.index(i, j)), expected, 5e-4);  // the residual is the lattice ripple of the kernel
+      EXPECT_NEAR(fields.at("solid_fraction").at(fields.grid.index(i, j)), expected,
+                  5e-4);  // the residual is the lattice ripple of the kernel
       ++checked;
     }
   EXPECT_GT(checked, 100);
@@ -151,7 +152,8 @@ TEST(CoarseGrainVelocity, RigidRotationGivesOmegaCrossR) {
   for (int j = 0; j < 39; ++j)
     for (int i = 0; i < 39; ++i) {
       const Vec3 x = fields.grid.point(i, j);
-      if ((x - centre).head<2>().lpNorm<Eigen::Infinity>() > 5.5 * d) continue;  // symmetric to beyond the reach 3 d
+      if ((x - centre).head<2>().lpNorm<Eigen::Infinity>() > 5.5 * d)
+        continue;  // symmetric to beyond the reach 3 d
       const Vec3 expected = omega.cross(Vec3(x.x(), x.y(), 0) - centre);
       for (int a = 0; a < 3; ++a)
         EXPECT_NEAR(fields.at("velocity").at(fields.grid.index(i, j), a), expected[a], 1e-6 * 5.0 * 5.5 * d);
@@ -163,10 +165,12 @@ TEST(CoarseGrainKineticStress, RigidTranslationHasNoKineticStress) {
   const Frame f = random_frame(300, Vec3::Zero(), Vec3(15 * d, 15 * d, 5 * d), 3);
   Frame moving = f;
   for (auto& v : moving.velocity) v = U;
-  const auto fields = coarse_grain({moving}, config_for(moving, settings(cg::KernelType::gauss, {"density", "stress_kinetic"})));
+  const auto fields = coarse_grain(
+      {moving}, config_for(moving, settings(cg::KernelType::gauss, {"density", "stress_kinetic"})));
   const auto& rho = fields.at("density");
   for (std::size_t g = 0; g < fields.grid.size(); ++g)
-    for (int c = 0; c < 9; ++c) ASSERT_NEAR(fields.at("stress_kinetic").at(g, c), 0.0, 1e-13 * rho.at(g) * U.squaredNorm());
+    for (int c = 0; c < 9; ++c)
+      ASSERT_NEAR(fields.at("stress_kinetic").at(g, c), 0.0, 1e-13 * rho.at(g) * U.squaredNorm());
 }
 
 // sum m v v phi - rho V V equals the fluctuation form sum m (v - V(r)) (v - V(r)) phi (2.2).
@@ -177,8 +181,10 @@ TEST(CoarseGrainKineticStress, EqualsTheSumOfVelocityFluctuationsAboutTheLocalMe
   const cg::Kernel kernel(config.kernel, config.width, 2);
   const double T = config.coordinates.averaged_measure();
   for (std::size_t g = 0; g < fields.grid.size(); g += 97) {
-    const Vec3 r = fields.grid.point(static_cast<int>(g % fields.grid.n[0]), static_cast<int>(g / fields.grid.n[0]));
-    const Vec3 V(fields.at("velocity").at(g, 0), fields.at("velocity").at(g, 1), fields.at("velocity").at(g, 2));
+    const Vec3 r =
+        fields.grid.point(static_cast<int>(g % fields.grid.n[0]), static_cast<int>(g / fields.grid.n[0]));
+    const Vec3 V(fields.at("velocity").at(g, 0), fields.at("velocity").at(g, 1),
+                 fields.at("velocity").at(g, 2));
     if (!std::isfinite(V.x())) continue;
     Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
     double scale = 0;  // sum m v^2 phi, the size of the terms that cancel

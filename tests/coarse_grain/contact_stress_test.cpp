@@ -29,13 +29,15 @@ Column static_column(int nx, int ny, int nz) {
   Frame& f = c.frame;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, rho_p);
+      for (int i = 0; i < nx; ++i)
+        add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, rho_p);
   const double mg = f.mass[0] * g;
   const auto id = [&](int i, int j, int k) { return static_cast<std::int64_t>((k * ny + j) * nx + i); };
   for (int k = 0; k < nz; ++k)
     for (int i = 0; i < nx; ++i) {
       add_contact(f, id(i, 0, k), wall_id::first_plane, Vec3(0, d / 2, 0), Vec3(0, ny * mg, 0));
-      for (int j = 1; j < ny; ++j) add_contact(f, id(i, j, k), id(i, j - 1, k), Vec3(0, d, 0), Vec3(0, (ny - j) * mg, 0));
+      for (int j = 1; j < ny; ++j)
+        add_contact(f, id(i, j, k), id(i, j - 1, k), Vec3(0, d, 0), Vec3(0, (ny - j) * mg, 0));
     }
   c.weight = nx * ny * nz * mg;
   return c;
@@ -138,7 +140,8 @@ TEST(ContactStress, ReducedPressureTakesTheContactAngleOfTheForceScale) {
     const double P = partial.at("pressure").at(p);
     if (!(P > 1e-3)) continue;
     EXPECT_NEAR(partial.at("reduced_pressure").at(p), P * d * d / F0, 1e-12 * P * d * d / F0);
-    EXPECT_NEAR(partial.at("reduced_pressure").at(p), 2.0 * wetting.at("reduced_pressure").at(p), 1e-9 * P * d * d / F0);
+    EXPECT_NEAR(partial.at("reduced_pressure").at(p), 2.0 * wetting.at("reduced_pressure").at(p),
+                1e-9 * P * d * d / F0);
     ++checked;
   }
   EXPECT_GT(checked, 50);
@@ -160,7 +163,7 @@ TEST(ContactStress, BinnedStressIntegratesToTheVirialAndWallsAreSplit) {
   cg::CoarseGrainSettings s;
   s.kernel = cg::KernelType::heaviside;
   s.width_d = 0.5;
-  s.fields = {"stress_contact", "stress_capillary", "boundary_force_mantle", "boundary_force_front",
+  s.fields = {"stress_contact",      "stress_capillary",      "boundary_force_mantle", "boundary_force_front",
               "boundary_force_back", "boundary_force_planes", "boundary_force_outside"};
   const auto fields = coarse_grain(f, config_for(f, s));
   Eigen::Matrix3d virial = (fn + ft) * branch.transpose();
@@ -172,7 +175,8 @@ TEST(ContactStress, BinnedStressIntegratesToTheVirialAndWallsAreSplit) {
     EXPECT_NEAR(grid_integral(fields, "stress_capillary", a), capillary(a / 3, a % 3), 1e-15) << a;
   }
   const auto total = [&](const char* name) {
-    return Vec3(grid_integral(fields, name, 0), grid_integral(fields, name, 1), grid_integral(fields, name, 2));
+    return Vec3(grid_integral(fields, name, 0), grid_integral(fields, name, 1),
+                grid_integral(fields, name, 2));
   };
   EXPECT_NEAR((total("boundary_force_mantle") - Vec3(0.1, 0.2, 0)).norm(), 0.0, 1e-15);
   EXPECT_NEAR((total("boundary_force_front") - Vec3(0.01, 0, 0.05)).norm(), 0.0, 1e-15);
@@ -185,7 +189,7 @@ TEST(ContactStress, BinnedStressIntegratesToTheVirialAndWallsAreSplit) {
 // enter along the half branch and as boundary force at the contact point.
 TEST(ContactStress, ForcesFromOutsideTheSlabBecomeBoundaryTerms) {
   Frame f;
-  add_particle(f, Vec3(2e-3, 2e-3, 3.0e-3), d / 2, rho_p);   // inside the slab
+  add_particle(f, Vec3(2e-3, 2e-3, 3.0e-3), d / 2, rho_p);      // inside the slab
   add_particle(f, Vec3(2.1e-3, 2.2e-3, 0.5e-3), d / 2, rho_p);  // near the front plate, outside
   const Vec3 branch = f.position[0] - f.position[1];
   const Vec3 force = 0.4 * branch.normalized();
@@ -199,6 +203,8 @@ TEST(ContactStress, ForcesFromOutsideTheSlabBecomeBoundaryTerms) {
   const auto fields = coarse_grain(f, config_for(f, s));
   EXPECT_NEAR(grid_integral(fields, "density"), f.mass[0], 1e-15);
   const Eigen::Matrix3d half = force * (0.5 * branch).transpose();
-  for (int a = 0; a < 9; ++a) EXPECT_NEAR(grid_integral(fields, "stress_contact", a), half(a / 3, a % 3), 1e-15);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(grid_integral(fields, "boundary_force_outside", a), force[a], 1e-15);
+  for (int a = 0; a < 9; ++a)
+    EXPECT_NEAR(grid_integral(fields, "stress_contact", a), half(a / 3, a % 3), 1e-15);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(grid_integral(fields, "boundary_force_outside", a), force[a], 1e-15);
 }

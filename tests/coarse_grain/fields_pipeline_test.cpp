@@ -1,14 +1,14 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numbers>
-#include <unistd.h>
 
-#include "cg_frames.hpp"
 #include "analysis/flow_depth.hpp"
+#include "cg_frames.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
@@ -36,7 +36,8 @@ Frame packing_with_contacts(unsigned seed) {
 }
 
 std::filesystem::path temp_path(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("grainbridge_cg_" + std::to_string(::getpid()) + "_" + name);
+  return std::filesystem::temp_directory_path() /
+         ("grainbridge_cg_" + std::to_string(::getpid()) + "_" + name);
 }
 
 double mean_interior_error(const cg::Fields& fields, const std::string& name) {
@@ -82,7 +83,8 @@ TEST(CoarseGrainer, ResultsDoNotDependOnTheThreadCount) {
     const auto& other = b.at(name).values;
     ASSERT_EQ(array.values.size(), other.size());
     for (std::size_t k = 0; k < other.size(); ++k)
-      ASSERT_TRUE(array.values[k] == other[k] || (std::isnan(array.values[k]) && std::isnan(other[k]))) << name;
+      ASSERT_TRUE(array.values[k] == other[k] || (std::isnan(array.values[k]) && std::isnan(other[k])))
+          << name;
   }
 }
 
@@ -91,9 +93,10 @@ TEST(CoarseGrainer, AllFieldsByDefaultAndContactFieldsOnlyWithContacts) {
   cg::CoarseGrainer grainer(config_for(with, {}));
   grainer.add(with);
   const auto fields = grainer.finish();
-  for (const char* name : {"density", "solid_fraction", "velocity", "stress_kinetic", "stress_contact", "stress_capillary",
-                           "stress", "strain_rate", "shear_rate", "shear_strain_rate_paper", "pressure", "shear_stress",
-                           "stress_ratio", "inertial_number", "granular_temperature", "boundary_force"})
+  for (const char* name :
+       {"density", "solid_fraction", "velocity", "stress_kinetic", "stress_contact", "stress_capillary",
+        "stress", "strain_rate", "shear_rate", "shear_strain_rate_paper", "pressure", "shear_stress",
+        "stress_ratio", "inertial_number", "granular_temperature", "boundary_force"})
     EXPECT_TRUE(fields.has(name)) << name;
   EXPECT_FALSE(fields.has("reduced_pressure"));  // no surface tension given
   Frame without = with;
@@ -126,7 +129,8 @@ namespace {
 
 // The fields of a 20 x 20 x 2 lattice of beads moving with velocity(x), kernel width 0.97 d (no
 // lattice site at exactly the cut-off), and the grid points at least 5 d inside the lattice.
-cg::Fields sheared_lattice_fields(const std::function<Vec3(const Vec3&)>& velocity, std::vector<std::string> names) {
+cg::Fields sheared_lattice_fields(const std::function<Vec3(const Vec3&)>& velocity,
+                                  std::vector<std::string> names) {
   Frame f;
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 20; ++j)
@@ -146,7 +150,8 @@ std::vector<std::size_t> interior_points(const cg::Fields& fields) {
   for (int j = 0; j < fields.grid.n[1]; ++j)
     for (int i = 0; i < fields.grid.n[0]; ++i) {
       const Vec3 x = fields.grid.point(i, j);
-      if (x.x() >= 5 * d && x.x() <= 15 * d && x.y() >= 5 * d && x.y() <= 15 * d) points.push_back(fields.grid.index(i, j));
+      if (x.x() >= 5 * d && x.x() <= 15 * d && x.y() >= 5 * d && x.y() <= 15 * d)
+        points.push_back(fields.grid.index(i, j));
     }
   return points;
 }
@@ -194,7 +199,8 @@ TEST(DerivedFields, LabFrameShearRateIsHalfTheRateTimesCosTwoTheta) {
 TEST(TimeAveraging, BlockErrorsShrinkWithMoreFrames) {
   const auto run = [](int frames) {
     std::vector<Frame> series;
-    for (int n = 0; n < frames; ++n) series.push_back(random_frame(300, Vec3::Zero(), Vec3(10 * d, 10 * d, 4 * d), 100 + n));
+    for (int n = 0; n < frames; ++n)
+      series.push_back(random_frame(300, Vec3::Zero(), Vec3(10 * d, 10 * d, 4 * d), 100 + n));
     cg::CoarseGrainSettings s;
     s.fields = {"density", "velocity"};
     s.width_d = 1.0;
@@ -310,7 +316,8 @@ TEST(Coordinates, ThreeDimensionalFieldsGiveTheLatticePackingFraction) {
   Frame f;
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
+      for (int i = 0; i < 10; ++i)
+        add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
   cg::CoarseGrainSettings s;
   s.coordinates = cg::CoordinateKind::xyz;
   s.kernel = cg::KernelType::lucy;
@@ -318,7 +325,8 @@ TEST(Coordinates, ThreeDimensionalFieldsGiveTheLatticePackingFraction) {
   s.spacing_d = 1.0;
   s.fields = {"solid_fraction"};
   const auto fields = coarse_grain_frames({f}, config_for(f, s));
-  const std::size_t centre = fields.grid.index(fields.grid.n[0] / 2, fields.grid.n[1] / 2, fields.grid.n[2] / 2);
+  const std::size_t centre =
+      fields.grid.index(fields.grid.n[0] / 2, fields.grid.n[1] / 2, fields.grid.n[2] / 2);
   EXPECT_EQ(fields.grid.resolved_dimensions, 3);
   EXPECT_NEAR(fields.at("solid_fraction").at(centre), std::numbers::pi / 6, 2e-3);
 }
@@ -327,7 +335,8 @@ TEST(Coordinates, LineProfileAveragesAStripAcrossTheLine) {
   Frame f;
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 30; ++j)
-      for (int i = 0; i < 30; ++i) add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
+      for (int i = 0; i < 30; ++i)
+        add_particle(f, Vec3((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, 2500);
   cg::CoarseGrainSettings s;
   s.coordinates = cg::CoordinateKind::line;
   s.kernel = cg::KernelType::heaviside;
@@ -356,7 +365,8 @@ TEST(Settings, DefaultsFollowTheMeanDiameter) {
   EXPECT_DOUBLE_EQ(config.width, 0.5 * mean_d);
   EXPECT_DOUBLE_EQ(config.grid.spacing.x(), 0.25 * mean_d);
   EXPECT_LE(config.grid.origin.x(), summary.lo.x() - 1.5 * mean_d);  // bounding box plus the cut-off
-  EXPECT_GE(config.grid.origin.x() + config.grid.n[0] * config.grid.spacing.x(), summary.hi.x() + 1.5 * mean_d);
+  EXPECT_GE(config.grid.origin.x() + config.grid.n[0] * config.grid.spacing.x(),
+            summary.hi.x() + 1.5 * mean_d);
   EXPECT_DOUBLE_EQ(config.coordinates.averaged_measure(), summary.extent_hi.z() - summary.extent_lo.z());
   cg::CoarseGrainSettings core;
   core.depth = 15 * d, core.slab = "core";

@@ -1,14 +1,14 @@
+#include "coarse_grain/kernels/kernel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
 
-#include "coarse_grain/kernels/kernel.hpp"
-
+using Eigen::Vector3d;
 using grainbridge::coarse_grain::Kernel;
 using grainbridge::coarse_grain::KernelType;
-using Eigen::Vector3d;
 
 namespace {
 
@@ -24,7 +24,8 @@ double radial_integral(const Kernel& k) {
     const double r = i * h;
     const double weight = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
     // Stay inside the support at the end point, where the Gaussian is cut off.
-    sum += weight * k.value(Vector3d(std::min(r, k.reach() * (1 - 1e-15)), 0, 0)) * std::pow(r, k.dimension() - 1);
+    sum += weight * k.value(Vector3d(std::min(r, k.reach() * (1 - 1e-15)), 0, 0)) *
+           std::pow(r, k.dimension() - 1);
   }
   return sum * h / 3.0 * shell[k.dimension() - 1];
 }

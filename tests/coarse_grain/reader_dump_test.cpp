@@ -79,9 +79,10 @@ TEST(DumpReader, GzipDumpReadsLikeThePlainOne) {
 }
 
 TEST(DumpReader, MassFromDensityWhenThereIsNoMassColumn) {
-  const auto path = write_file("nomass.dump",
-                               "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z vx vy vz radius\n"
-                               "1 0 0 0 0 0 0 0.001\n");
+  const auto path =
+      write_file("nomass.dump",
+                 "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z vx vy vz radius\n"
+                 "1 0 0 0 0 0 0 0.001\n");
   ReadOptions o;
   o.density = 2500.0;
   const auto frames = read_frames({path}, o);
@@ -100,23 +101,26 @@ TEST(DumpReader, TimeWindowSelectsFrames) {
 }
 
 TEST(DumpReader, ScaledCoordinatesUseTheBox) {
-  const auto path = write_file("scaled.dump",
-                               "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n0 2\n0 4\n"
-                               "ITEM: ATOMS id xs ys zs vx vy vz radius mass\n1 0.25 0.5 0.75 0 0 0 1e-3 1e-6\n");
+  const auto path =
+      write_file("scaled.dump",
+                 "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n0 2\n0 4\n"
+                 "ITEM: ATOMS id xs ys zs vx vy vz radius mass\n1 0.25 0.5 0.75 0 0 0 1e-3 1e-6\n");
   EXPECT_EQ(read_frames({path}, {}).at(0).position[0], Vec3(-0.5, 1.0, 3.0));
 }
 
 TEST(PairDumpReader, ContactsAttachByTimestepAndTotalForceSplitsAlongTheBranch) {
-  const auto atoms = write_file("pair_atoms.dump",
-                                "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
-                                "1 0 0 0 0 0 0 1e-3 1e-6\n2 0.002 0 0 0 0 0 1e-3 1e-6\n"
-                                "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
-                                "1 0 0 0 0 0 0 1e-3 1e-6\n2 0 0.002 0 0 0 0 1e-3 1e-6\n");
-  const auto pairs = write_file("pairs.dump",
-                                "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
-                                "ITEM: ENTRIES fz id2 fx fy id1\n0 2 -3 4 1\n"
-                                "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ENTRIES\n1\n"
-                                "ITEM: ENTRIES id1 id2 fnx fny fnz ftx fty ftz cpx cpy cpz\n1 2 0 -5 0 1 0 0 0 0.001 0\n");
+  const auto atoms =
+      write_file("pair_atoms.dump",
+                 "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                 "1 0 0 0 0 0 0 1e-3 1e-6\n2 0.002 0 0 0 0 0 1e-3 1e-6\n"
+                 "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                 "1 0 0 0 0 0 0 1e-3 1e-6\n2 0 0.002 0 0 0 0 1e-3 1e-6\n");
+  const auto pairs =
+      write_file("pairs.dump",
+                 "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
+                 "ITEM: ENTRIES fz id2 fx fy id1\n0 2 -3 4 1\n"
+                 "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ENTRIES\n1\n"
+                 "ITEM: ENTRIES id1 id2 fnx fny fnz ftx fty ftz cpx cpy cpz\n1 2 0 -5 0 1 0 0 0 0.001 0\n");
   ReadOptions o;
   o.contact_dumps = {pairs};
   const auto frames = read_frames({atoms}, o);
@@ -147,13 +151,17 @@ void expect_input_error(const std::string& name, const std::string& text, const 
 const std::string header = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n";
 
 TEST(DumpReader, MissingColumnNamesHeaderLineAndColumn) {
-  expect_input_error("novz.dump", header + "ITEM: ATOMS id x y z vx vy radius mass\n1 0 0 0 0 0 1 1\n", ":5: ITEM: ATOMS has no column 'vz'");
-  expect_input_error("noradius.dump", header + "ITEM: ATOMS id x y z vx vy vz mass\n1 0 0 0 0 0 0 1\n", ":5: ITEM: ATOMS has no column 'radius'");
-  expect_input_error("noid.dump", header + "ITEM: ATOMS x y z vx vy vz radius mass\n0 0 0 0 0 0 1 1\n", "no column 'id'");
+  expect_input_error("novz.dump", header + "ITEM: ATOMS id x y z vx vy radius mass\n1 0 0 0 0 0 1 1\n",
+                     ":5: ITEM: ATOMS has no column 'vz'");
+  expect_input_error("noradius.dump", header + "ITEM: ATOMS id x y z vx vy vz mass\n1 0 0 0 0 0 0 1\n",
+                     ":5: ITEM: ATOMS has no column 'radius'");
+  expect_input_error("noid.dump", header + "ITEM: ATOMS x y z vx vy vz radius mass\n0 0 0 0 0 0 1 1\n",
+                     "no column 'id'");
 }
 
 TEST(DumpReader, MissingMassAndDensityIsAnError) {
-  expect_input_error("nodensity.dump", header + "ITEM: ATOMS id x y z vx vy vz radius\n1 0 0 0 0 0 0 1\n", "--density");
+  expect_input_error("nodensity.dump", header + "ITEM: ATOMS id x y z vx vy vz radius\n1 0 0 0 0 0 0 1\n",
+                     "--density");
 }
 
 TEST(DumpReader, BadValuesNameTheRowLine) {
@@ -161,13 +169,15 @@ TEST(DumpReader, BadValuesNameTheRowLine) {
                      ":6: column 'z': expected a number, found 'zero'");
   expect_input_error("short.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 1 1\n",
                      ":6: expected 9 columns");
-  expect_input_error("negative.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 -1 1\n",
+  expect_input_error("negative.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 -1 1\n",
                      ":6: column 'radius': expected a positive value");
   expect_input_error("truncated.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n", "truncated");
-  expect_input_error("duplicate.dump",
-                     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
-                     "1 0 0 0 0 0 0 1 1\n1 0 0 0 0 0 0 1 1\n",
-                     "duplicate id 1");
+  expect_input_error(
+      "duplicate.dump",
+      "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+      "1 0 0 0 0 0 0 1 1\n1 0 0 0 0 0 0 1 1\n",
+      "duplicate id 1");
   expect_input_error("garbage.dump", "ITEM: TIMESTEP\nabc\n", ":2: ITEM: TIMESTEP: expected a number");
   expect_input_error("backwards.dump",
                      header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n" + header +
@@ -184,7 +194,8 @@ TEST(DumpReader, UnknownFormatIsAnError) {
 
 TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
   const std::string atoms = header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n";
-  auto contacts_error = [&](const std::string& name, const std::string& pair_text, const std::string& needle) {
+  auto contacts_error = [&](const std::string& name, const std::string& pair_text,
+                            const std::string& needle) {
     ReadOptions o = with_step(1.0);
     o.contact_dumps = {write_file(name, pair_text)};
     try {
@@ -197,10 +208,13 @@ TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
   };
   const std::string pair_header = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n1\n";
   contacts_error("unnamed.pairs", pair_header + "ITEM: ENTRIES c_pl[1] c_pl[2] c_pl[3]\n1 2 3\n", "colname");
-  contacts_error("noforce.pairs", pair_header + "ITEM: ENTRIES id1 id2\n1 2\n", ":5: ITEM: ENTRIES has no force columns");
+  contacts_error("noforce.pairs", pair_header + "ITEM: ENTRIES id1 id2\n1 2\n",
+                 ":5: ITEM: ENTRIES has no force columns");
   contacts_error("halfforce.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy\n1 2 0 0\n", "no column 'fz'");
-  contacts_error("wall.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 -1 0 0 1\n", ":6: partner id -1");
-  contacts_error("otherstep.pairs", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
+  contacts_error("wall.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 -1 0 0 1\n",
+                 ":6: partner id -1");
+  contacts_error("otherstep.pairs",
+                 "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
                  "no entries for TIMESTEP 0");
 }
 

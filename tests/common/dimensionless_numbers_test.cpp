@@ -1,8 +1,8 @@
-#include "common/scales.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "common/scales.hpp"
 
 using namespace grainbridge;
 
@@ -17,7 +17,7 @@ TEST(DimensionlessNumbers, ReproducesThePapersStrongCohesionCase) {
   EXPECT_NEAR(n.Fr, 0.156, 1e-3);
   EXPECT_NEAR(n.C_E, 4.31, 1e-2);
   EXPECT_NEAR(n.We, 0.395, 1e-3);
-  EXPECT_NEAR(n.We_paper, 36.0, 0.5);  // the paper quotes about 35
+  EXPECT_NEAR(n.We_paper, 36.0, 0.5);                            // the paper quotes about 35
   EXPECT_NEAR(n.We, (96.0) * n.Fr * n.Fr / n.Bo, 1e-12 * n.We);  // We = (R/r_p) Fr^2 / Bo
 }
 

@@ -47,7 +47,8 @@ TEST(Hdf5, ForeignAndTruncatedFilesGiveInputErrors) {
 TEST(AtomicFile, ReplacesWholeFileAndLeavesOldOneOnFailure) {
   const auto path = std::filesystem::temp_directory_path() / "gb_atomic.txt";
   write_text_atomically(path, "first");
-  EXPECT_THROW(write_atomically(path, [](const std::filesystem::path&) { throw RunError("boom"); }), RunError);
+  EXPECT_THROW(write_atomically(path, [](const std::filesystem::path&) { throw RunError("boom"); }),
+               RunError);
   std::ifstream in(path);
   std::string s;
   in >> s;

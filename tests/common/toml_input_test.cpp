@@ -39,7 +39,8 @@ TEST(TomlInput, WrongTypeAndSyntaxErrors) {
   const auto doc = TomlDocument::parse("density = \"heavy\"\n", "s.toml");
   EXPECT_NE(error_of([&] { doc.root().number("density", 1.0, Bounds::positive()); }).find("got a string"),
             std::string::npos);
-  EXPECT_NE(error_of([] { TomlDocument::parse("a = [1,\n", "bad.toml"); }).find("bad.toml"), std::string::npos);
+  EXPECT_NE(error_of([] { TomlDocument::parse("a = [1,\n", "bad.toml"); }).find("bad.toml"),
+            std::string::npos);
 }
 
 TEST(TomlInput, DefaultsIntegersVectorsAndAuto) {

@@ -37,12 +37,14 @@ TEST(BedKinematics, FluxGradientAlongAProfileEqualsTheExchangeRate) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const double a0 = 0.01 + 0.005 * coefficient(rng), a1 = 0.02 * coefficient(rng), a2 = 0.05 * coefficient(rng);
+    const double a0 = 0.01 + 0.005 * coefficient(rng), a1 = 0.02 * coefficient(rng),
+                 a2 = 0.05 * coefficient(rng);
     const auto h = [&](double s) { return a0 + a1 * s + a2 * std::sin(30.0 * s); };
     const auto h_s = [&](double s) { return a1 + 30.0 * a2 * std::cos(30.0 * s); };
     for (double s : {-0.07, -0.02, 0.0, 0.03, 0.08}) {
       const double step = 1e-5;  // central difference, error O(step^2)
-      const double dq_ds = (bed.layer_flux(s + step, h(s + step)) - bed.layer_flux(s - step, h(s - step))) / (2 * step);
+      const double dq_ds =
+          (bed.layer_flux(s + step, h(s + step)) - bed.layer_flux(s - step, h(s - step))) / (2 * step);
       EXPECT_NEAR(dq_ds, bed.exchange_rate(s, h(s), h_s(s)), 1e-8);
     }
   }
@@ -50,7 +52,8 @@ TEST(BedKinematics, FluxGradientAlongAProfileEqualsTheExchangeRate) {
 
 TEST(BedKinematics, FluxVanishesAtTheClosingThickness) {
   BedKinematics bed{DrumGeometry::from_fill(0.097, 0.3), 2.0, 0.55, 0.6};
-  for (double s : {-0.09, -0.05, 0.0, 0.04}) EXPECT_NEAR(bed.layer_flux(s, bed.closing_thickness(s)), 0.0, 1e-15);
+  for (double s : {-0.09, -0.05, 0.0, 0.04})
+    EXPECT_NEAR(bed.layer_flux(s, bed.closing_thickness(s)), 0.0, 1e-15);
 }
 
 }  // namespace

@@ -1,6 +1,4 @@
 // D-3 .. D-8 (docs/continuum.md, "Verification"): the steady drum layer solved with SNES.
-#include "continuum/drum_layer_model.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +7,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "continuum/drum_layer_model.hpp"
 #include "continuum/layer_physics.hpp"
 
 namespace grainbridge::continuum {
@@ -61,8 +60,10 @@ TEST_P(PrototypeRegression, ReproducesThePrototypeWithinThreePercent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, PrototypeRegression,
-                         testing::Values(PrototypeValue{25, 15, 11.9, 15.8}, PrototypeValue{28, 15, 8.3, 13.0},
-                                         PrototypeValue{28, 25, 10.0, 17.0}, PrototypeValue{32, 15, 3.3, 10.9}));
+                         testing::Values(PrototypeValue{25, 15, 11.9, 15.8},
+                                         PrototypeValue{28, 15, 8.3, 13.0},
+                                         PrototypeValue{28, 25, 10.0, 17.0},
+                                         PrototypeValue{32, 15, 3.3, 10.9}));
 
 }  // namespace
 }  // namespace grainbridge::continuum
@@ -98,14 +99,17 @@ TEST(GridConvergence, HmaxSettlesBelowHalfAPercentAndReportsTheOrder) {
   for (const auto scheme : {SourceScheme::trapezoid, SourceScheme::implicit_euler}) {
     LayerProblem p = prototype(28, 15, true);
     p.scheme = scheme;
-    const double h100 = h_max_at(p, 100), h200 = h_max_at(p, 200), h400 = h_max_at(p, 400), h800 = h_max_at(p, 800);
+    const double h100 = h_max_at(p, 100), h200 = h_max_at(p, 200), h400 = h_max_at(p, 400),
+                 h800 = h_max_at(p, 800);
     const char* name = scheme == SourceScheme::trapezoid ? "trapezoid" : "implicit Euler";
     std::cout << "D-4 " << name << ": h_max/d = " << h100 / d << ", " << h200 / d << ", " << h400 / d << ", "
               << h800 / d << " (N = 100..800); observed order " << observed_order(h100, h200, h400) << ", "
               << observed_order(h200, h400, h800) << "\n";
     EXPECT_LT(std::abs(h800 / h400 - 1.0), 0.005) << name;
-    if (scheme == SourceScheme::trapezoid) EXPECT_GT(observed_order(h200, h400, h800), 1.5);
-    else EXPECT_GT(observed_order(h200, h400, h800), 0.7);
+    if (scheme == SourceScheme::trapezoid)
+      EXPECT_GT(observed_order(h200, h400, h800), 1.5);
+    else
+      EXPECT_GT(observed_order(h200, h400, h800), 0.7);
   }
 }
 
@@ -157,8 +161,8 @@ TEST(CohesiveLayer, HmaxRisesMonotonicallyWithKappa) {
 TEST(CohesiveLayer, SanityValuesAtThirtyThreeDegrees) {
   const double wet = DrumLayerModel().solve(cohesive(33, 0.0365, 0.3)).h_max / d;
   const double wetter = DrumLayerModel().solve(cohesive(33, 0.146, 0.3)).h_max / d;
-  std::cout << "D-5 cohesive, theta 33 deg, 15 rpm, kappa_c 0.3: h_max/d " << wet << " (gamma 0.0365, doc ~12), "
-            << wetter << " (gamma 0.146, doc ~18)\n";
+  std::cout << "D-5 cohesive, theta 33 deg, 15 rpm, kappa_c 0.3: h_max/d " << wet
+            << " (gamma 0.0365, doc ~12), " << wetter << " (gamma 0.146, doc ~18)\n";
   EXPECT_GT(wetter, wet);
 }
 
@@ -197,8 +201,8 @@ TEST(TransientLayer, RelaxesToTheSnesSteadyProfile) {
   }
   const double worst_scaled = worst_over_h_max(relaxed, steady);
   std::cout << "D-6 max relative difference TS vs SNES: " << worst << ", max |dh| / h_max " << worst_scaled
-            << ", h_max/d " << relaxed.h_max / d << " vs " << steady.h_max / d << " (" << relaxed.converged_reason
-            << ")\n";
+            << ", h_max/d " << relaxed.h_max / d << " vs " << steady.h_max / d << " ("
+            << relaxed.converged_reason << ")\n";
   EXPECT_EQ(skipped, 0);
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_scaled, 1e-9);
@@ -230,7 +234,8 @@ TEST(TransientLayer, PerturbedProfilesRelaxBackIncludingTheToeOnItsBound) {
   for (const double amplitude : {0.6, -0.6}) {
     std::vector<double> start = steady.h;
     for (std::size_t i = 0; i < start.size(); ++i)
-      start[i] *= 1.0 + amplitude * std::sin(std::numbers::pi * static_cast<double>(i) / (start.size() - 1.0));
+      start[i] *=
+          1.0 + amplitude * std::sin(std::numbers::pi * static_cast<double>(i) / (start.size() - 1.0));
     const auto relaxed = model.relax(p, 1e-12, start);
     std::cout << "D-6 from (1 + " << amplitude << " sin) x SNES at 32 deg: max |dh| / h_max "
               << worst_over_h_max(relaxed, steady) << " (" << relaxed.converged_reason << ")\n";
@@ -254,7 +259,8 @@ double worst_off_the_bounds(const LayerSolution& a, const LayerSolution& b, doub
 // while the transient holds m at (or within 1e-9 m^2/s of) its bound 0 and lets the mass rows set
 // h, up to 2e-5 of h below it. Everywhere else the profiles agree to round-off.
 TEST(TransientLayer, CohesiveAndSidewallLayersRelaxToTheSnesSteadyProfile) {
-  LayerProblem wet = cohesive(30, 0.0365, 0.3), wetter = cohesive(33, 0.146, 0.3), walls = prototype(30, 15, true);
+  LayerProblem wet = cohesive(30, 0.0365, 0.3), wetter = cohesive(33, 0.146, 0.3),
+               walls = prototype(30, 15, true);
   walls.mu_w = 0.1;
   for (LayerProblem* p : {&wet, &wetter, &walls}) {
     p->cells = 100;
@@ -302,7 +308,8 @@ TEST(FromRestInlet, SteepLayerStartsAtTheUpperEndFromRestAndAccelerates) {
   // Upstream the slope is in excess and the layer accelerates from rest.
   EXPECT_GT(physics.excess_slope(s.s[5], s.h[5]), 0.1);
   for (std::size_t i = 1; i < s.s.size() / 4; ++i) EXPECT_GT(s.u_mean[i], s.u_mean[i - 1]) << "node " << i;
-  std::cout << "from rest: h_max/d = " << s.h_max / p.grains.diameter << " at s/L = " << s.s_at_h_max / L << "\n";
+  std::cout << "from rest: h_max/d = " << s.h_max / p.grains.diameter << " at s/L = " << s.s_at_h_max / L
+            << "\n";
 }
 
 TEST(FromRestInlet, HmaxIndependentOfWhereTheInletIsAndOfTheGrid) {
@@ -341,8 +348,8 @@ TEST(FromRestInlet, SnesProfileAgreesWithAnIndependentRk4Integration) {
   const int steps = 20000;
   const double dx = (s.s[centre] - x) / steps;
   for (int k = 0; k < steps; ++k, x += dx) {
-    const double k1 = slope(x, h), k2 = slope(x + dx / 2, h + dx / 2 * k1), k3 = slope(x + dx / 2, h + dx / 2 * k2),
-                 k4 = slope(x + dx, h + dx * k3);
+    const double k1 = slope(x, h), k2 = slope(x + dx / 2, h + dx / 2 * k1),
+                 k3 = slope(x + dx / 2, h + dx / 2 * k2), k4 = slope(x + dx, h + dx * k3);
     h += dx / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
   std::cout << "from rest, centre h/d: SNES " << s.h[centre] / 2e-3 << ", RK4 " << h / 2e-3 << "\n";

@@ -38,7 +38,8 @@ TEST(BagnoldLayer, MatchesClosedFormsAndPrintedValues) {
   const double t = std::tan(b.theta);
   const double u_s = layer.surface_velocity(b.h, t);
   const double u_mean = layer.flux(b.h, t) / b.h;
-  const double I_numeric = layer.shear_rate(0.5 * b.h, t) * b.d / std::sqrt(layer.pressure(0.5 * b.h) / b.rho_p);
+  const double I_numeric =
+      layer.shear_rate(0.5 * b.h, t) * b.d / std::sqrt(layer.pressure(0.5 * b.h) / b.rho_p);
 
   EXPECT_NEAR(I_numeric / b.I(), 1.0, 1e-12);
   EXPECT_NEAR(u_s / b.u_s(), 1.0, 1e-6);
@@ -107,8 +108,8 @@ TEST(FrictionForFlux, InvertsTheFluxOnAGridOfDepthsAndSlopes) {
         const double t = std::tan(theta_deg * deg), h = h_d * d;
         const double q = layer.flux(h, t);
         if (q <= 0.0) continue;  // inside the plug: no flux to invert
-        EXPECT_NEAR(layer.friction_for_flux(q, h), t, 1e-10) << "kappa_c " << kappa_c << " h/d " << h_d
-                                                              << " theta " << theta_deg;
+        EXPECT_NEAR(layer.friction_for_flux(q, h), t, 1e-10)
+            << "kappa_c " << kappa_c << " h/d " << h_d << " theta " << theta_deg;
       }
     }
   }

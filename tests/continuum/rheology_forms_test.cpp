@@ -1,4 +1,5 @@
-// Forms B and C of the cohesive rheology (docs/continuum.md) against their defining identities, and the rheology file.
+// Forms B and C of the cohesive rheology (docs/continuum.md) against their defining identities, and the
+// rheology file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -71,8 +72,9 @@ TEST(TabulatedCoefficients, InterpolatesLinearlyInEtaAndClampsAtTheEnds) {
 }
 
 TEST(RheologyFile, UnknownKeyNamesFileLineAndKey) {
-  EXPECT_THAT([] { parse_rheology_file("[rheology]\nmodel = \"mu_i\"\nkappa_c = 0.3\n", "r.toml"); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("r.toml:3: unknown key 'rheology.kappa_c'")));
+  EXPECT_THAT(
+      [] { parse_rheology_file("[rheology]\nmodel = \"mu_i\"\nkappa_c = 0.3\n", "r.toml"); },
+      testing::ThrowsMessage<InputError>(testing::HasSubstr("r.toml:3: unknown key 'rheology.kappa_c'")));
 }
 
 TEST(RheologyFile, BadValuesAreRefusedWithWhatWasExpected) {
@@ -84,7 +86,8 @@ TEST(RheologyFile, BadValuesAreRefusedWithWhatWasExpected) {
 
 TEST(RheologyFile, ReadsEveryTable) {
   const auto file = parse_rheology_file(
-      "[rheology]\nmodel = \"mu_i_cohesive\"\nkappa_c = 0.2\n[layer]\nmu_w = 0.1\nscheme = \"implicit_euler\"\n"
+      "[rheology]\nmodel = \"mu_i_cohesive\"\nkappa_c = 0.2\n[layer]\nmu_w = 0.1\nscheme = "
+      "\"implicit_euler\"\n"
       "[drum]\nfill_fraction = 0.4\n[theta]\nintercept_deg = 30.0\nslope_deg = 2.0\n",
       "r.toml");
   EXPECT_DOUBLE_EQ(file.problem.rheology.kappa_c, 0.2);

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
@@ -37,7 +37,8 @@ TEST(CalibrationFromFields, SelectsTheCoreOfTheFlowingLayerAndRecoversTheRheolog
   const double c = 0.4 * sigma_star;
   const auto dry = write_fields(tmp.path / "dry.h5", {});
   const auto wet = write_fields(tmp.path / "wet.h5", {c, -8.0, true});
-  const auto result = calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}}, {});
+  const auto result =
+      calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}}, {});
   ASSERT_EQ(result.cases.size(), 2u);
   EXPECT_EQ(result.cases[0].selection.selected, expected_cells);
   EXPECT_EQ(result.cases[1].selection.selected, expected_cells);
@@ -61,7 +62,8 @@ TEST(CalibrationFromFields, WritesARheologyFileInTheInterfacesLayout) {
   TempDir tmp;
   const auto dry = write_fields(tmp.path / "dry.h5", {});
   const auto wet = write_fields(tmp.path / "wet.h5", {10.0, -8.0, true});
-  const auto result = calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, 0.073, 1.0, 33.0, std::nullopt}}, {});
+  const auto result =
+      calibrate({{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, 0.073, 1.0, 33.0, std::nullopt}}, {});
   write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");
   const auto doc = TomlDocument::load(tmp.path / "rheology.toml");
   const auto root = doc.root();
@@ -157,7 +159,8 @@ TEST(CalibrationFromFields, TakesTheContactAngleTheFieldsWereCoarseGrainedWith) 
   const auto dry = write_fields(tmp.path / "dry.h5", {});
   const auto wet = write_fields(tmp.path / "wet.h5", {c, -8.0, true});
   h5::File::open(wet, true).group("fields").set_attribute("contact_angle", theta_c);
-  const std::vector<CaseInput> cases{{dry, 0.0, 1.0, 30.0, std::nullopt}, {wet, gamma, 1.0, 32.0, std::nullopt}};
+  const std::vector<CaseInput> cases{{dry, 0.0, 1.0, 30.0, std::nullopt},
+                                     {wet, gamma, 1.0, 32.0, std::nullopt}};
   const auto result = calibrate(cases, {});
   EXPECT_NEAR(result.kappa_c.value, 0.4, 1e-6);
   // the rheology file carries the angle, so that a prediction rebuilds the same sigma*

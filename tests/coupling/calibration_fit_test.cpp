@@ -55,7 +55,9 @@ TEST(LevenbergMarquardt, CovarianceOfAStraightLineFitMatchesTheClosedForm) {
     y[i] = 2.0 + 0.5 * i + (i % 2 == 0 ? 1.0 : -1.0);
   }
   LeastSquaresProblem line;
-  line.residuals = [&](const Eigen::VectorXd& p) { return (y.array() - p[0] - p[1] * x.array()).matrix().eval(); };
+  line.residuals = [&](const Eigen::VectorXd& p) {
+    return (y.array() - p[0] - p[1] * x.array()).matrix().eval();
+  };
   const auto result = levenberg_marquardt(line, Eigen::Vector2d(0.0, 0.0));
   const Eigen::MatrixXd j = forward_difference_jacobian(line.residuals, result.parameters);
   const Eigen::MatrixXd cov = parameter_covariance(j, result.chi_square);
@@ -144,11 +146,13 @@ TEST(CapillaryCohesion, EqualsTheFittedCohesionForStressesThatSatisfyEffectiveSt
     const double tau_cap = c + mu * p_cap;
     const double tau_cont = mu * p_cont;
     auto in_plane = [alpha](double p, double tau) {
-      return PlaneStress{p + tau * std::cos(2 * alpha), p - tau * std::cos(2 * alpha), tau * std::sin(2 * alpha)};
+      return PlaneStress{p + tau * std::cos(2 * alpha), p - tau * std::cos(2 * alpha),
+                         tau * std::sin(2 * alpha)};
     };
     cell.capillary = in_plane(p_cap, tau_cap);
     const PlaneStress contact = in_plane(p_cont, tau_cont);
-    cell.stress = {contact.xx + cell.capillary.xx, contact.yy + cell.capillary.yy, contact.xy + cell.capillary.xy};
+    cell.stress = {contact.xx + cell.capillary.xx, contact.yy + cell.capillary.yy,
+                   contact.xy + cell.capillary.xy};
     cell.has_capillary = true;
     cell.pressure = cell.stress.pressure();
     cell.shear_stress = std::hypot(0.5 * (cell.stress.xx - cell.stress.yy), cell.stress.xy);

@@ -35,7 +35,8 @@ CellSample good_cell() {
 }
 
 int rejected(const SelectionReport& r, const std::string& name) {
-  auto it = std::find_if(r.rejected_by.begin(), r.rejected_by.end(), [&](const auto& p) { return p.first == name; });
+  auto it = std::find_if(r.rejected_by.begin(), r.rejected_by.end(),
+                         [&](const auto& p) { return p.first == name; });
   return it == r.rejected_by.end() ? 0 : it->second;
 }
 
@@ -44,13 +45,13 @@ int rejected(const SelectionReport& r, const std::string& name) {
 TEST(CellSelection, CountsEachCriterionOnAHandBuiltGrid) {
   Cells cells(10, good_cell());
   cells[0].shear_strain_rate = 10.0;      // below 10 omega = 15.7 1/s: not flowing (paper)
-  cells[1].shear_rate = 30.0;            // below 20 omega = 31.4 1/s
-  cells[2].distance_to_surface = 3e-3;   // within 2 d of the free surface
-  cells[3].solid_fraction = 0.47;        // below 0.8 phi_bed = 0.48
-  cells[4].distance_to_interface = 1e-3; // within 2 d of the interface
-  cells[5].inertial_number = 5e-4;       // creeping
-  cells[6].distance_to_wall = 2e-3;      // within 3 w of the mantle
-  cells[7].shear_stress_error = 12.0;    // mu error above 10 %
+  cells[1].shear_rate = 30.0;             // below 20 omega = 31.4 1/s
+  cells[2].distance_to_surface = 3e-3;    // within 2 d of the free surface
+  cells[3].solid_fraction = 0.47;         // below 0.8 phi_bed = 0.48
+  cells[4].distance_to_interface = 1e-3;  // within 2 d of the interface
+  cells[5].inertial_number = 5e-4;        // creeping
+  cells[6].distance_to_wall = 2e-3;       // within 3 w of the mantle
+  cells[7].shear_stress_error = 12.0;     // mu error above 10 %
   const auto selection = select_cells(cells, drum_criteria());
   EXPECT_EQ(selection.report.cells, 10);
   EXPECT_EQ(selection.report.selected, 2);

@@ -2,11 +2,9 @@
 // `dump custom` + pair `dump local` (at %.17g), read back through coarse_grain::for_each_frame
 // and coarse-grained with the same settings, gives the same fields from both sources.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <Eigen/Geometry>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +37,6 @@ fs::path dir() {
   }();
   return d;
 }
-
 
 // A disordered 6 x 5 x 3 block of touching beads (d = 2 mm) on a floor plane (wall id
 // first_plane) with a drum-mantle contact on each bead of the left column: particle contacts
@@ -162,7 +159,8 @@ TEST(CoarseGrainFormats, SnapshotAndLiggghtsDumpsGiveTheSameFields) {
         if (!same_value(array.values[v], other.values[v])) ++differing;
         if (array.values[v] != 0.0 && !std::isnan(array.values[v])) ++nonzero;
       }
-      EXPECT_EQ(differing, 0u) << name << " differs at " << differing << " of " << array.values.size() << " values";
+      EXPECT_EQ(differing, 0u) << name << " differs at " << differing << " of " << array.values.size()
+                               << " values";
       if (name == "density" || name == "stress_contact" || name == "boundary_force") {
         EXPECT_GT(nonzero, 0u) << name;
       }

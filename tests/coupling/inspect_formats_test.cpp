@@ -2,7 +2,6 @@
 // agree, and `grainbridge inspect` reports what each file holds.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,7 +32,6 @@ fs::path dir() {
   }();
   return d;
 }
-
 
 TEST(Readers, SnapshotAndLiggghtsDumpOfOneFrameReadBackIdentical) {
   const Frame frame = test::test_frame(6, 40);  // step 6: 18 contacts, ids listed in reverse

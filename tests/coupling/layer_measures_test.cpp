@@ -1,19 +1,18 @@
 // The layer quantities calibration measures (coupling/calibration/layer_measures.hpp) on cells
 // built with known values: the shape factor of a linear profile and a wall friction coefficient.
+#include "coupling/calibration/layer_measures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "coupling/calibration/layer_measures.hpp"
 
 using namespace grainbridge::calibration;
 
 namespace {
 
-
 // A rigidly turning bed below y = 0 and, above it, a flowing layer of `rows` cells per column
-// moving in -x with u = U (k + 1/2) / rows, U = 0.05 m/s, in row k counted from the base (a linear profile), and
-// end-plate forces b = -(2 mu_w P / W) e against the slip e over the plates.
+// moving in -x with u = U (k + 1/2) / rows, U = 0.05 m/s, in row k counted from the base (a linear profile),
+// and end-plate forces b = -(2 mu_w P / W) e against the slip e over the plates.
 Cells drum_cells(int rows, double mu_w, double depth, double omega = 1.2) {
   Cells cells;
   for (int i = 0; i < 20; ++i)

@@ -34,7 +34,9 @@ Vec3 particle_force(const Frame& f, std::int64_t id) {
   return Vec3::Zero();
 }
 
-void expect_close(const Vec3& a, const Vec3& b) { EXPECT_LT((a - b).norm(), 1e-5 * b.norm()) << a.transpose() << " vs " << b.transpose(); }
+void expect_close(const Vec3& a, const Vec3& b) {
+  EXPECT_LT((a - b).norm(), 1e-5 * b.norm()) << a.transpose() << " vs " << b.transpose();
+}
 
 TEST(LiggghtsLocalDump, PairGranLocalWithoutKeywordsSplitsTheForceAlongTheLineOfCentres) {
   const Frame f = read_with("atoms.dump", "pairs_default.dump", "pair/gran/local");
@@ -48,7 +50,8 @@ TEST(LiggghtsLocalDump, PairGranLocalWithoutKeywordsSplitsTheForceAlongTheLineOf
 }
 
 TEST(LiggghtsLocalDump, KeywordsInAnyOrderNameTheColumnsInLiggghtsOrder) {
-  const Frame f = read_with("atoms_keywords.dump", "pairs_keywords.dump", "pair/gran/local:delta,force_tangential,id,force_normal,force");
+  const Frame f = read_with("atoms_keywords.dump", "pairs_keywords.dump",
+                            "pair/gran/local:delta,force_tangential,id,force_normal,force");
   const auto& c = f.contacts;
   ASSERT_EQ(c.size(), 1u);
   expect_close(c.force_normal[0], Vec3(particle_force(f, 2).x(), 0.0, 0.0));
@@ -60,7 +63,7 @@ TEST(LiggghtsLocalDump, WallGranLocalPlacesTheContactAtItsPointAndNamesTheMesh) 
   const auto& c = f.contacts;
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c.pairs[0][0], 1);
-  EXPECT_EQ(c.pairs[0][1], -1000);  // the wall of mesh 0
+  EXPECT_EQ(c.pairs[0][1], -1000);                     // the wall of mesh 0
   expect_close(c.branch[0], Vec3(0.0, 0.0, 0.00099));  // from the contact point on z = 0
   expect_close(c.force_normal[0] + c.force_tangential[0], particle_force(f, 1));
   EXPECT_GT(c.force_normal[0].z(), 0.0);  // the plane pushes the bead up
@@ -71,7 +74,8 @@ TEST(LiggghtsLocalDump, AColumnMapThatDoesNotFitIsAnInputErrorNamingTheCounts) {
     read_with("atoms.dump", "pairs_default.dump", "pair/gran/local:id,force");
     FAIL() << "a 25-column dump read as 6 columns";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the keywords give 6 columns, the dump has 25"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the keywords give 6 columns, the dump has 25"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(read_with("atoms.dump", "pairs_default.dump", "pair/local"), InputError);
   EXPECT_THROW(read_with("atoms.dump", "pairs_default.dump", "pair/gran/local:id,forces"), InputError);

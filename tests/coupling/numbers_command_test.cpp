@@ -44,21 +44,30 @@ TEST(NumbersCommand, ReproducesThePapersWeberNumberAt15RpmAndStrongCohesion) {
 
 // Reference values: C_E and We_paper across gamma and rpm.
 TEST(NumbersCommand, MatchesTheReferenceTableOfThePapersCases) {
-  struct Case { double gamma, rpm, C_E, We_paper; };
-  const Case cases[] = {{0.146, 25, 5.56, 100}, {0.073, 20, 4.22, 128}, {0.0365, 25, 4.34, 400},
-                        {0.0183, 15, 2.74, 287}, {0.0, 20, 2.50, NAN}};
+  struct Case {
+    double gamma, rpm, C_E, We_paper;
+  };
+  const Case cases[] = {{0.146, 25, 5.56, 100},
+                        {0.073, 20, 4.22, 128},
+                        {0.0365, 25, 4.34, 400},
+                        {0.0183, 15, 2.74, 287},
+                        {0.0, 20, 2.50, NAN}};
   for (const auto& c : cases) {
-    const auto out = run_numbers("--rpm " + std::to_string(c.rpm) + " --surface-tension " + std::to_string(c.gamma));
+    const auto out =
+        run_numbers("--rpm " + std::to_string(c.rpm) + " --surface-tension " + std::to_string(c.gamma));
     ASSERT_EQ(out.status, 0) << out.text;
     const auto json = nlohmann::json::parse(out.text);
     EXPECT_NEAR(json.at("C_E").get<double>(), c.C_E, 0.01) << c.gamma << " N/m, " << c.rpm << " rpm";
-    if (std::isnan(c.We_paper)) EXPECT_TRUE(json.at("We_paper").is_null());  // dry: We is infinite
-    else EXPECT_NEAR(json.at("We_paper").get<double>(), c.We_paper, 0.01 * c.We_paper);
+    if (std::isnan(c.We_paper))
+      EXPECT_TRUE(json.at("We_paper").is_null());  // dry: We is infinite
+    else
+      EXPECT_NEAR(json.at("We_paper").get<double>(), c.We_paper, 0.01 * c.We_paper);
   }
 }
 
 TEST(NumbersCommand, LambdaAndDrumOptionsChangeTheResult) {
-  const auto json = nlohmann::json::parse(run_numbers("--rpm 15 --surface-tension 0 --lambda 10 --radius 0.2").text);
+  const auto json =
+      nlohmann::json::parse(run_numbers("--rpm 15 --surface-tension 0 --lambda 10 --radius 0.2").text);
   const double fr = std::sqrt(std::pow(15 * 2 * M_PI / 60, 2) * 0.2 / 9.81);
   EXPECT_NEAR(json.at("Fr").get<double>(), fr, 1e-12);
   EXPECT_NEAR(json.at("C_E").get<double>(), 10 * fr, 1e-12);

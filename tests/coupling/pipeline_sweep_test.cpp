@@ -19,16 +19,15 @@ namespace {
 
 struct TempDir {
   fs::path path;
-  explicit TempDir(const std::string& tag) : path(fs::temp_directory_path() / ("gb_pipeline_" + tag + std::to_string(::getpid()))) {
+  explicit TempDir(const std::string& tag)
+      : path(fs::temp_directory_path() / ("gb_pipeline_" + tag + std::to_string(::getpid()))) {
     fs::remove_all(path);
     fs::create_directories(path);
   }
   ~TempDir() { fs::remove_all(path); }
 };
 
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -52,15 +51,14 @@ depth = 0.01
 speed_rpm = 10.0
 )";
 
-
-
 struct FakePipeline {
   TempDir dir{"sweep"};
   SweepSpec spec;
   SweepRun run;
   FakePipeline() {
     write(dir.path / "scene.toml", base_scene);
-    fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh", dir.path / "fake");
+    fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh",
+                  dir.path / "fake");
     fs::permissions(dir.path / "fake", fs::perms::owner_all);
     spec.name = "fake";
     spec.base_scene = dir.path / "scene.toml";
@@ -91,7 +89,8 @@ TEST(DerivedScene, ReplacesSurfaceTensionAndSpeedAndKeepsTheRest) {
   EXPECT_DOUBLE_EQ(wet.raw()["drum"]["speed_rpm"].value_or(0.0), 25.0);
   EXPECT_DOUBLE_EQ(wet.raw()["drum"]["radius"].value_or(0.0), 0.05);
   write(tmp.path / "dry.toml", derived_scene(tmp.path / "scene.toml", {0.0, 15.0, "train"}));
-  EXPECT_FALSE(TomlDocument::load(tmp.path / "dry.toml").raw().contains("liquid"));  // dry: no capillary code runs
+  EXPECT_FALSE(
+      TomlDocument::load(tmp.path / "dry.toml").raw().contains("liquid"));  // dry: no capillary code runs
 }
 
 TEST(DerivedScene, NumbersComeFromTheScene) {
@@ -106,20 +105,23 @@ TEST(DerivedScene, NumbersComeFromTheScene) {
 TEST(SweepSpecFile, ReadsTheGridAndRejectsUnknownKeys) {
   TempDir tmp("spec");
   write(tmp.path / "scene.toml", base_scene);
-  write(tmp.path / "spec.toml", "name = \"s\"\nbase_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\n"
-                                "rpm = [15.0, 20.0]\ntest_rpm = [20.0]\n[run]\nsteps = 100\n[coarse_grain]\nwidth_d = 1.0\n");
+  write(tmp.path / "spec.toml",
+        "name = \"s\"\nbase_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\n"
+        "rpm = [15.0, 20.0]\ntest_rpm = [20.0]\n[run]\nsteps = 100\n[coarse_grain]\nwidth_d = 1.0\n");
   const auto spec = read_sweep_spec(tmp.path / "spec.toml");
   EXPECT_EQ(spec.cases.size(), 4u);
   EXPECT_EQ(*spec.steps, 100);
   EXPECT_EQ(spec.base_scene, tmp.path / "scene.toml");
-  write(tmp.path / "typo.toml", "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpms = [15.0]\n");
+  write(tmp.path / "typo.toml",
+        "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpms = [15.0]\n");
   try {
     read_sweep_spec(tmp.path / "typo.toml");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("grid.rpms"), std::string::npos) << e.what();
   }
-  write(tmp.path / "noscene.toml", "base_scene = \"missing.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [15.0]\n");
+  write(tmp.path / "noscene.toml",
+        "base_scene = \"missing.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [15.0]\n");
   EXPECT_THROW(read_sweep_spec(tmp.path / "noscene.toml"), InputError);
 }
 
@@ -146,7 +148,8 @@ TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   const auto calibrate = calls.substr(calls.find("calibrate"));
   const auto line = calibrate.substr(0, calibrate.find('\n'));
   EXPECT_NE(line.find("gamma0_rpm15/fields.h5"), std::string::npos) << line;
-  EXPECT_NE(line.find("--h-max"), std::string::npos) << line;  // the slope deficit is fitted to the DEM's h_max
+  EXPECT_NE(line.find("--h-max"), std::string::npos)
+      << line;  // the slope deficit is fitted to the DEM's h_max
   EXPECT_NE(line.find("gamma0.05_rpm15/fields.h5"), std::string::npos) << line;
   EXPECT_EQ(line.find("rpm20"), std::string::npos) << line;
   EXPECT_EQ(line.find("--mu-from"), std::string::npos) << line;  // a dry train case exists
@@ -158,8 +161,9 @@ TEST(Sweep, ReportHasTheInterfaceKeys) {
   write_report(p.spec, p.run, outcome);
   std::ifstream in(p.run.out / "report.json");
   const auto report = nlohmann::json::parse(in);
-  for (const char* key : {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role", "theta_deg_dem", "h_max_dem",
-                          "h_max_continuum", "alpha", "dem_wall_time", "continuum_wall_time"})
+  for (const char* key :
+       {"surface_tension", "rpm", "Fr", "Bo", "We", "We_paper", "C_E", "role", "theta_deg_dem", "h_max_dem",
+        "h_max_continuum", "alpha", "dem_wall_time", "continuum_wall_time"})
     EXPECT_TRUE(report["cases"][0].contains(key)) << key;
   EXPECT_TRUE(report["cases"][0]["We"].is_null());  // dry: infinite We
   EXPECT_DOUBLE_EQ(report["cases"][1]["theta_deg_dem"].get<double>(), 30.0);
@@ -182,7 +186,8 @@ TEST(Sweep, WithoutADryTrainCaseMuIIsHeldFromTheGivenRheology) {
   p.spec.rheology = p.dir.path / "given.toml";
   auto outcome = run_sweep(p.spec, p.run);
   EXPECT_EQ(outcome.rheology_source, "calibrated");
-  EXPECT_NE(read(p.dir.path / "calls.log").find("--mu-from " + (p.dir.path / "given.toml").string()), std::string::npos);
+  EXPECT_NE(read(p.dir.path / "calls.log").find("--mu-from " + (p.dir.path / "given.toml").string()),
+            std::string::npos);
 }
 
 TEST(Sweep, WithoutAnyRheologyCasesAreMarkedNotPredicted) {
@@ -209,14 +214,19 @@ TEST(SweepSpecFile, TheShippedSweepsParse) {
   for (const char* name : {"quick.toml", "paper.toml", "medium.toml", "demo.toml"}) {
     const fs::path path = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / name;
     const auto spec = read_sweep_spec(path);
-    EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(), [](const SweepCase& c) { return c.role == "test"; })) << name;
+    EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(), [](const SweepCase& c) {
+      return c.role == "test";
+    })) << name;
     EXPECT_TRUE(std::any_of(spec.cases.begin(), spec.cases.end(),
                             [](const SweepCase& c) { return c.role == "train" && c.surface_tension == 0.0; }))
         << name << ": a dry train case fits mu(I)";
   }
-  EXPECT_EQ(read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "paper.toml").cases.size(), 15u);
+  EXPECT_EQ(
+      read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "paper.toml").cases.size(),
+      15u);
   const auto medium = read_sweep_spec(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "sweeps" / "medium.toml");
   EXPECT_EQ(medium.cases.size(), 12u);
-  EXPECT_GE(3 * std::count_if(medium.cases.begin(), medium.cases.end(), [](const SweepCase& c) { return c.role == "test"; }),
+  EXPECT_GE(3 * std::count_if(medium.cases.begin(), medium.cases.end(),
+                              [](const SweepCase& c) { return c.role == "test"; }),
             12);  // at least a third held out
 }

@@ -39,7 +39,8 @@ const std::string case_file = std::string(GRAINBRIDGE_SOURCE_DIR) + "/cases/rheo
 TEST(PredictCommand, WritesPredictionJsonAndProfileCsv) {
   const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_ok";
   fs::remove_all(dir);
-  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.0365 --cells 100", dir);
+  const CommandResult run =
+      predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.0365 --cells 100", dir);
   ASSERT_EQ(run.status, 0) << run.err;
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   for (const char* key : {"h_max", "h_max_d", "s_at_h_max", "theta_deg", "Fr", "Bo", "C_E", "We", "We_paper",
@@ -47,7 +48,8 @@ TEST(PredictCommand, WritesPredictionJsonAndProfileCsv) {
     EXPECT_TRUE(json.contains(key)) << key;
   EXPECT_TRUE(json["converged"].get<bool>());
   EXPECT_NEAR(json["h_max_d"].get<double>(), json["h_max"].get<double>() / 2.02e-3, 1e-9);
-  EXPECT_NEAR(json["theta_deg"].get<double>(), 30.0 + 1.5 * json["C_E"].get<double>(), 1e-9);  // the file's fit
+  EXPECT_NEAR(json["theta_deg"].get<double>(), 30.0 + 1.5 * json["C_E"].get<double>(),
+              1e-9);  // the file's fit
 
   std::ifstream csv(dir / "out" / "profile.csv");
   std::string header, line;
@@ -65,9 +67,10 @@ TEST(PredictCommand, WritesPredictionJsonAndProfileCsv) {
 TEST(PredictCommand, ThetaOptionOverridesTheFitAndPetscOptionsArePassedOn) {
   const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_theta";
   fs::remove_all(dir);
-  const CommandResult run = predict("--rheology " + case_file +
-                              " --rpm 15 --surface-tension 0 --theta-deg 31 --cells 50 -snes_type newtonls -snes_max_it 20",
-                          dir);
+  const CommandResult run = predict(
+      "--rheology " + case_file +
+          " --rpm 15 --surface-tension 0 --theta-deg 31 --cells 50 -snes_type newtonls -snes_max_it 20",
+      dir);
   ASSERT_EQ(run.status, 0) << run.err;
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_DOUBLE_EQ(json["theta_deg"].get<double>(), 31.0);
@@ -81,7 +84,8 @@ TEST(PredictCommand, UnknownRheologyKeyExitsWithTwoNamingTheKey) {
   std::string text = read_text(case_file);
   text.replace(text.find("I_0 = 0.279"), 11, "I_zero = 0.279");
   std::ofstream(dir / "bad.toml") << text;
-  const CommandResult run = predict("--rheology " + (dir / "bad.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
+  const CommandResult run =
+      predict("--rheology " + (dir / "bad.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("rheology.I_zero"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("bad.toml:"), std::string::npos) << run.err;
@@ -94,7 +98,8 @@ TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
   std::string text = read_text(case_file);
   text.replace(text.find("fill_fraction = 0.30"), 20, "fill_fraction = 0.60");
   std::ofstream(dir / "full.toml") << text;
-  const CommandResult run = predict("--rheology " + (dir / "full.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
+  const CommandResult run =
+      predict("--rheology " + (dir / "full.toml").string() + " --rpm 15 --surface-tension 0.01", dir);
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("above one half"), std::string::npos) << run.err;
 }
@@ -102,7 +107,8 @@ TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
 TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
   const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_shallow";
   fs::remove_all(dir);
-  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.146 --theta-deg 15", dir);
+  const CommandResult run =
+      predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.146 --theta-deg 15", dir);
   EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.err.find("too shallow for the cohesion"), std::string::npos) << run.err;
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
@@ -115,9 +121,11 @@ TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
 TEST(PredictCommand, SteepDryLayerStartsFromRestAndWarns) {
   const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_steep";
   fs::remove_all(dir);
-  const CommandResult run = predict("--rheology " + case_file + " --rpm 15 --surface-tension 0 --theta-deg 60", dir);
+  const CommandResult run =
+      predict("--rheology " + case_file + " --rpm 15 --surface-tension 0 --theta-deg 60", dir);
   EXPECT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.err.find("warning: no thin layer is in local equilibrium even at the centre"), std::string::npos)
+  EXPECT_NE(run.err.find("warning: no thin layer is in local equilibrium even at the centre"),
+            std::string::npos)
       << run.err;
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_EQ(json["inlet"], "from_rest");

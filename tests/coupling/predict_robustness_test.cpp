@@ -9,9 +9,9 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
-#include "common/scales.hpp"
 
 namespace grainbridge {
 namespace {
@@ -52,12 +52,14 @@ TEST(PredictRobustness, PaperRangeConvergesOrFailsWithTheDocumentedReason) {
       } catch (const RunError& e) {
         ++failed;
         const bool paper_range = rpm >= 15.0 - 1e-9 && rpm <= 25.0 + 1e-9 && gamma <= 0.146 + 1e-9;
-        EXPECT_FALSE(paper_range) << gamma << " N/m, " << rpm << " rpm, inside the paper's range: " << e.what();
+        EXPECT_FALSE(paper_range) << gamma << " N/m, " << rpm
+                                  << " rpm, inside the paper's range: " << e.what();
         EXPECT_TRUE(physical_failure(e.what())) << gamma << " N/m, " << rpm << " rpm: " << e.what();
       }
     }
   }
-  std::cout << "robustness grid: " << converged << " converged, " << failed << " failed for a physical reason\n";
+  std::cout << "robustness grid: " << converged << " converged, " << failed
+            << " failed for a physical reason\n";
   EXPECT_GT(converged, failed);
 }
 

@@ -1,6 +1,7 @@
 // analyze -> report through the executable and the library, on a synthetic fields file whose
 // surface, interface and flow depth are known.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -10,14 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
+#include "analysis/plane_fields.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
-#include "dem/io/snapshot_writer.hpp"
-#include "analysis/plane_fields.hpp"
 #include "coupling/report/run_report.hpp"
+#include "dem/io/snapshot_writer.hpp"
 #include "tests/coupling/liggghts_dump_writer.hpp"
 #include "tests/png_image.hpp"
 
@@ -100,7 +100,8 @@ nlohmann::json read_json(const fs::path& path) {
 TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
   const auto fields = scratch("tilted.h5"), out = scratch("tilted.json");
   write_fields(fields);
-  const auto result = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
+  const auto result =
+      run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
   ASSERT_EQ(result.status, 0) << result.output;
   const auto json = read_json(out);
   EXPECT_NEAR(json.at("repose_angle_deg").get<double>(), slope_deg, 0.1);
@@ -110,7 +111,8 @@ TEST(AnalyzeCommand, MeasuresAngleAndFlowDepthOfAKnownFieldsFile) {
   EXPECT_GT(json.at("surface").size(), 100u);
   EXPECT_GT(json.at("interface").size(), 50u);
   EXPECT_EQ(json.at("flow_depth").at(0).size(), 2u);
-  EXPECT_NEAR(json.at("C_E").get<double>(), 4.22, 0.02);  // d = 2 mm: r_p = 1 mm, close to the paper's 1.01 mm
+  EXPECT_NEAR(json.at("C_E").get<double>(), 4.22,
+              0.02);                        // d = 2 mm: r_p = 1 mm, close to the paper's 1.01 mm
   EXPECT_FALSE(json.contains("clusters"));  // no frames given
   // The threshold halved and doubled: the ramp crosses 5 omega 1 d lower and 20 omega 2 d higher in
   // y, cos(theta) of that along the interface normal.
@@ -150,7 +152,8 @@ TEST(AnalyzeCommand, LabFrameSeesTheShearTimesCosTwoTheta) {
     ASSERT_EQ(invariant.status, 0) << invariant.output;
     EXPECT_NEAR(read_json(out).at("h_max").get<double>(), depth, 0.1 * d) << slope;
     EXPECT_EQ(read_json(out).at("parameters").at("shear_frame"), "invariant");
-    const auto lab = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
+    const auto lab =
+        run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
     ASSERT_EQ(lab.status, 0) << lab.output;
     const auto json = read_json(out);
     EXPECT_EQ(json.at("parameters").at("shear_frame"), "lab");
@@ -159,12 +162,13 @@ TEST(AnalyzeCommand, LabFrameSeesTheShearTimesCosTwoTheta) {
       EXPECT_TRUE(json.at("interface").empty());
       EXPECT_EQ(json.at("h_max").get<double>(), 0.0);
     } else {
-      EXPECT_NEAR(json.at("h_max").get<double>(), depth - 2 * d * (1 / c - 1) * std::cos(slope * std::numbers::pi / 180.0),
-                  0.1 * d);
+      EXPECT_NEAR(json.at("h_max").get<double>(),
+                  depth - 2 * d * (1 / c - 1) * std::cos(slope * std::numbers::pi / 180.0), 0.1 * d);
     }
   }
   const auto fields = scratch("frames.h5"), out = scratch("frames.json");
-  const auto bad = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lap");
+  const auto bad =
+      run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lap");
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--shear-frame"), std::string::npos) << bad.output;
 }
@@ -176,7 +180,8 @@ TEST(AnalyzeCommand, NamesTheMissingDatasetAndTheMissingRate) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.output.find("'shear_rate'"), std::string::npos) << missing.output;
   EXPECT_FALSE(fs::exists(out));
-  const auto missing_lab = run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
+  const auto missing_lab =
+      run("analyze " + fields.string() + " --out " + out.string() + " --rpm 20 --shear-frame lab");
   EXPECT_EQ(missing_lab.status, 2);
   EXPECT_NE(missing_lab.output.find("shear_strain_rate_paper"), std::string::npos) << missing_lab.output;
   for (const auto frame : {analysis::ShearFrame::invariant, analysis::ShearFrame::lab})
@@ -194,15 +199,22 @@ TEST(ReportCommand, TabulatesRunsAndFitsThetaAgainstCE) {
   std::vector<std::string> files;
   for (int k = 0; k < 3; ++k) {
     const double c_e = 2.0 + k;
-    const nlohmann::json analysis = {{"repose_angle_deg", 20 + 3 * c_e}, {"h_max", 0.01 + 0.002 * k},
-                                     {"h_max_d", 5.0 + k}, {"C_E", c_e}, {"Bo", 1.0}, {"Fr", 0.1 * k},
-                                     {"omega_rpm", 15.0}, {"surface_tension", 0.073}, {"alpha", 2.0 + 0.1 * k}};
+    const nlohmann::json analysis = {{"repose_angle_deg", 20 + 3 * c_e},
+                                     {"h_max", 0.01 + 0.002 * k},
+                                     {"h_max_d", 5.0 + k},
+                                     {"C_E", c_e},
+                                     {"Bo", 1.0},
+                                     {"Fr", 0.1 * k},
+                                     {"omega_rpm", 15.0},
+                                     {"surface_tension", 0.073},
+                                     {"alpha", 2.0 + 0.1 * k}};
     const auto path = scratch("run" + std::to_string(k) + ".json");
     std::ofstream(path) << analysis.dump();
     files.push_back(path.string());
   }
   const auto dir = scratch("report");
-  const auto result = run("report " + files[0] + " " + files[1] + " " + files[2] + " --out " + dir.string() + " --no-figures");
+  const auto result = run("report " + files[0] + " " + files[1] + " " + files[2] + " --out " + dir.string() +
+                          " --no-figures");
   ASSERT_EQ(result.status, 0) << result.output;
   const auto json = read_json(dir / "report.json");
   ASSERT_EQ(json.at("runs").size(), 3u);
@@ -227,16 +239,21 @@ TEST(ReportCommand, RejectsAFileThatIsNotAnAnalysis) {
 TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
   const auto fields = scratch("figure_fields.h5"), analysis = scratch("figure_analysis.json");
   write_fields(fields);
-  ASSERT_EQ(run("analyze " + fields.string() + " --out " + analysis.string() + " --rpm 20 --surface-tension 0.073").status, 0);
+  ASSERT_EQ(
+      run("analyze " + fields.string() + " --out " + analysis.string() + " --rpm 20 --surface-tension 0.073")
+          .status,
+      0);
   const auto without = scratch("report_without_python");
-  const auto skipped = run("report " + analysis.string() + " --out " + without.string() + " --python /nonexistent/python3");
+  const auto skipped =
+      run("report " + analysis.string() + " --out " + without.string() + " --python /nonexistent/python3");
   EXPECT_EQ(skipped.status, 0) << skipped.output;
   EXPECT_NE(skipped.output.find("figures skipped"), std::string::npos) << skipped.output;
   EXPECT_TRUE(fs::exists(without / "report.csv"));
 
   // matplotlib is a test dependency (the CI installs it): the figures must be drawn, and drawn.
   const auto with = scratch("report_with_figures");
-  const auto drawn = run("report " + analysis.string() + " --out " + with.string() + " --fields " + fields.string());
+  const auto drawn =
+      run("report " + analysis.string() + " --out " + with.string() + " --fields " + fields.string());
   ASSERT_EQ(drawn.status, 0) << drawn.output;
   EXPECT_EQ(drawn.output.find("figures skipped"), std::string::npos) << drawn.output;
   for (const char* png : {"surface_profiles.png", "theta_vs_C_E.png", "flow_depth.png", "eps_field.png"})
@@ -290,7 +307,8 @@ void write_snapshots(const fs::path& path, const std::vector<int>& chain_sizes) 
 
 TEST(AnalyzeCommand, FindsThePlantedClustersInSnapshotsAndFitsTheirSizes) {
   const std::vector<int> planted{2, 2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 5, 6, 8, 11};
-  const auto fields = scratch("cluster_fields.h5"), snapshots = scratch("snapshots.h5"), out = scratch("clusters.json");
+  const auto fields = scratch("cluster_fields.h5"), snapshots = scratch("snapshots.h5"),
+             out = scratch("clusters.json");
   write_fields(fields);
   write_snapshots(snapshots, planted);
   const auto result = run("analyze " + fields.string() + " --out " + out.string() +
@@ -315,7 +333,8 @@ namespace {
 // A square lattice of particles (spacing d, one layer) filling the drum section below a 30 degree
 // surface, sheared at eps_dot_s = 40 omega above an interface 6 d (normal) below the surface.
 Frame lattice_bed(double omega) {
-  const double t = std::tan(30.0 * std::numbers::pi / 180.0), drop = 6 * d / std::cos(30.0 * std::numbers::pi / 180.0);
+  const double t = std::tan(30.0 * std::numbers::pi / 180.0),
+               drop = 6 * d / std::cos(30.0 * std::numbers::pi / 180.0);
   Frame frame;
   for (int i = -30; i <= 30; ++i)
     for (int j = -40; j <= 40; ++j) {
@@ -347,15 +366,17 @@ void write_lattice_bed(const fs::path& path, double omega) {
 TEST(AnalyzeCommand, CoarseGrainsSnapshotsItselfAndSaysWhyThereAreNoClusters) {
   const auto snapshots = scratch("lattice.h5"), out = scratch("lattice.json");
   write_lattice_bed(snapshots, 2 * std::numbers::pi * 20 / 60);
-  const auto result = run("analyze " + snapshots.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
+  const auto result =
+      run("analyze " + snapshots.string() + " --out " + out.string() + " --rpm 20 --surface-tension 0.073");
   ASSERT_EQ(result.status, 0) << result.output;
   const auto json = read_json(out);
-  EXPECT_NEAR(json.at("surface_slope_deg").get<double>(), 30.0, 1.0);  // a staircase of particles, not a plane
+  EXPECT_NEAR(json.at("surface_slope_deg").get<double>(), 30.0,
+              1.0);  // a staircase of particles, not a plane
   // The maximum of local slopes over +-2.5 d picks up the staircase of 1 d lattice steps.
   EXPECT_GE(json.at("repose_angle_deg").get<double>(), json.at("surface_slope_deg").get<double>());
   EXPECT_LT(json.at("repose_angle_deg").get<double>(), 30.0 + 4.0);
   EXPECT_NEAR(json.at("h_max_d").get<double>(), 6.5, 1.5);  // smoothing by w = 0.58 d widens the layer
-  EXPECT_TRUE(json.contains("clusters_skipped"));          // three frames, no contacts
+  EXPECT_TRUE(json.contains("clusters_skipped"));           // three frames, no contacts
 }
 
 // A LIGGGHTS 3.8 dump holds steps, not times: --time-step turns them into times for --from, and
@@ -372,8 +393,9 @@ TEST(AnalyzeCommand, MeasuresEveryFramesAnglesAndTakesDumpTimesFromTheTimeStep) 
       all << std::ifstream(scratch("one.dump")).rdbuf();
     }
   }
-  const auto result = run("analyze " + dump.string() + " --format liggghts --time-step 1e-5 --from 0.01 --out " +
-                          out.string() + " --rpm 20 --surface-tension 0");
+  const auto result =
+      run("analyze " + dump.string() + " --format liggghts --time-step 1e-5 --from 0.01 --out " +
+          out.string() + " --rpm 20 --surface-tension 0");
   ASSERT_EQ(result.status, 0) << result.output;
   const auto json = read_json(out);
   const auto& frames = json.at("frame_angles");

@@ -71,7 +71,8 @@ TEST(SlopeDeficit, APlaneInBondAndFroudeIsRecoveredFromFiveCases) {
   const auto truth = [](const continuum::LayerProblem& p) {
     return 0.03 - 0.02 * std::sqrt(p.bond_number()) - 2.0 * p.froude_number();
   };
-  for (const auto& [gamma, rpm] : std::vector<std::pair<double, double>>{{0.0, 10}, {0.0, 20}, {0.0365, 10}, {0.0365, 20}, {0.02, 15}}) {
+  for (const auto& [gamma, rpm] :
+       std::vector<std::pair<double, double>>{{0.0, 10}, {0.0, 20}, {0.0365, 10}, {0.0365, 20}, {0.02, 15}}) {
     auto p = quick_drum(gamma, rpm, gamma > 0 ? 39.0 : 34.0);
     cases.push_back({p, model_h_max(p, truth(p))});
   }

@@ -16,8 +16,8 @@ std::string viscous_pair(double youngs_modulus, double viscosity, const std::str
          "\npoisson_ratio = 0.25\ndensity = 2460.0\nrestitution = 0.9\n"
          "[[particles.list]]\nposition = [0.0, 0.0, 0.0]\nradius = 1.0e-3\n"
          "[[particles.list]]\nposition = [2.001e-3, 0.0, 0.0]\nradius = 1.0e-3\n"
-         "[liquid]\nsurface_tension = 0.073\nviscosity = " + std::to_string(viscosity) +
-         "\n[time]\nstep = " + step + "\nduration = 1e-3\n";
+         "[liquid]\nsurface_tension = 0.073\nviscosity = " +
+         std::to_string(viscosity) + "\n[time]\nstep = " + step + "\nduration = 1e-3\n";
 }
 
 TEST(AutomaticTimeStep, AutoStepFollowsTheViscousLimitOnSoftGrains) {
@@ -26,7 +26,8 @@ TEST(AutomaticTimeStep, AutoStepFollowsTheViscousLimitOnSoftGrains) {
   const double r = 1e-3, m = 4.0 / 3.0 * std::numbers::pi * r * r * r * 2460.0;
   const double limit = s.lubrication_time_limit();
   EXPECT_LT(limit, s.rayleigh_time());
-  const double normal_bound = 2.0 * (0.5 * m) / (6.0 * std::numbers::pi * 1.0 * (0.5 * r) * (0.5 * r) / (1e-3 * 0.5 * r));
+  const double normal_bound =
+      2.0 * (0.5 * m) / (6.0 * std::numbers::pi * 1.0 * (0.5 * r) * (0.5 * r) / (1e-3 * 0.5 * r));
   EXPECT_NEAR(limit, normal_bound, 1e-12 * limit);  // the normal squeeze term binds at s_min = 1e-3 R*
   EXPECT_DOUBLE_EQ(s.time_step(), s.time.rayleigh_fraction * limit);
 }

@@ -2,11 +2,11 @@
 // C-4, C-6 of section 12.4.
 #include "dem/contact/capillary_bridge.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace grainbridge::dem {
 namespace {
@@ -24,8 +24,7 @@ LiquidProperties water(double contact_angle = 0.0) {
 
 // The document prints `significant` digits; allow half a unit of the last one.
 void expect_printed(double actual, double printed, int significant) {
-  const double last_digit =
-      std::pow(10.0, std::floor(std::log10(std::abs(printed))) - significant + 1);
+  const double last_digit = std::pow(10.0, std::floor(std::log10(std::abs(printed))) - significant + 1);
   EXPECT_NEAR(actual, printed, 0.5 * last_digit) << "printed " << printed;
 }
 
@@ -63,11 +62,9 @@ double soulie_force(double r_i, double r_j, double gap, const LiquidProperties& 
   const double v_star = volume / std::pow(r_2, 3);
   const double theta = liquid.contact_angle;
   const double a = -1.1 * std::pow(v_star, -0.53);
-  const double b = (-0.148 * std::log(v_star) - 0.96) * theta * theta -
-                   0.0082 * std::log(v_star) + 0.48;
+  const double b = (-0.148 * std::log(v_star) - 0.96) * theta * theta - 0.0082 * std::log(v_star) + 0.48;
   const double c = 0.0018 * std::log(v_star) + 0.078;
-  return std::numbers::pi * liquid.surface_tension * std::sqrt(r_i * r_j) *
-         (c + std::exp(a * gap / r_2 + b));
+  return std::numbers::pi * liquid.surface_tension * std::sqrt(r_i * r_j) * (c + std::exp(a * gap / r_2 + b));
 }
 
 TEST(CapillaryBridge, CachedConstantsReproduceTheLiteralLawToRoundOff) {
@@ -103,8 +100,7 @@ TEST(CapillaryBridge, SwappingPartnersGivesIdenticalConstants) {
     EXPECT_EQ(ij.exp_b, ji.exp_b);
     EXPECT_EQ(ij.c, ji.c);
     EXPECT_EQ(ij.rupture_distance, ji.rupture_distance);
-    EXPECT_EQ(birth_distance(0.95e-3, 1.05e-3, water(theta)),
-              birth_distance(1.05e-3, 0.95e-3, water(theta)));
+    EXPECT_EQ(birth_distance(0.95e-3, 1.05e-3, water(theta)), birth_distance(1.05e-3, 0.95e-3, water(theta)));
   }
 }
 
@@ -123,7 +119,8 @@ TEST(CapillaryBridge, ForceScalesWithSurfaceTension) {
 
 TEST(CapillaryBridge, OverlapGivesTheContactValue) {
   const auto bridge = form_bridge(1e-3, 1e-3, water());
-  for (double overlap : {1e-12, 1e-9, 1e-6, 1e-4}) EXPECT_EQ(bridge.force(soulie, -overlap), bridge.force(soulie, 0.0));
+  for (double overlap : {1e-12, 1e-9, 1e-6, 1e-4})
+    EXPECT_EQ(bridge.force(soulie, -overlap), bridge.force(soulie, 0.0));
   expect_printed(bridge.force(soulie, -1e-6), 4.0136e-4, 5);
 }
 
@@ -246,7 +243,8 @@ TEST(CapillaryBridge, PairEscapesOnlyAboveTheEscapeVelocity) {
   EXPECT_FALSE(escapes(0.09));
   const double reduced_mass = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9 / 2;
   expect_printed(reduced_mass, 5.1522e-6, 5);
-  const double escape_speed = std::sqrt(2 * form_bridge(1e-3, 1e-3, water()).energy(soulie, 0.0) / reduced_mass);
+  const double escape_speed =
+      std::sqrt(2 * form_bridge(1e-3, 1e-3, water()).energy(soulie, 0.0) / reduced_mass);
   expect_printed(escape_speed, 0.10675, 5);
   EXPECT_TRUE(escapes(1.001 * escape_speed));
   EXPECT_FALSE(escapes(0.999 * escape_speed));
@@ -271,7 +269,8 @@ TEST(CapillaryWallBridge, RupturesAtTheGrainsLiquidVolumeAndFormsAtItsFilm) {
   // V_b = 0.05 * 0.02 * (4/3) pi r^3 = 4.18879e-12 m^3 for r = 1 mm.
   expect_printed(std::pow(wall.rupture_distance, 3), 4.18879e-12, 6);
   EXPECT_DOUBLE_EQ(wall_birth_distance(1e-3, liquid), 0.007e-3);
-  EXPECT_NEAR(wall.energy(soulie, 0.0), simpson(wall, 0.0, wall.rupture_distance, 2000), 1e-10 * wall.energy(soulie, 0.0));
+  EXPECT_NEAR(wall.energy(soulie, 0.0), simpson(wall, 0.0, wall.rupture_distance, 2000),
+              1e-10 * wall.energy(soulie, 0.0));
 }
 
 TEST(CapillaryBridge, NeighbourCutOffCoversTheLargestRupture) {

@@ -1,13 +1,13 @@
 // checkpoint.h5: a restart continues bit for bit.
-#include <gtest/gtest.h>
+#include "dem/io/checkpoint.hpp"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "common/error.hpp"
-#include "dem/io/checkpoint.hpp"
 #include "dem_test_support.hpp"
 
 namespace grainbridge::dem {
@@ -54,7 +54,9 @@ void expect_restart_continues_bit_for_bit(const Scene& s, std::int64_t n, const 
   EXPECT_EQ(straight.energy().residual, second.energy().residual);
 }
 
-TEST(Checkpoint, RestartContinuesBitForBit) { expect_restart_continues_bit_for_bit(rotating_drum(), 2400, "checkpoint.h5"); }
+TEST(Checkpoint, RestartContinuesBitForBit) {
+  expect_restart_continues_bit_for_bit(rotating_drum(), 2400, "checkpoint.h5");
+}
 
 // The bridges' constants and their birth/rupture state travel through the checkpoint too.
 TEST(Checkpoint, AWetRestartContinuesBitForBit) {

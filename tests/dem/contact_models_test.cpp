@@ -29,7 +29,8 @@ TEST(ContactModels, EveryModelOfEveryKindIsRegisteredOnce) {
     EXPECT_FALSE(m.explain.empty()) << m.name;
     EXPECT_FALSE(m.history.empty()) << m.name;
   }
-  for (NormalModel n : {NormalModel::hertz, NormalModel::hooke}) EXPECT_NO_THROW(sub_model("normal", normal_model_name(n)));
+  for (NormalModel n : {NormalModel::hertz, NormalModel::hooke})
+    EXPECT_NO_THROW(sub_model("normal", normal_model_name(n)));
   for (RollingModel r : {RollingModel::none, RollingModel::epsd, RollingModel::epsd2})
     EXPECT_NO_THROW(sub_model("rolling", rolling_model_name(r)));
   for (CohesionModel c : {CohesionModel::none, CohesionModel::soulie, CohesionModel::willett})
@@ -42,9 +43,10 @@ TEST(ContactModels, DispatchCallsTheInstantiationOfTheChosenModels) {
     for (RollingModel r : {RollingModel::none, RollingModel::epsd, RollingModel::epsd2})
       for (CohesionModel c : {CohesionModel::none, CohesionModel::soulie, CohesionModel::willett})
         for (bool l : {false, true}) {
-          const ModelChoice got = dispatch_models(n, r, c, l, []<NormalModel N, RollingModel R, CohesionModel C, bool L>() {
-            return ModelChoice{N, R, C, L};
-          });
+          const ModelChoice got =
+              dispatch_models(n, r, c, l, []<NormalModel N, RollingModel R, CohesionModel C, bool L>() {
+                return ModelChoice{N, R, C, L};
+              });
           EXPECT_EQ(got.normal, n);
           EXPECT_EQ(got.rolling, r);
           EXPECT_EQ(got.cohesion, c);
@@ -55,7 +57,8 @@ TEST(ContactModels, DispatchCallsTheInstantiationOfTheChosenModels) {
 // ---- Hooke ----
 
 ContactParameters hooke_parameters(double stiffness, double restitution) {
-  ContactParameters p = contact_parameters(material(6e10, 0.25, 2460, restitution), material(6e10, 0.25, 2460, restitution));
+  ContactParameters p =
+      contact_parameters(material(6e10, 0.25, 2460, restitution), material(6e10, 0.25, 2460, restitution));
   p.normal = NormalModel::hooke;
   p.hooke_stiffness = stiffness;
   return p;
@@ -64,7 +67,8 @@ ContactParameters hooke_parameters(double stiffness, double restitution) {
 Scene hooke_pair(double stiffness, double restitution, double approach, double steps_per_contact) {
   const double m_eff = 0.5 * bead_mass;
   const double contact_time = pi * std::sqrt(m_eff / stiffness);
-  Scene s = pair_impact(material(6e10, 0.25, 2460, restitution), r1, 0.5 * approach, contact_time / steps_per_contact);
+  Scene s = pair_impact(material(6e10, 0.25, 2460, restitution), r1, 0.5 * approach,
+                        contact_time / steps_per_contact);
   s.contact.normal = NormalModel::hooke;
   s.contact.stiffness = stiffness;
   return s;

@@ -132,7 +132,9 @@ inline double pair_overlap(const Simulation& s) {
   return p.radius[0] + p.radius[1] - (p.position[0] - p.position[1]).norm();
 }
 
-inline double plane_overlap(const Simulation& s) { return s.particles().radius[0] - s.particles().position[0].y(); }
+inline double plane_overlap(const Simulation& s) {
+  return s.particles().radius[0] - s.particles().position[0].y();
+}
 
 inline Simulation make(const Scene& s) { return Simulation(s, scene_particles(s)); }
 

@@ -60,7 +60,8 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
   for (const auto& f : frame.contacts.force_capillary) pulling += f.squaredNorm() > 0.0;
   EXPECT_GT(pulling, 100u) << "the wet drum should hold many bridges";
   ASSERT_EQ(one.size(), 800u);
-  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two.particles().position[i]) << "particle " << i;
+  for (std::size_t i = 0; i < one.size(); ++i)
+    ASSERT_EQ(one[i], two.particles().position[i]) << "particle " << i;
 }
 
 TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
@@ -114,7 +115,8 @@ TEST(NeighbourList, HistorySurvivesRebuildsKeyedByPartnerId) {
   std::vector<std::pair<std::size_t, Vec3>> springs;
   for (std::size_t i = 0; i < sim.particles().size(); ++i)
     for (std::size_t k = list.begin(i); k < list.end(i); ++k)
-      if (list.history(k).tangential.norm() > 0.0) springs.emplace_back(i * 100000 + list.partner(k), list.history(k).tangential);
+      if (list.history(k).tangential.norm() > 0.0)
+        springs.emplace_back(i * 100000 + list.partner(k), list.history(k).tangential);
   ASSERT_GT(springs.size(), 10u);
   list.build(sim.particles(), sim.neighbour_settings());
   for (const auto& [key, xi] : springs) {
@@ -133,7 +135,8 @@ TEST(Drum, GeneratedPackingHasNoOverlapAndLiesInside) {
     EXPECT_LE(p.radius[i], 1.05e-3 + 1e-15);
     EXPECT_GE(p.radius[i], 0.95e-3 - 1e-15);
     EXPECT_FALSE(walls.outside(p.position[i], WallState{}));
-    walls.near(p.position[i], p.radius[i], 0.0, WallState{}, [&](const WallTouch&) { ADD_FAILURE() << "wall overlap " << i; });
+    walls.near(p.position[i], p.radius[i], 0.0, WallState{},
+               [&](const WallTouch&) { ADD_FAILURE() << "wall overlap " << i; });
     for (std::size_t j = i + 1; j < p.size(); ++j)
       ASSERT_GT((p.position[i] - p.position[j]).norm(), p.radius[i] + p.radius[j]) << i << " " << j;
   }
@@ -159,7 +162,7 @@ TEST(Drum, SphereOnRotatingMantlePicksUpTheWallSpeed) {
   const auto& p = sim.particles();
   const Vec3 x = p.position[0];
   const Vec3 outward(x.x(), x.y(), 0.0);
-  const Vec3 n = -outward.normalized();                // wall -> particle
+  const Vec3 n = -outward.normalized();  // wall -> particle
   const Vec3 point = R * outward.normalized() + Vec3(0, 0, x.z());
   const Vec3 contact_velocity = p.velocity[0] + p.angular_velocity[0].cross(-r * n);
   const double omega = rpm * 2 * std::numbers::pi / 60;
@@ -178,13 +181,15 @@ TEST(Drum, LiftersRotateWithTheDrum) {
   const Walls walls(d, {});
   auto lifter_touches = [&](const Vec3& x, double angle) {
     int hits = 0;
-    walls.near(x, 1e-3, 0.0, WallState{angle, 0.0, 0.0}, [&](const WallTouch& t) { hits += t.frame_id == wall_id::lifter; });
+    walls.near(x, 1e-3, 0.0, WallState{angle, 0.0, 0.0},
+               [&](const WallTouch& t) { hits += t.frame_id == wall_id::lifter; });
     return hits;
   };
   // A sphere resting on the first lifter (at the bottom) in the drum's frame, carried round.
   for (double angle : {0.0, 0.3, 1.0, 2.5}) {
     const double phi = -0.5 * std::numbers::pi + angle;
-    const Vec3 beside(0.049 * std::cos(phi) - 1.5e-3 * std::sin(phi), 0.049 * std::sin(phi) + 1.5e-3 * std::cos(phi), 0.005);
+    const Vec3 beside(0.049 * std::cos(phi) - 1.5e-3 * std::sin(phi),
+                      0.049 * std::sin(phi) + 1.5e-3 * std::cos(phi), 0.005);
     EXPECT_EQ(lifter_touches(beside, angle), 1) << angle;
     EXPECT_EQ(lifter_touches(beside, angle + 0.2), 0) << angle;
   }
@@ -192,7 +197,8 @@ TEST(Drum, LiftersRotateWithTheDrum) {
   Scene s = small_drum(10, 60.0);
   Simulation sim = make(s);
   sim.advance(static_cast<std::int64_t>(0.1 / sim.time_step()));
-  EXPECT_NEAR(sim.clock().drum_angle, 2 * std::numbers::pi * (sim.time() - s.time.settle), 2 * std::numbers::pi * sim.time_step());
+  EXPECT_NEAR(sim.clock().drum_angle, 2 * std::numbers::pi * (sim.time() - s.time.settle),
+              2 * std::numbers::pi * sim.time_step());
 }
 
 TEST(Drum, WetKernelWithoutSurfaceTensionOrViscosityGivesTheDryTrajectory) {

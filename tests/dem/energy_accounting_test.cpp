@@ -42,7 +42,8 @@ TEST(EnergyAccounting, NormalDampingTakesWhatRestitutionSays) {
 TEST(EnergyAccounting, SlidingFrictionTakesTwoSeventhsOfTheKineticEnergy) {
   const Material m = material(6e8, 0.25, 2460, 0.9, 0.5);
   const double mass = 2460 * 4.0 / 3.0 * std::numbers::pi * r1 * r1 * r1;
-  const double static_overlap = std::pow(3.0 * mass * 9.81 / (4.0 * effective_youngs_modulus(m, m) * std::sqrt(r1)), 2.0 / 3.0);
+  const double static_overlap =
+      std::pow(3.0 * mass * 9.81 / (4.0 * effective_youngs_modulus(m, m) * std::sqrt(r1)), 2.0 / 3.0);
   Scene s = bare_scene(m, 0.2 * rayleigh_time(r1, m));
   s.gravity = Vec3(0, -9.81, 0);
   s.planes.push_back(PlaneWall{});
@@ -72,9 +73,10 @@ TEST(EnergyAccounting, TheLossesCloseAWetDrumsBalanceToFirstOrderInTheStep) {
     sim.advance(static_cast<std::int64_t>(std::llround(0.35 / sim.time_step())));
     const auto e = sim.energy();
     const ContactLosses& l = e.losses;
-    std::cout << "dt = " << rayleigh_fraction << " t_R: dissipated " << e.dissipated << " J: normal " << l.normal_damping
-              << ", tangential " << l.tangential << ", rolling " << l.rolling << ", bridge formation "
-              << l.bridge_formation << ", residual " << e.residual << ", wall work " << e.wall_work << "\n";
+    std::cout << "dt = " << rayleigh_fraction << " t_R: dissipated " << e.dissipated << " J: normal "
+              << l.normal_damping << ", tangential " << l.tangential << ", rolling " << l.rolling
+              << ", bridge formation " << l.bridge_formation << ", residual " << e.residual << ", wall work "
+              << e.wall_work << "\n";
     return e;
   };
   const auto coarse = run(0.1), fine = run(0.05);

@@ -21,7 +21,8 @@ double pair_contact_time(const Material& m, double approach) {
 }
 
 Impact pair_hit(const Material& m, double approach, double steps_per_contact) {
-  Simulation sim = make(pair_impact(m, r1, 0.5 * approach, pair_contact_time(m, approach) / steps_per_contact));
+  Simulation sim =
+      make(pair_impact(m, r1, 0.5 * approach, pair_contact_time(m, approach) / steps_per_contact));
   return record_impact(sim, pair_overlap);
 }
 
@@ -148,7 +149,8 @@ TEST(HertzMindlin, SphereRestsOnPlaneAtStaticOverlapS1) {
 
 Scene resting_on_plane(const Material& m, const Vec3& v, const Vec3& w) {
   const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r1 * r1 * r1;
-  const double static_overlap = std::pow(3.0 * mass * 9.81 / (4.0 * effective_youngs_modulus(m, m) * std::sqrt(r1)), 2.0 / 3.0);
+  const double static_overlap =
+      std::pow(3.0 * mass * 9.81 / (4.0 * effective_youngs_modulus(m, m) * std::sqrt(r1)), 2.0 / 3.0);
   Scene s = bare_scene(m, 0.2 * rayleigh_time(r1, m));
   s.gravity = Vec3(0, -9.81, 0);
   s.planes.push_back(PlaneWall{});
@@ -169,7 +171,8 @@ TEST(HertzMindlin, SlidingSphereStartsRollingAtFiveSeventhsF1) {
   EXPECT_NEAR(-sim.particles().angular_velocity[0].z() * r1, v.x(), 0.005 * 0.071429);
   const double travel_at_roll = 0.1 * t_roll - 0.25 * 9.81 * t_roll * t_roll;
   EXPECT_NEAR(travel_at_roll, 0.4993e-3, 1e-6);
-  EXPECT_NEAR(sim.particles().position[0].x(), travel_at_roll + v.x() * (sim.time() - t_roll), 0.005 * 0.4993e-3);
+  EXPECT_NEAR(sim.particles().position[0].x(), travel_at_roll + v.x() * (sim.time() - t_roll),
+              0.005 * 0.4993e-3);
 }
 
 TEST(RollingResistance, RollingSphereDeceleratesAtFiveSeventhsMuRGRR1) {
@@ -236,7 +239,7 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
   const Vec3 torque = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, m_old, lost);
   const double spring = k_r * omega * dt, damping = 0.3 * 2.0 * std::sqrt(inertia * k_r) * omega;
   EXPECT_NEAR(-torque.y(), spring + damping, 1e-12 * (spring + damping));
-  EXPECT_GT(damping, spring);  // the term is really there
+  EXPECT_GT(damping, spring);     // the term is really there
   k.omega_rel = Vec3(0, 1e9, 0);  // one step past the cap (k_r omega dt = 11 x the cap)
   Vec3 capped = Vec3::Zero();
   const Vec3 at_cap = rolling_resistance<RollingModel::epsd>(k, h, h.force, p, inertia, dt, capped, lost);
@@ -259,7 +262,8 @@ TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   rolling_resistance<RollingModel::epsd>(k, h, h.force, p, 0.0, dt, m_epsd, lost);
   EXPECT_NEAR(m_epsd.y(), 2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff * dtheta, 1e-12 * m_epsd.y());
   EXPECT_NEAR(2.25 * h.k_n * 1e-6 * k.r_eff * k.r_eff, 5.4e-7, 0.01 * 5.4e-7);
-  for (int n = 0; n < 2000; ++n) rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old, lost);
+  for (int n = 0; n < 2000; ++n)
+    rolling_resistance<RollingModel::epsd2>(k, h, h.force, p, 0.0, dt, m_old, lost);
   EXPECT_NEAR(m_old.norm(), 0.001 * k.r_eff * h.force, 1e-12);
   k.omega_rel = Vec3(1.0, 0, 0);  // twisting about n
   Vec3 twist = Vec3::Zero();
@@ -302,7 +306,8 @@ Parting step_until_the_surfaces_part(Simulation& sim) {
 TEST(TangentialHistory, APairsSpringIsZeroOnceItsSurfacesPart) {
   Material m = material(6e10, 0.25, 2460, 0.9, 0.5);
   const double dt = pair_contact_time(m, 0.2) / 100;
-  Simulation sim = make(pair_impact(m, r1, 0.1, dt, Vec3(0, 0, 200.0)));  // the spin slides the contact along y
+  Simulation sim =
+      make(pair_impact(m, r1, 0.1, dt, Vec3(0, 0, 200.0)));  // the spin slides the contact along y
   const Parting p = step_until_the_surfaces_part(sim);
   ASSERT_TRUE(p.after) << "the pair left the list or never parted";
   EXPECT_EQ(p.after->tangential.norm(), 0.0);

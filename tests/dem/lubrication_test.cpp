@@ -1,10 +1,10 @@
 // Lubrication force of a bridge against docs/wet-physics.md ("Lubrication") and test V-1.
 #include "dem/contact/lubrication.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 namespace grainbridge::dem {
 namespace {
@@ -71,7 +71,6 @@ TEST(Lubrication, VanishesForAnInviscidLiquid) {
   EXPECT_EQ(lubrication_tangential(r_eff, 10e-6, Vec3(0.1, 0, 0), dry).norm(), 0.0);
 }
 
-
 constexpr double reduced_mass = 5.1522e-6;  // two 1 mm glass beads (kg)
 
 TEST(LubricationTimeStep, WaterOnGlassBeadsIsFarFromTheBound) {
@@ -83,7 +82,8 @@ TEST(LubricationTimeStep, TangentialBoundTakesOverForLargeCutOffs) {
   auto rough = water();
   rough.min_separation_ratio = 0.3;
   const double s_min = 0.3 * r_eff;
-  const double tangential = 3.5 * 6 * std::numbers::pi * 8.9e-4 * r_eff * (8.0 / 15.0 * std::log(1 / 0.3) + 0.9588);
+  const double tangential =
+      3.5 * 6 * std::numbers::pi * 8.9e-4 * r_eff * (8.0 / 15.0 * std::log(1 / 0.3) + 0.9588);
   ASSERT_GT(tangential, 6 * std::numbers::pi * 8.9e-4 * r_eff * r_eff / s_min);
   EXPECT_DOUBLE_EQ(lubrication_critical_time_step(r_eff, reduced_mass, rough), 2 * reduced_mass / tangential);
 }

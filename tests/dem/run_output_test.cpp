@@ -23,7 +23,8 @@ Scene dropped_beads(const fs::path& out, double duration) {
   Scene s = bare_scene(material(1e7, 0.25, 2460, 0.5, 0.3), 2e-5);
   s.gravity = Vec3(0, -9.81, 0);
   s.planes.push_back(PlaneWall{});
-  for (int k = 0; k < 3; ++k) s.particles.push_back(sphere(Vec3(3e-3 * k, 2e-3 + 1e-3 * k, 0), Vec3::Zero(), 1e-3));
+  for (int k = 0; k < 3; ++k)
+    s.particles.push_back(sphere(Vec3(3e-3 * k, 2e-3 + 1e-3 * k, 0), Vec3::Zero(), 1e-3));
   s.time.duration = duration;
   s.output.directory = out.string();
   s.output.snapshot_interval = 0.01;
@@ -84,7 +85,9 @@ TEST_F(RunOutput, ARestartDropsATornLastRowAndContinuesTheFile) {
   ASSERT_EQ(after.size(), before.size() + 10u);  // t = 0.11 ... 0.2 appended
   for (std::size_t k = 0; k < before.size(); ++k) EXPECT_EQ(after[k], before[k]);
   for (std::size_t k = 1; k < after.size(); ++k) {
-    EXPECT_EQ(std::count(after[k].begin(), after[k].end(), ','), std::count(after[0].begin(), after[0].end(), ',')) << after[k];
+    EXPECT_EQ(std::count(after[k].begin(), after[k].end(), ','),
+              std::count(after[0].begin(), after[0].end(), ','))
+        << after[k];
     if (k > 1) {
       EXPECT_GT(std::stod(after[k]), std::stod(after[k - 1]));
     }

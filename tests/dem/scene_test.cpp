@@ -1,4 +1,6 @@
 // Scene parsing: defaults, resolved.toml round trip, and malformed scenes (table-driven).
+#include "dem/scene/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "common/error.hpp"
 #include "dem/scene/overlap_guard.hpp"
-#include "dem/scene/scene.hpp"
 
 namespace grainbridge::dem {
 namespace {
@@ -52,12 +53,14 @@ struct Malformed {
 
 const Malformed malformed[] = {
     {"unknown top-level key", "name = \"base\"", "nmae = \"base\"", "unknown key 'nmae'"},
-    {"misspelt material key", "youngs_modulus = 1.0e7", "youngs_modulu = 1.0e7", "unknown key 'material.youngs_modulu'"},
+    {"misspelt material key", "youngs_modulus = 1.0e7", "youngs_modulu = 1.0e7",
+     "unknown key 'material.youngs_modulu'"},
     {"zero restitution", "restitution = 0.9", "restitution = 0.0", "key 'material.restitution'"},
     {"restitution above one", "restitution = 0.9", "restitution = 1.5", "key 'material.restitution'"},
     {"Poisson ratio 0.5", "poisson_ratio = 0.25", "poisson_ratio = 0.5", "key 'material.poisson_ratio'"},
     {"negative density", "density = 2460.0", "density = -1.0", "key 'material.density'"},
-    {"modulus as a word", "youngs_modulus = 1.0e7", "youngs_modulus = \"hard\"", "key 'material.youngs_modulus'"},
+    {"modulus as a word", "youngs_modulus = 1.0e7", "youngs_modulus = \"hard\"",
+     "key 'material.youngs_modulus'"},
     {"unknown rolling model", "rolling_model = \"epsd2\"", "rolling_model = \"epsd3\"", "one of"},
     {"negative diameter", "diameter = 2.0e-3", "diameter = -2.0e-3", "key 'particles.diameter'"},
     {"count and list", "diameter = 2.0e-3",
@@ -70,33 +73,40 @@ const Malformed malformed[] = {
     {"negative lifter count", "lifters = 4", "lifters = -1", "key 'drum.lifters'"},
     {"step above 0.3 Rayleigh times", "step = \"auto\"", "step = 1.0e-3", "Rayleigh times"},
     {"step as a word", "step = \"auto\"", "step = \"fast\"", "\"auto\""},
-    {"rayleigh fraction too large", "step = \"auto\"", "rayleigh_fraction = 0.5", "key 'time.rayleigh_fraction'"},
-    {"zero snapshot interval", "snapshot_interval = 0.01", "snapshot_interval = 0.0", "key 'output.snapshot_interval'"},
+    {"rayleigh fraction too large", "step = \"auto\"", "rayleigh_fraction = 0.5",
+     "key 'time.rayleigh_fraction'"},
+    {"zero snapshot interval", "snapshot_interval = 0.01", "snapshot_interval = 0.0",
+     "key 'output.snapshot_interval'"},
     {"gravity with two components", "acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -9.81]",
      "key 'gravity.acceleration'"},
     {"contact angle above 90 degrees", "[gravity]", "[liquid]\ncontact_angle_deg = 120.0\n[gravity]",
      "key 'liquid.contact_angle_deg'"},
-    {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]", "one of"},
+    {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]",
+     "one of"},
     {"zero wall normal", "[time]", "[[walls]]\nnormal = [0.0, 0.0, 0.0]\n[time]", "key 'walls[0].normal'"},
     {"unknown wall type", "[time]", "[[walls]]\ntype = \"sphere\"\nnormal = [0.0, 1.0, 0.0]\n[time]",
      "key 'walls[0].type'"},
     {"negative skin", "[time]", "[neighbour]\nskin = -1e-4\n[time]", "key 'neighbour.skin'"},
-    {"zero overlap guard", "[time]", "[guard]\nmax_overlap_ratio = 0.0\n[time]", "key 'guard.max_overlap_ratio'"},
+    {"zero overlap guard", "[time]", "[guard]\nmax_overlap_ratio = 0.0\n[time]",
+     "key 'guard.max_overlap_ratio'"},
     {"particle outside the drum", "count = 100\ndiameter = 2.0e-3",
      "[[particles.list]]\nposition = [0.5, 0.0, 0.003]\nradius = 1e-3", "inside the drum"},
     {"no particles", "[particles]\ncount = 100\ndiameter = 2.0e-3", "", "key 'particles'"},
     {"not TOML", "[material]", "[material", "not valid TOML"},
     {"unknown normal model", "[time]", "[contact]\nnormal = \"dmt\"\n[time]", "key 'contact.normal'"},
-    {"Hooke without a stiffness", "[time]", "[contact]\nnormal = \"hooke\"\n[time]", "exactly one of stiffness"},
+    {"Hooke without a stiffness", "[time]", "[contact]\nnormal = \"hooke\"\n[time]",
+     "exactly one of stiffness"},
     {"Hooke with two stiffnesses", "[time]",
      "[contact]\nnormal = \"hooke\"\nstiffness = 100.0\ncharacteristic_velocity = 1.0\n[time]",
      "key 'contact.characteristic_velocity'"},
     {"a Hooke key with Hertz", "[time]", "[contact]\nstiffness = 100.0\n[time]", "key 'contact.stiffness'"},
     {"negative Hooke stiffness", "[time]", "[contact]\nnormal = \"hooke\"\nstiffness = -1.0\n[time]",
      "key 'contact.stiffness'"},
-    {"unknown cohesion law", "[time]", "[contact]\ncohesion = \"rabinovich\"\n[time]", "key 'contact.cohesion'"},
+    {"unknown cohesion law", "[time]", "[contact]\ncohesion = \"rabinovich\"\n[time]",
+     "key 'contact.cohesion'"},
     {"Hooke step above 0.3 sqrt(m/k)", "[time]\nstep = \"auto\"",
-     "[contact]\nnormal = \"hooke\"\nstiffness = 1.0e6\n[time]\nstep = 1.0e-5", "sqrt(m*/k_n) of the Hooke spring"},
+     "[contact]\nnormal = \"hooke\"\nstiffness = 1.0e6\n[time]\nstep = 1.0e-5",
+     "sqrt(m*/k_n) of the Hooke spring"},
 };
 
 std::string variant(const Malformed& m) {
@@ -159,7 +169,8 @@ TEST(OverlapGuard, IsTwiceTheHertzOverlapOfTheFastestLandingPlusABridgesPull) {
   std::string text = base;
   text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 1.0\n[gravity]");
   const auto wet = expected_overlap(parse_scene_text(text, "scene.toml"));
-  const double bridge = std::pow(3.0 * 2.0 * std::numbers::pi * 1.0 * r / (4.0 * y * std::sqrt(0.5 * r)), 2.0 / 3.0) / r;
+  const double bridge =
+      std::pow(3.0 * 2.0 * std::numbers::pi * 1.0 * r / (4.0 * y * std::sqrt(0.5 * r)), 2.0 / 3.0) / r;
   EXPECT_NEAR(wet.bridge_ratio, bridge, 1e-9 * bridge);
   EXPECT_NEAR(wet.limit, 2.0 * (impact + bridge), 1e-9);
 
@@ -185,11 +196,14 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
     std::string from, to, expected;
   };
   const Case cases[] = {
-      {"density = 2460.0", "density = 2.46e33", "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
-      {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]", "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m"},
+      {"density = 2460.0", "density = 2.46e33",
+       "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
+      {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]",
+       "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m"},
       {"[gravity]", "[liquid]\nviscosity = 1e308\n[gravity]", "key 'liquid.viscosity'"},
       {"[gravity]", "[liquid]\nvolume_fraction = 16\n[gravity]", "key 'liquid.volume_fraction'"},
-      {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10", "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
+      {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
+       "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
   };
   for (const auto& c : cases) {
     std::string text = base;
@@ -202,7 +216,8 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
     }
     const Scene allowed = parse_scene_text(text + "[checks]\nallow_implausible = true\n", "scene.toml");
     ASSERT_FALSE(allowed.warnings.empty()) << c.to;
-    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos) << allowed.warnings[0];
+    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
+        << allowed.warnings[0];
   }
 }
 
@@ -236,21 +251,28 @@ TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
   EXPECT_DOUBLE_EQ(easo.liquid->properties.film_thickness_ratio, 0.0);
   EXPECT_EQ(easo.liquid->friction_normal_force, FrictionNormalForce::contact);
   EXPECT_FALSE(easo.drum->walls.wall_bridges);  // wall/gran walls carry no bridge
-  EXPECT_FALSE(parse_scene_text(text + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
-  EXPECT_TRUE(parse_scene_text(base + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
+  EXPECT_FALSE(
+      parse_scene_text(text + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
+  EXPECT_TRUE(
+      parse_scene_text(base + "\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n", "scene.toml").planes.at(0).bridges);
   // check shows what the preset set, and the resolved scene parses back to the same switches.
   const std::string resolved = resolved_toml(easo);
-  EXPECT_NE(resolved.find("preset = \"liggghts_easo\"  # sets: bridge_volume = \"geometric\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("preset = \"liggghts_easo\"  # sets: bridge_volume = \"geometric\""),
+            std::string::npos)
+      << resolved;
   EXPECT_NE(resolved.find("bridge_volume = \"geometric\"\n"), std::string::npos) << resolved;
-  EXPECT_EQ(parse_scene_text(resolved, "resolved.toml").liquid->properties.bridge_volume, BridgeVolume::geometric);
+  EXPECT_EQ(parse_scene_text(resolved, "resolved.toml").liquid->properties.bridge_volume,
+            BridgeVolume::geometric);
   EXPECT_EQ(resolved_toml(parse_scene_text(resolved, "resolved.toml")), resolved);
 
   std::string given = base;
-  given.replace(given.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts_easo\"\nbridge_share = 0.05\n[gravity]");
+  given.replace(given.find("[gravity]"), 9,
+                "[liquid]\npreset = \"liggghts_easo\"\nbridge_share = 0.05\n[gravity]");
   given.replace(given.find("lifters = 4"), 11, "lifters = 4\nwall_bridges = true");
   const Scene mixed = parse_scene_text(given, "scene.toml");
   EXPECT_DOUBLE_EQ(mixed.liquid->properties.bridge_share, 0.05);
-  EXPECT_EQ(mixed.liquid->properties.bridge_volume, BridgeVolume::share);  // a share given means the share rule
+  EXPECT_EQ(mixed.liquid->properties.bridge_volume,
+            BridgeVolume::share);  // a share given means the share rule
   EXPECT_DOUBLE_EQ(mixed.liquid->properties.film_thickness_ratio, 0.0);
   EXPECT_TRUE(mixed.drum->walls.wall_bridges);
 
@@ -266,7 +288,8 @@ TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
 
 TEST(SceneParsing, ResolvedSceneParsesBackToItself) {
   std::string text = base;
-  text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 0.1\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n[gravity]");
+  text.replace(text.find("[gravity]"), 9,
+               "[liquid]\nsurface_tension = 0.1\n[[walls]]\nnormal = [0.0, 1.0, 0.0]\n[gravity]");
   const std::string once = resolved_toml(parse_scene_text(text, "scene.toml"));
   const std::string twice = resolved_toml(parse_scene_text(once, "resolved.toml"));
   EXPECT_EQ(once, twice);

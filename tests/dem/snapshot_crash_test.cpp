@@ -1,15 +1,14 @@
 // SIGKILL at random moments, also inside a write: every frame the writer had returned from must
 // read back intact, from a fresh file and from a file continued after earlier kills.
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
-
 #include <chrono>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <random>
 #include <thread>
 
@@ -89,7 +88,8 @@ void expect_intact(const fs::path& path, std::int64_t reported) {
   ASSERT_GE(static_cast<std::int64_t>(frames), reported + 1) << "a reported frame is missing";
   for (std::size_t f = 0; f < frames; ++f) {
     const Frame read = layout::read_frame(file, f);
-    ASSERT_TRUE(test::same_frame(read, test::sorted_by_id(test::test_frame(static_cast<std::int64_t>(f), particles))))
+    ASSERT_TRUE(
+        test::same_frame(read, test::sorted_by_id(test::test_frame(static_cast<std::int64_t>(f), particles))))
         << "frame " << f << " differs from what was written";
   }
 }
@@ -110,10 +110,12 @@ TEST(SnapshotWriter, EveryReportedFrameSurvivesSigkillAtRandomMoments) {
       // Continue after the last committed frame, so the file keeps frame k = step k.
       const std::int64_t resume = reported_total;
       const std::int64_t reported =
-          kill_during_write(path, resume < 0 ? std::numeric_limits<std::int64_t>::max() : resume, frames_before(rng),
-                            std::chrono::microseconds(delay_us(rng)), run % 2 == 1);
+          kill_during_write(path, resume < 0 ? std::numeric_limits<std::int64_t>::max() : resume,
+                            frames_before(rng), std::chrono::microseconds(delay_us(rng)), run % 2 == 1);
       expect_intact(path, std::max(reported, reported_total));
-      if (fs::exists(path)) reported_total = static_cast<std::int64_t>(layout::committed_frames(layout::open_snapshots(path))) - 1;
+      if (fs::exists(path))
+        reported_total =
+            static_cast<std::int64_t>(layout::committed_frames(layout::open_snapshots(path))) - 1;
     }
     frames_written += reported_total + 1;
   }

@@ -35,7 +35,8 @@ inline Frame test_frame(std::int64_t step, std::size_t particles, bool capillary
   const std::size_t contacts = static_cast<std::size_t>(step % 7) * 3;
   for (std::size_t c = 0; c < contacts; ++c) {
     const auto i = static_cast<std::int64_t>(c % particles);
-    f.contacts.pairs.push_back({i, c % 5 == 0 ? wall_id::drum_mantle : (i + 1) % static_cast<std::int64_t>(particles)});
+    f.contacts.pairs.push_back(
+        {i, c % 5 == 0 ? wall_id::drum_mantle : (i + 1) % static_cast<std::int64_t>(particles)});
     f.contacts.branch.push_back(pattern3(step, c, 4));
     f.contacts.force_normal.push_back(pattern3(step, c, 5));
     f.contacts.force_tangential.push_back(pattern3(step, c, 6));

@@ -23,7 +23,8 @@ fs::path fresh_dir(const std::string& name) {
 std::vector<Frame> read_all(const fs::path& path) {
   const h5::Location file = layout::open_snapshots(path);
   std::vector<Frame> frames;
-  for (std::size_t f = 0; f < layout::committed_frames(file); ++f) frames.push_back(layout::read_frame(file, f));
+  for (std::size_t f = 0; f < layout::committed_frames(file); ++f)
+    frames.push_back(layout::read_frame(file, f));
   return frames;
 }
 
@@ -36,7 +37,8 @@ TEST(SnapshotWriter, FramesReadBackExactlyInIdOrderWithContacts) {
   }
   const auto frames = read_all(path);
   ASSERT_EQ(frames.size(), 5u);
-  for (int s = 0; s < 5; ++s) EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(10 * s, 50))));
+  for (int s = 0; s < 5; ++s)
+    EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(10 * s, 50))));
 }
 
 TEST(SnapshotWriter, FileHasTheDocumentedLayoutAndParameters) {
@@ -67,7 +69,8 @@ TEST(SnapshotWriter, AppendDropsFramesAfterTheRestartStep) {
   ASSERT_EQ(frames.size(), 4u);
   EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(2, 20))));
   EXPECT_TRUE(test::same_frame(frames[3], test::sorted_by_id(test::test_frame(103, 20))));
-  EXPECT_EQ(h5::File::open(path).group(layout::parameters).string_attribute(layout::scene_attribute), "resumed");
+  EXPECT_EQ(h5::File::open(path).group(layout::parameters).string_attribute(layout::scene_attribute),
+            "resumed");
 }
 
 TEST(SnapshotWriter, DryContactsStoreZeroCapillaryForce) {

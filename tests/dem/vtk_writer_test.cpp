@@ -54,7 +54,8 @@ void expect_vectors(vtkPolyData* poly, const char* name, const std::vector<Vec3>
   ASSERT_EQ(a->GetNumberOfComponents(), 3);
   ASSERT_EQ(a->GetNumberOfTuples(), static_cast<vtkIdType>(expected.size()));
   for (std::size_t i = 0; i < expected.size(); ++i)
-    for (int d = 0; d < 3; ++d) EXPECT_EQ(a->GetComponent(static_cast<vtkIdType>(i), d), expected[i][d]) << name;
+    for (int d = 0; d < 3; ++d)
+      EXPECT_EQ(a->GetComponent(static_cast<vtkIdType>(i), d), expected[i][d]) << name;
 }
 
 TEST(VtkSeriesWriter, ParticleArraysReadBackExactly) {
@@ -69,8 +70,10 @@ TEST(VtkSeriesWriter, ParticleArraysReadBackExactly) {
     double x[3];
     poly->GetPoint(i, x);
     EXPECT_EQ(Vec3(x[0], x[1], x[2]), frame.position[static_cast<std::size_t>(i)]);
-    EXPECT_EQ(poly->GetPointData()->GetArray("radius")->GetTuple1(i), frame.radius[static_cast<std::size_t>(i)]);
-    EXPECT_EQ(poly->GetPointData()->GetArray("id")->GetTuple1(i), static_cast<double>(frame.id[static_cast<std::size_t>(i)]));
+    EXPECT_EQ(poly->GetPointData()->GetArray("radius")->GetTuple1(i),
+              frame.radius[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(poly->GetPointData()->GetArray("id")->GetTuple1(i),
+              static_cast<double>(frame.id[static_cast<std::size_t>(i)]));
   }
   EXPECT_EQ(poly->GetNumberOfVerts(), 30);
   expect_vectors(poly, "velocity", frame.velocity);
@@ -90,7 +93,8 @@ TEST(VtkSeriesWriter, FilesAreBinaryCompressedAppended) {
 
 TEST(VtkSeriesWriter, DrumMantleAndLiftersSitAtTheDrumRadiusAndAngle) {
   const fs::path dir = fresh_dir("vtk_drum");
-  dem::DrumGeometry drum{.radius = 0.1, .depth = 0.03, .lifters = 4, .lifter_diameter = 0.01, .angle = 0.3, .end_plates = true};
+  dem::DrumGeometry drum{
+      .radius = 0.1, .depth = 0.03, .lifters = 4, .lifter_diameter = 0.01, .angle = 0.3, .end_plates = true};
   dem::VtkSeriesWriter(dir, false).write(test::test_frame(2, 5), drum);
   ASSERT_EQ(pvd_files(dir / "drum.pvd"), std::vector<std::string>{"vtk/drum_000000002.vtp"});
   const auto poly = read_vtp(dir / "vtk/drum_000000002.vtp");
@@ -108,7 +112,8 @@ TEST(VtkSeriesWriter, DrumMantleAndLiftersSitAtTheDrumRadiusAndAngle) {
     const bool on_mantle = std::abs(std::hypot(x[0], x[1]) - 0.1) < 1e-12;
     bool on_lifter = false;
     for (int k = 0; k < 4; ++k) {
-      const bool here = std::abs(std::hypot(x[0] - lifter_centre(k).x(), x[1] - lifter_centre(k).y()) - 0.005) < 1e-12;
+      const bool here =
+          std::abs(std::hypot(x[0] - lifter_centre(k).x(), x[1] - lifter_centre(k).y()) - 0.005) < 1e-12;
       on_lifter = on_lifter || here;
       if (here && k == 0) ++on_first_lifter;
     }
@@ -123,11 +128,13 @@ TEST(VtkSeriesWriter, AppendDropsEntriesAfterTheResumeTime) {
   const fs::path dir = fresh_dir("vtk_append");
   {
     dem::VtkSeriesWriter writer(dir, false);
-    for (int s = 0; s < 4; ++s) writer.write(test::test_frame(s * 100000, 3), std::nullopt);  // t = 0, 1, 2, 3 s
+    for (int s = 0; s < 4; ++s)
+      writer.write(test::test_frame(s * 100000, 3), std::nullopt);  // t = 0, 1, 2, 3 s
   }
   dem::VtkSeriesWriter(dir, true, 1.5).write(test::test_frame(200001, 3), std::nullopt);
   EXPECT_THAT(pvd_files(dir / "particles.pvd"),
-              testing::ElementsAre("vtk/particles_000000000.vtp", "vtk/particles_000100000.vtp", "vtk/particles_000200001.vtp"));
+              testing::ElementsAre("vtk/particles_000000000.vtp", "vtk/particles_000100000.vtp",
+                                   "vtk/particles_000200001.vtp"));
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ Scene bridged_pair(bool with_walls_far_away = false) {
   wet.properties.surface_tension = 0.073;
   s.liquid = wet;
   s.skin = 2e-5;
-  ExplicitParticle a = sphere(Vec3::Zero(), Vec3::Zero(), 1e-3), b = sphere(Vec3(2.5e-3, 0, 0), Vec3::Zero(), 1e-3);
+  ExplicitParticle a = sphere(Vec3::Zero(), Vec3::Zero(), 1e-3),
+                   b = sphere(Vec3(2.5e-3, 0, 0), Vec3::Zero(), 1e-3);
   a.fixed = b.fixed = true;
   s.particles = {a, b};
   if (with_walls_far_away) s.planes.push_back(PlaneWall{Vec3(0, -1, 0), Vec3::UnitY(), Vec3::Zero(), true});

@@ -23,7 +23,8 @@ TEST(CalibrateThenPredict, TheCalibratedRheologyFileIsAcceptedByPredict) {
   synthetic::write_fields(dir / "dry.h5", {});
   synthetic::write_fields(dir / "wet.h5", {12.0, -8.0, true});
   ASSERT_EQ(run("calibrate '" + (dir / "dry.h5").string() + "' '" + (dir / "wet.h5").string() +
-                    "' --surface-tension 0 0.073 --rpm 1 --theta-deg 30 33 --out '" + (dir / "rheology.toml").string() + "'",
+                    "' --surface-tension 0 0.073 --rpm 1 --theta-deg 30 33 --out '" +
+                    (dir / "rheology.toml").string() + "'",
                 dir / "calibrate.txt"),
             0)
       << read(dir / "calibrate.txt");

@@ -28,9 +28,9 @@ namespace {
 
 namespace cg = coarse_grain;
 
-constexpr double d = 2e-3;          // mean diameter (m)
-constexpr double box_x = 12 * d;    // side walls at x = 0 and box_x
-constexpr double box_z = 4 * d;     // front and back plates at z = 0 and box_z
+constexpr double d = 2e-3;        // mean diameter (m)
+constexpr double box_x = 12 * d;  // side walls at x = 0 and box_x
+constexpr double box_z = 4 * d;   // front and back plates at z = 0 and box_z
 constexpr double g = 9.81;
 constexpr int nx = 10, ny = 24, nz = 3;  // 720 beads dropped from a loose lattice
 
@@ -86,7 +86,8 @@ TEST(MomentumBalance, SettledPackingClosesStaticBalanceWithBoundaryForces) {
     rotational = e.kinetic_rotational / energy_scale;
     if (chunks >= 6 && translational < 1e-10) break;
   }
-  const double settle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double settle_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "[momentum balance] settled " << sim.time() << " s simulated (" << sim.steps() << " steps of "
             << sim.time_step() << " s) in " << settle_seconds << " s; kinetic / (N m g d): translational "
             << translational << ", rotational " << rotational << "; max overlap ratio "
@@ -129,7 +130,8 @@ TEST(MomentumBalance, SettledPackingClosesStaticBalanceWithBoundaryForces) {
   for (int j = 1; j + 1 < grid.n[1]; ++j)
     for (int i = 1; i + 1 < grid.n[0]; ++i) {
       const Vec3 x = grid.point(i, j);
-      if (x.x() < margin || x.x() > box_x - margin || x.y() < margin || x.y() > surface - margin - d) continue;
+      if (x.x() < margin || x.x() > box_x - margin || x.y() < margin || x.y() > surface - margin - d)
+        continue;
       const std::size_t c = grid.index(i, j);
       const std::size_t e = grid.index(i + 1, j), wst = grid.index(i - 1, j);
       const std::size_t n = grid.index(i, j + 1), so = grid.index(i, j - 1);
@@ -139,8 +141,8 @@ TEST(MomentumBalance, SettledPackingClosesStaticBalanceWithBoundaryForces) {
       const double rx = ddx(0) + ddy(1) - t.at(c, 0);
       const double ry = ddx(3) + ddy(4) - (-rho.at(c) * g + t.at(c, 1));
       const double residual = std::hypot(rx, ry) / (rho.at(c) * g);
-      EXPECT_LT(residual, 0.05) << "at (" << x.x() / d << " d, " << x.y() / d << " d): residual (" << rx << ", " << ry
-                                << ") Pa/m, rho g = " << rho.at(c) * g;
+      EXPECT_LT(residual, 0.05) << "at (" << x.x() / d << " d, " << x.y() / d << " d): residual (" << rx
+                                << ", " << ry << ") Pa/m, rho g = " << rho.at(c) * g;
       max_residual = std::max(max_residual, residual);
       sum_squares += residual * residual;
       bulk_rho += rho.at(c);
@@ -149,13 +151,15 @@ TEST(MomentumBalance, SettledPackingClosesStaticBalanceWithBoundaryForces) {
   ASSERT_GT(interior, 50) << "surface at " << surface / d << " d";
   const double weight_from_boundary = cg::testing::grid_integral(fields, "boundary_force", 1);
   const double sideways = cg::testing::grid_integral(fields, "boundary_force", 0);
-  const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "[momentum balance] " << frame.size() << " beads, " << frame.contacts.size() << " contacts ("
             << wall_contacts << " with walls), surface at " << surface / d << " d; w = " << w / d
             << " d, spacing " << hx / d << " d; " << interior << " interior points, mean solid fraction "
-            << bulk_rho / interior / 2460.0 << "; |div sigma - rho g - t| / (rho g): max " << max_residual << ", rms "
-            << std::sqrt(sum_squares / interior) << "; boundary force y / weight " << weight_from_boundary / weight
-            << ", x / weight " << sideways / weight << "; " << total_seconds << " s in all\n";
+            << bulk_rho / interior / 2460.0 << "; |div sigma - rho g - t| / (rho g): max " << max_residual
+            << ", rms " << std::sqrt(sum_squares / interior) << "; boundary force y / weight "
+            << weight_from_boundary / weight << ", x / weight " << sideways / weight << "; " << total_seconds
+            << " s in all\n";
   EXPECT_NEAR(weight_from_boundary / weight, 1.0, 0.01);
   EXPECT_NEAR(sideways / weight, 0.0, 0.01);
 }

@@ -27,8 +27,9 @@ struct Workspace {
   ~Workspace() { fs::remove_all(dir); }
   // Exit status of `grainbridge ARGS` with the fake steps; output in out.txt.
   int grainbridge(const std::string& args, const std::string& environment = "") const {
-    const std::string command = environment + " GRAINBRIDGE_PIPELINE_EXE='" + (dir / "fake").string() + "' FAKE_LOG_DIR='" + dir.string() + "' '" +
-                                GRAINBRIDGE_BINARY + "' " + args + " > '" + (dir / "out.txt").string() + "' 2>&1";
+    const std::string command = environment + " GRAINBRIDGE_PIPELINE_EXE='" + (dir / "fake").string() +
+                                "' FAKE_LOG_DIR='" + dir.string() + "' '" + GRAINBRIDGE_BINARY + "' " + args +
+                                " > '" + (dir / "out.txt").string() + "' 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -44,9 +45,13 @@ struct Workspace {
 
 TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
   Workspace w;
-  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
-                                        "rpm = [20.0, 25.0, 30.0]\ntest_rpm = [20.0]\n";
-  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'"), 1) << w.output();
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
+         "rpm = [20.0, 25.0, 30.0]\ntest_rpm = [20.0]\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" +
+                          (w.dir / "out").string() + "'"),
+            1)
+      << w.output();
   EXPECT_NE(w.output().find((w.dir / "out" / "report.json").string()), std::string::npos) << w.output();
   std::ifstream in(w.dir / "out" / "report.json");
   const auto report = nlohmann::json::parse(in);
@@ -65,8 +70,10 @@ TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
 // is run again on --resume; the steps that succeeded are not.
 TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
   Workspace w;
-  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [30.0]\n";
-  const std::string sweep = "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [30.0]\n";
+  const std::string sweep =
+      "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
   EXPECT_EQ(w.grainbridge(sweep, "FAKE_PREDICT_FAILS=1"), 1) << w.output();
   fs::remove(w.dir / "calls.log");
   EXPECT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
@@ -81,8 +88,11 @@ TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
   Workspace w;
-  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = \"fast\"\n";
-  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'"), 2);
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = \"fast\"\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" +
+                          (w.dir / "out").string() + "'"),
+            2);
   EXPECT_NE(w.output().find("grid.rpm"), std::string::npos) << w.output();
   EXPECT_FALSE(fs::exists(w.dir / "out" / "report.json"));
 }
@@ -90,8 +100,8 @@ TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
 TEST(DemoCommand, RunsTheGivenSceneEndToEnd) {
   Workspace w;
   std::ofstream(w.dir / "given.toml") << "[rheology]\nmu_s = 0.38\nmu_2 = 0.64\nI_0 = 0.279\n";
-  EXPECT_EQ(w.grainbridge("demo --scene '" + (w.dir / "scene.toml").string() + "' --rheology '" + (w.dir / "given.toml").string() +
-                          "' --out '" + (w.dir / "demo").string() + "'"),
+  EXPECT_EQ(w.grainbridge("demo --scene '" + (w.dir / "scene.toml").string() + "' --rheology '" +
+                          (w.dir / "given.toml").string() + "' --out '" + (w.dir / "demo").string() + "'"),
             0)
       << w.output();
   std::ifstream in(w.dir / "demo" / "report.json");
@@ -109,7 +119,9 @@ TEST(DemoCommand, RunsTheGivenSceneEndToEnd) {
 
 TEST(CalibrateCommand, AMissingFieldsFileIsExitTwo) {
   Workspace w;
-  EXPECT_EQ(w.grainbridge("calibrate '" + (w.dir / "none.h5").string() + "' --rpm 15 --out '" + (w.dir / "r.toml").string() + "'"), 2);
+  EXPECT_EQ(w.grainbridge("calibrate '" + (w.dir / "none.h5").string() + "' --rpm 15 --out '" +
+                          (w.dir / "r.toml").string() + "'"),
+            2);
   EXPECT_NE(w.output().find("none.h5"), std::string::npos) << w.output();
 }
 
@@ -131,7 +143,9 @@ TEST(SweepCommand, EmittedCaseCommandsAndTheReportCommandGiveTheLocalReport) {
   const auto spec = (w.dir / "spec.toml").string(), out = (w.dir / "out").string();
   std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
                          "rpm = [20.0, 25.0, 30.0]\ntest_rpm = [20.0]\n";
-  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --emit commands '" + (w.dir / "cmd").string() + "'"), 0)
+  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --emit commands '" +
+                          (w.dir / "cmd").string() + "'"),
+            0)
       << w.output();
   const auto commands = file_lines(w.dir / "cmd" / "commands.txt");
   ASSERT_EQ(commands.size(), 6u);
@@ -139,15 +153,17 @@ TEST(SweepCommand, EmittedCaseCommandsAndTheReportCommandGiveTheLocalReport) {
   EXPECT_NE(commands[0].find("--exe '" + (w.dir / "fake").string() + "'"), std::string::npos) << commands[0];
   int failed = 0;
   for (const auto& line : commands) {
-    const int status = std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + line + " > /dev/null 2>&1").c_str());
+    const int status =
+        std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + line + " > /dev/null 2>&1").c_str());
     failed += WIFEXITED(status) && WEXITSTATUS(status) == 1;
   }
-  EXPECT_EQ(failed, 2);  // the two 25 rpm runs fail, each in its own task
+  EXPECT_EQ(failed, 2);                                     // the two 25 rpm runs fail, each in its own task
   EXPECT_FALSE(fs::exists(w.dir / "out" / "report.json"));  // a task reports nothing
   const auto report_line = file_lines(w.dir / "cmd" / "report_command.txt").at(0);
   EXPECT_NE(report_line.find(" --gather"), std::string::npos) << report_line;
   const auto runs_before = file_lines(w.dir / "calls.log").size();
-  const int status = std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + report_line + " > /dev/null 2>&1").c_str());
+  const int status =
+      std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + report_line + " > /dev/null 2>&1").c_str());
   EXPECT_EQ(WEXITSTATUS(status), 1);
   const auto calls = file_lines(w.dir / "calls.log");
   for (std::size_t k = runs_before; k < calls.size(); ++k)  // the report job runs no case step again
@@ -166,10 +182,11 @@ TEST(SweepCommand, EmittedCaseCommandsAndTheReportCommandGiveTheLocalReport) {
 TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
   Workspace w;
   const auto spec = (w.dir / "spec.toml").string();
-  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [20.0, 30.0]\n";
+  std::ofstream(spec)
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [20.0, 30.0]\n";
   const auto dir = w.dir / "slurm";
-  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + (w.dir / "out").string() + "' --threads 4 --emit slurm '" +
-                          dir.string() + "'"),
+  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + (w.dir / "out").string() +
+                          "' --threads 4 --emit slurm '" + dir.string() + "'"),
             0)
       << w.output();
   std::ifstream in(dir / "cases.slurm");
@@ -183,7 +200,8 @@ TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
   const std::string submit{std::istreambuf_iterator<char>(submit_in), {}};
   EXPECT_NE(submit.find("--dependency=afterany:"), std::string::npos) << submit;
   for (const char* file : {"cases.slurm", "report.slurm", "submit.sh"}) {
-    EXPECT_EQ(std::system(("bash -n '" + (dir / file).string() + "'").c_str()), 0) << file << ": not valid shell";
+    EXPECT_EQ(std::system(("bash -n '" + (dir / file).string() + "'").c_str()), 0)
+        << file << ": not valid shell";
     EXPECT_NE(fs::status(dir / file).permissions() & fs::perms::owner_exec, fs::perms::none) << file;
   }
   EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out x --emit pbs '" + dir.string() + "'"), 2);

@@ -4,13 +4,13 @@
 // report must say so per case rather than abort.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "common/scales.hpp"
 #include "coupling/pipeline/sweep_spec.hpp"
@@ -48,12 +48,14 @@ TEST(SweepEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   }
   {
     std::ofstream spec(dir / "spec.toml");
-    spec << "base_scene = \"tiny.toml\"\nrheology = \"" << (cases / "rheology" / "jop_glass_beads.toml").string()
-         << "\"\n[grid]\nsurface_tension = [" << scene["liquid"]["surface_tension"].value_or(0.0) << "]\nrpm = ["
+    spec << "base_scene = \"tiny.toml\"\nrheology = \""
+         << (cases / "rheology" / "jop_glass_beads.toml").string() << "\"\n[grid]\nsurface_tension = ["
+         << scene["liquid"]["surface_tension"].value_or(0.0) << "]\nrpm = ["
          << scene["drum"]["speed_rpm"].value_or(0.0) << "]\n";
   }
-  const std::string command = std::string("'") + GRAINBRIDGE_BINARY + "' sweep '" + (dir / "spec.toml").string() +
-                              "' --threads 2 --out '" + (dir / "out").string() + "' > '" + (dir / "demo.txt").string() + "' 2>&1";
+  const std::string command = std::string("'") + GRAINBRIDGE_BINARY + "' sweep '" +
+                              (dir / "spec.toml").string() + "' --threads 2 --out '" +
+                              (dir / "out").string() + "' > '" + (dir / "demo.txt").string() + "' 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_LE(WEXITSTATUS(status), 1);
@@ -67,11 +69,14 @@ TEST(SweepEndToEnd, TinyWetDrumGoesThroughEveryStep) {
   const auto& r = report["cases"][0];
   EXPECT_TRUE(r["theta_deg_dem"].is_number());
   EXPECT_TRUE(r["dem_wall_time"].is_number());
-  EXPECT_NEAR(r["C_E"].get<double>(), std::sqrt(r["Bo"].get<double>()) + grainbridge::paper_lambda * r["Fr"].get<double>(), 1e-9);
-  if (r["status"] == "ok") EXPECT_TRUE(r["h_max_continuum"].is_number());
-  else EXPECT_TRUE(r["status"].get<std::string>().rfind("failed at predict", 0) == 0 ||
-                   r["status"].get<std::string>().rfind("not predicted", 0) == 0)
-      << r["status"];
+  EXPECT_NEAR(r["C_E"].get<double>(),
+              std::sqrt(r["Bo"].get<double>()) + grainbridge::paper_lambda * r["Fr"].get<double>(), 1e-9);
+  if (r["status"] == "ok")
+    EXPECT_TRUE(r["h_max_continuum"].is_number());
+  else
+    EXPECT_TRUE(r["status"].get<std::string>().rfind("failed at predict", 0) == 0 ||
+                r["status"].get<std::string>().rfind("not predicted", 0) == 0)
+        << r["status"];
   EXPECT_TRUE(fs::exists(dir / "out" / "README.txt"));
   fs::remove_all(dir);
 }

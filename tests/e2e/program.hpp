@@ -12,7 +12,8 @@ namespace program {
 
 // `grainbridge ARGS` with its output in `log`; the exit status, -1 if it did not exit.
 inline int run(const std::string& args, const std::filesystem::path& log) {
-  const int status = std::system(("'" + std::string(GRAINBRIDGE_BINARY) + "' " + args + " > '" + log.string() + "' 2>&1").c_str());
+  const int status = std::system(
+      ("'" + std::string(GRAINBRIDGE_BINARY) + "' " + args + " > '" + log.string() + "' 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "tests/e2e/program.hpp"
-#include <sstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -28,8 +28,10 @@ namespace {
 const fs::path data_root = fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data";
 const fs::path data = data_root / "quick";
 // The drum each data set was run in (the base scene's [drum] and fill), as the sweep passes it.
-const std::string quick_drum = " --drum-radius 0.04 --drum-depth 0.01 --fill-fraction 0.2784722 --lifter-diameter 0.002";
-const std::string medium_drum = " --drum-radius 0.096 --drum-depth 0.01 --fill-fraction 0.3 --lifter-diameter 0.002";
+const std::string quick_drum =
+    " --drum-radius 0.04 --drum-depth 0.01 --fill-fraction 0.2784722 --lifter-diameter 0.002";
+const std::string medium_drum =
+    " --drum-radius 0.096 --drum-depth 0.01 --fill-fraction 0.3 --lifter-diameter 0.002";
 
 struct Workspace {
   fs::path dir = fs::temp_directory_path() / ("gb_real_fields_" + std::to_string(::getpid()));
@@ -51,10 +53,12 @@ void calibrate(const json& cases, const fs::path& data, const std::string& drum,
     theta << " " << c["surface_slope_deg"].get<double>();
     h_max << " " << c["h_max"].get<double>();
   }
-  const std::string args = "calibrate" + files.str() + " --surface-tension" + gamma.str() + " --rpm" + rpm.str() +
-                           " --theta-deg" + theta.str() + " --h-max" + h_max.str() +
-                           drum + " --shear-frame invariant --interface-factor 3 --shear-rate-factor 6 --interface-distance-d 1"
-                           " --out '" + (dir / "rheology.toml").string() + "'";
+  const std::string args =
+      "calibrate" + files.str() + " --surface-tension" + gamma.str() + " --rpm" + rpm.str() + " --theta-deg" +
+      theta.str() + " --h-max" + h_max.str() + drum +
+      " --shear-frame invariant --interface-factor 3 --shear-rate-factor 6 --interface-distance-d 1"
+      " --out '" +
+      (dir / "rheology.toml").string() + "'";
   ASSERT_EQ(run(args, dir / "calibrate.txt"), 0) << read(dir / "calibrate.txt");
 }
 
@@ -84,8 +88,8 @@ Counts predicts_within_targets(const fs::path& data, const std::string& drum, co
   Counts n;
   const json calibration = json::parse(read(w.dir / "calibration.json"));
   EXPECT_TRUE(calibration["theta"]["fitted"].get<bool>());
-  std::cout << "theta line: lambda " << calibration["theta"]["lambda"] << ", R^2 " << calibration["theta"]["r_squared"]
-            << ", rms " << calibration["theta"]["rms_deg"] << " deg\n";
+  std::cout << "theta line: lambda " << calibration["theta"]["lambda"] << ", R^2 "
+            << calibration["theta"]["r_squared"] << ", rms " << calibration["theta"]["rms_deg"] << " deg\n";
   if (e.min_theta_r_squared) {
     EXPECT_GT(calibration["theta"]["r_squared"].get<double>(), *e.min_theta_r_squared);
   }
@@ -93,10 +97,11 @@ Counts predicts_within_targets(const fs::path& data, const std::string& drum, co
   for (const auto& c : cases["cases"]) {
     const std::string name = c["name"];
     const fs::path out = w.dir / name;
-    const int status = run("predict --rheology '" + (w.dir / "rheology.toml").string() + "' --rpm " +
-                               std::to_string(c["rpm"].get<double>()) + " --surface-tension " +
-                               std::to_string(c["surface_tension"].get<double>()) + " --out '" + out.string() + "'",
-                           w.dir / (name + ".txt"));
+    const int status =
+        run("predict --rheology '" + (w.dir / "rheology.toml").string() + "' --rpm " +
+                std::to_string(c["rpm"].get<double>()) + " --surface-tension " +
+                std::to_string(c["surface_tension"].get<double>()) + " --out '" + out.string() + "'",
+            w.dir / (name + ".txt"));
     EXPECT_EQ(status, 0) << name << ": " << read(w.dir / (name + ".txt"));
     if (status != 0) continue;
     const json prediction = json::parse(read(out / "prediction.json"));
@@ -146,13 +151,16 @@ TEST(RealFieldsUpscaling, MediumDrumsCalibratedOnTrainingCasesPredictTheHeldOutC
 TEST(RealFieldsUpscaling, ANonConvergedFitWritesNoRheologyFile) {
   Workspace w;
   const fs::path dry = data / "gamma0_rpm10" / "fields.h5";
-  const int status = run("calibrate '" + dry.string() + "' --surface-tension 0 --rpm 10 --max-fit-iterations 1 --drum-radius 0.04"
-                         " --drum-depth 0.01 --interface-factor 3 --shear-rate-factor 6 --interface-distance-d 1 --out '" +
-                             (w.dir / "rheology.toml").string() + "'",
-                         w.dir / "calibrate.txt");
+  const int status = run(
+      "calibrate '" + dry.string() +
+          "' --surface-tension 0 --rpm 10 --max-fit-iterations 1 --drum-radius 0.04"
+          " --drum-depth 0.01 --interface-factor 3 --shear-rate-factor 6 --interface-distance-d 1 --out '" +
+          (w.dir / "rheology.toml").string() + "'",
+      w.dir / "calibrate.txt");
   EXPECT_EQ(status, 1) << read(w.dir / "calibrate.txt");
   EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
-  EXPECT_NE(read(w.dir / "calibrate.txt").find("did not converge"), std::string::npos) << read(w.dir / "calibrate.txt");
+  EXPECT_NE(read(w.dir / "calibrate.txt").find("did not converge"), std::string::npos)
+      << read(w.dir / "calibrate.txt");
   EXPECT_TRUE(json::parse(read(w.dir / "calibration.json")).contains("error"));
 }
 
@@ -162,7 +170,8 @@ TEST(PredictMap, AGridInOneProcess) {
   const json cases = json::parse(read(data / "cases.json"));
   calibrate(cases, data, quick_drum, w.dir);
   ASSERT_EQ(run("predict --rheology '" + (w.dir / "rheology.toml").string() +
-                    "' --map --map-rpm 10 20 3 --map-surface-tension 0 0.0365 2 --out '" + (w.dir / "map").string() + "'",
+                    "' --map --map-rpm 10 20 3 --map-surface-tension 0 0.0365 2 --out '" +
+                    (w.dir / "map").string() + "'",
                 w.dir / "map.txt"),
             0)
       << read(w.dir / "map.txt");

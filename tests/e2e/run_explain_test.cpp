@@ -2,12 +2,12 @@
 // capillary force), the contact sub-models, and the summary.json a run leaves: status, step count,
 // the simulated time as steps x time step, the effects and models that ran and a positive speed.
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "program.hpp"
 
@@ -17,7 +17,8 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   const fs::path dir = fs::temp_directory_path() / ("gb_explain_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  auto scene = toml::parse_file((fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml").string());
+  auto scene =
+      toml::parse_file((fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml").string());
   scene["particles"].as_table()->insert_or_assign("count", 300);
   scene["drum"].as_table()->insert_or_assign("radius", 0.02);
   scene["liquid"].as_table()->insert_or_assign("preset", "liggghts_easo");
@@ -26,16 +27,18 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
     std::ofstream out(dir / "scene.toml");
     out << toml::toml_formatter(scene) << "\n";
   }
-  const int status = program::run("run '" + (dir / "scene.toml").string() + "' --explain --steps 200 --threads 1 --out '" +
-                                       (dir / "run").string() + "'",
-                                   dir / "log.txt");
+  const int status =
+      program::run("run '" + (dir / "scene.toml").string() + "' --explain --steps 200 --threads 1 --out '" +
+                       (dir / "run").string() + "'",
+                   dir / "log.txt");
   const auto log = program::read(dir / "log.txt");
   ASSERT_EQ(status, 0) << log;
-  for (const char* line : {"gravity: on", "drum_rotation: on", "lifters: on", "rolling_resistance: on",
-                           "capillary: on, liquid.surface_tension > 0, contact.cohesion = \"soulie\" (preset "
-                           "\"liggghts_easo\": bridge_volume = \"geometric\"",
-                           "lubrication: off, liquid.viscosity = 0", "planes: off", "normal model hertz: Hertz spring",
-                           "tangential model mindlin:", "rolling model epsd2:", "cohesion model soulie: Soulie et al."})
+  for (const char* line :
+       {"gravity: on", "drum_rotation: on", "lifters: on", "rolling_resistance: on",
+        "capillary: on, liquid.surface_tension > 0, contact.cohesion = \"soulie\" (preset "
+        "\"liggghts_easo\": bridge_volume = \"geometric\"",
+        "lubrication: off, liquid.viscosity = 0", "planes: off", "normal model hertz: Hertz spring",
+        "tangential model mindlin:", "rolling model epsd2:", "cohesion model soulie: Soulie et al."})
     EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
 
   std::ifstream in(dir / "run" / "summary.json");
@@ -50,7 +53,8 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_NE(std::find(effects.begin(), effects.end(), "capillary"), effects.end()) << effects;
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
   EXPECT_EQ(summary["threads"].get<int>(), 1);
-  const nlohmann::json models = {{"normal", "hertz"}, {"tangential", "mindlin"}, {"rolling", "epsd2"}, {"cohesion", "soulie"}};
+  const nlohmann::json models = {
+      {"normal", "hertz"}, {"tangential", "mindlin"}, {"rolling", "epsd2"}, {"cohesion", "soulie"}};
   EXPECT_EQ(summary["contact_models"], models);
   fs::remove_all(dir);
 }

@@ -2,21 +2,22 @@
 // knobs of two levels on a 300-bead drum, dry and wet, about 20 s on 2 cores) runs end to end
 // and leaves a CSV whose reference levels differ from themselves by exactly zero and an advice
 // that names a setting.
+#include "coupling/pipeline/study.hpp"
+
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
-#include <toml++/toml.h>
 
 #include "common/error.hpp"
-#include "coupling/pipeline/study.hpp"
 #include "dem/scene/scene.hpp"
-#include "tests/png_image.hpp"
 #include "program.hpp"
+#include "tests/png_image.hpp"
 
 namespace fs = std::filesystem;
 using grainbridge::InputError;
@@ -30,7 +31,8 @@ class StudySpecTest : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("gb_study_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    auto scene = toml::parse_file((fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml").string());
+    auto scene =
+        toml::parse_file((fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_wet.toml").string());
     scene["particles"].as_table()->insert_or_assign("count", 300);
     scene["drum"].as_table()->insert_or_assign("radius", 0.02);
     scene["drum"].as_table()->insert_or_assign("lifters", 4);
@@ -62,32 +64,40 @@ class StudySpecTest : public ::testing::Test {
 };
 
 TEST_F(StudySpecTest, AGoodSpecGivesItsKnobsWithTheMostAccurateLevelAsDefaultReference) {
-  const auto s = read_study_spec(spec("[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e6, 1e7]\n"
-                                      "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.1, 0.2]\n"
-                                      "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 2.0\n"));
+  const auto s =
+      read_study_spec(spec("[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e6, 1e7]\n"
+                           "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.1, 0.2]\n"
+                           "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 2.0\n"));
   ASSERT_EQ(s.knobs.size(), 3u);
-  EXPECT_EQ(s.knobs[0].reference, 1e7);   // the stiffest
-  EXPECT_EQ(s.knobs[1].reference, 0.1);   // the shortest step
-  EXPECT_EQ(s.knobs[2].reference, 2.0);   // as given
+  EXPECT_EQ(s.knobs[0].reference, 1e7);                            // the stiffest
+  EXPECT_EQ(s.knobs[1].reference, 0.1);                            // the shortest step
+  EXPECT_EQ(s.knobs[2].reference, 2.0);                            // as given
   EXPECT_EQ(grainbridge::pipeline::study_settings(s).size(), 7u);  // the base and 6 levels
 }
 
 TEST_F(StudySpecTest, BadInputsNameTheKey) {
-  EXPECT_NE(error_of("[[knob]]\nname = \"stiffness\"\nlevels = [1e7]\n").find("key 'knob[0].name'"), std::string::npos);
-  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\nlevels = []\n").find("key 'knob[0].levels'"), std::string::npos);
-  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\n").find("key 'knob[0].levels'"), std::string::npos);
-  EXPECT_NE(error_of("").find("key 'knob'"), std::string::npos);
-  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e7]\nreference = 1e8\n").find("key 'knob[0].reference'"),
+  EXPECT_NE(error_of("[[knob]]\nname = \"stiffness\"\nlevels = [1e7]\n").find("key 'knob[0].name'"),
             std::string::npos);
-  EXPECT_NE(error_of("observables = [\"slope\"]\n[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e7]\n").find("key 'observables'"),
+  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\nlevels = []\n").find("key 'knob[0].levels'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\n").find("key 'knob[0].levels'"),
+            std::string::npos);
+  EXPECT_NE(error_of("").find("key 'knob'"), std::string::npos);
+  EXPECT_NE(error_of("[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e7]\nreference = 1e8\n")
+                .find("key 'knob[0].reference'"),
+            std::string::npos);
+  EXPECT_NE(error_of("observables = [\"slope\"]\n[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e7]\n")
+                .find("key 'observables'"),
             std::string::npos);
   // The scene's own plausibility range for the modulus refuses this level.
   const auto refused = error_of("[[knob]]\nname = \"youngs_modulus\"\nlevels = [1e7, 1e14]\n");
   EXPECT_NE(refused.find("key 'knob[0].levels'"), std::string::npos) << refused;
   EXPECT_NE(refused.find("youngs_modulus"), std::string::npos) << refused;
   // The scene's steady part is 0.1 s: a longer window cannot be averaged.
-  EXPECT_NE(error_of("[[knob]]\nname = \"window\"\nlevels = [0.05, 0.5]\n").find("key 'knob[0].levels'"), std::string::npos);
-  EXPECT_NE(error_of("[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.5]\n").find("key 'knob[0].levels'"), std::string::npos);
+  EXPECT_NE(error_of("[[knob]]\nname = \"window\"\nlevels = [0.05, 0.5]\n").find("key 'knob[0].levels'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.5]\n").find("key 'knob[0].levels'"),
+            std::string::npos);
 }
 
 // The drum-size knob: a level's drum has the radius asked for in mean diameters and the bead
@@ -99,7 +109,8 @@ TEST_F(StudySpecTest, TheDrumSizeKnobScalesTheRadiusAndTheCountTogether) {
   const double d = s.drum->mean_diameter;
   EXPECT_NEAR(s.base_values.at("drum_radius_d"), 0.02 / d, 1e-9);
   const auto base = grainbridge::dem::parse_scene(s.pipeline.base_scene);
-  const auto small = grainbridge::dem::parse_scene_text(grainbridge::pipeline::study_scene(s, {{"drum_radius_d", 8.0}}), "level");
+  const auto small = grainbridge::dem::parse_scene_text(
+      grainbridge::pipeline::study_scene(s, {{"drum_radius_d", 8.0}}), "level");
   EXPECT_NEAR(small.drum->walls.radius, 8.0 * d, 1e-15);
   const auto fill = [](const grainbridge::dem::Scene& scene) {
     const double r = scene.drum->walls.radius;
@@ -121,7 +132,8 @@ TEST(StudySpecFile, TheShippedStudiesParse) {
 
 TEST_F(StudySpecTest, TheCommandExitsWithTwoOnABadSpec) {
   const auto file = spec("[[knob]]\nname = \"stiffness\"\nlevels = [1e7]\n");
-  const int status = program::run("study '" + file.string() + "' --out '" + (dir_ / "out").string() + "'", dir_ / "log.txt");
+  const int status =
+      program::run("study '" + file.string() + "' --out '" + (dir_ / "out").string() + "'", dir_ / "log.txt");
   EXPECT_EQ(status, 2);
   const auto log = program::read(dir_ / "log.txt");
   EXPECT_NE(log.find("study.toml"), std::string::npos) << log;
@@ -134,21 +146,27 @@ std::vector<std::string> split(const std::string& line) {
   bool quoted = false;
   for (std::size_t k = 0; k < line.size(); ++k) {
     const char c = line[k];
-    if (c == '"' && quoted && k + 1 < line.size() && line[k + 1] == '"') out.back() += '"', ++k;
-    else if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back() += c;
+    if (c == '"' && quoted && k + 1 < line.size() && line[k + 1] == '"')
+      out.back() += '"', ++k;
+    else if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back() += c;
   }
   return out;
 }
 
 TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
-  const auto file = spec("surface_tension = [0.0, 0.0365]\nblocks = 2\n"
-                         "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.2, 0.3]\n"
-                         "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 1.0\n"
-                         "[interface]\ncritical_factor = 3.0\n");
+  const auto file = spec(
+      "surface_tension = [0.0, 0.0365]\nblocks = 2\n"
+      "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.2, 0.3]\n"
+      "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 1.0\n"
+      "[interface]\ncritical_factor = 3.0\n");
   const fs::path out = dir_ / "out";
-  const int status = program::run("study '" + file.string() + "' --threads 2 --out '" + out.string() + "'", dir_ / "log.txt");
+  const int status = program::run("study '" + file.string() + "' --threads 2 --out '" + out.string() + "'",
+                                  dir_ / "log.txt");
   const auto log = program::read(dir_ / "log.txt");
   ASSERT_TRUE(status == 0 || status == 1) << log;  // 1: a tiny drum need not give every observable
   std::ifstream csv(out / "study.csv");
@@ -157,7 +175,9 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
   const auto columns = split(header);
   for (const auto& required : grainbridge::pipeline::study_csv_columns())
     EXPECT_NE(std::find(columns.begin(), columns.end(), required), columns.end()) << required;
-  const auto at = [&](const std::string& name) { return std::find(columns.begin(), columns.end(), name) - columns.begin(); };
+  const auto at = [&](const std::string& name) {
+    return std::find(columns.begin(), columns.end(), name) - columns.begin();
+  };
   int reference_rows = 0, measured = 0, knobs_seen = 0;
   std::set<std::string> knobs;
   for (std::string line; std::getline(csv, line);) {
@@ -181,12 +201,18 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
   const auto advice = program::read(out / "advice.txt");
   EXPECT_NE(advice.find("rayleigh_fraction = 0.2"), std::string::npos) << advice;
   EXPECT_NE(advice.find("cg_width_d = "), std::string::npos) << advice;
-  EXPECT_TRUE(advice.find("keeps it within") != std::string::npos || advice.find("no cheaper level") != std::string::npos) << advice;
+  EXPECT_TRUE(advice.find("keeps it within") != std::string::npos ||
+              advice.find("no cheaper level") != std::string::npos)
+      << advice;
   EXPECT_TRUE(png_image::is_drawing(out / "pareto_theta.png"));
   // Resuming keeps every finished step: no DEM runs again.
-  const auto before = fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json");
-  ASSERT_LE(program::run("study '" + file.string() + "' --resume --out '" + out.string() + "'", dir_ / "log2.txt"), 1);
-  EXPECT_EQ(fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json"), before);
+  const auto before =
+      fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json");
+  ASSERT_LE(
+      program::run("study '" + file.string() + "' --resume --out '" + out.string() + "'", dir_ / "log2.txt"),
+      1);
+  EXPECT_EQ(fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json"),
+            before);
 }
 
 }  // namespace

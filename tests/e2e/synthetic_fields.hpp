@@ -1,7 +1,7 @@
 #pragma once
-// A synthetic FIELDS.h5 for calibration tests (layout of docs/coarse-graining.md, "FIELDS.h5 layout"): a 40 x 40 grid of 2 mm
-// cells, empty above y = 20 mm, flowing between 0 and 20 mm, a bed below; the flowing cells obey
-// tau = mu(I) P + c exactly with the paper's mu(I).
+// A synthetic FIELDS.h5 for calibration tests (layout of docs/coarse-graining.md, "FIELDS.h5 layout"): a 40 x
+// 40 grid of 2 mm cells, empty above y = 20 mm, flowing between 0 and 20 mm, a bed below; the flowing cells
+// obey tau = mu(I) P + c exactly with the paper's mu(I).
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -16,8 +16,8 @@ using grainbridge::calibration::MuI;
 namespace h5 = grainbridge::h5;
 
 inline const MuI paper_law{0.38, 0.64, 0.279};
-inline constexpr int n = 40;            // 40 x 40 cells of 2 mm, centres at -39 mm ... 39 mm
-inline constexpr double d = 1.9e-3;     // so that the 2 d distances fall between cell centres
+inline constexpr int n = 40;               // 40 x 40 cells of 2 mm, centres at -39 mm ... 39 mm
+inline constexpr double d = 1.9e-3;        // so that the 2 d distances fall between cell centres
 inline constexpr double surface_y = 0.02;  // empty above
 // Rows 0 < y < 20 mm flow, rows below are the bed. With d = 1.9 mm the rows 3 ... 17 mm are
 // more than 2 d from both the surface (first empty centre 21 mm) and the interface (first bed
@@ -27,16 +27,17 @@ inline constexpr int expected_cells = 8 * n;
 inline double centre(int k) { return -0.039 + 0.002 * k; }
 
 struct Layout {
-  double cohesion = 0.0;           // Pa, built in through the capillary stress
-  double capillary_pressure = 0.0; // Pa, tensile < 0
+  double cohesion = 0.0;            // Pa, built in through the capillary stress
+  double capillary_pressure = 0.0;  // Pa, tensile < 0
   bool with_inertial_number = true;
-  bool flowing = true;             // false: a resting pile, nothing passes the selection
+  bool flowing = true;  // false: a resting pile, nothing passes the selection
 };
 
 // A synthetic FIELDS.h5 whose flowing cells obey tau = mu(I) P + c exactly, the contact stress
 // following the dry law and the capillary stress carrying c (effective stress, Badetti 2018).
 inline fs::path write_fields(const fs::path& path, const Layout& layout) {
-  std::vector<double> p(n * n), tau(n * n), inertial(n * n), eps(n * n), phi(n * n), p_err(n * n), tau_err(n * n);
+  std::vector<double> p(n * n), tau(n * n), inertial(n * n), eps(n * n), phi(n * n), p_err(n * n),
+      tau_err(n * n);
   std::vector<double> stress(9 * n * n, 0.0), cap(9 * n * n, 0.0);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

@@ -34,7 +34,8 @@ TEST(BridgeHistory, SurvivesNeighbourRebuildsBitForBit) {
   const RunReport ra = run(a, 3000), rb = run(b, 3000);
   print("rebuild often", ra);
   print("rebuild rarely", rb);
-  std::cout << "[stability] neighbour builds: " << a.neighbours().builds() << " vs " << b.neighbours().builds() << "\n";
+  std::cout << "[stability] neighbour builds: " << a.neighbours().builds() << " vs "
+            << b.neighbours().builds() << "\n";
   ASSERT_TRUE(ra.completed && rb.completed);
   EXPECT_GT(a.neighbours().builds(), 1000);
   EXPECT_LT(b.neighbours().builds(), 100);

@@ -47,7 +47,8 @@ TEST(FillDryThenWet, RestartedDryBedFormsBridgesAtItsContactsAndStaysBounded) {
   const auto checkpoint = scratch_directory() / "fill-dry.h5";
   dem::write_checkpoint(checkpoint, settling);
 
-  const auto wet = load_scene("then-wet", drum_scene + "[time]\nsettle = 0.08\n[liquid]\nsurface_tension = 0.073\n");
+  const auto wet =
+      load_scene("then-wet", drum_scene + "[time]\nsettle = 0.08\n[liquid]\nsurface_tension = 0.073\n");
   Simulation wetted = dem::read_checkpoint(checkpoint, wet);
   EXPECT_EQ(wetted.time(), settling.time());
   wetted.advance(1);

@@ -2,23 +2,22 @@
 // started with overlaps, a centrifuging drum. Each must finish with bounded energy or stop with
 // the instability diagnostic; none may carry NaN on silently.
 #include <cmath>
-#include <random>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "dem/contact/lubrication.hpp"
-
 #include "tests/stability/stability_run.hpp"
 
 namespace grainbridge::stability {
 namespace {
 
 struct Block {
-  int per_side = 3;           // grains per lattice edge
-  double spacing = 2.2e-3;    // lattice spacing (m)
-  double radius = 1e-3;       // mean radius (m)
-  double radius_spread = 0.0; // radii uniform on r (1 +- spread)
-  double speed = 0.0;         // random initial speeds up to this (m/s)
+  int per_side = 3;            // grains per lattice edge
+  double spacing = 2.2e-3;     // lattice spacing (m)
+  double radius = 1e-3;        // mean radius (m)
+  double radius_spread = 0.0;  // radii uniform on r (1 +- spread)
+  double speed = 0.0;          // random initial speeds up to this (m/s)
 };
 
 std::string lattice(const Block& b) {
@@ -30,9 +29,10 @@ std::string lattice(const Block& b) {
   for (int i = 0; i < b.per_side; ++i)
     for (int j = 0; j < b.per_side; ++j)
       for (int k = 0; k < b.per_side; ++k) {
-        s << "[[particles.list]]\nposition = [" << i * b.spacing << ", " << j * b.spacing << ", " << k * b.spacing
-          << "]\nradius = " << b.radius * (1.0 + b.radius_spread * unit(rng)) << "\nvelocity = ["
-          << b.speed * unit(rng) << ", " << b.speed * unit(rng) << ", " << b.speed * unit(rng) << "]\n";
+        s << "[[particles.list]]\nposition = [" << i * b.spacing << ", " << j * b.spacing << ", "
+          << k * b.spacing << "]\nradius = " << b.radius * (1.0 + b.radius_spread * unit(rng))
+          << "\nvelocity = [" << b.speed * unit(rng) << ", " << b.speed * unit(rng) << ", "
+          << b.speed * unit(rng) << "]\n";
       }
   return s.str();
 }
@@ -79,7 +79,8 @@ TEST(WetHardCases, StrongLiquidOnSoftGrainsPullsThemTogetherWithoutBlowingUp) {
   Block b;
   b.per_side = 2;
   b.spacing = 2.01e-3;  // gaps of 10 um, inside D_birth = 14 um: every neighbour bridges at once
-  const RunReport r = run_for("gamma-1-E-1e6", material(1e6) + lattice(b) + liquid(1.0) + "[guard]\nmax_overlap_ratio = 0.3\n", 0.05);
+  const RunReport r = run_for(
+      "gamma-1-E-1e6", material(1e6) + lattice(b) + liquid(1.0) + "[guard]\nmax_overlap_ratio = 0.3\n", 0.05);
   EXPECT_TRUE(r.completed) << r.diagnostic;
   expect_completed_or_diagnosed(r, allowed_drift);
   EXPECT_GT(r.max_overlap_ratio, 0.01);  // the capillary force really squeezes these soft grains
@@ -146,8 +147,8 @@ TEST(WetHardCases, ViscousLiquidOnSoftGrainsAtAStepBelowTheLubricationBound) {
   const auto& l = scene.liquid->properties;
   const double m = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
   const double bound = dem::lubrication_critical_time_step(0.5e-3, m / 2, l);
-  std::cout << "[stability] viscous-1-Pa-s-E-1e6: automatic step " << scene.time_step() << " s, lubrication bound "
-            << bound << " s\n";
+  std::cout << "[stability] viscous-1-Pa-s-E-1e6: automatic step " << scene.time_step()
+            << " s, lubrication bound " << bound << " s\n";
   std::ostringstream step;
   step << "[time]\nstep = " << 0.5 * std::min(bound, scene.time_step()) << "\n";
   const RunReport r = run_for("viscous-1-Pa-s-E-1e6", toml + step.str(), 0.01);

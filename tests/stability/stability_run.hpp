@@ -3,6 +3,9 @@
 // completed or stopped with the instability diagnostic, the largest overlap ratio, and how much
 // energy the integration created (it must never create energy: everything that leaves the
 // mechanical energy is dissipation by damping, friction, lubrication or bridge hysteresis).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,9 +13,6 @@
 #include <fstream>
 #include <iostream>
 #include <string>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/simulation.hpp"
@@ -24,7 +24,7 @@ using dem::Simulation;
 
 struct RunReport {
   bool completed = false;
-  std::string diagnostic;   // the instability reason when stopped
+  std::string diagnostic;  // the instability reason when stopped
   std::int64_t steps = 0;
   double max_overlap_ratio = 0.0;
   double energy_created = 0.0;  // max over samples of E(t) - E(0) - wall work (J), <= 0 ideally
@@ -37,7 +37,8 @@ struct RunReport {
 // One folder per test process: ctest runs the instances of a parametrised test at once, and they
 // write scenes of the same name.
 inline std::filesystem::path scratch_directory() {
-  const auto dir = std::filesystem::temp_directory_path() / ("grainbridge-stability-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("grainbridge-stability-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -60,7 +61,8 @@ inline double kinetic_elastic_bridge(const dem::EnergyBreakdown& e) {
 inline bool all_finite(const Simulation& sim) {
   const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.owned; ++i)
-    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite()) return false;
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite())
+      return false;
   return true;
 }
 

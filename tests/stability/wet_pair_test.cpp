@@ -1,5 +1,6 @@
 // Two wet spheres in the full DEM (scene file -> Simulation): separation, capture, a bridge held at
-// its rupture gap, and unequal radii / contact angles. Energies follow from the Soulie force law (docs/wet-physics.md).
+// its rupture gap, and unequal radii / contact angles. Energies follow from the Soulie force law
+// (docs/wet-physics.md).
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -199,8 +200,9 @@ TEST_P(WetPairShapes, HeadOnCollisionAndEscapeConserveEnergyButTheLoop) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RadiiAndContactAngles, WetPairShapes,
-                         testing::Values(Shape{1e-3, 1e-3, 0}, Shape{1e-3, 1e-3, 20}, Shape{0.95e-3, 1.05e-3, 0},
-                                         Shape{0.8e-3, 1.2e-3, 40}, Shape{1.2e-3, 0.8e-3, 80}));
+                         testing::Values(Shape{1e-3, 1e-3, 0}, Shape{1e-3, 1e-3, 20},
+                                         Shape{0.95e-3, 1.05e-3, 0}, Shape{0.8e-3, 1.2e-3, 40},
+                                         Shape{1.2e-3, 0.8e-3, 80}));
 
 }  // namespace
 }  // namespace grainbridge::stability

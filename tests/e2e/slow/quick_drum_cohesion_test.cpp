@@ -10,7 +10,8 @@ TEST(QuickDrumCohesion, LiquidBridgesSteepenTheSurfaceFlow) {
   const auto wet = quick_drum::analyse(dir / "wet", 0.0365, 1.5);
   ASSERT_FALSE(dry.empty());
   ASSERT_FALSE(wet.empty());
-  const double theta_dry = dry.at("repose_angle_deg").get<double>(), theta_wet = wet.at("repose_angle_deg").get<double>();
+  const double theta_dry = dry.at("repose_angle_deg").get<double>(),
+               theta_wet = wet.at("repose_angle_deg").get<double>();
   EXPECT_GT(theta_wet, theta_dry + 5.0);
   EXPECT_LE(theta_wet, 60.0);
   EXPECT_GT(dry.at("h_max_d").get<double>(), 2.0);
