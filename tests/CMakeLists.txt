@@ -42,3 +42,7 @@ grainbridge_test_folder(e2e grainbridge_app)
 add_test(NAME CrossCode.FrozenForcesAgreeWithLiggghts
          COMMAND sh ${PROJECT_SOURCE_DIR}/bench/cross_code/run.sh $<TARGET_FILE:grainbridge> ${CMAKE_BINARY_DIR}/cross_code_run)
 set_tests_properties(CrossCode.FrozenForcesAgreeWithLiggghts PROPERTIES SKIP_RETURN_CODE 77 LABELS cross_code)
+
+# The sources match .clang-format (scripts/check_format.sh; clang-format is a test dependency).
+add_test(NAME Format.SourcesMatchClangFormat COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(Format.SourcesMatchClangFormat PROPERTIES LABELS common)
