@@ -243,4 +243,43 @@ TomlDocument TomlDocument::load(const std::filesystem::path& path) {
 
 TomlTable TomlDocument::root() const { return TomlTable(table_, file_, ""); }
 
+TomlEditor TomlEditor::load(const std::filesystem::path& path) {
+  TomlEditor e;
+  e.table_ = TomlDocument::load(path).raw();
+  return e;
+}
+
+bool TomlEditor::has_table(std::string_view name) const {
+  return table_.get_as<toml::table>(name) != nullptr;
+}
+
+toml::table& TomlEditor::table(std::string_view name) {
+  if (!has_table(name)) table_.insert_or_assign(name, toml::table{});
+  return *table_.get_as<toml::table>(name);
+}
+
+void TomlEditor::set_number(std::string_view t, std::string_view key, double value) {
+  table(t).insert_or_assign(key, value);
+}
+
+void TomlEditor::set_integer(std::string_view t, std::string_view key, std::int64_t value) {
+  table(t).insert_or_assign(key, value);
+}
+
+void TomlEditor::set_bool(std::string_view t, std::string_view key, bool value) {
+  table(t).insert_or_assign(key, value);
+}
+
+void TomlEditor::set_string(std::string_view t, std::string_view key, std::string_view value) {
+  table(t).insert_or_assign(key, std::string(value));
+}
+
+void TomlEditor::erase_table(std::string_view name) { table_.erase(name); }
+
+std::string TomlEditor::text() const {
+  std::ostringstream out;
+  out << toml::toml_formatter(table_);
+  return out.str();
+}
+
 }  // namespace grainbridge

@@ -89,4 +89,24 @@ class TomlDocument {
   std::shared_ptr<const std::string> file_;
 };
 
+// A TOML file rewritten with some values replaced (the pipeline's derived scenes). Code outside
+// common/ changes TOML only through this; it reads TOML only through TomlDocument.
+class TomlEditor {
+ public:
+  static TomlEditor load(const std::filesystem::path& path);  // InputError on syntax errors
+
+  bool has_table(std::string_view table) const;
+  // table.key = value, creating the table when it is missing.
+  void set_number(std::string_view table, std::string_view key, double value);
+  void set_integer(std::string_view table, std::string_view key, std::int64_t value);
+  void set_bool(std::string_view table, std::string_view key, bool value);
+  void set_string(std::string_view table, std::string_view key, std::string_view value);
+  void erase_table(std::string_view table);
+  std::string text() const;  // TOML
+
+ private:
+  toml::table& table(std::string_view name);
+  toml::table table_;
+};
+
 }  // namespace grainbridge

@@ -1,7 +1,5 @@
 #include "coupling/pipeline/study_spec.hpp"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -260,34 +258,29 @@ StudySetting dem_part(const StudySetting& setting) {
 
 namespace {
 
-toml::table& table_of(toml::table& scene, const char* name) {
-  if (!scene.get_as<toml::table>(name)) scene.insert(name, toml::table{});
-  return *scene.get_as<toml::table>(name);
-}
-
-void apply_dem_knob(toml::table& scene, const StudySpec& spec, const std::string& knob, double v) {
+void apply_dem_knob(TomlEditor& scene, const StudySpec& spec, const std::string& knob, double v) {
   if (knob == "drum_radius_d") {
     if (!spec.drum)
       throw InputError(
           "knob drum_radius_d: the base scene has no [drum] with a generated [particles] packing");
     const double scale = v * spec.drum->mean_diameter / spec.drum->radius;
-    table_of(scene, "drum").insert_or_assign("radius", v * spec.drum->mean_diameter);
-    table_of(scene, "particles")
-        .insert_or_assign("count", std::llround(static_cast<double>(spec.drum->count) * scale * scale));
+    scene.set_number("drum", "radius", v * spec.drum->mean_diameter);
+    scene.set_integer("particles", "count",
+                      std::llround(static_cast<double>(spec.drum->count) * scale * scale));
   } else if (knob == "youngs_modulus") {
     for (const char* name : {"material", "walls_material"})
-      if (auto* t = scene.get_as<toml::table>(name)) t->insert_or_assign("youngs_modulus", v);
+      if (scene.has_table(name)) scene.set_number(name, "youngs_modulus", v);
   } else if (knob == "rayleigh_fraction") {
-    table_of(scene, "time").insert_or_assign("step", "auto");
-    table_of(scene, "time").insert_or_assign("rayleigh_fraction", v);
+    scene.set_string("time", "step", "auto");
+    scene.set_number("time", "rayleigh_fraction", v);
   } else if (knob == "friction_normal_force") {
-    table_of(scene, "liquid").insert_or_assign(knob, v == 0.0 ? "contact" : "total");
+    scene.set_string("liquid", knob, v == 0.0 ? "contact" : "total");
   } else if (knob == "wall_bridges" || knob == "end_plate_bridges") {
-    table_of(scene, "drum").insert_or_assign(knob, v != 0.0);
+    scene.set_bool("drum", knob, v != 0.0);
   } else if (knob == "bridge_law") {
-    table_of(scene, "contact").insert_or_assign("cohesion", v == 0.0 ? "soulie" : "willett");
+    scene.set_string("contact", "cohesion", v == 0.0 ? "soulie" : "willett");
   } else {  // bridge_share, film_thickness_ratio, viscosity
-    table_of(scene, "liquid").insert_or_assign(knob, v);
+    scene.set_number("liquid", knob, v);
   }
 }
 
@@ -295,9 +288,9 @@ void apply_dem_knob(toml::table& scene, const StudySpec& spec, const std::string
 
 std::string study_scene(const StudySpec& spec, const StudySetting& setting) {
   const auto dem = dem_part(setting);
-  const auto edit = [&](toml::table& scene) {
+  const auto edit = [&](TomlEditor& scene) {
     for (const auto& [knob, value] : dem) apply_dem_knob(scene, spec, knob, value);
-    table_of(scene, "output").insert_or_assign("vtk", false);
+    scene.set_bool("output", "vtk", false);
   };
   return edited_scene(spec.pipeline.base_scene, edit, "study level " + setting_name(dem) + ", no VTK output");
 }

@@ -1,7 +1,5 @@
 #include "coupling/pipeline/sweep_spec.hpp"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -144,33 +142,23 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   return spec;
 }
 
-std::string edited_scene(const fs::path& base_scene, const std::function<void(toml::table&)>& edit,
+std::string edited_scene(const fs::path& base_scene, const std::function<void(TomlEditor&)>& edit,
                          const std::string& change) {
-  toml::table scene;
-  try {
-    scene = toml::parse_file(base_scene.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(base_scene.string() + ": " + std::string(e.description()));
-  }
+  TomlEditor scene = TomlEditor::load(base_scene);
   edit(scene);
-  std::ostringstream out;
-  out << "# Derived by the grainbridge pipeline from " << base_scene.string() << ": " << change << "\n"
-      << toml::toml_formatter(scene) << "\n";
-  return out.str();
+  return "# Derived by the grainbridge pipeline from " + base_scene.string() + ": " + change + "\n" +
+         scene.text() + "\n";
 }
 
 std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
-  const auto edit = [&](toml::table& scene) {
-    auto* drum = scene.get_as<toml::table>("drum");
-    if (!drum)
+  const auto edit = [&](TomlEditor& scene) {
+    if (!scene.has_table("drum"))
       throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
-    drum->insert_or_assign("speed_rpm", c.omega_rpm);
-    if (c.surface_tension == 0.0) {
-      scene.erase("liquid");
-    } else {
-      if (!scene.get_as<toml::table>("liquid")) scene.insert("liquid", toml::table{});
-      scene.get_as<toml::table>("liquid")->insert_or_assign("surface_tension", c.surface_tension);
-    }
+    scene.set_number("drum", "speed_rpm", c.omega_rpm);
+    if (c.surface_tension == 0.0)
+      scene.erase_table("liquid");
+    else
+      scene.set_number("liquid", "surface_tension", c.surface_tension);
   };
   return edited_scene(base_scene, edit,
                       "[liquid].surface_tension = " + number_text(c.surface_tension) +

@@ -52,7 +52,7 @@ std::string derived_scene(const std::filesystem::path& base_scene, const SweepCa
 
 // The base scene's TOML after `edit`, headed by a comment line saying what was changed.
 std::string edited_scene(const std::filesystem::path& base_scene,
-                         const std::function<void(toml::table&)>& edit, const std::string& change);
+                         const std::function<void(TomlEditor&)>& edit, const std::string& change);
 
 // The drum state of a case, from the scene's [drum], [particles] and [material] tables.
 grainbridge::DrumState drum_state(const std::filesystem::path& base_scene, const SweepCase& c);

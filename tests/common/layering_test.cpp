@@ -1,6 +1,7 @@
 // The module layering of README.md, "Layout", read from the sources: each folder includes only the
 // folders below it, so coarse-graining and analysis run on other codes' output without the DEM, and
-// the continuum model runs from a parameter file alone.
+// the continuum model runs from a parameter file alone. TOML is parsed and edited in one place,
+// common/toml_input: every scene, spec and rheology file gets the same checked errors.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,6 +38,7 @@ std::string included_module(const std::string& path) {
 TEST(Layering, EveryModuleIncludesOnlyTheModulesBelowIt) {
   const fs::path root = GRAINBRIDGE_SOURCE_DIR;
   const std::regex include_line(R"re(^\s*#\s*include\s+"([^"]+)")re");
+  const std::regex toml_include(R"re(^\s*#\s*include\s+<toml\+\+/)re");
   std::size_t files = 0;
   for (const auto& [module, may_use] : allowed) {
     ASSERT_TRUE(fs::is_directory(root / module)) << module;
@@ -47,13 +49,18 @@ TEST(Layering, EveryModuleIncludesOnlyTheModulesBelowIt) {
       std::ifstream in(entry.path());
       std::string line;
       std::smatch m;
-      while (std::getline(in, line))
+      const std::string name = fs::relative(entry.path(), root).string();
+      const bool toml_owner = name.rfind("common/toml_input.", 0) == 0;
+      while (std::getline(in, line)) {
+        EXPECT_TRUE(toml_owner || !std::regex_search(line, toml_include))
+            << name << " includes toml++ directly";
         if (std::regex_search(line, m, include_line)) {
           const std::string used = included_module(m[1]);
           EXPECT_TRUE(used.empty() || may_use.count(used))
               << fs::relative(entry.path(), root).string() << " includes " << m[1] << ": " << module
               << " may not use " << used;
         }
+      }
     }
   }
   EXPECT_GT(files, 150u);
