@@ -1,6 +1,8 @@
 #pragma once
 // The DEM time loop: velocity Verlet as LIGGGHTS fix nve/sphere (docs/dem.md, "Model choices"),
 // Verlet neighbour list, pair and wall contacts with the force terms the scene enables.
+// simulation.cpp holds the time loop, the force kernels and the guard; observables.cpp the energy
+// and the frames; effects.cpp what run --explain says. The force terms are dem/contact/.
 #include <array>
 #include <chrono>
 #include <cstdint>
