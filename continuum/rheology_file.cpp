@@ -1,6 +1,9 @@
 #include "continuum/rheology_file.hpp"
 
+#include <array>
+#include <charconv>
 #include <numbers>
+#include <sstream>
 
 #include "common/toml_input.hpp"
 
@@ -100,6 +103,98 @@ RheologyFile read_rheology_file(const std::filesystem::path& path) { return read
 
 RheologyFile parse_rheology_file(std::string_view text, std::string name) {
   return read(TomlDocument::parse(text, std::move(name)));
+}
+
+namespace {
+
+std::string shortest(double v) {
+  std::array<char, 32> buffer{};
+  const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v).ptr;
+  std::string text(buffer.data(), end);
+  if (text.find_first_of(".en") == std::string::npos) text += ".0";  // TOML reads "3" as an integer
+  return text;
+}
+
+class Writer {
+ public:
+  explicit Writer(const RheologyFileNotes& notes) : notes_(notes) {
+    for (const auto& line : notes.header) out_ << "# " << line << "\n";
+  }
+  void table(std::string_view name, bool array = false) {
+    out_ << "\n" << (array ? "[[" : "[") << name << (array ? "]]" : "]");
+    comment(name);
+    table_ = name;
+  }
+  void number(std::string_view key, double v) { line(key, shortest(v)); }
+  void text(std::string_view key, std::string_view v) { line(key, "\"" + std::string(v) + "\""); }
+  void boolean(std::string_view key, bool v) { line(key, v ? "true" : "false"); }
+  std::string str() const { return out_.str(); }
+
+ private:
+  void line(std::string_view key, const std::string& value) {
+    out_ << key << " = " << value;
+    comment(table_ + "." + std::string(key));
+  }
+  void comment(std::string_view name) {
+    if (const auto it = notes_.comments.find(name); it != notes_.comments.end()) out_ << "  # " << it->second;
+    out_ << "\n";
+  }
+  const RheologyFileNotes& notes_;
+  std::ostringstream out_;
+  std::string table_;
+};
+
+void write_coefficients(Writer& w, const MuICoefficients& mu) {
+  w.number("mu_s", mu.mu_s);
+  w.number("mu_2", mu.mu_2);
+  w.number("I_0", mu.I_0);
+}
+
+}  // namespace
+
+std::string rheology_file_text(const RheologyFile& f, const RheologyFileNotes& notes) {
+  const LayerProblem& p = f.problem;
+  const RheologySpec& spec = p.rheology;
+  Writer w(notes);
+  w.table("rheology");
+  w.text("model", f.model);
+  if (f.model != "mu_i_tabulated") write_coefficients(w, spec.dry);
+  if (f.model == "mu_i_cohesive") w.number("kappa_c", spec.kappa_c);
+  if (f.model == "mu_i_effective_pressure") w.number("kappa_p", spec.kappa_p);
+  if (f.model == "mu_i_tabulated")
+    for (const CohesionRow& row : spec.table) {
+      w.table("rheology.table", true);
+      w.number("eta", row.eta);
+      write_coefficients(w, row.coefficients);
+    }
+  w.table("layer");
+  w.number("phi_layer", p.phi_layer);
+  w.number("phi_bed", p.phi_bed);
+  w.number("chi", p.chi);
+  w.number("mu_w", p.mu_w);
+  w.number("slope_deficit", p.slope_deficit);
+  w.number("slope_deficit_bond", p.slope_deficit_bond);
+  w.number("slope_deficit_froude", p.slope_deficit_froude);
+  w.text("closure", p.closure == FrictionClosure::T1 ? "T1" : "T2");
+  w.boolean("inertia", p.inertia);
+  w.text("scheme", p.scheme == SourceScheme::trapezoid ? "trapezoid" : "implicit_euler");
+  w.number("upstream_offset", p.upstream_offset);
+  w.number("h_min_d", p.h_min_d);
+  w.table("drum");
+  w.number("radius", p.drum_radius);
+  w.number("depth", p.drum_depth);
+  w.number("fill_fraction", p.fill_fraction);
+  w.number("particle_diameter", p.grains.diameter);
+  w.number("density", p.grains.density);
+  w.number("contact_angle_deg", p.contact_angle / deg);
+  w.number("gravity", p.gravity);
+  if (f.theta_fit) {
+    w.table("theta");
+    w.number("intercept_deg", f.theta_fit->intercept_deg);
+    w.number("slope_deg", f.theta_fit->slope_deg);
+    w.number("lambda", f.theta_fit->lambda);
+  }
+  return w.str();
 }
 
 }  // namespace grainbridge::continuum

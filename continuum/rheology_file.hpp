@@ -3,8 +3,11 @@
 // rheology, the layer closure and the drum it describes, plus the theta-vs-C_E fit. Every key is
 // checked; unknown keys and bad values are InputError with file:line: key.
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "continuum/drum_layer_model.hpp"
 
@@ -26,5 +29,16 @@ struct RheologyFile {
 
 RheologyFile read_rheology_file(const std::filesystem::path& path);
 RheologyFile parse_rheology_file(std::string_view text, std::string name);
+
+// Comments the writer puts in the file: `header` lines at the top, and one per table ("drum") or
+// key ("rheology.mu_s"), written after it on its line.
+struct RheologyFileNotes {
+  std::vector<std::string> header;
+  std::map<std::string, std::string, std::less<>> comments;
+};
+
+// The file as read_rheology_file reads it back, every key written out: numbers in the shortest
+// form that reads back to the same double, so parse_rheology_file(rheology_file_text(f)) == f.
+std::string rheology_file_text(const RheologyFile& file, const RheologyFileNotes& notes = {});
 
 }  // namespace grainbridge::continuum

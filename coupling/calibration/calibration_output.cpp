@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.hpp"
+#include "continuum/rheology_file.hpp"
 
 namespace grainbridge::calibration {
 
@@ -14,23 +15,20 @@ namespace {
 double or_default(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
 std::string interval_comment(const Estimate& e) {
-  if (std::isnan(e.half_width_95)) return "  # one case: no interval";
+  if (std::isnan(e.half_width_95)) return "one case: no interval";
   std::ostringstream s;
-  s << std::setprecision(4) << "  # 95 % interval [" << e.value - e.half_width_95 << ", "
+  s << std::setprecision(4) << "95 % interval [" << e.value - e.half_width_95 << ", "
     << e.value + e.half_width_95 << "]";
   return s.str();
 }
 
-std::string measured_or_fallback(const char* key, const std::optional<Estimate>& measured, double fallback,
-                                 const char* from, const std::string& source) {
-  std::ostringstream s;
-  s << std::setprecision(6) << key << " = ";
-  if (measured)
-    s << measured->value << "  # measured from " << from << ";" << interval_comment(*measured).substr(3)
-      << "\n";
-  else
-    s << fallback << "  # not measured, fallback " << source << "\n";
-  return s.str();
+// The measured value with where it came from, or the fallback marked as not measured.
+double measured_or_fallback(continuum::RheologyFileNotes& notes, const std::string& key,
+                            const std::optional<Estimate>& measured, double fallback, const char* from,
+                            const std::string& source) {
+  notes.comments[key] = measured ? "measured from " + std::string(from) + "; " + interval_comment(*measured)
+                                 : "not measured, fallback " + source;
+  return measured ? measured->value : fallback;
 }
 
 nlohmann::json optional_estimate(const std::optional<Estimate>& e) {
@@ -80,48 +78,57 @@ nlohmann::json estimate_json(const Estimate& e) {
 }
 
 std::string rheology_toml(const CalibrationResult& r) {
-  std::ostringstream s;
-  s << std::setprecision(6);
-  s << "# Calibrated by `grainbridge calibrate` from " << r.cases.size()
-    << " case(s); intervals and cells per case\n"
-    << "# are in calibration.json beside this file.\n\n";
-  s << "[rheology]\nmodel = \"" << (r.cohesive ? "mu_i_cohesive" : "mu_i") << "\"\n";
-  const bool fitted = r.dry.has_value();
-  s << "mu_s = " << r.mu_i.mu_s
-    << (fitted ? interval_comment(r.dry->mu_s) : "  # held from the given rheology file") << "\n";
-  s << "mu_2 = " << r.mu_i.mu_2 << (fitted ? interval_comment(r.dry->mu_2) : "") << "\n";
-  s << "I_0 = " << r.mu_i.I_0 << (fitted ? interval_comment(r.dry->I_0) : "") << "\n";
-  if (r.cohesive) s << "kappa_c = " << r.kappa_c.value << interval_comment(r.kappa_c) << "\n";
-  s << "\n";
-  s << "[layer]\n"
-    << measured_or_fallback("phi_layer", r.phi_layer, default_phi_layer,
-                            "the flowing cells (mean over the cases)", "(no flowing cells)")
-    << measured_or_fallback("phi_bed", r.phi_bed, default_phi_bed,
-                            "the dense non-flowing cells (mean over the cases)", "(no bed cells)")
-    << measured_or_fallback("chi", r.chi, r.unmeasured.chi, "velocity profiles across the layer",
-                            r.unmeasured.source)
-    << measured_or_fallback("mu_w", r.mu_w, r.unmeasured.mu_w, "end-plate wall forces", r.unmeasured.source)
-    << measured_or_fallback("slope_deficit", r.slope_deficit, 0.0, "the training cases' h_max (delta_0)",
-                            "(thin layer)")
-    << measured_or_fallback("slope_deficit_bond", r.slope_deficit_bond, 0.0,
-                            "the training cases' h_max (per Bo^1/2)", "(thin layer)")
-    << measured_or_fallback("slope_deficit_froude", r.slope_deficit_froude, 0.0,
-                            "the training cases' h_max (per Fr)", "(thin layer)")
-    << "closure = \"T1\"\ninertia = true\n\n";
-  s << "[drum]  # the drum the cases ran in, as given to calibrate; d and rho_p from the fields "
-       "files\nradius = "
-    << r.drum.radius << "\ndepth = " << r.drum.depth << "\nfill_fraction = " << r.drum.fill_fraction
-    << "\nparticle_diameter = " << r.particle_diameter << "\ndensity = " << r.particle_density
-    << "\ncontact_angle_deg = " << r.contact_angle * 180.0 / std::numbers::pi
-    << "  # theta_C of kappa_c's sigma*\n\n";
-  s << "[theta]"
-    << (r.theta.fitted ? "  # fitted over " + std::to_string(r.theta.cases) + " cases"
-                       : "  # not fitted: " + r.unmeasured.source)
-    << "\nintercept_deg = " << r.theta.intercept_deg << "\nslope_deg = " << r.theta.slope_deg
-    << "\nlambda = " << r.theta.lambda << (r.theta.lambda_fitted ? "  # fitted" : "  # the paper's")
-    << "  # R^2 = " << r.theta.r_squared << ", R^2 with lambda = 12: " << r.theta.r_squared_paper << ", rms "
-    << r.theta.rms_deg << " deg\n";
-  return s.str();
+  continuum::RheologyFile f;
+  continuum::RheologyFileNotes notes;
+  notes.header = {"Calibrated by `grainbridge calibrate` from " + std::to_string(r.cases.size()) +
+                      " case(s); intervals and cells per case",
+                  "are in calibration.json beside this file."};
+  f.model = r.cohesive ? "mu_i_cohesive" : "mu_i";
+  continuum::LayerProblem& p = f.problem;
+  p.rheology.dry = r.mu_i;
+  if (r.dry) {
+    notes.comments["rheology.mu_s"] = interval_comment(r.dry->mu_s);
+    notes.comments["rheology.mu_2"] = interval_comment(r.dry->mu_2);
+    notes.comments["rheology.I_0"] = interval_comment(r.dry->I_0);
+  } else {
+    notes.comments["rheology.mu_s"] = "held from the given rheology file";
+  }
+  if (r.cohesive) {
+    p.rheology.kappa_c = r.kappa_c.value;
+    notes.comments["rheology.kappa_c"] = interval_comment(r.kappa_c);
+  }
+  p.phi_layer = measured_or_fallback(notes, "layer.phi_layer", r.phi_layer, default_phi_layer,
+                                     "the flowing cells (mean over the cases)", "(no flowing cells)");
+  p.phi_bed = measured_or_fallback(notes, "layer.phi_bed", r.phi_bed, default_phi_bed,
+                                   "the dense non-flowing cells (mean over the cases)", "(no bed cells)");
+  p.chi = measured_or_fallback(notes, "layer.chi", r.chi, r.unmeasured.chi,
+                               "velocity profiles across the layer", r.unmeasured.source);
+  p.mu_w = measured_or_fallback(notes, "layer.mu_w", r.mu_w, r.unmeasured.mu_w, "end-plate wall forces",
+                                r.unmeasured.source);
+  p.slope_deficit = measured_or_fallback(notes, "layer.slope_deficit", r.slope_deficit, 0.0,
+                                         "the training cases' h_max (delta_0)", "(thin layer)");
+  p.slope_deficit_bond = measured_or_fallback(notes, "layer.slope_deficit_bond", r.slope_deficit_bond, 0.0,
+                                              "the training cases' h_max (per Bo^1/2)", "(thin layer)");
+  p.slope_deficit_froude = measured_or_fallback(notes, "layer.slope_deficit_froude", r.slope_deficit_froude,
+                                                0.0, "the training cases' h_max (per Fr)", "(thin layer)");
+  p.closure = continuum::FrictionClosure::T1;
+  p.inertia = true;
+  p.drum_radius = r.drum.radius;
+  p.drum_depth = r.drum.depth;
+  p.fill_fraction = r.drum.fill_fraction;
+  p.grains = {r.particle_diameter, r.particle_density};
+  p.contact_angle = r.contact_angle;
+  notes.comments["drum"] =
+      "the drum the cases ran in, as given to calibrate; d and rho_p from the fields files";
+  notes.comments["drum.contact_angle_deg"] = "theta_C of kappa_c's sigma*";
+  f.theta_fit = continuum::ThetaFit{r.theta.intercept_deg, r.theta.slope_deg, r.theta.lambda};
+  notes.comments["theta"] = r.theta.fitted ? "fitted over " + std::to_string(r.theta.cases) + " cases"
+                                           : "not fitted: " + r.unmeasured.source;
+  std::ostringstream fit;
+  fit << (r.theta.lambda_fitted ? "fitted" : "the paper's") << "; R^2 = " << r.theta.r_squared
+      << ", R^2 with lambda = 12: " << r.theta.r_squared_paper << ", rms " << r.theta.rms_deg << " deg";
+  notes.comments["theta.lambda"] = fit.str();
+  return continuum::rheology_file_text(f, notes);
 }
 
 nlohmann::json calibration_json(const CalibrationResult& r) {

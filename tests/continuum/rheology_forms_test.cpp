@@ -1,5 +1,5 @@
 // Forms B and C of the cohesive rheology (docs/continuum.md) against their defining identities, and the
-// rheology file.
+// rheology file: its reader and its writer, which reads back to the same doubles.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -96,6 +96,92 @@ TEST(RheologyFile, ReadsEveryTable) {
   EXPECT_DOUBLE_EQ(file.problem.fill_fraction, 0.4);
   ASSERT_TRUE(file.theta_fit);
   EXPECT_DOUBLE_EQ(file.theta_fit->theta_deg(2.0), 34.0);
+}
+
+// Every value the file carries, none of them a default, and numbers that 6 digits would round.
+RheologyFile unusual_file(const std::string& model) {
+  RheologyFile f;
+  f.model = model;
+  LayerProblem& p = f.problem;
+  p.rheology.dry = {0.38123456789, 0.6431, 1.0 / 3.0};
+  if (model == "mu_i_effective_pressure") p.rheology.form = RheologyForm::effective_pressure;
+  if (model == "mu_i_tabulated") p.rheology.form = RheologyForm::tabulated;
+  p.rheology.kappa_c = model == "mu_i_cohesive" ? 0.123456789 : 0.0;
+  p.rheology.kappa_p = model == "mu_i_effective_pressure" ? 0.7 : 0.0;
+  if (model == "mu_i_tabulated") p.rheology.table = {{0.0, {0.3, 0.6, 0.2}}, {2.5, {0.41, 0.7, 0.25}}};
+  p.phi_layer = 0.5512345;
+  p.phi_bed = 0.6;
+  p.chi = 1.1;
+  p.mu_w = 0.25;
+  p.slope_deficit = -0.0123;
+  p.slope_deficit_bond = 0.002;
+  p.slope_deficit_froude = 0.5;
+  p.closure = FrictionClosure::T2;
+  p.inertia = false;
+  p.scheme = SourceScheme::implicit_euler;
+  p.upstream_offset = 0.02;
+  p.h_min_d = 0.1;
+  p.drum_radius = 0.04;
+  p.drum_depth = 0.01;
+  p.fill_fraction = 0.27847;
+  p.grains = {2.0e-3, 2500.0};
+  p.contact_angle = 0.3;
+  p.gravity = 9.80665;
+  f.theta_fit = ThetaFit{31.5, 2.25, 9.0};
+  return f;
+}
+
+void expect_same(const RheologyFile& a, const RheologyFile& b) {
+  const LayerProblem &p = a.problem, &q = b.problem;
+  EXPECT_EQ(a.model, b.model);
+  EXPECT_EQ(p.rheology.form, q.rheology.form);
+  if (a.model != "mu_i_tabulated") {
+    EXPECT_EQ(p.rheology.dry.mu_s, q.rheology.dry.mu_s);
+    EXPECT_EQ(p.rheology.dry.mu_2, q.rheology.dry.mu_2);
+    EXPECT_EQ(p.rheology.dry.I_0, q.rheology.dry.I_0);
+  }
+  EXPECT_EQ(p.rheology.kappa_c, q.rheology.kappa_c);
+  EXPECT_EQ(p.rheology.kappa_p, q.rheology.kappa_p);
+  ASSERT_EQ(p.rheology.table.size(), q.rheology.table.size());
+  for (std::size_t k = 0; k < p.rheology.table.size(); ++k) {
+    EXPECT_EQ(p.rheology.table[k].eta, q.rheology.table[k].eta);
+    EXPECT_EQ(p.rheology.table[k].coefficients.mu_2, q.rheology.table[k].coefficients.mu_2);
+  }
+  for (auto member :
+       {&LayerProblem::phi_layer, &LayerProblem::phi_bed, &LayerProblem::chi, &LayerProblem::mu_w,
+        &LayerProblem::slope_deficit, &LayerProblem::slope_deficit_bond, &LayerProblem::slope_deficit_froude,
+        &LayerProblem::upstream_offset, &LayerProblem::h_min_d, &LayerProblem::drum_radius,
+        &LayerProblem::drum_depth, &LayerProblem::fill_fraction, &LayerProblem::gravity})
+    EXPECT_EQ(p.*member, q.*member);
+  EXPECT_EQ(p.closure, q.closure);
+  EXPECT_EQ(p.inertia, q.inertia);
+  EXPECT_EQ(p.scheme, q.scheme);
+  EXPECT_EQ(p.grains.diameter, q.grains.diameter);
+  EXPECT_EQ(p.grains.density, q.grains.density);
+  EXPECT_DOUBLE_EQ(p.contact_angle, q.contact_angle);  // through degrees: within an ulp or two
+  ASSERT_EQ(a.theta_fit.has_value(), b.theta_fit.has_value());
+  EXPECT_EQ(a.theta_fit->intercept_deg, b.theta_fit->intercept_deg);
+  EXPECT_EQ(a.theta_fit->slope_deg, b.theta_fit->slope_deg);
+  EXPECT_EQ(a.theta_fit->lambda, b.theta_fit->lambda);
+}
+
+TEST(RheologyFile, WriterReadsBackToTheSameDoublesForEveryModel) {
+  for (const char* model : {"mu_i", "mu_i_cohesive", "mu_i_effective_pressure", "mu_i_tabulated"}) {
+    SCOPED_TRACE(model);
+    const RheologyFile f = unusual_file(model);
+    expect_same(f, parse_rheology_file(rheology_file_text(f), "written.toml"));
+  }
+}
+
+TEST(RheologyFile, WriterPutsTheNotesBesideTheirKeys) {
+  RheologyFileNotes notes;
+  notes.header = {"made by a test"};
+  notes.comments = {{"rheology.mu_s", "95 % interval [0.37, 0.39]"}, {"theta", "fitted over 4 cases"}};
+  const std::string text = rheology_file_text(unusual_file("mu_i"), notes);
+  EXPECT_EQ(text.rfind("# made by a test\n", 0), 0u) << text;
+  EXPECT_THAT(text, ::testing::HasSubstr("mu_s = 0.38123456789  # 95 % interval [0.37, 0.39]\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("[theta]  # fitted over 4 cases\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("\nfill_fraction = 0.27847\n"));
 }
 
 }  // namespace
