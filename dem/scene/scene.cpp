@@ -79,6 +79,15 @@ LiquidPreset liquid_preset(const std::string& name) {
   throw std::out_of_range("unknown liquid preset " + name);
 }
 
+std::string preset_description(const LiquidSettings& l) {
+  std::string text = liquid_preset(l.preset).summary;
+  if (l.preset_overrides.empty()) return text;
+  text += "; the scene overrides";
+  for (std::size_t k = 0; k < l.preset_overrides.size(); ++k)
+    text += (k ? ", " : " ") + l.preset_overrides[k];
+  return text;
+}
+
 namespace {
 
 LiquidSettings parse_liquid(const TomlTable& t) {
@@ -106,6 +115,13 @@ LiquidSettings parse_liquid(const TomlTable& t) {
                                 ? FrictionNormalForce::contact
                                 : FrictionNormalForce::total;
   t.finish();
+  if (l.preset != "none") {
+    if (p.bridge_volume != preset.bridge_volume) l.preset_overrides.push_back("bridge_volume");
+    if (p.film_thickness_ratio != preset.film_thickness_ratio)
+      l.preset_overrides.push_back("film_thickness_ratio");
+    if (l.friction_normal_force != preset.friction_normal_force)
+      l.preset_overrides.push_back("friction_normal_force");
+  }
   return l;
 }
 
@@ -245,6 +261,8 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   });
   const bool wall_bridges_default = liquid_preset(s.liquid ? s.liquid->preset : "none").wall_bridges;
   with_table(root, "drum", [&](const TomlTable& t) { s.drum = parse_drum(t, wall_bridges_default); });
+  if (s.liquid && s.liquid->preset != "none" && s.drum && s.drum->walls.wall_bridges != wall_bridges_default)
+    s.liquid->preset_overrides.push_back("[drum] wall_bridges");
   for (const TomlTable& t : root.array_of_tables("walls"))
     s.planes.push_back(parse_wall(t, wall_bridges_default));
   with_table(root, "time", [&](const TomlTable& t) { parse_time(t, s); });
@@ -321,8 +339,7 @@ void write_particles(std::ostream& out, const Scene& s) {
 void write_liquid(std::ostream& out, const LiquidSettings& l) {
   const LiquidProperties& p = l.properties;
   out << "\n[liquid]\n";
-  if (l.preset != "none")
-    out << "preset = \"" << l.preset << "\"  # sets: " << liquid_preset(l.preset).summary << "\n";
+  if (l.preset != "none") out << "preset = \"" << l.preset << "\"  # sets: " << preset_description(l) << "\n";
   out << "surface_tension = " << number_text(p.surface_tension)
       << "\ncontact_angle_deg = " << number_text(l.contact_angle_deg)
       << "\nvolume_fraction = " << number_text(p.volume_fraction)

@@ -34,7 +34,8 @@ struct LiquidSettings {
   LiquidProperties properties;  // contact angle in rad
   double contact_angle_deg = 0.0;
   FrictionNormalForce friction_normal_force = FrictionNormalForce::contact;
-  std::string preset = "none";  // or "liggghts_easo": the defaults below follow liquid_preset()
+  std::string preset = "none";                // or "liggghts_easo": the defaults below follow liquid_preset()
+  std::vector<std::string> preset_overrides;  // keys the scene gives beside the preset, which win
 };
 
 // The defaults a [liquid] preset sets; keys given in the scene override them.
@@ -48,6 +49,8 @@ struct LiquidPreset {
 // "none" (this project's defaults) or "liggghts_easo" (LIGGGHTS 3.8 cohesion
 // easo/capillary/viscous: docs/wet-physics.md); std::out_of_range for any other name.
 LiquidPreset liquid_preset(const std::string& name);
+// What the preset sets and which of those keys the scene overrides, for check and --explain.
+std::string preset_description(const LiquidSettings& liquid);
 
 // [contact]: the normal and cohesion sub-models (dem/contact/contact_models.hpp); rolling is
 // [material] rolling_model, lubrication follows [liquid] viscosity.

@@ -25,10 +25,10 @@ std::vector<EffectReport> Simulation::effects() const {
                      ? "material.rolling_model = \"" + std::string(rolling_model_name(rolling_)) + "\""
                  : scene_.material.rolling_model == RollingModel::none ? "material.rolling_model = \"none\""
                                                                        : "material.rolling_friction = 0"});
-  const std::string preset = has_liquid && scene_.liquid->preset != "none"
-                                 ? " (preset \"" + scene_.liquid->preset +
-                                       "\": " + liquid_preset(scene_.liquid->preset).summary + ")"
-                                 : "";
+  const std::string preset =
+      has_liquid && scene_.liquid->preset != "none"
+          ? " (preset \"" + scene_.liquid->preset + "\": " + preset_description(*scene_.liquid) + ")"
+          : "";
   const bool capillary = cohesion_ != CohesionModel::none;
   out.push_back({"capillary", capillary,
                  !has_liquid ? "the scene has no [liquid] table"

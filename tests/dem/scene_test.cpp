@@ -275,6 +275,14 @@ TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
             BridgeVolume::share);  // a share given means the share rule
   EXPECT_DOUBLE_EQ(mixed.liquid->properties.film_thickness_ratio, 0.0);
   EXPECT_TRUE(mixed.drum->walls.wall_bridges);
+  // check and --explain say which of the preset's switches the scene overrode, and only those
+  EXPECT_EQ(preset_description(*easo.liquid), liquid_preset("liggghts_easo").summary);
+  const std::vector<std::string> overridden = {"bridge_volume", "[drum] wall_bridges"};
+  EXPECT_EQ(mixed.liquid->preset_overrides, overridden);
+  EXPECT_NE(resolved_toml(mixed).find("; the scene overrides bridge_volume, [drum] wall_bridges\n"),
+            std::string::npos)
+      << resolved_toml(mixed);
+  EXPECT_EQ(resolved_toml(parse_scene_text(resolved_toml(mixed), "resolved.toml")), resolved_toml(mixed));
 
   std::string unknown = base;
   unknown.replace(unknown.find("[gravity]"), 9, "[liquid]\npreset = \"liggghts\"\n[gravity]");
