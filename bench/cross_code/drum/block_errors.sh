@@ -5,6 +5,8 @@
 # out: the mean-surface angles do not depend on it.
 #   block_errors.sh [GRAINBRIDGE [SCRATCH]]     (SCRATCH as given to run_drum.sh)
 #   DRUM_FROM, DRUM_TO (whole seconds, default 2 and 6), DRUM_CASES (default "dry wet")
+# A LIGGGHTS text dump is split into one file per block first (one pass), so that a block's
+# analysis reads its own second, not the whole run. A block whose analysis exists is not redone.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 gb=${1:-grainbridge}
@@ -15,14 +17,26 @@ first=${DRUM_FROM:-2}; first=${first%.*}
 last=$(( ${DRUM_TO:-6} - 1 ))
 cases=${DRUM_CASES:-dry wet}
 mkdir -p "$out/results/blocks"
+# frames with first <= t < last + 1 into block_<whole second>.dump ("ITEM: TIME" heads every frame)
+split_dump() {
+  awk -v dir="$2" -v lo="$first" -v hi="$last" '
+    /^ITEM: TIME$/ { getline t; b = int(t + 1e-9)
+                     file = (b >= lo && b <= hi) ? sprintf("%s/block_%d.dump", dir, b) : ""
+                     if (file != "") print "ITEM: TIME\n" t > file; next }
+    file != "" { print > file }' "$1"
+}
 for c in $cases; do
   g=0; [ "$c" = wet ] && g=0.073
   for code in gb lig; do
-    if [ $code = gb ]; then input="$out/gb_$c/snapshots.h5"; else input="$out/lig_$c/drum.dump"; fi
+    if [ $code = lig ] && [ ! -f "$out/lig_$c/blocks/block_$last.dump" ]; then
+      mkdir -p "$out/lig_$c/blocks" && split_dump "$out/lig_$c/drum.dump" "$out/lig_$c/blocks"
+    fi
     for b in $(seq "$first" "$last"); do
-      nice -n 10 "$gb" analyze "$input" --out "$out/results/blocks/analysis_${code}_${c}_$b.json" --rpm 15 \
-        --surface-tension $g --drum-radius 0.048 --from $b --to $b.995 --no-clusters \
-        > "$out/results/blocks/${code}_${c}_$b.log" 2>&1
+      json="$out/results/blocks/analysis_${code}_${c}_$b.json"
+      [ -f "$json" ] && continue
+      if [ $code = gb ]; then input="$out/gb_$c/snapshots.h5"; else input="$out/lig_$c/blocks/block_$b.dump"; fi
+      nice -n 10 "$gb" analyze "$input" --out "$json" --rpm 15 --surface-tension $g --drum-radius 0.048 \
+        --from $b --to $b.995 --no-clusters > "$out/results/blocks/${code}_${c}_$b.log" 2>&1
     done
   done
 done
