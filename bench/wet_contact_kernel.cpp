@@ -90,7 +90,7 @@ Vec3 wet_force(PairSample& s, const ContactParameters& p, const LiquidProperties
             tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
   }
   if (s.bridged) {
-    force -= s.bridge.force(soulie, gap) * k.n;
+    force -= capillary_force(s.bridge, soulie, gap) * k.n;
     if constexpr (Lubricated)
       force += lubrication_normal(k.r_eff, gap, k.v_n, liquid) * k.n +
                lubrication_tangential(k.r_eff, gap, k.v_tc, liquid);
@@ -129,7 +129,7 @@ void BM_CapillaryForceOnly(benchmark::State& state) {
   for (std::size_t k = 0; k < gaps.size(); ++k) gaps[k] = 0.2e-3 * k / gaps.size();
   for (auto _ : state) {
     double sum = 0;
-    for (double gap : gaps) sum += bridge.force(soulie, gap);
+    for (double gap : gaps) sum += capillary_force(bridge, soulie, gap);
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

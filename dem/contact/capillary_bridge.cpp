@@ -50,15 +50,15 @@ double willett_primitive(double scaled) {
 
 }  // namespace
 
-double CapillaryBridge::energy(CohesionModel law, double gap) const {
+double capillary_energy(const CapillaryBridge& b, CohesionModel law, double gap) {
   const double s = std::max(gap, 0.0);
-  const double d = rupture_distance;
+  const double d = b.rupture_distance;
+  const double k = b.gap_scale;
   const double pulled_apart =
       law == CohesionModel::willett
-          ? prefactor / gap_scale * (willett_primitive(gap_scale * d) - willett_primitive(gap_scale * s))
-          : prefactor *
-                (c * (d - s) + exp_b * (std::exp(gap_scale * d) - std::exp(gap_scale * s)) / gap_scale);
-  return pulled_apart + force(law, 0.0) * std::max(-gap, 0.0);
+          ? b.prefactor / k * (willett_primitive(k * d) - willett_primitive(k * s))
+          : b.prefactor * (b.c * (d - s) + b.exp_b * (std::exp(k * d) - std::exp(k * s)) / k);
+  return pulled_apart + capillary_force(b, law, 0.0) * std::max(-gap, 0.0);
 }
 
 double bridge_volume(double r_i, double r_j, const LiquidProperties& liquid) {

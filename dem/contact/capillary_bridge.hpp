@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/contact/bridge_constants.hpp"
 #include "dem/contact/contact_models.hpp"
 
 namespace grainbridge::dem {
@@ -33,40 +34,28 @@ struct LiquidProperties {
   CohesionModel law = CohesionModel::soulie;  // [contact] cohesion: soulie or willett
 };
 
-// Constants of one bridge, fixed for its life (computed once when it forms; cached in the pair
-// history). Their meaning depends on the law:
-//   soulie:  F = prefactor (c + exp_b e^(gap_scale s)), prefactor = pi gamma sqrt(r_i r_j),
-//            gap_scale = a / R_2;
-//   willett: F = prefactor / (1 + 1.05 S + 2.5 S^2), S = gap_scale s, prefactor = 2 pi R gamma
-//            cos theta with R = 2 r_i r_j / (r_i + r_j), gap_scale = sqrt(R / V_b); exp_b = c = 0.
-struct CapillaryBridge {
-  double prefactor = 0;  // N
-  double gap_scale = 0;  // 1/m
-  double exp_b = 0;
-  double c = 0;
-  double rupture_distance = 0;  // D_rupt (m)
-
-  // Attractive magnitude (N). The gap is clamped at 0: an overlapping pair feels the contact value.
-  template <CohesionModel Law>
-  double force(double gap) const {
-    const double s = std::max(gap, 0.0);
-    if constexpr (Law == CohesionModel::willett) {
-      const double scaled = gap_scale * s;
-      return prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
-    } else {
-      return prefactor * (c + exp_b * std::exp(gap_scale * s));
-    }
+// Attractive magnitude (N) of a bridge at `gap`. The gap is clamped at 0: an overlapping pair feels
+// the contact value.
+template <CohesionModel Law>
+double capillary_force(const CapillaryBridge& b, double gap) {
+  const double s = std::max(gap, 0.0);
+  if constexpr (Law == CohesionModel::willett) {
+    const double scaled = b.gap_scale * s;
+    return b.prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
+  } else {
+    return b.prefactor * (b.c + b.exp_b * std::exp(b.gap_scale * s));
   }
-  double force(CohesionModel law, double gap) const {
-    return law == CohesionModel::willett ? force<CohesionModel::willett>(gap)
-                                         : force<CohesionModel::soulie>(gap);
-  }
+}
 
-  // Work needed to pull the pair from `gap` to rupture (J): the integral of force() from gap to
-  // D_rupt. While overlapping the force is constant, so the overlap adds force(0) * overlap; this
-  // keeps -energy() a potential of force() over the whole life of the bridge.
-  double energy(CohesionModel law, double gap) const;
-};
+inline double capillary_force(const CapillaryBridge& b, CohesionModel law, double gap) {
+  return law == CohesionModel::willett ? capillary_force<CohesionModel::willett>(b, gap)
+                                       : capillary_force<CohesionModel::soulie>(b, gap);
+}
+
+// Work needed to pull the pair from `gap` to rupture (J): the integral of capillary_force from gap
+// to D_rupt. While overlapping the force is constant, so the overlap adds the contact force times
+// the overlap; this keeps -capillary_energy a potential of the force over the whole life of the bridge.
+double capillary_energy(const CapillaryBridge& b, CohesionModel law, double gap);
 
 // V_b by the bridge_volume rule (share: share (V_liq_i + V_liq_j)) and the constants of the
 // liquid's law (Soulie: R_2 = the larger radius; Willett: R = 2 r_i r_j / (r_i + r_j)).

@@ -80,8 +80,8 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
     h.bridged = present;
     if (present) {
       if constexpr (E::capillary) {
-        f.capillary = h.bridge.template force<E::cohesion>(gap);
-        f.bridge_energy = -h.bridge.energy(E::cohesion, gap);
+        f.capillary = capillary_force<E::cohesion>(h.bridge, gap);
+        f.bridge_energy = -capillary_energy(h.bridge, E::cohesion, gap);
         cohesive_normal -= f.capillary;
         if (forms) f.losses.bridge_formation = -f.bridge_energy;
       }

@@ -2,7 +2,7 @@
 // What a contact remembers from step to step. Kept per pair and keyed by the partner's id, so it
 // survives neighbour-list rebuilds and (later) migration between domains.
 #include "common/frame.hpp"
-#include "dem/contact/capillary_bridge.hpp"
+#include "dem/contact/bridge_constants.hpp"
 
 namespace grainbridge::dem {
 

@@ -16,8 +16,8 @@ Simulation::PairState Simulation::pair_state(std::size_t i, std::size_t k) const
   if (!pair_kinematics(bi, bj, kin)) return s;
   const PairHistory& h = list_.history(k);
   if (cohesion_ != CohesionModel::none && h.bridged) {
-    s.capillary = h.bridge.force(cohesion_, kin.gap());
-    s.bridge_energy = -h.bridge.energy(cohesion_, kin.gap());
+    s.capillary = capillary_force(h.bridge, cohesion_, kin.gap());
+    s.bridge_energy = -capillary_energy(h.bridge, cohesion_, kin.gap());
   }
   if (kin.overlap > 0.0) {
     const NormalContact normal = normal_contact(pair_params_.normal, kin, pair_params_);

@@ -42,16 +42,16 @@ TEST(CapillaryBridge, EqualSpheresMatchWorkedCoefficients) {
 
 TEST(CapillaryBridge, EqualSpheresMatchWorkedForceTable) {
   const auto bridge = form_bridge(1e-3, 1e-3, water());
-  expect_printed(bridge.force(soulie, 0.0), 4.01361e-4, 6);
-  expect_printed(bridge.force(soulie, 0.014e-3), 3.33324e-4, 6);
-  expect_printed(bridge.force(soulie, 0.05e-3), 2.08550e-4, 6);
-  expect_printed(bridge.force(soulie, 0.1e-3), 1.12188e-4, 6);
-  expect_printed(bridge.force(soulie, bridge.rupture_distance), 3.89492e-5, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.0), 4.01361e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.014e-3), 3.33324e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.05e-3), 2.08550e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.1e-3), 1.12188e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, bridge.rupture_distance), 3.89492e-5, 6);
 }
 
 TEST(CapillaryBridge, ForceAtContactIsPrefactorTimesCPlusExpB) {
   const auto bridge = form_bridge(0.95e-3, 1.05e-3, water(20 * deg));
-  EXPECT_DOUBLE_EQ(bridge.force(soulie, 0.0), bridge.prefactor * (bridge.c + bridge.exp_b));
+  EXPECT_DOUBLE_EQ(capillary_force(bridge, soulie, 0.0), bridge.prefactor * (bridge.c + bridge.exp_b));
   EXPECT_DOUBLE_EQ(bridge.prefactor, std::numbers::pi * 0.073 * std::sqrt(0.95e-3 * 1.05e-3));
 }
 
@@ -73,7 +73,7 @@ TEST(CapillaryBridge, CachedConstantsReproduceTheLiteralLawToRoundOff) {
       const auto bridge = form_bridge(r_i, r_j, water(theta));
       for (double gap : {0.0, 0.014e-3, 0.05e-3, 0.1e-3, 0.2e-3}) {
         const double expected = soulie_force(r_i, r_j, gap, water(theta));
-        EXPECT_NEAR(bridge.force(soulie, gap), expected, 1e-12 * expected) << r_i << " " << gap;
+        EXPECT_NEAR(capillary_force(bridge, soulie, gap), expected, 1e-12 * expected) << r_i << " " << gap;
       }
     }
   }
@@ -84,8 +84,8 @@ TEST(CapillaryBridge, UnequalPairUsesLargerRadiusAndGeometricMean) {
   expect_printed(soulie_a(bridge, 1.05e-3), -14.93176, 7);
   expect_printed(soulie_b(bridge), 0.520353, 6);
   expect_printed(bridge.c, 0.069142, 5);
-  expect_printed(bridge.force(soulie, 0.0), 4.01240e-4, 6);
-  expect_printed(bridge.force(soulie, 0.05e-3), 2.05122e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.0), 4.01240e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.05e-3), 2.05122e-4, 6);
   expect_printed(bridge.rupture_distance, 0.203605e-3, 6);
   // V_b = 8.44041e-12 m^3, so D_rupt = V_b^(1/3) at theta = 0.
   expect_printed(std::pow(bridge.rupture_distance, 3), 8.44041e-12, 6);
@@ -107,21 +107,21 @@ TEST(CapillaryBridge, SwappingPartnersGivesIdenticalConstants) {
 TEST(CapillaryBridge, ContactAngleWeakensBridgeAndDelaysRupture) {
   const auto bridge = form_bridge(1e-3, 1e-3, water(20 * deg));
   expect_printed(soulie_b(bridge), 0.488480, 6);
-  expect_printed(bridge.force(soulie, 0.05e-3), 2.02720e-4, 6);
+  expect_printed(capillary_force(bridge, soulie, 0.05e-3), 2.02720e-4, 6);
   expect_printed(bridge.rupture_distance, 0.238546e-3, 6);
 }
 
 TEST(CapillaryBridge, ForceScalesWithSurfaceTension) {
   auto liquid = water();
   liquid.surface_tension = 0.146;
-  expect_printed(form_bridge(1e-3, 1e-3, liquid).force(soulie, 0.0), 8.02722e-4, 6);
+  expect_printed(capillary_force(form_bridge(1e-3, 1e-3, liquid), soulie, 0.0), 8.02722e-4, 6);
 }
 
 TEST(CapillaryBridge, OverlapGivesTheContactValue) {
   const auto bridge = form_bridge(1e-3, 1e-3, water());
   for (double overlap : {1e-12, 1e-9, 1e-6, 1e-4})
-    EXPECT_EQ(bridge.force(soulie, -overlap), bridge.force(soulie, 0.0));
-  expect_printed(bridge.force(soulie, -1e-6), 4.0136e-4, 5);
+    EXPECT_EQ(capillary_force(bridge, soulie, -overlap), capillary_force(bridge, soulie, 0.0));
+  expect_printed(capillary_force(bridge, soulie, -1e-6), 4.0136e-4, 5);
 }
 
 TEST(CapillaryBridge, HysteresisFormsAtBirthAndBreaksAtRupture) {
@@ -149,7 +149,7 @@ std::vector<QuasiStaticSample> quasi_static(const std::vector<double>& gaps, boo
   std::vector<QuasiStaticSample> samples;
   for (double gap : gaps) {
     present = bridge_present_after(present, gap, birth, bridge.rupture_distance);
-    samples.push_back({gap, present ? bridge.force(soulie, gap) : 0.0});
+    samples.push_back({gap, present ? capillary_force(bridge, soulie, gap) : 0.0});
   }
   return samples;
 }
@@ -188,13 +188,14 @@ TEST(CapillaryBridge, QuasiStaticApproachThenSeparationIsHysteretic) {
 
 double simpson(const CapillaryBridge& bridge, double from, double to, int intervals) {
   const double h = (to - from) / intervals;
-  double sum = bridge.force(soulie, from) + bridge.force(soulie, to);
-  for (int k = 1; k < intervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * bridge.force(soulie, from + k * h);
+  double sum = capillary_force(bridge, soulie, from) + capillary_force(bridge, soulie, to);
+  for (int k = 1; k < intervals; ++k)
+    sum += (k % 2 ? 4.0 : 2.0) * capillary_force(bridge, soulie, from + k * h);
   return sum * h / 3.0;
 }
 
 TEST(CapillaryBridge, WorkToRuptureMatchesWorkedValue) {
-  expect_printed(form_bridge(1e-3, 1e-3, water()).energy(soulie, 0.0), 2.93575e-8, 6);
+  expect_printed(capillary_energy(form_bridge(1e-3, 1e-3, water()), soulie, 0.0), 2.93575e-8, 6);
 }
 
 TEST(CapillaryBridge, EnergyIsTheQuadratureOfTheForceUpToRupture) {
@@ -202,9 +203,10 @@ TEST(CapillaryBridge, EnergyIsTheQuadratureOfTheForceUpToRupture) {
     const auto bridge = form_bridge(0.95e-3, 1.05e-3, water(theta));
     for (double gap : {0.0, 0.03e-3, 0.15e-3}) {
       const double work = simpson(bridge, gap, bridge.rupture_distance, 2000);
-      EXPECT_NEAR(bridge.energy(soulie, gap), work, 1e-10 * work);
+      EXPECT_NEAR(capillary_energy(bridge, soulie, gap), work, 1e-10 * work);
     }
-    EXPECT_NEAR(bridge.energy(soulie, bridge.rupture_distance), 0.0, 1e-15 * bridge.energy(soulie, 0.0));
+    EXPECT_NEAR(capillary_energy(bridge, soulie, bridge.rupture_distance), 0.0,
+                1e-15 * capillary_energy(bridge, soulie, 0.0));
   }
 }
 
@@ -212,8 +214,9 @@ TEST(CapillaryBridge, EnergyIsAPotentialOfTheForceAlsoWhileOverlapping) {
   const auto bridge = form_bridge(1e-3, 1e-3, water());
   const double h = 1e-9;
   for (double gap : {-1e-5, -1e-7, 0.05e-3, 0.15e-3}) {
-    const double slope = (bridge.energy(soulie, gap - h) - bridge.energy(soulie, gap + h)) / (2 * h);
-    EXPECT_NEAR(slope, bridge.force(soulie, gap), 1e-6 * bridge.force(soulie, gap));
+    const double slope =
+        (capillary_energy(bridge, soulie, gap - h) - capillary_energy(bridge, soulie, gap + h)) / (2 * h);
+    EXPECT_NEAR(slope, capillary_force(bridge, soulie, gap), 1e-6 * capillary_force(bridge, soulie, gap));
   }
 }
 
@@ -227,12 +230,12 @@ bool escapes(double relative_speed) {
   const double dt = 1e-7;
   double gap = 0.0;
   double speed = relative_speed;
-  double acceleration = -bridge.force(soulie, gap) / reduced_mass;
+  double acceleration = -capillary_force(bridge, soulie, gap) / reduced_mass;
   while (speed > 0.0) {
     speed += 0.5 * dt * acceleration;
     gap += dt * speed;
     if (gap > bridge.rupture_distance) return true;
-    acceleration = -bridge.force(soulie, gap) / reduced_mass;
+    acceleration = -capillary_force(bridge, soulie, gap) / reduced_mass;
     speed += 0.5 * dt * acceleration;
   }
   return false;
@@ -244,7 +247,7 @@ TEST(CapillaryBridge, PairEscapesOnlyAboveTheEscapeVelocity) {
   const double reduced_mass = 2460.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9 / 2;
   expect_printed(reduced_mass, 5.1522e-6, 5);
   const double escape_speed =
-      std::sqrt(2 * form_bridge(1e-3, 1e-3, water()).energy(soulie, 0.0) / reduced_mass);
+      std::sqrt(2 * capillary_energy(form_bridge(1e-3, 1e-3, water()), soulie, 0.0) / reduced_mass);
   expect_printed(escape_speed, 0.10675, 5);
   EXPECT_TRUE(escapes(1.001 * escape_speed));
   EXPECT_FALSE(escapes(0.999 * escape_speed));
@@ -269,8 +272,8 @@ TEST(CapillaryWallBridge, RupturesAtTheGrainsLiquidVolumeAndFormsAtItsFilm) {
   // V_b = 0.05 * 0.02 * (4/3) pi r^3 = 4.18879e-12 m^3 for r = 1 mm.
   expect_printed(std::pow(wall.rupture_distance, 3), 4.18879e-12, 6);
   EXPECT_DOUBLE_EQ(wall_birth_distance(1e-3, liquid), 0.007e-3);
-  EXPECT_NEAR(wall.energy(soulie, 0.0), simpson(wall, 0.0, wall.rupture_distance, 2000),
-              1e-10 * wall.energy(soulie, 0.0));
+  EXPECT_NEAR(capillary_energy(wall, soulie, 0.0), simpson(wall, 0.0, wall.rupture_distance, 2000),
+              1e-10 * capillary_energy(wall, soulie, 0.0));
 }
 
 TEST(CapillaryBridge, NeighbourCutOffCoversTheLargestRupture) {

@@ -161,39 +161,40 @@ TEST(Willett, ForceAtScaledGapsZeroOneAndTwo) {
   const double v_b = bridge_volume(r1, r1, l);
   const double f0 = 2.0 * pi * r1 * 0.073 * std::cos(pi / 6.0);
   const double unit_gap = std::sqrt(v_b / r1);  // S = 1
-  EXPECT_NEAR(b.force(willett, 0.0), f0, 1e-15);
-  EXPECT_NEAR(b.force(willett, -1e-6), f0, 1e-15);  // overlapping: the contact value
-  EXPECT_NEAR(b.force(willett, unit_gap), f0 / 4.55, 1e-12 * f0);
-  EXPECT_NEAR(b.force(willett, 2.0 * unit_gap), f0 / 13.1, 1e-12 * f0);
+  EXPECT_NEAR(capillary_force(b, willett, 0.0), f0, 1e-15);
+  EXPECT_NEAR(capillary_force(b, willett, -1e-6), f0, 1e-15);  // overlapping: the contact value
+  EXPECT_NEAR(capillary_force(b, willett, unit_gap), f0 / 4.55, 1e-12 * f0);
+  EXPECT_NEAR(capillary_force(b, willett, 2.0 * unit_gap), f0 / 13.1, 1e-12 * f0);
   EXPECT_NEAR(b.rupture_distance, (1.0 + pi / 12.0) * std::cbrt(v_b), 1e-18);
-  EXPECT_EQ(b.force<CohesionModel::willett>(unit_gap), b.force(willett, unit_gap));
+  EXPECT_EQ(capillary_force<CohesionModel::willett>(b, unit_gap), capillary_force(b, willett, unit_gap));
 }
 
 TEST(Willett, WorkedValuesOfDocsWetPhysics) {
   // docs/wet-physics.md, "Two bridge laws": gamma = 0.073 N/m, theta = 0, two 1 mm beads, the
   // default bridge (0.05 of each grain's 2 % liquid).
   const CapillaryBridge b = form_bridge(r1, r1, willett_water());
-  EXPECT_NEAR(b.force(willett, 0.0), 4.58673e-4, 1e-9);
-  EXPECT_NEAR(b.force(willett, 0.05e-3), 1.97735e-4, 1e-9);
+  EXPECT_NEAR(capillary_force(b, willett, 0.0), 4.58673e-4, 1e-9);
+  EXPECT_NEAR(capillary_force(b, willett, 0.05e-3), 1.97735e-4, 1e-9);
   EXPECT_NEAR(b.rupture_distance, 0.203098e-3, 1e-9);
-  EXPECT_NEAR(b.force(willett, b.rupture_distance), 2.93284e-5, 1e-10);
-  EXPECT_NEAR(b.energy(willett, 0.0), 2.79091e-8, 1e-13);
+  EXPECT_NEAR(capillary_force(b, willett, b.rupture_distance), 2.93284e-5, 1e-10);
+  EXPECT_NEAR(capillary_energy(b, willett, 0.0), 2.79091e-8, 1e-13);
 }
 
 TEST(Willett, UnequalSpheresTakeTheHarmonicRadiusAndAWallTwiceTheGrains) {
   const LiquidProperties l = willett_water();
   const double r_i = 0.9e-3, r_j = 1.2e-3, harmonic = 2.0 * r_i * r_j / (r_i + r_j);
-  EXPECT_NEAR(form_bridge(r_i, r_j, l).force(willett, 0.0), 2.0 * pi * harmonic * 0.073, 1e-15);
+  EXPECT_NEAR(capillary_force(form_bridge(r_i, r_j, l), willett, 0.0), 2.0 * pi * harmonic * 0.073, 1e-15);
   EXPECT_NEAR(form_bridge(r_i, r_j, l).gap_scale, std::sqrt(harmonic / bridge_volume(r_i, r_j, l)), 1e-9);
   const CapillaryBridge wall = form_wall_bridge(r_i, l);
-  EXPECT_NEAR(wall.force(willett, 0.0), 2.0 * pi * 2.0 * r_i * 0.073, 1e-15);  // sphere-plane: 4 pi r gamma
+  EXPECT_NEAR(capillary_force(wall, willett, 0.0), 2.0 * pi * 2.0 * r_i * 0.073,
+              1e-15);  // sphere-plane: 4 pi r gamma
   EXPECT_NEAR(wall.gap_scale, std::sqrt(2.0 * r_i / wall_bridge_volume(r_i, l)), 1e-9);
 }
 
 double simpson(const CapillaryBridge& b, double from, double to, int intervals) {
   const double h = (to - from) / intervals;
-  double sum = b.force(willett, from) + b.force(willett, to);
-  for (int k = 1; k < intervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * b.force(willett, from + k * h);
+  double sum = capillary_force(b, willett, from) + capillary_force(b, willett, to);
+  for (int k = 1; k < intervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * capillary_force(b, willett, from + k * h);
   return sum * h / 3.0;
 }
 
@@ -201,11 +202,13 @@ TEST(Willett, EnergyIsTheWorkToPullTheBridgeToRupture) {
   const CapillaryBridge b = form_bridge(r1, 1.1e-3, willett_water());
   for (double gap : {0.0, 0.01e-3, 0.05e-3, 0.5 * b.rupture_distance}) {
     const double work = simpson(b, gap, b.rupture_distance, 2000);
-    EXPECT_NEAR(b.energy(willett, gap), work, 1e-10 * work) << gap;
+    EXPECT_NEAR(capillary_energy(b, willett, gap), work, 1e-10 * work) << gap;
   }
-  EXPECT_NEAR(b.energy(willett, b.rupture_distance), 0.0, 1e-15 * b.energy(willett, 0.0));
+  EXPECT_NEAR(capillary_energy(b, willett, b.rupture_distance), 0.0,
+              1e-15 * capillary_energy(b, willett, 0.0));
   const double overlap = 2e-6;  // the constant contact force over the overlap
-  EXPECT_NEAR(b.energy(willett, -overlap), b.energy(willett, 0.0) + b.force(willett, 0.0) * overlap, 1e-15);
+  EXPECT_NEAR(capillary_energy(b, willett, -overlap),
+              capillary_energy(b, willett, 0.0) + capillary_force(b, willett, 0.0) * overlap, 1e-15);
 }
 
 TEST(Willett, RupturesWhereSoulieDoesAndAgreesWithItAtContactWithinAFifth) {
@@ -215,8 +218,8 @@ TEST(Willett, RupturesWhereSoulieDoesAndAgreesWithItAtContactWithinAFifth) {
   soulie_law.law = CohesionModel::soulie;
   const CapillaryBridge w = form_bridge(r1, r1, willett_water()), s = form_bridge(r1, r1, soulie_law);
   EXPECT_EQ(w.rupture_distance, s.rupture_distance);
-  EXPECT_NEAR(w.force(willett, 0.0) / s.force(CohesionModel::soulie, 0.0), 1.0, 0.2);
-  EXPECT_GT(w.force(willett, w.rupture_distance), 0.0);
+  EXPECT_NEAR(capillary_force(w, willett, 0.0) / capillary_force(s, CohesionModel::soulie, 0.0), 1.0, 0.2);
+  EXPECT_GT(capillary_force(w, willett, w.rupture_distance), 0.0);
 }
 
 // A wet soft drum on every new kernel: Hooke contacts with Willett bridges give the same state on

@@ -100,7 +100,8 @@ TEST(WetPair, PulledApartAboveEscapeSpeedSeparatesWithTheBridgeWorkRemoved) {
   EXPECT_TRUE(r.finite);
   EXPECT_GT(gap_of(sim), bridge.rupture_distance);
   // Started bridged at contact: 1/2 m* v'^2 = 1/2 m* v^2 - W(0).
-  const double expected = std::sqrt(0.12 * 0.12 - 2 * bridge.energy(soulie, 0.0) / reduced_mass(sim));
+  const double expected =
+      std::sqrt(0.12 * 0.12 - 2 * capillary_energy(bridge, soulie, 0.0) / reduced_mass(sim));
   EXPECT_NEAR(separating_speed_of(sim), expected, 1e-3 * expected);
   EXPECT_LE(r.drift(), 1e-3);
 }
@@ -133,9 +134,11 @@ TEST(WetPair, ApproachLosesExactlyTheWorkOfTheHysteresisLoop) {
   ASSERT_TRUE(r.completed) << r.diagnostic;
   // Born at D_birth, broken at D_rupt: the cycle costs W(D_birth) = 2.42e-8 J.
   const double birth = dem::birth_distance(1e-3, 1e-3, liquid);
-  const double expected = std::sqrt(0.3 * 0.3 - 2 * bridge.energy(soulie, birth) / reduced_mass(sim));
+  const double expected =
+      std::sqrt(0.3 * 0.3 - 2 * capillary_energy(bridge, soulie, birth) / reduced_mass(sim));
   EXPECT_NEAR(separating_speed_of(sim), expected, 1e-3 * expected);
-  EXPECT_NEAR(sim.energy().dissipated, bridge.energy(soulie, birth), 1e-3 * bridge.energy(soulie, birth));
+  EXPECT_NEAR(sim.energy().dissipated, capillary_energy(bridge, soulie, birth),
+              1e-3 * capillary_energy(bridge, soulie, birth));
 }
 
 // Places the two fixed spheres at `gap` (largest double spacing whose computed gap is <= gap).
@@ -194,7 +197,7 @@ TEST_P(WetPairShapes, HeadOnCollisionAndEscapeConserveEnergyButTheLoop) {
   print(name.str(), r);
   ASSERT_TRUE(r.completed) << r.diagnostic;
   EXPECT_TRUE(r.finite);
-  const double loss = bridge.energy(soulie, dem::birth_distance(setup.r_i, setup.r_j, liquid));
+  const double loss = capillary_energy(bridge, soulie, dem::birth_distance(setup.r_i, setup.r_j, liquid));
   EXPECT_NEAR(sim.energy().dissipated, loss, 2e-3 * loss);
   EXPECT_GT(gap_of(sim), bridge.rupture_distance);
 }
