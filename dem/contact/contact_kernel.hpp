@@ -63,11 +63,13 @@ inline double contact_elastic_energy(NormalModel model, const NormalContact& nor
 }
 
 // `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
-// returns the constants of a new bridge.
+// returns the constants of a new bridge. With `energies` false the stored energies are left at
+// zero (a bridge's potential costs two exp() a step): the pair loop does not keep them, energy()
+// recomputes them when asked. The losses are booked either way.
 template <class E, class FormBridge>
 inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, const ContactParameters& p,
                                     const LiquidContext& liquid, double rolling_inertia_eff, double birth,
-                                    FormBridge&& form, double dt) {
+                                    FormBridge&& form, double dt, bool energies) {
   ContactForces f;
   const bool touching = k.overlap > 0.0;
   double cohesive_normal = 0.0;
@@ -81,7 +83,7 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
     if (present) {
       if constexpr (E::capillary) {
         f.capillary = capillary_force<E::cohesion>(h.bridge, gap);
-        f.bridge_energy = -capillary_energy(h.bridge, E::cohesion, gap);
+        if (energies || forms) f.bridge_energy = -capillary_energy(h.bridge, E::cohesion, gap);
         cohesive_normal -= f.capillary;
         if (forms) f.losses.bridge_formation = -f.bridge_energy;
       }
@@ -120,7 +122,7 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   const Vec3 n_x_f = k.n.cross(f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
   f.torque_j = -k.c_j * n_x_f - rolling;
-  f.elastic_energy = contact_elastic_energy(E::normal, normal, k.overlap, h);
+  if (energies) f.elastic_energy = contact_elastic_energy(E::normal, normal, k.overlap, h);
   f.interacting = true;
   return f;
 }

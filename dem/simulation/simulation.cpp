@@ -166,7 +166,7 @@ template <class E>
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
         kin, h, pair_params_, liquid_, inertia, birth,
-        [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_);
+        [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_, false);
     losses += f.losses;
     const Vec3 on_i = f.normal * kin.n + f.tangential;
     buffer_.entry[k] = {on_i, f.torque_j};
@@ -226,7 +226,7 @@ template <class E>
     const double birth = (E::bridges && t.bridges) ? wall_birth_distance(bi.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
         kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
-        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_);
+        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_, true);
     losses_[i] += f.losses;
     slot.frame_id = t.frame_id;
     slot.point = t.point;
