@@ -213,7 +213,7 @@ def main():
 
     # ---- cluster pairs and the plane
     P = cfg["cases"]["cluster"]["particles"]
-    for v in ("dry", "wet", "visc", "wet_exact_share"):
+    for v in ("dry", "wet", "visc", "wet_exact_share", "hooke"):
         lv = "wet" if v == "wet_exact_share" else v
         gbp = gb[v]
         ligp = lig[lv]["pairs"]
@@ -223,9 +223,9 @@ def main():
             g, (lf, lfn, lft) = gbp[(i, j)], ligp[(i, j)]
             ri, rj = P[i]["r"], P[j]["r"]
             note = "equal radii" if ri == rj else "unequal radii"
-            if v == "dry":
-                T.add(v, "dry_normal", i, j, g["fn"], lfn, note=note)
-                T.add(v, "dry_tangential", i, j, g["ft"], lft, note=note)
+            if v in ("dry", "hooke"):
+                T.add(v, f"{v}_normal", i, j, g["fn"], lfn, note=note)
+                T.add(v, f"{v}_tangential", i, j, g["ft"], lft, note=note)
             elif v == "wet":
                 T.add(v, "wet_normal", i, j, g["fn"], lfn, note=note)
                 T.add(v, "wet_tangential", i, j, g["ft"], lft, note=note)
@@ -253,8 +253,9 @@ def main():
             g = gbp[(i, j)]
             f = atoms["f"][i]  # an isolated bead: its total force is the wall force
             fn = np.array([0.0, 0.0, f[2]])
-            T.add(v, "wall_normal", i, j, g["fn"], fn, note="plane z = 0, dry in both")
-            T.add(v, "wall_tangential", i, j, g["ft"], f - fn, note="plane z = 0, dry in both")
+            prefix = "hooke_" if v == "hooke" else ""
+            T.add(v, prefix + "wall_normal", i, j, g["fn"], fn, note="plane z = 0, dry in both")
+            T.add(v, prefix + "wall_tangential", i, j, g["ft"], f - fn, note="plane z = 0, dry in both")
 
     # ---- wet plane: easo in the wall model (the isolated wall beads of the cluster case)
     gbp, atoms = gb["wet_wall"], lig["wet_wall"]["atoms"]

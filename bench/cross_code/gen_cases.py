@@ -125,7 +125,12 @@ VARIANTS = {
     "wet_wall": ("cluster", {"viscosity": 0.0, "wall_bridges": True}),
     "gap_wet": ("gap", {"viscosity": 0.0, "film": True}),
     "gap_visc": ("gap", {"viscosity": VISC, "film": True}),
+    "hooke": ("cluster", None),
 }
+# Variants on Hooke's linear spring (LIGGGHTS model hooke; grainbridge [contact] normal = "hooke"),
+# its stiffness chosen per contact from this impact speed in both codes.
+HOOKE = {"hooke"}
+CHAR_VEL = 0.5  # m/s
 
 
 def gb_scene(variant, beads, liquid, dt, walls):
@@ -152,6 +157,8 @@ def gb_scene(variant, beads, liquid, dt, walls):
             # birth distance reaches the gap.
             out.append("film_thickness_ratio = 0.08")
         out.append("")
+    if variant in HOOKE:
+        out += ["[contact]", 'normal = "hooke"', f"characteristic_velocity = {r(CHAR_VEL)}", ""]
     if walls:
         out += ["[[walls]]", 'type = "plane"', "point = [0.0, 0.0, 0.0]", "normal = [0.0, 0.0, 1.0]"]
         # the preset makes bridges default to false (as a wall/gran wall without cohesion): the
@@ -180,6 +187,7 @@ def lig_data(beads, key="x"):
 
 def lig_input(variant, case, liquid, beads):
     wet = liquid is not None
+    model = "hooke" if variant in HOOKE else "hertz"
     fmt13 = " ".join(["%.17g"] * 13)
     cols = " ".join(f"c_cpl[{k}]" for k in range(1, 14))
     s = ["# LIGGGHTS 3.8 input written by bench/cross_code/gen_cases.py", "units si", "atom_style granular",
@@ -199,13 +207,15 @@ def lig_input(variant, case, liquid, beads):
               f"fix m11 all property/global maxSeparationDistanceRatio scalar {r(MAX_SEP_RATIO)}",
               "pair_style gran model hertz tangential history cohesion easo/capillary/viscous rolling_friction epsd2"]
     else:
-        s += ["pair_style gran model hertz tangential history rolling_friction epsd2"]
+        if model == "hooke":
+            s += [f"fix m12 all property/global characteristicVelocity scalar {r(CHAR_VEL)}"]
+        s += [f"pair_style gran model {model} tangential history rolling_friction epsd2"]
     s += ["pair_coeff * *", f"timestep {r(DT1)}"]
     if case == "cluster":
         # dry plane (no cohesion model in the wall model): grainbridge's preset default, no bridges;
         # wet_wall names easo in the wall model too: grainbridge [[walls]] bridges = true
         coh = "cohesion easo/capillary/viscous " if wet and liquid.get("wall_bridges") else ""
-        s += [f"fix wall all wall/gran model hertz tangential history {coh}rolling_friction epsd2 primitive type 2 zplane 0.0"]
+        s += [f"fix wall all wall/gran model {model} tangential history {coh}rolling_friction epsd2 primitive type 2 zplane 0.0"]
     if case == "gap":
         # stage 1: every pair touches for one step (no integrator: nothing moves), so easo's
         # contflag = 1; then the stage-2 positions are set (velocities and spins are already final).
@@ -302,6 +312,7 @@ def main():
                    "easo_equal_share": EASO_EQUAL_SHARE, "max_sep_ratio": MAX_SEP_RATIO},
         "dt": [DT1, DT2],
         "dynamic": {"dt": DT_DYN, "steps": DYN_STEPS, "every": DYN_EVERY},
+        "hooke_characteristic_velocity": CHAR_VEL,
         "variants": {k: {"case": v[0], "liquid": v[1]} for k, v in VARIANTS.items()},
         "cases": {name: {"pairs": [list(p) for p in pairs],
                          "particles": [{"x": list(map(float, b["x"])), "v": list(map(float, b["v"])),
