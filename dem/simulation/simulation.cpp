@@ -145,10 +145,14 @@ template <class E>
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
     PairHistory& h = list_.history(k);
-    if constexpr (!E::bridges) {
-      // A dry pair apart needs no kinematics: the gap alone, as pair_kinematics computes it.
-      const double dist = (bi.x - bj.x).norm();
-      if (dist > 0.0 && bi.r + bj.r - dist <= 0.0) {
+    // A pair apart that no bridge holds or can form needs no kinematics: the gap alone, as
+    // pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance).
+    if (const double dist = (bi.x - bj.x).norm(); dist > 0.0) {
+      const double overlap = bi.r + bj.r - dist;
+      bool apart = overlap <= 0.0;
+      if constexpr (E::bridges)
+        apart = apart && !h.bridged && -overlap > birth_distance(bi.r, bj.r, liquid_.properties);
+      if (apart) {
         clear_springs(h);
         buffer_.interacting[k] = 0;
         continue;
