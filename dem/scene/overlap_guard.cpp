@@ -33,24 +33,17 @@ double impact_speed(const Scene& s) {
   return std::max(std::sqrt(2.0 * g * height) + wall_speed, given);
 }
 
-ContactParameters hooke_parameters(const Scene& s, const Material& other) {
-  ContactParameters p = contact_parameters(s.material, other);
-  p.hooke_stiffness = s.contact.stiffness;
-  p.characteristic_velocity = s.contact.characteristic_velocity;
-  return p;
-}
-
 // Largest overlap of an undamped impact at speed v: Hertz, or v sqrt(m*/k_n) for Hooke.
 double impact_overlap(const Scene& s, const Material& other, double r_eff, double m_eff, double v) {
   if (s.contact.normal == NormalModel::hooke)
-    return v * std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, hooke_parameters(s, other)));
+    return v * std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, s.contact_parameters_with(other)));
   return hertz_impact(r_eff, m_eff, effective_youngs_modulus(s.material, other), v).max_overlap;
 }
 
 // Overlap under a static pull F between two grains of radius r.
 double static_overlap(const Scene& s, double r, double m, double pull) {
   if (s.contact.normal == NormalModel::hooke)
-    return pull / hooke_stiffness(0.5 * r, 0.5 * m, hooke_parameters(s, s.material));
+    return pull / hooke_stiffness(0.5 * r, 0.5 * m, s.contact_parameters_with(s.material));
   const double y_pair = effective_youngs_modulus(s.material, s.material);
   return std::pow(3.0 * pull / (4.0 * y_pair * std::sqrt(0.5 * r)),
                   2.0 / 3.0);  // Hertz: F = 4/3 Y* sqrt(R*) delta^(3/2)

@@ -413,15 +413,20 @@ double Scene::lubrication_time_limit() const {
                   lubrication_critical_time_step(r, m, liquid->properties));
 }
 
+ContactParameters Scene::contact_parameters_with(const Material& other) const {
+  ContactParameters p = contact_parameters(material, other);
+  p.normal = contact.normal;
+  p.hooke_stiffness = contact.stiffness;
+  p.characteristic_velocity = contact.characteristic_velocity;
+  return p;
+}
+
 double Scene::hooke_time_limit() const {
   if (contact.normal != NormalModel::hooke) return std::numeric_limits<double>::infinity();
   const double r = min_radius();
   const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * material.density;
   auto limit = [&](const Material& other, double r_eff, double m_eff) {
-    ContactParameters p = contact_parameters(material, other);
-    p.hooke_stiffness = contact.stiffness;
-    p.characteristic_velocity = contact.characteristic_velocity;
-    return std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, p));
+    return std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, contact_parameters_with(other)));
   };
   return std::min(limit(material, 0.5 * r, 0.5 * m), limit(wall_material(), r, m));
 }

@@ -103,6 +103,9 @@ struct Scene {
   OutputSettings output;
 
   const Material& wall_material() const { return walls_material ? *walls_material : material; }
+  // The constants of a contact between the particles and `other` (the particles' own material or
+  // the walls'), with the [contact] normal model and its stiffness applied.
+  ContactParameters contact_parameters_with(const Material& other) const;
   double mean_diameter() const;
   // The particles' total volume (m^3); a generated packing's as count x pi/6 E[d^3], with d
   // uniform on [d(1 - s), d(1 + s)]: E[d^3] = d^3 (1 + s^2).

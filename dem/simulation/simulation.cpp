@@ -47,13 +47,8 @@ ParticleStore scene_particles(const Scene& scene) {
 Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOptions options)
     : scene_(scene), p_(std::move(particles)), options_(options) {
   walls_ = Walls(scene.drum ? std::optional<DrumWalls>(scene.drum->walls) : std::nullopt, scene.planes);
-  pair_params_ = contact_parameters(scene.material, scene.material);
-  wall_params_ = contact_parameters(scene.material, scene.wall_material());
-  for (ContactParameters* p : {&pair_params_, &wall_params_}) {
-    p->normal = scene.contact.normal;
-    p->hooke_stiffness = scene.contact.stiffness;
-    p->characteristic_velocity = scene.contact.characteristic_velocity;
-  }
+  pair_params_ = scene.contact_parameters_with(scene.material);
+  wall_params_ = scene.contact_parameters_with(scene.wall_material());
   dt_ = scene.time_step();
   gravity_ = scene.gravity;
   rolling_ = scene.material.rolling_friction > 0.0 ? scene.material.rolling_model : RollingModel::none;
