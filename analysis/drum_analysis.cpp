@@ -41,7 +41,7 @@ ClusterStatistics analyse_clusters(
   ClusterStatistics stats;
   stats.frames_averaged = mean_velocity.frames();
   for_each_frame([&](const Frame& frame) {
-    if (frame.contacts.size() == 0) return;
+    if (!frame.contacts_recorded || frame.contacts.size() == 0) return;
     auto found = find_clusters(frame, mean_velocity, options);
     locate_clusters(found, fields.surface.points, fields.regions.shear_band_top, fields.regions.interface);
     for (auto& c : found)

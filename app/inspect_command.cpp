@@ -88,8 +88,17 @@ void describe_snapshots(std::ostream& out, const h5::Location& file) {
     out << "time: " << times.front() << " .. " << times.back() << " s\n";
     out << "steps: " << steps.front() << " .. " << steps.back() << "\n";
     const auto counts = file.read_rows<std::int64_t>(layout::contact_frame_count, 0, frames).data;
-    out << "contacts per frame: " << *std::min_element(counts.begin(), counts.end()) << " .. "
-        << *std::max_element(counts.begin(), counts.end()) << "\n";
+    std::vector<std::int64_t> recorded_counts;
+    const std::vector<std::uint8_t> recorded =
+        file.exists(layout::contact_recorded)
+            ? file.read_rows<std::uint8_t>(layout::contact_recorded, 0, frames).data
+            : std::vector<std::uint8_t>(frames, 1);
+    for (std::size_t f = 0; f < frames; ++f)
+      if (recorded[f]) recorded_counts.push_back(counts[f]);
+    out << "contacts recorded in: " << recorded_counts.size() << " of " << frames << " frames\n";
+    if (!recorded_counts.empty())
+      out << "contacts per frame: " << *std::min_element(recorded_counts.begin(), recorded_counts.end())
+          << " .. " << *std::max_element(recorded_counts.begin(), recorded_counts.end()) << "\n";
   }
 }
 

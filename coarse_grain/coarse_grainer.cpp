@@ -107,6 +107,7 @@ void CoarseGrainer::add(const Frame& frame) {
   if (frames_ == 0) time_first_ = frame.time;
   time_last_ = frame.time;
   ++frames_;
+  if (frame.contacts_recorded) ++contact_frames_;
   for (std::size_t p = 0; p < frame.size(); ++p) {
     diameter_sum_ += 2.0 * frame.radius[p];
     mass_sum_ += frame.mass[p];
@@ -121,10 +122,13 @@ void CoarseGrainer::add(const Frame& frame) {
 // field the sums allow is tracked and the unused ones are dropped at the end.
 void CoarseGrainer::close_block() {
   total_.add(block_);
-  block_.scale(1.0 / block_size_);  // the block's mean, zeroed below
-  const std::vector<std::string> names = config_.fields.empty() ? trackable_fields() : config_.fields;
+  const bool contacts = block_.contact_frames > 0;  // a block without them has no contact fields
+  block_.to_mean();
+  std::vector<std::string> names;
+  for (const auto& n : config_.fields.empty() ? trackable_fields() : config_.fields)
+    if (contacts || !needs_contacts(n)) names.push_back(n);
   for (auto& [name, array] : derive_fields(block_, context(), names)) spread_->fields[name].add(array.values);
-  block_.scale(0.0);
+  block_.clear();
   frames_in_block_ = 0;
   ++blocks_;
 }
@@ -173,7 +177,7 @@ Fields CoarseGrainer::finish() {
   const DerivationContext ctx = context();
   Sums total = std::move(total_);
   total.add(block_);  // a last, incomplete block enters the mean but not the errors
-  total.scale(1.0 / frames_);
+  total.to_mean();
   Fields fields;
   fields.grid = config_.grid;
   fields.arrays = derive_fields(total, ctx, names);
@@ -184,9 +188,8 @@ Fields CoarseGrainer::finish() {
 
 // Standard error of the mean of each written field over the blocks of frames.
 void CoarseGrainer::add_errors(Fields& fields) const {
-  if (blocks_ < 2) return;
   for (const auto& [name, v] : spread_->fields)
-    if (fields.has(name))
+    if (v.count >= 2 && fields.has(name))
       fields.arrays[name + "_error"] = FieldArray{fields.arrays.at(name).components, v.standard_error()};
 }
 
@@ -207,6 +210,7 @@ void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx)
   p["z_max"] = c.z_max();
   p["averaged_measure"] = c.averaged_measure();
   p["frames"] = static_cast<double>(frames_);
+  p["contact_frames"] = static_cast<double>(contact_frames_);  // the frames the contact fields average
   p["blocks"] = static_cast<double>(blocks_ >= 2 ? blocks_ : 0);
   p["block_frames"] = static_cast<double>(block_size_);
   p["time_first"] = time_first_;

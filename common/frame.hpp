@@ -41,6 +41,9 @@ struct Frame {
   std::vector<double> radius;          // m
   std::vector<double> mass;            // kg
   FrameContacts contacts;              // empty when the source had none
+  // false: this frame's contacts were not recorded (a run that stores them only every
+  // contact_interval, a dump without contact dumps), which is not the same as having none.
+  bool contacts_recorded = true;
   std::size_t size() const { return id.size(); }
 };
 

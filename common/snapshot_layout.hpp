@@ -44,6 +44,9 @@ inline const std::string contact_pairs = contacts + "/pairs";
 inline const std::string contact_bridge = contacts + "/bridge";
 inline const std::string contact_frame_start = contacts + "/frame_start";
 inline const std::string contact_frame_count = contacts + "/frame_count";
+// 1 where the frame's contacts were recorded, 0 where the run skipped them (frame_count 0 then);
+// files without it recorded every frame.
+inline const std::string contact_recorded = contacts + "/recorded";
 inline std::string contact_vector(const std::string& name) { return contacts + "/" + name; }
 
 // Every dataset indexed by frame, in the order the writer appends them (the commit step last).
@@ -58,6 +61,7 @@ inline std::vector<std::string> frame_series() {
   for (const auto& f : scalar_fields) add_field(f);
   names.push_back(contact_frame_start);
   names.push_back(contact_frame_count);
+  names.push_back(contact_recorded);
   names.push_back(commit_step);
   return names;
 }
@@ -151,6 +155,9 @@ inline Frame read_frame(const h5::Location& file, std::size_t f) {
     frame.mass = file.read_rows<double>(value("mass"), f, 1).data;
   }
   frame.contacts = read_contacts(file, f);
+  frame.contacts_recorded = file.exists(contact_frame_start) &&
+                            (!file.exists(contact_recorded) ||
+                             file.read_rows<std::uint8_t>(contact_recorded, f, 1).data.at(0) != 0);
   return frame;
 }
 

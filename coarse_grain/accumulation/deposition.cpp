@@ -217,6 +217,9 @@ void Deposition::add(const Frame& frame, Sums& sums) {
   check_frame(frame);
   if (sums.needs & (need::mass | need::volume | need::momentum | need::momentum_flux))
     add_particles(frame, sums);
+  ++sums.frames;
+  if (!frame.contacts_recorded) return;
+  ++sums.contact_frames;
   if (frame.contacts.size() > 0) saw_contacts_ = true;
   if (!frame.contacts.force_capillary.empty()) saw_capillary_ = true;
   if (sums.needs & (need::contact | need::capillary | need::boundary)) add_contacts(frame, sums);

@@ -1,13 +1,30 @@
 #include "coarse_grain/accumulation/sums.hpp"
 
+#include <algorithm>
+
 namespace grainbridge::coarse_grain {
 
 namespace {
 
 template <class S, class F>
-void for_each_array(S& s, F&& f) {
-  f(s.mass), f(s.volume), f(s.momentum), f(s.momentum_flux), f(s.contact), f(s.capillary);
+void for_each_particle_array(S& s, F&& f) {
+  f(s.mass), f(s.volume), f(s.momentum), f(s.momentum_flux);
+}
+
+template <class S, class F>
+void for_each_contact_array(S& s, F&& f) {
+  f(s.contact), f(s.capillary);
   for (auto& b : s.boundary) f(b);
+}
+
+template <class S, class F>
+void for_each_array(S& s, F&& f) {
+  for_each_particle_array(s, f);
+  for_each_contact_array(s, f);
+}
+
+void scale(std::vector<double>& v, double factor) {
+  for (auto& x : v) x *= factor;
 }
 
 }  // namespace
@@ -33,12 +50,21 @@ void Sums::add(const Sums& other) {
     const auto& src = *sources[k++];
     for (std::size_t i = 0; i < v.size(); ++i) v[i] += src[i];
   });
+  frames += other.frames;
+  contact_frames += other.contact_frames;
 }
 
-void Sums::scale(double factor) {
-  for_each_array(*this, [&](std::vector<double>& v) {
-    for (auto& x : v) x *= factor;
-  });
+void Sums::to_mean() {
+  if (frames > 0) for_each_particle_array(*this, [&](std::vector<double>& v) { scale(v, 1.0 / frames); });
+  if (contact_frames > 0)
+    for_each_contact_array(*this, [&](std::vector<double>& v) { scale(v, 1.0 / contact_frames); });
+  frames = std::min<std::size_t>(frames, 1);
+  contact_frames = std::min<std::size_t>(contact_frames, 1);
+}
+
+void Sums::clear() {
+  for_each_array(*this, [](std::vector<double>& v) { std::fill(v.begin(), v.end(), 0.0); });
+  frames = contact_frames = 0;
 }
 
 }  // namespace grainbridge::coarse_grain

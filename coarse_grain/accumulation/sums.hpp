@@ -23,16 +23,22 @@ inline constexpr unsigned boundary = 1u << 6;       // sum f phi(r - contact poi
 enum class Boundary { mantle, front, back, planes, outside };
 inline constexpr int boundary_count = 5;
 
+// The particle sums count every frame deposited; the contact sums (contact, capillary, boundary)
+// only the frames whose contacts were recorded, so each is averaged over its own frames.
 struct Sums {
   unsigned needs = 0;
   std::size_t points = 0;
   std::vector<double> mass, volume, momentum, momentum_flux, contact, capillary;
   std::array<std::vector<double>, boundary_count> boundary;
+  std::size_t frames = 0, contact_frames = 0;
 
   Sums() = default;
   Sums(unsigned needs, std::size_t points);
   void add(const Sums& other);
-  void scale(double factor);
+  // Sums over frames into means per frame: each group divided by its own frame count (a group with
+  // no frames stays zero). The counts become 1, or 0 for a group with none.
+  void to_mean();
+  void clear();
   double* boundary_at(Boundary b, std::size_t point) { return &boundary[static_cast<int>(b)][3 * point]; }
 };
 

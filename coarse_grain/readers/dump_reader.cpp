@@ -146,6 +146,7 @@ void for_each_dump_frame(const std::filesystem::path& path, const ReadOptions& o
     previous_step = block.step;
     Frame frame = to_frame(block, lines, options);
     if (frame.time < options.time_from || frame.time > options.time_to) continue;
+    frame.contacts_recorded = !options.contact_dumps.empty();
     contacts.attach(frame);
     visit(frame);
   }

@@ -165,6 +165,7 @@ void SnapshotWriter::Impl::create_layout(const Frame& first) {
   create_series<std::uint8_t>(f, layout::contact_bridge, {}, contact_chunk, true, 0);
   create_series<std::int64_t>(f, layout::contact_frame_start, {}, series_chunk, false, -1);
   create_series<std::int64_t>(f, layout::contact_frame_count, {}, series_chunk, false, -1);
+  create_series<std::uint8_t>(f, layout::contact_recorded, {}, series_chunk, false, 0);
 }
 
 void SnapshotWriter::Impl::sync() {
@@ -214,6 +215,8 @@ void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
   const auto start = static_cast<std::int64_t>(contact_rows), count = static_cast<std::int64_t>(m);
   append(layout::contact_frame_start, &start, 1);
   append(layout::contact_frame_count, &count, 1);
+  const std::uint8_t recorded = frame.contacts_recorded ? 1 : 0;
+  append(layout::contact_recorded, &recorded, 1);
   contact_rows += m;
 }
 
@@ -255,6 +258,11 @@ void SnapshotWriter::Impl::copy_kept_frames(hid_t out) {
   for (const std::string& group : {std::string("/particles"), layout::contacts})
     if (H5Ocopy(existing.id(), group.c_str(), out, group.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
       fail("cannot copy '" + group + "' for the restart");
+  if (!existing.exists(layout::contact_recorded)) {  // written before frames could skip contacts
+    create_series<std::uint8_t>(out, layout::contact_recorded, {}, series_chunk, false, 0);
+    const std::vector<std::uint8_t> all(frames, 1);
+    append(layout::contact_recorded, all.data(), frames);
+  }
   for (const auto& name : layout::frame_series()) resize(name, frames);
   for (const auto& name : layout::contact_series()) resize(name, contact_rows);
 }
@@ -311,6 +319,8 @@ void SnapshotWriter::write(const Frame& frame) {
   if (frame.size() != w.particles)
     w.fail("a snapshot holds a fixed number of particles: " + std::to_string(w.particles) + " expected, " +
            std::to_string(frame.size()) + " given");
+  if (!frame.contacts_recorded && frame.contacts.size() > 0)
+    w.fail("a frame whose contacts are not recorded holds contacts");
   w.write_particles(frame);
   w.write_contacts(frame);
   w.write_time_stamps(frame, false);

@@ -187,6 +187,8 @@ void parse_output(const TomlTable& t, Scene& s) {
   s.output.snapshot_interval = t.number("snapshot_interval", s.output.snapshot_interval, Bounds::positive());
   s.output.vtk = t.boolean("vtk", s.output.vtk);
   if (t.has("vtk_interval")) s.output.vtk_interval = t.number("vtk_interval", 0.0, Bounds::positive());
+  if (t.has("contact_interval"))
+    s.output.contact_interval = t.number("contact_interval", 0.0, Bounds::positive());
   s.output.checkpoint_interval =
       t.number("checkpoint_interval", s.output.checkpoint_interval, Bounds::positive());
   t.finish();
@@ -470,6 +472,8 @@ std::string resolved_toml(const Scene& s) {
       << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha
       << s.output.vtk
       << "\nvtk_interval = " << number_text(s.output.vtk_interval.value_or(s.output.snapshot_interval))
+      << "\ncontact_interval = "
+      << number_text(s.output.contact_interval.value_or(s.output.snapshot_interval))
       << "\ncheckpoint_interval = " << number_text(s.output.checkpoint_interval) << "\n";
   return out.str();
 }

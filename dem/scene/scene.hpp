@@ -77,8 +77,9 @@ struct OutputSettings {
   std::string directory = "out";
   double snapshot_interval = 0.02;  // s
   bool vtk = true;
-  std::optional<double> vtk_interval;  // s; nullopt: every snapshot
-  double checkpoint_interval = 1.0;    // s
+  std::optional<double> vtk_interval;      // s; nullopt: every snapshot
+  std::optional<double> contact_interval;  // s; nullopt: contacts in every snapshot
+  double checkpoint_interval = 1.0;        // s
 };
 
 struct Scene {

@@ -59,7 +59,7 @@ double Simulation::mechanical_energy(const EnergyBreakdown& e) const {
   return e.kinetic_translational + e.kinetic_rotational + e.elastic + e.bridge + e.gravity;
 }
 
-Frame Simulation::frame() const {
+Frame Simulation::frame(bool with_contacts) const {
   Frame f;
   f.time = clock_.time;
   f.step = clock_.step;
@@ -71,6 +71,8 @@ Frame Simulation::frame() const {
   f.force.assign(p_.force.begin(), p_.force.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.radius.assign(p_.radius.begin(), p_.radius.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.mass.assign(p_.mass.begin(), p_.mass.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+  f.contacts_recorded = with_contacts;
+  if (!with_contacts) return f;
   FrameContacts& c = f.contacts;
   auto add = [&](std::int64_t a, std::int64_t b, const Vec3& branch, const Vec3& fn, const Vec3& ft,
                  const Vec3& fc, bool bridged) {

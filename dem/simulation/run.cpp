@@ -179,8 +179,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
   EnergyLog energy(out / "energy.csv", resumed, sim.time());
 
-  auto write_frame = [&](bool snapshot, bool with_vtk) {
-    const Frame f = sim.frame();
+  auto write_frame = [&](bool snapshot, bool with_vtk, bool with_contacts) {
+    const Frame f = sim.frame(with_contacts && snapshot);
     if (snapshot) snapshots.write(f), energy.append(sim.time(), sim.energy());
     if (vtk && with_vtk) vtk->write(f, drum_geometry(sim));
   };
@@ -200,7 +200,11 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
       static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
   const double vtk_interval = scene.output.vtk_interval.value_or(scene.output.snapshot_interval);
   std::int64_t next_vtk = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / vtk_interval)) + 1;
-  if (!resumed) write_frame(true, true);
+  // Contacts go with the first snapshot at or after each contact instant.
+  const double contact_interval = scene.output.contact_interval.value_or(scene.output.snapshot_interval);
+  std::int64_t next_contacts =
+      static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / contact_interval)) + 1;
+  if (!resumed) write_frame(true, true, true);
 
   const auto start = Clock::now();
   Progress progress(log, sim.time() + to_run * dt);
@@ -212,7 +216,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     const bool last = done == to_run;
     const bool snapshot_due = due(scene.output.snapshot_interval, next_snapshot) || last;
     const bool vtk_due = due(vtk_interval, next_vtk) || last;
-    if (snapshot_due || (vtk && vtk_due)) write_frame(snapshot_due, vtk_due);
+    const bool contacts_due = snapshot_due && (due(contact_interval, next_contacts) || last);
+    if (snapshot_due || (vtk && vtk_due)) write_frame(snapshot_due, vtk_due, contacts_due);
     if (due(scene.output.checkpoint_interval, next_checkpoint) || last) write_checkpoint_and_energy();
     progress.update(sim, done, start);
   }
@@ -220,7 +225,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;
-    if (state_is_finite(sim)) write_frame(true, true);
+    if (state_is_finite(sim)) write_frame(true, true, true);
     write_text_atomically(out / "summary.json",
                           summary_json(sim, status, done, wall, threads).dump(2) + "\n");
     throw RunError(status + " (summary in " + (out / "summary.json").string() +

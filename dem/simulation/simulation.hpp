@@ -129,7 +129,8 @@ class Simulation {
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
   EnergyBreakdown energy() const;
-  Frame frame() const;
+  // The particles and, with `with_contacts`, their contacts (else contacts_recorded is false).
+  Frame frame(bool with_contacts = true) const;
   // Rebuilds the neighbour list as it was built at `build_positions` (restart).
   void rebuild_neighbours_at(const std::vector<Vec3>& build_positions);
   NeighbourSettings neighbour_settings() const;

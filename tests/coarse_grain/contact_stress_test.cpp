@@ -208,3 +208,32 @@ TEST(ContactStress, ForcesFromOutsideTheSlabBecomeBoundaryTerms) {
   for (int a = 0; a < 3; ++a)
     EXPECT_NEAR(grid_integral(fields, "boundary_force_outside", a), force[a], 1e-15);
 }
+
+// A frame whose contacts were not recorded enters the particle fields but not the contact ones:
+// the contact stress (and its block error) over three frames, the middle one unrecorded, is that
+// of the two recorded frames alone, and the density that of all three.
+TEST(ContactStress, FramesWithoutRecordedContactsLeaveTheContactMeansToTheOthers) {
+  const Column column = static_column(12, 8, 2);
+  Frame a = column.frame, b = column.frame, c = column.frame;
+  for (Vec3& f : c.contacts.force_normal) f *= 2.0;
+  for (Vec3& x : b.position) x.y() += 0.3 * d;  // a different density
+  b.contacts = grainbridge::FrameContacts{};
+  b.contacts_recorded = false;
+  cg::CoarseGrainSettings s;
+  s.depth = 2 * d;
+  s.fields = {"density", "stress_contact"};
+  cg::CoarseGrainConfig config = config_for(column.frame, s);
+  config.block_frames = 1;
+  const cg::Fields all = coarse_grain_frames({a, b, c}, config);
+  const cg::Fields recorded = coarse_grain_frames({a, c}, config);
+  Frame b_with_contacts = b;
+  b_with_contacts.contacts = a.contacts;
+  b_with_contacts.contacts_recorded = true;
+  const cg::Fields every = coarse_grain_frames({a, b_with_contacts, c}, config);
+  EXPECT_EQ(all.at("stress_contact").values, recorded.at("stress_contact").values);
+  EXPECT_EQ(all.at("stress_contact_error").values, recorded.at("stress_contact_error").values);
+  EXPECT_EQ(all.at("density").values, every.at("density").values);
+  EXPECT_NE(all.at("density").values, recorded.at("density").values);
+  EXPECT_EQ(all.parameters.at("frames"), 3.0);
+  EXPECT_EQ(all.parameters.at("contact_frames"), 2.0);
+}

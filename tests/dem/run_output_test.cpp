@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/snapshot_layout.hpp"
 #include "dem/simulation/run.hpp"
 #include "dem_test_support.hpp"
 
@@ -93,6 +94,35 @@ TEST_F(RunOutput, ARestartDropsATornLastRowAndContinuesTheFile) {
     }
   }
   EXPECT_NEAR(std::stod(after.back()), 0.2, 1e-9);
+}
+
+// 1 where a frame of snapshots.h5 records its contacts; frames that do not hold no contact rows.
+std::vector<int> contacts_recorded(const fs::path& snapshots) {
+  const h5::Location file = snapshot_layout::open_snapshots(snapshots);
+  std::vector<int> recorded;
+  for (std::size_t f = 0; f < snapshot_layout::committed_frames(file); ++f) {
+    const Frame frame = snapshot_layout::read_frame(file, f);
+    if (!frame.contacts_recorded) {
+      EXPECT_EQ(frame.contacts.size(), 0u) << "frame " << f;
+    }
+    recorded.push_back(frame.contacts_recorded ? 1 : 0);
+  }
+  return recorded;
+}
+
+TEST_F(RunOutput, ContactsComeAtTheirOwnIntervalAlsoAcrossARestart) {
+  Scene s = dropped_beads(dir, 0.1);
+  s.output.contact_interval = 0.03;
+  run(s);
+  // Snapshots every 0.01 s; contacts at t = 0, 0.03, 0.06, 0.09 and the end.
+  EXPECT_EQ(contacts_recorded(dir / "snapshots.h5"), (std::vector<int>{1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1}));
+  const Frame settled = snapshot_layout::read_frame(snapshot_layout::open_snapshots(dir / "snapshots.h5"), 9);
+  EXPECT_EQ(settled.contacts.size(), 3u);  // the three beads rest on the plane
+  s.time.duration = 0.2;
+  run(s, dir / "checkpoint.h5");
+  // The schedule continues: 0.12, 0.15, 0.18 and the new end.
+  EXPECT_EQ(contacts_recorded(dir / "snapshots.h5"),
+            (std::vector<int>{1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1, 0, 0, 1, 0, 0, 1, 0, 1}));
 }
 
 }  // namespace

@@ -81,6 +81,55 @@ TEST(SnapshotWriter, DryContactsStoreZeroCapillaryForce) {
   EXPECT_EQ(read.contacts.force_capillary, std::vector<Vec3>(12, Vec3::Zero()));
 }
 
+TEST(SnapshotWriter, AFrameWithoutRecordedContactsReadsBackAsSuch) {
+  const fs::path path = fresh_dir("snap_unrecorded") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 3; ++s) {
+      Frame f = test::test_frame(s, 10);
+      if (s == 1) f.contacts = FrameContacts{}, f.contacts_recorded = false;
+      writer.write(f);
+    }
+    Frame wrong = test::test_frame(3, 10);
+    wrong.contacts_recorded = false;  // but holds contacts
+    EXPECT_THROW(writer.write(wrong), RunError);
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_TRUE(frames[0].contacts_recorded);
+  EXPECT_FALSE(frames[1].contacts_recorded);
+  EXPECT_EQ(frames[1].contacts.size(), 0u);
+  EXPECT_TRUE(frames[2].contacts_recorded);
+  EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(2, 10))));
+}
+
+// A file from before frames could skip their contacts has no /contacts/recorded: every frame
+// counts as recorded, and a restart that appends to it adds the dataset.
+TEST(SnapshotWriter, AFileWithoutTheRecordedFlagsCountsEveryFrameAsRecorded) {
+  const fs::path path = fresh_dir("snap_old_layout") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 3; ++s) writer.write(test::test_frame(s, 10));
+  }
+  {
+    h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f.valid());
+    ASSERT_GE(H5Ldelete(f.id(), layout::contact_recorded.c_str(), H5P_DEFAULT), 0);
+  }
+  for (const Frame& f : read_all(path)) EXPECT_TRUE(f.contacts_recorded);
+  {
+    dem::SnapshotWriter writer(path, "", true, 1);
+    Frame f = test::test_frame(5, 10);
+    f.contacts = FrameContacts{}, f.contacts_recorded = false;
+    writer.write(f);
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_TRUE(frames[0].contacts_recorded);
+  EXPECT_TRUE(frames[1].contacts_recorded);
+  EXPECT_FALSE(frames[2].contacts_recorded);
+}
+
 TEST(SnapshotWriter, ChangingParticleCountIsARunError) {
   const fs::path path = fresh_dir("snap_count") / "snapshots.h5";
   dem::SnapshotWriter writer(path, "", false);
