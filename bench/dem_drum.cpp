@@ -2,7 +2,8 @@
 // particles, with the time split (pairs, neighbour list, walls + sums + second kick, integration) and the
 // contacts per particle as counters. The drum cases are timed on a settled bed with the drum turning: the
 // first run settles each drum (softened modulus, then the case's own, a few minutes for the paper drum) and
-// keeps the state as a checkpoint beside this program; later runs read it back. Run once:
+// keeps the state as a checkpoint beside this program; later runs read it back. The drum cases also run
+// with their particles numbered at random, without and with [neighbour] sort. Run once:
 // build-NAME/bench/dem_drum   (or --benchmark_filter=DenseBox)
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -15,6 +16,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dem/io/checkpoint.hpp"
 #include "dem/scene/scene.hpp"
@@ -176,10 +179,33 @@ void run(benchmark::State& state, const Scene& scene) {
   run(state, Simulation(scene, scene_particles(scene)));
 }
 
+// The settled bed with its particles numbered in a random order, as memory order drifts from space
+// over many revolutions (the contact springs start afresh), with [neighbour] sort on or off.
+Simulation shuffled(const Simulation& settled, bool sort) {
+  ParticleStore p = settled.particles();
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::uint64_t state = 12345;  // a fixed LCG: the same order on every machine
+  for (std::size_t k = order.size(); k > 1; --k) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    std::swap(order[k - 1], order[(state >> 33) % k]);
+  }
+  p.permute(order);
+  Scene scene = settled.scene();
+  scene.spatial_sort = sort;
+  return Simulation(scene, std::move(p));
+}
+
 void DenseBox(benchmark::State& state) { run(state, dense_box(state.range(0), 6e10)); }
-// The drum cases settled (a bed at rest, drum turning): the contacts of a dense flow.
-void QuickDrumCase(benchmark::State& state) { run(state, settled_drum("drum_quick_dry.toml")); }
-void PaperDrumCase(benchmark::State& state) { run(state, settled_drum("drum_paper_dry.toml")); }
+// The drum cases settled (a bed at rest, drum turning): the contacts of a dense flow. Argument 0:
+// 0 the settled numbering, 1 shuffled, 2 shuffled with [neighbour] sort.
+void drum_case(benchmark::State& state, const char* name) {
+  Simulation settled = settled_drum(name);
+  if (state.range(0) == 0) return run(state, std::move(settled));
+  run(state, shuffled(settled, state.range(0) == 2));
+}
+void QuickDrumCase(benchmark::State& state) { drum_case(state, "drum_quick_dry.toml"); }
+void PaperDrumCase(benchmark::State& state) { drum_case(state, "drum_paper_dry.toml"); }
 
 void sizes(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
@@ -190,14 +216,12 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(DenseBox)->Apply(sizes)->MinTime(1.0)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(QuickDrumCase)
-    ->Args({0, 1})
-    ->Args({0, 2})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->MinTime(1.0)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(PaperDrumCase)
-    ->Args({0, 1})
-    ->Args({0, 2})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->MinTime(1.0)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

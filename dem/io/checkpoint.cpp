@@ -164,7 +164,6 @@ ParticleStore read_particles(const h5::Location& g) {
     const bool fixed = p.fixed[i] != 0;
     p.inverse_mass.push_back(fixed ? 0.0 : 1.0 / p.mass[i]);
     p.inverse_inertia.push_back(fixed ? 0.0 : 1.0 / (0.4 * p.mass[i] * p.radius[i] * p.radius[i]));
-    if (i > 0 && p.id[i] <= p.id[i - 1]) g.fail("particle ids are not increasing");
   }
   p.owned = n;
   return p;
@@ -251,7 +250,9 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
   sim.rebuild_neighbours_at(read_vectors(f.group("particles"), "build_position", sim.particles().size()));
   restore_losses(f.group("particles"), sim);
   std::unordered_map<std::int64_t, std::size_t> index;
-  for (std::size_t i = 0; i < sim.particles().size(); ++i) index[sim.particles().id[i]] = i;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    if (!index.emplace(sim.particles().id[i], i).second)
+      f.fail("particle id " + std::to_string(sim.particles().id[i]) + " appears twice");
   restore_pairs(f.group("pairs"), sim, index);
   restore_walls(f.group("walls"), sim, index);
   return sim;

@@ -105,8 +105,8 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
       owner_.resize(new_offset[n]);
       history_.resize(new_offset[n]);
     }
-    // Old entries of i and new ones are both sorted by partner index; indices are stable between
-    // builds, and the partner's id identifies the pair.
+    // Old entries of i and new ones are both sorted by partner index, and indices are stable
+    // between builds (a renumbering renumbers the old list too): the partner index identifies the pair.
     std::size_t k = new_offset[static_cast<std::size_t>(lo)];
     std::size_t m = 0;
     for (std::int64_t i = lo; i < hi; ++i) {
@@ -117,9 +117,8 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
         const std::uint32_t j = mine[m];
         partner_[k] = j;
         owner_[k] = static_cast<std::uint32_t>(i);
-        const std::int64_t id = p.id[j];
-        while (q < q_end && (!spare_history_[q].holds_state() || p.id[spare_partner_[q]] < id)) ++q;
-        history_[k] = (q < q_end && p.id[spare_partner_[q]] == id) ? spare_history_[q] : PairHistory{};
+        while (q < q_end && (!spare_history_[q].holds_state() || spare_partner_[q] < j)) ++q;
+        history_[k] = (q < q_end && spare_partner_[q] == j) ? spare_history_[q] : PairHistory{};
       }
     }
   }
@@ -128,6 +127,41 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
   build_position_ = positions;
   skin_ = s.skin;
   ++builds_;
+}
+
+void NeighbourList::renumber(const std::vector<std::uint32_t>& new_index) {
+  struct Kept {
+    std::uint32_t owner, partner;
+    PairHistory history;
+  };
+  std::vector<Kept> kept;
+  for (std::size_t i = 0; i + 1 < offset_.size(); ++i)
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      if (!history_[k].holds_state()) continue;
+      Kept e{new_index[i], new_index[partner_[k]], history_[k]};
+      if (e.owner > e.partner) {
+        std::swap(e.owner, e.partner);
+        e.history.tangential = -e.history.tangential;
+        e.history.rolling = -e.history.rolling;
+      }
+      kept.push_back(e);
+    }
+  std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
+    return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
+  });
+  const std::size_t n = new_index.size();
+  offset_.assign(n + 1, 0);
+  for (const Kept& e : kept) ++offset_[e.owner + 1];
+  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+  partner_.resize(kept.size());
+  owner_.resize(kept.size());
+  history_.resize(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    partner_[k] = kept[k].partner, owner_[k] = kept[k].owner, history_[k] = kept[k].history;
+  std::vector<Vec3> moved(build_position_.size());
+  for (std::size_t i = 0; i < build_position_.size(); ++i) moved[new_index[i]] = build_position_[i];
+  build_position_ = std::move(moved);
+  build_reverse(n);
 }
 
 void NeighbourList::build_reverse(std::size_t n) {

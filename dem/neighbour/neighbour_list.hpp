@@ -24,6 +24,10 @@ class NeighbourList {
   void build(const ParticleStore& p, const NeighbourSettings& s) { build(p, p.position, s); }
   // Builds as if the particles stood at `positions` (a restart rebuilds its checkpoint's list).
   void build(const ParticleStore& p, const std::vector<Vec3>& positions, const NeighbourSettings& s);
+  // Follows a renumbering of the particles (new_index[old] = new) with the histories that hold
+  // state, so that the next build carries them over: a pair listed under its other particle now
+  // has its history seen from that side (the springs change sign).
+  void renumber(const std::vector<std::uint32_t>& new_index);
   // A rebuild is due when the list was not built for these particles, or once any particle has
   // moved more than skin/2 since the last build (tested by the loops that move the particles).
   bool built_for(const ParticleStore& p) const { return build_position_.size() == p.size(); }

@@ -22,6 +22,16 @@ void ParticleStore::add(std::int64_t pid, const Vec3& x, const Vec3& v, const Ve
   owned = id.size();
 }
 
+void ParticleStore::permute(const std::vector<std::size_t>& order) {
+  const auto reorder = [&](auto& values) {
+    auto old = values;
+    for (std::size_t k = 0; k < order.size(); ++k) values[k] = old[order[k]];
+  };
+  reorder(id), reorder(position), reorder(velocity), reorder(angular_velocity), reorder(force);
+  reorder(torque), reorder(radius), reorder(mass), reorder(inverse_mass), reorder(inverse_inertia);
+  reorder(fixed);
+}
+
 double ParticleStore::max_radius() const {
   return radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
 }

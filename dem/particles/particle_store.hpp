@@ -29,6 +29,8 @@ struct ParticleStore {
   std::size_t size() const { return id.size(); }
   void add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r, double density,
            bool is_fixed);
+  // Renumbers the particles: new index k holds the particle that was at order[k].
+  void permute(const std::vector<std::size_t>& order);
   double max_radius() const;
   double min_radius() const;
 };

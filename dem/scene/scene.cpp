@@ -276,6 +276,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   with_table(root, "neighbour", [&](const TomlTable& t) {
     if (t.has("skin")) s.skin = t.number("skin", 0.0, Bounds::positive());
     if (t.has("bin_size")) s.bin_size = t.number("bin_size", 0.0, Bounds::positive());
+    s.spatial_sort = t.boolean("sort", s.spatial_sort);
     t.finish();
   });
   s.output.directory = "out/" + s.name;
@@ -468,6 +469,7 @@ std::string resolved_toml(const Scene& s) {
   if (s.allow_implausible) out << "\n[checks]\nallow_implausible = true\n";
   out << "\n[neighbour]\nskin = " << number_text(s.neighbour_skin()) << "\n";
   if (s.bin_size) out << "bin_size = " << number_text(*s.bin_size) << "\n";
+  if (s.spatial_sort) out << "sort = true\n";
   out << "\n[output]\ndirectory = " << quoted(s.output.directory)
       << "\nsnapshot_interval = " << number_text(s.output.snapshot_interval) << "\nvtk = " << std::boolalpha
       << s.output.vtk

@@ -134,6 +134,8 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& status, st
   for (const SubModel* m : chosen_sub_models(sim.models())) models[std::string(m->kind)] = m->name;
   j["contact_models"] = models;
   j["max_overlap_ratio"] = sim.clock().max_overlap_ratio;
+  j["neighbour_builds"] = sim.neighbours().builds();
+  j["spatial_sorts"] = sim.sorts();  // in this run ([neighbour] sort)
   const Timing& t = sim.timing();
   j["timing"] = {{"neighbours", t.neighbours},
                  {"pairs", t.pairs},

@@ -1,5 +1,6 @@
 #include "dem/simulation/simulation.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -73,6 +74,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   particle_overlap_ratio_.assign(p_.size(), 0.0);
   clock_.drum_angle = 0.0;
   if (!options.initial_forces) return;
+  if (scene_.spatial_sort) sort_particles();
   list_.build(p_, neighbour_settings());
   (this->*kernel_)(false);
   clock_.initial_energy = mechanical_energy(energy());
@@ -330,6 +332,7 @@ void Simulation::compute_forces(bool whole_step) {
   }
   if (moved) {
     t_drift = Clock::now();
+    if (scene_.spatial_sort) sort_particles();
     list_.build(p_, neighbour_settings());
     buffer_.resize(list_.pairs());
     const auto t_built = Clock::now();
@@ -351,6 +354,64 @@ void Simulation::compute_forces(bool whole_step) {
   clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst);
   if (bad || worst > scene_.max_overlap_ratio) report_instability();
   timing_.integration += seconds_since(t0);
+}
+
+namespace {
+
+// The bits of x spread to every third bit (21 bits in, 63 out).
+std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffff;
+  x = (x | x << 16) & 0x1f0000ff0000ff;
+  x = (x | x << 8) & 0x100f00f00f00f00f;
+  x = (x | x << 4) & 0x10c30c30c30c30c3;
+  x = (x | x << 2) & 0x1249249249249249;
+  return x;
+}
+
+}  // namespace
+
+// Renumbers the particles along a Morton (Z-order) curve over cells one cut-off wide, ties by id,
+// so that a particle's partners sit near it in memory. A function of the positions and ids alone:
+// the order, and with it every sum, is the same whatever the thread count, and a restart from a
+// checkpoint (which keeps the order) continues it exactly.
+void Simulation::sort_particles() {
+  const std::size_t n = p_.size();
+  if (n < 2) return;
+  Vec3 lo = p_.position[0];
+  for (const Vec3& x : p_.position) lo = lo.cwiseMin(x);
+  const NeighbourSettings s = neighbour_settings();
+  const double cell = std::max(2.0 * p_.max_radius() + s.reach + s.skin, 1e-12);
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a)
+      code |=
+          spread_bits(static_cast<std::uint64_t>(std::clamp((p_.position[i][a] - lo[a]) / cell, 0.0, 2e6)))
+          << a;
+    key[i] = code;
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return key[a] != key[b] ? key[a] < key[b] : p_.id[a] < p_.id[b];
+  });
+  bool identity = true;
+  for (std::size_t k = 0; k < n && identity; ++k) identity = order[k] == k;
+  if (identity) return;
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+  p_.permute(order);
+  const auto reorder = [&](auto& values, std::size_t per) {
+    auto old = values;
+    for (std::size_t k = 0; k < n; ++k)
+      std::copy_n(old.begin() + static_cast<std::ptrdiff_t>(order[k] * per), per,
+                  values.begin() + static_cast<std::ptrdiff_t>(k * per));
+  };
+  reorder(wall_slots_, static_cast<std::size_t>(slots_per_particle_));
+  reorder(wall_used_, 1), reorder(wall_power_, 1), reorder(losses_, 1), reorder(particle_overlap_ratio_, 1);
+  list_.renumber(new_index);
+  ++sorts_;
 }
 
 void Simulation::step() { (this->*kernel_)(true); }

@@ -125,6 +125,7 @@ class Simulation {
   double time_step() const { return dt_; }
   const std::optional<Instability>& instability() const { return instability_; }
   const Timing& timing() const { return timing_; }
+  std::int64_t sorts() const { return sorts_; }  // spatial renumberings so far ([neighbour] sort)
   std::vector<EffectReport> effects() const;
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
@@ -150,6 +151,7 @@ class Simulation {
   using ForceKernel = void (Simulation::*)(bool);
   static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
                                    bool lubrication);
+  void sort_particles();
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
@@ -188,6 +190,7 @@ class Simulation {
   ClockState clock_;
   std::optional<Instability> instability_;
   Timing timing_;
+  std::int64_t sorts_ = 0;
 };
 
 // The particles of a scene: its explicit list, or its generated packing (ids 0..N-1, lowest first).

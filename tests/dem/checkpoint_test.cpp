@@ -68,6 +68,19 @@ TEST(Checkpoint, AWetRestartContinuesBitForBit) {
   expect_restart_continues_bit_for_bit(s, 2400, "wet_checkpoint.h5");
 }
 
+// With [neighbour] sort the particles are renumbered at rebuilds; the checkpoint keeps their order.
+TEST(Checkpoint, ASortedWetRestartContinuesBitForBit) {
+  Scene s = rotating_drum();
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  s.spatial_sort = true;
+  Simulation probe = make(s);
+  probe.advance(2400);
+  ASSERT_GT(probe.sorts(), 5);
+  expect_restart_continues_bit_for_bit(s, 2400, "sorted_checkpoint.h5");
+}
+
 TEST(Checkpoint, ForeignFileIsAnInputError) {
   const auto path = temp_file("not_a_checkpoint.h5");
   std::ofstream(path) << "hello";

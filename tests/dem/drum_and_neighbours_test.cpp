@@ -64,6 +64,59 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
     ASSERT_EQ(one[i], two.particles().position[i]) << "particle " << i;
 }
 
+Scene wet_sorted_drum() {
+  Scene s = small_drum(800);
+  s.gravity *= 5.0;
+  s.max_overlap_ratio = 0.2;
+  s.time.settle = 0.005;
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  s.drum->walls.wall_bridges = true;
+  s.spatial_sort = true;
+  return s;
+}
+
+// The order is a function of the positions and ids: the same on one and two threads.
+TEST(SpatialSort, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
+  const Scene s = wet_sorted_drum();
+  const auto one = positions_after(s, 700, 1);
+  const auto two = positions_after(s, 700, 2);
+  ASSERT_EQ(one.size(), 800u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
+}
+
+// Renumbering changes only the order of the sums: the sorted run follows the unsorted one to
+// round-off, particle by particle (by id), while its springs and bridges change hands between
+// list rows. A history lost or seen from the wrong side at a renumbering shows at once.
+TEST(SpatialSort, ARenumberedRunFollowsTheUnsortedOneToRoundOff) {
+  Scene sorted = wet_sorted_drum();
+  Scene plain = sorted;
+  plain.spatial_sort = false;
+  Simulation a = make(sorted), b = make(plain);
+  a.advance(1000);  // round-off differences grow by e every ~40 steps once the beads collide
+  b.advance(1000);
+  ASSERT_FALSE(a.instability());
+  ASSERT_FALSE(b.instability());
+  EXPECT_GT(a.sorts(), 10);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    moved += a.particles().id[i] != static_cast<std::int64_t>(i);
+  EXPECT_GT(moved, 400u) << "the sort should renumber most particles";
+  std::vector<std::size_t> index(a.particles().size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[static_cast<std::size_t>(a.particles().id[i])] = i;
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    const Vec3& va = a.particles().velocity[index[i]];
+    const Vec3& vb = b.particles().velocity[i];
+    worst = std::max(worst, (va - vb).norm());
+    scale = std::max(scale, vb.norm());
+  }
+  EXPECT_LT(worst, 1e-9 * scale) << "largest velocity difference " << worst << " m/s of " << scale;
+  EXPECT_NEAR(a.energy().bridge, b.energy().bridge, 1e-9 * std::abs(b.energy().bridge));
+  EXPECT_LT(b.energy().bridge, 0.0);
+}
+
 TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
   Scene a = small_drum(300);
   Scene b = a;
