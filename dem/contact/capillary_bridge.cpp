@@ -85,14 +85,6 @@ CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid) {
   return law_bridge(wall_bridge_volume(r_i, liquid), r_i, r_i, 2.0 * r_i, liquid);
 }
 
-double birth_distance(double r_i, double r_j, const LiquidProperties& liquid) {
-  return liquid.film_thickness_ratio * (r_i + r_j);
-}
-
-double wall_birth_distance(double r_i, const LiquidProperties& liquid) {
-  return liquid.film_thickness_ratio * r_i;
-}
-
 double max_rupture_distance(double r_max, const LiquidProperties& liquid) {
   return form_bridge(r_max, r_max, liquid).rupture_distance;
 }

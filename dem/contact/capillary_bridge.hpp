@@ -66,10 +66,15 @@ CapillaryBridge form_bridge(double r_i, double r_j, const LiquidProperties& liqu
 double wall_bridge_volume(double r_i, const LiquidProperties& liquid);
 CapillaryBridge form_wall_bridge(double r_i, const LiquidProperties& liquid);
 
-// Gap at or below which a bridge forms: h_i + h_j = film_thickness_ratio (r_i + r_j).
-double birth_distance(double r_i, double r_j, const LiquidProperties& liquid);
+// Gap at or below which a bridge forms: h_i + h_j = film_thickness_ratio (r_i + r_j). Inline: the
+// pair loop asks it of every wet pair at every step.
+inline double birth_distance(double r_i, double r_j, const LiquidProperties& liquid) {
+  return liquid.film_thickness_ratio * (r_i + r_j);
+}
 // A dry wall has no film: only the grain's h_i.
-double wall_birth_distance(double r_i, const LiquidProperties& liquid);
+inline double wall_birth_distance(double r_i, const LiquidProperties& liquid) {
+  return liquid.film_thickness_ratio * r_i;
+}
 // Largest D_rupt among pairs whose radii are at most r_max (the pair r_max, r_max); the neighbour
 // cut-off must reach 2 r_max + this (section 11).
 double max_rupture_distance(double r_max, const LiquidProperties& liquid);
