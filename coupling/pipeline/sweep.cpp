@@ -60,6 +60,12 @@ StepCost read_step_cost(const fs::path& done) {
   return cost;
 }
 
+// A DEM run's summary.json: total steps over the steps of its last segment (1 unless restarted).
+double restart_cost_factor(const std::optional<json>& summary) {
+  const auto steps = number_at(summary, "steps"), segment = number_at(summary, "steps_this_run");
+  return steps && segment && *segment > 0.0 && *steps > *segment ? *steps / *segment : 1.0;
+}
+
 class CaseRunner {
  public:
   // With run_missing false a step that has not succeeded before fails the case instead of running.
@@ -72,17 +78,23 @@ class CaseRunner {
   // Runs one step unless the case already failed (or, with resume, the step succeeded before: its
   // product exists and logs/NAME.done records the success; a failed step may leave a product).
   // A failed step fails the case unless it is optional (a diagnosis).
+  // A DEM step names its `checkpoint`: on resume, a run that did not finish (killed, out of time)
+  // continues from its last checkpoint instead of starting over, and its cost is scaled from the
+  // last segment to the whole run (the killed segments' times are lost with their process).
   bool step(const std::string& name, std::vector<std::string> args, const fs::path& product,
-            bool optional = false) {
+            bool optional = false, const fs::path& checkpoint = {}) {
     if (!outcome_.ok()) return false;
     args.insert(args.begin(), run_.executable.string());
-    commands_.push_back(command_line(args));
     const fs::path done = outcome_.dir / "logs" / (name + ".done");
     const bool keep = run_.resume || !run_missing_ || (name == "run" && run_.reuse_dem);
     if (keep && fs::exists(product) && fs::exists(done)) {
+      commands_.push_back(command_line(args));
       outcome_.step_costs[name] = read_step_cost(done);
       return true;
     }
+    const bool restart = run_.resume && run_missing_ && !checkpoint.empty() && fs::exists(checkpoint);
+    if (restart) args.insert(args.end(), {"--restart", checkpoint.string()});
+    commands_.push_back(command_line(args));
     if (!run_missing_) {
       outcome_.status =
           "not finished at " + name + ": no " + done.string() + " (its task failed or has not run)";
@@ -91,9 +103,14 @@ class CaseRunner {
     fs::remove(done);
     const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
     if (result.exit_code == 0 && fs::exists(product)) {
-      outcome_.step_costs[name] = {result.wall_time, result.cpu_time, result.peak_memory_bytes};
-      write_text_atomically(done,
-                            command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n");
+      const double factor = restart ? restart_cost_factor(read_json_file(product)) : 1.0;
+      outcome_.step_costs[name] = {factor * result.wall_time, factor * result.cpu_time,
+                                   result.peak_memory_bytes};
+      write_text_atomically(
+          done, command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n" +
+                    (factor != 1.0
+                         ? "restarted: cost scaled by " + argument_text(factor) + " from the last segment\n"
+                         : ""));
       return true;
     }
     if (optional) return false;
@@ -118,7 +135,9 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
                                     (c.dir / "run").string()};
   if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
   if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
-  runner.step("run", run_args, c.dir / "run" / "summary.json");
+  // (--steps counts from the restart: a fixed-step run starts over instead)
+  runner.step("run", run_args, c.dir / "run" / "summary.json", false,
+              spec.steps ? fs::path() : c.dir / "run" / "checkpoint.h5");
   // All the fields the data supports: calibration and analysis read different ones.
   std::vector<std::string> cg{"coarse-grain",  (c.dir / "run" / "snapshots.h5").string(),
                               "--out",         (c.dir / "fields.h5").string(),
@@ -153,7 +172,9 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
                                  c.spec.surface_tension > 0.0 ? "--clusters-optional" : "--no-clusters"});
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
-  c.dem_wall_time = number_at(read_json_file(c.dir / "run" / "summary.json"), "wall_time");
+  const auto summary = read_json_file(c.dir / "run" / "summary.json");
+  if (const auto wall = number_at(summary, "wall_time"))
+    c.dem_wall_time = *wall * restart_cost_factor(summary);
   if (!c.ok()) return;
   try {
     const auto analysis = coupling::report::read_run_record(c.dir / "analysis.json");

@@ -2,7 +2,8 @@
 # Stands in for the grainbridge program in pipeline tests (GRAINBRIDGE_PIPELINE_EXE): every
 # subcommand writes the files the pipeline reads, with h_max depending on gamma so that the
 # report's bookkeeping can be checked (model = 1.1 x DEM; no accuracy is tested here); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
-# set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does. Calls go to calls.log
+# set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does; `run --restart`
+# reports the last quarter of the steps. Calls go to calls.log
 # in the directory named by $FAKE_LOG_DIR (default: beside this script).
 echo "$@" >> "${FAKE_LOG_DIR:-$(dirname "$0")}/calls.log"
 cmd=$1; shift
@@ -11,7 +12,12 @@ out=$(arg --out "$@")
 case $cmd in
   run)
     if grep -q 'speed_rpm = 25' "$1"; then echo "run failed: unstable: overlap 30 %" >&2; exit 1; fi
-    mkdir -p "$out"; echo '{"status": "completed", "wall_time": 12.5}' > "$out/summary.json";;
+    mkdir -p "$out"
+    if [ -n "$(arg --restart "$@")" ]; then  # the last quarter of the run after a kill
+      echo '{"status": "completed", "wall_time": 12.5, "steps": 1000, "steps_this_run": 250}' > "$out/summary.json"
+    else
+      echo '{"status": "completed", "wall_time": 12.5, "steps": 1000, "steps_this_run": 1000}' > "$out/summary.json"
+    fi;;
   coarse-grain) echo fields > "$out";;
   analyze)
     g=$(arg --surface-tension "$@")

@@ -86,6 +86,45 @@ TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
   EXPECT_EQ(nlohmann::json::parse(in)["summary"]["cases_ok"].get<int>(), 2);
 }
 
+// A DEM run killed before it finished (no run.done) but past a checkpoint continues from the
+// checkpoint on --resume; a case whose run had finished is not run again.
+TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [30.0]\n";
+  const std::string sweep =
+      "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
+  ASSERT_EQ(w.grainbridge(sweep), 0) << w.output();
+  fs::path killed, finished;
+  for (const auto& e : fs::directory_iterator(w.dir / "out" / "cases"))
+    (e.path().filename().string().find("0.073") != std::string::npos ? killed : finished) = e.path();
+  ASSERT_FALSE(killed.empty());
+  ASSERT_FALSE(finished.empty());
+  fs::remove(killed / "logs" / "run.done");
+  fs::remove(killed / "run" / "summary.json");
+  std::ofstream(killed / "run" / "checkpoint.h5") << "state";
+  std::ofstream(finished / "run" / "checkpoint.h5") << "state";
+  fs::remove(w.dir / "calls.log");
+  ASSERT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
+  std::ifstream calls(w.dir / "calls.log");
+  std::vector<std::string> runs;
+  for (std::string line; std::getline(calls, line);)
+    if (line.rfind("run ", 0) == 0) runs.push_back(line);
+  ASSERT_EQ(runs.size(), 1u) << w.output();
+  EXPECT_NE(runs[0].find((killed / "scene.toml").string()), std::string::npos) << runs[0];
+  EXPECT_NE(runs[0].find("--restart " + (killed / "run" / "checkpoint.h5").string()), std::string::npos)
+      << runs[0];  // its cost is the last segment's scaled to the whole run: 12.5 s for a quarter of the
+                   // steps
+  std::ifstream in(w.dir / "out" / "report.json");
+  for (const auto& c : nlohmann::json::parse(in)["cases"])
+    EXPECT_DOUBLE_EQ(c["dem_wall_time"].get<double>(), c["surface_tension"].get<double>() > 0 ? 50.0 : 12.5)
+        << c;
+  std::ifstream done(killed / "logs" / "run.done");
+  std::stringstream text;
+  text << done.rdbuf();
+  EXPECT_NE(text.str().find("restarted: cost scaled by 4"), std::string::npos) << text.str();
+}
+
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
   Workspace w;
   std::ofstream(w.dir / "spec.toml")
