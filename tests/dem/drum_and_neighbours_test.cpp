@@ -39,9 +39,8 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
 }
 
-// Bridges form as the packing lands and break as the drum turns it over; their births, ruptures
-// and the wall bridges must not depend on which thread handled the pair.
-TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
+// The small drum landing fast and wet, with bridges to the walls.
+Scene wet_drum(bool sorted = false) {
   Scene s = small_drum(800);
   s.gravity *= 5.0;
   s.max_overlap_ratio = 0.2;
@@ -50,6 +49,14 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
   wet.properties.surface_tension = 0.073;
   s.liquid = wet;
   s.drum->walls.wall_bridges = true;
+  s.spatial_sort = sorted;
+  return s;
+}
+
+// Bridges form as the packing lands and break as the drum turns it over; their births, ruptures
+// and the wall bridges must not depend on which thread handled the pair.
+TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
+  const Scene s = wet_drum();
   const auto one = positions_after(s, 700, 1);
   omp_set_num_threads(2);
   Simulation two = make(s);
@@ -64,22 +71,9 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
     ASSERT_EQ(one[i], two.particles().position[i]) << "particle " << i;
 }
 
-Scene wet_sorted_drum() {
-  Scene s = small_drum(800);
-  s.gravity *= 5.0;
-  s.max_overlap_ratio = 0.2;
-  s.time.settle = 0.005;
-  LiquidSettings wet;
-  wet.properties.surface_tension = 0.073;
-  s.liquid = wet;
-  s.drum->walls.wall_bridges = true;
-  s.spatial_sort = true;
-  return s;
-}
-
 // The order is a function of the positions and ids: the same on one and two threads.
 TEST(SpatialSort, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
-  const Scene s = wet_sorted_drum();
+  const Scene s = wet_drum(true);
   const auto one = positions_after(s, 700, 1);
   const auto two = positions_after(s, 700, 2);
   ASSERT_EQ(one.size(), 800u);
@@ -90,7 +84,7 @@ TEST(SpatialSort, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
 // round-off, particle by particle (by id), while its springs and bridges change hands between
 // list rows. A history lost or seen from the wrong side at a renumbering shows at once.
 TEST(SpatialSort, ARenumberedRunFollowsTheUnsortedOneToRoundOff) {
-  Scene sorted = wet_sorted_drum();
+  Scene sorted = wet_drum(true);
   Scene plain = sorted;
   plain.spatial_sort = false;
   Simulation a = make(sorted), b = make(plain);
