@@ -88,7 +88,11 @@ TEST(Inspect, SnapshotSummaryNamesFramesParticlesTimesAndDatasets) {
   const fs::path snapshot = dir() / "inspect.h5";
   {
     dem::SnapshotWriter writer(snapshot, "name = \"x\"\n", false);
-    for (int s = 1; s <= 3; ++s) writer.write(test::test_frame(s, 12));
+    for (int s = 1; s <= 3; ++s) {
+      Frame f = test::test_frame(s, 12);
+      if (s == 2) f.contacts = FrameContacts{}, f.contacts_recorded = false;  // contacts skipped
+      writer.write(f);
+    }
   }
   const Output out = inspect(snapshot);
   EXPECT_EQ(out.status, 0) << out.text;
@@ -96,9 +100,10 @@ TEST(Inspect, SnapshotSummaryNamesFramesParticlesTimesAndDatasets) {
   EXPECT_THAT(out.text, HasSubstr("frames: 3\n"));
   EXPECT_THAT(out.text, HasSubstr("particles: 12\n"));
   EXPECT_THAT(out.text, HasSubstr("steps: 1 .. 3\n"));
-  EXPECT_THAT(out.text, HasSubstr("contacts per frame: 3 .. 9\n"));
+  EXPECT_THAT(out.text, HasSubstr("contacts recorded in: 2 of 3 frames\n"));
+  EXPECT_THAT(out.text, HasSubstr("contacts per frame: 3 .. 9\n"));  // of the recorded frames
   EXPECT_THAT(out.text, HasSubstr("value [3][12][3]"));
-  EXPECT_THAT(out.text, HasSubstr("pairs [18][2]"));
+  EXPECT_THAT(out.text, HasSubstr("pairs [12][2]"));
 }
 
 TEST(Inspect, DumpSummaryAndGenericHdf5) {
