@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -58,6 +59,13 @@ StepCost read_step_cost(const fs::path& done) {
   std::sscanf(line.c_str(), "wall_time %lf s, cpu_time %lf s, peak_memory %ld bytes", &cost.wall_time,
               &cost.cpu_time, &cost.peak_memory_bytes);
   return cost;
+}
+
+std::string file_text_or_empty(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 // A DEM run's summary.json: total steps over the steps of its last segment (1 unless restarted).
@@ -129,15 +137,19 @@ class CaseRunner {
 void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c,
                           std::vector<std::string>& commands) {
   fs::create_directories(c.dir);
-  write_text_atomically(c.dir / "scene.toml", derived_scene(spec.base_scene, c.spec));
+  const std::string scene_text = derived_scene(spec.base_scene, c.spec);
+  const bool same_scene = file_text_or_empty(c.dir / "scene.toml") == scene_text;
+  write_text_atomically(c.dir / "scene.toml", scene_text);
   CaseRunner runner(run, c, commands, !run.gather);
   std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out",
                                     (c.dir / "run").string()};
   if (spec.threads > 0) run_args.insert(run_args.end(), {"--threads", std::to_string(spec.threads)});
   if (spec.steps) run_args.insert(run_args.end(), {"--steps", std::to_string(*spec.steps)});
-  // (--steps counts from the restart: a fixed-step run starts over instead)
+  // Only a run that was killed (no summary.json: one that stopped on an error wrote one) of the same
+  // scene continues from its checkpoint; a fixed-step run (--steps counts from a restart) starts over.
+  const bool killed = same_scene && !spec.steps && !fs::exists(c.dir / "run" / "summary.json");
   runner.step("run", run_args, c.dir / "run" / "summary.json", false,
-              spec.steps ? fs::path() : c.dir / "run" / "checkpoint.h5");
+              killed ? c.dir / "run" / "checkpoint.h5" : fs::path());
   // All the fields the data supports: calibration and analysis read different ones.
   std::vector<std::string> cg{"coarse-grain",  (c.dir / "run" / "snapshots.h5").string(),
                               "--out",         (c.dir / "fields.h5").string(),

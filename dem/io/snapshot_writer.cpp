@@ -101,6 +101,7 @@ struct SnapshotWriter::Impl {
   hsize_t contact_rows = 0;
 
   bool resuming = false;
+  std::optional<double> last_kept_time;
 
   void plan_resume(std::int64_t resume_after_step);
   void publish(const Frame& first);
@@ -246,6 +247,7 @@ void SnapshotWriter::Impl::plan_resume(std::int64_t resume_after_step) {
         existing.read_rows<std::int64_t>(layout::contact_frame_start, keep - 1, 1).data[0] +
         existing.read_rows<std::int64_t>(layout::contact_frame_count, keep - 1, 1).data[0]);
     particles = existing.shape(layout::value("id")).at(1);
+    last_kept_time = existing.read_rows<double>(layout::time("position"), keep - 1, 1).data.at(0);
   }
   frames = keep;
   resuming = keep > 0;
@@ -312,6 +314,8 @@ SnapshotWriter::SnapshotWriter(const fs::path& path, const std::string& resolved
 SnapshotWriter::~SnapshotWriter() = default;
 
 std::size_t SnapshotWriter::frames() const { return impl_->frames; }
+
+std::optional<double> SnapshotWriter::last_kept_time() const { return impl_->last_kept_time; }
 
 void SnapshotWriter::write(const Frame& frame) {
   Impl& w = *impl_;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/frame.hpp"
@@ -24,6 +25,8 @@ class SnapshotWriter {
   // returning: a crash afterwards never loses it.
   void write(const Frame& frame);
   std::size_t frames() const;
+  // The time of the last frame kept from an existing file (a restart), if any.
+  std::optional<double> last_kept_time() const;
 
  private:
   struct Impl;

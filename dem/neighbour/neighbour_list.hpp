@@ -2,7 +2,7 @@
 // Linked cells + Verlet list (docs/dem.md, "Model choices"). Each pair is listed once, under its
 // lower index i (a half list, CSR layout), sorted by partner index so that the force sums do not
 // depend on the bin size or the skin. Pair history lives beside each entry and is carried over
-// rebuilds by partner id.
+// rebuilds by partner index (renumber() follows a renumbering of the particles).
 #include <cstdint>
 #include <vector>
 

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <numeric>
+
 #include "dem/simulation/simulation.hpp"
 
 // What a simulation reports about its state without advancing it: the energy breakdown and the
@@ -59,6 +62,26 @@ double Simulation::mechanical_energy(const EnergyBreakdown& e) const {
   return e.kinetic_translational + e.kinetic_rotational + e.elastic + e.bridge + e.gravity;
 }
 
+namespace {
+
+// A sorted run ([neighbour] sort) holds its particles in memory order; frames list them by id, as
+// every reader (and ParaView matching points between VTK frames) expects.
+Frame in_id_order(Frame f) {
+  if (std::is_sorted(f.id.begin(), f.id.end())) return f;
+  std::vector<std::size_t> order(f.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
+  const auto reorder = [&](auto& values) {
+    const auto old = values;
+    for (std::size_t k = 0; k < order.size(); ++k) values[k] = old[order[k]];
+  };
+  reorder(f.id), reorder(f.position), reorder(f.velocity), reorder(f.angular_velocity), reorder(f.force);
+  reorder(f.radius), reorder(f.mass);
+  return f;
+}
+
+}  // namespace
+
 Frame Simulation::frame(bool with_contacts) const {
   Frame f;
   f.time = clock_.time;
@@ -72,7 +95,7 @@ Frame Simulation::frame(bool with_contacts) const {
   f.radius.assign(p_.radius.begin(), p_.radius.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.mass.assign(p_.mass.begin(), p_.mass.begin() + static_cast<std::ptrdiff_t>(p_.owned));
   f.contacts_recorded = with_contacts;
-  if (!with_contacts) return f;
+  if (!with_contacts) return in_id_order(std::move(f));
   FrameContacts& c = f.contacts;
   auto add = [&](std::int64_t a, std::int64_t b, const Vec3& branch, const Vec3& fn, const Vec3& ft,
                  const Vec3& fc, bool bridged) {
@@ -102,7 +125,7 @@ Frame Simulation::frame(bool with_contacts) const {
           (p_.position[i] - w.point).normalized() * -w.capillary, w.history.bridged);
     }
   }
-  return f;
+  return in_id_order(std::move(f));
 }
 
 }  // namespace grainbridge::dem

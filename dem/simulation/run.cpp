@@ -202,10 +202,14 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
       static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / scene.output.checkpoint_interval)) + 1;
   const double vtk_interval = scene.output.vtk_interval.value_or(scene.output.snapshot_interval);
   std::int64_t next_vtk = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / vtk_interval)) + 1;
-  // Contacts go with the first snapshot at or after each contact instant.
+  // Contacts go with the first snapshot at or after each contact instant. The schedule stands where
+  // the last frame left it: a restart from a checkpoint between a contact instant and the snapshot
+  // that records it still records it.
   const double contact_interval = scene.output.contact_interval.value_or(scene.output.snapshot_interval);
   std::int64_t next_contacts =
-      static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / contact_interval)) + 1;
+      static_cast<std::int64_t>(
+          std::floor((snapshots.last_kept_time().value_or(sim.time()) + 0.5 * dt) / contact_interval)) +
+      1;
   if (!resumed) write_frame(true, true, true);
 
   const auto start = Clock::now();

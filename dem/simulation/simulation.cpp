@@ -385,10 +385,10 @@ void Simulation::sort_particles() {
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t code = 0;
-    for (int a = 0; a < 3; ++a)
-      code |=
-          spread_bits(static_cast<std::uint64_t>(std::clamp((p_.position[i][a] - lo[a]) / cell, 0.0, 2e6)))
-          << a;
+    for (int a = 0; a < 3; ++a) {
+      const double c = (p_.position[i][a] - lo[a]) / cell;  // not finite only in a step about to stop
+      code |= spread_bits(static_cast<std::uint64_t>(std::isfinite(c) ? std::clamp(c, 0.0, 2e6) : 0.0)) << a;
+    }
     key[i] = code;
   }
   std::vector<std::size_t> order(n);

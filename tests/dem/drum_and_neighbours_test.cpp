@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -40,6 +41,10 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
 }
 
 // The small drum landing fast and wet, with bridges to the walls.
+std::size_t index_of(const ParticleStore& p, std::int64_t id) {
+  return static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), id) - p.id.begin());
+}
+
 Scene wet_drum(bool sorted = false) {
   Scene s = small_drum(800);
   s.gravity *= 5.0;
@@ -97,6 +102,9 @@ TEST(SpatialSort, ARenumberedRunFollowsTheUnsortedOneToRoundOff) {
   for (std::size_t i = 0; i < a.particles().size(); ++i)
     moved += a.particles().id[i] != static_cast<std::int64_t>(i);
   EXPECT_GT(moved, 400u) << "the sort should renumber most particles";
+  const Frame frame = a.frame();  // frames stay in id order, whatever the memory order
+  EXPECT_TRUE(std::is_sorted(frame.id.begin(), frame.id.end()));
+  EXPECT_EQ(frame.position.at(5), a.particles().position[index_of(a.particles(), 5)]);
   std::vector<std::size_t> index(a.particles().size());
   for (std::size_t i = 0; i < index.size(); ++i) index[static_cast<std::size_t>(a.particles().id[i])] = i;
   double worst = 0.0, scale = 0.0;

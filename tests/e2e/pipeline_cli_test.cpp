@@ -123,6 +123,16 @@ TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
   std::stringstream text;
   text << done.rdbuf();
   EXPECT_NE(text.str().find("restarted: cost scaled by 4"), std::string::npos) << text.str();
+  // A checkpoint of another scene (the spec or base scene changed since) is not continued.
+  fs::remove(killed / "logs" / "run.done");
+  fs::remove(killed / "run" / "summary.json");
+  std::ofstream(w.dir / "scene.toml", std::ios::app) << "[time]\nduration = 3.0\n";
+  fs::remove(w.dir / "calls.log");
+  ASSERT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
+  std::ifstream again(w.dir / "calls.log");
+  bool restarted = false;
+  for (std::string line; std::getline(again, line);) restarted |= line.find("--restart") != std::string::npos;
+  EXPECT_FALSE(restarted) << "a changed scene must start over";
 }
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {

@@ -124,7 +124,7 @@ TEST(StudySpecFile, TheShippedStudiesParse) {
   const fs::path studies = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "studies";
   const auto accuracy = read_study_spec(studies / "accuracy_cost.toml");
   EXPECT_EQ(accuracy.knobs.front().reference, 6e10);  // the paper's modulus
-  EXPECT_EQ(accuracy.pipeline.cases.size(), 2u);  // dry and wet
+  EXPECT_EQ(accuracy.pipeline.cases.size(), 2u);      // dry and wet
   const auto wet = read_study_spec(studies / "wet_choices.toml");
   for (const auto& knob : wet.knobs)  // each choice against the scene's own
     EXPECT_EQ(wet.base_values.at(knob.name), knob.reference) << knob.name;
