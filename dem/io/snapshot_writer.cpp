@@ -13,6 +13,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
+#include "common/reorder.hpp"
 #include "common/snapshot_layout.hpp"
 
 namespace grainbridge::dem {
@@ -71,15 +72,6 @@ void fsync_file(hid_t file) {
   if (!fsync_wanted()) return;
   void* handle = nullptr;
   if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle) ::fsync(*static_cast<int*>(handle));
-}
-
-// Rows of one frame, gathered in id order.
-template <class T>
-std::vector<T> by_order(const std::vector<T>& values, const std::vector<std::size_t>& order) {
-  std::vector<T> out;
-  out.reserve(order.size());
-  for (std::size_t i : order) out.push_back(values[i]);
-  return out;
 }
 
 std::vector<double> flatten(const std::vector<Vec3>& vectors) {
@@ -184,13 +176,13 @@ void SnapshotWriter::Impl::write_particles(const Frame& frame) {
   for (std::size_t k = 0; k < layout::vector_fields.size(); ++k) {
     if (vectors[k]->size() != frame.size())
       fail(layout::vector_fields[k] + " has the wrong number of particles");
-    append(layout::value(layout::vector_fields[k]), flatten(by_order(*vectors[k], order)).data(), 1);
+    append(layout::value(layout::vector_fields[k]), flatten(rows_in_order(*vectors[k], order)).data(), 1);
   }
   if (frame.radius.size() != frame.size() || frame.mass.size() != frame.size())
     fail("radius or mass has the wrong number of particles");
-  append(layout::value("radius"), by_order(frame.radius, order).data(), 1);
-  append(layout::value("mass"), by_order(frame.mass, order).data(), 1);
-  append(layout::value("id"), by_order(frame.id, order).data(), 1);
+  append(layout::value("radius"), rows_in_order(frame.radius, order).data(), 1);
+  append(layout::value("mass"), rows_in_order(frame.mass, order).data(), 1);
+  append(layout::value("id"), rows_in_order(frame.id, order).data(), 1);
 }
 
 void SnapshotWriter::Impl::write_contacts(const Frame& frame) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numbers>
 
+#include "common/reorder.hpp"
+
 namespace grainbridge::dem {
 
 void ParticleStore::add(std::int64_t pid, const Vec3& x, const Vec3& v, const Vec3& w, double r,
@@ -23,10 +25,7 @@ void ParticleStore::add(std::int64_t pid, const Vec3& x, const Vec3& v, const Ve
 }
 
 void ParticleStore::permute(const std::vector<std::size_t>& order) {
-  const auto reorder = [&](auto& values) {
-    auto old = values;
-    for (std::size_t k = 0; k < order.size(); ++k) values[k] = old[order[k]];
-  };
+  const auto reorder = [&](auto& values) { reorder_rows(values, order); };
   reorder(id), reorder(position), reorder(velocity), reorder(angular_velocity), reorder(force);
   reorder(torque), reorder(radius), reorder(mass), reorder(inverse_mass), reorder(inverse_inertia);
   reorder(fixed);

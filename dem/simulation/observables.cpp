@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "common/reorder.hpp"
 #include "dem/simulation/simulation.hpp"
 
 // What a simulation reports about its state without advancing it: the energy breakdown and the
@@ -71,10 +72,7 @@ Frame in_id_order(Frame f) {
   std::vector<std::size_t> order(f.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
-  const auto reorder = [&](auto& values) {
-    const auto old = values;
-    for (std::size_t k = 0; k < order.size(); ++k) values[k] = old[order[k]];
-  };
+  const auto reorder = [&](auto& values) { reorder_rows(values, order); };
   reorder(f.id), reorder(f.position), reorder(f.velocity), reorder(f.angular_velocity), reorder(f.force);
   reorder(f.radius), reorder(f.mass);
   return f;

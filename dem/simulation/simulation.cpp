@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/reorder.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
@@ -402,14 +403,9 @@ void Simulation::sort_particles() {
   std::vector<std::uint32_t> new_index(n);
   for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
   p_.permute(order);
-  const auto reorder = [&](auto& values, std::size_t per) {
-    auto old = values;
-    for (std::size_t k = 0; k < n; ++k)
-      std::copy_n(old.begin() + static_cast<std::ptrdiff_t>(order[k] * per), per,
-                  values.begin() + static_cast<std::ptrdiff_t>(k * per));
-  };
-  reorder(wall_slots_, static_cast<std::size_t>(slots_per_particle_));
-  reorder(wall_used_, 1), reorder(wall_power_, 1), reorder(losses_, 1), reorder(particle_overlap_ratio_, 1);
+  reorder_rows(wall_slots_, order, static_cast<std::size_t>(slots_per_particle_));
+  reorder_rows(wall_used_, order), reorder_rows(wall_power_, order), reorder_rows(losses_, order);
+  reorder_rows(particle_overlap_ratio_, order);
   list_.renumber(new_index);
   ++sorts_;
 }
