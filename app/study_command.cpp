@@ -12,8 +12,8 @@ namespace grainbridge::cli {
 
 void add_study_command(CLI::App& app, int& exit_code) {
   struct Args {
-    std::string spec, out, executable;
-    int threads = 0;
+    std::string spec, out, executable, reuse;
+    int threads = 0, jobs = 1;
     bool resume = false;
   };
   auto args = std::make_shared<Args>();
@@ -25,7 +25,12 @@ void add_study_command(CLI::App& app, int& exit_code) {
                   "output directory (study.csv, study.json, advice.txt, pareto_*.png, levels/)")
       ->required();
   sub->add_option("--threads", args->threads, "DEM threads per run (default: the run's default)");
+  sub->add_option("--jobs", args->jobs, "a level's cases run at once, each with --threads")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--resume", args->resume, "keep the steps whose outputs already exist in --out");
+  sub->add_option("--reuse", args->reuse,
+                  "a study.csv of this spec: its levels are taken as measured, only the others run")
+      ->check(CLI::ExistingFile);
   sub->add_option("--exe", args->executable,
                   "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
   sub->callback([args, &exit_code] {
@@ -38,6 +43,8 @@ void add_study_command(CLI::App& app, int& exit_code) {
       throw InputError("option --exe: " + run.executable.string() + " not found");
     run.out = std::filesystem::absolute(args->out);
     run.resume = args->resume;
+    run.jobs = args->jobs;
+    if (!args->reuse.empty()) run.reuse = std::filesystem::absolute(args->reuse);
     std::filesystem::create_directories(run.out);
     const auto levels = pipeline::study_settings(spec).size();
     std::cout << "grainbridge study " << spec.name << ": up to " << levels << " level(s) of "

@@ -18,6 +18,9 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
       sub->add_option("--out", o.out, "output directory (report.json, report.csv, README.txt, cases/)");
   if (out_required) out->required();
   sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)");
+  sub->add_option("--jobs", o.jobs,
+                  "cases run at once, each with --threads (e.g. --jobs 2 --threads 1 on 2 cores)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--resume", o.resume, "keep the steps whose outputs already exist in --out");
@@ -86,6 +89,7 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   run.resume = o.resume;
   run.only_case = o.only_case;
   run.gather = o.gather;
+  run.jobs = o.jobs;
   fs::create_directories(run.out);
   if (!o.only_case.empty()) {
     const auto outcome = run_sweep(spec, run);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
@@ -127,7 +128,7 @@ void run_blocks(const StudySpec& spec, const StudyRun& run, const SweepSpec& swe
     SweepSpec block = sweep;
     set_option(block.coarse_grain_options, "--from", argument_text(level.window.from + b * width));
     set_option(block.coarse_grain_options, "--to", argument_text(level.window.from + (b + 1) * width));
-    const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true, "", false});
+    const auto outcome = run_sweep(block, {run.executable, dir, run.resume, true, true, "", false, run.jobs});
     for (const auto& c : outcome.cases) {
       auto& per = level.blocks[c.spec.name()];
       if (c.theta_deg_dem) per["theta"].push_back(*c.theta_deg_dem);
@@ -164,7 +165,7 @@ Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& 
     }
     return level;
   }
-  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false});
+  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false, run.jobs});
   outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(),
                           level.outcome.commands.end());
   // A level that differs only in the continuum's grid has the same fields, so the same blocks.
@@ -320,11 +321,60 @@ void attach_references(std::vector<StudyRow>& rows) {
   }
 }
 
+bool same_level(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+// The rows of `csv` that belong to a knob and level of the spec, with the reference level the
+// spec names; a knob the spec does not have means the file is another study's.
+std::vector<StudyRow> reusable_rows(const StudySpec& spec, const fs::path& csv) {
+  std::vector<StudyRow> out;
+  std::vector<StudyRow> rows;
+  try {
+    rows = read_study_csv(csv);
+  } catch (const InputError& e) {
+    throw InputError(std::string("option --reuse: ") + e.what());
+  }
+  std::size_t other_levels = 0;
+  for (auto& row : rows) {
+    const auto knob = std::find_if(spec.knobs.begin(), spec.knobs.end(),
+                                   [&](const StudyKnob& k) { return k.name == row.knob; });
+    if (knob == spec.knobs.end())
+      throw InputError("option --reuse: " + csv.string() + ": knob '" + row.knob + "' is not a knob of " +
+                       spec.file.string());
+    const bool listed = std::any_of(knob->levels.begin(), knob->levels.end(),
+                                    [&](double v) { return same_level(v, row.value); });
+    const bool observed =
+        std::find(spec.observables.begin(), spec.observables.end(), row.observable) != spec.observables.end();
+    if (!listed || !observed) {
+      ++other_levels;
+      continue;
+    }
+    row.reference_level = same_level(row.value, knob->reference);
+    out.push_back(row);
+  }
+  if (other_levels > 0)
+    std::cout << "--reuse: " << other_levels << " row(s) of " << csv.string()
+              << " belong to no level or observable of the spec and are left out" << std::endl;
+  return out;
+}
+
+std::vector<StudyRow> rows_of(const std::vector<StudyRow>& rows, const std::string& knob, double value) {
+  std::vector<StudyRow> out;
+  for (const auto& r : rows)
+    if (r.knob == knob && same_level(r.value, value)) out.push_back(r);
+  return out;
+}
+
 }  // namespace
 
 StudyOutcome run_study(const StudySpec& spec, const StudyRun& run) {
   StudyOutcome outcome;
+  const auto reused = run.reuse.empty() ? std::vector<StudyRow>{} : reusable_rows(spec, run.reuse);
+  // A setting runs unless every knob level that is this setting has its rows in --reuse.
   std::vector<StudySetting> settings;
+  std::set<StudySetting> needed;
+  for (const auto& knob : spec.knobs)
+    for (double value : knob.levels)
+      if (rows_of(reused, knob.name, value).empty()) needed.insert(normalized(spec, {{knob.name, value}}));
   for (const auto& s : study_settings(spec)) {
     const auto n = normalized(spec, s);
     if (std::find(settings.begin(), settings.end(), n) == settings.end()) settings.push_back(n);
@@ -332,12 +382,18 @@ StudyOutcome run_study(const StudySpec& spec, const StudyRun& run) {
   std::map<StudySetting, fs::path> dem_owner;
   std::map<StudySetting, Level> levels;
   for (std::size_t i = 0; i < settings.size(); ++i) {
+    if (!needed.count(settings[i])) {
+      std::cout << "[" << i + 1 << "/" << settings.size() << "] " << setting_name(settings[i])
+                << ": rows reused from " << run.reuse.string() << std::endl;
+      continue;
+    }
     levels[settings[i]] = run_level(spec, run, settings[i], dem_owner, levels, outcome);
     print_progress(i, settings.size(), levels[settings[i]]);
   }
   for (const auto& knob : spec.knobs)
     for (double value : knob.levels) {
-      const auto rows = level_rows(spec, knob, value, levels.at(normalized(spec, {{knob.name, value}})));
+      auto rows = rows_of(reused, knob.name, value);
+      if (rows.empty()) rows = level_rows(spec, knob, value, levels.at(normalized(spec, {{knob.name, value}})));
       outcome.rows.insert(outcome.rows.end(), rows.begin(), rows.end());
     }
   attach_references(outcome.rows);

@@ -47,6 +47,8 @@ struct StudyRun {
   std::filesystem::path executable;
   std::filesystem::path out;
   bool resume = false;
+  int jobs = 1;                 // a level's cases run at once
+  std::filesystem::path reuse;  // a study.csv whose levels are taken as measured instead of run
 };
 
 StudyOutcome run_study(const StudySpec& spec, const StudyRun& run);
@@ -54,6 +56,11 @@ StudyOutcome run_study(const StudySpec& spec, const StudyRun& run);
 // The columns of study.csv, in order.
 const std::vector<std::string>& study_csv_columns();
 std::string study_csv(const StudySpec& spec, const StudyOutcome& outcome);
+
+// The measured columns of a study.csv's rows (knob, value, observable, case, estimate, errors,
+// costs, status), for `study --reuse`; the reference columns are attached again by the study.
+// InputError naming the file, the line and the column on a malformed file.
+std::vector<StudyRow> read_study_csv(const std::filesystem::path& file);
 
 // For each knob and observable: the cheapest level within the tolerance of the reference, what
 // it saves, and whether the statistics resolve the tolerance; then the DEM-to-continuum cost.

@@ -1,11 +1,15 @@
 // What a study leaves in its directory (docs/study.md): study.csv, study.json, advice.txt and one
 // Pareto figure per observable.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
+#include "common/error.hpp"
 #include "coupling/pipeline/study.hpp"
 #include "coupling/report/figures.hpp"
 
@@ -237,6 +241,91 @@ std::string study_csv(const StudySpec& spec, const StudyOutcome& o) {
     s << "\n";
   }
   return s.str();
+}
+
+namespace {
+
+// The records of a CSV text: "quoted, cells" may hold commas, newlines and "" for a quote.
+// Each record keeps the line it starts on.
+std::vector<std::pair<int, std::vector<std::string>>> csv_records(const std::string& text) {
+  std::vector<std::pair<int, std::vector<std::string>>> records;
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  int line = 1, start = 1;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (quoted && c == '"' && k + 1 < text.size() && text[k + 1] == '"') {
+      cells.back() += '"', ++k;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      cells.emplace_back();
+    } else if (c == '\n' && !quoted) {
+      if (cells.size() > 1 || !cells[0].empty()) records.emplace_back(start, cells);
+      cells.assign(1, "");
+      start = ++line;
+    } else if (c != '\r' || quoted) {
+      line += c == '\n' ? 1 : 0;
+      cells.back() += c;
+    }
+  }
+  if (cells.size() > 1 || !cells[0].empty()) records.emplace_back(start, cells);
+  return records;
+}
+
+}  // namespace
+
+std::vector<StudyRow> read_study_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot be read (a study.csv was expected)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto records = csv_records(text.str());
+  if (records.empty()) throw InputError(file.string() + ": empty (a study.csv was expected)");
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < records[0].second.size(); ++k) column[records[0].second[k]] = k;
+  for (const auto& name : study_csv_columns())
+    if (!column.count(name))
+      throw InputError(file.string() + ": line 1: no column '" + name + "' (a study.csv was expected)");
+  std::vector<StudyRow> rows;
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const auto& [line, cells] = records[r];
+    const auto where = file.string() + ": line " + std::to_string(line);
+    if (cells.size() != records[0].second.size())
+      throw InputError(where + ": " + std::to_string(cells.size()) + " cells, the header has " +
+                       std::to_string(records[0].second.size()));
+    const auto text_of = [&](const std::string& name) -> const std::string& { return cells[column.at(name)]; };
+    const auto number = [&](const std::string& name) -> std::optional<double> {
+      const auto& t = text_of(name);
+      if (t.empty()) return std::nullopt;
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (ec != std::errc() || end != t.data() + t.size())
+        throw InputError(where + ": column '" + name + "': '" + t + "' is not a number");
+      return v;
+    };
+    const auto required = [&](const std::string& name) {
+      const auto v = number(name);
+      if (!v) throw InputError(where + ": column '" + name + "' is empty (a number was expected)");
+      return *v;
+    };
+    StudyRow row;
+    row.knob = text_of("knob");
+    row.value = required("value");
+    row.observable = text_of("observable");
+    row.case_name = text_of("case");
+    row.estimate = number("estimate");
+    row.error = number("error");
+    row.error_interval = number("error_interval");
+    row.wall_time = required("wall_time");
+    row.dem_wall_time = required("dem_wall_time");
+    row.cpu_time = required("cpu_time");
+    row.particle_steps_per_second = number("particle_steps_per_second");
+    row.peak_memory_bytes = static_cast<long>(required("peak_memory_bytes"));
+    row.status = text_of("status");
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 std::string study_advice(const StudySpec& spec, const StudyOutcome& o) {

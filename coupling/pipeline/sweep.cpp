@@ -1,10 +1,13 @@
 #include "coupling/pipeline/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -328,6 +331,37 @@ std::optional<double> CaseOutcome::h_max_rel_error_dem_theta() const {
   return relative_error(h_max_continuum_dem_theta, h_max_dem);
 }
 
+namespace {
+
+// Every case's DEM and analysis, `run.jobs` cases at a time (each step is a child process, so a
+// job only waits); the commands are listed in case order whatever finishes first.
+void run_cases(const SweepSpec& spec, const SweepRun& run, SweepOutcome& out) {
+  std::vector<std::vector<std::string>> commands(out.cases.size());
+  std::vector<std::exception_ptr> errors(out.cases.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k = next++; k < out.cases.size(); k = next++) {
+      try {
+        run_dem_and_analysis(spec, run, out.cases[k], commands[k]);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const auto workers = static_cast<std::size_t>(std::clamp(run.jobs, 1, static_cast<int>(out.cases.size())));
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }
+  for (std::size_t k = 0; k < out.cases.size(); ++k) {
+    if (errors[k]) std::rethrow_exception(errors[k]);
+    out.commands.insert(out.commands.end(), commands[k].begin(), commands[k].end());
+  }
+}
+
+}  // namespace
+
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
   if (spec.cases.empty()) throw InputError("sweep '" + spec.name + "': no cases");
   SweepOutcome out;
@@ -348,7 +382,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
                        "'; its cases: " + names);
     }
   }
-  for (auto& c : out.cases) run_dem_and_analysis(spec, run, c, out.commands);
+  run_cases(spec, run, out);
   if (run.analysis_only || !run.only_case.empty()) return out;
   calibrate_on_train_cases(spec, run, out);
   for (auto& c : out.cases) predict_case(run, out, c, spec, out.commands);

@@ -62,6 +62,7 @@ struct SweepRun {
   bool analysis_only = false;  // stop after each case's analysis: no calibration, no prediction
   std::string only_case;       // run this case's DEM and analysis alone (a cluster task); empty: all
   bool gather = false;         // run no case's DEM or analysis: use the finished ones (after the tasks)
+  int jobs = 1;                // cases whose DEM and analysis run at once (each with spec.threads)
 };
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run);

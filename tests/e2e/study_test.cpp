@@ -1,7 +1,7 @@
 // `grainbridge study`: the spec's bad inputs each stop with the key named, and a tiny study (two
 // knobs of two levels on a 300-bead drum, dry and wet, about 20 s on 2 cores) runs end to end
 // and leaves a CSV whose reference levels differ from themselves by exactly zero and an advice
-// that names a setting.
+// that names a setting; a level added later runs alone with the first study's rows reused.
 #include "coupling/pipeline/study.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -165,8 +166,9 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
       "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 1.0\n"
       "[interface]\ncritical_factor = 3.0\n");
   const fs::path out = dir_ / "out";
-  const int status = program::run("study '" + file.string() + "' --threads 2 --out '" + out.string() + "'",
-                                  dir_ / "log.txt");
+  // Two cases side by side: the commands are still listed in case order.
+  const int status = program::run(
+      "study '" + file.string() + "' --threads 1 --jobs 2 --out '" + out.string() + "'", dir_ / "log.txt");
   const auto log = program::read(dir_ / "log.txt");
   ASSERT_TRUE(status == 0 || status == 1) << log;  // 1: a tiny drum need not give every observable
   std::ifstream csv(out / "study.csv");
@@ -205,6 +207,12 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
               advice.find("no cheaper level") != std::string::npos)
       << advice;
   EXPECT_TRUE(png_image::is_drawing(out / "pareto_theta.png"));
+  const auto commands = program::read(out / "study.json");
+  const auto dry_run = commands.find("base/cases/gamma0_rpm15/scene.toml");
+  const auto wet_run = commands.find("base/cases/gamma0.0365_rpm15/scene.toml");
+  ASSERT_NE(dry_run, std::string::npos);
+  ASSERT_NE(wet_run, std::string::npos);
+  EXPECT_LT(dry_run, wet_run);
   // Resuming keeps every finished step: no DEM runs again.
   const auto before =
       fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json");
@@ -213,6 +221,73 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
       1);
   EXPECT_EQ(fs::last_write_time(out / "levels" / "base" / "cases" / "gamma0_rpm15" / "run" / "summary.json"),
             before);
+
+  // A finer time step added to the spec: with --reuse only that level runs, and it becomes the
+  // reference of the levels taken from the first study.
+  const auto finer = spec(
+      "surface_tension = [0.0, 0.0365]\nblocks = 2\n"
+      "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.1, 0.2, 0.3]\n"
+      "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 1.0\n"
+      "[interface]\ncritical_factor = 3.0\n");
+  const fs::path out2 = dir_ / "out2";
+  const int reused = program::run("study '" + finer.string() + "' --threads 2 --out '" + out2.string() +
+                                      "' --reuse '" + (out / "study.csv").string() + "'",
+                                  dir_ / "log3.txt");
+  ASSERT_TRUE(reused == 0 || reused == 1) << program::read(dir_ / "log3.txt");
+  std::set<std::string> run_levels;
+  for (const auto& entry : fs::directory_iterator(out2 / "levels")) run_levels.insert(entry.path().filename());
+  EXPECT_EQ(run_levels, std::set<std::string>{"rayleigh_fraction=0.1"});
+  const auto table = [&](const fs::path& file) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    std::map<std::string, std::vector<std::string>> rows;  // knob,value,observable,case -> row
+    while (std::getline(in, line)) {
+      const auto row = split(line);
+      rows[row[at("knob")] + "," + row[at("value")] + "," + row[at("observable")] + "," + row[at("case")]] = row;
+    }
+    return rows;
+  };
+  const auto first = table(out / "study.csv"), second = table(out2 / "study.csv");
+  int compared = 0;
+  for (const auto& [key, row] : second) {
+    if (key.rfind("rayleigh_fraction,0.3,", 0) != 0 || row[at("estimate")].empty()) continue;
+    ++compared;
+    ASSERT_TRUE(first.count(key)) << key;
+    EXPECT_EQ(row[at("estimate")], first.at(key)[at("estimate")]) << key;
+    EXPECT_EQ(row[at("wall_time")], first.at(key)[at("wall_time")]) << key;
+    EXPECT_EQ(row[at("reference_level")], "false") << key;
+    const auto finest = "rayleigh_fraction,0.1," + key.substr(std::string("rayleigh_fraction,0.3,").size());
+    ASSERT_TRUE(second.count(finest)) << finest;
+    EXPECT_EQ(second.at(finest)[at("reference_level")], "true") << finest;
+    EXPECT_EQ(row[at("reference")], second.at(finest)[at("estimate")]) << key;
+  }
+  EXPECT_GT(compared, 0);
+}
+
+TEST_F(StudySpecTest, AReusedCsvOfAnotherStudyOrMalformedStopsWithExitTwo) {
+  const auto file = spec("[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.2, 0.3]\n");
+  std::string header;
+  for (const auto& c : grainbridge::pipeline::study_csv_columns()) header += (header.empty() ? "" : ",") + c;
+  const auto row = [](const std::string& knob, const std::string& estimate) {
+    return knob + ",0.3,false,theta,gamma0_rpm15," + estimate + ",,,,,,,0.5,false,,1,1,1,,0,ok\n";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {header + "\n" + row("stiffness", "30"), "knob 'stiffness'"},
+      {header + "\n" + row("rayleigh_fraction", "thirty"), "line 2: column 'estimate'"},
+      {"knob,value\nrayleigh_fraction,0.3\n", "no column 'reference_level'"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const fs::path csv = dir_ / "old.csv";
+    std::ofstream(csv) << text;
+    const int status = program::run("study '" + file.string() + "' --out '" + (dir_ / "out").string() +
+                                        "' --reuse '" + csv.string() + "'",
+                                    dir_ / "log.txt");
+    const auto log = program::read(dir_ / "log.txt");
+    EXPECT_EQ(status, 2) << log;
+    EXPECT_NE(log.find("old.csv"), std::string::npos) << log;
+    EXPECT_NE(log.find(expected), std::string::npos) << log;
+  }
 }
 
 }  // namespace
