@@ -263,26 +263,38 @@ void add_case_cost(StudyRow& row, const Level& level, const CaseOutcome& c, bool
   }
 }
 
+// The (observable, case) rows a level of `knob` has: per case, or "all" for the calibrated
+// observables; alpha and kappa_c only where a case is wet; the continuum's grid changes nothing
+// upstream of the solve.
+std::vector<std::pair<std::string, const SweepCase*>> row_keys(const StudySpec& spec, const std::string& knob) {
+  const auto& cases = spec.pipeline.cases;
+  const bool wet = std::any_of(cases.begin(), cases.end(), [](const SweepCase& c) { return c.surface_tension > 0.0; });
+  std::vector<std::pair<std::string, const SweepCase*>> keys;
+  for (const auto& o : spec.observables) {
+    if (knob_info(knob).stage == KnobStage::continuum && o != "h_max_continuum") continue;
+    if (calibrated_observable(o)) {
+      if (o != "kappa_c" || wet) keys.emplace_back(o, nullptr);
+      continue;
+    }
+    for (const auto& c : cases)
+      if (o != "alpha" || c.surface_tension > 0.0) keys.emplace_back(o, &c);
+  }
+  return keys;
+}
+
+std::string key_case(const SweepCase* c) { return c ? c->name() : "all"; }
+
 std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, double value,
                                  const Level& level) {
   std::vector<StudyRow> rows;
-  const auto base_row = [&](const std::string& o, const std::string& case_name) {
+  for (const auto& [o, sweep_case] : row_keys(spec, knob.name)) {
     StudyRow r;
     r.knob = knob.name;
     r.value = value;
     r.reference_level = value == knob.reference;
     r.observable = o;
-    r.case_name = case_name;
-    return r;
-  };
-  for (const auto& o : spec.observables) {
-    // The continuum's grid changes nothing upstream of the solve.
-    if (knob_info(knob.name).stage == KnobStage::continuum && o != "h_max_continuum") continue;
-    if (calibrated_observable(o)) {
-      if (o == "kappa_c" && std::none_of(level.outcome.cases.begin(), level.outcome.cases.end(),
-                                         [](const CaseOutcome& c) { return c.spec.surface_tension > 0.0; }))
-        continue;
-      StudyRow r = base_row(o, "all");
+    r.case_name = key_case(sweep_case);
+    if (!sweep_case) {
       const auto m = measure_calibrated(level, o);
       r.estimate = m.estimate, r.error = m.error, r.error_interval = m.error_interval;
       for (const auto& c : level.outcome.cases) add_case_cost(r, level, c, false);
@@ -292,15 +304,14 @@ std::vector<StudyRow> level_rows(const StudySpec& spec, const StudyKnob& knob, d
       rows.push_back(r);
       continue;
     }
-    for (const auto& c : level.outcome.cases) {
-      if (o == "alpha" && c.spec.surface_tension == 0.0) continue;
-      StudyRow r = base_row(o, c.spec.name());
-      const auto m = measure_case(level, c, o);
-      r.estimate = m.estimate, r.error = m.error, r.error_interval = m.error_interval;
-      add_case_cost(r, level, c, o == "h_max_continuum");
-      r.status = r.estimate ? "ok" : c.status == "ok" ? "not measured" : c.status;
-      rows.push_back(r);
-    }
+    const auto c = std::find_if(level.outcome.cases.begin(), level.outcome.cases.end(),
+                                [&](const CaseOutcome& x) { return x.spec.name() == r.case_name; });
+    if (c == level.outcome.cases.end()) continue;
+    const auto m = measure_case(level, *c, o);
+    r.estimate = m.estimate, r.error = m.error, r.error_interval = m.error_interval;
+    add_case_cost(r, level, *c, o == "h_max_continuum");
+    r.status = r.estimate ? "ok" : c->status == "ok" ? "not measured" : c->status;
+    rows.push_back(r);
   }
   return rows;
 }
@@ -323,45 +334,73 @@ void attach_references(std::vector<StudyRow>& rows) {
 
 bool same_level(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
 
-// The rows of `csv` that belong to a knob and level of the spec, with the reference level the
-// spec names; a knob the spec does not have means the file is another study's.
+// The rows of `csv` that belong to a knob, level, observable and case of the spec, with the
+// level's value and reference flag as the spec gives them; a knob the spec does not have means
+// the file is another study's.
 std::vector<StudyRow> reusable_rows(const StudySpec& spec, const fs::path& csv) {
-  std::vector<StudyRow> out;
   std::vector<StudyRow> rows;
   try {
     rows = read_study_csv(csv);
   } catch (const InputError& e) {
     throw InputError(std::string("option --reuse: ") + e.what());
   }
-  std::size_t other_levels = 0;
+  std::vector<StudyRow> out;
+  std::size_t left_out = 0;
   for (auto& row : rows) {
     const auto knob = std::find_if(spec.knobs.begin(), spec.knobs.end(),
                                    [&](const StudyKnob& k) { return k.name == row.knob; });
     if (knob == spec.knobs.end())
       throw InputError("option --reuse: " + csv.string() + ": knob '" + row.knob + "' is not a knob of " +
                        spec.file.string());
-    const bool listed = std::any_of(knob->levels.begin(), knob->levels.end(),
+    const auto level = std::find_if(knob->levels.begin(), knob->levels.end(),
                                     [&](double v) { return same_level(v, row.value); });
-    const bool observed =
-        std::find(spec.observables.begin(), spec.observables.end(), row.observable) != spec.observables.end();
-    if (!listed || !observed) {
-      ++other_levels;
+    const auto keys = row_keys(spec, knob->name);
+    const bool wanted = std::any_of(keys.begin(), keys.end(), [&](const auto& k) {
+      return k.first == row.observable && key_case(k.second) == row.case_name;
+    });
+    if (level == knob->levels.end() || !wanted) {
+      ++left_out;
       continue;
     }
-    row.reference_level = same_level(row.value, knob->reference);
+    row.value = *level;
+    row.reference_level = row.value == knob->reference;
     out.push_back(row);
   }
-  if (other_levels > 0)
-    std::cout << "--reuse: " << other_levels << " row(s) of " << csv.string()
-              << " belong to no level or observable of the spec and are left out" << std::endl;
+  if (left_out > 0)
+    std::cout << "--reuse: " << left_out << " row(s) of " << csv.string()
+              << " belong to no level, observable or case of the spec and are left out" << std::endl;
   return out;
 }
 
-std::vector<StudyRow> rows_of(const std::vector<StudyRow>& rows, const std::string& knob, double value) {
+// A step that did not run to its end: its level runs again rather than pass the failure on.
+bool failed_row(const StudyRow& r) {
+  for (const char* failed : {"failed", "not run", "not finished"})
+    if (r.status.rfind(failed, 0) == 0) return true;
+  return false;
+}
+
+// The reused rows of a knob's level when they are all there and none of them failed; else none,
+// and the level runs.
+std::vector<StudyRow> reused_level(const StudySpec& spec, const std::vector<StudyRow>& reused,
+                                   const std::string& knob, double value) {
   std::vector<StudyRow> out;
-  for (const auto& r : rows)
-    if (r.knob == knob && same_level(r.value, value)) out.push_back(r);
+  for (const auto& [o, c] : row_keys(spec, knob)) {
+    const auto r = std::find_if(reused.begin(), reused.end(), [&](const StudyRow& x) {
+      return x.knob == knob && same_level(x.value, value) && x.observable == o && x.case_name == key_case(c);
+    });
+    if (r == reused.end() || failed_row(*r)) return {};
+    out.push_back(*r);
+  }
   return out;
+}
+
+// Whether every case of a level left in `dir` has its finished DEM run (one a level that runs
+// can share).
+bool dem_runs_finished(const fs::path& dir, const std::vector<SweepCase>& cases) {
+  return std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
+    const fs::path run = dir / "cases" / c.name();
+    return fs::exists(run / "logs" / "run.done") && fs::exists(run / "run" / "summary.json");
+  });
 }
 
 }  // namespace
@@ -369,31 +408,45 @@ std::vector<StudyRow> rows_of(const std::vector<StudyRow>& rows, const std::stri
 StudyOutcome run_study(const StudySpec& spec, const StudyRun& run) {
   StudyOutcome outcome;
   const auto reused = run.reuse.empty() ? std::vector<StudyRow>{} : reusable_rows(spec, run.reuse);
-  // A setting runs unless every knob level that is this setting has its rows in --reuse.
-  std::vector<StudySetting> settings;
+  // A setting runs unless every knob level that is this setting has all its rows in --reuse.
   std::set<StudySetting> needed;
   for (const auto& knob : spec.knobs)
     for (double value : knob.levels)
-      if (rows_of(reused, knob.name, value).empty()) needed.insert(normalized(spec, {{knob.name, value}}));
+      if (reused_level(spec, reused, knob.name, value).empty())
+        needed.insert(normalized(spec, {{knob.name, value}}));
+  std::vector<StudySetting> settings;
   for (const auto& s : study_settings(spec)) {
     const auto n = normalized(spec, s);
     if (std::find(settings.begin(), settings.end(), n) == settings.end()) settings.push_back(n);
   }
   std::map<StudySetting, fs::path> dem_owner;
+  std::map<StudySetting, std::string> reused_dem;  // the DEM of a reused level, not in --out
   std::map<StudySetting, Level> levels;
   for (std::size_t i = 0; i < settings.size(); ++i) {
+    const auto dem = dem_part(settings[i]);
     if (!needed.count(settings[i])) {
       std::cout << "[" << i + 1 << "/" << settings.size() << "] " << setting_name(settings[i])
                 << ": rows reused from " << run.reuse.string() << std::endl;
+      const fs::path dir = run.out / "levels" / setting_name(settings[i]);
+      if (!dem_owner.count(dem) && dem_runs_finished(dir, spec.pipeline.cases))
+        dem_owner[dem] = dir;
+      else if (!dem_owner.count(dem))
+        reused_dem.emplace(dem, setting_name(settings[i]));
       continue;
     }
+    if (!dem_owner.count(dem) && reused_dem.count(dem))
+      std::cout << "--reuse: " << setting_name(settings[i]) << " runs its own DEM, since that of "
+                << reused_dem.at(dem) << " is not in " << run.out.string()
+                << ": its differences from that level compare two DEM runs" << std::endl;
     levels[settings[i]] = run_level(spec, run, settings[i], dem_owner, levels, outcome);
     print_progress(i, settings.size(), levels[settings[i]]);
   }
   for (const auto& knob : spec.knobs)
     for (double value : knob.levels) {
-      auto rows = rows_of(reused, knob.name, value);
-      if (rows.empty()) rows = level_rows(spec, knob, value, levels.at(normalized(spec, {{knob.name, value}})));
+      // A setting that ran gives all its knob levels' rows, so that they share one run.
+      const auto setting = normalized(spec, {{knob.name, value}});
+      const auto rows = levels.count(setting) ? level_rows(spec, knob, value, levels.at(setting))
+                                              : reused_level(spec, reused, knob.name, value);
       outcome.rows.insert(outcome.rows.end(), rows.begin(), rows.end());
     }
   attach_references(outcome.rows);

@@ -286,7 +286,8 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& file) {
   for (std::size_t k = 0; k < records[0].second.size(); ++k) column[records[0].second[k]] = k;
   for (const auto& name : study_csv_columns())
     if (!column.count(name))
-      throw InputError(file.string() + ": line 1: no column '" + name + "' (a study.csv was expected)");
+      throw InputError(file.string() + ": line " + std::to_string(records[0].first) + ": no column '" + name +
+                       "' (a study.csv was expected)");
   std::vector<StudyRow> rows;
   for (std::size_t r = 1; r < records.size(); ++r) {
     const auto& [line, cells] = records[r];
@@ -321,7 +322,11 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& file) {
     row.dem_wall_time = required("dem_wall_time");
     row.cpu_time = required("cpu_time");
     row.particle_steps_per_second = number("particle_steps_per_second");
-    row.peak_memory_bytes = static_cast<long>(required("peak_memory_bytes"));
+    const double memory = required("peak_memory_bytes");
+    if (!(memory >= 0.0 && memory < 1e18 && memory == std::floor(memory)))
+      throw InputError(where + ": column 'peak_memory_bytes': " + text_of("peak_memory_bytes") +
+                       " is not a byte count");
+    row.peak_memory_bytes = static_cast<long>(memory);
     row.status = text_of("status");
     rows.push_back(row);
   }

@@ -52,10 +52,10 @@ speed_rpm = 10.0
 )";
 
 struct FakePipeline {
-  TempDir dir{"sweep"};
+  TempDir dir;
   SweepSpec spec;
   SweepRun run;
-  FakePipeline() {
+  explicit FakePipeline(const std::string& tag = "sweep") : dir(tag) {
     write(dir.path / "scene.toml", base_scene);
     fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh",
                   dir.path / "fake");
@@ -153,6 +153,34 @@ TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   EXPECT_NE(line.find("gamma0.05_rpm15/fields.h5"), std::string::npos) << line;
   EXPECT_EQ(line.find("rpm20"), std::string::npos) << line;
   EXPECT_EQ(line.find("--mu-from"), std::string::npos) << line;  // a dry train case exists
+}
+
+TEST(Sweep, JobsRunCasesSideBySideAndKeepTheCommandsInCaseOrder) {
+  FakePipeline sequential("sequential"), parallel("parallel");
+  const auto one = run_sweep(sequential.spec, sequential.run);
+  ::setenv("FAKE_RUN_SECONDS", "0.4", 1);
+  parallel.run.jobs = 3;
+  const auto three = run_sweep(parallel.spec, parallel.run);
+  ::unsetenv("FAKE_RUN_SECONDS");
+  std::istringstream running(read(parallel.dir.path / "running.log"));
+  int most = 0;
+  for (int alive = 0; running >> alive;) most = std::max(most, alive);
+  EXPECT_GE(most, 2);  // five 0.4 s runs on three jobs overlap (the sixth case fails at once)
+  EXPECT_LE(most, 3);
+  ASSERT_EQ(one.commands.size(), three.commands.size());
+  for (std::size_t k = 0; k < one.commands.size(); ++k) {
+    auto a = one.commands[k], b = three.commands[k];
+    for (auto* text : {&a, &b}) {  // the temporary directories differ
+      const auto& dir = text == &a ? sequential.dir.path.string() : parallel.dir.path.string();
+      for (std::size_t at; (at = text->find(dir)) != std::string::npos;) text->replace(at, dir.size(), "D");
+    }
+    EXPECT_EQ(a, b) << k;
+  }
+  ASSERT_EQ(one.cases.size(), three.cases.size());
+  for (std::size_t k = 0; k < one.cases.size(); ++k) {
+    EXPECT_EQ(one.cases[k].status, three.cases[k].status) << k;
+    EXPECT_EQ(one.cases[k].h_max_continuum, three.cases[k].h_max_continuum) << k;
+  }
 }
 
 TEST(Sweep, ReportHasTheInterfaceKeys) {

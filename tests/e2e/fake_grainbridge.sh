@@ -3,7 +3,8 @@
 # subcommand writes the files the pipeline reads, with h_max depending on gamma so that the
 # report's bookkeeping can be checked (model = 1.1 x DEM; no accuracy is tested here); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
 # set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does; `run --restart`
-# reports the last quarter of the steps. Calls go to calls.log
+# reports the last quarter of the steps; with FAKE_RUN_SECONDS set `run` takes that long and logs
+# how many runs are alive in running.log. Calls go to calls.log
 # in the directory named by $FAKE_LOG_DIR (default: beside this script).
 echo "$@" >> "${FAKE_LOG_DIR:-$(dirname "$0")}/calls.log"
 cmd=$1; shift
@@ -12,6 +13,10 @@ out=$(arg --out "$@")
 case $cmd in
   run)
     if grep -q 'speed_rpm = 25' "$1"; then echo "run failed: unstable: overlap 30 %" >&2; exit 1; fi
+    if [ -n "$FAKE_RUN_SECONDS" ]; then  # how many runs are alive at once goes to running.log
+      log=${FAKE_LOG_DIR:-$(dirname "$0")}; touch "$log/alive.$$"
+      ls "$log" | grep -c '^alive\.' >> "$log/running.log"; sleep "$FAKE_RUN_SECONDS"; rm -f "$log/alive.$$"
+    fi
     mkdir -p "$out"
     if [ -n "$(arg --restart "$@")" ]; then  # the last quarter of the run after a kill
       echo '{"status": "completed", "wall_time": 12.5, "steps": 1000, "steps_this_run": 250}' > "$out/summary.json"

@@ -160,11 +160,12 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
-  const auto file = spec(
+  const std::string body =
       "surface_tension = [0.0, 0.0365]\nblocks = 2\n"
       "[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.2, 0.3]\n"
       "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\nreference = 1.0\n"
-      "[interface]\ncritical_factor = 3.0\n");
+      "[interface]\ncritical_factor = 3.0\n";
+  const auto file = spec(body);
   const fs::path out = dir_ / "out";
   // Two cases side by side: the commands are still listed in case order.
   const int status = program::run(
@@ -263,6 +264,79 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
     EXPECT_EQ(row[at("reference")], second.at(finest)[at("estimate")]) << key;
   }
   EXPECT_GT(compared, 0);
+  std::map<std::string, int> references;  // knob,observable,case -> reference rows
+  for (const auto& [key, row] : second)
+    if (row[at("reference_level")] == "true")
+      ++references[row[at("knob")] + "," + row[at("observable")] + "," + row[at("case")]];
+  for (const auto& [key, count] : references) EXPECT_EQ(count, 1) << key;
+  for (const auto& [key, row] : second) {
+    if (key.rfind("rayleigh_fraction,0.2,", 0) == 0) {
+      EXPECT_EQ(row[at("reference_level")], "false") << key;
+    }
+  }
+
+  // A level whose rows record a failed step is run again, not passed on.
+  std::ifstream in(out / "study.csv");
+  std::ofstream doctored(dir_ / "failed.csv");
+  for (std::string line; std::getline(in, line);) {
+    auto row = split(line);
+    if (row[at("knob")] == "rayleigh_fraction" && row[at("value")] == "0.3")
+      row[at("status")] = "failed at run (exit 1): stopped, overlap";
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      std::string cell;
+      for (char c : row[k]) cell += c == '"' ? std::string("\"\"") : std::string(1, c);
+      doctored << (k ? "," : "") << "\"" << cell << "\"";
+    }
+    doctored << "\n";
+  }
+  doctored.close();
+  const fs::path out3 = dir_ / "out3";
+  (void)spec(body);  // the first spec again
+  ASSERT_LE(program::run("study '" + file.string() + "' --out '" + out3.string() + "' --reuse '" +
+                             (dir_ / "failed.csv").string() + "'",
+                         dir_ / "log4.txt"),
+            1);
+  run_levels.clear();
+  for (const auto& entry : fs::directory_iterator(out3 / "levels")) run_levels.insert(entry.path().filename());
+  EXPECT_EQ(run_levels, std::set<std::string>{"rayleigh_fraction=0.3"}) << program::read(dir_ / "log4.txt");
+
+  // A new width in the first study's own directory shares the reused base level's finished DEM.
+  (void)spec(body + "[[knob]]\nname = \"cg_spacing_d\"\nlevels = [0.5, 1.0]\nreference = 0.5\n");
+  ASSERT_LE(program::run("study '" + file.string() + "' --out '" + out.string() + "' --reuse '" +
+                             (dir_ / "failed.csv").string() + "'",
+                         dir_ / "log5.txt"),
+            1);
+  EXPECT_TRUE(fs::is_symlink(out / "levels" / "cg_spacing_d=1" / "cases" / "gamma0_rpm15" / "run"))
+      << program::read(dir_ / "log5.txt");
+}
+
+TEST_F(StudySpecTest, TheCsvReaderTakesQuotedCellsAndCrlf) {
+  std::string header;
+  for (const auto& c : grainbridge::pipeline::study_csv_columns()) header += (header.empty() ? "" : ",") + c;
+  const fs::path csv = dir_ / "old.csv";
+  std::ofstream(csv) << header << "\r\n"
+                     << "window,0.25,false,theta,gamma0_rpm15,30.5,0.25,,,,,,0.5,false,,12,10,20,5e6,1024,ok\r\n"
+                     << "window,0.25,false,h_max,gamma0_rpm15,,,,,,,,0.05,true,,12,10,20,,1024,"
+                        "\"failed at analyze (exit 1): no surface, \"\"line\"\"\nbelow\"\n"
+                     << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2048,ok\n";
+  const auto rows = grainbridge::pipeline::read_study_csv(csv);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].knob, "window");
+  EXPECT_DOUBLE_EQ(rows[0].value, 0.25);
+  EXPECT_DOUBLE_EQ(*rows[0].estimate, 30.5);
+  EXPECT_DOUBLE_EQ(*rows[0].particle_steps_per_second, 5e6);
+  EXPECT_EQ(rows[0].status, "ok");
+  EXPECT_FALSE(rows[1].estimate);
+  EXPECT_EQ(rows[1].status, "failed at analyze (exit 1): no surface, \"line\"\nbelow");
+  EXPECT_EQ(rows[2].peak_memory_bytes, 2048);
+  // The line a bad row starts on is named, past a quoted cell that spans two lines.
+  std::ofstream(csv, std::ios::app) << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2.5,ok\n";
+  try {
+    (void)grainbridge::pipeline::read_study_csv(csv);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 6: column 'peak_memory_bytes'"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(StudySpecTest, AReusedCsvOfAnotherStudyOrMalformedStopsWithExitTwo) {
