@@ -131,6 +131,7 @@ void CoarseGrainer::close_block() {
   block_.clear();
   frames_in_block_ = 0;
   ++blocks_;
+  contact_blocks_ += contacts ? 1 : 0;
 }
 
 std::vector<std::string> CoarseGrainer::output_fields() const {
@@ -212,6 +213,7 @@ void CoarseGrainer::set_parameters(Fields& fields, const DerivationContext& ctx)
   p["frames"] = static_cast<double>(frames_);
   p["contact_frames"] = static_cast<double>(contact_frames_);  // the frames the contact fields average
   p["blocks"] = static_cast<double>(blocks_ >= 2 ? blocks_ : 0);
+  p["contact_blocks"] = static_cast<double>(contact_blocks_ >= 2 ? contact_blocks_ : 0);
   p["block_frames"] = static_cast<double>(block_size_);
   p["time_first"] = time_first_;
   p["time_last"] = time_last_;

@@ -68,6 +68,7 @@ class CoarseGrainer {
   struct BlockSpread;
   std::shared_ptr<BlockSpread> spread_;  // running mean and variance of the fields over blocks
   std::size_t frames_in_block_ = 0, block_size_ = 1, blocks_ = 0, frames_ = 0, contact_frames_ = 0;
+  std::size_t contact_blocks_ = 0;  // blocks with a recorded frame: the contact fields' errors use these
   double diameter_sum_ = 0.0, mass_sum_ = 0.0, volume_sum_ = 0.0;
   std::size_t particle_count_ = 0;
   double time_first_ = 0.0, time_last_ = 0.0;

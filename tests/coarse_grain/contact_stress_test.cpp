@@ -236,4 +236,6 @@ TEST(ContactStress, FramesWithoutRecordedContactsLeaveTheContactMeansToTheOthers
   EXPECT_NE(all.at("density").values, recorded.at("density").values);
   EXPECT_EQ(all.parameters.at("frames"), 3.0);
   EXPECT_EQ(all.parameters.at("contact_frames"), 2.0);
+  EXPECT_EQ(all.parameters.at("blocks"), 3.0);  // one frame per block
+  EXPECT_EQ(all.parameters.at("contact_blocks"), 2.0);
 }
