@@ -14,7 +14,7 @@ struct PipelineOptions {
   std::string out;
   std::string executable;  // default: $GRAINBRIDGE_PIPELINE_EXE or this program
   int threads = 0;
-  int jobs = 1;  // cases run at once
+  int jobs = 1;    // cases run at once
   long steps = 0;  // 0: the scene's full duration
   bool resume = false;
   std::string only_case;          // run one case's DEM and analysis, no calibration or report

@@ -165,7 +165,8 @@ Level run_level(const StudySpec& spec, const StudyRun& run, const StudySetting& 
     }
     return level;
   }
-  level.outcome = run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false, run.jobs});
+  level.outcome =
+      run_sweep(sweep, {run.executable, level.dir, run.resume, shares, false, "", false, run.jobs});
   outcome.commands.insert(outcome.commands.end(), level.outcome.commands.begin(),
                           level.outcome.commands.end());
   // A level that differs only in the continuum's grid has the same fields, so the same blocks.
@@ -266,9 +267,11 @@ void add_case_cost(StudyRow& row, const Level& level, const CaseOutcome& c, bool
 // The (observable, case) rows a level of `knob` has: per case, or "all" for the calibrated
 // observables; alpha and kappa_c only where a case is wet; the continuum's grid changes nothing
 // upstream of the solve.
-std::vector<std::pair<std::string, const SweepCase*>> row_keys(const StudySpec& spec, const std::string& knob) {
+std::vector<std::pair<std::string, const SweepCase*>> row_keys(const StudySpec& spec,
+                                                               const std::string& knob) {
   const auto& cases = spec.pipeline.cases;
-  const bool wet = std::any_of(cases.begin(), cases.end(), [](const SweepCase& c) { return c.surface_tension > 0.0; });
+  const bool wet =
+      std::any_of(cases.begin(), cases.end(), [](const SweepCase& c) { return c.surface_tension > 0.0; });
   std::vector<std::pair<std::string, const SweepCase*>> keys;
   for (const auto& o : spec.observables) {
     if (knob_info(knob).stage == KnobStage::continuum && o != "h_max_continuum") continue;

@@ -295,7 +295,9 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& file) {
     if (cells.size() != records[0].second.size())
       throw InputError(where + ": " + std::to_string(cells.size()) + " cells, the header has " +
                        std::to_string(records[0].second.size()));
-    const auto text_of = [&](const std::string& name) -> const std::string& { return cells[column.at(name)]; };
+    const auto text_of = [&](const std::string& name) -> const std::string& {
+      return cells[column.at(name)];
+    };
     const auto number = [&](const std::string& name) -> std::optional<double> {
       const auto& t = text_of(name);
       if (t.empty()) return std::nullopt;

@@ -236,7 +236,8 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
                                   dir_ / "log3.txt");
   ASSERT_TRUE(reused == 0 || reused == 1) << program::read(dir_ / "log3.txt");
   std::set<std::string> run_levels;
-  for (const auto& entry : fs::directory_iterator(out2 / "levels")) run_levels.insert(entry.path().filename());
+  for (const auto& entry : fs::directory_iterator(out2 / "levels"))
+    run_levels.insert(entry.path().filename());
   EXPECT_EQ(run_levels, std::set<std::string>{"rayleigh_fraction=0.1"});
   const auto table = [&](const fs::path& file) {
     std::ifstream in(file);
@@ -245,7 +246,8 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
     std::map<std::string, std::vector<std::string>> rows;  // knob,value,observable,case -> row
     while (std::getline(in, line)) {
       const auto row = split(line);
-      rows[row[at("knob")] + "," + row[at("value")] + "," + row[at("observable")] + "," + row[at("case")]] = row;
+      rows[row[at("knob")] + "," + row[at("value")] + "," + row[at("observable")] + "," + row[at("case")]] =
+          row;
     }
     return rows;
   };
@@ -297,7 +299,8 @@ TEST_F(StudySpecTest, ATinyStudyRunsEndToEnd) {
                          dir_ / "log4.txt"),
             1);
   run_levels.clear();
-  for (const auto& entry : fs::directory_iterator(out3 / "levels")) run_levels.insert(entry.path().filename());
+  for (const auto& entry : fs::directory_iterator(out3 / "levels"))
+    run_levels.insert(entry.path().filename());
   EXPECT_EQ(run_levels, std::set<std::string>{"rayleigh_fraction=0.3"}) << program::read(dir_ / "log4.txt");
 
   // A new width in the first study's own directory shares the reused base level's finished DEM.
@@ -314,11 +317,12 @@ TEST_F(StudySpecTest, TheCsvReaderTakesQuotedCellsAndCrlf) {
   std::string header;
   for (const auto& c : grainbridge::pipeline::study_csv_columns()) header += (header.empty() ? "" : ",") + c;
   const fs::path csv = dir_ / "old.csv";
-  std::ofstream(csv) << header << "\r\n"
-                     << "window,0.25,false,theta,gamma0_rpm15,30.5,0.25,,,,,,0.5,false,,12,10,20,5e6,1024,ok\r\n"
-                     << "window,0.25,false,h_max,gamma0_rpm15,,,,,,,,0.05,true,,12,10,20,,1024,"
-                        "\"failed at analyze (exit 1): no surface, \"\"line\"\"\nbelow\"\n"
-                     << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2048,ok\n";
+  std::ofstream(csv)
+      << header << "\r\n"
+      << "window,0.25,false,theta,gamma0_rpm15,30.5,0.25,,,,,,0.5,false,,12,10,20,5e6,1024,ok\r\n"
+      << "window,0.25,false,h_max,gamma0_rpm15,,,,,,,,0.05,true,,12,10,20,,1024,"
+         "\"failed at analyze (exit 1): no surface, \"\"line\"\"\nbelow\"\n"
+      << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2048,ok\n";
   const auto rows = grainbridge::pipeline::read_study_csv(csv);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].knob, "window");
@@ -330,12 +334,14 @@ TEST_F(StudySpecTest, TheCsvReaderTakesQuotedCellsAndCrlf) {
   EXPECT_EQ(rows[1].status, "failed at analyze (exit 1): no surface, \"line\"\nbelow");
   EXPECT_EQ(rows[2].peak_memory_bytes, 2048);
   // The line a bad row starts on is named, past a quoted cell that spans two lines.
-  std::ofstream(csv, std::ios::app) << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2.5,ok\n";
+  std::ofstream(csv, std::ios::app)
+      << "window,0.5,false,theta,gamma0_rpm15,31,,,,,,,0.5,false,,14,12,22,,2.5,ok\n";
   try {
     (void)grainbridge::pipeline::read_study_csv(csv);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("line 6: column 'peak_memory_bytes'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 6: column 'peak_memory_bytes'"), std::string::npos)
+        << e.what();
   }
 }
 
