@@ -44,14 +44,16 @@ struct Level {
   std::map<std::string, std::map<std::string, std::vector<double>>> blocks;
 };
 
+bool relatively_equal(double a, double b, double tolerance) {
+  return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
+}
+
 // Overrides equal to the base scene's own values are dropped, so a knob's base-valued level
 // shares the base DEM run instead of repeating it.
 StudySetting normalized(const StudySpec& spec, StudySetting s) {
   for (auto it = s.begin(); it != s.end();) {
     const auto base = spec.base_values.find(it->first);
-    const bool same =
-        base != spec.base_values.end() &&
-        std::abs(base->second - it->second) <= 1e-12 * std::max(std::abs(base->second), std::abs(it->second));
+    const bool same = base != spec.base_values.end() && relatively_equal(base->second, it->second, 1e-12);
     it = same ? s.erase(it) : std::next(it);
   }
   return s;
@@ -82,12 +84,21 @@ SweepSpec level_sweep(const StudySpec& spec, const StudySetting& s, const fs::pa
   return out;
 }
 
+// Whether every case of a level left in `dir` has its finished DEM run (one another level can
+// share).
+bool dem_runs_finished(const fs::path& dir, const std::vector<SweepCase>& cases) {
+  return std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
+    const fs::path run = dir / "cases" / c.name();
+    return fs::exists(run / "logs" / "run.done") && fs::exists(run / "run" / "summary.json");
+  });
+}
+
 // Points every case's run/ of `dir` at the finished run of `owner` (the level whose DEM it
 // shares); false when one of those runs did not finish.
 bool share_dem_runs(const fs::path& owner, const fs::path& dir, const std::vector<SweepCase>& cases) {
+  if (!dem_runs_finished(owner, cases)) return false;
   for (const auto& c : cases) {
     const fs::path from = owner / "cases" / c.name(), to = dir / "cases" / c.name();
-    if (!fs::exists(from / "logs" / "run.done") || !fs::exists(from / "run" / "summary.json")) return false;
     fs::create_directories(to / "logs");
     if (!fs::exists(to / "run")) fs::create_directory_symlink(fs::canonical(from / "run"), to / "run");
     fs::copy_file(from / "logs" / "run.done", to / "logs" / "run.done", fs::copy_options::overwrite_existing);
@@ -335,7 +346,8 @@ void attach_references(std::vector<StudyRow>& rows) {
   }
 }
 
-bool same_level(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+// A level read back from a study.csv, which prints 10 significant digits.
+bool same_level(double a, double b) { return relatively_equal(a, b, 1e-9); }
 
 // The rows of `csv` that belong to a knob, level, observable and case of the spec, with the
 // level's value and reference flag as the spec gives them; a knob the spec does not have means
@@ -395,15 +407,6 @@ std::vector<StudyRow> reused_level(const StudySpec& spec, const std::vector<Stud
     out.push_back(*r);
   }
   return out;
-}
-
-// Whether every case of a level left in `dir` has its finished DEM run (one a level that runs
-// can share).
-bool dem_runs_finished(const fs::path& dir, const std::vector<SweepCase>& cases) {
-  return std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
-    const fs::path run = dir / "cases" / c.name();
-    return fs::exists(run / "logs" / "run.done") && fs::exists(run / "run" / "summary.json");
-  });
 }
 
 }  // namespace
