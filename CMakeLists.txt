@@ -23,6 +23,7 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)  # Open MPI, the flavour Debian's HDF5 and PETSc link
 find_package(VTK REQUIRED COMPONENTS IOXML CommonDataModel CommonCore)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -56,7 +57,7 @@ target_compile_definitions(grainbridge_common PUBLIC
                            GRAINBRIDGE_VERSION="${PROJECT_VERSION}")
 
 grainbridge_module(grainbridge_dem dem)
-target_link_libraries(grainbridge_dem PUBLIC grainbridge_common OpenMP::OpenMP_CXX ${VTK_LIBRARIES})
+target_link_libraries(grainbridge_dem PUBLIC grainbridge_common OpenMP::OpenMP_CXX MPI::MPI_CXX ${VTK_LIBRARIES})
 
 grainbridge_module(grainbridge_coarse_grain coarse_grain)
 target_link_libraries(grainbridge_coarse_grain PUBLIC grainbridge_common OpenMP::OpenMP_CXX

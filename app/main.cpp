@@ -1,8 +1,10 @@
 // grainbridge: wet granular flow in rotating drums, from DEM to a continuum prediction.
 #include <iostream>
+#include <string>
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "dem/parallel/communicator.hpp"
 
 int main(int argc, char** argv) {
   using namespace grainbridge;
@@ -24,20 +26,40 @@ int main(int argc, char** argv) {
   cli::add_sweep_command(app, exit_code);
   cli::add_study_command(app, exit_code);
   cli::add_demo_command(app, exit_code);
+  // Under mpirun an error every rank meets (bad input, an unstable step) is reported by rank 0 and
+  // ends each rank with its code. An error of one rank alone (an internal one, or rank 0's output
+  // mid-run) ends all ranks at once, as the others would wait for it in the next exchange.
+  const dem::Communicator& comm = dem::Communicator::world();
+  auto fail = [&](const char* kind, const std::exception& e, int code) {
+    const bool agreed = dynamic_cast<const InputError*>(&e) != nullptr ||
+                        dynamic_cast<const dem::AgreedError*>(&e) != nullptr;
+    if (comm.rank() == 0 || !agreed) {
+      std::cerr << "grainbridge: " << kind << e.what();
+      if (comm.parallel() && !agreed) std::cerr << " [rank " << comm.rank() << " of " << comm.size() << "]";
+      std::cerr << "\n" << std::flush;
+    }
+    if (comm.parallel() && !agreed) comm.abort(code);
+    return code;
+  };
+  if (comm.parallel() && (argc < 2 || std::string(argv[1]) != "run")) {
+    if (comm.rank() == 0)
+      std::cerr << "grainbridge: error: under mpirun only `grainbridge run` is spread over the ranks; "
+                   "start other commands without mpirun\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   } catch (const InputError& e) {
-    std::cerr << "grainbridge: error: " << e.what() << "\n";
-    return 2;
+    return fail("error: ", e, 2);
   } catch (const RunError& e) {
-    std::cerr << "grainbridge: run failed: " << e.what() << "\n";
-    return 1;
+    return fail("run failed: ", e, 1);
+  } catch (const dem::AgreedError& e) {
+    return fail(e.exit_code() == 2 ? "error: " : "run failed: ", e, e.exit_code());
   } catch (const std::exception& e) {
-    std::cerr << "grainbridge: internal error: " << e.what() << "\n";
-    return 1;
+    return fail("internal error: ", e, 1);
   }
   return exit_code;
 }

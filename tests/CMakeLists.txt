@@ -36,6 +36,7 @@ grainbridge_test_folder(continuum grainbridge_continuum)
 grainbridge_test_folder(coupling grainbridge_app)
 grainbridge_test_folder(stability grainbridge_coupling)
 grainbridge_test_folder(e2e grainbridge_app)
+grainbridge_test_folder(parallel grainbridge_dem)  # runs the program under mpirun -np 2 and 3
 
 # The frozen-force comparison with LIGGGHTS 3.8 (bench/cross_code/README.md): about ten seconds
 # where the Debian package liggghts is installed, skipped with a message (exit 77) where not.

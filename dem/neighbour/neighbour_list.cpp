@@ -71,7 +71,7 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
         const std::uint32_t last = cell_start_[row + std::min(cx + span, dims_[0] - 1) + 1];
         for (std::uint32_t q = first; q < last; ++q) {
           const std::uint32_t j = cell_particles_[q];
-          if (j <= i) continue;
+          if (j <= i || (p.is_ghost(i) && p.is_ghost(j))) continue;  // a ghost pair is its owners' work
           const double cut = p.radius[i] + p.radius[j] + s.reach + s.skin;
           if ((xi - positions[j]).squaredNorm() < cut * cut) take(j);
         }
@@ -130,37 +130,37 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
 }
 
 void NeighbourList::renumber(const std::vector<std::uint32_t>& new_index) {
-  struct Kept {
-    std::uint32_t owner, partner;
-    PairHistory history;
-  };
-  std::vector<Kept> kept;
+  std::vector<HeldPair> kept;
   for (std::size_t i = 0; i + 1 < offset_.size(); ++i)
-    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-      if (!history_[k].holds_state()) continue;
-      Kept e{new_index[i], new_index[partner_[k]], history_[k]};
-      if (e.owner > e.partner) {
-        std::swap(e.owner, e.partner);
-        e.history.tangential = -e.history.tangential;
-        e.history.rolling = -e.history.rolling;
-      }
-      kept.push_back(e);
-    }
-  std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
-    return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
-  });
-  const std::size_t n = new_index.size();
-  offset_.assign(n + 1, 0);
-  for (const Kept& e : kept) ++offset_[e.owner + 1];
-  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
-  partner_.resize(kept.size());
-  owner_.resize(kept.size());
-  history_.resize(kept.size());
-  for (std::size_t k = 0; k < kept.size(); ++k)
-    partner_[k] = kept[k].partner, owner_[k] = kept[k].owner, history_[k] = kept[k].history;
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k)
+      if (history_[k].holds_state()) kept.push_back({new_index[i], new_index[partner_[k]], history_[k]});
   std::vector<Vec3> moved(build_position_.size());
   for (std::size_t i = 0; i < build_position_.size(); ++i) moved[new_index[i]] = build_position_[i];
+  hold(new_index.size(), std::move(kept));
   build_position_ = std::move(moved);
+}
+
+void NeighbourList::hold(std::size_t n, std::vector<HeldPair> pairs) {
+  for (HeldPair& e : pairs)
+    if (e.owner > e.partner) {
+      std::swap(e.owner, e.partner);
+      e.history.tangential = -e.history.tangential;
+      e.history.rolling = -e.history.rolling;
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const HeldPair& a, const HeldPair& b) {
+    return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
+  });
+  offset_.assign(n + 1, 0);
+  partner_.clear(), owner_.clear(), history_.clear();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (k > 0 && pairs[k].owner == pairs[k - 1].owner && pairs[k].partner == pairs[k - 1].partner)
+      continue;  // the same pair from two sources (two domains) holds the same history
+    ++offset_[pairs[k].owner + 1];
+    partner_.push_back(pairs[k].partner), owner_.push_back(pairs[k].owner),
+        history_.push_back(pairs[k].history);
+  }
+  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+  build_position_.resize(n);
   build_reverse(n);
 }
 

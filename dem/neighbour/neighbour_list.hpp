@@ -28,6 +28,14 @@ class NeighbourList {
   // state, so that the next build carries them over: a pair listed under its other particle now
   // has its history seen from that side (the springs change sign).
   void renumber(const std::vector<std::uint32_t>& new_index);
+  // Replaces the list by these pairs with state, for particles 0..n-1 (a migration between
+  // domains), so that the next build carries them over. A pair listed under its higher index is
+  // seen from the other side (its springs change sign); a pair given twice is kept once.
+  struct HeldPair {
+    std::uint32_t owner, partner;
+    PairHistory history;  // as seen from owner
+  };
+  void hold(std::size_t n, std::vector<HeldPair> pairs);
   // A rebuild is due when the list was not built for these particles, or once any particle has
   // moved more than skin/2 since the last build (tested by the loops that move the particles).
   bool built_for(const ParticleStore& p) const { return build_position_.size() == p.size(); }

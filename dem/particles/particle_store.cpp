@@ -29,6 +29,7 @@ void ParticleStore::permute(const std::vector<std::size_t>& order) {
   reorder(id), reorder(position), reorder(velocity), reorder(angular_velocity), reorder(force);
   reorder(torque), reorder(radius), reorder(mass), reorder(inverse_mass), reorder(inverse_inertia);
   reorder(fixed);
+  if (!ghost.empty()) reorder(ghost);
 }
 
 double ParticleStore::max_radius() const {

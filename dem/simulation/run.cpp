@@ -5,8 +5,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
@@ -16,6 +18,7 @@
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/snapshot_writer.hpp"
 #include "dem/io/vtk_writer.hpp"
+#include "dem/parallel/domain.hpp"
 #include "dem/simulation/simulation.hpp"
 
 namespace grainbridge::dem {
@@ -111,8 +114,22 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
-nlohmann::json summary_json(const Simulation& sim, const std::string& status, std::int64_t steps_done,
-                            double wall_time, int threads) {
+nlohmann::json decomposition_json(const DomainStats& d) {
+  return {{"ranks", d.ranks},
+          {"most_owned", d.most_owned},
+          {"imbalance", d.imbalance},
+          {"ghosts", d.ghosts},
+          {"most_ghosts", d.most_ghosts},
+          {"ghost_bytes_per_step", d.bytes_per_step},
+          {"migrations", d.migrations},
+          {"rebalances", d.rebalances},
+          {"exchange_seconds_rank_0", d.exchange_seconds}};
+}
+
+// `sim` is the whole system; `stepper` the simulation that ran (rank 0's domain under MPI).
+nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, const std::string& status,
+                            std::int64_t steps_done, double wall_time, int threads,
+                            const std::optional<DomainStats>& decomposition) {
   nlohmann::json j;
   j["scene"] = sim.scene().name;
   j["status"] = status;
@@ -134,14 +151,38 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& status, st
   for (const SubModel* m : chosen_sub_models(sim.models())) models[std::string(m->kind)] = m->name;
   j["contact_models"] = models;
   j["max_overlap_ratio"] = sim.clock().max_overlap_ratio;
-  j["neighbour_builds"] = sim.neighbours().builds();
-  j["spatial_sorts"] = sim.sorts();  // in this run ([neighbour] sort)
-  const Timing& t = sim.timing();
+  j["neighbour_builds"] = stepper.neighbours().builds();
+  j["spatial_sorts"] = stepper.sorts();  // in this run ([neighbour] sort)
+  j["ranks"] = decomposition ? decomposition->ranks : 1;
+  if (decomposition) j["decomposition"] = decomposition_json(*decomposition);
+  const Timing& t = stepper.timing();
   j["timing"] = {{"neighbours", t.neighbours},
                  {"pairs", t.pairs},
                  {"walls_and_sums", t.walls},
                  {"integration", t.integration}};
   return j;
+}
+
+// Runs `open` on rank 0 only. If it fails, every rank throws, so that none waits for rank 0 in
+// an exchange: rank 0 its own error (as an AgreedError under MPI), the others an AgreedError.
+template <class F>
+void on_rank_0_for_all(const Communicator& comm, F&& open) {
+  std::exception_ptr error;
+  std::string what;
+  double code = 0.0;
+  if (comm.rank() == 0) {
+    try {
+      open();
+    } catch (const InputError& e) {
+      error = std::current_exception(), what = e.what(), code = 2.0;
+    } catch (const std::exception& e) {
+      error = std::current_exception(), what = e.what(), code = 1.0;
+    }
+  }
+  code = comm.max(code);
+  if (code == 0.0) return;
+  if (!comm.parallel()) std::rethrow_exception(error);
+  throw AgreedError(comm.rank() == 0 ? what : "rank 0 could not open its outputs", static_cast<int>(code));
 }
 
 bool state_is_finite(const Simulation& sim) {
@@ -153,17 +194,25 @@ bool state_is_finite(const Simulation& sim) {
 }  // namespace
 
 void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
+  const Communicator& comm = Communicator::world();
+  const bool root = comm.rank() == 0;  // the rank that writes
   const int threads = options.threads > 0 ? options.threads : omp_get_num_procs();
   omp_set_num_threads(threads);
   const std::filesystem::path out = options.output_directory;
-  std::filesystem::create_directories(out);
   const std::string resolved = resolved_toml(scene);
-  write_text_atomically(out / "resolved.toml", resolved);
 
-  Simulation sim =
+  // The whole system, on every rank; under MPI the domains step and rank 0's copy is refreshed
+  // from them (gather, a collective) for every output.
+  Simulation whole =
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
+  std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
+  Simulation& sim = domain ? domain->local() : whole;
+  auto gathered = [&]() -> const Simulation& {
+    if (domain) domain->gather(whole);
+    return whole;
+  };
   const bool resumed = options.restart.has_value();
-  if (options.explain) {
+  if (options.explain && root) {
     for (const EffectReport& e : sim.effects())
       log << e.name << ": " << (e.on ? "on" : "off") << ", " << e.reason << "\n";
     for (const SubModel* m : chosen_sub_models(sim.models()))
@@ -176,19 +225,29 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const std::int64_t to_run =
       options.steps ? *options.steps : std::max<std::int64_t>(total_steps - sim.steps(), 0);
 
-  SnapshotWriter snapshots(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
+  std::optional<SnapshotWriter> snapshots;
   std::optional<VtkSeriesWriter> vtk;
-  if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
-  EnergyLog energy(out / "energy.csv", resumed, sim.time());
+  std::optional<EnergyLog> energy;
+  on_rank_0_for_all(comm, [&] {
+    std::filesystem::create_directories(out);
+    write_text_atomically(out / "resolved.toml", resolved);
+    snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
+    if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
+    energy.emplace(out / "energy.csv", resumed, sim.time());
+  });
 
   auto write_frame = [&](bool snapshot, bool with_vtk, bool with_contacts) {
-    const Frame f = sim.frame(with_contacts && snapshot);
-    if (snapshot) snapshots.write(f), energy.append(sim.time(), sim.energy());
-    if (vtk && with_vtk) vtk->write(f, drum_geometry(sim));
+    const Simulation& state = gathered();
+    if (!root) return;
+    const Frame f = state.frame(with_contacts && snapshot);
+    if (snapshot) snapshots->write(f), energy->append(state.time(), state.energy());
+    if (vtk && with_vtk) vtk->write(f, drum_geometry(state));
   };
   auto write_checkpoint_and_energy = [&] {
-    energy.sync();
-    write_checkpoint(out / "checkpoint.h5", sim);
+    const Simulation& state = gathered();
+    if (!root) return;
+    energy->sync();
+    write_checkpoint(out / "checkpoint.h5", state);
   };
   auto due = [&](double interval, std::int64_t& next) {
     const auto k = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / interval));
@@ -204,12 +263,11 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   std::int64_t next_vtk = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / vtk_interval)) + 1;
   // Contacts go with the first snapshot at or after each contact instant. The schedule stands where
   // the last frame left it: a restart from a checkpoint between a contact instant and the snapshot
-  // that records it still records it.
+  // that records it still records it. Rank 0 reads the file and tells the others.
   const double contact_interval = scene.output.contact_interval.value_or(scene.output.snapshot_interval);
+  const double last_kept = comm.max(root ? snapshots->last_kept_time().value_or(sim.time()) : -1e300);
   std::int64_t next_contacts =
-      static_cast<std::int64_t>(
-          std::floor((snapshots.last_kept_time().value_or(sim.time()) + 0.5 * dt) / contact_interval)) +
-      1;
+      static_cast<std::int64_t>(std::floor((last_kept + 0.5 * dt) / contact_interval)) + 1;
   if (!resumed) write_frame(true, true, true);
 
   const auto start = Clock::now();
@@ -223,26 +281,37 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     const bool snapshot_due = due(scene.output.snapshot_interval, next_snapshot) || last;
     const bool vtk_due = due(vtk_interval, next_vtk) || last;
     const bool contacts_due = snapshot_due && (due(contact_interval, next_contacts) || last);
-    if (snapshot_due || (vtk && vtk_due)) write_frame(snapshot_due, vtk_due, contacts_due);
+    if (snapshot_due || (scene.output.vtk && vtk_due)) write_frame(snapshot_due, vtk_due, contacts_due);
     if (due(scene.output.checkpoint_interval, next_checkpoint) || last) write_checkpoint_and_energy();
-    progress.update(sim, done, start);
+    if (root) progress.update(sim, done, start);
   }
-  progress.finish();
+  if (root) progress.finish();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::optional<DomainStats> decomposition =
+      domain ? std::optional<DomainStats>(domain->stats()) : std::nullopt;
+  auto write_summary = [&](const std::string& status) {
+    if (root)
+      write_text_atomically(
+          out / "summary.json",
+          summary_json(whole, sim, status, done, wall, threads, decomposition).dump(2) + "\n");
+  };
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;
-    if (state_is_finite(sim)) write_frame(true, true, true);
-    write_text_atomically(out / "summary.json",
-                          summary_json(sim, status, done, wall, threads).dump(2) + "\n");
-    throw RunError(status + " (summary in " + (out / "summary.json").string() +
-                   "; the last good state is the last periodic checkpoint.h5, if one was written)");
+    if (!comm.any(!state_is_finite(sim))) write_frame(true, true, true);
+    write_summary(status);
+    const std::string what = status + " (summary in " + (out / "summary.json").string() +
+                             "; the last good state is the last periodic checkpoint.h5, if one was written)";
+    if (comm.parallel()) throw AgreedError(what, 1);  // every rank stops at this step
+    throw RunError(what);
   }
   if (to_run == 0) write_checkpoint_and_energy();
   const std::string status =
       sim.steps() >= total_steps ? "completed" : "stopped: --steps " + std::to_string(to_run) + " done";
-  write_text_atomically(out / "summary.json", summary_json(sim, status, done, wall, threads).dump(2) + "\n");
-  log << status << ": " << done << " steps, t = " << sim.time() << " s, " << wall << " s wall clock, "
-      << (wall > 0 ? done * static_cast<double>(sim.particles().owned) / wall : 0.0) << " particle-steps/s\n";
+  write_summary(status);
+  if (root)
+    log << status << ": " << done << " steps, t = " << sim.time() << " s, " << wall << " s wall clock, "
+        << (wall > 0 ? done * static_cast<double>(whole.particles().owned) / wall : 0.0)
+        << " particle-steps/s\n";
 }
 
 void print_derived_numbers(const Scene& scene, std::ostream& out) {

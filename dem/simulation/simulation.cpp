@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "common/reorder.hpp"
+#include "dem/neighbour/morton.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
@@ -53,6 +54,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   wall_params_ = scene.contact_parameters_with(scene.wall_material());
   dt_ = scene.time_step();
   gravity_ = scene.gravity;
+  system_max_radius_ = options.system_max_radius > 0.0 ? options.system_max_radius : p_.max_radius();
   rolling_ = scene.material.rolling_friction > 0.0 ? scene.material.rolling_model : RollingModel::none;
   if (scene.liquid) {
     liquid_.properties = scene.liquid->properties;
@@ -63,8 +65,8 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
     lubrication_ = liquid_.properties.viscosity > 0.0 || options.force_bridge_kernel;
   }
   if (cohesion_ != CohesionModel::none || lubrication_) {
-    bridge_reach_ = max_rupture_distance(p_.max_radius(), liquid_.properties);
-    wall_bridge_reach_ = form_wall_bridge(p_.max_radius(), liquid_.properties).rupture_distance;
+    bridge_reach_ = max_rupture_distance(system_max_radius_, liquid_.properties);
+    wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   slots_per_particle_ = walls_.max_touches() + 2;
@@ -83,6 +85,20 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
 
 NeighbourSettings Simulation::neighbour_settings() const {
   return {scene_.neighbour_skin(), bridge_reach_, scene_.bin_size ? *scene_.bin_size : 0.0};
+}
+
+void Simulation::mark_used_wall_slots() {
+  const auto per = static_cast<std::size_t>(slots_per_particle_);
+  wall_used_.assign(p_.size(), 0);
+  for (std::size_t i = 0; i < wall_used_.size(); ++i)
+    for (std::size_t s = 0; s < per; ++s)
+      if (wall_slots_[i * per + s].key != 0) wall_used_[i] |= 1u << s;
+  wall_used_stale_ = false;
+}
+
+double Simulation::sort_cell() const {
+  const NeighbourSettings s = neighbour_settings();
+  return std::max(2.0 * system_max_radius_ + s.reach + s.skin, 1e-12);
 }
 
 void Simulation::rebuild_neighbours_at(const std::vector<Vec3>& build_positions) {
@@ -278,7 +294,8 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
   t_pairs = Clock::now();
 #pragma omp for schedule(dynamic, 512) reduction(max : worst, bad)
   for (std::int64_t i = 0; i < owned; ++i)
-    particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+    if (!p_.is_ghost(static_cast<std::size_t>(i)))
+      particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
 }
 
 // With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
@@ -295,15 +312,7 @@ void Simulation::compute_forces(bool whole_step) {
     ++clock_.step;
     clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
   }
-  if (wall_used_stale_) {
-    const auto per = static_cast<std::size_t>(slots_per_particle_);
-    for (std::size_t i = 0; i < wall_used_.size(); ++i) {
-      wall_used_[i] = 0;
-      for (std::size_t s = 0; s < per; ++s)
-        if (wall_slots_[i * per + s].key != 0) wall_used_[i] |= 1u << s;
-    }
-    wall_used_stale_ = false;
-  }
+  if (wall_used_stale_) mark_used_wall_slots();
   buffer_.resize(list_.pairs());
   const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
@@ -314,27 +323,43 @@ void Simulation::compute_forces(bool whole_step) {
   double worst = 0.0;
   int bad = 0;
   Clock::time_point t_drift = t0, t_pairs = t0;
+  // One domain of several must hear from the others between the drift and the forces.
+  const bool fused = domain_ == nullptr;
 #pragma omp parallel if (parallel)
   {
     if (whole_step) {
 #pragma omp for schedule(dynamic, 2048) reduction(max : moved)
       for (std::int64_t i = 0; i < owned; ++i) {
+        if (p_.is_ghost(static_cast<std::size_t>(i))) continue;  // its owner moves it
         p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
         p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
         p_.position[i] += dt_ * p_.velocity[i];
         if (built && list_.moved_too_far(static_cast<std::size_t>(i), p_.position[i])) moved = 1;
       }
     }
-    if (!moved) {  // the same for every thread: the reduction is complete after the loop's barrier
+    if (fused && !moved) {  // the same for every thread: the reduction is complete after the loop's barrier
 #pragma omp master
       t_drift = Clock::now();
       force_loops<E>(wf, whole_step, worst, bad, t_pairs);
     }
   }
+  if (!fused) {
+    moved = domain_->any(moved != 0) ? 1 : 0;
+    if (!moved) {
+      domain_->refresh_ghosts();
+      t_drift = Clock::now();
+#pragma omp parallel if (parallel)
+      force_loops<E>(wf, whole_step, worst, bad, t_pairs);
+    }
+  }
   if (moved) {
     t_drift = Clock::now();
-    if (scene_.spatial_sort) sort_particles();
-    list_.build(p_, neighbour_settings());
+    if (domain_) {
+      domain_->redistribute();
+    } else {
+      if (scene_.spatial_sort) sort_particles();
+      list_.build(p_, neighbour_settings());
+    }
     buffer_.resize(list_.pairs());
     const auto t_built = Clock::now();
     timing_.neighbours += std::chrono::duration<double>(t_built - t_drift).count();
@@ -350,27 +375,18 @@ void Simulation::compute_forces(bool whole_step) {
   if (!whole_step) return;
   t0 = Clock::now();
   double power = 0.0;
-  for (std::size_t i = 0; i < p_.owned; ++i) power += wall_power_[i];
+  for (std::size_t i = 0; i < p_.owned; ++i)
+    if (!p_.is_ghost(i)) power += wall_power_[i];
+  if (domain_) {
+    power = domain_->sum(power);
+    worst = domain_->max(worst);
+    bad = domain_->any(bad != 0) ? 1 : 0;
+  }
   clock_.wall_work += power * dt_;
   clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst);
   if (bad || worst > scene_.max_overlap_ratio) report_instability();
   timing_.integration += seconds_since(t0);
 }
-
-namespace {
-
-// The bits of x spread to every third bit (21 bits in, 63 out).
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffff;
-  x = (x | x << 16) & 0x1f0000ff0000ff;
-  x = (x | x << 8) & 0x100f00f00f00f00f;
-  x = (x | x << 4) & 0x10c30c30c30c30c3;
-  x = (x | x << 2) & 0x1249249249249249;
-  return x;
-}
-
-}  // namespace
 
 // Renumbers the particles along a Morton (Z-order) curve over cells one cut-off wide, ties by id,
 // so that a particle's partners sit near it in memory. A function of the positions and ids alone:
@@ -381,17 +397,9 @@ void Simulation::sort_particles() {
   if (n < 2) return;
   Vec3 lo = p_.position[0];
   for (const Vec3& x : p_.position) lo = lo.cwiseMin(x);
-  const NeighbourSettings s = neighbour_settings();
-  const double cell = std::max(2.0 * p_.max_radius() + s.reach + s.skin, 1e-12);
+  const double cell = sort_cell();
   std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t code = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double c = (p_.position[i][a] - lo[a]) / cell;  // not finite only in a step about to stop
-      code |= spread_bits(static_cast<std::uint64_t>(std::isfinite(c) ? std::clamp(c, 0.0, 2e6) : 0.0)) << a;
-    }
-    key[i] = code;
-  }
+  for (std::size_t i = 0; i < n; ++i) key[i] = morton_code(p_.position[i], lo, cell);
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -436,7 +444,10 @@ std::vector<double> Simulation::full_overlap_ratios() const {
 void Simulation::report_instability() {
   const WallState ws = wall_state();
   const std::vector<double> overlap_ratio = full_overlap_ratios();
-  for (std::size_t i = 0; i < p_.owned; ++i) {
+  std::optional<Instability> found;
+  std::size_t i = 0;
+  for (; i < p_.owned && !found; ++i) {
+    if (p_.is_ghost(i)) continue;
     std::string reason;
     if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
       reason = "non-finite position or velocity";
@@ -451,9 +462,9 @@ void Simulation::report_instability() {
     what.precision(9);
     what << "particle " << p_.id[i] << " " << reason << " at step " << clock_.step << ", t = " << clock_.time
          << " s";
-    instability_ = Instability{what.str(), p_.id[i], clock_.step, clock_.time};
-    return;
+    found = Instability{what.str(), p_.id[i], clock_.step, clock_.time};
   }
+  instability_ = domain_ ? domain_->first_instability(found, found ? i - 1 : p_.size()) : found;
 }
 
 }  // namespace grainbridge::dem

@@ -76,6 +76,24 @@ struct Timing {  // wall-clock seconds
 struct SimulationOptions {
   bool force_bridge_kernel = false;
   bool initial_forces = true;  // false when a checkpoint supplies forces and histories
+  // The largest radius of the whole system (m), which sets the bridge reach; 0: the store's own.
+  // A domain holds only part of the particles, and its reach must still be the system's.
+  double system_max_radius = 0.0;
+};
+
+// What a step asks of the other domains when the particles are spread over processes
+// (dem/parallel/domain.hpp); a simulation without one is the whole system.
+class DomainHooks {
+ public:
+  virtual ~DomainHooks() = default;
+  virtual bool any(bool mine) = 0;      // true on some domain
+  virtual double max(double mine) = 0;  // over the domains
+  virtual double sum(double mine) = 0;  // over the domains (an order-dependent round-off)
+  virtual void refresh_ghosts() = 0;    // after the drift: the ghosts' positions and velocities
+  virtual void redistribute() = 0;      // at a list rebuild: migration, new ghosts, the build
+  // The instability the whole system reports: the one of the particle first in the canonical order.
+  virtual std::optional<Instability> first_instability(const std::optional<Instability>& mine,
+                                                       std::size_t index) = 0;
 };
 
 struct EffectReport {
@@ -135,8 +153,14 @@ class Simulation {
   // Rebuilds the neighbour list as it was built at `build_positions` (restart).
   void rebuild_neighbours_at(const std::vector<Vec3>& build_positions);
   NeighbourSettings neighbour_settings() const;
+  // The largest cut-off of any pair (m): the cells of the spatial sort, the ghost layer's width.
+  double sort_cell() const;
+  double system_max_radius() const { return system_max_radius_; }
+  // Makes this simulation one domain of a decomposed system (nullptr: the whole system again).
+  void attach(DomainHooks* domain) { domain_ = domain; }
 
  private:
+  friend class Domain;  // migration rewrites the particles and everything kept per particle
   // Forces on every particle; with `whole_step` the whole step around them (the kicks and the
   // drift fused into the passes over the particles).
   template <class E>
@@ -152,6 +176,7 @@ class Simulation {
   static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
                                    bool lubrication);
   void sort_particles();
+  void mark_used_wall_slots();  // wall_used_ from the slots' keys
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
@@ -167,6 +192,7 @@ class Simulation {
   Walls walls_;
   ContactParameters pair_params_, wall_params_;
   LiquidContext liquid_;
+  double system_max_radius_ = 0.0;  // m
   double bridge_reach_ = 0.0;       // longest bridge a pair can hold (m)
   double wall_bridge_reach_ = 0.0;  // longest wall bridge (m)
   double dt_ = 0.0;
@@ -191,6 +217,7 @@ class Simulation {
   std::optional<Instability> instability_;
   Timing timing_;
   std::int64_t sorts_ = 0;
+  DomainHooks* domain_ = nullptr;
 };
 
 // The particles of a scene: its explicit list, or its generated packing (ids 0..N-1, lowest first).
