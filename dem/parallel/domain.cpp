@@ -350,38 +350,52 @@ void Domain::redistribute() {
   rebalance_if_needed();
   const ParticleStore& p = local_.p_;
   const auto per = static_cast<std::size_t>(local_.slots_per_particle_);
+  // Particles that stay are taken as they are; the others are packed for their new rank.
+  std::vector<Record> owned;
+  std::vector<WallSlot> slots;
+  std::vector<KeyedPair> pairs;
   std::vector<Packer> out(static_cast<std::size_t>(comm_.size()));
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_ghost(i)) continue;
-    Packer& o = out[static_cast<std::size_t>(rank_of(p.position[i]))];
-    o.put(record_of<Record>(local_, i, key_[i], p.position[i]));
-    for (std::size_t s = 0; s < per; ++s) o.put(local_.wall_slots_[i * per + s]);
-    const std::vector<KeyedPair> pairs = pairs_of(i);
-    o.put(pairs.size());
-    for (const KeyedPair& kp : pairs) o.put(kp);
+    const Record record = record_of<Record>(local_, i, key_[i], p.position[i]);
+    const auto first_slot = local_.wall_slots_.begin() + static_cast<std::ptrdiff_t>(i * per);
+    std::vector<KeyedPair> held = pairs_of(i);
+    const int rank = rank_of(p.position[i]);
+    if (rank == comm_.rank()) {
+      owned.push_back(record);
+      slots.insert(slots.end(), first_slot, first_slot + static_cast<std::ptrdiff_t>(per));
+      pairs.insert(pairs.end(), held.begin(), held.end());
+      continue;
+    }
+    Packer& o = out[static_cast<std::size_t>(rank)];
+    o.put(record);
+    for (std::size_t s = 0; s < per; ++s) o.put(first_slot[static_cast<std::ptrdiff_t>(s)]);
+    o.put(held.size());
+    for (const KeyedPair& kp : held) o.put(kp);
   }
   std::vector<Bytes> to;
   for (Packer& o : out) to.push_back(std::move(o.bytes));
   const std::vector<Bytes> from = comm_.exchange(to);
-  std::vector<Record> owned;
-  std::vector<WallSlot> slots;
-  std::vector<KeyedPair> pairs;
-  for (std::size_t r = 0; r < from.size(); ++r) {
-    Unpacker in(from[r]);
+  for (const Bytes& b : from) {
+    Unpacker in(b);
     while (!in.done()) {
       owned.push_back(in.get<Record>());
       for (std::size_t s = 0; s < per; ++s) slots.push_back(in.get<WallSlot>());
       const auto count = in.get<std::size_t>();
       for (std::size_t c = 0; c < count; ++c) pairs.push_back(in.get<KeyedPair>());
-      if (static_cast<int>(r) != comm_.rank()) ++migrations_;
+      ++migrations_;
     }
   }
   place(std::move(owned), std::move(slots), std::move(pairs));
   exchange_seconds_ += seconds_since(t0);
 }
 
-void Domain::gather(Simulation& whole) const {
-  if (!stepped_) return;  // `whole` is the state the domains were cut from, with its forces
+void Domain::gather(Simulation& whole) {
+  // Before the first step `whole` is the state the domains were cut from, with its forces; and a
+  // second output at the same step (a snapshot, then a checkpoint) finds it gathered already.
+  if (!stepped_ || gathered_step_ == local_.steps()) return;
+  gathered_step_ = local_.steps();
+  const auto t0 = Clock::now();
   const Simulation& s = local_;
   const ParticleStore& p = s.p_;
   const NeighbourList& list = s.list_;
@@ -399,6 +413,11 @@ void Domain::gather(Simulation& whole) const {
   }
   const std::vector<Bytes> from = comm_.gather(out.bytes, 0);
   if (comm_.rank() != 0) return;
+  struct Timer {  // the whole gather, on rank 0
+    Clock::time_point t0;
+    double& total;
+    ~Timer() { total += seconds_since(t0); }
+  } timer{t0, gather_seconds_};
 
   struct Pair {
     OrderKey a, b;
@@ -511,6 +530,7 @@ DomainStats Domain::stats() const {
   s.migrations = comm_.sum(migrations_);
   s.rebalances = rebalances_;
   s.exchange_seconds = exchange_seconds_;
+  s.gather_seconds = gather_seconds_;
   return s;
 }
 

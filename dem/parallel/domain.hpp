@@ -50,7 +50,8 @@ struct DomainStats {
   double bytes_per_step = 0.0;  // the ghost refresh, sent by the busiest rank per step
   std::int64_t migrations = 0;  // particles that changed rank, over the run
   std::int64_t rebalances = 0;
-  double exchange_seconds = 0.0;  // this rank's time in ghost refreshes and migrations
+  double exchange_seconds = 0.0;  // rank 0's time in ghost refreshes and migrations
+  double gather_seconds = 0.0;    // rank 0's time gathering the whole system for the outputs
 };
 
 class Domain final : public DomainHooks {
@@ -66,7 +67,7 @@ class Domain final : public DomainHooks {
   const Simulation& local() const { return local_; }
   // Collective: rank 0's `whole` takes the system's present state, as a single process would hold
   // it (the other ranks' is left alone), for the outputs. Before the first step it is `whole` already.
-  void gather(Simulation& whole) const;
+  void gather(Simulation& whole);
   DomainStats stats() const;  // collective
 
   bool any(bool mine) override { return comm_.any(mine); }
@@ -94,6 +95,8 @@ class Domain final : public DomainHooks {
   std::vector<std::vector<std::uint32_t>> send_;  // per rank: owned particles it holds as ghosts
   std::vector<std::vector<std::uint32_t>> recv_;  // per rank: its particles held here, in its order
   bool stepped_ = false;  // a step has run since the domains were cut from the whole system
+  std::int64_t gathered_step_ = -1;
+  double gather_seconds_ = 0.0;
   std::int64_t migrations_ = 0, rebalances_ = 0;
   double refresh_bytes_ = 0.0;  // sent per refresh
   double exchange_seconds_ = 0.0;

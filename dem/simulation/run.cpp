@@ -123,7 +123,8 @@ nlohmann::json decomposition_json(const DomainStats& d) {
           {"ghost_bytes_per_step", d.bytes_per_step},
           {"migrations", d.migrations},
           {"rebalances", d.rebalances},
-          {"exchange_seconds_rank_0", d.exchange_seconds}};
+          {"exchange_seconds_rank_0", d.exchange_seconds},
+          {"gather_seconds_rank_0", d.gather_seconds}};
 }
 
 // `sim` is the whole system; `stepper` the simulation that ran (rank 0's domain under MPI).
