@@ -91,6 +91,7 @@ void write_particles(const h5::Location& g, const Simulation& sim) {
                   {l.normal_damping, l.tangential, l.rolling, l.lubrication, l.bridge_formation});
   }
   g.write("losses", losses.data(), h5::Dims{p.size(), 5});
+  g.write("wall_work", sim.wall_work());
 }
 
 void write_pairs(const h5::Location& g, const Simulation& sim) {
@@ -135,7 +136,8 @@ void write_clock(const h5::Location& f, const Simulation& sim) {
   f.set_attribute("step", c.step);
   f.set_attribute("time", c.time);
   f.set_attribute("drum_angle", c.drum_angle);
-  f.set_attribute("wall_work", c.wall_work);
+  f.set_attribute("wall_work", sim.total_wall_work());  // J, for readers
+  f.set_attribute("wall_work_base", c.wall_work);       // the part not in /particles/wall_work
   f.set_attribute("initial_energy", c.initial_energy);
   f.set_attribute("max_overlap_ratio", c.max_overlap_ratio);
   f.set_attribute("time_step", sim.time_step());
@@ -244,7 +246,11 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
   c.step = f.int_attribute("step");
   c.time = f.double_attribute("time");
   c.drum_angle = f.double_attribute("drum_angle");
-  c.wall_work = f.double_attribute("wall_work");
+  // A checkpoint from before the walls' work was kept per particle holds it all in the attribute.
+  const bool per_particle = f.group("particles").exists("wall_work");
+  c.wall_work = f.double_attribute(per_particle ? "wall_work_base" : "wall_work");
+  if (per_particle)
+    sim.wall_work() = read_column<double>(f.group("particles"), "wall_work", sim.particles().size());
   c.initial_energy = f.double_attribute("initial_energy");
   c.max_overlap_ratio = f.double_attribute("max_overlap_ratio");
   sim.rebuild_neighbours_at(read_vectors(f.group("particles"), "build_position", sim.particles().size()));

@@ -79,13 +79,6 @@ double Communicator::min(double mine) const {
   return all;
 }
 
-double Communicator::sum(double mine) const {
-  if (!initialised_) return mine;
-  double all = 0.0;
-  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  return all;
-}
-
 std::int64_t Communicator::sum(std::int64_t mine) const {
   if (!initialised_) return mine;
   std::int64_t all = 0;

@@ -26,7 +26,6 @@ class Communicator {
   bool any(bool mine) const;
   double max(double mine) const;
   double min(double mine) const;
-  double sum(double mine) const;
   std::int64_t sum(std::int64_t mine) const;
   // to[r] goes to rank r; returns what each rank sent to this one.
   std::vector<Bytes> exchange(const std::vector<Bytes>& to) const;

@@ -89,6 +89,7 @@ struct Domain::Record {
   Vec3 position, velocity, angular_velocity, force, torque, build_position;
   double radius = 0.0, mass = 0.0, inverse_mass = 0.0, inverse_inertia = 0.0;
   ContactLosses losses;
+  double wall_work = 0.0;
   std::uint8_t fixed = 0;
 };
 
@@ -116,6 +117,7 @@ Record record_of(const Simulation& sim, std::size_t i, const OrderKey& key, cons
                 p.inverse_mass[i],
                 p.inverse_inertia[i],
                 sim.losses()[i],
+                sim.wall_work()[i],
                 p.fixed[i]};
 }
 
@@ -224,6 +226,7 @@ void Domain::place(std::vector<Record> owned, std::vector<WallSlot> slots, std::
   std::vector<Vec3> build;
   std::vector<WallSlot> wall_slots(entries.size() * per);
   std::vector<ContactLosses> losses(entries.size());
+  std::vector<double> wall_work(entries.size(), 0.0);
   std::vector<std::size_t> local_of_owned(owned.size());
   std::vector<std::vector<std::size_t>> local_of_ghost(ranks);
   for (std::size_t r = 0; r < ranks; ++r) local_of_ghost[r].resize(ghosts[r].size());
@@ -241,6 +244,7 @@ void Domain::place(std::vector<Record> owned, std::vector<WallSlot> slots, std::
     }
     local_of_owned[e.at] = n;
     losses[n] = rec.losses;
+    wall_work[n] = rec.wall_work;
     std::copy_n(slots.begin() + static_cast<std::ptrdiff_t>(e.at * per), per,
                 wall_slots.begin() + static_cast<std::ptrdiff_t>(n * per));
   }
@@ -262,7 +266,7 @@ void Domain::place(std::vector<Record> owned, std::vector<WallSlot> slots, std::
   s.p_ = std::move(p);
   s.wall_slots_ = std::move(wall_slots);
   s.mark_used_wall_slots();  // the step under way has passed its own check
-  s.wall_power_.assign(n, 0.0);
+  s.wall_work_ = std::move(wall_work);
   s.losses_ = std::move(losses);
   s.particle_overlap_ratio_.assign(n, 0.0);
   s.list_.hold(n, std::move(held));
@@ -456,12 +460,14 @@ void Domain::gather(Simulation& whole) {
   std::vector<OrderKey> keys;
   whole.wall_slots_.assign(records.size() * per, WallSlot{});
   whole.losses_.assign(records.size(), ContactLosses{});
+  whole.wall_work_.assign(records.size(), 0.0);
   for (std::size_t n = 0; n < order.size(); ++n) {
     const Record& r = records[order[n]];
     append(all, r, false);
     build.push_back(r.build_position);
     keys.push_back(r.key);
     whole.losses_[n] = r.losses;
+    whole.wall_work_[n] = r.wall_work;
     std::copy_n(slots.begin() + static_cast<std::ptrdiff_t>(order[n] * per), per,
                 whole.wall_slots_.begin() + static_cast<std::ptrdiff_t>(n * per));
   }
@@ -470,7 +476,6 @@ void Domain::gather(Simulation& whole) {
   whole.p_ = std::move(all);
   whole.wall_used_.assign(n, 0);
   whole.wall_used_stale_ = true;
-  whole.wall_power_.assign(n, 0.0);
   whole.particle_overlap_ratio_.assign(n, 0.0);
   whole.clock_ = s.clock_;
   whole.sorts_ = s.sorts_;

@@ -72,7 +72,6 @@ class Domain final : public DomainHooks {
 
   bool any(bool mine) override { return comm_.any(mine); }
   double max(double mine) override { return comm_.max(mine); }
-  double sum(double mine) override { return comm_.sum(mine); }
   void refresh_ghosts() override;
   void redistribute() override;
   std::optional<Instability> first_instability(const std::optional<Instability>& mine,

@@ -53,10 +53,17 @@ EnergyBreakdown Simulation::energy() const {
       e.bridge += ps.bridge_energy;
     }
   for (std::size_t i = 0; i < p_.owned; ++i) e.losses += losses_[i];
-  e.wall_work = clock_.wall_work;
-  e.dissipated = clock_.initial_energy + clock_.wall_work - mechanical_energy(e);
+  e.wall_work = total_wall_work();
+  e.dissipated = clock_.initial_energy + e.wall_work - mechanical_energy(e);
   e.residual = e.dissipated - e.losses.total();
   return e;
+}
+
+double Simulation::total_wall_work() const {
+  double w = clock_.wall_work;
+  for (std::size_t i = 0; i < p_.owned; ++i)
+    if (!p_.is_ghost(i)) w += wall_work_[i];
+  return w;
 }
 
 double Simulation::mechanical_energy(const EnergyBreakdown& e) const {

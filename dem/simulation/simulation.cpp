@@ -72,7 +72,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
-  wall_power_.assign(p_.size(), 0.0);
+  wall_work_.assign(p_.size(), 0.0);
   losses_.assign(p_.size(), ContactLosses{});
   particle_overlap_ratio_.assign(p_.size(), 0.0);
   clock_.drum_angle = 0.0;
@@ -265,7 +265,7 @@ template <class E>
   wall_used_[i] = used & seen;
   p_.force[i] = force;
   p_.torque[i] = torque;
-  wall_power_[i] = power;
+  if (finish) wall_work_[i] += power * dt_;
   particle_overlap_ratio_[i] = ratio;
   if (!finish) return;
   const double half = 0.5 * dt_;
@@ -374,15 +374,10 @@ void Simulation::compute_forces(bool whole_step) {
   timing_.walls += seconds_since(t_pairs);
   if (!whole_step) return;
   t0 = Clock::now();
-  double power = 0.0;
-  for (std::size_t i = 0; i < p_.owned; ++i)
-    if (!p_.is_ghost(i)) power += wall_power_[i];
   if (domain_) {
-    power = domain_->sum(power);
     worst = domain_->max(worst);
     bad = domain_->any(bad != 0) ? 1 : 0;
   }
-  clock_.wall_work += power * dt_;
   clock_.max_overlap_ratio = std::max(clock_.max_overlap_ratio, worst);
   if (bad || worst > scene_.max_overlap_ratio) report_instability();
   timing_.integration += seconds_since(t0);
@@ -412,7 +407,7 @@ void Simulation::sort_particles() {
   for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
   p_.permute(order);
   reorder_rows(wall_slots_, order, static_cast<std::size_t>(slots_per_particle_));
-  reorder_rows(wall_used_, order), reorder_rows(wall_power_, order), reorder_rows(losses_, order);
+  reorder_rows(wall_used_, order), reorder_rows(wall_work_, order), reorder_rows(losses_, order);
   reorder_rows(particle_overlap_ratio_, order);
   list_.renumber(new_index);
   ++sorts_;

@@ -88,7 +88,6 @@ class DomainHooks {
   virtual ~DomainHooks() = default;
   virtual bool any(bool mine) = 0;      // true on some domain
   virtual double max(double mine) = 0;  // over the domains
-  virtual double sum(double mine) = 0;  // over the domains (an order-dependent round-off)
   virtual void refresh_ghosts() = 0;    // after the drift: the ghosts' positions and velocities
   virtual void redistribute() = 0;      // at a list rebuild: migration, new ghosts, the build
   // The instability the whole system reports: the one of the particle first in the canonical order.
@@ -107,7 +106,7 @@ struct ClockState {
   double time = 0.0;
   std::int64_t step = 0;
   double drum_angle = 0.0;
-  double wall_work = 0.0;
+  double wall_work = 0.0;  // the drum's work not held per particle (a checkpoint from before they held it)
   double initial_energy = 0.0;
   double max_overlap_ratio = 0.0;
 };
@@ -134,6 +133,9 @@ class Simulation {
   int wall_slots_per_particle() const { return slots_per_particle_; }
   std::vector<ContactLosses>& losses() { return losses_; }  // per particle (checkpoint)
   const std::vector<ContactLosses>& losses() const { return losses_; }
+  std::vector<double>& wall_work() { return wall_work_; }  // per particle (checkpoint)
+  const std::vector<double>& wall_work() const { return wall_work_; }
+  double total_wall_work() const;
   ClockState& clock() { return clock_; }
   const ClockState& clock() const { return clock_; }
   const Walls& walls() const { return walls_; }
@@ -210,7 +212,9 @@ class Simulation {
   // from every wall skip its slots, which would otherwise cost a cache line each per step.
   std::vector<std::uint32_t> wall_used_;
   bool wall_used_stale_ = false;
-  std::vector<double> wall_power_;
+  // The work the moving walls did on each particle since t = 0 (J), summed in the particles' order
+  // for energy.csv: the same bits on any number of ranks.
+  std::vector<double> wall_work_;
   std::vector<ContactLosses> losses_;  // per particle since t = 0: its pairs (those it owns) and its walls
   std::vector<double> particle_overlap_ratio_;  // largest over the walls and the pairs i owns
   ClockState clock_;

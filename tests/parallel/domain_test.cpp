@@ -1,7 +1,6 @@
 // The DEM over MPI ranks (docs/parallel.md), run as a user runs it: `mpirun -np N grainbridge run`.
-// The trajectory does not depend on the number of ranks: checkpoints and snapshots are compared bit
-// for bit with a single process. Only the drum's work on the particles (energy.csv's wall_work
-// and the columns that subtract it) is summed over the ranks in a rank-dependent order.
+// The run does not depend on the number of ranks: checkpoints, snapshots and energy.csv are compared
+// bit for bit with a single process.
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
@@ -91,10 +90,8 @@ void expect_same_checkpoint(const fs::path& a, const fs::path& b) {
   const h5::File fa = h5::File::open(a), fb = h5::File::open(b);
   expect_same_datasets(fa, fb);
   for (const char* name : {"step"}) EXPECT_EQ(fa.int_attribute(name), fb.int_attribute(name)) << name;
-  for (const char* name : {"time", "drum_angle", "initial_energy", "max_overlap_ratio"})
+  for (const char* name : {"time", "drum_angle", "initial_energy", "max_overlap_ratio", "wall_work"})
     EXPECT_EQ(fa.double_attribute(name), fb.double_attribute(name)) << name;
-  EXPECT_NEAR(fa.double_attribute("wall_work"), fb.double_attribute("wall_work"),
-              1e-12 * std::abs(fa.double_attribute("wall_work")) + 1e-300);
 }
 
 // The snapshot frames at the steps both runs recorded (a run cut by --steps adds a frame where it
@@ -144,24 +141,14 @@ std::map<std::string, std::vector<std::string>> energy_rows(const fs::path& csv)
   return rows;
 }
 
-// energy.csv at the times both runs wrote: every column as printed, but the three that hold the
-// drum's work (summed over the ranks) to round-off of the row's largest energy.
+// energy.csv at the times both runs wrote, every column as printed.
 void expect_same_energy(const fs::path& a, const fs::path& b) {
   const auto ra = energy_rows(a), rb = energy_rows(b);
   std::size_t compared = 0;
   for (const auto& [time, x] : ra) {
     if (!rb.contains(time)) continue;
-    const std::vector<std::string>& y = rb.at(time);
     ++compared;
-    ASSERT_EQ(x.size(), y.size());
-    double scale = 0.0;
-    for (const std::string& cell : x) scale = std::max(scale, std::abs(std::stod(cell)));
-    for (std::size_t c = 0; c < x.size(); ++c) {
-      if (c == 6 || c == 7 || c == 13)  // wall_work, dissipated, residual
-        EXPECT_NEAR(std::stod(x[c]), std::stod(y[c]), 1e-12 * scale) << "t = " << time << ", column " << c;
-      else
-        EXPECT_EQ(x[c], y[c]) << "t = " << time << ", column " << c;
-    }
+    EXPECT_EQ(x, rb.at(time)) << "t = " << time;
   }
   EXPECT_GE(compared, 3u);
 }
