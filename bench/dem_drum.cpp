@@ -1,8 +1,8 @@
 // Particle-timesteps per second of the dry DEM (dense box and the drum cases), 1 and 2 threads, 1e3 to 1e5
 // particles, with the time split (pairs, neighbour list, walls + sums + second kick, integration) and the
 // contacts per particle as counters. The drum cases are timed on a settled bed with the drum turning: the
-// first run settles each drum (softened modulus, then the case's own, a few minutes for the paper drum) and
-// keeps the state as a checkpoint beside this program; later runs read it back. The drum cases also run
+// first run settles each drum (softened modulus, then the case's own, about 15 minutes for the paper drum)
+// and keeps the state as a checkpoint beside this program; later runs read it back. The drum cases also run
 // with their particles numbered at random, without and with [neighbour] sort. Run once:
 // build-NAME/bench/dem_drum   (or --benchmark_filter=DenseBox)
 #include <benchmark/benchmark.h>
@@ -94,11 +94,35 @@ void quench(Simulation& sim, std::int64_t steps, std::int64_t every) {
   }
 }
 
+double mean_speed(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.owned; ++i) sum += p.velocity[i].norm();
+  return p.owned > 0 ? sum / static_cast<double>(p.owned) : 0.0;
+}
+
+// Quick-min relaxation (as LAMMPS' min_style quickmin): a particle moving against its force stops.
+// Unlike a periodic quench it lets the bed move as far as its overlaps need, so that a stiffened
+// bed sheds the elastic energy it was given instead of keeping it for the timed run to release.
+void quick_min(Simulation& sim, std::int64_t steps) {
+  for (std::int64_t k = 0; k < steps; ++k) {
+    advance_or_throw(sim, 1);
+    ParticleStore& p = sim.particles();
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      if (p.force[i].dot(p.velocity[i]) < 0.0) p.velocity[i].setZero();
+      if (p.torque[i].dot(p.angular_velocity[i]) < 0.0) p.angular_velocity[i].setZero();
+    }
+  }
+}
+
 // Lets the generated packing fall and settle in the still drum with a softened modulus, then stiffens it in
-// steps of about 100x, quenching at each, so that the case's own modulus finds overlaps it can relax without
-// popping. The last stage runs `target` itself (drum turning).
+// steps of about 100x, relaxing at each, so that the case's own modulus finds overlaps it can relax without
+// popping. At the case's modulus the bed is relaxed until 1,000 free steps leave it slower than 1 mm/s on
+// average (it would otherwise fly apart under the stored elastic energy). The last stage runs `target`
+// itself (drum turning).
 Simulation settle(const Scene& target) {
   constexpr double soft = 1e7, fall_time = 0.25;  // Pa, s: the lattice collapses and the bed comes to rest
+  constexpr double at_rest = 1e-3;                // m/s, mean speed after free steps
   Scene still = target;
   still.time.settle = 1e9;  // every stage restarts the clock: the lifters must not move
   Scene s = with_modulus(still, std::min(soft, target.material.youngs_modulus), 0.2);
@@ -107,18 +131,33 @@ Simulation settle(const Scene& target) {
   quench(*sim, 2000, 20);
   for (double e = 100.0 * s.material.youngs_modulus;; e *= 100.0) {
     const bool last = e >= target.material.youngs_modulus;
-    s = last ? target : with_modulus(still, e, 0.1);
+    s = with_modulus(still, last ? target.material.youngs_modulus : e,
+                     last ? target.time.rayleigh_fraction : 0.1);
+    if (last) s.time.step = target.time.step;
     ParticleStore carried = sim->particles();
     sim = std::make_unique<Simulation>(s, std::move(carried));
-    quench(*sim, 1000, 20);
+    quick_min(*sim, 2000);
     if (last) break;
   }
-  return std::move(*sim);
+  for (int round = 0;; ++round) {  // at the case's modulus, still drum
+    quench(*sim, 20, 20);
+    advance_or_throw(*sim, 1000);
+    const double v = mean_speed(*sim);
+    std::fprintf(stderr, "settling at %.3g Pa: mean speed %.3g m/s after 1000 free steps\n",
+                 target.material.youngs_modulus, v);
+    if (v < at_rest) break;
+    if (round == 40) throw std::runtime_error("settling: the bed does not come to rest");
+    quick_min(*sim, 5000);
+  }
+  ParticleStore carried = sim->particles();
+  carried.velocity.assign(carried.size(), Vec3::Zero());
+  carried.angular_velocity.assign(carried.size(), Vec3::Zero());
+  return Simulation(target, std::move(carried));
 }
 
 // Names the settled state after the scene and the settling recipe: an edited case settles again.
 std::string cache_key(const Scene& scene) {
-  constexpr int recipe = 1;  // raise when settle() changes
+  constexpr int recipe = 2;  // raise when settle() changes
   std::uint64_t h = 1469598103934665603ull;
   for (const char c : resolved_toml(scene) + std::to_string(recipe))
     h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
