@@ -531,6 +531,9 @@ DomainStats Domain::stats() const {
       s.particles > 0 ? static_cast<double>(s.most_owned) * s.ranks / static_cast<double>(s.particles) : 1.0;
   s.ghosts = comm_.sum(ghosts);
   s.most_ghosts = static_cast<std::int64_t>(comm_.max(static_cast<double>(ghosts)));
+  const auto pairs = static_cast<std::int64_t>(local_.list_.pairs());
+  s.pairs = comm_.sum(pairs);
+  s.most_pairs = static_cast<std::int64_t>(comm_.max(static_cast<double>(pairs)));
   s.bytes_per_step = comm_.max(refresh_bytes_);
   s.migrations = comm_.sum(migrations_);
   s.rebalances = rebalances_;

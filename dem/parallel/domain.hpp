@@ -47,6 +47,8 @@ struct DomainStats {
   double imbalance = 1.0;       // most_owned / mean
   std::int64_t ghosts = 0;      // over the ranks
   std::int64_t most_ghosts = 0;
+  std::int64_t pairs = 0;       // listed pairs over the ranks (a cross-boundary pair on both)
+  std::int64_t most_pairs = 0;  // on the busiest rank: the pair loop's work
   double bytes_per_step = 0.0;  // the ghost refresh, sent by the busiest rank per step
   std::int64_t migrations = 0;  // particles that changed rank, over the run
   std::int64_t rebalances = 0;

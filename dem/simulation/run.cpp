@@ -120,6 +120,8 @@ nlohmann::json decomposition_json(const DomainStats& d) {
           {"imbalance", d.imbalance},
           {"ghosts", d.ghosts},
           {"most_ghosts", d.most_ghosts},
+          {"pairs", d.pairs},
+          {"most_pairs", d.most_pairs},
           {"ghost_bytes_per_step", d.bytes_per_step},
           {"migrations", d.migrations},
           {"rebalances", d.rebalances},

@@ -174,6 +174,8 @@ TEST(RankCount, WetDrumIsTheSameBitForBitOnOneTwoAndThreeRanks) {
     EXPECT_GT(s["decomposition"]["migrations"].get<int>(), 20)
         << "the test must move particles between ranks";
     EXPECT_GT(s["decomposition"]["ghosts"].get<int>(), 100);
+    EXPECT_GT(s["decomposition"]["most_pairs"].get<int>(), 0);
+    EXPECT_LT(s["decomposition"]["most_pairs"].get<int>(), s["decomposition"]["pairs"].get<int>());
     EXPECT_EQ(s["particles"], 2000);
   }
 }
