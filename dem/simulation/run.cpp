@@ -209,6 +209,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   Simulation whole =
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
   std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
+  if (domain && !root)  // only rank 0 gathers the whole system again; the others keep their domain
+    whole = Simulation(scene, ParticleStore{}, SimulationOptions{false, false, whole.system_max_radius()});
   Simulation& sim = domain ? domain->local() : whole;
   auto gathered = [&]() -> const Simulation& {
     if (domain) domain->gather(whole);
