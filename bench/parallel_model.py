@@ -6,7 +6,8 @@ busiest rank's step as
 
   T = t_p (n_max + c_g g_max)                      compute, a ghost costing c_g of a particle
     + m alpha + 72 s_max / beta                    ghost refresh: one message per peer, 72 B a ghost
-    + 4 alpha ceil(log2 P)                         the step's four all-reduces
+    + 3 alpha ceil(log2 P)                         the step's three all-reduces (rebuild due, worst
+                                                   overlap, a bad particle)
     + P alpha / k                                  a rebuild every k steps: the migration's all-to-all
 
 t_p is this machine's single-thread figure for the paper drum (rebuilds included); alpha and beta
@@ -34,7 +35,7 @@ def model(row):
     g, s, m = float(row["most_ghosts"]), float(row["most_sent"]), float(row["most_peers"])
     compute = T_P * (n + C_G * g)
     halo = m * ALPHA + GHOST_BYTES * s / BETA
-    sync = 4 * ALPHA * math.ceil(math.log2(p))
+    sync = 3 * ALPHA * math.ceil(math.log2(p))
     rebuild = p * ALPHA / K
     total = compute + halo + sync + rebuild
     rate = n_mean / total

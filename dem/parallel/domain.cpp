@@ -138,6 +138,29 @@ void append(ParticleStore& p, const Record& r, bool ghost) {
   p.owned = p.id.size();
 }
 
+// One particle of a migration or a gather message: its record, its wall slots and how many pair
+// entries follow.
+template <class Record>
+void put_particle(Packer& out, const Record& r, const WallSlot* slots, std::size_t per, std::size_t pairs) {
+  out.put(r);
+  for (std::size_t s = 0; s < per; ++s) out.put(slots[s]);
+  out.put(pairs);
+}
+
+template <class Record>
+std::size_t take_particle(Unpacker& in, std::size_t per, std::vector<Record>& records,
+                          std::vector<WallSlot>& slots) {
+  records.push_back(in.get<Record>());
+  for (std::size_t s = 0; s < per; ++s) slots.push_back(in.get<WallSlot>());
+  return in.get<std::size_t>();
+}
+
+std::int64_t owned_count(const ParticleStore& p) {
+  std::int64_t owned = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) owned += p.is_ghost(i) ? 0 : 1;
+  return owned;
+}
+
 std::size_t index_of(const std::vector<OrderKey>& keys, const OrderKey& k) {
   const auto it = std::lower_bound(keys.begin(), keys.end(), k);
   return it != keys.end() && *it == k ? static_cast<std::size_t>(it - keys.begin()) : NeighbourList::npos;
@@ -330,8 +353,7 @@ void Domain::rekey_for_sort() {
 
 void Domain::rebalance_if_needed() {
   const ParticleStore& p = local_.p_;
-  std::int64_t owned = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) owned += p.is_ghost(i) ? 0 : 1;
+  const std::int64_t owned = owned_count(p);
   const double most = comm_.max(static_cast<double>(owned));
   const double mean = static_cast<double>(comm_.sum(owned)) / comm_.size();
   if (most <= rebalance_threshold * mean) return;
@@ -372,9 +394,7 @@ void Domain::redistribute() {
       continue;
     }
     Packer& o = out[static_cast<std::size_t>(rank)];
-    o.put(record);
-    for (std::size_t s = 0; s < per; ++s) o.put(first_slot[static_cast<std::ptrdiff_t>(s)]);
-    o.put(held.size());
+    put_particle(o, record, &*first_slot, per, held.size());
     for (const KeyedPair& kp : held) o.put(kp);
   }
   std::vector<Bytes> to;
@@ -383,9 +403,7 @@ void Domain::redistribute() {
   for (const Bytes& b : from) {
     Unpacker in(b);
     while (!in.done()) {
-      owned.push_back(in.get<Record>());
-      for (std::size_t s = 0; s < per; ++s) slots.push_back(in.get<WallSlot>());
-      const auto count = in.get<std::size_t>();
+      const std::size_t count = take_particle(in, per, owned, slots);
       for (std::size_t c = 0; c < count; ++c) pairs.push_back(in.get<KeyedPair>());
       ++migrations_;
     }
@@ -407,9 +425,8 @@ void Domain::gather(Simulation& whole) {
   Packer out;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_ghost(i)) continue;
-    out.put(record_of<Record>(s, i, key_[i], list.build_positions()[i]));
-    for (std::size_t q = 0; q < per; ++q) out.put(s.wall_slots_[i * per + q]);
-    out.put(list.end(i) - list.begin(i));
+    put_particle(out, record_of<Record>(s, i, key_[i], list.build_positions()[i]), &s.wall_slots_[i * per],
+                 per, list.end(i) - list.begin(i));
     for (std::size_t k = list.begin(i); k < list.end(i); ++k) {
       out.put(key_[list.partner(k)]), out.put(list.history(k));
       out.put(s.buffer_.entry[k]), out.put(s.buffer_.normal[k]), out.put(s.buffer_.interacting[k]);
@@ -436,9 +453,7 @@ void Domain::gather(Simulation& whole) {
   for (const Bytes& b : from) {
     Unpacker in(b);
     while (!in.done()) {
-      records.push_back(in.get<Record>());
-      for (std::size_t q = 0; q < per; ++q) slots.push_back(in.get<WallSlot>());
-      const auto count = in.get<std::size_t>();
+      const std::size_t count = take_particle(in, per, records, slots);
       for (std::size_t c = 0; c < count; ++c) {
         Pair e;
         e.a = records.back().key;
@@ -520,8 +535,7 @@ std::optional<Instability> Domain::first_instability(const std::optional<Instabi
 
 DomainStats Domain::stats() const {
   const ParticleStore& p = local_.p_;
-  std::int64_t owned = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) owned += p.is_ghost(i) ? 0 : 1;
+  const std::int64_t owned = owned_count(p);
   const auto ghosts = static_cast<std::int64_t>(p.size()) - owned;
   DomainStats s;
   s.ranks = comm_.size();
