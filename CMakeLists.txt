@@ -9,7 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # -O2 without -ffast-math: results must not depend on the thread count or on re-association.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -march=x86-64-v2 -DNDEBUG")
+# -fno-math-errno changes no result: nothing reads errno after a math call, and without it every
+# sqrt in the contact laws carries a branch to the library for negative arguments.
+# The instruction set: x86-64-v2 runs on any x86-64 machine of the last 15 years; x86-64-v3
+# (AVX2, FMA) or native are faster where every node has them. Results are bitwise the same for
+# any thread or rank count within one build, not between builds of different GRAINBRIDGE_ARCH.
+set(GRAINBRIDGE_ARCH "x86-64-v2" CACHE STRING "-march= of Release builds")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -march=${GRAINBRIDGE_ARCH} -fno-math-errno -DNDEBUG")
 
 option(GRAINBRIDGE_WERROR "Treat compiler warnings as errors" OFF)
 find_program(CCACHE_PROGRAM ccache)

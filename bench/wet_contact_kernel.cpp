@@ -67,10 +67,9 @@ bool kinematics(const PairSample& s, ContactKinematics& k) {
 Vec3 dry_force(PairSample& s, const ContactParameters& p, double dt) {
   ContactKinematics k;
   if (!kinematics(s, k) || k.overlap <= 0.0) return Vec3::Zero();
-  const NormalContact h = hertz_normal(k, p);
+  const NormalContact h = hertz_normal(k, p, dt);
   double lost = 0.0;
-  return h.force * k.n +
-         tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+  return h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
 }
 
 template <bool Lubricated>
@@ -84,10 +83,9 @@ Vec3 wet_force(PairSample& s, const ContactParameters& p, const LiquidProperties
   if (s.bridged && !was_bridged) s.bridge = form_bridge(s.r_i, s.r_j, liquid);
   Vec3 force = Vec3::Zero();
   if (k.overlap > 0.0) {
-    const NormalContact h = hertz_normal(k, p);
+    const NormalContact h = hertz_normal(k, p, dt);
     double lost = 0.0;
-    force = h.force * k.n +
-            tangential_history<NormalModel::hertz>(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
+    force = h.force * k.n + tangential_history(k, h, h.force, p.sliding_friction, dt, s.xi, lost);
   }
   if (s.bridged) {
     force -= capillary_force(s.bridge, soulie, gap) * k.n;

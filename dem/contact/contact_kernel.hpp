@@ -62,14 +62,22 @@ inline double contact_elastic_energy(NormalModel model, const NormalContact& nor
   return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * h.tangential.squaredNorm();
 }
 
-// `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
-// returns the constants of a new bridge. With `energies` false the stored energies are left at
-// zero (a bridge's potential costs two exp() a step): the pair loop does not keep them, energy()
-// recomputes them when asked. The losses are booked either way.
+// The normal spring and dashpot of a touching contact (zero when apart). Computed apart from
+// contact_forces, so that a loop can take the square roots of several contacts back to back.
+template <class E>
+inline NormalContact touching_normal(const ContactKinematics& k, const ContactParameters& p, double dt) {
+  return k.overlap > 0.0 ? normal_contact<E::normal>(k, p, dt) : NormalContact{};
+}
+
+// `normal` is touching_normal(k, p, dt). `birth` is the gap at which a bridge forms (-inf: this
+// surface never carries one); `form` returns the constants of a new bridge. With `energies` false
+// the stored energies are left at zero (a bridge's potential costs two exp() a step): the pair
+// loop does not keep them, energy() recomputes them when asked. The losses are booked either way.
 template <class E, class FormBridge>
-inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, const ContactParameters& p,
-                                    const LiquidContext& liquid, double rolling_inertia_eff, double birth,
-                                    FormBridge&& form, double dt, bool energies) {
+inline ContactForces contact_forces(const ContactKinematics& k, const NormalContact& normal, PairHistory& h,
+                                    const ContactParameters& p, const LiquidContext& liquid,
+                                    double rolling_inertia_eff, double birth, FormBridge&& form, double dt,
+                                    bool energies) {
   ContactForces f;
   const bool touching = k.overlap > 0.0;
   double cohesive_normal = 0.0;
@@ -109,11 +117,10 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
     }
     return f;
   }
-  const NormalContact normal = normal_contact<E::normal>(k, p);
   double cap_normal = normal.force;
   if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
-  const Vec3 spring = tangential_history<E::normal>(k, normal, cap_normal, p.sliding_friction, dt,
-                                                    h.tangential, f.losses.tangential);
+  const Vec3 spring =
+      tangential_history(k, normal, cap_normal, p.sliding_friction, dt, h.tangential, f.losses.tangential);
   const Vec3 rolling = rolling_resistance<E::rolling>(k, normal, cap_normal, p, rolling_inertia_eff, dt,
                                                       h.rolling, f.losses.rolling);
   f.losses.normal_damping = normal.gamma_n * k.v_n * k.v_n * dt;

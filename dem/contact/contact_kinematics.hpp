@@ -33,7 +33,7 @@ inline bool pair_kinematics(const Body& i, const Body& j, ContactKinematics& k) 
   const Vec3 d = i.x - j.x;
   const double dist = d.norm();
   if (!(dist > 0.0)) return false;
-  k.n = d / dist;
+  k.n = d * (1.0 / dist);
   k.overlap = i.r + j.r - dist;
   const double touch = std::max(k.overlap, 0.0);
   k.c_i = i.r - 0.5 * touch;
@@ -42,8 +42,11 @@ inline bool pair_kinematics(const Body& i, const Body& j, ContactKinematics& k) 
   k.v_n = v_rel.dot(k.n);
   k.v_tc = v_rel - k.v_n * k.n - (k.c_i * i.omega + k.c_j * j.omega).cross(k.n);
   k.omega_rel = i.omega - j.omega;
-  k.r_eff = i.r * j.r / (i.r + j.r);
-  k.m_eff = i.m * j.m / (i.m + j.m);
+  // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) with one division between them.
+  const double r_sum = i.r + j.r, m_sum = i.m + j.m;
+  const double both = 1.0 / (r_sum * m_sum);
+  k.r_eff = i.r * j.r * m_sum * both;
+  k.m_eff = i.m * j.m * r_sum * both;
   return true;
 }
 

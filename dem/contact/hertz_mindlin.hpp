@@ -13,21 +13,24 @@ inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
 
 // The normal force of one contact and the stiffnesses the tangential and rolling terms take from it.
 struct NormalContact {
-  double k_n;  // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant
-  double k_t;  // Hertz: 8 G* sqrt(R* delta); Hooke: k_n
-  double gamma_n;
-  double gamma_t;
-  double force;  // k_n delta - gamma_n v_n (section 3; may be slightly negative, limitForce off)
+  double k_n = 0.0;  // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant
+  double k_t = 0.0;  // Hertz: 8 G* sqrt(R* delta); Hooke: k_n
+  double gamma_n = 0.0;
+  double gamma_t = 0.0;
+  double k_t_before = 0.0;  // k_t at the step's start, overlap delta + v_n dt (Hertz); Hooke: k_t
+  double force = 0.0;       // k_n delta - gamma_n v_n (section 3; may be slightly negative, limitForce off)
 };
 
-inline NormalContact hertz_normal(const ContactKinematics& k, const ContactParameters& p) {
+// `dt` only sets k_t_before: the step's start is dt back, when the overlap was delta + v_n dt.
+inline NormalContact hertz_normal(const ContactKinematics& k, const ContactParameters& p, double dt) {
   NormalContact h;
   const double a = std::sqrt(k.r_eff * k.overlap);
   h.k_n = 4.0 / 3.0 * p.y_eff * a;
   h.k_t = 8.0 * p.g_eff * a;
-  const double s_n = 2.0 * p.y_eff * a;
-  h.gamma_n = -2.0 * sqrt_5_6 * p.beta * std::sqrt(s_n * k.m_eff);
-  h.gamma_t = -2.0 * sqrt_5_6 * p.beta * std::sqrt(h.k_t * k.m_eff);
+  const double root_am = std::sqrt(a * k.m_eff);  // gamma_n = -2 sqrt(5/6) beta sqrt(2 Y* a m*), etc.
+  h.gamma_n = p.hertz_damping_n * root_am;
+  h.gamma_t = p.hertz_damping_t * root_am;
+  h.k_t_before = 8.0 * p.g_eff * std::sqrt(k.r_eff * std::max(k.overlap + k.v_n * dt, 0.0));
   h.force = h.k_n * k.overlap - h.gamma_n * k.v_n;
   return h;
 }
@@ -49,21 +52,22 @@ inline NormalContact hooke_normal(const ContactKinematics& k, const ContactParam
   h.k_t = h.k_n;
   h.gamma_n = -2.0 * p.beta * std::sqrt(k.m_eff * h.k_n);
   h.gamma_t = h.gamma_n;
+  h.k_t_before = h.k_t;
   h.force = h.k_n * k.overlap - h.gamma_n * k.v_n;
   return h;
 }
 
 template <NormalModel Model>
-inline NormalContact normal_contact(const ContactKinematics& k, const ContactParameters& p) {
+inline NormalContact normal_contact(const ContactKinematics& k, const ContactParameters& p, double dt) {
   if constexpr (Model == NormalModel::hooke)
     return hooke_normal(k, p);
   else
-    return hertz_normal(k, p);
+    return hertz_normal(k, p, dt);
 }
 
-inline NormalContact normal_contact(NormalModel model, const ContactKinematics& k,
-                                    const ContactParameters& p) {
-  return model == NormalModel::hooke ? hooke_normal(k, p) : hertz_normal(k, p);
+inline NormalContact normal_contact(NormalModel model, const ContactKinematics& k, const ContactParameters& p,
+                                    double dt) {
+  return model == NormalModel::hooke ? hooke_normal(k, p) : hertz_normal(k, p, dt);
 }
 
 // The normal spring's energy: 2/5 k_n delta^2 for Hertz (k_n ~ delta^1/2), 1/2 k_n delta^2 for Hooke.
@@ -81,25 +85,22 @@ inline double dissipated_work(const Vec3& force, const Vec3& velocity, double dt
 
 // Section 4: advances the spring xi and returns the tangential force on i; `lost` gets the energy
 // it dissipated over dt (dissipated_work, with the spring energy 1/2 k_t |xi|^2). The energy
-// before is taken at the step's start, for Hertz with k_t at the overlap delta + v_n dt of then
-// (k_t ~ sqrt(delta)), so the energy the spring gains or loses as its stiffness follows the overlap
-// (which no force term pays for) is booked here too. Hooke's k_t is constant.
-template <NormalModel Model>
+// before is taken at the step's start, with k_t_before (Hertz's k_t ~ sqrt(delta) follows the
+// overlap), so the energy the spring gains or loses as its stiffness changes (which no force term
+// pays for) is booked here too.
 inline Vec3 tangential_history(const ContactKinematics& k, const NormalContact& h, double cap_normal_force,
                                double sliding_friction, double dt, Vec3& xi, double& lost) {
-  double stiffening = 1.0;  // k_t(before) / k_t
-  if constexpr (Model == NormalModel::hertz)
-    stiffening = std::sqrt(std::max(k.overlap + k.v_n * dt, 0.0) / k.overlap);
-  const double before = 0.5 * h.k_t * stiffening * xi.squaredNorm();
+  const double before = 0.5 * h.k_t_before * xi.squaredNorm();
   xi += k.v_tc * dt;
   xi -= xi.dot(k.n) * k.n;
   const Vec3 elastic = -h.k_t * xi;
   const double limit = sliding_friction * std::abs(cap_normal_force);
   const double magnitude2 = elastic.squaredNorm();
   Vec3 force = elastic - h.gamma_t * k.v_tc;
-  if (magnitude2 > limit * limit) {
-    force = elastic * (limit / std::sqrt(magnitude2));
-    xi = -force / h.k_t;
+  if (magnitude2 > limit * limit) {  // sliding: the spring is cut back to the Coulomb cap
+    const double scale = limit / std::sqrt(magnitude2);
+    force = elastic * scale;
+    xi *= scale;
   }
   lost = dissipated_work(force, k.v_tc, dt, before, 0.5 * h.k_t * xi.squaredNorm());
   return force;

@@ -21,6 +21,10 @@ struct ContactParameters {
   double y_eff = 0.0;  // Y* (Pa)
   double g_eff = 0.0;  // G* (Pa)
   double beta = 0.0;   // ln e / sqrt(ln^2 e + pi^2), <= 0
+  // Hertz's damping coefficients over sqrt(a m*), a = sqrt(R* delta): gamma_n = -2 sqrt(5/6) beta
+  // sqrt(2 Y* a m*), gamma_t = -2 sqrt(5/6) beta sqrt(8 G* a m*), so a contact takes one sqrt for both.
+  double hertz_damping_n = 0.0;
+  double hertz_damping_t = 0.0;
   double sliding_friction = 0.0;
   double rolling_friction = 0.0;
   double rolling_damping = 0.0;

@@ -144,10 +144,35 @@ double pair_overlap_ratio(const ParticleStore& p, std::size_t i, std::size_t j) 
   return std::max(p.radius[i] + p.radius[j] - dist, 0.0) / std::min(p.radius[i], p.radius[j]);
 }
 
+// A pair apart that no bridge holds or can form needs no kinematics: the gap alone, as
+// pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). Most
+// listed pairs are well apart, and the squared distance tells them without a sqrt; its margin
+// lies far beyond the rounding of the exact test, which decides every pair near the threshold.
+template <class E>
+bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid) {
+  double reach = i.r + j.r;
+  if constexpr (E::bridges) {
+    if (h.bridged) return false;
+    reach += birth_distance(i.r, j.r, liquid);
+  }
+  const double dist2 = (i.x - j.x).squaredNorm();
+  if (dist2 > reach * reach * (1.0 + 1e-12)) return true;
+  const double dist = std::sqrt(dist2);
+  if (!(dist > 0.0)) return false;
+  const double overlap = i.r + j.r - dist;
+  if constexpr (E::bridges)
+    return overlap <= 0.0 && -overlap > birth_distance(i.r, j.r, liquid);
+  else
+    return overlap <= 0.0;
+}
+
 }  // namespace
 
 // All pairs that i owns (partners j > i). The results for j go to the buffer; i's own share is
 // summed here, in the same order as the list, and left in force[i] / torque[i] for particle_row.
+// The row goes in blocks, each in two passes: first the kinematics and normal springs of the
+// block's contacts, whose chains of square roots are independent and so overlap in the pipeline,
+// then the history terms and the sums, in list order.
 template <class E>
 [[gnu::flatten]] void Simulation::pair_row(std::size_t i) {
   const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
@@ -159,18 +184,10 @@ template <class E>
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
     PairHistory& h = list_.history(k);
-    // A pair apart that no bridge holds or can form needs no kinematics: the gap alone, as
-    // pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance).
-    if (const double dist = (bi.x - bj.x).norm(); dist > 0.0) {
-      const double overlap = bi.r + bj.r - dist;
-      bool apart = overlap <= 0.0;
-      if constexpr (E::bridges)
-        apart = apart && !h.bridged && -overlap > birth_distance(bi.r, bj.r, liquid_.properties);
-      if (apart) {
-        clear_springs(h);
-        buffer_.interacting[k] = 0;
-        continue;
-      }
+    if (apart<E>(bi, bj, h, liquid_.properties)) {
+      clear_springs(h);
+      buffer_.interacting[k] = 0;
+      continue;
     }
     ContactKinematics kin;
     const bool defined = pair_kinematics(bi, bj, kin);
@@ -183,7 +200,7 @@ template <class E>
     const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, h, pair_params_, liquid_, inertia, birth,
+        kin, touching_normal<E>(kin, pair_params_, spring_dt_), h, pair_params_, liquid_, inertia, birth,
         [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_, false);
     losses += f.losses;
     const Vec3 on_i = f.normal * kin.n + f.tangential;
@@ -243,8 +260,9 @@ template <class E>
     wall_kinematics(bi, t.n, t.overlap, t.velocity, kin);
     const double birth = (E::bridges && t.bridges) ? wall_birth_distance(bi.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
-        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_, true);
+        kin, touching_normal<E>(kin, wall_params_, spring_dt_), slot.history, wall_params_, liquid_,
+        1.4 * bi.m * bi.r * bi.r, birth, [&] { return form_wall_bridge(bi.r, liquid_.properties); },
+        spring_dt_, true);
     losses_[i] += f.losses;
     slot.frame_id = t.frame_id;
     slot.point = t.point;
@@ -288,11 +306,11 @@ template <class E>
 void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
                              Clock::time_point& t_pairs) {
   const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(static)
   for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
 #pragma omp master
   t_pairs = Clock::now();
-#pragma omp for schedule(dynamic, 512) reduction(max : worst, bad)
+#pragma omp for schedule(static) reduction(max : worst, bad)
   for (std::int64_t i = 0; i < owned; ++i)
     if (!p_.is_ghost(static_cast<std::size_t>(i)))
       particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
@@ -328,7 +346,7 @@ void Simulation::compute_forces(bool whole_step) {
 #pragma omp parallel if (parallel)
   {
     if (whole_step) {
-#pragma omp for schedule(dynamic, 2048) reduction(max : moved)
+#pragma omp for schedule(static) reduction(max : moved)
       for (std::int64_t i = 0; i < owned; ++i) {
         if (p_.is_ghost(static_cast<std::size_t>(i))) continue;  // its owner moves it
         p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];

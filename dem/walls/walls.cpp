@@ -23,7 +23,7 @@ WallFrame Walls::frame(const WallState& s) const {
 
 bool Walls::outside(const Vec3& x, const WallState& s) const {
   if (drum_) {
-    if (std::hypot(x.x(), x.y()) > drum_->radius) return true;
+    if (axis_distance(x) > drum_->radius) return true;
     if (drum_->end_plates && (x.z() < 0.0 || x.z() > drum_->depth)) return true;
   }
   for (const PlaneWall& w : planes_)

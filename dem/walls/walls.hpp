@@ -86,6 +86,10 @@ class Walls {
   std::vector<double> lifter_base_angle_;
 };
 
+// Distance from the drum axis. sqrt rather than std::hypot, which guards against overflow that
+// positions in metres never reach and costs the wall loop a library call per particle.
+inline double axis_distance(const Vec3& x) { return std::sqrt(x.x() * x.x() + x.y() * x.y()); }
+
 inline Vec3 drum_surface_velocity(double omega, const Vec3& p) {
   return Vec3(-omega * p.y(), omega * p.x(), 0.0);
 }
@@ -95,7 +99,7 @@ void Walls::near(const Vec3& x, double r, double reach, const WallFrame& f, Visi
   const WallState& s = f.state;
   if (drum_) {
     const DrumWalls& d = *drum_;
-    const double rho = std::hypot(x.x(), x.y());
+    const double rho = axis_distance(x);
     if (rho > 0.0) {
       const double overlap = rho + r - d.radius;
       if (overlap > -reach) {

@@ -42,7 +42,7 @@ TEST(HertzMindlin, StiffnessAndDampingAtOneMicronMatchK1) {
   EXPECT_NEAR(p.g_eff, 6.857143e9, 1e-6 * 6.857143e9);
   EXPECT_NEAR(p.beta, -0.0335184, 1e-6);
   const ContactKinematics k = pair_at_one_micron();
-  const NormalContact h = hertz_normal(k, p);
+  const NormalContact h = hertz_normal(k, p, 0.0);
   EXPECT_NEAR(h.k_n, 9.5406e5, 1e-4 * 9.5406e5);
   EXPECT_NEAR(h.k_t, 1.2266e6, 1e-4 * 1.2266e6);
   EXPECT_NEAR(h.gamma_n, 0.16617, 1e-4 * 0.16617);
@@ -230,7 +230,7 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
   rough.rolling_damping = 0.3;
   const ContactParameters p = contact_parameters(rough, rough);
   ContactKinematics k = pair_at_one_micron();
-  const NormalContact h = hertz_normal(k, p);
+  const NormalContact h = hertz_normal(k, p, 0.0);
   const double dt = 1e-8, inertia = 1.4e-10, omega = 1e-1;
   k.omega_rel = Vec3(0, omega, 0);
   const double k_r = 2.25 * h.k_n * 0.001 * 0.001 * k.r_eff * k.r_eff;
@@ -250,7 +250,7 @@ TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   const Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001);
   const ContactParameters p = contact_parameters(rough, rough);
   ContactKinematics k = pair_at_one_micron();
-  const NormalContact h = hertz_normal(k, p);
+  const NormalContact h = hertz_normal(k, p, 0.0);
   const double dt = 1e-8, dtheta = 1e-9;
   k.omega_rel = Vec3(0, dtheta / dt, 0);
   Vec3 m_old = Vec3::Zero();

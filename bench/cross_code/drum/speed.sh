@@ -1,6 +1,7 @@
 #!/bin/sh
 # Speed of grainbridge and LIGGGHTS 3.8 on the cross-code drum (3,125 soft beads, dt = 2e-5 s),
-# dry and wet, on 1 and on 2 MPI ranks of 1 thread each, all in one session: 0.5 s of settling and
+# dry and wet, on 1 and on 2 MPI ranks of 1 thread each, and grainbridge also on 1 rank of 2
+# OpenMP threads (the other way to use 2 cores), all in one session: 0.5 s of settling and
 # DRUM_DURATION (default 0.1) s of rotation, each code writing a frame every 0.01 s as run_drum.sh
 # has them. Nothing is analysed.
 #   speed.sh [GRAINBRIDGE [SCRATCH]]      -> SCRATCH/speed.csv (default /tmp/cross_code_speed)
@@ -27,19 +28,26 @@ done
 n=$(grep -c '^[0-9]* 1 ' "$out/drum.data" || true)
 
 now() { date +%s.%N; }
-echo "code,case,ranks,wall_s,steps,particles,particle_steps_per_s" > "$out/speed.csv"
-record() {  # code case ranks t0 t1
-  "$python" -c "w=$5-$4; print(f'$1,$2,$3,{w:.1f},$steps,$n,{$n*$steps/w:.4g}')" >> "$out/speed.csv"
+echo "code,case,ranks,threads,wall_s,steps,particles,particle_steps_per_s" > "$out/speed.csv"
+record() {  # code case ranks threads t0 t1
+  "$python" -c "w=$6-$5; print(f'$1,$2,$3,$4,{w:.1f},$steps,$n,{$n*$steps/w:.4g}')" >> "$out/speed.csv"
   tail -1 "$out/speed.csv"
+}
+run_grainbridge() {  # case ranks threads [launcher...]
+  local c=$1 ranks=$2 threads=$3 t0
+  shift 3
+  t0=$(now)
+  "$@" "$gb" run "$out/drum_$c.toml" --out "$out/gb_${c}_${ranks}x$threads" --threads "$threads" \
+    > "$out/gb_${c}_${ranks}x$threads.log" 2>&1 ||
+    { echo "grainbridge failed, see $out/gb_${c}_${ranks}x$threads.log" >&2; exit 1; }
+  record grainbridge "$c" "$ranks" "$threads" "$t0" "$(now)"
 }
 for ranks in 1 2; do
   launch=""
   [ "$ranks" -gt 1 ] && launch="mpirun --allow-run-as-root --oversubscribe -np $ranks"
   for c in dry wet; do
-    t0=$(now)
-    $launch "$gb" run "$out/drum_$c.toml" --out "$out/gb_${c}_$ranks" --threads 1 > "$out/gb_${c}_$ranks.log" 2>&1 ||
-      { echo "grainbridge failed, see $out/gb_${c}_$ranks.log" >&2; exit 1; }
-    record grainbridge "$c" "$ranks" "$t0" "$(now)"
+    run_grainbridge "$c" "$ranks" 1 $launch
+    [ "$ranks" -eq 1 ] && run_grainbridge "$c" 1 2
     wet=0; [ "$c" = wet ] && wet=1
     d="$out/lig_${c}_$ranks"
     mkdir -p "$d"
@@ -48,6 +56,6 @@ for ranks in 1 2; do
         -var dump raw.dump -var settle_steps $settle_steps -var run_steps "$run_steps" -var dump_every 500 \
         -log lig.log -echo none -screen screen.txt) ||
       { echo "LIGGGHTS failed, see $d/lig.log" >&2; exit 1; }
-    record liggghts "$c" "$ranks" "$t0" "$(now)"
+    record liggghts "$c" "$ranks" 1 "$t0" "$(now)"
   done
 done
