@@ -163,6 +163,7 @@ nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, co
                  {"pairs", t.pairs},
                  {"walls_and_sums", t.walls},
                  {"integration", t.integration}};
+  j["thread_speeds"] = stepper.thread_speeds();  // relative, as the thread partition measured them
   return j;
 }
 

@@ -1,5 +1,7 @@
 #include "dem/simulation/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -302,18 +304,57 @@ template <class E>
 // every thread of the enclosing parallel region. Each pair and each particle is computed by exactly
 // one thread, whatever the schedule, and every sum runs in list order: the result does not depend
 // on the thread count.
+// Block b of rows_ goes to thread b in both loops (schedule(static, 1) over as many blocks as
+// threads), and each thread books the time it spends in its rows.
 template <class E>
 void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
                              Clock::time_point& t_pairs) {
-  const auto owned = static_cast<std::int64_t>(p_.owned);
-#pragma omp for schedule(static)
-  for (std::int64_t i = 0; i < owned; ++i) pair_row<E>(static_cast<std::size_t>(i));
+  const int blocks = rows_.blocks();
+#pragma omp for schedule(static, 1)
+  for (int b = 0; b < blocks; ++b) {
+    const auto t0 = Clock::now();
+    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i) pair_row<E>(i);
+    rows_.add_busy(b, seconds_since(t0));
+  }
 #pragma omp master
   t_pairs = Clock::now();
-#pragma omp for schedule(static) reduction(max : worst, bad)
-  for (std::int64_t i = 0; i < owned; ++i)
-    if (!p_.is_ghost(static_cast<std::size_t>(i)))
-      particle_row<E>(static_cast<std::size_t>(i), wf, finish, worst, bad);
+#pragma omp for schedule(static, 1) reduction(max : worst, bad)
+  for (int b = 0; b < blocks; ++b) {
+    const auto t0 = Clock::now();
+    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i)
+      if (!p_.is_ghost(i)) particle_row<E>(i, wf, finish, worst, bad);
+    rows_.add_busy(b, seconds_since(t0));
+  }
+}
+
+// The first half kick and the drift of the owned particles, block b by thread b; `moved` is set
+// once one has gone further than half the skin since the list was built.
+void Simulation::drift(bool built, int& moved) {
+  const double half = 0.5 * dt_;
+  const int blocks = rows_.blocks();
+#pragma omp for schedule(static, 1) reduction(max : moved)
+  for (int b = 0; b < blocks; ++b)
+    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i) {
+      if (p_.is_ghost(i)) continue;  // its owner moves it
+      p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+      p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+      p_.position[i] += dt_ * p_.velocity[i];
+      if (built && list_.moved_too_far(i, p_.position[i])) moved = 1;
+    }
+}
+
+double Simulation::row_cost(std::size_t i) const {
+  // A listed pair costs about as much as a wall test and an integration together (summary.json
+  // `timing` of the drums); those that list i cost little more than a sum.
+  constexpr double own_pair = 1.0, listed_by = 0.25, per_particle = 1.0;
+  if (!list_.built_for(p_)) return per_particle;
+  const auto own = static_cast<double>(list_.end(i) - list_.begin(i));
+  const auto by = static_cast<double>(list_.reverse_end(i) - list_.reverse_begin(i));
+  return per_particle + own_pair * own + listed_by * by;
+}
+
+void Simulation::cut_rows(int team) {
+  rows_.cut(p_.owned, team, [this](std::size_t i) { return row_cost(i); });
 }
 
 // With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
@@ -335,8 +376,10 @@ void Simulation::compute_forces(bool whole_step) {
   const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
   const bool parallel = owned > parallel_threshold;
+  const int team = parallel ? omp_get_max_threads() : 1;
   const bool built = list_.built_for(p_);
-  const double half = 0.5 * dt_;
+  if (!rows_.fits(p_.owned, team)) cut_rows(team);
+  int team_ran = 1;  // threads of the last parallel region
   int moved = whole_step && !built ? 1 : 0;
   double worst = 0.0;
   int bad = 0;
@@ -345,16 +388,9 @@ void Simulation::compute_forces(bool whole_step) {
   const bool fused = domain_ == nullptr;
 #pragma omp parallel if (parallel)
   {
-    if (whole_step) {
-#pragma omp for schedule(static) reduction(max : moved)
-      for (std::int64_t i = 0; i < owned; ++i) {
-        if (p_.is_ghost(static_cast<std::size_t>(i))) continue;  // its owner moves it
-        p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
-        p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
-        p_.position[i] += dt_ * p_.velocity[i];
-        if (built && list_.moved_too_far(static_cast<std::size_t>(i), p_.position[i])) moved = 1;
-      }
-    }
+#pragma omp master
+    team_ran = omp_get_num_threads();
+    if (whole_step) drift(built, moved);
     if (fused && !moved) {  // the same for every thread: the reduction is complete after the loop's barrier
 #pragma omp master
       t_drift = Clock::now();
@@ -379,6 +415,7 @@ void Simulation::compute_forces(bool whole_step) {
       list_.build(p_, neighbour_settings());
     }
     buffer_.resize(list_.pairs());
+    cut_rows(team);  // the pairs per particle have changed
     const auto t_built = Clock::now();
     timing_.neighbours += std::chrono::duration<double>(t_built - t_drift).count();
 #pragma omp parallel if (parallel)
@@ -390,6 +427,7 @@ void Simulation::compute_forces(bool whole_step) {
     timing_.pairs += std::chrono::duration<double>(t_pairs - t_drift).count();
   }
   timing_.walls += seconds_since(t_pairs);
+  if (team_ran == rows_.blocks() && rows_.count_step()) cut_rows(team);
   if (!whole_step) return;
   t0 = Clock::now();
   if (domain_) {

@@ -15,6 +15,7 @@
 #include "dem/neighbour/neighbour_list.hpp"
 #include "dem/particles/particle_store.hpp"
 #include "dem/scene/scene.hpp"
+#include "dem/simulation/row_partition.hpp"
 #include "dem/walls/walls.hpp"
 
 namespace grainbridge::dem {
@@ -145,6 +146,8 @@ class Simulation {
   double time_step() const { return dt_; }
   const std::optional<Instability>& instability() const { return instability_; }
   const Timing& timing() const { return timing_; }
+  // Each OpenMP thread's speed relative to the mean, as the row partition measured it.
+  const std::vector<double>& thread_speeds() const { return rows_.speeds(); }
   std::int64_t sorts() const { return sorts_; }  // spatial renumberings so far ([neighbour] sort)
   std::vector<EffectReport> effects() const;
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
@@ -178,7 +181,10 @@ class Simulation {
   static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
                                    bool lubrication);
   void sort_particles();
-  void mark_used_wall_slots();  // wall_used_ from the slots' keys
+  void drift(bool built, int& moved);
+  double row_cost(std::size_t i) const;  // a particle row's work, for the thread partition
+  void cut_rows(int team);               // rows_ for the current particles and pairs
+  void mark_used_wall_slots();           // wall_used_ from the slots' keys
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
@@ -205,6 +211,7 @@ class Simulation {
   RollingModel rolling_ = RollingModel::none;
   ForceKernel kernel_ = nullptr;
   NeighbourList list_;
+  RowPartition rows_;
   PairForces buffer_;
   std::vector<WallSlot> wall_slots_;
   int slots_per_particle_ = 0;

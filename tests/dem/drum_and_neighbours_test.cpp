@@ -40,6 +40,20 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
 }
 
+// Three threads on this two-core machine run unevenly, so the row partition is measured and cut
+// again during the run (every RowPartition::steps_per_measurement steps): which thread computes
+// a row must not change a bit.
+TEST(Drum, ThreeThreadsAndTheirRecutRowsGiveTheOneThreadStates) {
+  Scene s = small_drum(800);
+  s.gravity *= 5.0;
+  s.max_overlap_ratio = 0.2;
+  s.time.settle = 0.005;
+  const auto one = positions_after(s, 1000, 1);
+  const auto three = positions_after(s, 1000, 3);
+  ASSERT_EQ(one.size(), 800u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], three[i]) << "particle " << i;
+}
+
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
   return static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), id) - p.id.begin());
