@@ -29,30 +29,31 @@ std::vector<Vec3> positions_after(const Scene& s, std::int64_t steps, int thread
   return sim.particles().position;
 }
 
-TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) {
-  Scene s = small_drum(800);
-  s.gravity *= 5.0;  // lands sooner: fewer steps (thread start-up dominates on a loaded machine)
-  s.max_overlap_ratio = 0.2;
-  s.time.settle = 0.005;
-  const auto one = positions_after(s, 700, 1);
-  const auto two = positions_after(s, 700, 2);
-  ASSERT_EQ(one.size(), 800u);
-  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
-}
-
-// Three threads on this two-core machine run unevenly, so the row partition is measured and cut
-// again during the run (every RowPartition::steps_per_measurement steps): which thread computes
-// a row must not change a bit.
-TEST(Drum, ThreeThreadsAndTheirRecutRowsGiveTheOneThreadStates) {
+// The small drum landing fast, so that few steps hold many contacts (thread start-up dominates
+// on a loaded machine).
+Scene landing_drum() {
   Scene s = small_drum(800);
   s.gravity *= 5.0;
   s.max_overlap_ratio = 0.2;
   s.time.settle = 0.005;
-  const auto one = positions_after(s, 1000, 1);
-  const auto three = positions_after(s, 1000, 3);
-  ASSERT_EQ(one.size(), 800u);
-  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], three[i]) << "particle " << i;
+  return s;
 }
+
+// The landing drum after `steps` on `threads` threads, bit for bit as on one.
+void expect_one_thread_states(std::int64_t steps, int threads) {
+  const Scene s = landing_drum();
+  const auto one = positions_after(s, steps, 1);
+  const auto other = positions_after(s, steps, threads);
+  ASSERT_EQ(one.size(), 800u);
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], other[i]) << "particle " << i;
+}
+
+TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) { expect_one_thread_states(700, 2); }
+
+// Three threads on this two-core machine run unevenly, so the row partition is measured and cut
+// again during the run (every RowPartition::steps_per_measurement steps): which thread computes
+// a row must not change a bit.
+TEST(Drum, ThreeThreadsAndTheirRecutRowsGiveTheOneThreadStates) { expect_one_thread_states(1000, 3); }
 
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
@@ -60,10 +61,7 @@ std::size_t index_of(const ParticleStore& p, std::int64_t id) {
 }
 
 Scene wet_drum(bool sorted = false) {
-  Scene s = small_drum(800);
-  s.gravity *= 5.0;
-  s.max_overlap_ratio = 0.2;
-  s.time.settle = 0.005;
+  Scene s = landing_drum();
   LiquidSettings wet;
   wet.properties.surface_tension = 0.073;
   s.liquid = wet;
