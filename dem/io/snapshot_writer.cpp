@@ -152,10 +152,15 @@ void SnapshotWriter::Impl::create_layout(const Frame& first) {
   add_field("radius", {particles}, 0.0);
   add_field("mass", {particles}, 0.0);
   add_field("id", {particles}, std::int64_t{-1});
-  create_series<std::int64_t>(f, layout::contact_pairs, {2}, contact_chunk, true, 0);
+  // Contact tables are not compressed: a frame's rows end part-way into a chunk, and a compressed
+  // chunk that grows is compressed again and written elsewhere at every frame. On the soft
+  // cross-code drum (61 frames) that made the file larger than raw (75.7 against 66.2 MB with
+  // raw contacts) and cost 12 % of the run's speed on 2 threads (docs/snapshot-format.md).
+  constexpr bool compress_contacts = false;
+  create_series<std::int64_t>(f, layout::contact_pairs, {2}, contact_chunk, compress_contacts, 0);
   for (const auto& name : layout::contact_vectors)
-    create_series<double>(f, layout::contact_vector(name), {3}, contact_chunk, true, 0.0);
-  create_series<std::uint8_t>(f, layout::contact_bridge, {}, contact_chunk, true, 0);
+    create_series<double>(f, layout::contact_vector(name), {3}, contact_chunk, compress_contacts, 0.0);
+  create_series<std::uint8_t>(f, layout::contact_bridge, {}, contact_chunk, compress_contacts, 0);
   create_series<std::int64_t>(f, layout::contact_frame_start, {}, series_chunk, false, -1);
   create_series<std::int64_t>(f, layout::contact_frame_count, {}, series_chunk, false, -1);
   create_series<std::uint8_t>(f, layout::contact_recorded, {}, series_chunk, false, 0);
