@@ -62,22 +62,14 @@ inline double contact_elastic_energy(NormalModel model, const NormalContact& nor
   return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * h.tangential.squaredNorm();
 }
 
-// The normal spring and dashpot of a touching contact (zero when apart). Computed apart from
-// contact_forces, so that a loop can take the square roots of several contacts back to back.
-template <class E>
-inline NormalContact touching_normal(const ContactKinematics& k, const ContactParameters& p, double dt) {
-  return k.overlap > 0.0 ? normal_contact<E::normal>(k, p, dt) : NormalContact{};
-}
-
-// `normal` is touching_normal(k, p, dt). `birth` is the gap at which a bridge forms (-inf: this
-// surface never carries one); `form` returns the constants of a new bridge. With `energies` false
-// the stored energies are left at zero (a bridge's potential costs two exp() a step): the pair
-// loop does not keep them, energy() recomputes them when asked. The losses are booked either way.
+// `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
+// returns the constants of a new bridge. With `energies` false the stored energies are left at
+// zero (a bridge's potential costs two exp() a step): the pair loop does not keep them, energy()
+// recomputes them when asked. The losses are booked either way.
 template <class E, class FormBridge>
-inline ContactForces contact_forces(const ContactKinematics& k, const NormalContact& normal, PairHistory& h,
-                                    const ContactParameters& p, const LiquidContext& liquid,
-                                    double rolling_inertia_eff, double birth, FormBridge&& form, double dt,
-                                    bool energies) {
+inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, const ContactParameters& p,
+                                    const LiquidContext& liquid, double rolling_inertia_eff, double birth,
+                                    FormBridge&& form, double dt, bool energies) {
   ContactForces f;
   const bool touching = k.overlap > 0.0;
   double cohesive_normal = 0.0;
@@ -117,6 +109,7 @@ inline ContactForces contact_forces(const ContactKinematics& k, const NormalCont
     }
     return f;
   }
+  const NormalContact normal = normal_contact<E::normal>(k, p, dt);
   double cap_normal = normal.force;
   if constexpr (E::bridges) cap_normal += liquid.friction_total_weight * cohesive_normal;
   const Vec3 spring =

@@ -9,8 +9,6 @@
 
 namespace grainbridge::dem {
 
-inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
-
 // The normal force of one contact and the stiffnesses the tangential and rolling terms take from it.
 struct NormalContact {
   double k_n = 0.0;  // Hertz: (4/3) Y* sqrt(R* delta); Hooke: constant

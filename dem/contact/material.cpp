@@ -30,7 +30,6 @@ ContactParameters contact_parameters(const Material& a, const Material& b) {
   p.y_eff = effective_youngs_modulus(a, b);
   p.g_eff = effective_shear_modulus(a, b);
   p.beta = damping_beta(std::min(a.restitution, b.restitution));
-  constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
   p.hertz_damping_n = -2.0 * sqrt_5_6 * p.beta * std::sqrt(2.0 * p.y_eff);
   p.hertz_damping_t = -2.0 * sqrt_5_6 * p.beta * std::sqrt(8.0 * p.g_eff);
   p.sliding_friction = std::min(a.sliding_friction, b.sliding_friction);

@@ -16,6 +16,8 @@ struct Material {
   double rolling_damping = 0.0;  // EPSD eta_r (section 5)
 };
 
+inline constexpr double sqrt_5_6 = 0.91287092917527685576;  // sqrt(5/6)
+
 // Constants of one material pair, fixed for the run.
 struct ContactParameters {
   double y_eff = 0.0;  // Y* (Pa)

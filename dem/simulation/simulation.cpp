@@ -147,34 +147,26 @@ double pair_overlap_ratio(const ParticleStore& p, std::size_t i, std::size_t j) 
 }
 
 // A pair apart that no bridge holds or can form needs no kinematics: the gap alone, as
-// pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). Most
-// listed pairs are well apart, and the squared distance tells them without a sqrt; its margin
-// lies far beyond the rounding of the exact test, which decides every pair near the threshold.
+// pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). A pair
+// clearly apart is told by its squared distance, without a sqrt; the margin lies far beyond the
+// rounding of the exact test, which decides every pair near the threshold.
 template <class E>
 bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid) {
-  double reach = i.r + j.r;
-  if constexpr (E::bridges) {
-    if (h.bridged) return false;
-    reach += birth_distance(i.r, j.r, liquid);
-  }
+  if (E::bridges && h.bridged) return false;
+  const double touch = i.r + j.r;
+  const double birth = E::bridges ? birth_distance(i.r, j.r, liquid) : 0.0;
   const double dist2 = (i.x - j.x).squaredNorm();
-  if (dist2 > reach * reach * (1.0 + 1e-12)) return true;
+  if (dist2 > (touch + birth) * (touch + birth) * (1.0 + 1e-12)) return true;
   const double dist = std::sqrt(dist2);
   if (!(dist > 0.0)) return false;
-  const double overlap = i.r + j.r - dist;
-  if constexpr (E::bridges)
-    return overlap <= 0.0 && -overlap > birth_distance(i.r, j.r, liquid);
-  else
-    return overlap <= 0.0;
+  const double overlap = touch - dist;
+  return overlap <= 0.0 && (!E::bridges || -overlap > birth);
 }
 
 }  // namespace
 
 // All pairs that i owns (partners j > i). The results for j go to the buffer; i's own share is
 // summed here, in the same order as the list, and left in force[i] / torque[i] for particle_row.
-// The row goes in blocks, each in two passes: first the kinematics and normal springs of the
-// block's contacts, whose chains of square roots are independent and so overlap in the pipeline,
-// then the history terms and the sums, in list order.
 template <class E>
 [[gnu::flatten]] void Simulation::pair_row(std::size_t i) {
   const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
@@ -202,7 +194,7 @@ template <class E>
     const double inertia = rolling_inertia(bi.m, bi.r, bj.m, bj.r);
     const double birth = E::bridges ? birth_distance(bi.r, bj.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, touching_normal<E>(kin, pair_params_, spring_dt_), h, pair_params_, liquid_, inertia, birth,
+        kin, h, pair_params_, liquid_, inertia, birth,
         [&] { return form_bridge(bi.r, bj.r, liquid_.properties); }, spring_dt_, false);
     losses += f.losses;
     const Vec3 on_i = f.normal * kin.n + f.tangential;
@@ -262,9 +254,8 @@ template <class E>
     wall_kinematics(bi, t.n, t.overlap, t.velocity, kin);
     const double birth = (E::bridges && t.bridges) ? wall_birth_distance(bi.r, liquid_.properties) : never;
     const ContactForces f = contact_forces<E>(
-        kin, touching_normal<E>(kin, wall_params_, spring_dt_), slot.history, wall_params_, liquid_,
-        1.4 * bi.m * bi.r * bi.r, birth, [&] { return form_wall_bridge(bi.r, liquid_.properties); },
-        spring_dt_, true);
+        kin, slot.history, wall_params_, liquid_, 1.4 * bi.m * bi.r * bi.r, birth,
+        [&] { return form_wall_bridge(bi.r, liquid_.properties); }, spring_dt_, true);
     losses_[i] += f.losses;
     slot.frame_id = t.frame_id;
     slot.point = t.point;
@@ -344,8 +335,8 @@ void Simulation::drift(bool built, int& moved) {
 }
 
 double Simulation::row_cost(std::size_t i) const {
-  // A listed pair costs about as much as a wall test and an integration together (summary.json
-  // `timing` of the drums); those that list i cost little more than a sum.
+  // Rough weights (a pair it computes, a pair it only sums, its walls and integration); the
+  // measured thread speeds absorb what they miss.
   constexpr double own_pair = 1.0, listed_by = 0.25, per_particle = 1.0;
   if (!list_.built_for(p_)) return per_particle;
   const auto own = static_cast<double>(list_.end(i) - list_.begin(i));
