@@ -15,7 +15,9 @@ endif()
 # (AVX2, FMA) or native are faster where every node has them. Results are bitwise the same for
 # any thread or rank count within one build, not between builds of different GRAINBRIDGE_ARCH.
 set(GRAINBRIDGE_ARCH "x86-64-v2" CACHE STRING "-march= of Release builds")
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -march=${GRAINBRIDGE_ARCH} -fno-math-errno -DNDEBUG")
+# -ffp-contract=off: no fused multiply-adds where the instruction set has them, so that the AVX
+# lanes of dem/contact/contact_lanes.cpp round as the scalar contact kernel does in any build.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -march=${GRAINBRIDGE_ARCH} -fno-math-errno -ffp-contract=off -DNDEBUG")
 
 option(GRAINBRIDGE_WERROR "Treat compiler warnings as errors" OFF)
 find_program(CCACHE_PROGRAM ccache)
@@ -63,6 +65,8 @@ target_compile_definitions(grainbridge_common PUBLIC
                            GRAINBRIDGE_VERSION="${PROJECT_VERSION}")
 
 grainbridge_module(grainbridge_dem dem)
+# The one file built for AVX; the pair loop calls it only where the processor has AVX.
+set_source_files_properties(dem/contact/contact_lanes.cpp PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
 target_link_libraries(grainbridge_dem PUBLIC grainbridge_common OpenMP::OpenMP_CXX MPI::MPI_CXX ${VTK_LIBRARIES})
 
 grainbridge_module(grainbridge_coarse_grain coarse_grain)

@@ -138,8 +138,10 @@ inline Vec3 rolling_resistance(const ContactKinematics& k, const NormalContact& 
 }
 
 // EPSD's I_r (section 5): 1.4 (I'_i I'_j)/(I'_i + I'_j) with I' = m r^2; wall: 1.4 m R*^2.
-inline double rolling_inertia(double m_i, double r_i, double m_j, double r_j) {
-  const double a = m_i * r_i * r_i, b = m_j * r_j * r_j;
+// A template so that the SIMD lanes of contact_lanes.cpp share it.
+template <class T>
+inline T rolling_inertia(const T& m_i, const T& r_i, const T& m_j, const T& r_j) {
+  const T a = m_i * r_i * r_i, b = m_j * r_j * r_j;
   return 1.4 * a * b / (a + b);
 }
 

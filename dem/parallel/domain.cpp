@@ -171,7 +171,8 @@ std::size_t index_of(const std::vector<OrderKey>& keys, const OrderKey& k) {
 Domain::Domain(const Communicator& comm, const Simulation& whole)
     : comm_(comm),
       local_(whole.scene(), ParticleStore{},
-             SimulationOptions{whole.options_.force_bridge_kernel, false, whole.system_max_radius()}) {
+             SimulationOptions{whole.options_.force_bridge_kernel, false, whole.system_max_radius(),
+                               whole.options_.packed_pairs}) {
   local_.clock_ = whole.clock_;
   local_.sorts_ = whole.sorts_;
   local_.attach(this);
@@ -294,7 +295,7 @@ void Domain::place(std::vector<Record> owned, std::vector<WallSlot> slots, std::
   s.particle_overlap_ratio_.assign(n, 0.0);
   s.list_.hold(n, std::move(held));
   s.list_.build(s.p_, build, s.neighbour_settings());
-  s.buffer_.resize(s.list_.pairs());
+  s.fit_scratch();
   refresh_bytes_ = 0.0;
   for (const auto& list : send_) refresh_bytes_ += static_cast<double>(list.size() * ghost_state_bytes);
 }

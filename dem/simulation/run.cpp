@@ -164,6 +164,7 @@ nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, co
                  {"walls_and_sums", t.walls},
                  {"integration", t.integration}};
   j["thread_speeds"] = stepper.thread_speeds();  // relative, as the thread partition measured them
+  j["pair_kernel"] = stepper.packed_pairs() ? "avx" : "scalar";
   return j;
 }
 

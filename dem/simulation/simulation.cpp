@@ -71,6 +71,9 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
     wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
+  packed_pairs_ = options.packed_pairs && pack_kernel_available() &&
+                  pair_params_.normal == NormalModel::hertz && cohesion_ == CohesionModel::none &&
+                  !lubrication_;
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
@@ -106,7 +109,12 @@ double Simulation::sort_cell() const {
 void Simulation::rebuild_neighbours_at(const std::vector<Vec3>& build_positions) {
   list_ = NeighbourList{};
   list_.build(p_, build_positions, neighbour_settings());
+  fit_scratch();
+}
+
+void Simulation::fit_scratch() {
   buffer_.resize(list_.pairs());
+  row_losses_.resize(p_.size());
 }
 
 double Simulation::drum_omega_at(double t) const {
@@ -150,14 +158,16 @@ double pair_overlap_ratio(const ParticleStore& p, std::size_t i, std::size_t j) 
 // pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). A pair
 // clearly apart is told by its squared distance, without a sqrt; the margin lies far beyond the
 // rounding of the exact test, which decides every pair near the threshold.
+// `dist` gets the centre distance where the test needed it, and NaN where it did not.
 template <class E>
-bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid) {
+bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid, double& dist) {
+  dist = std::numeric_limits<double>::quiet_NaN();
   if (E::bridges && h.bridged) return false;
   const double touch = i.r + j.r;
   const double birth = E::bridges ? birth_distance(i.r, j.r, liquid) : 0.0;
   const double dist2 = (i.x - j.x).squaredNorm();
   if (dist2 > (touch + birth) * (touch + birth) * (1.0 + 1e-12)) return true;
-  const double dist = std::sqrt(dist2);
+  dist = std::sqrt(dist2);
   if (!(dist > 0.0)) return false;
   const double overlap = touch - dist;
   return overlap <= 0.0 && (!E::bridges || -overlap > birth);
@@ -178,7 +188,8 @@ template <class E>
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
     PairHistory& h = list_.history(k);
-    if (apart<E>(bi, bj, h, liquid_.properties)) {
+    double dist;
+    if (apart<E>(bi, bj, h, liquid_.properties, dist)) {
       clear_springs(h);
       buffer_.interacting[k] = 0;
       continue;
@@ -210,6 +221,100 @@ template <class E>
   p_.force[i] = force;
   p_.torque[i] = torque;
   particle_overlap_ratio_[i] = ratio;
+}
+
+// The pair rows [begin, end): pair_row's, or for a dry Hertz scene on a processor with AVX the
+// same sums from packed_pair_rows.
+template <class E>
+void Simulation::pair_rows(std::size_t begin, std::size_t end) {
+  if constexpr (E::normal == NormalModel::hertz && !E::bridges)
+    if (packed_pairs_) return packed_pair_rows<E>(begin, end);
+  for (std::size_t i = begin; i < end; ++i) pair_row<E>(i);
+}
+
+// pair_row over the rows [begin, end) of a dry Hertz scene: the pairs that touch, of one row or of
+// several, go through dry_hertz_pack pack_width at a time in list order, and each result is
+// summed into its row as pair_row sums it. The rows' sums, histories and buffer entries are
+// pair_row's to the bit.
+template <class E>
+[[gnu::flatten]] void Simulation::packed_pair_rows(std::size_t begin, std::size_t end) {
+  PackQueue queue;
+  for (std::size_t i = begin; i < end; ++i) {
+    const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+    p_.force[i] = p_.mass[i] * gravity_;
+    p_.torque[i] = Vec3::Zero();
+    particle_overlap_ratio_[i] = 0.0;
+    row_losses_[i] = ContactLosses{};
+    for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::size_t j = list_.partner(k);
+      const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+      PairHistory& h = list_.history(k);
+      double dist;
+      const bool is_apart = apart<E>(bi, bj, h, liquid_.properties, dist);
+      if (!is_apart && dist > 0.0) {  // dry: touching
+        queue.row[queue.size] = i, queue.entry[queue.size] = k, queue.pack.dist[queue.size] = dist;
+        if (++queue.size == pack_width) contact_pack<E>(queue);
+        continue;
+      }
+      clear_springs(h);
+      buffer_.interacting[k] = 0;
+      if (!is_apart)
+        particle_overlap_ratio_[i] = std::numeric_limits<double>::infinity();  // centres coincide
+    }
+  }
+  if (queue.size > 0) contact_pack<E>(queue);
+  for (std::size_t i = begin; i < end; ++i) losses_[i] += row_losses_[i];
+}
+
+namespace {
+
+void put(PairPack::LaneVec& a, std::size_t l, const Vec3& v) {
+  a[0][l] = v.x(), a[1][l] = v.y(), a[2][l] = v.z();
+}
+Vec3 get(const PairPack::LaneVec& a, std::size_t l) { return {a[0][l], a[1][l], a[2][l]}; }
+
+}  // namespace
+
+// The queued contacts through dry_hertz_pack, their results into the buffer, the histories and
+// their rows' sums, in queue order; empties the queue. Lanes past its size repeat its first pair.
+template <class E>
+[[gnu::flatten]] void Simulation::contact_pack(PackQueue& queue) {
+  PairPack& pack = queue.pack;
+  constexpr bool rolling = E::rolling != RollingModel::none;
+  for (std::size_t l = 0; l < pack_width; ++l) {
+    const std::size_t from = l < queue.size ? l : 0;
+    const std::size_t i = queue.row[from], k = queue.entry[from], j = list_.partner(k);
+    put(pack.x_i, l, p_.position[i]), put(pack.v_i, l, p_.velocity[i]),
+        put(pack.omega_i, l, p_.angular_velocity[i]);
+    put(pack.x_j, l, p_.position[j]), put(pack.v_j, l, p_.velocity[j]),
+        put(pack.omega_j, l, p_.angular_velocity[j]);
+    pack.r_i[l] = p_.radius[i], pack.m_i[l] = p_.mass[i], pack.r_j[l] = p_.radius[j],
+    pack.m_j[l] = p_.mass[j];
+    pack.dist[l] = pack.dist[from];
+    const PairHistory& h = list_.history(k);
+    put(pack.tangential, l, h.tangential);
+    if (rolling) put(pack.rolling, l, h.rolling);
+  }
+  dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
+  for (std::size_t l = 0; l < queue.size; ++l) {
+    const std::size_t i = queue.row[l], k = queue.entry[l];
+    PairHistory& h = list_.history(k);
+    h.tangential = get(pack.tangential, l);
+    if (rolling) h.rolling = get(pack.rolling, l);
+    const Vec3 on_i = get(pack.on_i, l);
+    buffer_.entry[k] = {on_i, get(pack.torque_j, l)};
+    buffer_.normal[k] = pack.normal[l];
+    buffer_.interacting[k] = 1;
+    ContactLosses& losses = row_losses_[i];
+    losses.normal_damping += pack.normal_damping[l];
+    losses.tangential += pack.tangential_loss[l];
+    losses.rolling += pack.rolling_loss[l];
+    const double ratio = std::max(pack.overlap[l], 0.0) / std::min(pack.r_i[l], pack.r_j[l]);
+    particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);
+    p_.force[i] += on_i;
+    p_.torque[i] += get(pack.torque_i, l);
+  }
+  queue.size = 0;
 }
 
 // The pairs that list i as partner, then the walls; with `finish`, the second half kick and the
@@ -304,7 +409,7 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
 #pragma omp for schedule(static, 1)
   for (int b = 0; b < blocks; ++b) {
     const auto t0 = Clock::now();
-    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i) pair_row<E>(i);
+    pair_rows<E>(rows_.begin(b), rows_.end(b));
     rows_.add_busy(b, seconds_since(t0));
   }
 #pragma omp master
@@ -363,7 +468,7 @@ void Simulation::compute_forces(bool whole_step) {
     clock_.drum_angle += drum_omega_at(clock_.time) * dt_;
   }
   if (wall_used_stale_) mark_used_wall_slots();
-  buffer_.resize(list_.pairs());
+  fit_scratch();
   const WallFrame wf = walls_.frame(wall_state());
   const auto owned = static_cast<std::int64_t>(p_.owned);
   const bool parallel = owned > parallel_threshold;
@@ -405,7 +510,7 @@ void Simulation::compute_forces(bool whole_step) {
       if (scene_.spatial_sort) sort_particles();
       list_.build(p_, neighbour_settings());
     }
-    buffer_.resize(list_.pairs());
+    fit_scratch();
     cut_rows(team);  // the pairs per particle have changed
     const auto t_built = Clock::now();
     timing_.neighbours += std::chrono::duration<double>(t_built - t_drift).count();

@@ -12,6 +12,7 @@
 
 #include "common/frame.hpp"
 #include "dem/contact/contact_kernel.hpp"
+#include "dem/contact/contact_lanes.hpp"
 #include "dem/neighbour/neighbour_list.hpp"
 #include "dem/particles/particle_store.hpp"
 #include "dem/scene/scene.hpp"
@@ -80,6 +81,9 @@ struct SimulationOptions {
   // The largest radius of the whole system (m), which sets the bridge reach; 0: the store's own.
   // A domain holds only part of the particles, and its reach must still be the system's.
   double system_max_radius = 0.0;
+  // Dry Hertz pairs through the AVX kernel (dem/contact/contact_lanes.hpp) where the processor
+  // has AVX; the same numbers as without, only faster.
+  bool packed_pairs = true;
 };
 
 // What a step asks of the other domains when the particles are spread over processes
@@ -149,6 +153,8 @@ class Simulation {
   // Each OpenMP thread's speed relative to the mean, as the row partition measured it.
   const std::vector<double>& thread_speeds() const { return rows_.speeds(); }
   std::int64_t sorts() const { return sorts_; }  // spatial renumberings so far ([neighbour] sort)
+  // The pairs go through the AVX kernel (dry Hertz, a processor with AVX, SimulationOptions).
+  bool packed_pairs() const { return packed_pairs_; }
   std::vector<EffectReport> effects() const;
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
@@ -175,6 +181,18 @@ class Simulation {
                    std::chrono::steady_clock::time_point& t_pairs);
   template <class E>
   void pair_row(std::size_t i);
+  template <class E>
+  void pair_rows(std::size_t begin, std::size_t end);
+  // Touching pairs waiting for dry_hertz_pack: their rows, list entries and (in the pack) distances.
+  struct PackQueue {
+    PairPack pack;
+    std::array<std::size_t, pack_width> row{}, entry{};
+    std::size_t size = 0;
+  };
+  template <class E>
+  void packed_pair_rows(std::size_t begin, std::size_t end);
+  template <class E>
+  void contact_pack(PackQueue& queue);
   template <class E>
   void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
   using ForceKernel = void (Simulation::*)(bool);
@@ -213,6 +231,9 @@ class Simulation {
   NeighbourList list_;
   RowPartition rows_;
   PairForces buffer_;
+  std::vector<ContactLosses> row_losses_;  // per row, this step's pair losses (packed_pair_rows)
+  bool packed_pairs_ = false;
+  void fit_scratch();  // buffer_ and row_losses_ for the current list and particles
   std::vector<WallSlot> wall_slots_;
   int slots_per_particle_ = 0;
   // Bit s of wall_used_[i]: slot s of particle i holds a surface (key != 0). Lets a particle far

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "dem/contact/contact_lanes.hpp"
 #include "dem_test_support.hpp"
 
 namespace grainbridge::dem {
@@ -54,6 +55,29 @@ TEST(Drum, OneAndTwoThreadsGiveBitwiseIdenticalStates) { expect_one_thread_state
 // again during the run (every RowPartition::steps_per_measurement steps): which thread computes
 // a row must not change a bit.
 TEST(Drum, ThreeThreadsAndTheirRecutRowsGiveTheOneThreadStates) { expect_one_thread_states(1000, 3); }
+
+// The dry drum through the AVX pair kernel and through the scalar one: the same bits in every
+// particle's state and in the losses it booked, on two threads with their recut rows.
+TEST(Drum, PackedPairsGiveTheScalarKernelsStates) {
+  if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
+  const Scene s = landing_drum();
+  omp_set_num_threads(2);
+  Simulation packed = make(s);
+  Simulation scalar(s, scene_particles(s), SimulationOptions{.packed_pairs = false});
+  packed.advance(3000);
+  scalar.advance(3000);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_FALSE(packed.instability());
+  EXPECT_GT(packed.frame().contacts.size(), 1000u) << "the drum should have landed";
+  const ParticleStore &a = packed.particles(), &b = scalar.particles();
+  ASSERT_EQ(a.size(), 800u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << "particle " << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "particle " << i;
+    ASSERT_EQ(packed.losses()[i].total(), scalar.losses()[i].total()) << "particle " << i;
+  }
+}
 
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {

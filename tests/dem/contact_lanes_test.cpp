@@ -1,0 +1,134 @@
+// The AVX pair kernel against the scalar one: every lane bitwise as contact_forces computes it.
+#include "dem/contact/contact_lanes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <random>
+
+#include "dem/contact/contact_kernel.hpp"
+#include "dem_test_support.hpp"
+
+namespace grainbridge::dem {
+namespace {
+
+using namespace testing;
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+#define EXPECT_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a " = " << (a) << ", scalar " << (b)
+
+void expect_bits(const Vec3& a, const Vec3& b, const char* what) {
+  for (int c = 0; c < 3; ++c)
+    EXPECT_EQ(bits(a[c]), bits(b[c])) << what << "[" << c << "] " << a[c] << " vs " << b[c];
+}
+
+struct RandomPair {
+  Vec3 x_i, v_i, omega_i, x_j, v_j, omega_j, tangential, rolling;
+  double r_i, m_i, r_j, m_j;
+};
+
+// Beads of 2 mm +-5 % overlapping by up to 2 % of a radius, in any direction, with velocities and
+// springs large enough that some lanes slide and some hit the rolling cap.
+RandomPair random_pair(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), spread(0.95, 1.05), depth(1e-7, 2e-5);
+  const auto vec = [&](double scale) {
+    const double x = unit(rng), y = unit(rng), z = unit(rng);
+    return Vec3(scale * x, scale * y, scale * z);
+  };
+  RandomPair p;
+  p.r_i = 1e-3 * spread(rng), p.r_j = 1e-3 * spread(rng);
+  p.m_i = 2460 * 4.19 * p.r_i * p.r_i * p.r_i, p.m_j = 2460 * 4.19 * p.r_j * p.r_j * p.r_j;
+  p.x_i = vec(0.05);
+  const Vec3 n = vec(1.0).normalized();
+  p.x_j = p.x_i - n * (p.r_i + p.r_j - depth(rng));
+  p.v_i = vec(0.5), p.v_j = vec(0.5), p.omega_i = vec(300.0), p.omega_j = vec(300.0);
+  p.tangential = vec(2e-6), p.rolling = vec(2e-7);
+  return p;
+}
+
+template <RollingModel Rolling>
+void expect_lanes_match_scalar(double dt) {
+  using E = Effects<NormalModel::hertz, Rolling, CohesionModel::none, false>;
+  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
+                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
+  m.rolling_damping = 0.3;
+  const ContactParameters params = contact_parameters(m, m);
+  std::mt19937_64 rng(11);
+  int sliding = 0, rolling_at_cap = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    PairPack pack;
+    RandomPair pair[pack_width];
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      const RandomPair& q = pair[l] = random_pair(rng);
+      for (int c = 0; c < 3; ++c) {
+        pack.x_i[c][l] = q.x_i[c], pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
+        pack.x_j[c][l] = q.x_j[c], pack.v_j[c][l] = q.v_j[c], pack.omega_j[c][l] = q.omega_j[c];
+        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
+      }
+      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.r_j[l] = q.r_j, pack.m_j[l] = q.m_j;
+      pack.dist[l] = (q.x_i - q.x_j).norm();
+    }
+    dry_hertz_pack(Rolling, pack, params, dt);
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      const RandomPair& q = pair[l];
+      const Body bi{q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i}, bj{q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j};
+      ContactKinematics k;
+      ASSERT_TRUE(pair_kinematics(bi, bj, k));
+      ASSERT_GT(k.overlap, 0.0);
+      PairHistory h;
+      h.tangential = q.tangential, h.rolling = q.rolling;
+      const ContactForces f = contact_forces<E>(
+          k, h, params, LiquidContext{}, rolling_inertia(q.m_i, q.r_i, q.m_j, q.r_j),
+          -std::numeric_limits<double>::infinity(), [] { return CapillaryBridge{}; }, dt, false);
+      const Vec3 tangential_after = q.tangential + k.v_tc * dt;
+      sliding += h.tangential.squaredNorm() <
+                 0.999 * (tangential_after - tangential_after.dot(k.n) * k.n).squaredNorm();
+      rolling_at_cap += Rolling != RollingModel::none && h.rolling.norm() < 0.999 * q.rolling.norm();
+      const auto lane = [&](const PairPack::LaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+      expect_bits(lane(pack.on_i), f.normal * k.n + f.tangential, "on_i");
+      expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
+      expect_bits(lane(pack.torque_j), f.torque_j, "torque_j");
+      expect_bits(lane(pack.tangential), h.tangential, "tangential spring");
+      expect_bits(lane(pack.rolling), h.rolling, "rolling spring");
+      EXPECT_BITS(pack.normal[l], f.normal);
+      EXPECT_BITS(pack.overlap[l], k.overlap);
+      EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
+      EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
+      EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  if (dt > 0.0) {  // both branches of each cap were taken
+    EXPECT_GT(sliding, 100);
+    EXPECT_LT(sliding, 1900);
+    if (Rolling != RollingModel::none) {
+      EXPECT_GT(rolling_at_cap, 100);
+    }
+  }
+}
+
+class ContactLanes : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
+  }
+};
+
+TEST_F(ContactLanes, Epsd2LanesAreTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar<RollingModel::epsd2>(2e-5);
+}
+TEST_F(ContactLanes, EpsdLanesAreTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar<RollingModel::epsd>(2e-5);
+}
+TEST_F(ContactLanes, LanesWithoutRollingAreTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar<RollingModel::none>(2e-5);
+}
+// The evaluation of the initial state (dt = 0) does not advance the springs.
+TEST_F(ContactLanes, InitialStateLanesAreTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar<RollingModel::epsd2>(0.0);
+}
+
+}  // namespace
+}  // namespace grainbridge::dem
