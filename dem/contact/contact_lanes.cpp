@@ -45,7 +45,7 @@ void store(const LaneVec& v, PairPack::LaneVec& a) { store(v.x, a[0]), store(v.y
 template <RollingModel Rolling>
 [[gnu::flatten]] void dry_hertz_lanes(PairPack& pack, const ContactParameters& p, double dt) {
   // pair_kinematics (touching: the lever arms use the overlap itself)
-  const Lanes dist = load(pack.dist), r_i = load(pack.r_i), r_j = load(pack.r_j);
+  const Lanes dist = sqrt(load(pack.dist2)), r_i = load(pack.r_i), r_j = load(pack.r_j);
   const Lanes m_i = load(pack.m_i), m_j = load(pack.m_j);
   const LaneVec omega_i = load(pack.omega_i), omega_j = load(pack.omega_j);
   const LaneVec n = (load(pack.x_i) - load(pack.x_j)) * (1.0 / dist);

@@ -22,7 +22,7 @@ struct alignas(32) PairPack {
   // in
   LaneVec x_i, v_i, omega_i, x_j, v_j, omega_j;
   Lanes r_i, m_i, r_j, m_j;
-  Lanes dist;  // |x_i - x_j| as the touching test computed it, > 0
+  Lanes dist2;  // |x_i - x_j|^2 as the touching test computed it, > 0
   // in and out: the springs xi and M_old, advanced over dt
   LaneVec tangential, rolling;
   // out

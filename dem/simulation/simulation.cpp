@@ -154,23 +154,41 @@ double pair_overlap_ratio(const ParticleStore& p, std::size_t i, std::size_t j) 
   return std::max(p.radius[i] + p.radius[j] - dist, 0.0) / std::min(p.radius[i], p.radius[j]);
 }
 
+// How a dry pair stands, as pair_kinematics would find it from the same squared distance. A pair
+// clearly apart or clearly touching is told by the squared distance, without a sqrt (the margins
+// lie far beyond its rounding); the distance itself decides every pair near the threshold. The
+// one branch is on that rare case, so that the pair loop does not stall on the half of its pairs
+// that touch.
+enum class DryPair { apart, touching, coincident };  // coincident: no normal (or centres not finite)
+
+DryPair dry_pair(double dist2, double touch) {
+  const double touch2 = touch * touch;
+  const bool far = dist2 > touch2 * (1.0 + 1e-12);
+  const bool inside = (dist2 < touch2 * (1.0 - 1e-12)) & (dist2 > 0.0);
+  if (far | inside) return inside ? DryPair::touching : DryPair::apart;
+  const double dist = std::sqrt(dist2);
+  if (!(dist > 0.0)) return DryPair::coincident;
+  return touch - dist > 0.0 ? DryPair::touching : DryPair::apart;
+}
+
 // A pair apart that no bridge holds or can form needs no kinematics: the gap alone, as
-// pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). A pair
-// clearly apart is told by its squared distance, without a sqrt; the margin lies far beyond the
-// rounding of the exact test, which decides every pair near the threshold.
-// `dist` gets the centre distance where the test needed it, and NaN where it did not.
+// pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). A wet
+// pair clearly apart is told by its squared distance, as dry_pair tells it.
 template <class E>
-bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid, double& dist) {
-  dist = std::numeric_limits<double>::quiet_NaN();
-  if (E::bridges && h.bridged) return false;
-  const double touch = i.r + j.r;
-  const double birth = E::bridges ? birth_distance(i.r, j.r, liquid) : 0.0;
+bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid) {
   const double dist2 = (i.x - j.x).squaredNorm();
-  if (dist2 > (touch + birth) * (touch + birth) * (1.0 + 1e-12)) return true;
-  dist = std::sqrt(dist2);
-  if (!(dist > 0.0)) return false;
-  const double overlap = touch - dist;
-  return overlap <= 0.0 && (!E::bridges || -overlap > birth);
+  const double touch = i.r + j.r;
+  if constexpr (!E::bridges) {
+    return dry_pair(dist2, touch) == DryPair::apart;
+  } else {
+    if (h.bridged) return false;
+    const double birth = birth_distance(i.r, j.r, liquid);
+    if (dist2 > (touch + birth) * (touch + birth) * (1.0 + 1e-12)) return true;
+    const double dist = std::sqrt(dist2);
+    if (!(dist > 0.0)) return false;
+    const double overlap = touch - dist;
+    return overlap <= 0.0 && -overlap > birth;
+  }
 }
 
 }  // namespace
@@ -188,8 +206,7 @@ template <class E>
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
     PairHistory& h = list_.history(k);
-    double dist;
-    if (apart<E>(bi, bj, h, liquid_.properties, dist)) {
+    if (apart<E>(bi, bj, h, liquid_.properties)) {
       clear_springs(h);
       buffer_.interacting[k] = 0;
       continue;
@@ -240,26 +257,25 @@ template <class E>
 [[gnu::flatten]] void Simulation::packed_pair_rows(std::size_t begin, std::size_t end) {
   PackQueue queue;
   for (std::size_t i = begin; i < end; ++i) {
-    const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+    const Vec3& x_i = p_.position[i];
+    const double r_i = p_.radius[i];
     p_.force[i] = p_.mass[i] * gravity_;
     p_.torque[i] = Vec3::Zero();
     particle_overlap_ratio_[i] = 0.0;
     row_losses_[i] = ContactLosses{};
     for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
       const std::size_t j = list_.partner(k);
-      const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+      const double dist2 = (x_i - p_.position[j]).squaredNorm();
+      const DryPair state = dry_pair(dist2, r_i + p_.radius[j]);
+      const bool touching = state == DryPair::touching;
+      if (state == DryPair::coincident) particle_overlap_ratio_[i] = std::numeric_limits<double>::infinity();
+      // Queued either way; only a touching pair advances the queue (no branch on touching).
+      queue.row[queue.size] = i, queue.entry[queue.size] = k, queue.pack.dist2[queue.size] = dist2;
+      buffer_.interacting[k] = 0;  // the pack sets its own
       PairHistory& h = list_.history(k);
-      double dist;
-      const bool is_apart = apart<E>(bi, bj, h, liquid_.properties, dist);
-      if (!is_apart && dist > 0.0) {  // dry: touching
-        queue.row[queue.size] = i, queue.entry[queue.size] = k, queue.pack.dist[queue.size] = dist;
-        if (++queue.size == pack_width) contact_pack<E>(queue);
-        continue;
-      }
-      clear_springs(h);
-      buffer_.interacting[k] = 0;
-      if (!is_apart)
-        particle_overlap_ratio_[i] = std::numeric_limits<double>::infinity();  // centres coincide
+      if (!touching & !(zero_bits(h.tangential) & zero_bits(h.rolling))) clear_springs(h);
+      queue.size += touching;
+      if (queue.size == pack_width) contact_pack<E>(queue);
     }
   }
   if (queue.size > 0) contact_pack<E>(queue);
@@ -290,7 +306,7 @@ template <class E>
         put(pack.omega_j, l, p_.angular_velocity[j]);
     pack.r_i[l] = p_.radius[i], pack.m_i[l] = p_.mass[i], pack.r_j[l] = p_.radius[j],
     pack.m_j[l] = p_.mass[j];
-    pack.dist[l] = pack.dist[from];
+    pack.dist2[l] = pack.dist2[from];
     const PairHistory& h = list_.history(k);
     put(pack.tangential, l, h.tangential);
     if (rolling) put(pack.rolling, l, h.rolling);

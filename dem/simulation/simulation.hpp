@@ -183,7 +183,7 @@ class Simulation {
   void pair_row(std::size_t i);
   template <class E>
   void pair_rows(std::size_t begin, std::size_t end);
-  // Touching pairs waiting for dry_hertz_pack: their rows, list entries and (in the pack) distances.
+  // Touching pairs waiting for dry_hertz_pack: their rows, list entries and (in the pack) squared distances.
   struct PackQueue {
     PairPack pack;
     std::array<std::size_t, pack_width> row{}, entry{};

@@ -68,7 +68,7 @@ void expect_lanes_match_scalar(double dt) {
         pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
       }
       pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.r_j[l] = q.r_j, pack.m_j[l] = q.m_j;
-      pack.dist[l] = (q.x_i - q.x_j).norm();
+      pack.dist2[l] = (q.x_i - q.x_j).squaredNorm();
     }
     dry_hertz_pack(Rolling, pack, params, dt);
     for (std::size_t l = 0; l < pack_width; ++l) {
