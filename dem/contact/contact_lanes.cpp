@@ -37,47 +37,92 @@ void assign_where(const Lanes::mask_type& mask, LaneVec& v, const LaneVec& value
   stdx::where(mask, v.z) = value.z;
 }
 
-Lanes load(const PairPack::Lanes& a) { return Lanes(a, stdx::vector_aligned); }
-LaneVec load(const PairPack::LaneVec& a) { return {load(a[0]), load(a[1]), load(a[2])}; }
-void store(const Lanes& v, PairPack::Lanes& a) { v.copy_to(a, stdx::vector_aligned); }
-void store(const LaneVec& v, PairPack::LaneVec& a) { store(v.x, a[0]), store(v.y, a[1]), store(v.z, a[2]); }
+Lanes load(const PackLanes& a) { return Lanes(a, stdx::vector_aligned); }
+LaneVec load(const PackLaneVec& a) { return {load(a[0]), load(a[1]), load(a[2])}; }
+void store(const Lanes& v, PackLanes& a) { v.copy_to(a, stdx::vector_aligned); }
+void store(const LaneVec& v, PackLaneVec& a) { store(v.x, a[0]), store(v.y, a[1]), store(v.z, a[2]); }
 
-template <RollingModel Rolling>
-[[gnu::flatten]] void dry_hertz_lanes(PairPack& pack, const ContactParameters& p, double dt) {
-  // pair_kinematics (touching: the lever arms use the overlap itself)
+// ContactKinematics, lane by lane.
+struct LaneKinematics {
+  LaneVec n;
+  Lanes overlap, v_n;
+  LaneVec v_tc, omega_rel;
+  Lanes c_i, c_j, r_eff, m_eff;
+  Lanes rolling_inertia;  // EPSD's I_r
+};
+
+// pair_kinematics of touching pairs (the lever arms use the overlap itself).
+LaneKinematics pair_lanes(const PairPack& pack) {
+  LaneKinematics k;
   const Lanes dist = sqrt(load(pack.dist2)), r_i = load(pack.r_i), r_j = load(pack.r_j);
   const Lanes m_i = load(pack.m_i), m_j = load(pack.m_j);
   const LaneVec omega_i = load(pack.omega_i), omega_j = load(pack.omega_j);
-  const LaneVec n = (load(pack.x_i) - load(pack.x_j)) * (1.0 / dist);
-  const Lanes overlap = r_i + r_j - dist;
-  const Lanes c_i = r_i - 0.5 * overlap, c_j = r_j - 0.5 * overlap;
+  k.n = (load(pack.x_i) - load(pack.x_j)) * (1.0 / dist);
+  k.overlap = r_i + r_j - dist;
+  k.c_i = r_i - 0.5 * k.overlap, k.c_j = r_j - 0.5 * k.overlap;
   const LaneVec v_rel = load(pack.v_i) - load(pack.v_j);
-  const Lanes v_n = dot(v_rel, n);
-  const LaneVec v_tc = v_rel - v_n * n - cross(c_i * omega_i + c_j * omega_j, n);
+  k.v_n = dot(v_rel, k.n);
+  k.v_tc = v_rel - k.v_n * k.n - cross(k.c_i * omega_i + k.c_j * omega_j, k.n);
+  k.omega_rel = omega_i - omega_j;
   const Lanes r_sum = r_i + r_j, m_sum = m_i + m_j;
   const Lanes both = 1.0 / (r_sum * m_sum);
-  const Lanes r_eff = r_i * r_j * m_sum * both;
-  const Lanes m_eff = m_i * m_j * r_sum * both;
+  k.r_eff = r_i * r_j * m_sum * both;
+  k.m_eff = m_i * m_j * r_sum * both;
+  k.rolling_inertia = rolling_inertia(m_i, r_i, m_j, r_j);
+  return k;
+}
+
+// wall_kinematics of touching walls.
+LaneKinematics wall_lanes(const WallPack& pack) {
+  LaneKinematics k;
+  const Lanes r_i = load(pack.r_i), m_i = load(pack.m_i);
+  const LaneVec omega_i = load(pack.omega_i);
+  k.n = load(pack.n);
+  k.overlap = load(pack.overlap);
+  k.c_i = r_i - 0.5 * k.overlap, k.c_j = 0.0;
+  const LaneVec v_rel = load(pack.v_i) - load(pack.wall_velocity);
+  k.v_n = dot(v_rel, k.n);
+  k.v_tc = v_rel - k.v_n * k.n - k.c_i * cross(omega_i, k.n);
+  k.omega_rel = (k.c_i / r_i) * omega_i;
+  k.r_eff = r_i;
+  k.m_eff = m_i;
+  k.rolling_inertia = 1.4 * m_i * r_i * r_i;
+  return k;
+}
+
+// What contact_forces gives for a dry Hertz contact, with the stiffnesses its energy needs.
+struct LaneContact {
+  Lanes normal;                // f.normal
+  LaneVec tangential;          // f.tangential
+  LaneVec torque_i, torque_j;  // f.torque_i, f.torque_j
+  Lanes k_n, k_t;
+  Lanes normal_damping, tangential_loss, rolling_loss;
+};
+
+// contact_forces for a touching dry Hertz contact; advances the springs xi and M.
+template <RollingModel Rolling>
+LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const ContactParameters& p,
+                        double dt) {
+  LaneContact f;
   // hertz_normal
-  const Lanes a = sqrt(r_eff * overlap);
-  const Lanes k_n = 4.0 / 3.0 * p.y_eff * a;
-  const Lanes k_t = 8.0 * p.g_eff * a;
-  const Lanes root_am = sqrt(a * m_eff);
+  const Lanes a = sqrt(k.r_eff * k.overlap);
+  f.k_n = 4.0 / 3.0 * p.y_eff * a;
+  f.k_t = 8.0 * p.g_eff * a;
+  const Lanes root_am = sqrt(a * k.m_eff);
   const Lanes gamma_n = p.hertz_damping_n * root_am;
   const Lanes gamma_t = p.hertz_damping_t * root_am;
-  Lanes start = overlap + v_n * dt;  // std::max(start, 0.0)
+  Lanes start = k.overlap + k.v_n * dt;  // std::max(start, 0.0)
   stdx::where(start < 0.0, start) = 0.0;
-  const Lanes k_t_before = 8.0 * p.g_eff * sqrt(r_eff * start);
-  const Lanes normal = k_n * overlap - gamma_n * v_n;
+  const Lanes k_t_before = 8.0 * p.g_eff * sqrt(k.r_eff * start);
+  const Lanes normal = f.k_n * k.overlap - gamma_n * k.v_n;
   // tangential_history, capped by the normal force (dry: F_n total is F_n Hertz)
-  LaneVec xi = load(pack.tangential);
   const Lanes spring_before = 0.5 * k_t_before * dot(xi, xi);
-  xi = xi + v_tc * dt;
-  xi = xi - dot(xi, n) * n;
-  const LaneVec elastic = -k_t * xi;
+  xi = xi + k.v_tc * dt;
+  xi = xi - dot(xi, k.n) * k.n;
+  const LaneVec elastic = -f.k_t * xi;
   const Lanes limit = p.sliding_friction * abs(normal);
   const Lanes magnitude2 = dot(elastic, elastic);
-  LaneVec spring = elastic - gamma_t * v_tc;
+  LaneVec spring = elastic - gamma_t * k.v_tc;
   const auto sliding = magnitude2 > limit * limit;
   if (stdx::any_of(sliding)) {
     Lanes scale = 1.0;
@@ -85,58 +130,97 @@ template <RollingModel Rolling>
     assign_where(sliding, spring, elastic * scale);
     assign_where(sliding, xi, xi * scale);
   }
-  store(xi, pack.tangential);
-  store(-dot(spring, v_tc) * dt - (0.5 * k_t * dot(xi, xi) - spring_before), pack.tangential_loss);
+  f.tangential_loss = -dot(spring, k.v_tc) * dt - (0.5 * f.k_t * dot(xi, xi) - spring_before);
   // rolling_resistance
   LaneVec rolling{0.0, 0.0, 0.0};
-  Lanes rolling_loss = 0.0;
+  f.rolling_loss = 0.0;
   if constexpr (Rolling != RollingModel::none) {
-    const LaneVec omega_rel = omega_i - omega_j;
-    const LaneVec omega_r = omega_rel - dot(omega_rel, n) * n;
-    const Lanes r2 = r_eff * r_eff;
-    const Lanes k_r =
-        Rolling == RollingModel::epsd2 ? k_t * r2 : 2.25 * k_n * p.rolling_friction * p.rolling_friction * r2;
+    const LaneVec omega_r = k.omega_rel - dot(k.omega_rel, k.n) * k.n;
+    const Lanes r2 = k.r_eff * k.r_eff;
+    const Lanes k_r = Rolling == RollingModel::epsd2
+                          ? f.k_t * r2
+                          : 2.25 * f.k_n * p.rolling_friction * p.rolling_friction * r2;
     Lanes half_compliance = 0.0;
     stdx::where(k_r > 0.0, half_compliance) = 0.5 / k_r;
-    LaneVec m = load(pack.rolling);
     const Lanes rolling_before = half_compliance * dot(m, m);
     m = m + k_r * omega_r * dt;
-    const Lanes m_max = p.rolling_friction * r_eff * abs(normal);
+    const Lanes m_max = p.rolling_friction * k.r_eff * abs(normal);
     const Lanes m2 = dot(m, m);
     const auto at_cap = m2 > m_max * m_max;
     if (stdx::any_of(at_cap)) assign_where(at_cap, m, m * (m_max / sqrt(m2)));
-    store(m, pack.rolling);
     rolling = -m;
-    if constexpr (Rolling == RollingModel::epsd) {
-      const Lanes i_r = rolling_inertia(m_i, r_i, m_j, r_j);
-      assign_where(!at_cap, rolling, rolling - p.rolling_damping * 2.0 * sqrt(i_r * k_r) * omega_r);
-    }
-    rolling_loss = -dot(rolling, omega_r) * dt - (half_compliance * dot(m, m) - rolling_before);
+    if constexpr (Rolling == RollingModel::epsd)
+      assign_where(!at_cap, rolling,
+                   rolling - p.rolling_damping * 2.0 * sqrt(k.rolling_inertia * k_r) * omega_r);
+    f.rolling_loss = -dot(rolling, omega_r) * dt - (half_compliance * dot(m, m) - rolling_before);
   }
-  store(rolling_loss, pack.rolling_loss);
-  store(gamma_n * v_n * v_n * dt, pack.normal_damping);
+  f.normal_damping = gamma_n * k.v_n * k.v_n * dt;
   // contact_forces adds the dry kernel's zero cohesive terms too, which turns a -0.0 into +0.0
-  const Lanes total_normal = normal + 0.0;
-  const LaneVec tangential{spring.x + 0.0, spring.y + 0.0, spring.z + 0.0};
-  const LaneVec n_x_f = cross(n, tangential);
-  store(-c_i * n_x_f + rolling, pack.torque_i);
-  store(-c_j * n_x_f - rolling, pack.torque_j);
-  store(total_normal * n + tangential, pack.on_i);
-  store(total_normal, pack.normal);
-  store(overlap, pack.overlap);
+  f.normal = normal + 0.0;
+  f.tangential = {spring.x + 0.0, spring.y + 0.0, spring.z + 0.0};
+  const LaneVec n_x_f = cross(k.n, f.tangential);
+  f.torque_i = -k.c_i * n_x_f + rolling;
+  f.torque_j = -k.c_j * n_x_f - rolling;
+  return f;
 }
+
+template <RollingModel Rolling>
+[[gnu::flatten]] void pair_pack(PairPack& pack, const ContactParameters& p, double dt) {
+  const LaneKinematics k = pair_lanes(pack);
+  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
+  store(xi, pack.tangential), store(m, pack.rolling);
+  store(f.normal * k.n + f.tangential, pack.on_i);
+  store(f.torque_i, pack.torque_i), store(f.torque_j, pack.torque_j);
+  store(f.normal, pack.normal), store(k.overlap, pack.overlap);
+  store(f.normal_damping, pack.normal_damping), store(f.tangential_loss, pack.tangential_loss);
+  store(f.rolling_loss, pack.rolling_loss);
+}
+
+template <RollingModel Rolling>
+[[gnu::flatten]] void wall_pack(WallPack& pack, const ContactParameters& p, double dt) {
+  const LaneKinematics k = wall_lanes(pack);
+  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
+  store(xi, pack.tangential), store(m, pack.rolling);
+  store(f.normal * k.n, pack.force_normal), store(f.tangential, pack.force_tangential);
+  store(f.torque_i, pack.torque_i);
+  // contact_elastic_energy: 2/5 k_n delta^2 + 1/2 k_t |xi|^2
+  store(0.4 * f.k_n * k.overlap * k.overlap + 0.5 * f.k_t * dot(xi, xi), pack.elastic_energy);
+  store(f.normal_damping, pack.normal_damping), store(f.tangential_loss, pack.tangential_loss);
+  store(f.rolling_loss, pack.rolling_loss);
+}
+
+// The model as a template argument.
+template <template <RollingModel> class Kernel, class Pack>
+void with_rolling(RollingModel rolling, Pack& pack, const ContactParameters& p, double dt) {
+  switch (rolling) {
+    case RollingModel::none:
+      return Kernel<RollingModel::none>::run(pack, p, dt);
+    case RollingModel::epsd:
+      return Kernel<RollingModel::epsd>::run(pack, p, dt);
+    case RollingModel::epsd2:
+      return Kernel<RollingModel::epsd2>::run(pack, p, dt);
+  }
+}
+
+template <RollingModel R>
+struct PairKernel {
+  static void run(PairPack& pack, const ContactParameters& p, double dt) { pair_pack<R>(pack, p, dt); }
+};
+template <RollingModel R>
+struct WallKernel {
+  static void run(WallPack& pack, const ContactParameters& p, double dt) { wall_pack<R>(pack, p, dt); }
+};
 
 }  // namespace
 
 void dry_hertz_pack(RollingModel rolling, PairPack& pack, const ContactParameters& p, double dt) {
-  switch (rolling) {
-    case RollingModel::none:
-      return dry_hertz_lanes<RollingModel::none>(pack, p, dt);
-    case RollingModel::epsd:
-      return dry_hertz_lanes<RollingModel::epsd>(pack, p, dt);
-    case RollingModel::epsd2:
-      return dry_hertz_lanes<RollingModel::epsd2>(pack, p, dt);
-  }
+  with_rolling<PairKernel>(rolling, pack, p, dt);
+}
+
+void dry_hertz_wall_pack(RollingModel rolling, WallPack& pack, const ContactParameters& p, double dt) {
+  with_rolling<WallKernel>(rolling, pack, p, dt);
 }
 
 }  // namespace grainbridge::dem

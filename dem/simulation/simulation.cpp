@@ -284,10 +284,8 @@ template <class E>
 
 namespace {
 
-void put(PairPack::LaneVec& a, std::size_t l, const Vec3& v) {
-  a[0][l] = v.x(), a[1][l] = v.y(), a[2][l] = v.z();
-}
-Vec3 get(const PairPack::LaneVec& a, std::size_t l) { return {a[0][l], a[1][l], a[2][l]}; }
+void put(PackLaneVec& a, std::size_t l, const Vec3& v) { a[0][l] = v.x(), a[1][l] = v.y(), a[2][l] = v.z(); }
+Vec3 get(const PackLaneVec& a, std::size_t l) { return {a[0][l], a[1][l], a[2][l]}; }
 
 }  // namespace
 
@@ -333,20 +331,61 @@ template <class E>
   queue.size = 0;
 }
 
-// The pairs that list i as partner, then the walls; with `finish`, the second half kick and the
-// stability test of i.
-template <class E>
-[[gnu::flatten]] void Simulation::particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst,
-                                               int& bad) {
-  Vec3 force = p_.force[i];
-  Vec3 torque = p_.torque[i];
-  double ratio = particle_overlap_ratio_[i];
+// The pairs that list i as partner, summed into its force and torque.
+void Simulation::reverse_sums(std::size_t i, Vec3& force, Vec3& torque) const {
   for (std::size_t r = list_.reverse_begin(i); r < list_.reverse_end(i); ++r) {
     const std::size_t k = list_.reverse_entry(r);
     if (!buffer_.interacting[k]) continue;
     force -= buffer_.entry[k].force;
     torque += buffer_.entry[k].torque_j;
   }
+}
+
+// The slot of particle i that keeps the history of surface `key`, or a fresh one (-1: none free,
+// which cannot happen, as max_touches() bounds the surfaces); `used` marks the slots in use.
+int Simulation::wall_slot(WallSlot* slots, std::uint32_t& used, std::int64_t key) const {
+  for (std::uint32_t m = used; m != 0; m &= m - 1)
+    if (slots[std::countr_zero(m)].key == key) return std::countr_zero(m);
+  const int s = std::countr_zero(~used);  // the first free slot
+  if (s >= slots_per_particle_) return -1;
+  slots[s] = WallSlot{};
+  slots[s].key = key;
+  used |= 1u << s;
+  return s;
+}
+
+// Frees the slots of particle i that no surface came near this step (a free slot, key 0, is
+// always a default slot: only slots that held a surface need clearing).
+void Simulation::release_wall_slots(std::size_t i, WallSlot* slots, std::uint32_t used, std::uint32_t seen) {
+  for (std::uint32_t m = used & ~seen; m != 0; m &= m - 1) slots[std::countr_zero(m)] = WallSlot{};
+  wall_used_[i] = used & seen;
+}
+
+// After its walls: with `finish`, the wall work, the second half kick and the stability test of i.
+void Simulation::finish_particle(std::size_t i, const WallFrame& wf, bool finish, double power,
+                                 bool near_wall, double& worst, int& bad) {
+  if (!finish) return;
+  wall_work_[i] += power * dt_;
+  const double half = 0.5 * dt_;
+  p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
+  p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
+  worst = std::max(worst, particle_overlap_ratio_[i]);
+  // A centre outside the walls is always within reach of one of them (its overlap with that
+  // surface exceeds its radius), so particles no wall came near need no outside() test.
+  if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
+    bad = 1;
+  else if (near_wall && walls_.outside(p_.position[i], wf.state))
+    bad = 1;
+}
+
+// The pairs that list i as partner, then the walls, then finish_particle.
+template <class E>
+[[gnu::flatten]] void Simulation::particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst,
+                                               int& bad) {
+  Vec3 force = p_.force[i];
+  Vec3 torque = p_.torque[i];
+  double ratio = particle_overlap_ratio_[i];
+  reverse_sums(i, force, torque);
   WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
   std::uint32_t seen = 0;
   double power = 0.0;
@@ -356,19 +395,8 @@ template <class E>
   std::uint32_t used = wall_used_[i];
   walls_.near(bi.x, bi.r, reach, wf, [&](const WallTouch& t) {
     near_wall = true;
-    int s = -1;
-    for (std::uint32_t m = used; m != 0; m &= m - 1)
-      if (slots[std::countr_zero(m)].key == t.key) {
-        s = std::countr_zero(m);
-        break;
-      }
-    if (s < 0) {
-      s = std::countr_zero(~used);           // the first free slot
-      if (s >= slots_per_particle_) return;  // cannot happen: max_touches() bounds the surfaces
-      slots[s] = WallSlot{};
-      slots[s].key = t.key;
-      used |= 1u << s;
-    }
+    const int s = wall_slot(slots, used, t.key);
+    if (s < 0) return;
     seen |= 1u << s;
     WallSlot& slot = slots[s];
     ContactKinematics kin;
@@ -392,24 +420,113 @@ template <class E>
     power += on_particle.dot(t.velocity);
     ratio = std::max(ratio, std::max(t.overlap, 0.0) / bi.r);
   });
-  // A free slot (key 0) is always a default slot: only slots that held a surface need clearing.
-  for (std::uint32_t m = used & ~seen; m != 0; m &= m - 1) slots[std::countr_zero(m)] = WallSlot{};
-  wall_used_[i] = used & seen;
+  release_wall_slots(i, slots, used, seen);
   p_.force[i] = force;
   p_.torque[i] = torque;
-  if (finish) wall_work_[i] += power * dt_;
   particle_overlap_ratio_[i] = ratio;
-  if (!finish) return;
-  const double half = 0.5 * dt_;
-  p_.velocity[i] += half * p_.inverse_mass[i] * force;
-  p_.angular_velocity[i] += half * p_.inverse_inertia[i] * torque;
-  worst = std::max(worst, ratio);
-  // A centre outside the walls is always within reach of one of them (its overlap with that
-  // surface exceeds its radius), so particles no wall came near need no outside() test.
-  if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.angular_velocity[i].allFinite())
-    bad = 1;
-  else if (near_wall && walls_.outside(p_.position[i], wf.state))
-    bad = 1;
+  finish_particle(i, wf, finish, power, near_wall, worst, bad);
+}
+
+// The particle rows [begin, end) of a dry Hertz scene (packed_pairs_): particle_row's sums, with
+// the wall contacts of several particles four at a time through dry_hertz_wall_pack. A batch of
+// particles takes its reverse sums and queues its wall contacts; once the queue is empty, each
+// particle of the batch is finished. Every sum runs in particle_row's order, to the bit.
+template <class E>
+[[gnu::flatten]] void Simulation::packed_particle_rows(std::size_t begin, std::size_t end,
+                                                       const WallFrame& wf, bool finish, double& worst,
+                                                       int& bad) {
+  WallQueue queue;
+  std::array<double, WallQueue::batch> power;
+  std::array<bool, WallQueue::batch> near_wall;
+  for (std::size_t first = begin; first < end; first += WallQueue::batch) {
+    const std::size_t last = std::min(first + WallQueue::batch, end);
+    queue.first = first;
+    for (std::size_t i = first; i < last; ++i) {
+      power[i - first] = 0.0, near_wall[i - first] = false;
+      if (p_.is_ghost(i)) continue;
+      reverse_sums(i, p_.force[i], p_.torque[i]);
+      WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
+      std::uint32_t used = wall_used_[i], seen = 0;
+      walls_.near(p_.position[i], p_.radius[i], 0.0, wf, [&](const WallTouch& t) {
+        near_wall[i - first] = true;
+        const int s = wall_slot(slots, used, t.key);
+        if (s < 0) return;
+        seen |= 1u << s;
+        queue.add(i, slots[s], t);
+        if (queue.size == pack_width) wall_contact_pack<E>(queue, power);
+      });
+      release_wall_slots(i, slots, used, seen);
+    }
+    if (queue.size > 0) wall_contact_pack<E>(queue, power);
+    for (std::size_t i = first; i < last; ++i)
+      if (!p_.is_ghost(i)) finish_particle(i, wf, finish, power[i - first], near_wall[i - first], worst, bad);
+  }
+}
+
+void Simulation::WallQueue::add(std::size_t i, WallSlot& s, const WallTouch& t) {
+  particle[size] = i, slot[size] = &s, frame_id[size] = t.frame_id, point[size] = t.point;
+  put(pack.n, size, t.n), put(pack.wall_velocity, size, t.velocity);
+  pack.overlap[size] = t.overlap;
+  ++size;
+}
+
+// The queued wall contacts through dry_hertz_wall_pack, their results into their slots and their
+// particles' sums (power: the wall power per particle of the batch), in queue order; empties the
+// queue. Lanes past its size repeat its first contact.
+template <class E>
+[[gnu::flatten]] void Simulation::wall_contact_pack(WallQueue& queue,
+                                                    std::array<double, WallQueue::batch>& power) {
+  WallPack& pack = queue.pack;
+  constexpr bool rolling = E::rolling != RollingModel::none;
+  for (std::size_t l = 0; l < pack_width; ++l) {
+    const std::size_t from = l < queue.size ? l : 0;
+    const std::size_t i = queue.particle[from];
+    put(pack.v_i, l, p_.velocity[i]), put(pack.omega_i, l, p_.angular_velocity[i]);
+    pack.r_i[l] = p_.radius[i], pack.m_i[l] = p_.mass[i];
+    if (from != l) {
+      put(pack.n, l, get(pack.n, from)), put(pack.wall_velocity, l, get(pack.wall_velocity, from));
+      pack.overlap[l] = pack.overlap[from];
+    }
+    const PairHistory& h = queue.slot[from]->history;
+    put(pack.tangential, l, h.tangential);
+    if (rolling) put(pack.rolling, l, h.rolling);
+  }
+  dry_hertz_wall_pack(E::rolling, pack, wall_params_, spring_dt_);
+  for (std::size_t l = 0; l < queue.size; ++l) {
+    const std::size_t i = queue.particle[l];
+    WallSlot& slot = *queue.slot[l];
+    slot.history.tangential = get(pack.tangential, l);
+    if (rolling) slot.history.rolling = get(pack.rolling, l);
+    ContactLosses& losses = losses_[i];
+    losses.normal_damping += pack.normal_damping[l];
+    losses.tangential += pack.tangential_loss[l];
+    losses.rolling += pack.rolling_loss[l];
+    slot.frame_id = queue.frame_id[l];
+    slot.point = queue.point[l];
+    slot.force_normal = get(pack.force_normal, l);
+    slot.force_tangential = get(pack.force_tangential, l);
+    slot.capillary = 0.0;
+    slot.elastic_energy = pack.elastic_energy[l];
+    slot.bridge_energy = 0.0;
+    slot.interacting = true;
+    const Vec3 on_particle = slot.force_normal + slot.force_tangential;
+    p_.force[i] += on_particle;
+    p_.torque[i] += get(pack.torque_i, l);
+    power[i - queue.first] += on_particle.dot(get(pack.wall_velocity, l));
+    const double ratio = std::max(pack.overlap[l], 0.0) / pack.r_i[l];
+    particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);
+  }
+  queue.size = 0;
+}
+
+// The particle rows [begin, end): particle_row's, or packed_particle_rows' with packed_pairs_.
+template <class E>
+void Simulation::particle_rows(std::size_t begin, std::size_t end, const WallFrame& wf, bool finish,
+                               double& worst, int& bad) {
+  if constexpr (E::normal == NormalModel::hertz && !E::bridges)
+    if (packed_pairs_) return packed_particle_rows<E>(begin, end, wf, finish, worst, bad);
+  for (std::size_t i = begin; i < end; ++i)
+    if (!p_.is_ghost(i)) particle_row<E>(i, wf, finish, worst, bad);
 }
 
 // The pair rows, then (after the barrier that makes the buffer complete) the particle rows; run by
@@ -433,8 +550,7 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
 #pragma omp for schedule(static, 1) reduction(max : worst, bad)
   for (int b = 0; b < blocks; ++b) {
     const auto t0 = Clock::now();
-    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i)
-      if (!p_.is_ghost(i)) particle_row<E>(i, wf, finish, worst, bad);
+    particle_rows<E>(rows_.begin(b), rows_.end(b), wf, finish, worst, bad);
     rows_.add_busy(b, seconds_since(t0));
   }
 }

@@ -195,6 +195,30 @@ class Simulation {
   void contact_pack(PackQueue& queue);
   template <class E>
   void particle_row(std::size_t i, const WallFrame& wf, bool finish, double& worst, int& bad);
+  template <class E>
+  void particle_rows(std::size_t begin, std::size_t end, const WallFrame& wf, bool finish, double& worst,
+                     int& bad);
+  void reverse_sums(std::size_t i, Vec3& force, Vec3& torque) const;
+  int wall_slot(WallSlot* slots, std::uint32_t& used, std::int64_t key) const;
+  void release_wall_slots(std::size_t i, WallSlot* slots, std::uint32_t used, std::uint32_t seen);
+  void finish_particle(std::size_t i, const WallFrame& wf, bool finish, double power, bool near_wall,
+                       double& worst, int& bad);
+  // Touching wall contacts waiting for dry_hertz_wall_pack, of a batch of particles from `first`.
+  struct WallQueue {
+    static constexpr std::size_t batch = 32;
+    WallPack pack;
+    std::array<std::size_t, pack_width> particle{};
+    std::array<WallSlot*, pack_width> slot{};
+    std::array<std::int64_t, pack_width> frame_id{};
+    std::array<Vec3, pack_width> point;
+    std::size_t size = 0, first = 0;
+    void add(std::size_t i, WallSlot& s, const WallTouch& t);
+  };
+  template <class E>
+  void packed_particle_rows(std::size_t begin, std::size_t end, const WallFrame& wf, bool finish,
+                            double& worst, int& bad);
+  template <class E>
+  void wall_contact_pack(WallQueue& queue, std::array<double, WallQueue::batch>& power);
   using ForceKernel = void (Simulation::*)(bool);
   static ForceKernel select_kernel(NormalModel normal, RollingModel rolling, CohesionModel cohesion,
                                    bool lubrication);

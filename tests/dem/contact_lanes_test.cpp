@@ -1,4 +1,4 @@
-// The AVX pair kernel against the scalar one: every lane bitwise as contact_forces computes it.
+// The AVX pair and wall kernels against the scalar one: every lane bitwise as contact_forces computes it.
 #include "dem/contact/contact_lanes.hpp"
 
 #include <gtest/gtest.h>
@@ -86,7 +86,7 @@ void expect_lanes_match_scalar(double dt) {
       sliding += h.tangential.squaredNorm() <
                  0.999 * (tangential_after - tangential_after.dot(k.n) * k.n).squaredNorm();
       rolling_at_cap += Rolling != RollingModel::none && h.rolling.norm() < 0.999 * q.rolling.norm();
-      const auto lane = [&](const PairPack::LaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
       expect_bits(lane(pack.on_i), f.normal * k.n + f.tangential, "on_i");
       expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
       expect_bits(lane(pack.torque_j), f.torque_j, "torque_j");
@@ -109,6 +109,65 @@ void expect_lanes_match_scalar(double dt) {
   }
 }
 
+// A bead pressed into a wall of any orientation, the wall moving as a drum's surface does.
+template <RollingModel Rolling>
+void expect_wall_lanes_match_scalar(double dt) {
+  using E = Effects<NormalModel::hertz, Rolling, CohesionModel::none, false>;
+  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
+                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
+  m.rolling_damping = 0.3;
+  const ContactParameters params = contact_parameters(m, m);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> depth(1e-7, 2e-5);
+  int sliding = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    WallPack pack;
+    RandomPair bead[pack_width];
+    Vec3 normal[pack_width], wall_velocity[pack_width];
+    double overlap[pack_width];
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      RandomPair& q = bead[l] = random_pair(rng);
+      normal[l] = (q.x_i - q.x_j).normalized(), wall_velocity[l] = q.v_j, overlap[l] = depth(rng);
+      for (int c = 0; c < 3; ++c) {
+        pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
+        pack.n[c][l] = normal[l][c], pack.wall_velocity[c][l] = wall_velocity[l][c];
+        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
+      }
+      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.overlap[l] = overlap[l];
+    }
+    dry_hertz_wall_pack(Rolling, pack, params, dt);
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      const RandomPair& q = bead[l];
+      const Body bi{q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i};
+      ContactKinematics k;
+      wall_kinematics(bi, normal[l], overlap[l], wall_velocity[l], k);
+      PairHistory h;
+      h.tangential = q.tangential, h.rolling = q.rolling;
+      const ContactForces f = contact_forces<E>(
+          k, h, params, LiquidContext{}, 1.4 * q.m_i * q.r_i * q.r_i,
+          -std::numeric_limits<double>::infinity(), [] { return CapillaryBridge{}; }, dt, true);
+      const Vec3 tangential_after = q.tangential + k.v_tc * dt;
+      sliding += h.tangential.squaredNorm() <
+                 0.999 * (tangential_after - tangential_after.dot(k.n) * k.n).squaredNorm();
+      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+      expect_bits(lane(pack.force_normal), f.normal * k.n, "force_normal");
+      expect_bits(lane(pack.force_tangential), f.tangential, "force_tangential");
+      expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
+      expect_bits(lane(pack.tangential), h.tangential, "tangential spring");
+      expect_bits(lane(pack.rolling), h.rolling, "rolling spring");
+      EXPECT_BITS(pack.elastic_energy[l], f.elastic_energy);
+      EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
+      EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
+      EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  if (dt > 0.0) {
+    EXPECT_GT(sliding, 100);
+    EXPECT_LT(sliding, 1900);
+  }
+}
+
 class ContactLanes : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -128,6 +187,19 @@ TEST_F(ContactLanes, LanesWithoutRollingAreTheScalarKernelBitForBit) {
 // The evaluation of the initial state (dt = 0) does not advance the springs.
 TEST_F(ContactLanes, InitialStateLanesAreTheScalarKernelBitForBit) {
   expect_lanes_match_scalar<RollingModel::epsd2>(0.0);
+}
+
+TEST_F(ContactLanes, Epsd2WallLanesAreTheScalarKernelBitForBit) {
+  expect_wall_lanes_match_scalar<RollingModel::epsd2>(2e-5);
+}
+TEST_F(ContactLanes, EpsdWallLanesAreTheScalarKernelBitForBit) {
+  expect_wall_lanes_match_scalar<RollingModel::epsd>(2e-5);
+}
+TEST_F(ContactLanes, WallLanesWithoutRollingAreTheScalarKernelBitForBit) {
+  expect_wall_lanes_match_scalar<RollingModel::none>(2e-5);
+}
+TEST_F(ContactLanes, InitialStateWallLanesAreTheScalarKernelBitForBit) {
+  expect_wall_lanes_match_scalar<RollingModel::epsd2>(0.0);
 }
 
 }  // namespace
