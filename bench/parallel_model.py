@@ -21,7 +21,7 @@ import pathlib
 
 RESULTS = pathlib.Path(__file__).resolve().parent / "results"
 
-T_P = 1.0 / 6.1e6  # s per particle-step, paper drum, 1 rank x 1 thread (bench/results/parallel_speed.csv, 2026-12-23)
+T_P = 1.0 / 7.5e6  # s per particle-step, paper drum, 1 rank x 1 thread (bench/results/parallel_speed.csv, 2026-12-24)
 C_G = 0.5  # a ghost's pairs with owned particles are computed on both sides: about half a particle
 K = 3000  # steps between rebuilds: the settled paper drum, turning, did not rebuild in 3,000 steps
 ALPHA = 2e-6  # s per message (InfiniBand class interconnect)
