@@ -4,6 +4,7 @@
 // no AVX code can stand in for a function that the rest of the program compiles without AVX.
 #include "dem/contact/contact_lanes.hpp"
 
+#include <cmath>
 #include <experimental/simd>
 
 #include "dem/contact/hertz_mindlin.hpp"  // rolling_inertia, a template for the lanes too
@@ -59,7 +60,9 @@ LaneKinematics pair_lanes(const PairPack& pack) {
   const LaneVec omega_i = load(pack.omega_i), omega_j = load(pack.omega_j);
   k.n = (load(pack.x_i) - load(pack.x_j)) * (1.0 / dist);
   k.overlap = r_i + r_j - dist;
-  k.c_i = r_i - 0.5 * k.overlap, k.c_j = r_j - 0.5 * k.overlap;
+  Lanes touch = k.overlap;  // std::max(overlap, 0.0): a bridged pair apart has the full lever arms
+  stdx::where(touch < 0.0, touch) = 0.0;
+  k.c_i = r_i - 0.5 * touch, k.c_j = r_j - 0.5 * touch;
   const LaneVec v_rel = load(pack.v_i) - load(pack.v_j);
   k.v_n = dot(v_rel, k.n);
   k.v_tc = v_rel - k.v_n * k.n - cross(k.c_i * omega_i + k.c_j * omega_j, k.n);
@@ -100,9 +103,11 @@ struct LaneContact {
 };
 
 // contact_forces for a touching dry Hertz contact; advances the springs xi and M.
-template <RollingModel Rolling>
+// `cohesive`: the bridge's normal force (negative: attractive; dry: 0); Wet caps friction by the Hertz
+// force plus friction_total_weight times it, as contact_forces does for a scene with bridges.
+template <RollingModel Rolling, bool Wet = false>
 LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const ContactParameters& p,
-                        double dt) {
+                        double dt, const Lanes& cohesive = 0.0, double friction_total_weight = 0.0) {
   LaneContact f;
   // hertz_normal
   const Lanes a = sqrt(k.r_eff * k.overlap);
@@ -115,12 +120,14 @@ LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const 
   stdx::where(start < 0.0, start) = 0.0;
   const Lanes k_t_before = 8.0 * p.g_eff * sqrt(k.r_eff * start);
   const Lanes normal = f.k_n * k.overlap - gamma_n * k.v_n;
+  Lanes cap_normal = normal;
+  if constexpr (Wet) cap_normal = normal + friction_total_weight * cohesive;
   // tangential_history, capped by the normal force (dry: F_n total is F_n Hertz)
   const Lanes spring_before = 0.5 * k_t_before * dot(xi, xi);
   xi = xi + k.v_tc * dt;
   xi = xi - dot(xi, k.n) * k.n;
   const LaneVec elastic = -f.k_t * xi;
-  const Lanes limit = p.sliding_friction * abs(normal);
+  const Lanes limit = p.sliding_friction * abs(cap_normal);
   const Lanes magnitude2 = dot(elastic, elastic);
   LaneVec spring = elastic - gamma_t * k.v_tc;
   const auto sliding = magnitude2 > limit * limit;
@@ -144,7 +151,7 @@ LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const 
     stdx::where(k_r > 0.0, half_compliance) = 0.5 / k_r;
     const Lanes rolling_before = half_compliance * dot(m, m);
     m = m + k_r * omega_r * dt;
-    const Lanes m_max = p.rolling_friction * k.r_eff * abs(normal);
+    const Lanes m_max = p.rolling_friction * k.r_eff * abs(cap_normal);
     const Lanes m2 = dot(m, m);
     const auto at_cap = m2 > m_max * m_max;
     if (stdx::any_of(at_cap)) assign_where(at_cap, m, m * (m_max / sqrt(m2)));
@@ -155,8 +162,8 @@ LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const 
     f.rolling_loss = -dot(rolling, omega_r) * dt - (half_compliance * dot(m, m) - rolling_before);
   }
   f.normal_damping = gamma_n * k.v_n * k.v_n * dt;
-  // contact_forces adds the dry kernel's zero cohesive terms too, which turns a -0.0 into +0.0
-  f.normal = normal + 0.0;
+  // contact_forces adds the cohesive terms (a dry kernel's zeros too, which turn a -0.0 into +0.0)
+  f.normal = normal + cohesive;
   f.tangential = {spring.x + 0.0, spring.y + 0.0, spring.z + 0.0};
   const LaneVec n_x_f = cross(k.n, f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
@@ -191,6 +198,57 @@ template <RollingModel Rolling>
   store(f.rolling_loss, pack.rolling_loss);
 }
 
+// A capillary bridge's attractive force at `gap` (capillary_force in capillary_bridge.hpp); exp()
+// lane by lane, the library's own, as the scalar law calls it.
+template <CohesionModel Law>
+Lanes capillary_lanes(const WetPairPack& pack, const Lanes& gap) {
+  Lanes s = gap;  // std::max(gap, 0.0)
+  stdx::where(s < 0.0, s) = 0.0;
+  const Lanes prefactor = load(pack.prefactor), gap_scale = load(pack.gap_scale);
+  if constexpr (Law == CohesionModel::willett) {
+    const Lanes scaled = gap_scale * s;
+    return prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
+  } else {
+    const Lanes exponent = gap_scale * s;
+    const Lanes e([&](auto l) { return std::exp(double(exponent[l])); });
+    return prefactor * (load(pack.c) + load(pack.exp_b) * e);
+  }
+}
+
+// contact_forces of a wet pair without lubrication whose bridge state the pair loop has already
+// advanced: a touching pair takes the whole contact law with the bridge's pull, a bridged pair
+// apart only the pull, its springs reset.
+template <RollingModel Rolling, CohesionModel Law>
+[[gnu::flatten]] void wet_pair_pack(WetPairPack& pack, const ContactParameters& p,
+                                    double friction_total_weight, double dt) {
+  const LaneKinematics k = pair_lanes(pack);
+  const auto touching = k.overlap > 0.0;
+  const auto bridged = load(pack.bridged) > 0.5;
+  Lanes cohesive = 0.0;
+  if (stdx::any_of(bridged))
+    stdx::where(bridged, cohesive) = cohesive - capillary_lanes<Law>(pack, -k.overlap);
+  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  LaneContact f = hertz_lanes<Rolling, true>(k, xi, m, p, dt, cohesive, friction_total_weight);
+  // Apart: only the bridge acts, no spring, no loss.
+  const auto apart = !touching;
+  const LaneVec zero{0.0, 0.0, 0.0};
+  assign_where(apart, xi, zero), assign_where(apart, m, zero);
+  stdx::where(apart, f.normal) = cohesive;
+  assign_where(apart, f.tangential, zero);
+  const LaneVec n_x_zero = cross(k.n, zero);
+  assign_where(apart, f.torque_i, -k.c_i * n_x_zero);
+  assign_where(apart, f.torque_j, -k.c_j * n_x_zero);
+  stdx::where(apart, f.normal_damping) = 0.0;
+  stdx::where(apart, f.tangential_loss) = 0.0;
+  stdx::where(apart, f.rolling_loss) = 0.0;
+  store(xi, pack.tangential), store(m, pack.rolling);
+  store(f.normal * k.n + f.tangential, pack.on_i);
+  store(f.torque_i, pack.torque_i), store(f.torque_j, pack.torque_j);
+  store(f.normal, pack.normal), store(k.overlap, pack.overlap);
+  store(f.normal_damping, pack.normal_damping), store(f.tangential_loss, pack.tangential_loss);
+  store(f.rolling_loss, pack.rolling_loss);
+}
+
 // The model as a template argument.
 template <template <RollingModel> class Kernel, class Pack>
 void with_rolling(RollingModel rolling, Pack& pack, const ContactParameters& p, double dt) {
@@ -221,6 +279,24 @@ void dry_hertz_pack(RollingModel rolling, PairPack& pack, const ContactParameter
 
 void dry_hertz_wall_pack(RollingModel rolling, WallPack& pack, const ContactParameters& p, double dt) {
   with_rolling<WallKernel>(rolling, pack, p, dt);
+}
+
+void wet_hertz_pack(RollingModel rolling, CohesionModel law, WetPairPack& pack, const ContactParameters& p,
+                    double friction_total_weight, double dt) {
+  const auto run = [&]<CohesionModel Law>() {
+    switch (rolling) {
+      case RollingModel::none:
+        return wet_pair_pack<RollingModel::none, Law>(pack, p, friction_total_weight, dt);
+      case RollingModel::epsd:
+        return wet_pair_pack<RollingModel::epsd, Law>(pack, p, friction_total_weight, dt);
+      case RollingModel::epsd2:
+        return wet_pair_pack<RollingModel::epsd2, Law>(pack, p, friction_total_weight, dt);
+    }
+  };
+  if (law == CohesionModel::willett)
+    run.template operator()<CohesionModel::willett>();
+  else
+    run.template operator()<CohesionModel::soulie>();
 }
 
 }  // namespace grainbridge::dem

@@ -72,8 +72,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   packed_pairs_ = options.packed_pairs && pack_kernel_available() &&
-                  pair_params_.normal == NormalModel::hertz && cohesion_ == CohesionModel::none &&
-                  !lubrication_;
+                  pair_params_.normal == NormalModel::hertz && !lubrication_;
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
@@ -244,7 +243,7 @@ template <class E>
 // same sums from packed_pair_rows.
 template <class E>
 void Simulation::pair_rows(std::size_t begin, std::size_t end) {
-  if constexpr (E::normal == NormalModel::hertz && !E::bridges)
+  if constexpr (E::normal == NormalModel::hertz && !E::lubrication)
     if (packed_pairs_) return packed_pair_rows<E>(begin, end);
   for (std::size_t i = begin; i < end; ++i) pair_row<E>(i);
 }
@@ -263,6 +262,10 @@ template <class E>
     p_.torque[i] = Vec3::Zero();
     particle_overlap_ratio_[i] = 0.0;
     row_losses_[i] = ContactLosses{};
+    if constexpr (E::bridges) {
+      queue_wet_pairs<E>(i, queue);
+      continue;
+    }
     for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
       const std::size_t j = list_.partner(k);
       const double dist2 = (x_i - p_.position[j]).squaredNorm();
@@ -282,6 +285,48 @@ template <class E>
   for (std::size_t i = begin; i < end; ++i) losses_[i] += row_losses_[i];
 }
 
+// packed_pair_rows' row i of a wet scene: pairs apart are cleared as pair_row clears them; the
+// others have their bridge born or broken here (as contact_forces would, with the bridge's
+// formation loss) and are queued, touching or not.
+template <class E>
+void Simulation::queue_wet_pairs(std::size_t i, PackQueue& queue) {
+  const Body bi{p_.position[i], p_.velocity[i], p_.angular_velocity[i], p_.radius[i], p_.mass[i]};
+  const LiquidProperties& liquid = liquid_.properties;
+  for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
+    const std::size_t j = list_.partner(k);
+    const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
+    PairHistory& h = list_.history(k);
+    if (apart<E>(bi, bj, h, liquid)) {
+      clear_springs(h);
+      buffer_.interacting[k] = 0;
+      continue;
+    }
+    const double dist2 = (bi.x - bj.x).squaredNorm();
+    if (!(dist2 > 0.0)) {  // no normal: centres coincide
+      clear_springs(h);
+      buffer_.interacting[k] = 0;
+      particle_overlap_ratio_[i] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double gap = -(bi.r + bj.r - std::sqrt(dist2));
+    const bool present =
+        bridge_present_after(h.bridged, gap, birth_distance(bi.r, bj.r, liquid), h.bridge.rupture_distance);
+    double formation = 0.0;
+    if (present && !h.bridged) {
+      h.bridge = form_bridge(bi.r, bj.r, liquid);
+      formation = capillary_energy(h.bridge, E::cohesion, gap);
+    }
+    h.bridged = present;
+    const std::size_t l = queue.size;
+    WetPairPack& pack = queue.pack;
+    queue.row[l] = i, queue.entry[l] = k, queue.formation[l] = formation, pack.dist2[l] = dist2;
+    pack.bridged[l] = present ? 1.0 : 0.0;
+    pack.prefactor[l] = h.bridge.prefactor, pack.gap_scale[l] = h.bridge.gap_scale;
+    pack.exp_b[l] = h.bridge.exp_b, pack.c[l] = h.bridge.c;
+    if (++queue.size == pack_width) contact_pack<E>(queue);
+  }
+}
+
 namespace {
 
 void put(PackLaneVec& a, std::size_t l, const Vec3& v) { a[0][l] = v.x(), a[1][l] = v.y(), a[2][l] = v.z(); }
@@ -293,10 +338,15 @@ Vec3 get(const PackLaneVec& a, std::size_t l) { return {a[0][l], a[1][l], a[2][l
 // their rows' sums, in queue order; empties the queue. Lanes past its size repeat its first pair.
 template <class E>
 [[gnu::flatten]] void Simulation::contact_pack(PackQueue& queue) {
-  PairPack& pack = queue.pack;
+  WetPairPack& pack = queue.pack;
   constexpr bool rolling = E::rolling != RollingModel::none;
   for (std::size_t l = 0; l < pack_width; ++l) {
     const std::size_t from = l < queue.size ? l : 0;
+    if constexpr (E::bridges)
+      if (from != l) {
+        pack.bridged[l] = pack.bridged[from], pack.prefactor[l] = pack.prefactor[from];
+        pack.gap_scale[l] = pack.gap_scale[from], pack.exp_b[l] = pack.exp_b[from], pack.c[l] = pack.c[from];
+      }
     const std::size_t i = queue.row[from], k = queue.entry[from], j = list_.partner(k);
     put(pack.x_i, l, p_.position[i]), put(pack.v_i, l, p_.velocity[i]),
         put(pack.omega_i, l, p_.angular_velocity[i]);
@@ -309,22 +359,29 @@ template <class E>
     put(pack.tangential, l, h.tangential);
     if (rolling) put(pack.rolling, l, h.rolling);
   }
-  dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
+  if constexpr (E::bridges)
+    wet_hertz_pack(E::rolling, E::cohesion, pack, pair_params_, liquid_.friction_total_weight, spring_dt_);
+  else
+    dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
   for (std::size_t l = 0; l < queue.size; ++l) {
     const std::size_t i = queue.row[l], k = queue.entry[l];
+    const bool touching = !E::bridges || pack.overlap[l] > 0.0;
+    const bool interacting = touching || pack.bridged[l] > 0.5;
     PairHistory& h = list_.history(k);
     h.tangential = get(pack.tangential, l);
-    if (rolling) h.rolling = get(pack.rolling, l);
+    if (rolling || !touching) h.rolling = get(pack.rolling, l);  // apart: reset
     const Vec3 on_i = get(pack.on_i, l);
     buffer_.entry[k] = {on_i, get(pack.torque_j, l)};
     buffer_.normal[k] = pack.normal[l];
-    buffer_.interacting[k] = 1;
+    buffer_.interacting[k] = interacting ? 1 : 0;
     ContactLosses& losses = row_losses_[i];
     losses.normal_damping += pack.normal_damping[l];
     losses.tangential += pack.tangential_loss[l];
     losses.rolling += pack.rolling_loss[l];
+    if constexpr (E::bridges) losses.bridge_formation += queue.formation[l];
     const double ratio = std::max(pack.overlap[l], 0.0) / std::min(pack.r_i[l], pack.r_j[l]);
     particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);
+    if (!interacting) continue;
     p_.force[i] += on_i;
     p_.torque[i] += get(pack.torque_i, l);
   }

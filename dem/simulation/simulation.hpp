@@ -185,10 +185,13 @@ class Simulation {
   void pair_rows(std::size_t begin, std::size_t end);
   // Touching pairs waiting for dry_hertz_pack: their rows, list entries and (in the pack) squared distances.
   struct PackQueue {
-    PairPack pack;
+    WetPairPack pack;  // a dry scene uses its PairPack part
     std::array<std::size_t, pack_width> row{}, entry{};
+    std::array<double, pack_width> formation{};  // wet: the potential of a bridge born this step (J)
     std::size_t size = 0;
   };
+  template <class E>
+  void queue_wet_pairs(std::size_t i, PackQueue& queue);
   template <class E>
   void packed_pair_rows(std::size_t begin, std::size_t end);
   template <class E>

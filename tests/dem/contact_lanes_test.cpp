@@ -168,6 +168,86 @@ void expect_wall_lanes_match_scalar(double dt) {
   }
 }
 
+// Wet pairs from 2e-5 m of overlap to beyond their bridge's rupture distance, bridged or not, with
+// the bridge state advanced as the pair loop advances it before packing.
+template <RollingModel Rolling, CohesionModel Law>
+void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
+  using E = Effects<NormalModel::hertz, Rolling, Law, false>;
+  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
+                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
+  m.rolling_damping = 0.3;
+  const ContactParameters params = contact_parameters(m, m);
+  LiquidContext liquid;
+  liquid.properties.surface_tension = 0.073;
+  liquid.properties.law = Law;
+  liquid.friction_total_weight = friction_total_weight;
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int touching = 0, pulling_apart = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    WetPairPack pack;
+    RandomPair pair[pack_width];
+    PairHistory before[pack_width];
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      RandomPair& q = pair[l] = random_pair(rng);
+      const Vec3 n = (q.x_i - q.x_j).normalized();
+      const double rupture = form_bridge(q.r_i, q.r_j, liquid.properties).rupture_distance;
+      const double gap = -2e-5 + unit(rng) * (1.1 * rupture + 2e-5);
+      q.x_j = q.x_i - n * (q.r_i + q.r_j + gap);
+      PairHistory& h = before[l];
+      h.tangential = q.tangential, h.rolling = q.rolling;
+      h.bridged = unit(rng) < 0.7;
+      if (h.bridged) h.bridge = form_bridge(q.r_i, q.r_j, liquid.properties);
+      const double dist2 = (q.x_i - q.x_j).squaredNorm();
+      const double pack_gap = -(q.r_i + q.r_j - std::sqrt(dist2));
+      const bool present = bridge_present_after(
+          h.bridged, pack_gap, birth_distance(q.r_i, q.r_j, liquid.properties), h.bridge.rupture_distance);
+      const CapillaryBridge bridge =
+          present && !h.bridged ? form_bridge(q.r_i, q.r_j, liquid.properties) : h.bridge;
+      for (int c = 0; c < 3; ++c) {
+        pack.x_i[c][l] = q.x_i[c], pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
+        pack.x_j[c][l] = q.x_j[c], pack.v_j[c][l] = q.v_j[c], pack.omega_j[c][l] = q.omega_j[c];
+        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
+      }
+      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.r_j[l] = q.r_j, pack.m_j[l] = q.m_j,
+      pack.dist2[l] = dist2;
+      pack.bridged[l] = present ? 1.0 : 0.0;
+      pack.prefactor[l] = bridge.prefactor, pack.gap_scale[l] = bridge.gap_scale;
+      pack.exp_b[l] = bridge.exp_b, pack.c[l] = bridge.c;
+    }
+    wet_hertz_pack(Rolling, Law, pack, params, friction_total_weight, dt);
+    for (std::size_t l = 0; l < pack_width; ++l) {
+      const RandomPair& q = pair[l];
+      const Body bi{q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i}, bj{q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j};
+      ContactKinematics k;
+      ASSERT_TRUE(pair_kinematics(bi, bj, k));
+      PairHistory h = before[l];
+      const ContactForces f = contact_forces<E>(
+          k, h, params, liquid, rolling_inertia(q.m_i, q.r_i, q.m_j, q.r_j),
+          birth_distance(q.r_i, q.r_j, liquid.properties),
+          [&] { return form_bridge(q.r_i, q.r_j, liquid.properties); }, dt, false);
+      touching += k.overlap > 0.0;
+      pulling_apart += k.overlap <= 0.0 && h.bridged;
+      EXPECT_EQ(pack.bridged[l] > 0.5, h.bridged);
+      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+      expect_bits(lane(pack.on_i), f.normal * k.n + f.tangential, "on_i");
+      expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
+      expect_bits(lane(pack.torque_j), f.torque_j, "torque_j");
+      expect_bits(lane(pack.tangential), h.tangential, "tangential spring");
+      if (Rolling != RollingModel::none || k.overlap <= 0.0)
+        expect_bits(lane(pack.rolling), h.rolling, "rolling spring");
+      EXPECT_BITS(pack.normal[l], f.normal);
+      EXPECT_BITS(pack.overlap[l], k.overlap);
+      EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
+      EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
+      EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  EXPECT_GT(touching, 100);
+  EXPECT_GT(pulling_apart, 100);
+}
+
 class ContactLanes : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -200,6 +280,22 @@ TEST_F(ContactLanes, WallLanesWithoutRollingAreTheScalarKernelBitForBit) {
 }
 TEST_F(ContactLanes, InitialStateWallLanesAreTheScalarKernelBitForBit) {
   expect_wall_lanes_match_scalar<RollingModel::epsd2>(0.0);
+}
+
+TEST_F(ContactLanes, WetSoulieLanesAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(0.0, 2e-5);
+}
+TEST_F(ContactLanes, WetSoulieLanesCappedByTheTotalForceAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(1.0, 2e-5);
+}
+TEST_F(ContactLanes, WetWillettEpsdLanesAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::epsd, CohesionModel::willett>(1.0, 2e-5);
+}
+TEST_F(ContactLanes, WetLanesWithoutRollingAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::none, CohesionModel::soulie>(0.0, 2e-5);
+}
+TEST_F(ContactLanes, InitialStateWetLanesAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(0.0, 0.0);
 }
 
 }  // namespace

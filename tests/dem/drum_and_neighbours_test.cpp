@@ -79,6 +79,35 @@ TEST(Drum, PackedPairsGiveTheScalarKernelsStates) {
   }
 }
 
+// The same for the wet drum below: bridges born, pulling and breaking in the lanes.
+TEST(Drum, PackedWetPairsGiveTheScalarKernelsStates) {
+  if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
+  Scene s = landing_drum();
+  LiquidSettings wet;
+  wet.properties.surface_tension = 0.073;
+  s.liquid = wet;
+  omp_set_num_threads(2);
+  Simulation packed = make(s);
+  Simulation scalar(s, scene_particles(s), SimulationOptions{.packed_pairs = false});
+  ASSERT_TRUE(packed.packed_pairs());
+  ASSERT_FALSE(scalar.packed_pairs());
+  packed.advance(3000);
+  scalar.advance(3000);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_FALSE(packed.instability());
+  std::size_t pulling = 0;
+  for (const auto& f : packed.frame().contacts.force_capillary) pulling += f.squaredNorm() > 0.0;
+  EXPECT_GT(pulling, 500u) << "the wet drum should hold many bridges";
+  const ParticleStore &a = packed.particles(), &b = scalar.particles();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << "particle " << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "particle " << i;
+    ASSERT_EQ(packed.losses()[i].total(), scalar.losses()[i].total()) << "particle " << i;
+    ASSERT_EQ(packed.losses()[i].bridge_formation, scalar.losses()[i].bridge_formation) << "particle " << i;
+  }
+}
+
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
   return static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), id) - p.id.begin());

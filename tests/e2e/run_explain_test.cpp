@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "dem/contact/contact_lanes.hpp"
 #include "program.hpp"
 
 namespace fs = std::filesystem;
@@ -54,7 +55,8 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
   EXPECT_EQ(summary["threads"].get<int>(), 1);
   EXPECT_EQ(summary["thread_speeds"], nlohmann::json::array({1.0}));  // one block, nothing to measure
-  EXPECT_EQ(summary["pair_kernel"], "scalar");  // wet: bridges take the scalar kernel on any processor
+  // Hertz without lubrication: the AVX lanes wherever the processor has them.
+  EXPECT_EQ(summary["pair_kernel"], grainbridge::dem::pack_kernel_available() ? "avx" : "scalar");
   const nlohmann::json models = {
       {"normal", "hertz"}, {"tangential", "mindlin"}, {"rolling", "epsd2"}, {"cohesion", "soulie"}};
   EXPECT_EQ(summary["contact_models"], models);
