@@ -171,17 +171,23 @@ LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const 
   return f;
 }
 
-template <RollingModel Rolling>
-[[gnu::flatten]] void pair_pack(PairPack& pack, const ContactParameters& p, double dt) {
-  const LaneKinematics k = pair_lanes(pack);
-  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
-  const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
+// A pair's results into its pack: what pair_row keeps of contact_forces, and the advanced springs.
+void store_pair(const LaneKinematics& k, const LaneContact& f, const LaneVec& xi, const LaneVec& m,
+                PairPack& pack) {
   store(xi, pack.tangential), store(m, pack.rolling);
   store(f.normal * k.n + f.tangential, pack.on_i);
   store(f.torque_i, pack.torque_i), store(f.torque_j, pack.torque_j);
   store(f.normal, pack.normal), store(k.overlap, pack.overlap);
   store(f.normal_damping, pack.normal_damping), store(f.tangential_loss, pack.tangential_loss);
   store(f.rolling_loss, pack.rolling_loss);
+}
+
+template <RollingModel Rolling>
+[[gnu::flatten]] void pair_pack(PairPack& pack, const ContactParameters& p, double dt) {
+  const LaneKinematics k = pair_lanes(pack);
+  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
+  store_pair(k, f, xi, m, pack);
 }
 
 template <RollingModel Rolling>
@@ -241,12 +247,7 @@ template <RollingModel Rolling, CohesionModel Law>
   stdx::where(apart, f.normal_damping) = 0.0;
   stdx::where(apart, f.tangential_loss) = 0.0;
   stdx::where(apart, f.rolling_loss) = 0.0;
-  store(xi, pack.tangential), store(m, pack.rolling);
-  store(f.normal * k.n + f.tangential, pack.on_i);
-  store(f.torque_i, pack.torque_i), store(f.torque_j, pack.torque_j);
-  store(f.normal, pack.normal), store(k.overlap, pack.overlap);
-  store(f.normal_damping, pack.normal_damping), store(f.tangential_loss, pack.tangential_loss);
-  store(f.rolling_loss, pack.rolling_loss);
+  store_pair(k, f, xi, m, pack);
 }
 
 // The model as a template argument.

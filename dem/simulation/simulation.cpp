@@ -239,8 +239,8 @@ template <class E>
   particle_overlap_ratio_[i] = ratio;
 }
 
-// The pair rows [begin, end): pair_row's, or for a dry Hertz scene on a processor with AVX the
-// same sums from packed_pair_rows.
+// The pair rows [begin, end): pair_row's, or for a Hertz scene without lubrication on a processor
+// with AVX the same sums from packed_pair_rows.
 template <class E>
 void Simulation::pair_rows(std::size_t begin, std::size_t end) {
   if constexpr (E::normal == NormalModel::hertz && !E::lubrication)
@@ -248,10 +248,10 @@ void Simulation::pair_rows(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) pair_row<E>(i);
 }
 
-// pair_row over the rows [begin, end) of a dry Hertz scene: the pairs that touch, of one row or of
-// several, go through dry_hertz_pack pack_width at a time in list order, and each result is
-// summed into its row as pair_row sums it. The rows' sums, histories and buffer entries are
-// pair_row's to the bit.
+// pair_row over the rows [begin, end) of a Hertz scene without lubrication: the pairs that touch
+// (wet: or that a bridge holds, queue_wet_pairs), of one row or of several, go through the lanes
+// pack_width at a time in list order, and each result is summed into its row as pair_row sums it.
+// The rows' sums, histories and buffer entries are pair_row's to the bit.
 template <class E>
 [[gnu::flatten]] void Simulation::packed_pair_rows(std::size_t begin, std::size_t end) {
   PackQueue queue;
@@ -334,8 +334,9 @@ Vec3 get(const PackLaneVec& a, std::size_t l) { return {a[0][l], a[1][l], a[2][l
 
 }  // namespace
 
-// The queued contacts through dry_hertz_pack, their results into the buffer, the histories and
-// their rows' sums, in queue order; empties the queue. Lanes past its size repeat its first pair.
+// The queued contacts through the lanes (dry_hertz_pack or wet_hertz_pack), their results into
+// the buffer, the histories and their rows' sums, in queue order; empties the queue. Lanes past
+// its size repeat its first pair.
 template <class E>
 [[gnu::flatten]] void Simulation::contact_pack(PackQueue& queue) {
   WetPairPack& pack = queue.pack;

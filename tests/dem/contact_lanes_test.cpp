@@ -48,13 +48,36 @@ RandomPair random_pair(std::mt19937_64& rng) {
   return p;
 }
 
+// Soft glass (E = 5e6 Pa, mu = 0.5, mu_r = 0.02, EPSD damping 0.3); the rolling model is the
+// kernel's template argument, so `none` only needs some model here.
+ContactParameters soft_glass(RollingModel rolling) {
+  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
+                        rolling == RollingModel::none ? RollingModel::epsd2 : rolling);
+  m.rolling_damping = 0.3;
+  return contact_parameters(m, m);
+}
+
+Vec3 lane_vec(const PackLaneVec& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
+
+// Column l of a pair pack against the scalar kernel's forces f and history h after the step.
+void expect_pair_lane(const PairPack& pack, std::size_t l, const ContactKinematics& k, const ContactForces& f,
+                      const PairHistory& h) {
+  expect_bits(lane_vec(pack.on_i, l), f.normal * k.n + f.tangential, "on_i");
+  expect_bits(lane_vec(pack.torque_i, l), f.torque_i, "torque_i");
+  expect_bits(lane_vec(pack.torque_j, l), f.torque_j, "torque_j");
+  expect_bits(lane_vec(pack.tangential, l), h.tangential, "tangential spring");
+  expect_bits(lane_vec(pack.rolling, l), h.rolling, "rolling spring");
+  EXPECT_BITS(pack.normal[l], f.normal);
+  EXPECT_BITS(pack.overlap[l], k.overlap);
+  EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
+  EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
+  EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+}
+
 template <RollingModel Rolling>
 void expect_lanes_match_scalar(double dt) {
   using E = Effects<NormalModel::hertz, Rolling, CohesionModel::none, false>;
-  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
-                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
-  m.rolling_damping = 0.3;
-  const ContactParameters params = contact_parameters(m, m);
+  const ContactParameters params = soft_glass(Rolling);
   std::mt19937_64 rng(11);
   int sliding = 0, rolling_at_cap = 0;
   for (int trial = 0; trial < 500; ++trial) {
@@ -86,17 +109,7 @@ void expect_lanes_match_scalar(double dt) {
       sliding += h.tangential.squaredNorm() <
                  0.999 * (tangential_after - tangential_after.dot(k.n) * k.n).squaredNorm();
       rolling_at_cap += Rolling != RollingModel::none && h.rolling.norm() < 0.999 * q.rolling.norm();
-      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
-      expect_bits(lane(pack.on_i), f.normal * k.n + f.tangential, "on_i");
-      expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
-      expect_bits(lane(pack.torque_j), f.torque_j, "torque_j");
-      expect_bits(lane(pack.tangential), h.tangential, "tangential spring");
-      expect_bits(lane(pack.rolling), h.rolling, "rolling spring");
-      EXPECT_BITS(pack.normal[l], f.normal);
-      EXPECT_BITS(pack.overlap[l], k.overlap);
-      EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
-      EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
-      EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+      expect_pair_lane(pack, l, k, f, h);
       if (::testing::Test::HasFailure()) return;
     }
   }
@@ -113,10 +126,7 @@ void expect_lanes_match_scalar(double dt) {
 template <RollingModel Rolling>
 void expect_wall_lanes_match_scalar(double dt) {
   using E = Effects<NormalModel::hertz, Rolling, CohesionModel::none, false>;
-  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
-                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
-  m.rolling_damping = 0.3;
-  const ContactParameters params = contact_parameters(m, m);
+  const ContactParameters params = soft_glass(Rolling);
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> depth(1e-7, 2e-5);
   int sliding = 0;
@@ -149,7 +159,7 @@ void expect_wall_lanes_match_scalar(double dt) {
       const Vec3 tangential_after = q.tangential + k.v_tc * dt;
       sliding += h.tangential.squaredNorm() <
                  0.999 * (tangential_after - tangential_after.dot(k.n) * k.n).squaredNorm();
-      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+      const auto lane = [&](const PackLaneVec& a) { return lane_vec(a, l); };
       expect_bits(lane(pack.force_normal), f.normal * k.n, "force_normal");
       expect_bits(lane(pack.force_tangential), f.tangential, "force_tangential");
       expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
@@ -173,10 +183,7 @@ void expect_wall_lanes_match_scalar(double dt) {
 template <RollingModel Rolling, CohesionModel Law>
 void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
   using E = Effects<NormalModel::hertz, Rolling, Law, false>;
-  Material m = material(5e6, 0.25, 2460, 0.9, 0.5, 0.02,
-                        Rolling == RollingModel::none ? RollingModel::epsd2 : Rolling);
-  m.rolling_damping = 0.3;
-  const ContactParameters params = contact_parameters(m, m);
+  const ContactParameters params = soft_glass(Rolling);
   LiquidContext liquid;
   liquid.properties.surface_tension = 0.073;
   liquid.properties.law = Law;
@@ -229,18 +236,7 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
       touching += k.overlap > 0.0;
       pulling_apart += k.overlap <= 0.0 && h.bridged;
       EXPECT_EQ(pack.bridged[l] > 0.5, h.bridged);
-      const auto lane = [&](const PackLaneVec& a) { return Vec3(a[0][l], a[1][l], a[2][l]); };
-      expect_bits(lane(pack.on_i), f.normal * k.n + f.tangential, "on_i");
-      expect_bits(lane(pack.torque_i), f.torque_i, "torque_i");
-      expect_bits(lane(pack.torque_j), f.torque_j, "torque_j");
-      expect_bits(lane(pack.tangential), h.tangential, "tangential spring");
-      if (Rolling != RollingModel::none || k.overlap <= 0.0)
-        expect_bits(lane(pack.rolling), h.rolling, "rolling spring");
-      EXPECT_BITS(pack.normal[l], f.normal);
-      EXPECT_BITS(pack.overlap[l], k.overlap);
-      EXPECT_BITS(pack.normal_damping[l], f.losses.normal_damping);
-      EXPECT_BITS(pack.tangential_loss[l], f.losses.tangential);
-      EXPECT_BITS(pack.rolling_loss[l], f.losses.rolling);
+      expect_pair_lane(pack, l, k, f, h);
       if (::testing::Test::HasFailure()) return;
     }
   }
@@ -255,46 +251,27 @@ class ContactLanes : public ::testing::Test {
   }
 };
 
-TEST_F(ContactLanes, Epsd2LanesAreTheScalarKernelBitForBit) {
+// Each rolling model, and the evaluation of the initial state (dt = 0: the springs do not advance).
+TEST_F(ContactLanes, PairLanesAreTheScalarKernelBitForBit) {
   expect_lanes_match_scalar<RollingModel::epsd2>(2e-5);
-}
-TEST_F(ContactLanes, EpsdLanesAreTheScalarKernelBitForBit) {
   expect_lanes_match_scalar<RollingModel::epsd>(2e-5);
-}
-TEST_F(ContactLanes, LanesWithoutRollingAreTheScalarKernelBitForBit) {
   expect_lanes_match_scalar<RollingModel::none>(2e-5);
-}
-// The evaluation of the initial state (dt = 0) does not advance the springs.
-TEST_F(ContactLanes, InitialStateLanesAreTheScalarKernelBitForBit) {
   expect_lanes_match_scalar<RollingModel::epsd2>(0.0);
 }
 
-TEST_F(ContactLanes, Epsd2WallLanesAreTheScalarKernelBitForBit) {
+TEST_F(ContactLanes, WallLanesAreTheScalarKernelBitForBit) {
   expect_wall_lanes_match_scalar<RollingModel::epsd2>(2e-5);
-}
-TEST_F(ContactLanes, EpsdWallLanesAreTheScalarKernelBitForBit) {
   expect_wall_lanes_match_scalar<RollingModel::epsd>(2e-5);
-}
-TEST_F(ContactLanes, WallLanesWithoutRollingAreTheScalarKernelBitForBit) {
   expect_wall_lanes_match_scalar<RollingModel::none>(2e-5);
-}
-TEST_F(ContactLanes, InitialStateWallLanesAreTheScalarKernelBitForBit) {
   expect_wall_lanes_match_scalar<RollingModel::epsd2>(0.0);
 }
 
-TEST_F(ContactLanes, WetSoulieLanesAreTheScalarKernelBitForBit) {
+// Both bridge laws, friction capped by the contact force (weight 0) or the total normal force (1).
+TEST_F(ContactLanes, WetLanesAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(0.0, 2e-5);
-}
-TEST_F(ContactLanes, WetSoulieLanesCappedByTheTotalForceAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(1.0, 2e-5);
-}
-TEST_F(ContactLanes, WetWillettEpsdLanesAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::epsd, CohesionModel::willett>(1.0, 2e-5);
-}
-TEST_F(ContactLanes, WetLanesWithoutRollingAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::none, CohesionModel::soulie>(0.0, 2e-5);
-}
-TEST_F(ContactLanes, InitialStateWetLanesAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(0.0, 0.0);
 }
 
