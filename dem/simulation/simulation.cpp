@@ -6,8 +6,10 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 #include "common/error.hpp"
 #include "common/reorder.hpp"
@@ -25,6 +27,13 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr double never = -std::numeric_limits<double>::infinity();  // birth distance of a dry surface
+
+// GRAINBRIDGE_SCALAR_KERNEL=1: the scalar kernel where the AVX lanes would run, for checking that
+// both give the same numbers (docs/dem.md, "Speed").
+bool scalar_kernel_asked_for() {
+  const char* setting = std::getenv("GRAINBRIDGE_SCALAR_KERNEL");
+  return setting != nullptr && std::string_view(setting) == "1";
+}
 
 }  // namespace
 
@@ -71,7 +80,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
     wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
-  packed_pairs_ = options.packed_pairs && pack_kernel_available() &&
+  packed_pairs_ = options.packed_pairs && !scalar_kernel_asked_for() && pack_kernel_available() &&
                   pair_params_.normal == NormalModel::hertz && !lubrication_;
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "dem/contact/contact_lanes.hpp"
@@ -77,6 +78,17 @@ TEST(Drum, PackedPairsGiveTheScalarKernelsStates) {
     ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "particle " << i;
     ASSERT_EQ(packed.losses()[i].total(), scalar.losses()[i].total()) << "particle " << i;
   }
+}
+
+// GRAINBRIDGE_SCALAR_KERNEL=1 turns the lanes off, for a user who wants to compare both kernels.
+TEST(Drum, TheScalarKernelCanBeAskedForFromTheEnvironment) {
+  if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
+  const Scene s = landing_drum();
+  ::setenv("GRAINBRIDGE_SCALAR_KERNEL", "1", 1);
+  const bool asked = make(s).packed_pairs();
+  ::unsetenv("GRAINBRIDGE_SCALAR_KERNEL");
+  EXPECT_FALSE(asked);
+  EXPECT_TRUE(make(s).packed_pairs());
 }
 
 // The same for the wet drum below: bridges born, pulling and breaking in the lanes.
