@@ -14,8 +14,10 @@ namespace grainbridge::dem {
 namespace {
 
 namespace stdx = std::experimental;
-using Lanes = stdx::native_simd<double>;
-static_assert(Lanes::size() == pack_width, "contact_lanes.cpp must be built with AVX");
+// Four doubles in the widest native form the build allows: one AVX register (also where AVX-512 is
+// on, as with -march=native on such a machine).
+using Lanes = stdx::simd<double, stdx::simd_abi::deduce_t<double, pack_width>>;
+static_assert(Lanes::size() == pack_width);
 
 struct LaneVec {
   Lanes x, y, z;
