@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <experimental/simd>
+#include <numbers>
 
 #include "dem/contact/hertz_mindlin.hpp"  // rolling_inertia, a template for the lanes too
 
@@ -107,9 +108,11 @@ struct LaneContact {
 // contact_forces for a touching dry Hertz contact; advances the springs xi and M.
 // `cohesive`: the bridge's normal force (negative: attractive; dry: 0); Wet caps friction by the Hertz
 // force plus friction_total_weight times it, as contact_forces does for a scene with bridges.
+// `viscous`: the lubrication's tangential force (zero without).
 template <RollingModel Rolling, bool Wet = false>
 LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const ContactParameters& p,
-                        double dt, const Lanes& cohesive = 0.0, double friction_total_weight = 0.0) {
+                        double dt, const Lanes& cohesive = 0.0, double friction_total_weight = 0.0,
+                        const LaneVec& viscous = {0.0, 0.0, 0.0}) {
   LaneContact f;
   // hertz_normal
   const Lanes a = sqrt(k.r_eff * k.overlap);
@@ -166,7 +169,7 @@ LaneContact hertz_lanes(const LaneKinematics& k, LaneVec& xi, LaneVec& m, const 
   f.normal_damping = gamma_n * k.v_n * k.v_n * dt;
   // contact_forces adds the cohesive terms (a dry kernel's zeros too, which turn a -0.0 into +0.0)
   f.normal = normal + cohesive;
-  f.tangential = {spring.x + 0.0, spring.y + 0.0, spring.z + 0.0};
+  f.tangential = spring + viscous;
   const LaneVec n_x_f = cross(k.n, f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
   f.torque_j = -k.c_j * n_x_f - rolling;
@@ -223,29 +226,60 @@ Lanes capillary_lanes(const WetPairPack& pack, const Lanes& gap) {
   }
 }
 
-// contact_forces of a wet pair without lubrication whose bridge state the pair loop has already
-// advanced: a touching pair takes the whole contact law with the bridge's pull, a bridged pair
-// apart only the pull, its springs reset.
-template <RollingModel Rolling, CohesionModel Law>
-[[gnu::flatten]] void wet_pair_pack(WetPairPack& pack, const ContactParameters& p,
-                                    double friction_total_weight, double dt) {
+// The lubrication force of the bridged lanes (lubrication.hpp: lubrication_normal, _tangential);
+// log() lane by lane, the library's own. Adds the normal part to `cohesive`, returns the tangential
+// part and books the loss.
+struct LaneLubrication {
+  LaneVec tangential{0.0, 0.0, 0.0};
+  Lanes loss = 0.0;
+};
+LaneLubrication lubrication_lanes(const LaneKinematics& k, const Lanes::mask_type& bridged, const WetLaw& w,
+                                  double dt, Lanes& cohesive) {
+  LaneLubrication out;
+  const Lanes gap = -k.overlap, s_min = w.min_separation_ratio * k.r_eff;
+  Lanes s_eff = gap;  // std::max(gap, s_min)
+  stdx::where(gap < s_min, s_eff) = s_min;
+  const Lanes normal = -6.0 * std::numbers::pi * w.viscosity * k.r_eff * k.r_eff * k.v_n / s_eff;
+  stdx::where(bridged, cohesive) = cohesive + normal;
+  const Lanes ratio = k.r_eff / s_eff;
+  const Lanes log_ratio([&](auto l) { return std::log(double(ratio[l])); });
+  const Lanes coefficient =
+      6.0 * std::numbers::pi * w.viscosity * k.r_eff * (8.0 / 15.0 * log_ratio + 0.9588);
+  assign_where(bridged, out.tangential, -coefficient * k.v_tc);
+  stdx::where(bridged, out.loss) = -(normal * k.v_n + dot(out.tangential, k.v_tc)) * dt;
+  return out;
+}
+
+// contact_forces of a wet pair whose bridge state the pair loop has already advanced: a touching
+// pair takes the whole contact law with the bridge's pull (and lubrication), a bridged pair apart
+// only the bridge's forces, its springs reset.
+template <RollingModel Rolling, CohesionModel Law, bool Lubricated>
+[[gnu::flatten]] void wet_pair_pack(WetPairPack& pack, const ContactParameters& p, const WetLaw& w,
+                                    double dt) {
   const LaneKinematics k = pair_lanes(pack);
   const auto touching = k.overlap > 0.0;
   const auto bridged = load(pack.bridged) > 0.5;
   Lanes cohesive = 0.0;
-  if (stdx::any_of(bridged))
-    stdx::where(bridged, cohesive) = cohesive - capillary_lanes<Law>(pack, -k.overlap);
+  if constexpr (Law != CohesionModel::none)
+    if (stdx::any_of(bridged))
+      stdx::where(bridged, cohesive) = cohesive - capillary_lanes<Law>(pack, -k.overlap);
+  LaneLubrication viscous;
+  if constexpr (Lubricated)
+    if (stdx::any_of(bridged)) viscous = lubrication_lanes(k, bridged, w, dt, cohesive);
+  store(viscous.loss, pack.lubrication_loss);
   LaneVec xi = load(pack.tangential), m = load(pack.rolling);
-  LaneContact f = hertz_lanes<Rolling, true>(k, xi, m, p, dt, cohesive, friction_total_weight);
-  // Apart: only the bridge acts, no spring, no loss.
+  LaneContact f{};  // a pack of bridged pairs none of which touches needs no contact law
+  if (stdx::any_of(touching))
+    f = hertz_lanes<Rolling, true>(k, xi, m, p, dt, cohesive, w.friction_total_weight, viscous.tangential);
+  // Apart: only the bridge acts, no spring, no contact loss.
   const auto apart = !touching;
   const LaneVec zero{0.0, 0.0, 0.0};
   assign_where(apart, xi, zero), assign_where(apart, m, zero);
   stdx::where(apart, f.normal) = cohesive;
-  assign_where(apart, f.tangential, zero);
-  const LaneVec n_x_zero = cross(k.n, zero);
-  assign_where(apart, f.torque_i, -k.c_i * n_x_zero);
-  assign_where(apart, f.torque_j, -k.c_j * n_x_zero);
+  assign_where(apart, f.tangential, viscous.tangential);
+  const LaneVec n_x_f = cross(k.n, viscous.tangential);
+  assign_where(apart, f.torque_i, -k.c_i * n_x_f);
+  assign_where(apart, f.torque_j, -k.c_j * n_x_f);
   stdx::where(apart, f.normal_damping) = 0.0;
   stdx::where(apart, f.tangential_loss) = 0.0;
   stdx::where(apart, f.rolling_loss) = 0.0;
@@ -284,22 +318,32 @@ void dry_hertz_wall_pack(RollingModel rolling, WallPack& pack, const ContactPara
   with_rolling<WallKernel>(rolling, pack, p, dt);
 }
 
-void wet_hertz_pack(RollingModel rolling, CohesionModel law, WetPairPack& pack, const ContactParameters& p,
-                    double friction_total_weight, double dt) {
-  const auto run = [&]<CohesionModel Law>() {
+void wet_hertz_pack(RollingModel rolling, WetPairPack& pack, const ContactParameters& p, const WetLaw& w,
+                    double dt) {
+  const auto run = [&]<CohesionModel Law, bool Lubricated>() {
     switch (rolling) {
       case RollingModel::none:
-        return wet_pair_pack<RollingModel::none, Law>(pack, p, friction_total_weight, dt);
+        return wet_pair_pack<RollingModel::none, Law, Lubricated>(pack, p, w, dt);
       case RollingModel::epsd:
-        return wet_pair_pack<RollingModel::epsd, Law>(pack, p, friction_total_weight, dt);
+        return wet_pair_pack<RollingModel::epsd, Law, Lubricated>(pack, p, w, dt);
       case RollingModel::epsd2:
-        return wet_pair_pack<RollingModel::epsd2, Law>(pack, p, friction_total_weight, dt);
+        return wet_pair_pack<RollingModel::epsd2, Law, Lubricated>(pack, p, w, dt);
     }
   };
-  if (law == CohesionModel::willett)
-    run.template operator()<CohesionModel::willett>();
+  const auto with_law = [&]<bool Lubricated>() {
+    switch (w.law) {
+      case CohesionModel::none:
+        return run.template operator()<CohesionModel::none, Lubricated>();
+      case CohesionModel::soulie:
+        return run.template operator()<CohesionModel::soulie, Lubricated>();
+      case CohesionModel::willett:
+        return run.template operator()<CohesionModel::willett, Lubricated>();
+    }
+  };
+  if (w.lubrication)
+    with_law.template operator()<true>();
   else
-    run.template operator()<CohesionModel::soulie>();
+    with_law.template operator()<false>();
 }
 
 }  // namespace grainbridge::dem

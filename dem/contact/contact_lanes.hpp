@@ -1,12 +1,12 @@
 #pragma once
 // The Hertz contact of contact_kernel.hpp on four contacts at once, one per lane of an AVX register
 // (dem/contact/contact_lanes.cpp, the one file built with -mavx): touching dry pairs, dry
-// particle-wall contacts, and wet pairs without lubrication (touching, or held by a bridge). The
+// particle-wall contacts, and wet pairs (touching, or held by a bridge). The
 // lanes perform the scalar kernel's operations in its order, and its branches (the Coulomb and
 // rolling caps, touching or apart) become per-lane selections, so every lane's result is the
 // scalar kernel's to the bit (tests/dem/contact_lanes_test.cpp): a run gives the same numbers on a
-// machine without AVX, where the pair loop takes the scalar kernel. Hooke contacts, lubricated
-// pairs and wet walls always take the scalar kernel.
+// machine without AVX, where the pair loop takes the scalar kernel. Hooke contacts and wet walls
+// always take the scalar kernel.
 #include <cstddef>
 
 #include "dem/contact/contact_models.hpp"
@@ -41,6 +41,16 @@ struct alignas(32) PairPack {
 struct alignas(32) WetPairPack : PairPack {
   PackLanes bridged;  // 1: a bridge holds the pair after this step's birth and rupture test, 0: none
   PackLanes prefactor, gap_scale, exp_b, c;
+  PackLanes lubrication_loss;  // out: ContactLosses::lubrication over dt
+};
+
+// The liquid's laws for wet_hertz_pack (LiquidContext, LiquidProperties).
+struct WetLaw {
+  CohesionModel law = CohesionModel::soulie;  // none: lubrication alone
+  double friction_total_weight = 0.0;         // 1: friction capped by F_n total, 0: by the contact force
+  bool lubrication = false;
+  double viscosity = 0.0;             // Pa s
+  double min_separation_ratio = 0.0;  // s_min / R*
 };
 
 // Touching particle-wall contacts, column l = contact l, as WallTouch gives them.
@@ -62,9 +72,9 @@ bool pack_kernel_available();
 // One dry Hertz contact per column of `pack`, with the tangential spring and the given rolling model.
 void dry_hertz_pack(RollingModel rolling, PairPack& pack, const ContactParameters& p, double dt);
 void dry_hertz_wall_pack(RollingModel rolling, WallPack& pack, const ContactParameters& p, double dt);
-// A wet pair without lubrication: the capillary law `law`, the friction cap from the Hertz force plus
-// friction_total_weight times the bridge's (LiquidContext).
-void wet_hertz_pack(RollingModel rolling, CohesionModel law, WetPairPack& pack, const ContactParameters& p,
-                    double friction_total_weight, double dt);
+// A wet pair: the capillary law, lubrication if on, the friction cap from the Hertz force plus
+// friction_total_weight times the bridge's.
+void wet_hertz_pack(RollingModel rolling, WetPairPack& pack, const ContactParameters& p, const WetLaw& w,
+                    double dt);
 
 }  // namespace grainbridge::dem

@@ -81,7 +81,7 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   packed_pairs_ = options.packed_pairs && !scalar_kernel_asked_for() && pack_kernel_available() &&
-                  pair_params_.normal == NormalModel::hertz && !lubrication_;
+                  pair_params_.normal == NormalModel::hertz;
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
@@ -248,16 +248,16 @@ template <class E>
   particle_overlap_ratio_[i] = ratio;
 }
 
-// The pair rows [begin, end): pair_row's, or for a Hertz scene without lubrication on a processor
-// with AVX the same sums from packed_pair_rows.
+// The pair rows [begin, end): pair_row's, or for a Hertz scene on a processor with AVX the same
+// sums from packed_pair_rows.
 template <class E>
 void Simulation::pair_rows(std::size_t begin, std::size_t end) {
-  if constexpr (E::normal == NormalModel::hertz && !E::lubrication)
+  if constexpr (E::normal == NormalModel::hertz)
     if (packed_pairs_) return packed_pair_rows<E>(begin, end);
   for (std::size_t i = begin; i < end; ++i) pair_row<E>(i);
 }
 
-// pair_row over the rows [begin, end) of a Hertz scene without lubrication: the pairs that touch
+// pair_row over the rows [begin, end) of a Hertz scene: the pairs that touch
 // (wet: or that a bridge holds, queue_wet_pairs), of one row or of several, go through the lanes
 // pack_width at a time in list order, and each result is summed into its row as pair_row sums it.
 // The rows' sums, histories and buffer entries are pair_row's to the bit.
@@ -323,7 +323,7 @@ void Simulation::queue_wet_pairs(std::size_t i, PackQueue& queue) {
     double formation = 0.0;
     if (present && !h.bridged) {
       h.bridge = form_bridge(bi.r, bj.r, liquid);
-      formation = capillary_energy(h.bridge, E::cohesion, gap);
+      if constexpr (E::capillary) formation = capillary_energy(h.bridge, E::cohesion, gap);
     }
     h.bridged = present;
     const std::size_t l = queue.size;
@@ -370,7 +370,10 @@ template <class E>
     if (rolling) put(pack.rolling, l, h.rolling);
   }
   if constexpr (E::bridges)
-    wet_hertz_pack(E::rolling, E::cohesion, pack, pair_params_, liquid_.friction_total_weight, spring_dt_);
+    wet_hertz_pack(E::rolling, pack, pair_params_,
+                   WetLaw{E::cohesion, liquid_.friction_total_weight, E::lubrication,
+                          liquid_.properties.viscosity, liquid_.properties.min_separation_ratio},
+                   spring_dt_);
   else
     dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
   for (std::size_t l = 0; l < queue.size; ++l) {
@@ -388,6 +391,7 @@ template <class E>
     losses.normal_damping += pack.normal_damping[l];
     losses.tangential += pack.tangential_loss[l];
     losses.rolling += pack.rolling_loss[l];
+    if constexpr (E::lubrication) losses.lubrication += pack.lubrication_loss[l];
     if constexpr (E::bridges) losses.bridge_formation += queue.formation[l];
     const double ratio = std::max(pack.overlap[l], 0.0) / std::min(pack.r_i[l], pack.r_j[l]);
     particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);

@@ -180,13 +180,14 @@ void expect_wall_lanes_match_scalar(double dt) {
 
 // Wet pairs from 2e-5 m of overlap to beyond their bridge's rupture distance, bridged or not, with
 // the bridge state advanced as the pair loop advances it before packing.
-template <RollingModel Rolling, CohesionModel Law>
+template <RollingModel Rolling, CohesionModel Law, bool Lubricated = false>
 void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
-  using E = Effects<NormalModel::hertz, Rolling, Law, false>;
+  using E = Effects<NormalModel::hertz, Rolling, Law, Lubricated>;
   const ContactParameters params = soft_glass(Rolling);
   LiquidContext liquid;
   liquid.properties.surface_tension = 0.073;
-  liquid.properties.law = Law;
+  liquid.properties.law = Law == CohesionModel::none ? CohesionModel::soulie : Law;
+  liquid.properties.viscosity = Lubricated ? 1e-3 : 0.0;
   liquid.friction_total_weight = friction_total_weight;
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -222,7 +223,10 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
       pack.prefactor[l] = bridge.prefactor, pack.gap_scale[l] = bridge.gap_scale;
       pack.exp_b[l] = bridge.exp_b, pack.c[l] = bridge.c;
     }
-    wet_hertz_pack(Rolling, Law, pack, params, friction_total_weight, dt);
+    wet_hertz_pack(Rolling, pack, params,
+                   WetLaw{Law, friction_total_weight, Lubricated, liquid.properties.viscosity,
+                          liquid.properties.min_separation_ratio},
+                   dt);
     for (std::size_t l = 0; l < pack_width; ++l) {
       const RandomPair& q = pair[l];
       const Body bi{q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i}, bj{q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j};
@@ -237,6 +241,7 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
       pulling_apart += k.overlap <= 0.0 && h.bridged;
       EXPECT_EQ(pack.bridged[l] > 0.5, h.bridged);
       expect_pair_lane(pack, l, k, f, h);
+      EXPECT_BITS(pack.lubrication_loss[l], f.losses.lubrication);
       if (::testing::Test::HasFailure()) return;
     }
   }
@@ -273,6 +278,14 @@ TEST_F(ContactLanes, WetLanesAreTheScalarKernelBitForBit) {
   expect_wet_lanes_match_scalar<RollingModel::epsd, CohesionModel::willett>(1.0, 2e-5);
   expect_wet_lanes_match_scalar<RollingModel::none, CohesionModel::soulie>(0.0, 2e-5);
   expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie>(0.0, 0.0);
+}
+
+// Lubrication (1 mPa s) with either bridge law, and alone.
+TEST_F(ContactLanes, LubricatedLanesAreTheScalarKernelBitForBit) {
+  expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::soulie, true>(0.0, 2e-5);
+  expect_wet_lanes_match_scalar<RollingModel::epsd, CohesionModel::willett, true>(1.0, 2e-5);
+  expect_wet_lanes_match_scalar<RollingModel::epsd2, CohesionModel::none, true>(0.0, 2e-5);
+  expect_wet_lanes_match_scalar<RollingModel::none, CohesionModel::soulie, true>(0.0, 0.0);
 }
 
 }  // namespace

@@ -92,11 +92,14 @@ TEST(Drum, TheScalarKernelCanBeAskedForFromTheEnvironment) {
 }
 
 // The same for the wet drum below: bridges born, pulling and breaking in the lanes.
-TEST(Drum, PackedWetPairsGiveTheScalarKernelsStates) {
+// The wet drum (viscosity in Pa s, 0: no lubrication) packed against scalar: positions, velocities,
+// spins and every loss, after 3,000 steps on two threads.
+void expect_packed_wet_drum_as_scalar(double viscosity) {
   if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
   Scene s = landing_drum();
   LiquidSettings wet;
   wet.properties.surface_tension = 0.073;
+  wet.properties.viscosity = viscosity;
   s.liquid = wet;
   omp_set_num_threads(2);
   Simulation packed = make(s);
@@ -117,8 +120,17 @@ TEST(Drum, PackedWetPairsGiveTheScalarKernelsStates) {
     ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "particle " << i;
     ASSERT_EQ(packed.losses()[i].total(), scalar.losses()[i].total()) << "particle " << i;
     ASSERT_EQ(packed.losses()[i].bridge_formation, scalar.losses()[i].bridge_formation) << "particle " << i;
+    ASSERT_EQ(packed.losses()[i].lubrication, scalar.losses()[i].lubrication) << "particle " << i;
+  }
+  if (viscosity > 0.0) {
+    double lubrication = 0.0;
+    for (const ContactLosses& l : packed.losses()) lubrication += l.lubrication;
+    EXPECT_GT(lubrication, 0.0) << "the lubrication should dissipate";
   }
 }
+
+TEST(Drum, PackedWetPairsGiveTheScalarKernelsStates) { expect_packed_wet_drum_as_scalar(0.0); }
+TEST(Drum, PackedLubricatedPairsGiveTheScalarKernelsStates) { expect_packed_wet_drum_as_scalar(1e-3); }
 
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
