@@ -105,7 +105,7 @@ struct LaneContact {
   Lanes normal_damping, tangential_loss, rolling_loss;
 };
 
-// contact_forces for a touching dry Hertz contact; advances the springs xi and M.
+// contact_forces for a touching Hertz contact; advances the springs xi and M.
 // `cohesive`: the bridge's normal force (negative: attractive; dry: 0); Wet caps friction by the Hertz
 // force plus friction_total_weight times it, as contact_forces does for a scene with bridges.
 // `viscous`: the lubrication's tangential force (zero without).
