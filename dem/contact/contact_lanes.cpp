@@ -1,5 +1,6 @@
 // Built with -mavx and without FMA contraction (CMakeLists.txt): each operation below rounds as
-// its scalar twin in hertz_mindlin.hpp and contact_kinematics.hpp does. The types and helpers of
+// its scalar twin in contact_kinematics.hpp, hertz_mindlin.hpp, capillary_bridge.hpp and
+// lubrication.hpp does. The types and helpers of
 // this file live in an unnamed namespace and the SIMD types carry the AVX ABI in their names, so
 // no AVX code can stand in for a function that the rest of the program compiles without AVX.
 #include "dem/contact/contact_lanes.hpp"
@@ -55,7 +56,7 @@ struct LaneKinematics {
   Lanes rolling_inertia;  // EPSD's I_r
 };
 
-// pair_kinematics of touching pairs (the lever arms use the overlap itself).
+// pair_kinematics of packed pairs: touching, or (wet) held apart by a bridge.
 LaneKinematics pair_lanes(const PairPack& pack) {
   LaneKinematics k;
   const Lanes dist = sqrt(load(pack.dist2)), r_i = load(pack.r_i), r_j = load(pack.r_j);
@@ -96,7 +97,7 @@ LaneKinematics wall_lanes(const WallPack& pack) {
   return k;
 }
 
-// What contact_forces gives for a dry Hertz contact, with the stiffnesses its energy needs.
+// What contact_forces gives for a Hertz contact, with the stiffnesses its energy needs.
 struct LaneContact {
   Lanes normal;                // f.normal
   LaneVec tangential;          // f.tangential
