@@ -131,7 +131,7 @@ nlohmann::json decomposition_json(const DomainStats& d) {
 
 // `sim` is the whole system; `stepper` the simulation that ran (rank 0's domain under MPI).
 nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, const std::string& status,
-                            std::int64_t steps_done, double wall_time, int threads,
+                            std::int64_t steps_done, double wall_time, double output_time, int threads,
                             const std::optional<DomainStats>& decomposition) {
   nlohmann::json j;
   j["scene"] = sim.scene().name;
@@ -162,7 +162,8 @@ nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, co
   j["timing"] = {{"neighbours", t.neighbours},
                  {"pairs", t.pairs},
                  {"walls_and_sums", t.walls},
-                 {"integration", t.integration}};
+                 {"integration", t.integration},
+                 {"output", output_time}};
   j["thread_speeds"] = stepper.thread_speeds();  // relative, as the thread partition measured them
   j["pair_kernel"] = stepper.packed_pairs() ? "avx" : "scalar";
   return j;
@@ -243,18 +244,28 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     energy.emplace(out / "energy.csv", resumed, sim.time());
   });
 
+  double output_time = 0.0;  // wall seconds in writing frames and checkpoints, gathers included
+  auto timed = [&output_time](auto&& write) {
+    const auto t0 = Clock::now();
+    write();
+    output_time += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
   auto write_frame = [&](bool snapshot, bool with_vtk, bool with_contacts) {
-    const Simulation& state = gathered();
-    if (!root) return;
-    const Frame f = state.frame(with_contacts && snapshot);
-    if (snapshot) snapshots->write(f), energy->append(state.time(), state.energy());
-    if (vtk && with_vtk) vtk->write(f, drum_geometry(state));
+    timed([&] {
+      const Simulation& state = gathered();
+      if (!root) return;
+      const Frame f = state.frame(with_contacts && snapshot);
+      if (snapshot) snapshots->write(f), energy->append(state.time(), state.energy());
+      if (vtk && with_vtk) vtk->write(f, drum_geometry(state));
+    });
   };
   auto write_checkpoint_and_energy = [&] {
-    const Simulation& state = gathered();
-    if (!root) return;
-    energy->sync();
-    write_checkpoint(out / "checkpoint.h5", state);
+    timed([&] {
+      const Simulation& state = gathered();
+      if (!root) return;
+      energy->sync();
+      write_checkpoint(out / "checkpoint.h5", state);
+    });
   };
   auto due = [&](double interval, std::int64_t& next) {
     const auto k = static_cast<std::int64_t>(std::floor((sim.time() + 0.5 * dt) / interval));
@@ -278,6 +289,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   if (!resumed) write_frame(true, true, true);
 
   const auto start = Clock::now();
+  output_time = 0.0;  // a part of the wall time from here
   Progress progress(log, sim.time() + to_run * dt);
   std::int64_t done = 0;
   while (done < to_run) {
@@ -300,7 +312,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     if (root)
       write_text_atomically(
           out / "summary.json",
-          summary_json(whole, sim, status, done, wall, threads, decomposition).dump(2) + "\n");
+          summary_json(whole, sim, status, done, wall, output_time, threads, decomposition).dump(2) + "\n");
   };
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;

@@ -55,6 +55,13 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
   EXPECT_EQ(summary["threads"].get<int>(), 1);
   EXPECT_EQ(summary["thread_speeds"], nlohmann::json::array({1.0}));  // one block, nothing to measure
+  for (const char* part : {"neighbours", "pairs", "walls_and_sums", "integration", "output"}) {
+    ASSERT_TRUE(summary["timing"].contains(part)) << part;
+    EXPECT_GE(summary["timing"][part].get<double>(), 0.0) << part;
+  }
+  // The run wrote its last frame and checkpoint, within its wall time.
+  EXPECT_GT(summary["timing"]["output"].get<double>(), 0.0);
+  EXPECT_LT(summary["timing"]["output"].get<double>(), summary["wall_time"].get<double>());
   // Hertz without lubrication: the AVX lanes wherever the processor has them.
   EXPECT_EQ(summary["pair_kernel"], grainbridge::dem::pack_kernel_available() ? "avx" : "scalar");
   const nlohmann::json models = {
