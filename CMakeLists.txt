@@ -67,7 +67,8 @@ target_compile_definitions(grainbridge_common PUBLIC
 grainbridge_module(grainbridge_dem dem)
 # The one file built for AVX; the pair loop calls it only where the processor has AVX.
 set_source_files_properties(dem/contact/contact_lanes.cpp PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
-target_link_libraries(grainbridge_dem PUBLIC grainbridge_common OpenMP::OpenMP_CXX MPI::MPI_CXX ${VTK_LIBRARIES})
+target_link_libraries(grainbridge_dem PUBLIC grainbridge_common OpenMP::OpenMP_CXX MPI::MPI_CXX ${VTK_LIBRARIES}
+                                             ZLIB::ZLIB)  # the snapshot writer deflates its own chunks
 
 grainbridge_module(grainbridge_coarse_grain coarse_grain)
 target_link_libraries(grainbridge_coarse_grain PUBLIC grainbridge_common OpenMP::OpenMP_CXX

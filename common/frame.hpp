@@ -47,4 +47,7 @@ struct Frame {
   std::size_t size() const { return id.size(); }
 };
 
+// The frame with its particles in id order; contacts name particles by id and stay as they are.
+Frame in_id_order(Frame f);
+
 }  // namespace grainbridge

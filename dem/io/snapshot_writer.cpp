@@ -3,17 +3,18 @@
 // A frame counts once its commit step is written, after all its other data is flushed and synced.
 #include "dem/io/snapshot_writer.hpp"
 
+#include <omp.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <map>
-#include <numeric>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
-#include "common/reorder.hpp"
 #include "common/snapshot_layout.hpp"
 
 namespace grainbridge::dem {
@@ -81,6 +82,98 @@ std::vector<double> flatten(const std::vector<Vec3>& vectors) {
   return out;
 }
 
+// One chunk of a frame's values, stored as HDF5's shuffle filter and then its deflate filter would
+// store it (byte b of element e goes to b * n + e), except that deflate looks for runs only
+// (Z_RLE): on shuffled doubles that is 2.4 times faster than level 1's matching, for a chunk 1 %
+// larger (docs/snapshot-format.md, "Storage"). Every inflate reads it.
+std::vector<std::uint8_t> shuffled_and_deflated(const std::vector<std::uint8_t>& raw,
+                                                std::size_t element_size) {
+  const std::size_t n = raw.size() / element_size;
+  std::vector<std::uint8_t> shuffled(raw.size());
+  for (std::size_t e = 0; e < n; ++e)
+    for (std::size_t b = 0; b < element_size; ++b) shuffled[b * n + e] = raw[e * element_size + b];
+  z_stream z{};
+  if (deflateInit2(&z, deflate_level, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK)
+    throw RunError("snapshots: cannot start deflate (out of memory?)");
+  std::vector<std::uint8_t> stored(deflateBound(&z, static_cast<uLong>(shuffled.size())));
+  z.next_in = shuffled.data();
+  z.avail_in = static_cast<uInt>(shuffled.size());
+  z.next_out = stored.data();
+  z.avail_out = static_cast<uInt>(stored.size());
+  const int status = deflate(&z, Z_FINISH);
+  deflateEnd(&z);
+  if (status != Z_STREAM_END) throw RunError("snapshots: deflate failed");
+  stored.resize(z.total_out);
+  return stored;
+}
+
+// A value dataset's rows of one frame: `particles` rows of `width` elements of `element_size` bytes
+// in id order, cut into chunks of `chunk_particles` rows, the last padded with `fill`.
+struct FrameValues {
+  std::string dataset;
+  const void* rows;
+  std::size_t element_size, width;
+  std::vector<std::uint8_t> fill;  // one element
+};
+
+struct StoredChunk {
+  std::size_t values;  // index into the frame's FrameValues
+  hsize_t first_particle;
+  std::vector<std::uint8_t> bytes;
+};
+
+std::vector<std::uint8_t> raw_chunk(const FrameValues& v, hsize_t first, hsize_t chunk_particles,
+                                    hsize_t particles) {
+  const std::size_t row_bytes = v.width * v.element_size;
+  std::vector<std::uint8_t> raw(chunk_particles * row_bytes);
+  const hsize_t filled = std::min(chunk_particles, particles - first);
+  std::memcpy(raw.data(), static_cast<const std::uint8_t*>(v.rows) + first * row_bytes, filled * row_bytes);
+  for (std::size_t at = filled * row_bytes; at < raw.size(); at += v.element_size)
+    std::memcpy(raw.data() + at, v.fill.data(), v.element_size);
+  return raw;
+}
+
+// Every chunk of the frame's values, compressed on all threads: the deflate is most of a frame's
+// cost, and each chunk is compressed alone, so the bytes do not depend on the thread count.
+std::vector<StoredChunk> compress_frame(const std::vector<FrameValues>& values, hsize_t particles) {
+  const hsize_t chunk_particles = std::clamp<hsize_t>(particles, 1, max_particle_chunk);
+  std::vector<StoredChunk> chunks;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    for (hsize_t first = 0; first < particles; first += chunk_particles) chunks.push_back({k, first, {}});
+  const auto count = static_cast<std::ptrdiff_t>(chunks.size());
+  bool failed = false;
+#pragma omp parallel for schedule(dynamic, 1) reduction(|| : failed)
+  for (std::ptrdiff_t c = 0; c < count; ++c) {
+    StoredChunk& chunk = chunks[static_cast<std::size_t>(c)];
+    const FrameValues& v = values[chunk.values];
+    try {
+      chunk.bytes = shuffled_and_deflated(raw_chunk(v, chunk.first_particle, chunk_particles, particles),
+                                          v.element_size);
+    } catch (...) {  // nothing may leave an OpenMP region
+      failed = true;
+    }
+  }
+  if (failed) throw RunError("snapshots: cannot compress a frame (out of memory?)");
+  return chunks;
+}
+
+template <class T>
+FrameValues frame_values(const std::string& field, const void* rows, std::size_t width, T fill) {
+  FrameValues v{layout::value(field), rows, sizeof(T), width, std::vector<std::uint8_t>(sizeof(T))};
+  std::memcpy(v.fill.data(), &fill, sizeof(T));
+  return v;
+}
+
+template <class T>
+FrameValues frame_values(const std::string& field, const std::vector<T>& rows, T fill) {
+  return frame_values(field, rows.data(), 1, fill);
+}
+
+FrameValues frame_values(const std::string& field, const std::vector<Vec3>& rows) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "a Vec3 is three packed doubles");
+  return frame_values(field, rows.data(), 3, 0.0);
+}
+
 }  // namespace
 
 struct SnapshotWriter::Impl {
@@ -101,9 +194,11 @@ struct SnapshotWriter::Impl {
   void resize(const std::string& name, hsize_t rows);
   void create_layout(const Frame& first);
   hid_t dataset(const std::string& name);
+  hsize_t extend(const std::string& name, hsize_t rows);
   template <class T>
   void append(const std::string& name, const T* data, hsize_t rows);
   void write_particles(const Frame& frame);
+  void write_values(const std::vector<FrameValues>& values);
   void write_contacts(const Frame& frame);
   void write_time_stamps(const Frame& frame, bool commit);
   void sync();
@@ -120,8 +215,8 @@ hid_t SnapshotWriter::Impl::dataset(const std::string& name) {
   return it->second.id();
 }
 
-template <class T>
-void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_t rows) {
+// Grows the dataset by `rows` rows; returns the first new one.
+hsize_t SnapshotWriter::Impl::extend(const std::string& name, hsize_t rows) {
   const hid_t d = dataset(name);
   Handle space(H5Dget_space(d), H5Sclose);
   Dims dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.id())));
@@ -129,8 +224,17 @@ void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_
   const hsize_t first = dims[0];
   dims[0] = first + rows;
   if (H5Dset_extent(d, dims.data()) < 0) fail("cannot extend '" + name + "'");
+  return first;
+}
+
+template <class T>
+void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_t rows) {
+  const hsize_t first = extend(name, rows);
   if (rows == 0) return;
+  const hid_t d = dataset(name);
   Handle file_space(H5Dget_space(d), H5Sclose);
+  Dims dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(file_space.id())));
+  H5Sget_simple_extent_dims(file_space.id(), dims.data(), nullptr);
   Dims start(dims.size(), 0), count = dims;
   start[0] = first;
   count[0] = rows;
@@ -172,22 +276,35 @@ void SnapshotWriter::Impl::sync() {
 }
 
 void SnapshotWriter::Impl::write_particles(const Frame& frame) {
-  std::vector<std::size_t> order(frame.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return frame.id[a] < frame.id[b]; });
   const std::vector<Vec3>* vectors[] = {&frame.position, &frame.velocity, &frame.angular_velocity,
                                         &frame.force};
-  for (std::size_t k = 0; k < layout::vector_fields.size(); ++k) {
+  for (std::size_t k = 0; k < layout::vector_fields.size(); ++k)
     if (vectors[k]->size() != frame.size())
       fail(layout::vector_fields[k] + " has the wrong number of particles");
-    append(layout::value(layout::vector_fields[k]), flatten(rows_in_order(*vectors[k], order)).data(), 1);
-  }
   if (frame.radius.size() != frame.size() || frame.mass.size() != frame.size())
     fail("radius or mass has the wrong number of particles");
-  append(layout::value("radius"), rows_in_order(frame.radius, order).data(), 1);
-  append(layout::value("mass"), rows_in_order(frame.mass, order).data(), 1);
-  append(layout::value("id"), rows_in_order(frame.id, order).data(), 1);
+  std::optional<Frame> sorted;  // a copy only for a frame not yet in id order
+  if (!std::is_sorted(frame.id.begin(), frame.id.end())) sorted = in_id_order(frame);
+  const Frame& f = sorted ? *sorted : frame;
+  write_values({frame_values(layout::vector_fields[0], f.position),
+                frame_values(layout::vector_fields[1], f.velocity),
+                frame_values(layout::vector_fields[2], f.angular_velocity),
+                frame_values(layout::vector_fields[3], f.force), frame_values("radius", f.radius, 0.0),
+                frame_values("mass", f.mass, 0.0), frame_values("id", f.id, std::int64_t{-1})});
+}
+
+// One new row of each value dataset, its chunks compressed here and written as they are stored
+// (H5Dwrite_chunk), so that HDF5 has no chunk left to compress when the frame is flushed.
+void SnapshotWriter::Impl::write_values(const std::vector<FrameValues>& values) {
+  std::vector<hsize_t> row;
+  for (const FrameValues& v : values) row.push_back(extend(v.dataset, 1));
+  for (const StoredChunk& chunk : compress_frame(values, particles)) {
+    const FrameValues& v = values[chunk.values];
+    const hsize_t offset[3] = {row[chunk.values], chunk.first_particle, 0};
+    if (H5Dwrite_chunk(dataset(v.dataset), H5P_DEFAULT, 0, offset, chunk.bytes.size(), chunk.bytes.data()) <
+        0)
+      fail("cannot write '" + v.dataset + "' (disk full?)");
+  }
 }
 
 void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
@@ -203,12 +320,16 @@ void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
   append(layout::contact_vector("branch"), flatten(c.branch).data(), m);
   append(layout::contact_vector("force_normal"), flatten(c.force_normal).data(), m);
   append(layout::contact_vector("force_tangential"), flatten(c.force_tangential).data(), m);
-  // Dry contacts have no capillary part: stored as zeros, so the table has one shape for all runs.
+  // Dry contacts have no capillary part. Their rows are left unwritten: they read as the fill
+  // value, zero, so the table has one shape for all runs, and take no space on disk.
   if (!c.force_capillary.empty() && c.force_capillary.size() != m)
     fail("contact arrays of different lengths");
-  const std::vector<Vec3> capillary =
-      c.force_capillary.empty() ? std::vector<Vec3>(m, Vec3::Zero()) : c.force_capillary;
-  append(layout::contact_vector("force_capillary"), flatten(capillary).data(), m);
+  const bool capillary = std::any_of(c.force_capillary.begin(), c.force_capillary.end(),
+                                     [](const Vec3& f) { return !f.isZero(0.0); });
+  if (capillary)
+    append(layout::contact_vector("force_capillary"), flatten(c.force_capillary).data(), m);
+  else
+    extend(layout::contact_vector("force_capillary"), m);
   append(layout::contact_bridge, c.bridge.data(), m);
   const auto start = static_cast<std::int64_t>(contact_rows), count = static_cast<std::int64_t>(m);
   append(layout::contact_frame_start, &start, 1);

@@ -1,7 +1,3 @@
-#include <algorithm>
-#include <numeric>
-
-#include "common/reorder.hpp"
 #include "dem/simulation/simulation.hpp"
 
 // What a simulation reports about its state without advancing it: the energy breakdown and the
@@ -70,23 +66,8 @@ double Simulation::mechanical_energy(const EnergyBreakdown& e) const {
   return e.kinetic_translational + e.kinetic_rotational + e.elastic + e.bridge + e.gravity;
 }
 
-namespace {
-
 // A sorted run ([neighbour] sort) holds its particles in memory order; frames list them by id, as
 // every reader (and ParaView matching points between VTK frames) expects.
-Frame in_id_order(Frame f) {
-  if (std::is_sorted(f.id.begin(), f.id.end())) return f;
-  std::vector<std::size_t> order(f.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
-  const auto reorder = [&](auto& values) { reorder_rows(values, order); };
-  reorder(f.id), reorder(f.position), reorder(f.velocity), reorder(f.angular_velocity), reorder(f.force);
-  reorder(f.radius), reorder(f.mass);
-  return f;
-}
-
-}  // namespace
-
 Frame Simulation::frame(bool with_contacts) const {
   Frame f;
   f.time = clock_.time;

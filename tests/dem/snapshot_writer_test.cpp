@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/snapshot_layout.hpp"
@@ -73,12 +74,64 @@ TEST(SnapshotWriter, AppendDropsFramesAfterTheRestartStep) {
             "resumed");
 }
 
+hsize_t storage_bytes(const fs::path& path, const std::string& dataset) {
+  h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  h5::Handle d(H5Dopen2(f.id(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  return H5Dget_storage_size(d.id());
+}
+
+// Dry frames (no capillary forces, or all zero) leave their capillary rows unwritten: they read as
+// zeros and take no space; a wet frame after them stores its own.
 TEST(SnapshotWriter, DryContactsStoreZeroCapillaryForce) {
   const fs::path path = fresh_dir("snap_dry") / "snapshots.h5";
-  { dem::SnapshotWriter(path, "", false).write(test::test_frame(4, 10, false)); }
-  const Frame read = read_all(path).at(0);
-  ASSERT_EQ(read.contacts.size(), 12u);
-  EXPECT_EQ(read.contacts.force_capillary, std::vector<Vec3>(12, Vec3::Zero()));
+  const std::string capillary = layout::contact_vector("force_capillary");
+  Frame zeros = test::test_frame(5, 10);
+  std::fill(zeros.contacts.force_capillary.begin(), zeros.contacts.force_capillary.end(), Vec3::Zero());
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    writer.write(test::test_frame(4, 10, false));
+    writer.write(zeros);
+  }
+  EXPECT_EQ(storage_bytes(path, capillary), 0u);
+  { dem::SnapshotWriter(path, "", true).write(test::test_frame(6, 10)); }
+  EXPECT_GT(storage_bytes(path, capillary), 0u);
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 3u);
+  ASSERT_EQ(frames[0].contacts.size(), 12u);
+  EXPECT_EQ(frames[0].contacts.force_capillary, std::vector<Vec3>(12, Vec3::Zero()));
+  EXPECT_EQ(frames[1].contacts.force_capillary, std::vector<Vec3>(15, Vec3::Zero()));
+  EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(6, 10))));
+}
+
+// The particle values are compressed by the writer itself, chunk by chunk; a frame of more
+// particles than a chunk holds ends in a padded chunk. HDF5 must read them back through the
+// filters the datasets declare (shuffle, then deflate), as h5py and ParaView do.
+TEST(SnapshotWriter, CompressedValuesOfSeveralChunksReadBackExactly) {
+  const fs::path path = fresh_dir("snap_chunks") / "snapshots.h5";
+  constexpr std::size_t particles = 65536 + 1000;  // two chunks per frame
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 2; ++s) writer.write(test::test_frame(s, particles));
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 2u);
+  for (int s = 0; s < 2; ++s)
+    EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(s, particles)))) << s;
+  h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  for (const std::string field : {"position", "id"}) {
+    h5::Handle d(H5Dopen2(f.id(), layout::value(field).c_str(), H5P_DEFAULT), H5Dclose);
+    h5::Handle dcpl(H5Dget_create_plist(d.id()), H5Pclose);
+    ASSERT_EQ(H5Pget_nfilters(dcpl.id()), 2) << field;
+    auto filter = [&](unsigned k) {
+      unsigned flags = 0;
+      std::size_t values = 0;  // none asked for
+      return H5Pget_filter2(dcpl.id(), k, &flags, &values, nullptr, 0, nullptr, nullptr);
+    };
+    EXPECT_EQ(filter(0), H5Z_FILTER_SHUFFLE) << field;
+    EXPECT_EQ(filter(1), H5Z_FILTER_DEFLATE) << field;
+    const hsize_t width = field == "position" ? 3 : 1;
+    EXPECT_LT(H5Dget_storage_size(d.id()), 2 * particles * width * sizeof(double)) << field;  // compressed
+  }
 }
 
 TEST(SnapshotWriter, AFrameWithoutRecordedContactsReadsBackAsSuch) {
