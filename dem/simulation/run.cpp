@@ -164,7 +164,9 @@ nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, co
                  {"walls_and_sums", t.walls},
                  {"integration", t.integration},
                  {"output", output_time}};
-  j["thread_speeds"] = stepper.thread_speeds();  // relative, as the thread partition measured them
+  // Relative, as each loop's thread partition measured them.
+  j["thread_speeds"] = stepper.thread_speeds();
+  j["thread_speeds_particles"] = stepper.particle_thread_speeds();
   j["pair_kernel"] = stepper.packed_pairs() ? "avx" : "scalar";
   return j;
 }

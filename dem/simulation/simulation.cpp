@@ -604,25 +604,26 @@ void Simulation::particle_rows(std::size_t begin, std::size_t end, const WallFra
 // every thread of the enclosing parallel region. Each pair and each particle is computed by exactly
 // one thread, whatever the schedule, and every sum runs in list order: the result does not depend
 // on the thread count.
-// Block b of rows_ goes to thread b in both loops (schedule(static, 1) over as many blocks as
+// Block b of each loop's partition goes to thread b (schedule(static, 1) over as many blocks as
 // threads), and each thread books the time it spends in its rows.
 template <class E>
 void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
                              Clock::time_point& t_pairs) {
-  const int blocks = rows_.blocks();
+  const RowPartition& pairs = pair_blocks_;
 #pragma omp for schedule(static, 1)
-  for (int b = 0; b < blocks; ++b) {
+  for (int b = 0; b < pairs.blocks(); ++b) {
     const auto t0 = Clock::now();
-    pair_rows<E>(rows_.begin(b), rows_.end(b));
-    rows_.add_busy(b, seconds_since(t0));
+    pair_rows<E>(pairs.begin(b), pairs.end(b));
+    pair_blocks_.add_busy(b, seconds_since(t0));
   }
 #pragma omp master
   t_pairs = Clock::now();
+  const RowPartition& particles = particle_blocks_;
 #pragma omp for schedule(static, 1) reduction(max : worst, bad)
-  for (int b = 0; b < blocks; ++b) {
+  for (int b = 0; b < particles.blocks(); ++b) {
     const auto t0 = Clock::now();
-    particle_rows<E>(rows_.begin(b), rows_.end(b), wf, finish, worst, bad);
-    rows_.add_busy(b, seconds_since(t0));
+    particle_rows<E>(particles.begin(b), particles.end(b), wf, finish, worst, bad);
+    particle_blocks_.add_busy(b, seconds_since(t0));
   }
 }
 
@@ -630,10 +631,10 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
 // once one has gone further than half the skin since the list was built.
 void Simulation::drift(bool built, int& moved) {
   const double half = 0.5 * dt_;
-  const int blocks = rows_.blocks();
+  const RowPartition& rows = particle_blocks_;  // the rows whose second half kick this thread does
 #pragma omp for schedule(static, 1) reduction(max : moved)
-  for (int b = 0; b < blocks; ++b)
-    for (std::size_t i = rows_.begin(b); i < rows_.end(b); ++i) {
+  for (int b = 0; b < rows.blocks(); ++b)
+    for (std::size_t i = rows.begin(b); i < rows.end(b); ++i) {
       if (p_.is_ghost(i)) continue;  // its owner moves it
       p_.velocity[i] += half * p_.inverse_mass[i] * p_.force[i];
       p_.angular_velocity[i] += half * p_.inverse_inertia[i] * p_.torque[i];
@@ -642,18 +643,24 @@ void Simulation::drift(bool built, int& moved) {
     }
 }
 
-double Simulation::row_cost(std::size_t i) const {
-  // Rough weights (a pair it computes, a pair it only sums, its walls and integration); the
-  // measured thread speeds absorb what they miss.
-  constexpr double own_pair = 1.0, listed_by = 0.25, per_particle = 1.0;
-  if (!list_.built_for(p_)) return per_particle;
-  const auto own = static_cast<double>(list_.end(i) - list_.begin(i));
-  const auto by = static_cast<double>(list_.reverse_end(i) - list_.reverse_begin(i));
-  return per_particle + own_pair * own + listed_by * by;
+// Rough weights: in the pair loop a row costs the pairs it lists, in the per-particle loop its
+// integration and walls (one unit) and the pairs it sums; the measured thread speeds of each loop
+// absorb what they miss.
+double Simulation::pair_row_cost(std::size_t i) const {
+  constexpr double per_row = 0.25;
+  if (!list_.built_for(p_)) return per_row;
+  return per_row + static_cast<double>(list_.end(i) - list_.begin(i));
 }
 
-void Simulation::cut_rows(int team) {
-  rows_.cut(p_.owned, team, [this](std::size_t i) { return row_cost(i); });
+double Simulation::particle_row_cost(std::size_t i) const {
+  constexpr double per_particle = 1.0, listed_by = 0.25;
+  if (!list_.built_for(p_)) return per_particle;
+  return per_particle + listed_by * static_cast<double>(list_.reverse_end(i) - list_.reverse_begin(i));
+}
+
+void Simulation::cut_rows(int team, bool pairs, bool particles) {
+  if (pairs) pair_blocks_.cut(p_.owned, team, [this](std::size_t i) { return pair_row_cost(i); });
+  if (particles) particle_blocks_.cut(p_.owned, team, [this](std::size_t i) { return particle_row_cost(i); });
 }
 
 // With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
@@ -677,7 +684,7 @@ void Simulation::compute_forces(bool whole_step) {
   const bool parallel = owned > parallel_threshold;
   const int team = parallel ? omp_get_max_threads() : 1;
   const bool built = list_.built_for(p_);
-  if (!rows_.fits(p_.owned, team)) cut_rows(team);
+  if (!pair_blocks_.fits(p_.owned, team)) cut_rows(team);
   int team_ran = 1;  // threads of the last parallel region
   int moved = whole_step && !built ? 1 : 0;
   double worst = 0.0;
@@ -726,7 +733,11 @@ void Simulation::compute_forces(bool whole_step) {
     timing_.pairs += std::chrono::duration<double>(t_pairs - t_drift).count();
   }
   timing_.walls += seconds_since(t_pairs);
-  if (team_ran == rows_.blocks() && rows_.count_step()) cut_rows(team);
+  if (team_ran == pair_blocks_.blocks()) {  // each loop measured its threads: cut again where uneven
+    const bool pairs_uneven = pair_blocks_.count_step();
+    const bool particles_uneven = particle_blocks_.count_step();
+    cut_rows(team, pairs_uneven, particles_uneven);
+  }
   if (!whole_step) return;
   t0 = Clock::now();
   if (domain_) {

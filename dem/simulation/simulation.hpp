@@ -151,7 +151,8 @@ class Simulation {
   const std::optional<Instability>& instability() const { return instability_; }
   const Timing& timing() const { return timing_; }
   // Each OpenMP thread's speed relative to the mean, as the row partition measured it.
-  const std::vector<double>& thread_speeds() const { return rows_.speeds(); }
+  const std::vector<double>& thread_speeds() const { return pair_blocks_.speeds(); }  // in the pair loop
+  const std::vector<double>& particle_thread_speeds() const { return particle_blocks_.speeds(); }
   std::int64_t sorts() const { return sorts_; }  // spatial renumberings so far ([neighbour] sort)
   // The pairs go through the AVX kernel (dry Hertz, a processor with AVX, SimulationOptions).
   bool packed_pairs() const { return packed_pairs_; }
@@ -227,9 +228,11 @@ class Simulation {
                                    bool lubrication);
   void sort_particles();
   void drift(bool built, int& moved);
-  double row_cost(std::size_t i) const;  // a particle row's work, for the thread partition
-  void cut_rows(int team);               // rows_ for the current particles and pairs
-  void mark_used_wall_slots();           // wall_used_ from the slots' keys
+  double pair_row_cost(std::size_t i) const;      // a row's work in the pair loop
+  double particle_row_cost(std::size_t i) const;  // and in the per-particle loop
+  // The partitions (both by default) for the current particles and pairs.
+  void cut_rows(int team, bool pairs = true, bool particles = true);
+  void mark_used_wall_slots();  // wall_used_ from the slots' keys
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
@@ -256,7 +259,10 @@ class Simulation {
   RollingModel rolling_ = RollingModel::none;
   ForceKernel kernel_ = nullptr;
   NeighbourList list_;
-  RowPartition rows_;
+  // The pair loop and the per-particle loop (and the drift) each cut the rows for themselves: a
+  // row's share of the two differs (walls are in the second), and one cut balanced for the sum of
+  // both made each loop wait at its barrier for the thread it had overloaded.
+  RowPartition pair_blocks_, particle_blocks_;
   PairForces buffer_;
   std::vector<ContactLosses> row_losses_;  // per row, this step's pair losses (packed_pair_rows)
   bool packed_pairs_ = false;

@@ -55,6 +55,7 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "lubrication"), effects.end()) << effects;
   EXPECT_EQ(summary["threads"].get<int>(), 1);
   EXPECT_EQ(summary["thread_speeds"], nlohmann::json::array({1.0}));  // one block, nothing to measure
+  EXPECT_EQ(summary["thread_speeds_particles"], nlohmann::json::array({1.0}));
   for (const char* part : {"neighbours", "pairs", "walls_and_sums", "integration", "output"}) {
     ASSERT_TRUE(summary["timing"].contains(part)) << part;
     EXPECT_GE(summary["timing"][part].get<double>(), 0.0) << part;
