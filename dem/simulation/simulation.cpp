@@ -77,7 +77,8 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   }
   if (cohesion_ != CohesionModel::none || lubrication_) {
     bridge_reach_ = max_rupture_distance(system_max_radius_, liquid_.properties);
-    wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
+    if (walls_.bridges())  // else the walls feel no liquid: dry contacts, in the wall lanes too
+      wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
   }
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   packed_pairs_ = options.packed_pairs && !scalar_kernel_asked_for() && pack_kernel_available() &&
@@ -498,8 +499,9 @@ template <class E>
   finish_particle(i, wf, finish, power, near_wall, worst, bad);
 }
 
-// The particle rows [begin, end) of a dry Hertz scene (packed_pairs_): particle_row's sums, with
-// the wall contacts of several particles four at a time through dry_hertz_wall_pack. A batch of
+// The particle rows [begin, end) of a Hertz scene whose walls carry no bridges (packed_pairs_; its
+// pairs may be wet): particle_row's sums, with the wall contacts of several particles four at a
+// time through dry_hertz_wall_pack. A batch of
 // particles takes its reverse sums and queues its wall contacts; once the queue is empty, each
 // particle of the batch is finished. Every sum runs in particle_row's order, to the bit.
 template <class E>
@@ -594,8 +596,9 @@ template <class E>
 template <class E>
 void Simulation::particle_rows(std::size_t begin, std::size_t end, const WallFrame& wf, bool finish,
                                double& worst, int& bad) {
-  if constexpr (E::normal == NormalModel::hertz && !E::bridges)
-    if (packed_pairs_) return packed_particle_rows<E>(begin, end, wf, finish, worst, bad);
+  if constexpr (E::normal == NormalModel::hertz)
+    if (packed_pairs_ && (!E::bridges || !walls_.bridges()))
+      return packed_particle_rows<E>(begin, end, wf, finish, worst, bad);
   for (std::size_t i = begin; i < end; ++i)
     if (!p_.is_ghost(i)) particle_row<E>(i, wf, finish, worst, bad);
 }

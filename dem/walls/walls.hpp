@@ -78,6 +78,8 @@ class Walls {
   const std::optional<DrumWalls>& drum() const { return drum_; }
   const std::vector<PlaneWall>& planes() const { return planes_; }
   bool empty() const { return !drum_ && planes_.empty(); }
+  // Some surface carries capillary bridges (a wet scene's walls are otherwise dry contacts).
+  bool bridges() const;
   int max_touches() const;
 
  private:

@@ -93,14 +93,17 @@ TEST(Drum, TheScalarKernelCanBeAskedForFromTheEnvironment) {
 
 // The same for the wet drum below: bridges born, pulling and breaking in the lanes.
 // The wet drum (viscosity in Pa s, 0: no lubrication) packed against scalar: positions, velocities,
-// spins and every loss, after 3,000 steps on two threads.
-void expect_packed_wet_drum_as_scalar(double viscosity) {
+// spins and every loss, after 3,000 steps on two threads. With dry walls (no wall bridges) the
+// wall contacts take the wall lanes too, while the scalar run computes them with the wet law.
+void expect_packed_wet_drum_as_scalar(double viscosity, bool wall_bridges = true) {
   if (!pack_kernel_available()) GTEST_SKIP() << "this processor has no AVX; runs take the scalar kernel";
   Scene s = landing_drum();
   LiquidSettings wet;
   wet.properties.surface_tension = 0.073;
   wet.properties.viscosity = viscosity;
   s.liquid = wet;
+  s.drum->walls.wall_bridges = wall_bridges;
+  s.drum->walls.end_plate_bridges = false;
   omp_set_num_threads(2);
   Simulation packed = make(s);
   Simulation scalar(s, scene_particles(s), SimulationOptions{.packed_pairs = false});
@@ -110,9 +113,12 @@ void expect_packed_wet_drum_as_scalar(double viscosity) {
   scalar.advance(3000);
   omp_set_num_threads(omp_get_num_procs());
   ASSERT_FALSE(packed.instability());
-  std::size_t pulling = 0;
-  for (const auto& f : packed.frame().contacts.force_capillary) pulling += f.squaredNorm() > 0.0;
+  const FrameContacts contacts = packed.frame().contacts;
+  std::size_t pulling = 0, on_walls = 0;
+  for (const auto& f : contacts.force_capillary) pulling += f.squaredNorm() > 0.0;
+  for (const auto& pair : contacts.pairs) on_walls += wall_id::is_wall(pair[1]);
   EXPECT_GT(pulling, 500u) << "the wet drum should hold many bridges";
+  EXPECT_GT(on_walls, 50u) << "the packing should lie on the mantle and lifters";
   const ParticleStore &a = packed.particles(), &b = scalar.particles();
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
@@ -131,6 +137,9 @@ void expect_packed_wet_drum_as_scalar(double viscosity) {
 
 TEST(Drum, PackedWetPairsGiveTheScalarKernelsStates) { expect_packed_wet_drum_as_scalar(0.0); }
 TEST(Drum, PackedLubricatedPairsGiveTheScalarKernelsStates) { expect_packed_wet_drum_as_scalar(1e-3); }
+TEST(Drum, PackedWetPairsAndDryWallsGiveTheScalarKernelsStates) {
+  expect_packed_wet_drum_as_scalar(1e-3, false);
+}
 
 // The small drum landing fast and wet, with bridges to the walls.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
