@@ -1,5 +1,6 @@
 // What `run` writes and when: VTK at its own interval, energy.csv one appended row per snapshot,
-// and a restart that drops a torn last row and continues the file.
+// a restart that drops a torn last row and continues the file, and contacts at their own interval
+// across restarts.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,10 +54,14 @@ class RunOutput : public ::testing::Test {
     dir = fs::temp_directory_path() / ("grainbridge_run_output_" + std::to_string(::getpid()));
     fs::remove_all(dir);
   }
-  void TearDown() override { fs::remove_all(dir); }
-  void run(const Scene& s, std::optional<fs::path> restart = std::nullopt) {
+  void TearDown() override {
+    fs::remove_all(dir);
+    fs::remove_all(aside());
+  }
+  fs::path aside() const { return dir.string() + "_aside"; }
+  void run(const Scene& s, std::optional<fs::path> restart = std::nullopt, std::optional<fs::path> out = {}) {
     RunOptions o;
-    o.output_directory = dir;
+    o.output_directory = out.value_or(dir);
     o.threads = 1;
     o.restart = restart;
     std::ostringstream log;
@@ -123,6 +128,35 @@ TEST_F(RunOutput, ContactsComeAtTheirOwnIntervalAlsoAcrossARestart) {
   // The schedule continues: 0.12, 0.15, 0.18 and the new end.
   EXPECT_EQ(contacts_recorded(dir / "snapshots.h5"),
             (std::vector<int>{1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1, 0, 0, 1, 0, 0, 1, 0, 1}));
+}
+
+// A checkpoint can fall between a contact instant (t = 0.05) and the snapshot that records it
+// (t = 0.06). A restart from it still records those contacts: the continued file reads as the
+// uninterrupted run's, frame for frame.
+TEST_F(RunOutput, ARestartBetweenAContactInstantAndItsSnapshotStillRecordsIt) {
+  Scene s = dropped_beads(dir, 0.1);
+  s.output.snapshot_interval = 0.02;
+  s.output.contact_interval = 0.05;
+  run(s);
+  const auto uninterrupted = contacts_recorded(dir / "snapshots.h5");
+  EXPECT_EQ(uninterrupted, (std::vector<int>{1, 0, 0, 1, 0, 1}));  // t = 0, 0.02, ..., 0.1
+  fs::create_directories(aside());
+  fs::copy_file(dir / "snapshots.h5", aside() / "uninterrupted.h5");
+  // The checkpoint of t = 0.05, from a run of the same steps that ends there.
+  Scene early = s;
+  early.time.duration = 0.05;
+  run(early, std::nullopt, aside() / "early");
+  run(s, aside() / "early" / "checkpoint.h5");  // drops the frames after 0.05 and makes them again
+  EXPECT_EQ(contacts_recorded(dir / "snapshots.h5"), uninterrupted);
+  const h5::Location a = snapshot_layout::open_snapshots(aside() / "uninterrupted.h5");
+  const h5::Location b = snapshot_layout::open_snapshots(dir / "snapshots.h5");
+  ASSERT_EQ(snapshot_layout::committed_frames(b), snapshot_layout::committed_frames(a));
+  for (std::size_t f = 0; f < snapshot_layout::committed_frames(a); ++f) {
+    const Frame x = snapshot_layout::read_frame(a, f), y = snapshot_layout::read_frame(b, f);
+    EXPECT_EQ(x.step, y.step) << "frame " << f;
+    EXPECT_EQ(x.position, y.position) << "frame " << f;
+    EXPECT_EQ(x.contacts.force_normal, y.contacts.force_normal) << "frame " << f;
+  }
 }
 
 }  // namespace
