@@ -3,11 +3,11 @@
 // A frame counts once its commit step is written, after all its other data is flushed and synced.
 #include "dem/io/snapshot_writer.hpp"
 
-#include <omp.h>
 #include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -31,6 +31,9 @@ constexpr hsize_t contact_chunk = 16384;       // contact rows per chunk
 constexpr hsize_t max_particle_chunk = 65536;  // particles per chunk of a value dataset
 constexpr unsigned deflate_level = 1;          // fast: snapshots are written during the run
 
+// The chunk extent of a dataset dimension of n rows (value datasets: particles per chunk).
+hsize_t chunk_extent(hsize_t n) { return std::clamp<hsize_t>(n, 1, max_particle_chunk); }
+
 Handle latest_format_fapl() {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);  // required by SWMR
@@ -44,7 +47,7 @@ void create_series(hid_t file, const std::string& name, const Dims& inner, hsize
   for (hsize_t n : inner) {
     dims.push_back(n);
     max_dims.push_back(n);
-    chunk.push_back(std::clamp<hsize_t>(n, 1, max_particle_chunk));
+    chunk.push_back(chunk_extent(n));
   }
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
@@ -111,6 +114,7 @@ std::vector<std::uint8_t> shuffled_and_deflated(const std::vector<std::uint8_t>&
 // in id order, cut into chunks of `chunk_particles` rows, the last padded with `fill`.
 struct FrameValues {
   std::string dataset;
+  hid_t type;  // the HDF5 native type of an element
   const void* rows;
   std::size_t element_size, width;
   std::vector<std::uint8_t> fill;  // one element
@@ -136,7 +140,7 @@ std::vector<std::uint8_t> raw_chunk(const FrameValues& v, hsize_t first, hsize_t
 // Every chunk of the frame's values, compressed on all threads: the deflate is most of a frame's
 // cost, and each chunk is compressed alone, so the bytes do not depend on the thread count.
 std::vector<StoredChunk> compress_frame(const std::vector<FrameValues>& values, hsize_t particles) {
-  const hsize_t chunk_particles = std::clamp<hsize_t>(particles, 1, max_particle_chunk);
+  const hsize_t chunk_particles = chunk_extent(particles);
   std::vector<StoredChunk> chunks;
   for (std::size_t k = 0; k < values.size(); ++k)
     for (hsize_t first = 0; first < particles; first += chunk_particles) chunks.push_back({k, first, {}});
@@ -153,13 +157,35 @@ std::vector<StoredChunk> compress_frame(const std::vector<FrameValues>& values, 
       failed = true;
     }
   }
-  if (failed) throw RunError("snapshots: cannot compress a frame (out of memory?)");
+  if (failed) throw RunError("snapshots: deflate failed (out of memory?)");
   return chunks;
+}
+
+// The dataset stores its chunks as compress_frame makes them: shuffle then deflate, a frame per
+// chunk of chunk_extent(particles) rows. A file from before (raw values, other chunks) is
+// continued through HDF5's own write path instead.
+bool stores_frame_chunks(hid_t dataset, hsize_t particles) {
+  Handle dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED || H5Pget_nfilters(dcpl.id()) != 2) return false;
+  auto filter = [&](unsigned k) {
+    unsigned flags = 0;
+    std::size_t values = 0;
+    return H5Pget_filter2(dcpl.id(), k, &flags, &values, nullptr, 0, nullptr, nullptr);
+  };
+  if (filter(0) != H5Z_FILTER_SHUFFLE || filter(1) != H5Z_FILTER_DEFLATE) return false;
+  hsize_t chunk[3] = {0, 0, 0};
+  const int rank = H5Pget_chunk(dcpl.id(), 3, chunk);
+  return rank >= 2 && chunk[0] == 1 && chunk[1] == chunk_extent(particles);
 }
 
 template <class T>
 FrameValues frame_values(const std::string& field, const void* rows, std::size_t width, T fill) {
-  FrameValues v{layout::value(field), rows, sizeof(T), width, std::vector<std::uint8_t>(sizeof(T))};
+  FrameValues v{layout::value(field),
+                h5::native_type<T>(),
+                rows,
+                sizeof(T),
+                width,
+                std::vector<std::uint8_t>(sizeof(T))};
   std::memcpy(v.fill.data(), &fill, sizeof(T));
   return v;
 }
@@ -194,9 +220,13 @@ struct SnapshotWriter::Impl {
   void resize(const std::string& name, hsize_t rows);
   void create_layout(const Frame& first);
   hid_t dataset(const std::string& name);
+  std::map<std::string, bool> frame_chunks;  // per value dataset: stores_frame_chunks
   hsize_t extend(const std::string& name, hsize_t rows);
+  void append_rows(const std::string& name, hid_t type, const void* data, hsize_t rows);
   template <class T>
-  void append(const std::string& name, const T* data, hsize_t rows);
+  void append(const std::string& name, const T* data, hsize_t rows) {
+    append_rows(name, h5::native_type<T>(), data, rows);
+  }
   void write_particles(const Frame& frame);
   void write_values(const std::vector<FrameValues>& values);
   void write_contacts(const Frame& frame);
@@ -227,8 +257,7 @@ hsize_t SnapshotWriter::Impl::extend(const std::string& name, hsize_t rows) {
   return first;
 }
 
-template <class T>
-void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_t rows) {
+void SnapshotWriter::Impl::append_rows(const std::string& name, hid_t type, const void* data, hsize_t rows) {
   const hsize_t first = extend(name, rows);
   if (rows == 0) return;
   const hid_t d = dataset(name);
@@ -240,7 +269,7 @@ void SnapshotWriter::Impl::append(const std::string& name, const T* data, hsize_
   count[0] = rows;
   H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
-  if (H5Dwrite(d, h5::native_type<T>(), mem_space.id(), file_space.id(), H5P_DEFAULT, data) < 0)
+  if (H5Dwrite(d, type, mem_space.id(), file_space.id(), H5P_DEFAULT, data) < 0)
     fail("cannot write '" + name + "' (disk full?)");
 }
 
@@ -296,10 +325,21 @@ void SnapshotWriter::Impl::write_particles(const Frame& frame) {
 // One new row of each value dataset, its chunks compressed here and written as they are stored
 // (H5Dwrite_chunk), so that HDF5 has no chunk left to compress when the frame is flushed.
 void SnapshotWriter::Impl::write_values(const std::vector<FrameValues>& values) {
+  std::vector<FrameValues> direct;
   std::vector<hsize_t> row;
-  for (const FrameValues& v : values) row.push_back(extend(v.dataset, 1));
-  for (const StoredChunk& chunk : compress_frame(values, particles)) {
-    const FrameValues& v = values[chunk.values];
+  for (const FrameValues& v : values) {
+    auto known = frame_chunks.find(v.dataset);
+    if (known == frame_chunks.end())
+      known = frame_chunks.emplace(v.dataset, stores_frame_chunks(dataset(v.dataset), particles)).first;
+    if (known->second) {
+      direct.push_back(v);
+      row.push_back(extend(v.dataset, 1));
+    } else {
+      append_rows(v.dataset, v.type, v.rows, 1);
+    }
+  }
+  for (const StoredChunk& chunk : compress_frame(direct, particles)) {
+    const FrameValues& v = direct[chunk.values];
     const hsize_t offset[3] = {row[chunk.values], chunk.first_particle, 0};
     if (H5Dwrite_chunk(dataset(v.dataset), H5P_DEFAULT, 0, offset, chunk.bytes.size(), chunk.bytes.data()) <
         0)
@@ -324,8 +364,11 @@ void SnapshotWriter::Impl::write_contacts(const Frame& frame) {
   // value, zero, so the table has one shape for all runs, and take no space on disk.
   if (!c.force_capillary.empty() && c.force_capillary.size() != m)
     fail("contact arrays of different lengths");
-  const bool capillary = std::any_of(c.force_capillary.begin(), c.force_capillary.end(),
-                                     [](const Vec3& f) { return !f.isZero(0.0); });
+  const bool capillary =  // any bit set: a -0 is stored as it is
+      std::any_of(c.force_capillary.begin(), c.force_capillary.end(), [](const Vec3& f) {
+        return std::bit_cast<std::uint64_t>(f.x()) | std::bit_cast<std::uint64_t>(f.y()) |
+               std::bit_cast<std::uint64_t>(f.z());
+      });
   if (capillary)
     append(layout::contact_vector("force_capillary"), flatten(c.force_capillary).data(), m);
   else

@@ -66,6 +66,15 @@ double Simulation::mechanical_energy(const EnergyBreakdown& e) const {
   return e.kinetic_translational + e.kinetic_rotational + e.elastic + e.bridge + e.gravity;
 }
 
+namespace {
+
+// The capillary part of a contact's force on i (pull > 0 along -n): an exact +0 where no bridge
+// pulls, never -0, so that a frame without bridges holds only zeros (the snapshot writer then
+// stores none of them).
+Vec3 capillary_vector(double pull, const Vec3& n) { return pull == 0.0 ? Vec3::Zero() : Vec3(-pull * n); }
+
+}  // namespace
+
 // A sorted run ([neighbour] sort) holds its particles in memory order; frames list them by id, as
 // every reader (and ParaView matching points between VTK frames) expects.
 Frame Simulation::frame(bool with_contacts) const {
@@ -100,7 +109,7 @@ Frame Simulation::frame(bool with_contacts) const {
       const Vec3 n = branch.normalized();
       const Vec3 fn = buffer_.normal[k] * n;
       const Vec3 on_i = buffer_.entry[k].force;
-      add(p_.id[i], p_.id[j], branch, fn, on_i - fn, -pair_state(i, k).capillary * n,
+      add(p_.id[i], p_.id[j], branch, fn, on_i - fn, capillary_vector(pair_state(i, k).capillary, n),
           list_.history(k).bridged);
     }
     const WallSlot* slots = wall_slots_.data() + i * static_cast<std::size_t>(slots_per_particle_);
@@ -108,7 +117,7 @@ Frame Simulation::frame(bool with_contacts) const {
       const WallSlot& w = slots[s];
       if (!w.interacting) continue;
       add(p_.id[i], w.frame_id, p_.position[i] - w.point, w.force_normal, w.force_tangential,
-          (p_.position[i] - w.point).normalized() * -w.capillary, w.history.bridged);
+          capillary_vector(w.capillary, (p_.position[i] - w.point).normalized()), w.history.bridged);
     }
   }
   return in_id_order(std::move(f));

@@ -1,11 +1,10 @@
 #pragma once
-// Which OpenMP thread works on which particle rows (docs/dem.md, "Speed"). Every loop of a step
-// hands block b of rows to thread b, so a thread keeps its particles, their pair histories and
-// buffer entries in its own core's cache from step to step. The blocks are cut so that each
-// thread's expected time is the same: a row costs what it lists (its pairs, those that list it,
-// and a share for its walls and its integration), at the speed measured for that thread, so a
-// slower core gets fewer rows. Which thread computes a row does not change what it computes: the
-// results do not depend on the partition.
+// Which OpenMP thread works on which particle rows in one loop of a step (docs/dem.md, "Speed").
+// The loop hands block b of rows to thread b, step after step, so a thread keeps its particles,
+// their pair histories and buffer entries in its own core's cache. The blocks are cut so that each
+// thread's expected time is the same: a row costs what the loop does for it, at the speed measured
+// for that thread in that loop, so a slower core gets fewer rows. Which thread computes a row does not change
+// what it computes: the results do not depend on the partition.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

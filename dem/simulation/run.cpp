@@ -168,6 +168,7 @@ nlohmann::json summary_json(const Simulation& sim, const Simulation& stepper, co
   j["thread_speeds"] = stepper.thread_speeds();
   j["thread_speeds_particles"] = stepper.particle_thread_speeds();
   j["pair_kernel"] = stepper.packed_pairs() ? "avx" : "scalar";
+  j["wall_kernel"] = stepper.packed_walls() ? "avx" : "scalar";
   return j;
 }
 
@@ -308,13 +309,15 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   }
   if (root) progress.finish();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double output_in_wall = output_time;  // what is written after this is not in `wall`
   const std::optional<DomainStats> decomposition =
       domain ? std::optional<DomainStats>(domain->stats()) : std::nullopt;
   auto write_summary = [&](const std::string& status) {
     if (root)
       write_text_atomically(
           out / "summary.json",
-          summary_json(whole, sim, status, done, wall, output_time, threads, decomposition).dump(2) + "\n");
+          summary_json(whole, sim, status, done, wall, output_in_wall, threads, decomposition).dump(2) +
+              "\n");
   };
   if (sim.instability()) {
     const std::string status = "stopped: " + sim.instability()->reason;

@@ -83,6 +83,8 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   packed_pairs_ = options.packed_pairs && !scalar_kernel_asked_for() && pack_kernel_available() &&
                   pair_params_.normal == NormalModel::hertz;
+  const bool liquid = cohesion_ != CohesionModel::none || lubrication_;
+  packed_walls_ = packed_pairs_ && (!liquid || !walls_.bridges());
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
   wall_used_.assign(p_.size(), 0);
@@ -499,7 +501,7 @@ template <class E>
   finish_particle(i, wf, finish, power, near_wall, worst, bad);
 }
 
-// The particle rows [begin, end) of a Hertz scene whose walls carry no bridges (packed_pairs_; its
+// The particle rows [begin, end) of a Hertz scene whose walls carry no bridges (packed_walls_; its
 // pairs may be wet): particle_row's sums, with the wall contacts of several particles four at a
 // time through dry_hertz_wall_pack. A batch of
 // particles takes its reverse sums and queues its wall contacts; once the queue is empty, each
@@ -592,13 +594,12 @@ template <class E>
   queue.size = 0;
 }
 
-// The particle rows [begin, end): particle_row's, or packed_particle_rows' with packed_pairs_.
+// The particle rows [begin, end): particle_row's, or packed_particle_rows' with packed_walls_.
 template <class E>
 void Simulation::particle_rows(std::size_t begin, std::size_t end, const WallFrame& wf, bool finish,
                                double& worst, int& bad) {
   if constexpr (E::normal == NormalModel::hertz)
-    if (packed_pairs_ && (!E::bridges || !walls_.bridges()))
-      return packed_particle_rows<E>(begin, end, wf, finish, worst, bad);
+    if (packed_walls_) return packed_particle_rows<E>(begin, end, wf, finish, worst, bad);
   for (std::size_t i = begin; i < end; ++i)
     if (!p_.is_ghost(i)) particle_row<E>(i, wf, finish, worst, bad);
 }

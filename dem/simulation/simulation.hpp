@@ -156,6 +156,8 @@ class Simulation {
   std::int64_t sorts() const { return sorts_; }  // spatial renumberings so far ([neighbour] sort)
   // The pairs go through the AVX kernel (dry Hertz, a processor with AVX, SimulationOptions).
   bool packed_pairs() const { return packed_pairs_; }
+  // The wall contacts go through the AVX wall lanes too: packed pairs, and walls without bridges.
+  bool packed_walls() const { return packed_walls_; }
   std::vector<EffectReport> effects() const;
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
@@ -266,6 +268,7 @@ class Simulation {
   PairForces buffer_;
   std::vector<ContactLosses> row_losses_;  // per row, this step's pair losses (packed_pair_rows)
   bool packed_pairs_ = false;
+  bool packed_walls_ = false;
   void fit_scratch();  // buffer_ and row_losses_ for the current list and particles
   std::vector<WallSlot> wall_slots_;
   int slots_per_particle_ = 0;

@@ -32,12 +32,12 @@ bool Walls::outside(const Vec3& x, const WallState& s) const {
   return false;
 }
 
-// Mantle, one lifter, two end plates at a corner, plus every plane.
 bool Walls::bridges() const {
   const bool drum = drum_ && (drum_->wall_bridges || (drum_->end_plates && drum_->end_plate_bridges));
   return drum || std::any_of(planes_.begin(), planes_.end(), [](const PlaneWall& w) { return w.bridges; });
 }
 
+// Mantle, one lifter, two end plates at a corner, plus every plane.
 int Walls::max_touches() const { return (drum_ ? 4 : 0) + static_cast<int>(planes_.size()); }
 
 }  // namespace grainbridge::dem

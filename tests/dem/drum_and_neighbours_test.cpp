@@ -109,6 +109,8 @@ void expect_packed_wet_drum_as_scalar(double viscosity, bool wall_bridges = true
   Simulation scalar(s, scene_particles(s), SimulationOptions{.packed_pairs = false});
   ASSERT_TRUE(packed.packed_pairs());
   ASSERT_FALSE(scalar.packed_pairs());
+  ASSERT_EQ(packed.packed_walls(), !wall_bridges);
+  ASSERT_FALSE(scalar.packed_walls());
   packed.advance(3000);
   scalar.advance(3000);
   omp_set_num_threads(omp_get_num_procs());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "common/snapshot_layout.hpp"
@@ -132,6 +133,83 @@ TEST(SnapshotWriter, CompressedValuesOfSeveralChunksReadBackExactly) {
     const hsize_t width = field == "position" ? 3 : 1;
     EXPECT_LT(H5Dget_storage_size(d.id()), 2 * particles * width * sizeof(double)) << field;  // compressed
   }
+}
+
+// Only exact +0 rows go unstored: a -0 is a value, and reads back as -0.
+TEST(SnapshotWriter, ANegativeZeroCapillaryForceIsStored) {
+  const fs::path path = fresh_dir("snap_negative_zero") / "snapshots.h5";
+  Frame f = test::test_frame(5, 10);
+  std::fill(f.contacts.force_capillary.begin(), f.contacts.force_capillary.end(), Vec3::Zero());
+  f.contacts.force_capillary[3].y() = -0.0;
+  { dem::SnapshotWriter(path, "", false).write(f); }
+  EXPECT_GT(storage_bytes(path, layout::contact_vector("force_capillary")), 0u);
+  const Frame read = read_all(path).at(0);
+  ASSERT_EQ(read.contacts.size(), 15u);
+  EXPECT_TRUE(std::signbit(read.contacts.force_capillary[3].y()));
+  EXPECT_FALSE(std::signbit(read.contacts.force_capillary[4].y()));
+}
+
+// A restart cuts the wet frames after its step off the capillary table; the zero rows of a dry
+// frame written next, into the same chunk, are not stored and must read as zero, not as the rows
+// that were cut.
+TEST(SnapshotWriter, ZeroCapillaryRowsAfterARestartReadAsZero) {
+  const fs::path path = fresh_dir("snap_cut") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 6; ++s) writer.write(test::test_frame(s, 10));  // frames of 0-15 contacts
+  }
+  {
+    dem::SnapshotWriter writer(path, "", true, 2);  // keeps steps 0, 1, 2
+    writer.write(test::test_frame(5, 10, false));
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 4u);
+  for (int s = 0; s < 3; ++s)
+    EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(s, 10))));
+  ASSERT_EQ(frames[3].contacts.size(), 15u);
+  EXPECT_EQ(frames[3].contacts.force_capillary, std::vector<Vec3>(15, Vec3::Zero()));
+}
+
+// A file written before the writer compressed its own chunks stores the particle values raw: a
+// restart continues it through HDF5's write path, and every frame reads back exactly.
+TEST(SnapshotWriter, AFileWithRawParticleValuesIsContinuedAsItIs) {
+  const fs::path path = fresh_dir("snap_raw") / "snapshots.h5";
+  {
+    dem::SnapshotWriter writer(path, "", false);
+    for (int s = 0; s < 2; ++s) writer.write(test::test_frame(s, 10));
+  }
+  {  // rewrite every value dataset raw, as the first files were
+    h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f.valid());
+    for (const std::string field :
+         {"position", "velocity", "angular_velocity", "force", "radius", "mass", "id"}) {
+      const std::string name = layout::value(field);
+      h5::Handle d(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+      h5::Handle type(H5Dget_type(d.id()), H5Tclose);
+      h5::Handle space(H5Dget_space(d.id()), H5Sclose);
+      std::vector<std::uint8_t> data(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id())) *
+                                     H5Tget_size(type.id()));
+      ASSERT_GE(H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+      h5::Handle dcpl(H5Dget_create_plist(d.id()), H5Pclose);
+      ASSERT_GE(H5Premove_filter(dcpl.id(), H5Z_FILTER_ALL), 0);
+      d = h5::Handle();
+      ASSERT_GE(H5Ldelete(f.id(), name.c_str(), H5P_DEFAULT), 0);
+      h5::Handle raw(
+          H5Dcreate2(f.id(), name.c_str(), type.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+          H5Dclose);
+      ASSERT_TRUE(raw.valid()) << name;
+      ASSERT_GE(H5Dwrite(raw.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+    }
+  }
+  { dem::SnapshotWriter(path, "", true).write(test::test_frame(2, 10)); }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 3u);
+  for (int s = 0; s < 3; ++s)
+    EXPECT_TRUE(test::same_frame(frames[s], test::sorted_by_id(test::test_frame(s, 10)))) << s;
+  h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  h5::Handle d(H5Dopen2(f.id(), layout::value("position").c_str(), H5P_DEFAULT), H5Dclose);
+  h5::Handle dcpl(H5Dget_create_plist(d.id()), H5Pclose);
+  EXPECT_EQ(H5Pget_nfilters(dcpl.id()), 0) << "the continued file keeps its raw layout";
 }
 
 TEST(SnapshotWriter, AFrameWithoutRecordedContactsReadsBackAsSuch) {

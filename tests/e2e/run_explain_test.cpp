@@ -65,6 +65,9 @@ TEST(RunExplain, NamesEveryEffectAndTheSummaryAddsUp) {
   EXPECT_LT(summary["timing"]["output"].get<double>(), summary["wall_time"].get<double>());
   // Hertz without lubrication: the AVX lanes wherever the processor has them.
   EXPECT_EQ(summary["pair_kernel"], grainbridge::dem::pack_kernel_available() ? "avx" : "scalar");
+  // The case file puts bridges on the mantle and lifters ([drum] wall_bridges = true, over the
+  // preset): the wall contacts take the scalar wet law.
+  EXPECT_EQ(summary["wall_kernel"], "scalar");
   const nlohmann::json models = {
       {"normal", "hertz"}, {"tangential", "mindlin"}, {"rolling", "epsd2"}, {"cohesion", "soulie"}};
   EXPECT_EQ(summary["contact_models"], models);
