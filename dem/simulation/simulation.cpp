@@ -75,7 +75,8 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
       cohesion_ = liquid_.properties.law;
     lubrication_ = liquid_.properties.viscosity > 0.0 || options.force_bridge_kernel;
   }
-  if (cohesion_ != CohesionModel::none || lubrication_) {
+  const bool liquid = cohesion_ != CohesionModel::none || lubrication_;
+  if (liquid) {
     bridge_reach_ = max_rupture_distance(system_max_radius_, liquid_.properties);
     if (walls_.bridges())  // else the walls feel no liquid: dry contacts, in the wall lanes too
       wall_bridge_reach_ = form_wall_bridge(system_max_radius_, liquid_.properties).rupture_distance;
@@ -83,7 +84,6 @@ Simulation::Simulation(const Scene& scene, ParticleStore particles, SimulationOp
   kernel_ = select_kernel(pair_params_.normal, rolling_, cohesion_, lubrication_);
   packed_pairs_ = options.packed_pairs && !scalar_kernel_asked_for() && pack_kernel_available() &&
                   pair_params_.normal == NormalModel::hertz;
-  const bool liquid = cohesion_ != CohesionModel::none || lubrication_;
   packed_walls_ = packed_pairs_ && (!liquid || !walls_.bridges());
   slots_per_particle_ = walls_.max_touches() + 2;
   wall_slots_.assign(p_.size() * static_cast<std::size_t>(slots_per_particle_), WallSlot{});
@@ -503,9 +503,9 @@ template <class E>
 
 // The particle rows [begin, end) of a Hertz scene whose walls carry no bridges (packed_walls_; its
 // pairs may be wet): particle_row's sums, with the wall contacts of several particles four at a
-// time through dry_hertz_wall_pack. A batch of
-// particles takes its reverse sums and queues its wall contacts; once the queue is empty, each
-// particle of the batch is finished. Every sum runs in particle_row's order, to the bit.
+// time through dry_hertz_wall_pack. A batch of particles takes its reverse sums and queues its
+// wall contacts; once the queue is empty, each particle of the batch is finished. Every sum runs
+// in particle_row's order, to the bit.
 template <class E>
 [[gnu::flatten]] void Simulation::packed_particle_rows(std::size_t begin, std::size_t end,
                                                        const WallFrame& wf, bool finish, double& worst,
