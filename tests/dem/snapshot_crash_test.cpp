@@ -1,6 +1,7 @@
 // SIGKILL at random moments, also inside a write: every frame the writer had returned from must
 // read back intact, from a fresh file and from a file continued after earlier kills.
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -30,6 +31,9 @@ constexpr std::size_t particles = 400;
   // Without fsync the child spends its time inside HDF5 rather than waiting for the disk, so the
   // kills land in the library's writes; with fsync the real configuration is exercised.
   ::setenv("GRAINBRIDGE_SNAPSHOT_FSYNC", fsync ? "1" : "0", 1);
+  // A forked child has only the thread that forked: an OpenMP team the parent had started (an
+  // earlier test in the same process) would wait for threads the child does not have.
+  omp_set_num_threads(1);
   try {
     dem::SnapshotWriter writer(path, "name = \"crash\"\n", true, resume_step);
     for (auto step = static_cast<std::int64_t>(writer.frames());; ++step) {
