@@ -323,7 +323,8 @@ void SnapshotWriter::Impl::write_particles(const Frame& frame) {
 }
 
 // One new row of each value dataset, its chunks compressed here and written as they are stored
-// (H5Dwrite_chunk), so that HDF5 has no chunk left to compress when the frame is flushed.
+// (H5Dwrite_chunk), so that HDF5 has no chunk left to compress when the frame is flushed; a
+// dataset of an older layout (stores_frame_chunks false) gets its row through H5Dwrite.
 void SnapshotWriter::Impl::write_values(const std::vector<FrameValues>& values) {
   std::vector<FrameValues> direct;
   std::vector<hsize_t> row;
