@@ -230,6 +230,47 @@ TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
   for (std::size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << "particle " << i;
 }
 
+// The list against every pair counted by hand: row i holds, in ascending order, each j > i closer
+// than r_i + r_j + reach + skin, except the pairs of two ghosts; whatever the cell size and the
+// thread count.
+TEST(NeighbourList, ListsExactlyThePairsWithinTheCutOff) {
+  ParticleStore p;
+  std::srand(7);
+  const auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX; };
+  for (int n = 0; n < 1500; ++n) {
+    const Vec3 x(0.03 * uniform(), 0.02 * uniform(), 0.01 * uniform());
+    p.add(n, x, Vec3::Zero(), Vec3::Zero(), 1e-3 * (0.95 + 0.1 * uniform()), 2460.0, false);
+  }
+  p.owned = p.size();
+  p.ghost.assign(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 3) p.ghost[i] = 1;
+  const NeighbourSettings base{2e-4, 1.5e-4, 0.0};
+  std::vector<std::vector<std::uint32_t>> expected(p.size());
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double cut = p.radius[i] + p.radius[j] + base.reach + base.skin;
+      if ((p.position[i] - p.position[j]).squaredNorm() < cut * cut && !(p.is_ghost(i) && p.is_ghost(j)))
+        expected[i].push_back(static_cast<std::uint32_t>(j)), ++listed;
+    }
+  ASSERT_GT(listed, p.size());  // a cloud dense enough that most particles have partners
+  const int threads = omp_get_max_threads();
+  for (const double bin : {0.0, 1.3e-3, 5e-3})
+    for (const int team : {1, 2}) {
+      omp_set_num_threads(team);
+      NeighbourSettings s = base;
+      s.bin_size = bin;
+      NeighbourList list;
+      list.build(p, s);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        std::vector<std::uint32_t> row;
+        for (std::size_t k = list.begin(i); k < list.end(i); ++k) row.push_back(list.partner(k));
+        ASSERT_EQ(row, expected[i]) << "row " << i << ", bin " << bin << " m, " << team << " threads";
+      }
+    }
+  omp_set_num_threads(threads);
+}
+
 TEST(NeighbourList, RebuildsOnTheFirstStepBeyondHalfTheSkinN1) {
   Scene s = bare_scene(material(6e10, 0.25, 2460, 0.9), 1e-7);
   s.skin = 1e-4;
