@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "dem/contact/contact_lanes.hpp"
+#include "dem/neighbour/sort_key.hpp"
 #include "dem_test_support.hpp"
 
 namespace grainbridge::dem {
@@ -183,6 +184,29 @@ TEST(SpatialSort, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
   const auto two = positions_after(s, 700, 2);
   ASSERT_EQ(one.size(), 800u);
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
+}
+
+// A sort lays the rows out column by column across the longest extent of the bed (x, across the
+// drum): keys ascend with the rows, so the first rows, one thread's block, fill the columns on one
+// side of a plane. The key is ColumnOrder's of the positions the list was built from.
+TEST(SpatialSort, RowsRunInColumnsAcrossTheLongestExtent) {
+  Simulation sim = make(wet_drum(true));
+  sim.advance(1000);
+  ASSERT_GT(sim.sorts(), 10);
+  const ParticleStore& p = sim.particles();
+  const std::vector<Vec3>& x = sim.neighbours().build_positions();
+  Vec3 lo = x[0], hi = x[0];
+  for (const Vec3& xi : x) lo = lo.cwiseMin(xi), hi = hi.cwiseMax(xi);
+  const ColumnOrder columns = ColumnOrder::of(lo, hi, sim.sort_cell());
+  ASSERT_EQ(columns.axis[0], 0) << "the bed is widest across the drum";
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const std::uint64_t a = columns.key(x[i]), b = columns.key(x[i + 1]);
+    ASSERT_TRUE(a < b || (a == b && p.id[i] < p.id[i + 1])) << "rows " << i << " and " << i + 1;
+  }
+  const std::size_t half = p.size() / 2;
+  for (std::size_t i = 0; i < half; ++i)
+    ASSERT_LE(x[i].x(), x[half].x() + sim.sort_cell())
+        << "row " << i << " lies beyond row " << half << "'s column";
 }
 
 // Renumbering changes only the order of the sums: the sorted run follows the unsorted one to
