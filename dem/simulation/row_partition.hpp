@@ -38,6 +38,7 @@ class RowPartition {
   std::vector<double> speed_;   // relative speed of each thread (work per second, mean 1)
   std::vector<double> worked_;  // cost done by each thread since the last measurement
   std::vector<double> busy_;    // seconds each thread was busy since then
+  std::vector<double> row_;     // the last cut's cost per row (kept: a cut runs at every rebuild)
   int steps_ = 0;
 };
 
@@ -45,9 +46,9 @@ template <class Cost>
 void RowPartition::cut(std::size_t n, int blocks, Cost&& cost) {
   const auto nb = static_cast<std::size_t>(blocks < 1 ? 1 : blocks);
   if (speed_.size() != nb) speed_.assign(nb, 1.0);
-  std::vector<double> row(n);
+  row_.resize(n);
   double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) total += row[i] = cost(i);
+  for (std::size_t i = 0; i < n; ++i) total += row_[i] = cost(i);
   double speed_sum = 0.0;
   for (double s : speed_) speed_sum += s;
   begin_.assign(nb + 1, n);
@@ -58,9 +59,9 @@ void RowPartition::cut(std::size_t n, int blocks, Cost&& cost) {
   for (std::size_t b = 0; b < nb; ++b) {
     begin_[b] = i;
     share_end += total * speed_[b] / speed_sum;
-    while (i < n && (b + 1 == nb || done + 0.5 * row[i] < share_end)) {
-      done += row[i];
-      work_[b] += row[i];
+    while (i < n && (b + 1 == nb || done + 0.5 * row_[i] < share_end)) {
+      done += row_[i];
+      work_[b] += row_[i];
       ++i;
     }
   }
