@@ -342,12 +342,12 @@ std::vector<Domain::KeyedPair> Domain::pairs_of(std::size_t i) const {
 // The spatial sort's keys, as a single process computes them over all particles at this rebuild.
 void Domain::rekey_for_sort() {
   const ParticleStore& p = local_.p_;
-  Vec3 lo = Vec3::Constant(inf), hi = Vec3::Constant(-inf);
+  Bounds box;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!p.is_ghost(i)) lo = lo.cwiseMin(p.position[i]), hi = hi.cwiseMax(p.position[i]);
-  for (int a = 0; a < 3; ++a) lo[a] = comm_.min(lo[a]), hi[a] = comm_.max(hi[a]);
-  const ColumnOrder columns = ColumnOrder::of(lo, hi, local_.sort_cell());
-  for (std::size_t i = 0; i < p.size(); ++i) key_[i] = OrderKey{columns.key(p.position[i]), p.id[i]};
+    if (!p.is_ghost(i)) box.add(p.position[i]);
+  for (int a = 0; a < 3; ++a) box.lo[a] = comm_.min(box.lo[a]), box.hi[a] = comm_.max(box.hi[a]);
+  const SlabOrder slabs = SlabOrder::of(box, local_.sort_cell());
+  for (std::size_t i = 0; i < p.size(); ++i) key_[i] = OrderKey{slabs.key(p.position[i]), p.id[i]};
   ++local_.sorts_;
 }
 

@@ -24,7 +24,7 @@
 namespace grainbridge::dem {
 
 // A particle's place in the canonical order: its index in the single-process store (major 0) until
-// the first spatial sort, then its ColumnOrder key with ties by id (docs/scenes.md, "[neighbour]").
+// the first spatial sort, then its SlabOrder key with ties by id (docs/scenes.md, "[neighbour]").
 struct OrderKey {
   std::uint64_t major = 0;
   std::int64_t minor = 0;

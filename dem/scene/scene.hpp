@@ -101,7 +101,7 @@ struct Scene {
   std::vector<std::string> warnings;  // from parse_scene: values near an edge of validity
   std::optional<double> skin;         // [neighbour], m; nullopt: 0.1 mean diameter
   std::optional<double> bin_size;     // [neighbour], m
-  bool spatial_sort = false;          // [neighbour] sort: renumber in column order at rebuilds
+  bool spatial_sort = false;          // [neighbour] sort: renumber in slab order at rebuilds
   OutputSettings output;
 
   const Material& wall_material() const { return walls_material ? *walls_material : material; }

@@ -753,18 +753,18 @@ void Simulation::compute_forces(bool whole_step) {
   timing_.integration += seconds_since(t0);
 }
 
-// Renumbers the particles in column order (ColumnOrder) over cells one cut-off wide, ties by id,
+// Renumbers the particles in slab order (SlabOrder) over cells one cut-off wide, ties by id,
 // so that a particle's partners sit near it in memory. A function of the positions and ids alone:
 // the order, and with it every sum, is the same whatever the thread count, and a restart from a
 // checkpoint (which keeps the order) continues it exactly.
 void Simulation::sort_particles() {
   const std::size_t n = p_.size();
   if (n < 2) return;
-  Vec3 lo = p_.position[0], hi = p_.position[0];
-  for (const Vec3& x : p_.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  const ColumnOrder columns = ColumnOrder::of(lo, hi, sort_cell());
+  Bounds box;
+  for (const Vec3& x : p_.position) box.add(x);
+  const SlabOrder slabs = SlabOrder::of(box, sort_cell());
   std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = columns.key(p_.position[i]);
+  for (std::size_t i = 0; i < n; ++i) key[i] = slabs.key(p_.position[i]);
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {

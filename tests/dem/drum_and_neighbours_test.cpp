@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -186,27 +187,62 @@ TEST(SpatialSort, OneAndTwoThreadsGiveBitwiseIdenticalWetStates) {
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "particle " << i;
 }
 
-// A sort lays the rows out column by column across the longest extent of the bed (x, across the
-// drum): keys ascend with the rows, so the first rows, one thread's block, fill the columns on one
-// side of a plane. The key is ColumnOrder's of the positions the list was built from.
-TEST(SpatialSort, RowsRunInColumnsAcrossTheLongestExtent) {
-  Simulation sim = make(wet_drum(true));
-  sim.advance(1000);
-  ASSERT_GT(sim.sorts(), 10);
-  const ParticleStore& p = sim.particles();
-  const std::vector<Vec3>& x = sim.neighbours().build_positions();
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& xi : x) lo = lo.cwiseMin(xi), hi = hi.cwiseMax(xi);
-  const ColumnOrder columns = ColumnOrder::of(lo, hi, sim.sort_cell());
-  ASSERT_EQ(columns.axis[0], 0) << "the bed is widest across the drum";
+// The pairs a list holds across row `middle` (owner before it, partner from it on): on two threads,
+// the pairs whose data both threads touch.
+std::size_t pairs_across(const NeighbourList& list, std::size_t middle) {
+  std::size_t across = 0;
+  for (std::size_t i = 0; i < middle; ++i)
+    for (std::size_t k = list.begin(i); k < list.end(i); ++k) across += list.partner(k) >= middle;
+  return across;
+}
+
+// A sort lays the rows out slab after slab across the longest extent of the bed (x, across the
+// drum): keys ascend with the rows (SlabOrder's key of the positions the list was built from), and
+// the rows split in two halves share far fewer pairs than the generator's numbering, layer by
+// layer, gives the same bed.
+TEST(SpatialSort, RowsRunInSlabsAcrossTheLongestExtent) {
+  Scene sorted = wet_drum(true), plain = sorted;
+  plain.spatial_sort = false;
+  Simulation a = make(sorted), b = make(plain);
+  a.advance(1000);
+  b.advance(1000);
+  ASSERT_GT(a.sorts(), 10);
+  const ParticleStore& p = a.particles();
+  const std::vector<Vec3>& x = a.neighbours().build_positions();
+  Bounds box;
+  for (const Vec3& xi : x) box.add(xi);
+  const SlabOrder slabs = SlabOrder::of(box, a.sort_cell());
+  ASSERT_EQ(slabs.axis[0], 0) << "the bed is widest across the drum";
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
-    const std::uint64_t a = columns.key(x[i]), b = columns.key(x[i + 1]);
-    ASSERT_TRUE(a < b || (a == b && p.id[i] < p.id[i + 1])) << "rows " << i << " and " << i + 1;
+    const std::uint64_t ka = slabs.key(x[i]), kb = slabs.key(x[i + 1]);
+    ASSERT_TRUE(ka < kb || (ka == kb && p.id[i] < p.id[i + 1])) << "rows " << i << " and " << i + 1;
   }
   const std::size_t half = p.size() / 2;
-  for (std::size_t i = 0; i < half; ++i)
-    ASSERT_LE(x[i].x(), x[half].x() + sim.sort_cell())
-        << "row " << i << " lies beyond row " << half << "'s column";
+  const std::size_t across_sorted = pairs_across(a.neighbours(), half);
+  const std::size_t across_plain = pairs_across(b.neighbours(), half);
+  // 55 against 78 on this small bed (the soft cross-code drum's: 158 against 416)
+  EXPECT_LT(4 * across_sorted, 3 * across_plain) << across_sorted << " pairs across against " << across_plain;
+}
+
+// The key's axes by extent (ties by axis), its fields clamped and non-finite values set to 0.
+TEST(SpatialSort, SlabKeysOrderAxesByExtentAndStayInTheirFields) {
+  Bounds box;
+  box.add(Vec3(0.0, 0.0, 0.0)), box.add(Vec3(1.0, 3.0, 2.0));
+  EXPECT_EQ(SlabOrder::of(box, 0.1).axis, (std::array<int, 3>{1, 2, 0}));
+  Bounds tied;
+  tied.add(Vec3(0.0, 0.0, 0.0)), tied.add(Vec3(2.0, 2.0, 1.0));
+  EXPECT_EQ(SlabOrder::of(tied, 0.1).axis, (std::array<int, 3>{0, 1, 2}));
+  Bounds with_nan = box;
+  with_nan.add(Vec3(std::nan(""), 0.5, 0.5));  // left out of the box
+  EXPECT_EQ(with_nan.lo, box.lo);
+  EXPECT_EQ(with_nan.hi, box.hi);
+  const SlabOrder o = SlabOrder::of(box, 0.1);  // y slowest, then z, then x
+  EXPECT_EQ(o.key(Vec3(0.25, 0.55, 0.05)), (5ull << 42) | (0ull << 21) | 2ull);
+  const std::uint64_t far = o.key(Vec3(0.0, 1e12, 0.0));
+  EXPECT_EQ(far >> 42, 2000000ull) << "clamped in its own field";
+  EXPECT_EQ(far & ((1ull << 42) - 1), 0ull);
+  EXPECT_EQ(o.key(Vec3(std::nan(""), 0.0, 0.0)), 0ull);
+  EXPECT_EQ(o.key(Vec3(0.0, -5.0, 0.0)), 0ull) << "below the corner: index 0";
 }
 
 // Renumbering changes only the order of the sums: the sorted run follows the unsorted one to
