@@ -58,16 +58,16 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
   bin_particles(positions, s.bin_size > 0.0 ? s.bin_size : std::max(cutoff_max, 1e-12));
   const std::int64_t span = static_cast<std::int64_t>(std::ceil(cutoff_max / bin_));
 
-  // Row i's partners (j > i within the cut-off) appended to `out`, in cell order. Every candidate
-  // is written and only a partner moves the end: whether a candidate is one is a coin toss that a
-  // branch would mispredict (half of them have j < i, most of the rest lie beyond the cut-off).
-  auto append_partners = [&](std::size_t i, std::vector<std::uint32_t>& out) {
+  // Row i's partners (j > i within the cut-off) written to `out` from `size` on, in cell order;
+  // returns the new end. Every candidate is written and only a partner moves the end: whether a
+  // candidate is one is a coin toss that a branch would mispredict (half of them have j < i, most
+  // of the rest lie beyond the cut-off). `out` only grows, so that no candidate slot is zeroed first.
+  auto append_partners = [&](std::size_t i, std::vector<std::uint32_t>& out, std::size_t size) {
     const std::int64_t c = cell_of_[i];
     const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
     const Vec3 xi = positions[i];
     const double r_i = p.radius[i];
     const bool ghost_i = p.is_ghost(i);
-    std::size_t size = out.size();
     for (std::int64_t z = std::max<std::int64_t>(cz - span, 0); z <= std::min(cz + span, dims_[2] - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(cy - span, 0); y <= std::min(cy + span, dims_[1] - 1);
            ++y) {
@@ -75,7 +75,7 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
         const std::int64_t row = (z * dims_[1] + y) * dims_[0];
         const std::uint32_t first = cell_start_[row + std::max<std::int64_t>(cx - span, 0)];
         const std::uint32_t last = cell_start_[row + std::min(cx + span, dims_[0] - 1) + 1];
-        out.resize(size + (last - first));
+        if (out.size() < size + (last - first)) out.resize(2 * (size + (last - first)));
         for (std::uint32_t q = first; q < last; ++q) {
           const std::uint32_t j = cell_particles_[q];
           const double cut = r_i + p.radius[j] + s.reach + s.skin;
@@ -85,7 +85,7 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
           size += partner;
         }
       }
-    out.resize(size);
+    return size;
   };
 
   const auto owned = static_cast<std::int64_t>(p.owned);
@@ -95,12 +95,14 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     const std::int64_t lo = owned * thread / threads, hi = owned * (thread + 1) / threads;
-    std::vector<std::uint32_t> mine;  // this thread's partners, for its block of particles
+    std::vector<std::uint32_t> mine;  // this thread's partners, for its block of particles: [0, found)
+    std::size_t found = 0;
     for (std::int64_t i = lo; i < hi; ++i) {
-      const std::size_t before = mine.size();
-      append_partners(static_cast<std::size_t>(i), mine);
-      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(before), mine.end());
-      new_offset[static_cast<std::size_t>(i) + 1] = mine.size() - before;
+      const std::size_t before = found;
+      found = append_partners(static_cast<std::size_t>(i), mine, found);
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(before),
+                mine.begin() + static_cast<std::ptrdiff_t>(found));
+      new_offset[static_cast<std::size_t>(i) + 1] = found - before;
     }
 #pragma omp barrier
 #pragma omp single
