@@ -16,8 +16,9 @@
 
 namespace grainbridge::dem {
 
-// The bounding box of the positions added; a non-finite coordinate is left out (only in a step
-// about to stop), the same whichever position comes first.
+// The bounding box of the positions added. Only in a step about to stop is a coordinate not finite:
+// a NaN is left out, whichever position comes first, and an infinite one leaves its axis an
+// extent that SlabOrder takes as 0.
 struct Bounds {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
