@@ -1,11 +1,23 @@
 include(GoogleTest)
 
+# Each build tree's tests keep their scratch files in its own tmp/ (TMPDIR), so that the suites of
+# two trees run at once on one machine (a clean clone beside a working tree) cannot clobber each
+# other's files of the same name. The parallel tests keep the system's: OpenMPI puts its session
+# sockets under TMPDIR, and a socket's path is limited to ~100 characters; their scratch
+# directories are named after the tree instead (tests/parallel/domain_test.cpp).
+set(GRAINBRIDGE_TEST_TMPDIR ${CMAKE_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${GRAINBRIDGE_TEST_TMPDIR})
+
 # One test program per folder of tests/, from every .cpp in it. Tests in a `slow/` subfolder
 # go into a second program labelled `slow`, which the default run (ctest -LE slow) leaves out.
 # Every test program depends on the grainbridge program, which the end-to-end tests run: building
 # a test builds the program, so no test can find it missing.
 function(grainbridge_test_folder folder)
   set(libs ${ARGN})
+  set(env ENVIRONMENT "TMPDIR=${GRAINBRIDGE_TEST_TMPDIR}")
+  if(folder STREQUAL "parallel")
+    set(env "")
+  endif()
   file(GLOB fast CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   file(GLOB slow CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/slow/*.cpp)
   if(fast)
@@ -15,7 +27,7 @@ function(grainbridge_test_folder folder)
       GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
     grainbridge_warnings(test_${folder})
     add_dependencies(test_${folder} grainbridge)
-    gtest_discover_tests(test_${folder} PROPERTIES LABELS "${folder}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${folder} PROPERTIES LABELS "${folder}" ${env} DISCOVERY_TIMEOUT 60)
   endif()
   if(slow)
     add_executable(test_${folder}_slow ${slow})
@@ -24,7 +36,7 @@ function(grainbridge_test_folder folder)
       GRAINBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAINBRIDGE_BINARY="$<TARGET_FILE:grainbridge>")
     grainbridge_warnings(test_${folder}_slow)
     add_dependencies(test_${folder}_slow grainbridge)
-    gtest_discover_tests(test_${folder}_slow PROPERTIES LABELS "slow;${folder}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${folder}_slow PROPERTIES LABELS "slow;${folder}" ${env} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 

@@ -24,8 +24,10 @@ namespace fs = std::filesystem;
 using grainbridge::Frame;
 namespace h5 = grainbridge::h5;
 
+// Named after the build tree too (tests/CMakeLists.txt): the suites of two trees may run at once.
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("grainbridge_parallel_" + name);
+  const std::string tree = std::to_string(std::hash<std::string>{}(GRAINBRIDGE_BINARY));
+  const fs::path dir = fs::temp_directory_path() / ("grainbridge_parallel_" + tree + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
