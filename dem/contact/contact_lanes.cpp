@@ -47,6 +47,29 @@ LaneVec load(const PackLaneVec& a) { return {load(a[0]), load(a[1]), load(a[2])}
 void store(const Lanes& v, PackLanes& a) { v.copy_to(a, stdx::vector_aligned); }
 void store(const LaneVec& v, PackLaneVec& a) { store(v.x, a[0]), store(v.y, a[1]), store(v.z, a[2]); }
 
+// The lanes' values of a particle column or of the pack's histories. A Vec3's components are read
+// through its storage, not through Eigen's accessors: no Eigen function is compiled here for AVX.
+const double* components(const Vec3& v) { return reinterpret_cast<const double*>(&v); }
+Lanes gather(const double* column, const std::size_t (&at)[pack_width]) {
+  return Lanes([&](auto l) { return column[at[l]]; });
+}
+LaneVec gather(const Vec3* column, const std::size_t (&at)[pack_width]) {
+  const auto component = [&](int c) { return Lanes([&](auto l) { return components(column[at[l]])[c]; }); };
+  return {component(0), component(1), component(2)};
+}
+const PairHistory& history(const PairPack& pack, std::size_t l) { return pack.history[pack.entry[l]]; }
+const PairHistory& history(const WallPack& pack, std::size_t l) { return *pack.history[l]; }
+template <class Pack>
+LaneVec gather(const Pack& pack, Vec3 PairHistory::*spring) {
+  const auto component = [&](int c) {
+    return Lanes([&](auto l) { return components(history(pack, l).*spring)[c]; });
+  };
+  return {component(0), component(1), component(2)};
+}
+Lanes gather(const PairPack& pack, double CapillaryBridge::*constant) {
+  return Lanes([&](auto l) { return history(pack, l).bridge.*constant; });
+}
+
 // ContactKinematics, lane by lane.
 struct LaneKinematics {
   LaneVec n;
@@ -59,15 +82,16 @@ struct LaneKinematics {
 // pair_kinematics of packed pairs: touching, or (wet) held apart by a bridge.
 LaneKinematics pair_lanes(const PairPack& pack) {
   LaneKinematics k;
-  const Lanes dist = sqrt(load(pack.dist2)), r_i = load(pack.r_i), r_j = load(pack.r_j);
-  const Lanes m_i = load(pack.m_i), m_j = load(pack.m_j);
-  const LaneVec omega_i = load(pack.omega_i), omega_j = load(pack.omega_j);
-  k.n = (load(pack.x_i) - load(pack.x_j)) * (1.0 / dist);
+  const ParticleColumns& s = pack.particles;
+  const Lanes dist = sqrt(load(pack.dist2)), r_i = gather(s.radius, pack.i), r_j = gather(s.radius, pack.j);
+  const Lanes m_i = gather(s.mass, pack.i), m_j = gather(s.mass, pack.j);
+  const LaneVec omega_i = gather(s.angular_velocity, pack.i), omega_j = gather(s.angular_velocity, pack.j);
+  k.n = (gather(s.position, pack.i) - gather(s.position, pack.j)) * (1.0 / dist);
   k.overlap = r_i + r_j - dist;
   Lanes touch = k.overlap;  // std::max(overlap, 0.0): a bridged pair apart has the full lever arms
   stdx::where(touch < 0.0, touch) = 0.0;
   k.c_i = r_i - 0.5 * touch, k.c_j = r_j - 0.5 * touch;
-  const LaneVec v_rel = load(pack.v_i) - load(pack.v_j);
+  const LaneVec v_rel = gather(s.velocity, pack.i) - gather(s.velocity, pack.j);
   k.v_n = dot(v_rel, k.n);
   k.v_tc = v_rel - k.v_n * k.n - cross(k.c_i * omega_i + k.c_j * omega_j, k.n);
   k.omega_rel = omega_i - omega_j;
@@ -82,12 +106,13 @@ LaneKinematics pair_lanes(const PairPack& pack) {
 // wall_kinematics of touching walls.
 LaneKinematics wall_lanes(const WallPack& pack) {
   LaneKinematics k;
-  const Lanes r_i = load(pack.r_i), m_i = load(pack.m_i);
-  const LaneVec omega_i = load(pack.omega_i);
+  const ParticleColumns& s = pack.particles;
+  const Lanes r_i = gather(s.radius, pack.i), m_i = gather(s.mass, pack.i);
+  const LaneVec omega_i = gather(s.angular_velocity, pack.i);
   k.n = load(pack.n);
   k.overlap = load(pack.overlap);
   k.c_i = r_i - 0.5 * k.overlap, k.c_j = 0.0;
-  const LaneVec v_rel = load(pack.v_i) - load(pack.wall_velocity);
+  const LaneVec v_rel = gather(s.velocity, pack.i) - load(pack.wall_velocity);
   k.v_n = dot(v_rel, k.n);
   k.v_tc = v_rel - k.v_n * k.n - k.c_i * cross(omega_i, k.n);
   k.omega_rel = (k.c_i / r_i) * omega_i;
@@ -191,7 +216,7 @@ void store_pair(const LaneKinematics& k, const LaneContact& f, const LaneVec& xi
 template <RollingModel Rolling>
 [[gnu::flatten]] void pair_pack(PairPack& pack, const ContactParameters& p, double dt) {
   const LaneKinematics k = pair_lanes(pack);
-  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
   const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
   store_pair(k, f, xi, m, pack);
 }
@@ -199,7 +224,7 @@ template <RollingModel Rolling>
 template <RollingModel Rolling>
 [[gnu::flatten]] void wall_pack(WallPack& pack, const ContactParameters& p, double dt) {
   const LaneKinematics k = wall_lanes(pack);
-  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
   const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
   store(xi, pack.tangential), store(m, pack.rolling);
   store(f.normal * k.n, pack.force_normal), store(f.tangential, pack.force_tangential);
@@ -216,14 +241,15 @@ template <CohesionModel Law>
 Lanes capillary_lanes(const WetPairPack& pack, const Lanes& gap) {
   Lanes s = gap;  // std::max(gap, 0.0)
   stdx::where(s < 0.0, s) = 0.0;
-  const Lanes prefactor = load(pack.prefactor), gap_scale = load(pack.gap_scale);
+  const Lanes prefactor = gather(pack, &CapillaryBridge::prefactor);
+  const Lanes gap_scale = gather(pack, &CapillaryBridge::gap_scale);
   if constexpr (Law == CohesionModel::willett) {
     const Lanes scaled = gap_scale * s;
     return prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
   } else {
     const Lanes exponent = gap_scale * s;
     const Lanes e([&](auto l) { return std::exp(double(exponent[l])); });
-    return prefactor * (load(pack.c) + load(pack.exp_b) * e);
+    return prefactor * (gather(pack, &CapillaryBridge::c) + gather(pack, &CapillaryBridge::exp_b) * e);
   }
 }
 
@@ -259,7 +285,7 @@ template <RollingModel Rolling, CohesionModel Law, bool Lubricated>
                                     double dt) {
   const LaneKinematics k = pair_lanes(pack);
   const auto touching = k.overlap > 0.0;
-  const auto bridged = load(pack.bridged) > 0.5;
+  const auto bridged = Lanes([&](auto l) { return history(pack, l).bridged ? 1.0 : 0.0; }) > 0.5;
   Lanes cohesive = 0.0;
   if constexpr (Law != CohesionModel::none)
     if (stdx::any_of(bridged))
@@ -268,7 +294,7 @@ template <RollingModel Rolling, CohesionModel Law, bool Lubricated>
   if constexpr (Lubricated)
     if (stdx::any_of(bridged)) viscous = lubrication_lanes(k, bridged, w, dt, cohesive);
   store(viscous.loss, pack.lubrication_loss);
-  LaneVec xi = load(pack.tangential), m = load(pack.rolling);
+  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
   LaneContact f{};  // a pack of bridged pairs none of which touches needs no contact law
   if (stdx::any_of(touching))
     f = hertz_lanes<Rolling, true>(k, xi, m, p, dt, cohesive, w.friction_total_weight, viscous.tangential);

@@ -11,6 +11,7 @@
 
 #include "dem/contact/contact_models.hpp"
 #include "dem/contact/material.hpp"
+#include "dem/contact/pair_history.hpp"
 
 namespace grainbridge::dem {
 
@@ -19,28 +20,34 @@ inline constexpr std::size_t pack_width = 4;
 using PackLanes = double[pack_width];
 using PackLaneVec = PackLanes[3];  // components as rows
 
-// The pairs of one pack, column l = pair l. Pairs past the pack's size repeat a valid pair (every
-// lane computes, only the pack's size is read back).
+// The particles' columns (ParticleStore), where the lanes read their contacts' particles.
+struct ParticleColumns {
+  const Vec3 *position, *velocity, *angular_velocity;
+  const double *radius, *mass;
+};
+
+// The pairs of one pack, lane l = pair l: particles i[l] and j[l], with history[entry[l]] (its
+// springs; wet: its bridge, already this step's). Pairs past the pack's size repeat a
+// valid pair (every lane computes, only the pack's size is read back). The lanes read the particles
+// themselves: a pack filled value by value and then loaded a register at a time stalls every load
+// on the stores it spans.
 struct alignas(32) PairPack {
   // in
-  PackLaneVec x_i, v_i, omega_i, x_j, v_j, omega_j;
-  PackLanes r_i, m_i, r_j, m_j;
-  PackLanes dist2;  // |x_i - x_j|^2 as the touching test computed it, > 0
-  // in and out: the springs xi and M_old, advanced over dt
-  PackLaneVec tangential, rolling;
+  ParticleColumns particles{};
+  const PairHistory* history = nullptr;  // the neighbour list's
+  std::size_t i[pack_width]{}, j[pack_width]{}, entry[pack_width]{};
+  alignas(32) PackLanes dist2;  // |x_i - x_j|^2 as the touching test computed it, > 0
   // out
-  PackLaneVec on_i;  // normal and tangential force on i
+  PackLaneVec tangential, rolling;  // the springs xi and M_old, advanced over dt
+  PackLaneVec on_i;                 // normal and tangential force on i
   PackLaneVec torque_i, torque_j;
   PackLanes normal;                                         // along n, positive = repulsive
   PackLanes overlap;                                        // delta
   PackLanes normal_damping, tangential_loss, rolling_loss;  // ContactLosses over dt
 };
 
-// Wet pairs (touching or bridged) whose bridge state is already this step's: a bridged column
-// carries its bridge's constants (CapillaryBridge).
+// Wet pairs (touching or bridged) whose histories hold this step's bridge state.
 struct alignas(32) WetPairPack : PairPack {
-  PackLanes bridged;  // 1: a bridge holds the pair after this step's birth and rupture test, 0: none
-  PackLanes prefactor, gap_scale, exp_b, c;
   PackLanes lubrication_loss;  // out: ContactLosses::lubrication over dt
 };
 
@@ -53,14 +60,17 @@ struct WetLaw {
   double min_separation_ratio = 0.0;  // s_min / R*
 };
 
-// Touching particle-wall contacts, column l = contact l, as WallTouch gives them.
+// Touching particle-wall contacts, lane l = contact l: particle i[l], its slot's history[l], and the
+// contact as WallTouch gives it.
 struct alignas(32) WallPack {
   // in
-  PackLaneVec v_i, omega_i, n, wall_velocity;
-  PackLanes r_i, m_i, overlap;
-  // in and out
-  PackLaneVec tangential, rolling;
+  ParticleColumns particles{};
+  std::size_t i[pack_width]{};
+  const PairHistory* history[pack_width]{};
+  alignas(32) PackLaneVec n, wall_velocity;
+  PackLanes overlap;
   // out
+  PackLaneVec tangential, rolling;  // the springs xi and M_old, advanced over dt
   PackLaneVec force_normal, force_tangential, torque_i;
   PackLanes elastic_energy;  // 2/5 k_n delta^2 + 1/2 k_t |xi|^2
   PackLanes normal_damping, tangential_loss, rolling_loss;

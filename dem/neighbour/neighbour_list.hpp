@@ -50,6 +50,7 @@ class NeighbourList {
   std::uint32_t owner(std::size_t k) const { return owner_[k]; }
   PairHistory& history(std::size_t k) { return history_[k]; }
   const PairHistory& history(std::size_t k) const { return history_[k]; }
+  const PairHistory* history_data() const { return history_.data(); }
   // Entries in which particle j is the partner, in increasing owner index.
   std::size_t reverse_begin(std::size_t j) const { return reverse_offset_[j]; }
   std::size_t reverse_end(std::size_t j) const { return reverse_offset_[j + 1]; }

@@ -251,6 +251,14 @@ template <class E>
   particle_overlap_ratio_[i] = ratio;
 }
 
+namespace {
+
+ParticleColumns columns(const ParticleStore& p) {
+  return {p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), p.mass.data()};
+}
+
+}  // namespace
+
 // The pair rows [begin, end): pair_row's, or for a Hertz scene on a processor with AVX the same
 // sums from packed_pair_rows.
 template <class E>
@@ -267,6 +275,8 @@ void Simulation::pair_rows(std::size_t begin, std::size_t end) {
 template <class E>
 [[gnu::flatten]] void Simulation::packed_pair_rows(std::size_t begin, std::size_t end) {
   PackQueue queue;
+  queue.pack.particles = columns(p_);
+  queue.pack.history = list_.history_data();
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3& x_i = p_.position[i];
     const double r_i = p_.radius[i];
@@ -285,7 +295,7 @@ template <class E>
       const bool touching = state == DryPair::touching;
       if (state == DryPair::coincident) particle_overlap_ratio_[i] = std::numeric_limits<double>::infinity();
       // Queued either way; only a touching pair advances the queue (no branch on touching).
-      queue.row[queue.size] = i, queue.entry[queue.size] = k, queue.pack.dist2[queue.size] = dist2;
+      queue.stage(i, j, k, dist2);
       buffer_.interacting[k] = 0;  // the pack sets its own
       PairHistory& h = list_.history(k);
       if (!touching & !(zero_bits(h.tangential) & zero_bits(h.rolling))) clear_springs(h);
@@ -329,12 +339,7 @@ void Simulation::queue_wet_pairs(std::size_t i, PackQueue& queue) {
       if constexpr (E::capillary) formation = capillary_energy(h.bridge, E::cohesion, gap);
     }
     h.bridged = present;
-    const std::size_t l = queue.size;
-    WetPairPack& pack = queue.pack;
-    queue.row[l] = i, queue.entry[l] = k, queue.formation[l] = formation, pack.dist2[l] = dist2;
-    pack.bridged[l] = present ? 1.0 : 0.0;
-    pack.prefactor[l] = h.bridge.prefactor, pack.gap_scale[l] = h.bridge.gap_scale;
-    pack.exp_b[l] = h.bridge.exp_b, pack.c[l] = h.bridge.c;
+    queue.formation[queue.stage(i, j, k, dist2)] = formation;
     if (++queue.size == pack_width) contact_pack<E>(queue);
   }
 }
@@ -353,25 +358,9 @@ template <class E>
 [[gnu::flatten]] void Simulation::contact_pack(PackQueue& queue) {
   WetPairPack& pack = queue.pack;
   constexpr bool rolling = E::rolling != RollingModel::none;
-  for (std::size_t l = 0; l < pack_width; ++l) {
-    const std::size_t from = l < queue.size ? l : 0;
-    if constexpr (E::bridges)
-      if (from != l) {
-        pack.bridged[l] = pack.bridged[from], pack.prefactor[l] = pack.prefactor[from];
-        pack.gap_scale[l] = pack.gap_scale[from], pack.exp_b[l] = pack.exp_b[from], pack.c[l] = pack.c[from];
-      }
-    const std::size_t i = queue.row[from], k = queue.entry[from], j = list_.partner(k);
-    put(pack.x_i, l, p_.position[i]), put(pack.v_i, l, p_.velocity[i]),
-        put(pack.omega_i, l, p_.angular_velocity[i]);
-    put(pack.x_j, l, p_.position[j]), put(pack.v_j, l, p_.velocity[j]),
-        put(pack.omega_j, l, p_.angular_velocity[j]);
-    pack.r_i[l] = p_.radius[i], pack.m_i[l] = p_.mass[i], pack.r_j[l] = p_.radius[j],
-    pack.m_j[l] = p_.mass[j];
-    pack.dist2[l] = pack.dist2[from];
-    const PairHistory& h = list_.history(k);
-    put(pack.tangential, l, h.tangential);
-    if (rolling) put(pack.rolling, l, h.rolling);
-  }
+  for (std::size_t l = queue.size; l < pack_width; ++l)
+    pack.i[l] = pack.i[0], pack.j[l] = pack.j[0], pack.entry[l] = pack.entry[0],
+    pack.dist2[l] = pack.dist2[0];
   if constexpr (E::bridges)
     wet_hertz_pack(E::rolling, pack, pair_params_,
                    WetLaw{E::cohesion, liquid_.friction_total_weight, E::lubrication,
@@ -380,10 +369,10 @@ template <class E>
   else
     dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
   for (std::size_t l = 0; l < queue.size; ++l) {
-    const std::size_t i = queue.row[l], k = queue.entry[l];
-    const bool touching = !E::bridges || pack.overlap[l] > 0.0;
-    const bool interacting = touching || pack.bridged[l] > 0.5;
+    const std::size_t i = pack.i[l], k = pack.entry[l];
     PairHistory& h = list_.history(k);
+    const bool touching = !E::bridges || pack.overlap[l] > 0.0;
+    const bool interacting = touching || h.bridged;
     h.tangential = get(pack.tangential, l);
     if (rolling || !touching) h.rolling = get(pack.rolling, l);  // apart: reset
     const Vec3 on_i = get(pack.on_i, l);
@@ -396,7 +385,7 @@ template <class E>
     losses.rolling += pack.rolling_loss[l];
     if constexpr (E::lubrication) losses.lubrication += pack.lubrication_loss[l];
     if constexpr (E::bridges) losses.bridge_formation += queue.formation[l];
-    const double ratio = std::max(pack.overlap[l], 0.0) / std::min(pack.r_i[l], pack.r_j[l]);
+    const double ratio = std::max(pack.overlap[l], 0.0) / std::min(p_.radius[i], p_.radius[pack.j[l]]);
     particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);
     if (!interacting) continue;
     p_.force[i] += on_i;
@@ -511,6 +500,7 @@ template <class E>
                                                        const WallFrame& wf, bool finish, double& worst,
                                                        int& bad) {
   WallQueue queue;
+  queue.pack.particles = columns(p_);
   std::array<double, WallQueue::batch> power;
   std::array<bool, WallQueue::batch> near_wall;
   for (std::size_t first = begin; first < end; first += WallQueue::batch) {
@@ -538,8 +528,14 @@ template <class E>
   }
 }
 
+std::size_t Simulation::PackQueue::stage(std::size_t i, std::size_t j, std::size_t k, double dist2) {
+  pack.i[size] = i, pack.j[size] = j, pack.entry[size] = k, pack.dist2[size] = dist2;
+  return size;
+}
+
 void Simulation::WallQueue::add(std::size_t i, WallSlot& s, const WallTouch& t) {
-  particle[size] = i, slot[size] = &s, frame_id[size] = t.frame_id, point[size] = t.point;
+  pack.i[size] = i, pack.history[size] = &s.history, slot[size] = &s;
+  frame_id[size] = t.frame_id, point[size] = t.point;
   put(pack.n, size, t.n), put(pack.wall_velocity, size, t.velocity);
   pack.overlap[size] = t.overlap;
   ++size;
@@ -553,22 +549,14 @@ template <class E>
                                                     std::array<double, WallQueue::batch>& power) {
   WallPack& pack = queue.pack;
   constexpr bool rolling = E::rolling != RollingModel::none;
-  for (std::size_t l = 0; l < pack_width; ++l) {
-    const std::size_t from = l < queue.size ? l : 0;
-    const std::size_t i = queue.particle[from];
-    put(pack.v_i, l, p_.velocity[i]), put(pack.omega_i, l, p_.angular_velocity[i]);
-    pack.r_i[l] = p_.radius[i], pack.m_i[l] = p_.mass[i];
-    if (from != l) {
-      put(pack.n, l, get(pack.n, from)), put(pack.wall_velocity, l, get(pack.wall_velocity, from));
-      pack.overlap[l] = pack.overlap[from];
-    }
-    const PairHistory& h = queue.slot[from]->history;
-    put(pack.tangential, l, h.tangential);
-    if (rolling) put(pack.rolling, l, h.rolling);
+  for (std::size_t l = queue.size; l < pack_width; ++l) {
+    pack.i[l] = pack.i[0], pack.history[l] = pack.history[0];
+    put(pack.n, l, get(pack.n, 0)), put(pack.wall_velocity, l, get(pack.wall_velocity, 0));
+    pack.overlap[l] = pack.overlap[0];
   }
   dry_hertz_wall_pack(E::rolling, pack, wall_params_, spring_dt_);
   for (std::size_t l = 0; l < queue.size; ++l) {
-    const std::size_t i = queue.particle[l];
+    const std::size_t i = pack.i[l];
     WallSlot& slot = *queue.slot[l];
     slot.history.tangential = get(pack.tangential, l);
     if (rolling) slot.history.rolling = get(pack.rolling, l);
@@ -588,7 +576,7 @@ template <class E>
     p_.force[i] += on_particle;
     p_.torque[i] += get(pack.torque_i, l);
     power[i - queue.first] += on_particle.dot(get(pack.wall_velocity, l));
-    const double ratio = std::max(pack.overlap[l], 0.0) / pack.r_i[l];
+    const double ratio = std::max(pack.overlap[l], 0.0) / p_.radius[i];
     particle_overlap_ratio_[i] = std::max(particle_overlap_ratio_[i], ratio);
   }
   queue.size = 0;

@@ -186,12 +186,15 @@ class Simulation {
   void pair_row(std::size_t i);
   template <class E>
   void pair_rows(std::size_t begin, std::size_t end);
-  // Touching pairs waiting for dry_hertz_pack: their rows, list entries and (in the pack) squared distances.
+  // Touching pairs waiting for the lanes, in the pack: their rows, partners, list entries and
+  // squared distances.
   struct PackQueue {
-    WetPairPack pack;  // a dry scene uses its PairPack part
-    std::array<std::size_t, pack_width> row{}, entry{};
+    WetPairPack pack;                            // a dry scene uses its PairPack part
     std::array<double, pack_width> formation{};  // wet: the potential of a bridge born this step (J)
     std::size_t size = 0;
+    // Pair (i, j) of list entry k into the lane after the queued ones; returns that lane (the caller
+    // advances `size`).
+    std::size_t stage(std::size_t i, std::size_t j, std::size_t k, double dist2);
   };
   template <class E>
   void queue_wet_pairs(std::size_t i, PackQueue& queue);
@@ -213,7 +216,6 @@ class Simulation {
   struct WallQueue {
     static constexpr std::size_t batch = 32;
     WallPack pack;
-    std::array<std::size_t, pack_width> particle{};
     std::array<WallSlot*, pack_width> slot{};
     std::array<std::int64_t, pack_width> frame_id{};
     std::array<Vec3, pack_width> point;

@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "dem/contact/contact_kernel.hpp"
 #include "dem_test_support.hpp"
@@ -59,6 +60,45 @@ ContactParameters soft_glass(RollingModel rolling) {
 
 Vec3 lane_vec(const PackLaneVec& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
 
+// The particles and histories a pack's lanes read. Lane l's particles i and j and its history entry
+// are three numbers that differ from l and from each other, so a lane that read another's would show.
+struct PackedBodies {
+  static constexpr std::size_t count = 2 * pack_width;
+  std::vector<Vec3> x = std::vector<Vec3>(count), v = x, omega = x;
+  std::vector<double> r = std::vector<double>(count), m = r;
+  std::vector<PairHistory> history = std::vector<PairHistory>(pack_width);
+
+  static std::size_t row(std::size_t l) { return pack_width + l; }
+  static std::size_t partner(std::size_t l) { return pack_width - 1 - l; }
+  static std::size_t entry(std::size_t l) { return (l + 1) % pack_width; }
+  ParticleColumns columns() const { return {x.data(), v.data(), omega.data(), r.data(), m.data()}; }
+  void set(std::size_t p, const Vec3& x_p, const Vec3& v_p, const Vec3& omega_p, double r_p, double m_p) {
+    x[p] = x_p, v[p] = v_p, omega[p] = omega_p, r[p] = r_p, m[p] = m_p;
+  }
+  // Pair q with history h as lane l of `pack`.
+  void place(PairPack& pack, std::size_t l, const RandomPair& q, const PairHistory& h) {
+    set(row(l), q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i);
+    set(partner(l), q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j);
+    history[entry(l)] = h;
+    pack.particles = columns(), pack.history = history.data();
+    pack.i[l] = row(l), pack.j[l] = partner(l), pack.entry[l] = entry(l);
+    pack.dist2[l] = (q.x_i - q.x_j).squaredNorm();
+  }
+  // Bead i of q, with history h, touching a wall as lane l of `pack`.
+  void place(WallPack& pack, std::size_t l, const RandomPair& q, const PairHistory& h) {
+    set(row(l), q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i);
+    history[entry(l)] = h;
+    pack.particles = columns();
+    pack.i[l] = row(l), pack.history[l] = &history[entry(l)];
+  }
+};
+
+PairHistory springs(const RandomPair& q) {
+  PairHistory h;
+  h.tangential = q.tangential, h.rolling = q.rolling;
+  return h;
+}
+
 // Column l of a pair pack against the scalar kernel's forces f and history h after the step.
 void expect_pair_lane(const PairPack& pack, std::size_t l, const ContactKinematics& k, const ContactForces& f,
                       const PairHistory& h) {
@@ -82,16 +122,11 @@ void expect_lanes_match_scalar(double dt) {
   int sliding = 0, rolling_at_cap = 0;
   for (int trial = 0; trial < 500; ++trial) {
     PairPack pack;
+    PackedBodies bodies;
     RandomPair pair[pack_width];
     for (std::size_t l = 0; l < pack_width; ++l) {
-      const RandomPair& q = pair[l] = random_pair(rng);
-      for (int c = 0; c < 3; ++c) {
-        pack.x_i[c][l] = q.x_i[c], pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
-        pack.x_j[c][l] = q.x_j[c], pack.v_j[c][l] = q.v_j[c], pack.omega_j[c][l] = q.omega_j[c];
-        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
-      }
-      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.r_j[l] = q.r_j, pack.m_j[l] = q.m_j;
-      pack.dist2[l] = (q.x_i - q.x_j).squaredNorm();
+      pair[l] = random_pair(rng);
+      bodies.place(pack, l, pair[l], springs(pair[l]));
     }
     dry_hertz_pack(Rolling, pack, params, dt);
     for (std::size_t l = 0; l < pack_width; ++l) {
@@ -100,8 +135,7 @@ void expect_lanes_match_scalar(double dt) {
       ContactKinematics k;
       ASSERT_TRUE(pair_kinematics(bi, bj, k));
       ASSERT_GT(k.overlap, 0.0);
-      PairHistory h;
-      h.tangential = q.tangential, h.rolling = q.rolling;
+      PairHistory h = springs(q);
       const ContactForces f = contact_forces<E>(
           k, h, params, LiquidContext{}, rolling_inertia(q.m_i, q.r_i, q.m_j, q.r_j),
           -std::numeric_limits<double>::infinity(), [] { return CapillaryBridge{}; }, dt, false);
@@ -132,18 +166,16 @@ void expect_wall_lanes_match_scalar(double dt) {
   int sliding = 0;
   for (int trial = 0; trial < 500; ++trial) {
     WallPack pack;
+    PackedBodies bodies;
     RandomPair bead[pack_width];
     Vec3 normal[pack_width], wall_velocity[pack_width];
     double overlap[pack_width];
     for (std::size_t l = 0; l < pack_width; ++l) {
-      RandomPair& q = bead[l] = random_pair(rng);
+      const RandomPair& q = bead[l] = random_pair(rng);
       normal[l] = (q.x_i - q.x_j).normalized(), wall_velocity[l] = q.v_j, overlap[l] = depth(rng);
-      for (int c = 0; c < 3; ++c) {
-        pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
-        pack.n[c][l] = normal[l][c], pack.wall_velocity[c][l] = wall_velocity[l][c];
-        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
-      }
-      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.overlap[l] = overlap[l];
+      bodies.place(pack, l, q, springs(q));
+      for (int c = 0; c < 3; ++c) pack.n[c][l] = normal[l][c], pack.wall_velocity[c][l] = wall_velocity[l][c];
+      pack.overlap[l] = overlap[l];
     }
     dry_hertz_wall_pack(Rolling, pack, params, dt);
     for (std::size_t l = 0; l < pack_width; ++l) {
@@ -151,8 +183,7 @@ void expect_wall_lanes_match_scalar(double dt) {
       const Body bi{q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i};
       ContactKinematics k;
       wall_kinematics(bi, normal[l], overlap[l], wall_velocity[l], k);
-      PairHistory h;
-      h.tangential = q.tangential, h.rolling = q.rolling;
+      PairHistory h = springs(q);
       const ContactForces f = contact_forces<E>(
           k, h, params, LiquidContext{}, 1.4 * q.m_i * q.r_i * q.r_i,
           -std::numeric_limits<double>::infinity(), [] { return CapillaryBridge{}; }, dt, true);
@@ -194,6 +225,7 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
   int touching = 0, pulling_apart = 0;
   for (int trial = 0; trial < 500; ++trial) {
     WetPairPack pack;
+    PackedBodies bodies;
     RandomPair pair[pack_width];
     PairHistory before[pack_width];
     for (std::size_t l = 0; l < pack_width; ++l) {
@@ -202,26 +234,18 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
       const double rupture = form_bridge(q.r_i, q.r_j, liquid.properties).rupture_distance;
       const double gap = -2e-5 + unit(rng) * (1.1 * rupture + 2e-5);
       q.x_j = q.x_i - n * (q.r_i + q.r_j + gap);
-      PairHistory& h = before[l];
-      h.tangential = q.tangential, h.rolling = q.rolling;
+      PairHistory& h = before[l] = springs(q);
       h.bridged = unit(rng) < 0.7;
       if (h.bridged) h.bridge = form_bridge(q.r_i, q.r_j, liquid.properties);
       const double dist2 = (q.x_i - q.x_j).squaredNorm();
       const double pack_gap = -(q.r_i + q.r_j - std::sqrt(dist2));
       const bool present = bridge_present_after(
           h.bridged, pack_gap, birth_distance(q.r_i, q.r_j, liquid.properties), h.bridge.rupture_distance);
-      const CapillaryBridge bridge =
-          present && !h.bridged ? form_bridge(q.r_i, q.r_j, liquid.properties) : h.bridge;
-      for (int c = 0; c < 3; ++c) {
-        pack.x_i[c][l] = q.x_i[c], pack.v_i[c][l] = q.v_i[c], pack.omega_i[c][l] = q.omega_i[c];
-        pack.x_j[c][l] = q.x_j[c], pack.v_j[c][l] = q.v_j[c], pack.omega_j[c][l] = q.omega_j[c];
-        pack.tangential[c][l] = q.tangential[c], pack.rolling[c][l] = q.rolling[c];
-      }
-      pack.r_i[l] = q.r_i, pack.m_i[l] = q.m_i, pack.r_j[l] = q.r_j, pack.m_j[l] = q.m_j,
-      pack.dist2[l] = dist2;
-      pack.bridged[l] = present ? 1.0 : 0.0;
-      pack.prefactor[l] = bridge.prefactor, pack.gap_scale[l] = bridge.gap_scale;
-      pack.exp_b[l] = bridge.exp_b, pack.c[l] = bridge.c;
+      PairHistory advanced = h;  // as the pair loop leaves it for the lanes
+      if (present && !h.bridged) advanced.bridge = form_bridge(q.r_i, q.r_j, liquid.properties);
+      advanced.bridged = present;
+      bodies.place(pack, l, q, advanced);
+      ASSERT_EQ(bits(pack.dist2[l]), bits(dist2));
     }
     wet_hertz_pack(Rolling, pack, params,
                    WetLaw{Law, friction_total_weight, Lubricated, liquid.properties.viscosity,
@@ -239,7 +263,7 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
           [&] { return form_bridge(q.r_i, q.r_j, liquid.properties); }, dt, false);
       touching += k.overlap > 0.0;
       pulling_apart += k.overlap <= 0.0 && h.bridged;
-      EXPECT_EQ(pack.bridged[l] > 0.5, h.bridged);
+      EXPECT_EQ(bodies.history[PackedBodies::entry(l)].bridged, h.bridged);
       expect_pair_lane(pack, l, k, f, h);
       EXPECT_BITS(pack.lubrication_loss[l], f.losses.lubrication);
       if (::testing::Test::HasFailure()) return;
