@@ -60,8 +60,8 @@ ContactParameters soft_glass(RollingModel rolling) {
 
 Vec3 lane_vec(const PackLaneVec& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
 
-// The particles and histories a pack's lanes read. Lane l's particles i and j and its history entry
-// are three numbers that differ from l and from each other, so a lane that read another's would show.
+// The particles and histories a pack's lanes read. Lane l's particles i and j differ from each
+// other and from l, and so does its history entry from l, so a lane that read another's would show.
 struct PackedBodies {
   static constexpr std::size_t count = 2 * pack_width;
   std::vector<Vec3> x = std::vector<Vec3>(count), v = x, omega = x;
