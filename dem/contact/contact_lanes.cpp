@@ -236,7 +236,8 @@ template <RollingModel Rolling>
 }
 
 // A capillary bridge's attractive force at `gap` (capillary_force in capillary_bridge.hpp); exp()
-// lane by lane, the library's own, as the scalar law calls it.
+// lane by lane, the library's own, as the scalar law calls it, except at a zero exponent (a lane
+// touching, or without a bridge), where exp is exactly 1.
 template <CohesionModel Law>
 Lanes capillary_lanes(const WetPairPack& pack, const Lanes& gap) {
   Lanes s = gap;  // std::max(gap, 0.0)
@@ -248,7 +249,7 @@ Lanes capillary_lanes(const WetPairPack& pack, const Lanes& gap) {
     return prefactor / (1.0 + (1.05 + 2.5 * scaled) * scaled);
   } else {
     const Lanes exponent = gap_scale * s;
-    const Lanes e([&](auto l) { return std::exp(double(exponent[l])); });
+    const Lanes e([&](auto l) { return exponent[l] == 0.0 ? 1.0 : std::exp(double(exponent[l])); });
     return prefactor * (gather(pack, &CapillaryBridge::c) + gather(pack, &CapillaryBridge::exp_b) * e);
   }
 }
