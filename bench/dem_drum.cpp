@@ -211,6 +211,8 @@ void run(benchmark::State& state, Simulation sim) {
   for (const auto& [a, b] : contacts.pairs) with_walls += wall_id::is_wall(b) ? 1 : 0;
   state.counters["contacts_per_particle"] = static_cast<double>(contacts.size()) / n;
   state.counters["wall_contacts_per_particle"] = static_cast<double>(with_walls) / n;
+  state.counters["listed_pairs_per_particle"] =
+      static_cast<double>(std::as_const(sim).neighbours().pairs()) / n;
   if (sim.instability()) state.SkipWithError(sim.instability()->reason.c_str());
 }
 
