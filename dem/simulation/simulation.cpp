@@ -764,11 +764,30 @@ void Simulation::sort_particles() {
   std::vector<std::uint32_t> new_index(n);
   for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
   p_.permute(order);
-  reorder_rows(wall_slots_, order, static_cast<std::size_t>(slots_per_particle_));
+  move_wall_slots(order);
   reorder_rows(wall_used_, order), reorder_rows(wall_work_, order), reorder_rows(losses_, order);
   reorder_rows(particle_overlap_ratio_, order);
   list_.renumber(new_index);
   ++sorts_;
+}
+
+// The wall slots follow a renumbering (row k becomes old row order[k]), as reorder_rows would move
+// them, but only the slots in use are copied: most particles touch no wall, and a free slot is
+// always a default one. Leaves wall_used_ in the old order, for the caller to move.
+void Simulation::move_wall_slots(const std::vector<std::size_t>& order) {
+  if (wall_used_stale_) mark_used_wall_slots();
+  const auto per = static_cast<std::size_t>(slots_per_particle_);
+  const auto each_held = [&](std::size_t row, std::uint32_t used, auto&& f) {
+    for (std::uint32_t m = used; m != 0; m &= m - 1) f(wall_slots_[row * per + std::countr_zero(m)]);
+  };
+  std::vector<WallSlot> held;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    each_held(order[k], wall_used_[order[k]], [&](WallSlot& slot) { held.push_back(slot); });
+  for (std::size_t i = 0; i < order.size(); ++i)
+    each_held(i, wall_used_[i], [](WallSlot& slot) { slot = WallSlot{}; });
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    each_held(k, wall_used_[order[k]], [&](WallSlot& slot) { slot = held[next++]; });
 }
 
 void Simulation::step() { (this->*kernel_)(true); }

@@ -237,6 +237,7 @@ class Simulation {
   // The partitions (both by default) for the current particles and pairs.
   void cut_rows(int team, bool pairs = true, bool particles = true);
   void mark_used_wall_slots();  // wall_used_ from the slots' keys
+  void move_wall_slots(const std::vector<std::size_t>& order);
   void report_instability();
   std::vector<double> full_overlap_ratios() const;
   struct PairState {
