@@ -597,7 +597,9 @@ void Simulation::particle_rows(std::size_t begin, std::size_t end, const WallFra
 // one thread, whatever the schedule, and every sum runs in list order: the result does not depend
 // on the thread count.
 // Block b of each loop's partition goes to thread b (schedule(static, 1) over as many blocks as
-// threads), and each thread books the time it spends in its rows.
+// threads), and each thread books the time it spends in its rows. The particle loop ends without
+// a barrier of its own: every caller ends its parallel region right after it, and the region's
+// closing barrier completes the reduction.
 template <class E>
 void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, int& bad,
                              Clock::time_point& t_pairs) {
@@ -611,7 +613,7 @@ void Simulation::force_loops(const WallFrame& wf, bool finish, double& worst, in
 #pragma omp master
   t_pairs = Clock::now();
   const RowPartition& particles = particle_blocks_;
-#pragma omp for schedule(static, 1) reduction(max : worst, bad)
+#pragma omp for schedule(static, 1) reduction(max : worst, bad) nowait
   for (int b = 0; b < particles.blocks(); ++b) {
     const auto t0 = Clock::now();
     particle_rows<E>(particles.begin(b), particles.end(b), wf, finish, worst, bad);
