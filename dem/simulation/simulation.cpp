@@ -659,7 +659,8 @@ void Simulation::cut_rows(int team, bool pairs, bool particles) {
 
 // With `whole_step`, one velocity-Verlet step: first half kick and drift, the rebuild test, forces,
 // second half kick and the stability test. Without a rebuild all of it is one parallel region
-// (three barriers); a rebuild ends the region after the drift, as the build runs its own.
+// (three barriers: the drift's, the pair loop's and the region's end); a rebuild ends the region
+// after the drift, as the build runs its own.
 template <class E>
 void Simulation::compute_forces(bool whole_step) {
   auto t0 = Clock::now();
