@@ -1,21 +1,16 @@
 #pragma once
 // Rows gathered in a new order: how a renumbering (the spatial sort) and writing frames in id
 // order move per-particle arrays.
-#include <algorithm>
 #include <cstddef>
-#include <iterator>
 #include <vector>
 
 namespace grainbridge {
 
-// Row k of `values` becomes old row order[k]; a row is `per` consecutive values. Rows past
-// order.size() stay where they are.
+// Row k of `values` becomes old row order[k]. Rows past order.size() stay where they are.
 template <class Values>
-void reorder_rows(Values& values, const std::vector<std::size_t>& order, std::size_t per = 1) {
+void reorder_rows(Values& values, const std::vector<std::size_t>& order) {
   const Values old = values;
-  for (std::size_t k = 0; k < order.size(); ++k)
-    std::copy_n(old.begin() + static_cast<std::ptrdiff_t>(order[k] * per), per,
-                values.begin() + static_cast<std::ptrdiff_t>(k * per));
+  for (std::size_t k = 0; k < order.size(); ++k) values[k] = old[order[k]];
 }
 
 // The rows of `values` named by `order`, in that order.

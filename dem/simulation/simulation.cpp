@@ -774,9 +774,9 @@ void Simulation::sort_particles() {
   ++sorts_;
 }
 
-// The wall slots follow a renumbering (row k becomes old row order[k]), as reorder_rows would move
-// them, but only the slots in use are copied: most particles touch no wall, and a free slot is
-// always a default one. Leaves wall_used_ in the old order, for the caller to move.
+// The wall slots follow a renumbering (particle k's slots become old particle order[k]'s), but
+// only the slots in use are copied: most particles touch no wall, and a free slot is always a
+// default one. Leaves wall_used_ in the old order, for the caller to move.
 void Simulation::move_wall_slots(const std::vector<std::size_t>& order) {
   if (wall_used_stale_) mark_used_wall_slots();
   const auto per = static_cast<std::size_t>(slots_per_particle_);
