@@ -56,6 +56,11 @@ for ranks in 1 2; do
         -var dump raw.dump -var settle_steps $settle_steps -var run_steps "$run_steps" -var dump_every 500 \
         -log lig.log -echo none -screen screen.txt) ||
       { echo "LIGGGHTS failed, see $d/lig.log" >&2; exit 1; }
+    # A rank without particles would make a 2-rank speed a 1-rank one (drum.in, processors).
+    if awk '/^Nlocal:/ && $6 == 0 { idle = 1 } END { exit !idle }' "$d/lig.log"; then
+      echo "LIGGGHTS left a rank without particles (Nlocal ... 0 min in $d/lig.log)" >&2
+      exit 1
+    fi
     record liggghts "$c" "$ranks" 1 "$t0" "$(now)"
   done
 done
