@@ -58,16 +58,17 @@ struct ContactForces {
 
 // Energy stored in a contact: the normal spring and the tangential history spring.
 inline double contact_elastic_energy(NormalModel model, const NormalContact& normal, double overlap,
-                                     const PairHistory& h) {
-  return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * h.tangential.squaredNorm();
+                                     const Vec3& tangential) {
+  return normal_elastic_energy(model, normal, overlap) + 0.5 * normal.k_t * tangential.squaredNorm();
 }
 
 // `birth` is the gap at which a bridge forms (-inf: this surface never carries one); `form`
 // returns the constants of a new bridge. With `energies` false the stored energies are left at
 // zero (a bridge's potential costs two exp() a step): the pair loop does not keep them, energy()
 // recomputes them when asked. The losses are booked either way.
-template <class E, class FormBridge>
-inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, const ContactParameters& p,
+// `h`: a PairHistory, or a listed pair's PairHistoryRef.
+template <class E, class History, class FormBridge>
+inline ContactForces contact_forces(const ContactKinematics& k, History&& h, const ContactParameters& p,
                                     const LiquidContext& liquid, double rolling_inertia_eff, double birth,
                                     FormBridge&& form, double dt, bool energies) {
   ContactForces f;
@@ -122,7 +123,7 @@ inline ContactForces contact_forces(const ContactKinematics& k, PairHistory& h, 
   const Vec3 n_x_f = k.n.cross(f.tangential);
   f.torque_i = -k.c_i * n_x_f + rolling;
   f.torque_j = -k.c_j * n_x_f - rolling;
-  if (energies) f.elastic_energy = contact_elastic_energy(E::normal, normal, k.overlap, h);
+  if (energies) f.elastic_energy = contact_elastic_energy(E::normal, normal, k.overlap, h.tangential);
   f.interacting = true;
   return f;
 }

@@ -57,17 +57,23 @@ LaneVec gather(const Vec3* column, const std::size_t (&at)[pack_width]) {
   const auto component = [&](int c) { return Lanes([&](auto l) { return components(column[at[l]])[c]; }); };
   return {component(0), component(1), component(2)};
 }
-const PairHistory& history(const PairPack& pack, std::size_t l) { return pack.history[pack.entry[l]]; }
-const PairHistory& history(const WallPack& pack, std::size_t l) { return *pack.history[l]; }
-template <class Pack>
-LaneVec gather(const Pack& pack, Vec3 PairHistory::*spring) {
+// Lane l's springs: a PairSprings, or a wall slot's PairHistory (both name them alike).
+const PairSprings& springs(const PairPack& pack, std::size_t l) { return pack.springs[pack.entry[l]]; }
+const PairHistory& springs(const WallPack& pack, std::size_t l) { return *pack.history[l]; }
+const BridgeState& bridge_state(const PairPack& pack, std::size_t l) { return pack.bridges[pack.entry[l]]; }
+enum class Spring { tangential, rolling };
+template <Spring S, class Pack>
+LaneVec gather(const Pack& pack) {
   const auto component = [&](int c) {
-    return Lanes([&](auto l) { return components(history(pack, l).*spring)[c]; });
+    return Lanes([&](auto l) {
+      const auto& h = springs(pack, l);
+      return components(S == Spring::tangential ? h.tangential : h.rolling)[c];
+    });
   };
   return {component(0), component(1), component(2)};
 }
 Lanes gather(const PairPack& pack, double CapillaryBridge::*constant) {
-  return Lanes([&](auto l) { return history(pack, l).bridge.*constant; });
+  return Lanes([&](auto l) { return bridge_state(pack, l).bridge.*constant; });
 }
 
 // ContactKinematics, lane by lane.
@@ -216,7 +222,7 @@ void store_pair(const LaneKinematics& k, const LaneContact& f, const LaneVec& xi
 template <RollingModel Rolling>
 [[gnu::flatten]] void pair_pack(PairPack& pack, const ContactParameters& p, double dt) {
   const LaneKinematics k = pair_lanes(pack);
-  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
+  LaneVec xi = gather<Spring::tangential>(pack), m = gather<Spring::rolling>(pack);
   const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
   store_pair(k, f, xi, m, pack);
 }
@@ -224,7 +230,7 @@ template <RollingModel Rolling>
 template <RollingModel Rolling>
 [[gnu::flatten]] void wall_pack(WallPack& pack, const ContactParameters& p, double dt) {
   const LaneKinematics k = wall_lanes(pack);
-  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
+  LaneVec xi = gather<Spring::tangential>(pack), m = gather<Spring::rolling>(pack);
   const LaneContact f = hertz_lanes<Rolling>(k, xi, m, p, dt);
   store(xi, pack.tangential), store(m, pack.rolling);
   store(f.normal * k.n, pack.force_normal), store(f.tangential, pack.force_tangential);
@@ -286,7 +292,7 @@ template <RollingModel Rolling, CohesionModel Law, bool Lubricated>
                                     double dt) {
   const LaneKinematics k = pair_lanes(pack);
   const auto touching = k.overlap > 0.0;
-  const auto bridged = Lanes([&](auto l) { return history(pack, l).bridged ? 1.0 : 0.0; }) > 0.5;
+  const auto bridged = Lanes([&](auto l) { return bridge_state(pack, l).bridged ? 1.0 : 0.0; }) > 0.5;
   Lanes cohesive = 0.0;
   if constexpr (Law != CohesionModel::none)
     if (stdx::any_of(bridged))
@@ -295,7 +301,7 @@ template <RollingModel Rolling, CohesionModel Law, bool Lubricated>
   if constexpr (Lubricated)
     if (stdx::any_of(bridged)) viscous = lubrication_lanes(k, bridged, w, dt, cohesive);
   store(viscous.loss, pack.lubrication_loss);
-  LaneVec xi = gather(pack, &PairHistory::tangential), m = gather(pack, &PairHistory::rolling);
+  LaneVec xi = gather<Spring::tangential>(pack), m = gather<Spring::rolling>(pack);
   LaneContact f{};  // a pack of bridged pairs none of which touches needs no contact law
   if (stdx::any_of(touching))
     f = hertz_lanes<Rolling, true>(k, xi, m, p, dt, cohesive, w.friction_total_weight, viscous.tangential);

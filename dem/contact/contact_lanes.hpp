@@ -26,15 +26,16 @@ struct ParticleColumns {
   const double *radius, *mass;
 };
 
-// The pairs of one pack, lane l = pair l: particles i[l] and j[l], with history[entry[l]] (its
-// springs; wet: its bridge, already this step's). Pairs past the pack's size repeat a
+// The pairs of one pack, lane l = pair l: particles i[l] and j[l], with springs[entry[l]] and
+// (wet) bridges[entry[l]], already this step's. Pairs past the pack's size repeat a
 // valid pair (every lane computes, only the pack's size is read back). The lanes read the particles
 // themselves: a pack filled value by value and then loaded a register at a time stalls every load
 // on the stores it spans.
 struct alignas(32) PairPack {
   // in
   ParticleColumns particles{};
-  const PairHistory* history = nullptr;  // the neighbour list's
+  const PairSprings* springs = nullptr;  // the neighbour list's
+  const BridgeState* bridges = nullptr;
   std::size_t i[pack_width]{}, j[pack_width]{}, entry[pack_width]{};
   alignas(32) PackLanes dist2;  // |x_i - x_j|^2 as the touching test computed it, > 0
   // out

@@ -1,19 +1,58 @@
 #pragma once
 // What a contact remembers from step to step. Kept per pair and keyed by the partner's id, so it
-// survives neighbour-list rebuilds and (later) migration between domains.
+// survives neighbour-list rebuilds and migration between domains.
 #include "common/frame.hpp"
 #include "dem/contact/bridge_constants.hpp"
 
 namespace grainbridge::dem {
 
-struct PairHistory {
+// The springs of a contact: what a dry step reads and writes.
+struct PairSprings {
   Vec3 tangential = Vec3::Zero();  // xi, the tangential spring displacement (m)
   Vec3 rolling = Vec3::Zero();     // M_old, the rolling-resistance torque (N m)
-  CapillaryBridge bridge{};        // constants fixed when the bridge formed
+};
+
+// A pair's liquid bridge, if it holds one.
+struct BridgeState {
+  CapillaryBridge bridge{};  // constants fixed when the bridge formed
+  bool bridged = false;
+};
+
+inline bool holds_state(const Vec3& tangential, const Vec3& rolling, bool bridged) {
+  return bridged || tangential.squaredNorm() > 0.0 || rolling.squaredNorm() > 0.0;
+}
+
+// One contact's whole history (the members of PairSprings and BridgeState), as a value: a wall
+// slot's, and a pair's in checkpoints and between domains.
+struct PairHistory {
+  Vec3 tangential = Vec3::Zero();
+  Vec3 rolling = Vec3::Zero();
+  CapillaryBridge bridge{};
   bool bridged = false;
 
-  bool holds_state() const {
-    return bridged || tangential.squaredNorm() > 0.0 || rolling.squaredNorm() > 0.0;
+  bool holds_state() const { return dem::holds_state(tangential, rolling, bridged); }
+};
+
+inline PairHistory whole_history(const PairSprings& s, const BridgeState& b) {
+  return {s.tangential, s.rolling, b.bridge, b.bridged};
+}
+
+// A listed pair's history where the neighbour list keeps it: springs and bridges in arrays of
+// their own, so that a dry step streams 48 bytes a pair instead of 96. PairHistory's members, as
+// references.
+struct PairHistoryRef {
+  Vec3& tangential;
+  Vec3& rolling;
+  CapillaryBridge& bridge;
+  bool& bridged;
+
+  PairHistoryRef(PairSprings& s, BridgeState& b)
+      : tangential(s.tangential), rolling(s.rolling), bridge(b.bridge), bridged(b.bridged) {}
+  bool holds_state() const { return dem::holds_state(tangential, rolling, bridged); }
+  operator PairHistory() const { return {tangential, rolling, bridge, bridged}; }
+  const PairHistoryRef& operator=(const PairHistory& h) const {
+    tangential = h.tangential, rolling = h.rolling, bridge = h.bridge, bridged = h.bridged;
+    return *this;
   }
 };
 

@@ -109,10 +109,12 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
     {
       for (std::size_t i = 0; i < n; ++i) new_offset[i + 1] += new_offset[i];
       partner_.swap(spare_partner_);
-      history_.swap(spare_history_);
+      springs_.swap(spare_springs_);
+      bridges_.swap(spare_bridges_);
       partner_.resize(new_offset[n]);
       owner_.resize(new_offset[n]);
-      history_.resize(new_offset[n]);
+      springs_.resize(new_offset[n]);
+      bridges_.resize(new_offset[n]);
     }
     // Old entries of i and new ones are both sorted by partner index, and indices are stable
     // between builds (a renumbering renumbers the old list too): the partner index identifies the pair.
@@ -126,8 +128,13 @@ void NeighbourList::build(const ParticleStore& p, const std::vector<Vec3>& posit
         const std::uint32_t j = mine[m];
         partner_[k] = j;
         owner_[k] = static_cast<std::uint32_t>(i);
-        while (q < q_end && (!spare_history_[q].holds_state() || spare_partner_[q] < j)) ++q;
-        history_[k] = (q < q_end && spare_partner_[q] == j) ? spare_history_[q] : PairHistory{};
+        while (q < q_end && (!holds_state(spare_springs_[q].tangential, spare_springs_[q].rolling,
+                                          spare_bridges_[q].bridged) ||
+                             spare_partner_[q] < j))
+          ++q;
+        const bool kept = q < q_end && spare_partner_[q] == j;
+        springs_[k] = kept ? spare_springs_[q] : PairSprings{};
+        bridges_[k] = kept ? spare_bridges_[q] : BridgeState{};
       }
     }
   }
@@ -142,7 +149,7 @@ void NeighbourList::renumber(const std::vector<std::uint32_t>& new_index) {
   std::vector<HeldPair> kept;
   for (std::size_t i = 0; i + 1 < offset_.size(); ++i)
     for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k)
-      if (history_[k].holds_state()) kept.push_back({new_index[i], new_index[partner_[k]], history_[k]});
+      if (history(k).holds_state()) kept.push_back({new_index[i], new_index[partner_[k]], history(k)});
   std::vector<Vec3> moved(build_position_.size());
   for (std::size_t i = 0; i < build_position_.size(); ++i) moved[new_index[i]] = build_position_[i];
   hold(new_index.size(), std::move(kept));
@@ -160,13 +167,14 @@ void NeighbourList::hold(std::size_t n, std::vector<HeldPair> pairs) {
     return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
   });
   offset_.assign(n + 1, 0);
-  partner_.clear(), owner_.clear(), history_.clear();
+  partner_.clear(), owner_.clear(), springs_.clear(), bridges_.clear();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (k > 0 && pairs[k].owner == pairs[k - 1].owner && pairs[k].partner == pairs[k - 1].partner)
       continue;  // the same pair from two sources (two domains) holds the same history
     ++offset_[pairs[k].owner + 1];
-    partner_.push_back(pairs[k].partner), owner_.push_back(pairs[k].owner),
-        history_.push_back(pairs[k].history);
+    const PairHistory& h = pairs[k].history;
+    partner_.push_back(pairs[k].partner), owner_.push_back(pairs[k].owner);
+    springs_.push_back({h.tangential, h.rolling}), bridges_.push_back({h.bridge, h.bridged});
   }
   for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
   build_position_.resize(n);

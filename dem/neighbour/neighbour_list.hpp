@@ -48,9 +48,11 @@ class NeighbourList {
   std::size_t end(std::size_t i) const { return offset_[i + 1]; }
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
   std::uint32_t owner(std::size_t k) const { return owner_[k]; }
-  PairHistory& history(std::size_t k) { return history_[k]; }
-  const PairHistory& history(std::size_t k) const { return history_[k]; }
-  const PairHistory* history_data() const { return history_.data(); }
+  PairHistoryRef history(std::size_t k) { return {springs_[k], bridges_[k]}; }
+  PairHistory history(std::size_t k) const { return whole_history(springs_[k], bridges_[k]); }
+  PairSprings& springs(std::size_t k) { return springs_[k]; }
+  const PairSprings* springs_data() const { return springs_.data(); }
+  const BridgeState* bridges_data() const { return bridges_.data(); }
   // Entries in which particle j is the partner, in increasing owner index.
   std::size_t reverse_begin(std::size_t j) const { return reverse_offset_[j]; }
   std::size_t reverse_end(std::size_t j) const { return reverse_offset_[j + 1]; }
@@ -70,9 +72,13 @@ class NeighbourList {
   std::vector<std::size_t> offset_{0};
   std::vector<std::uint32_t> partner_;
   std::vector<std::uint32_t> owner_;
-  std::vector<PairHistory> history_;
+  // The pairs' histories (PairHistoryRef): springs and bridges apart, as a dry step reads only the
+  // springs.
+  std::vector<PairSprings> springs_;
+  std::vector<BridgeState> bridges_;
   std::vector<std::uint32_t> spare_partner_;  // the previous build's, kept for their storage
-  std::vector<PairHistory> spare_history_;
+  std::vector<PairSprings> spare_springs_;
+  std::vector<BridgeState> spare_bridges_;
   std::vector<std::size_t> reverse_offset_{0};
   std::vector<std::size_t> reverse_entry_;
   std::vector<Vec3> build_position_;

@@ -66,6 +66,8 @@ class Packer {
   template <class T>
   void put(const T& value) {
     static_assert(!std::is_pointer_v<T>);
+    // What Unpacker::get can rebuild: a view of references (PairHistoryRef) is not a value.
+    static_assert(std::is_default_constructible_v<T>);
     const auto* b = reinterpret_cast<const std::byte*>(&value);
     bytes.insert(bytes.end(), b, b + sizeof(T));
   }

@@ -21,7 +21,7 @@ Simulation::PairState Simulation::pair_state(std::size_t i, std::size_t k) const
   }
   if (kin.overlap > 0.0) {
     const NormalContact normal = normal_contact(pair_params_.normal, kin, pair_params_, 0.0);
-    s.elastic_energy = contact_elastic_energy(pair_params_.normal, normal, kin.overlap, h);
+    s.elastic_energy = contact_elastic_energy(pair_params_.normal, normal, kin.overlap, h.tangential);
   }
   return s;
 }

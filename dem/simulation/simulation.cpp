@@ -153,7 +153,8 @@ bool zero_bits(const Vec3& v) {
 }
 
 // Resets the springs of a pair that is not in contact; untouched history stays clean in the cache.
-void clear_springs(PairHistory& h) {
+template <class History>  // PairSprings, PairHistoryRef
+void clear_springs(History&& h) {
   if (!zero_bits(h.tangential)) h.tangential.setZero();
   if (!zero_bits(h.rolling)) h.rolling.setZero();
 }
@@ -186,13 +187,13 @@ DryPair dry_pair(double dist2, double touch) {
 // pair_kinematics computes it (dry: apart; wet: unbridged and beyond the birth distance). A wet
 // pair clearly apart is told by its squared distance, as dry_pair tells it.
 template <class E>
-bool apart(const Body& i, const Body& j, const PairHistory& h, const LiquidProperties& liquid) {
+bool apart(const Body& i, const Body& j, bool bridged, const LiquidProperties& liquid) {
   const double dist2 = (i.x - j.x).squaredNorm();
   const double touch = i.r + j.r;
   if constexpr (!E::bridges) {
     return dry_pair(dist2, touch) == DryPair::apart;
   } else {
-    if (h.bridged) return false;
+    if (bridged) return false;
     const double birth = birth_distance(i.r, j.r, liquid);
     if (dist2 > (touch + birth) * (touch + birth) * (1.0 + 1e-12)) return true;
     const double dist = std::sqrt(dist2);
@@ -216,8 +217,8 @@ template <class E>
   for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
-    PairHistory& h = list_.history(k);
-    if (apart<E>(bi, bj, h, liquid_.properties)) {
+    const PairHistoryRef h = list_.history(k);
+    if (apart<E>(bi, bj, h.bridged, liquid_.properties)) {
       clear_springs(h);
       buffer_.interacting[k] = 0;
       continue;
@@ -276,7 +277,8 @@ template <class E>
 [[gnu::flatten]] void Simulation::packed_pair_rows(std::size_t begin, std::size_t end) {
   PackQueue queue;
   queue.pack.particles = columns(p_);
-  queue.pack.history = list_.history_data();
+  queue.pack.springs = list_.springs_data();
+  queue.pack.bridges = list_.bridges_data();
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3& x_i = p_.position[i];
     const double r_i = p_.radius[i];
@@ -297,7 +299,7 @@ template <class E>
       // Queued either way; only a touching pair advances the queue (no branch on touching).
       queue.stage(i, j, k, dist2);
       buffer_.interacting[k] = 0;  // the pack sets its own
-      PairHistory& h = list_.history(k);
+      PairSprings& h = list_.springs(k);
       if (!touching & !(zero_bits(h.tangential) & zero_bits(h.rolling))) clear_springs(h);
       queue.size += touching;
       if (queue.size == pack_width) contact_pack<E>(queue);
@@ -317,8 +319,8 @@ void Simulation::queue_wet_pairs(std::size_t i, PackQueue& queue) {
   for (std::size_t k = list_.begin(i); k < list_.end(i); ++k) {
     const std::size_t j = list_.partner(k);
     const Body bj{p_.position[j], p_.velocity[j], p_.angular_velocity[j], p_.radius[j], p_.mass[j]};
-    PairHistory& h = list_.history(k);
-    if (apart<E>(bi, bj, h, liquid)) {
+    const PairHistoryRef h = list_.history(k);
+    if (apart<E>(bi, bj, h.bridged, liquid)) {
       clear_springs(h);
       buffer_.interacting[k] = 0;
       continue;
@@ -370,7 +372,7 @@ template <class E>
     dry_hertz_pack(E::rolling, pack, pair_params_, spring_dt_);
   for (std::size_t l = 0; l < queue.size; ++l) {
     const std::size_t i = pack.i[l], k = pack.entry[l];
-    PairHistory& h = list_.history(k);
+    const PairHistoryRef h = list_.history(k);
     const bool touching = !E::bridges || pack.overlap[l] > 0.0;
     const bool interacting = touching || h.bridged;
     h.tangential = get(pack.tangential, l);

@@ -66,7 +66,9 @@ struct PackedBodies {
   static constexpr std::size_t count = 2 * pack_width;
   std::vector<Vec3> x = std::vector<Vec3>(count), v = x, omega = x;
   std::vector<double> r = std::vector<double>(count), m = r;
-  std::vector<PairHistory> history = std::vector<PairHistory>(pack_width);
+  std::vector<PairHistory> history = std::vector<PairHistory>(pack_width);  // wall slots'
+  std::vector<PairSprings> springs = std::vector<PairSprings>(pack_width);  // listed pairs', as the list
+  std::vector<BridgeState> bridges = std::vector<BridgeState>(pack_width);  // keeps them
 
   static std::size_t row(std::size_t l) { return pack_width + l; }
   static std::size_t partner(std::size_t l) { return pack_width - 1 - l; }
@@ -79,8 +81,8 @@ struct PackedBodies {
   void place(PairPack& pack, std::size_t l, const RandomPair& q, const PairHistory& h) {
     set(row(l), q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i);
     set(partner(l), q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j);
-    history[entry(l)] = h;
-    pack.particles = columns(), pack.history = history.data();
+    springs[entry(l)] = {h.tangential, h.rolling}, bridges[entry(l)] = {h.bridge, h.bridged};
+    pack.particles = columns(), pack.springs = springs.data(), pack.bridges = bridges.data();
     pack.i[l] = row(l), pack.j[l] = partner(l), pack.entry[l] = entry(l);
     pack.dist2[l] = (q.x_i - q.x_j).squaredNorm();
   }
@@ -263,7 +265,7 @@ void expect_wet_lanes_match_scalar(double friction_total_weight, double dt) {
           [&] { return form_bridge(q.r_i, q.r_j, liquid.properties); }, dt, false);
       touching += k.overlap > 0.0;
       pulling_apart += k.overlap <= 0.0 && h.bridged;
-      EXPECT_EQ(bodies.history[PackedBodies::entry(l)].bridged, h.bridged);
+      EXPECT_EQ(bodies.bridges[PackedBodies::entry(l)].bridged, h.bridged);
       expect_pair_lane(pack, l, k, f, h);
       EXPECT_BITS(pack.lubrication_loss[l], f.losses.lubrication);
       if (::testing::Test::HasFailure()) return;
