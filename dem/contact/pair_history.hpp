@@ -36,6 +36,8 @@ struct PairHistory {
 inline PairHistory whole_history(const PairSprings& s, const BridgeState& b) {
   return {s.tangential, s.rolling, b.bridge, b.bridged};
 }
+inline PairSprings springs_of(const PairHistory& h) { return {h.tangential, h.rolling}; }
+inline BridgeState bridge_state_of(const PairHistory& h) { return {h.bridge, h.bridged}; }
 
 // A listed pair's history where the neighbour list keeps it: springs and bridges in arrays of
 // their own, so that a dry step streams 48 bytes a pair instead of 96. PairHistory's members, as

@@ -172,9 +172,8 @@ void NeighbourList::hold(std::size_t n, std::vector<HeldPair> pairs) {
     if (k > 0 && pairs[k].owner == pairs[k - 1].owner && pairs[k].partner == pairs[k - 1].partner)
       continue;  // the same pair from two sources (two domains) holds the same history
     ++offset_[pairs[k].owner + 1];
-    const PairHistory& h = pairs[k].history;
     partner_.push_back(pairs[k].partner), owner_.push_back(pairs[k].owner);
-    springs_.push_back({h.tangential, h.rolling}), bridges_.push_back({h.bridge, h.bridged});
+    springs_.push_back(springs_of(pairs[k].history)), bridges_.push_back(bridge_state_of(pairs[k].history));
   }
   for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
   build_position_.resize(n);
