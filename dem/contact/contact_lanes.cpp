@@ -57,9 +57,9 @@ LaneVec gather(const Vec3* column, const std::size_t (&at)[pack_width]) {
   const auto component = [&](int c) { return Lanes([&](auto l) { return components(column[at[l]])[c]; }); };
   return {component(0), component(1), component(2)};
 }
-// Lane l's springs: a PairSprings, or a wall slot's PairHistory (both name them alike).
+// Lane l's springs: the list's, or those of a wall slot's history.
 const PairSprings& springs(const PairPack& pack, std::size_t l) { return pack.springs[pack.entry[l]]; }
-const PairHistory& springs(const WallPack& pack, std::size_t l) { return *pack.history[l]; }
+const PairSprings& springs(const WallPack& pack, std::size_t l) { return *pack.history[l]; }
 const BridgeState& bridge_state(const PairPack& pack, std::size_t l) { return pack.bridges[pack.entry[l]]; }
 enum class Spring { tangential, rolling };
 template <Spring S, class Pack>

@@ -22,22 +22,11 @@ inline bool holds_state(const Vec3& tangential, const Vec3& rolling, bool bridge
   return bridged || tangential.squaredNorm() > 0.0 || rolling.squaredNorm() > 0.0;
 }
 
-// One contact's whole history (the members of PairSprings and BridgeState), as a value: a wall
-// slot's, and a pair's in checkpoints and between domains.
-struct PairHistory {
-  Vec3 tangential = Vec3::Zero();
-  Vec3 rolling = Vec3::Zero();
-  CapillaryBridge bridge{};
-  bool bridged = false;
-
+// One contact's whole history, as a value: a wall slot's, and a pair's in checkpoints and between
+// domains. PairHistory{springs, bridge} joins the parts; each part is the base it is copied from.
+struct PairHistory : PairSprings, BridgeState {
   bool holds_state() const { return dem::holds_state(tangential, rolling, bridged); }
 };
-
-inline PairHistory whole_history(const PairSprings& s, const BridgeState& b) {
-  return {s.tangential, s.rolling, b.bridge, b.bridged};
-}
-inline PairSprings springs_of(const PairHistory& h) { return {h.tangential, h.rolling}; }
-inline BridgeState bridge_state_of(const PairHistory& h) { return {h.bridge, h.bridged}; }
 
 // A listed pair's history where the neighbour list keeps it: springs and bridges in arrays of
 // their own, so that a dry step streams 48 bytes a pair instead of 96. PairHistory's members, as
@@ -51,7 +40,7 @@ struct PairHistoryRef {
   PairHistoryRef(PairSprings& s, BridgeState& b)
       : tangential(s.tangential), rolling(s.rolling), bridge(b.bridge), bridged(b.bridged) {}
   bool holds_state() const { return dem::holds_state(tangential, rolling, bridged); }
-  operator PairHistory() const { return {tangential, rolling, bridge, bridged}; }
+  operator PairHistory() const { return {{tangential, rolling}, {bridge, bridged}}; }
   const PairHistoryRef& operator=(const PairHistory& h) const {
     tangential = h.tangential, rolling = h.rolling, bridge = h.bridge, bridged = h.bridged;
     return *this;

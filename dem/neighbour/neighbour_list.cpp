@@ -173,7 +173,8 @@ void NeighbourList::hold(std::size_t n, std::vector<HeldPair> pairs) {
       continue;  // the same pair from two sources (two domains) holds the same history
     ++offset_[pairs[k].owner + 1];
     partner_.push_back(pairs[k].partner), owner_.push_back(pairs[k].owner);
-    springs_.push_back(springs_of(pairs[k].history)), bridges_.push_back(bridge_state_of(pairs[k].history));
+    const PairHistory& h = pairs[k].history;
+    springs_.push_back(h), bridges_.push_back(h);  // its two parts
   }
   for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
   build_position_.resize(n);

@@ -49,7 +49,7 @@ class NeighbourList {
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
   std::uint32_t owner(std::size_t k) const { return owner_[k]; }
   PairHistoryRef history(std::size_t k) { return {springs_[k], bridges_[k]}; }
-  PairHistory history(std::size_t k) const { return whole_history(springs_[k], bridges_[k]); }
+  PairHistory history(std::size_t k) const { return {springs_[k], bridges_[k]}; }
   PairSprings& springs(std::size_t k) { return springs_[k]; }
   const PairSprings* springs_data() const { return springs_.data(); }
   const BridgeState* bridges_data() const { return bridges_.data(); }

@@ -81,7 +81,7 @@ struct PackedBodies {
   void place(PairPack& pack, std::size_t l, const RandomPair& q, const PairHistory& h) {
     set(row(l), q.x_i, q.v_i, q.omega_i, q.r_i, q.m_i);
     set(partner(l), q.x_j, q.v_j, q.omega_j, q.r_j, q.m_j);
-    springs[entry(l)] = springs_of(h), bridges[entry(l)] = bridge_state_of(h);
+    springs[entry(l)] = h, bridges[entry(l)] = h;  // its two parts, as the list keeps them
     pack.particles = columns(), pack.springs = springs.data(), pack.bridges = bridges.data();
     pack.i[l] = row(l), pack.j[l] = partner(l), pack.entry[l] = entry(l);
     pack.dist2[l] = (q.x_i - q.x_j).squaredNorm();
