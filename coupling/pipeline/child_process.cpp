@@ -60,9 +60,9 @@ int wait_for(pid_t pid, StepResult& result) {
 
 }  // namespace
 
-StepResult run_step(const std::vector<std::string>& argv, const fs::path& log) {
+StepResult run_step(const std::vector<std::string>& argv, const fs::path& log, LogMode mode) {
   {
-    std::ofstream header(log, std::ios::app);
+    std::ofstream header(log, mode == LogMode::append ? std::ios::app : std::ios::trunc);
     header << "$ " << command_line(argv) << "\n";
   }
   const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);

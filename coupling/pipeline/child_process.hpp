@@ -15,8 +15,13 @@ struct StepResult {
   long peak_memory_bytes = 0;  // the child's maximum resident set size
 };
 
-// argv[0] is the executable. stdout and stderr are appended to `log`.
-StepResult run_step(const std::vector<std::string>& argv, const std::filesystem::path& log);
+// A step run afresh starts its log anew, so the log describes the product it made; a step that
+// continues from a checkpoint appends, so the log keeps the killed segments before it.
+enum class LogMode { fresh, append };
+
+// argv[0] is the executable. stdout and stderr go to `log`, headed by the command line.
+StepResult run_step(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                    LogMode mode = LogMode::fresh);
 
 // The program that runs the steps: $GRAINBRIDGE_PIPELINE_EXE if set, else /proc/self/exe.
 std::filesystem::path pipeline_executable();

@@ -112,7 +112,8 @@ class CaseRunner {
       return false;
     }
     fs::remove(done);
-    const auto result = run_step(args, outcome_.dir / "logs" / (name + ".log"));
+    const auto result =
+        run_step(args, outcome_.dir / "logs" / (name + ".log"), restart ? LogMode::append : LogMode::fresh);
     if (result.exit_code == 0 && fs::exists(product)) {
       const double factor = restart ? restart_cost_factor(read_json_file(product)) : 1.0;
       outcome_.step_costs[name] = {factor * result.wall_time, factor * result.cpu_time,

@@ -41,6 +41,14 @@ struct Workspace {
   }
 };
 
+// How many step commands a log holds (each is headed by "$ COMMAND").
+int commands_in_log(const fs::path& log) {
+  std::ifstream in(log);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.rfind("$ ", 0) == 0;
+  return n;
+}
+
 }  // namespace
 
 TEST(SweepCommand, ReportsAFailedCaseWithExitOneAndSaysWhereTheResultsAre) {
@@ -123,6 +131,9 @@ TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
   std::stringstream text;
   text << done.rdbuf();
   EXPECT_NE(text.str().find("restarted: cost scaled by 4"), std::string::npos) << text.str();
+  EXPECT_EQ(commands_in_log(killed / "logs" / "run.log"), 2)
+      << "the continued run's log keeps the first segment";
+  EXPECT_EQ(commands_in_log(finished / "logs" / "run.log"), 1);
   // A checkpoint of another scene (the spec or base scene changed since) is not continued.
   fs::remove(killed / "logs" / "run.done");
   fs::remove(killed / "run" / "summary.json");
@@ -133,6 +144,27 @@ TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
   bool restarted = false;
   for (std::string line; std::getline(again, line);) restarted |= line.find("--restart") != std::string::npos;
   EXPECT_FALSE(restarted) << "a changed scene must start over";
+}
+
+// A sweep run again into the same directory (not --resume) runs every step afresh, and each log
+// then describes the product beside it, not every run before it.
+TEST(SweepCommand, ARunAgainStartsEachLogAnew) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [30.0]\n";
+  const std::string sweep =
+      "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
+  ASSERT_EQ(w.grainbridge(sweep), 0) << w.output();
+  ASSERT_EQ(w.grainbridge(sweep), 0) << w.output();
+  int logs = 0;
+  for (const auto& c : fs::directory_iterator(w.dir / "out" / "cases"))
+    for (const auto& log : fs::directory_iterator(c.path() / "logs"))
+      if (log.path().extension() == ".log") {
+        EXPECT_EQ(commands_in_log(log.path()), 1) << log.path();
+        ++logs;
+      }
+  EXPECT_GE(logs, 3);  // run, coarse-grain, analyze, predict
+  EXPECT_EQ(commands_in_log(w.dir / "out" / "logs" / "calibrate.log"), 1);
 }
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
