@@ -42,7 +42,8 @@ std::string energy_row(double t, const EnergyBreakdown& e) {
 }
 
 // energy.csv rows up to `until` from an earlier run (a restart continues the file). A last line
-// without its newline was torn by a crash and is dropped.
+// without its newline was torn by a crash and is dropped. The times are printed to 10 digits, so
+// `until` must lie between rows, not on one: the caller passes half a step past the checkpoint.
 std::string previous_energy_rows(const std::filesystem::path& path, double until) {
   std::ifstream in(path);
   std::string line, rows;
@@ -50,7 +51,7 @@ std::string previous_energy_rows(const std::filesystem::path& path, double until
   while (std::getline(in, line)) {
     if (in.eof()) break;  // no newline after it: torn
     const double t = std::strtod(line.c_str(), nullptr);
-    if (t <= until * (1.0 + 1e-12)) rows += line + '\n';
+    if (t <= until) rows += line + '\n';
   }
   return rows;
 }
@@ -244,7 +245,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     write_text_atomically(out / "resolved.toml", resolved);
     snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
     if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
-    energy.emplace(out / "energy.csv", resumed, sim.time());
+    energy.emplace(out / "energy.csv", resumed, sim.time() + 0.5 * dt);
   });
 
   double output_time = 0.0;  // wall seconds in writing frames and checkpoints, gathers included

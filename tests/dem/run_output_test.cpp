@@ -101,6 +101,22 @@ TEST_F(RunOutput, ARestartDropsATornLastRowAndContinuesTheFile) {
   EXPECT_NEAR(std::stod(after.back()), 0.2, 1e-9);
 }
 
+// The time step puts the checkpoint at t = 0.050000000006 s, whose row reads 0.05000000001 s: the
+// row's 10 digits round up past the checkpoint's time, and the restart must still keep it.
+TEST_F(RunOutput, ARestartKeepsTheCheckpointsOwnRowWhenItsPrintedTimeRoundsUp) {
+  const auto scene = [&](double duration) {
+    Scene s = dropped_beads(dir, duration);
+    s.time.step = 0.050000000006 / 2500;
+    return s;
+  };
+  run(scene(0.1), std::nullopt, aside());
+  run(scene(0.05));
+  ASSERT_EQ(lines(dir / "energy.csv").back().rfind("0.05000000001,", 0), 0u)
+      << "the case is not the one meant";
+  run(scene(0.1), dir / "checkpoint.h5");
+  EXPECT_EQ(lines(dir / "energy.csv"), lines(aside() / "energy.csv"));
+}
+
 // 1 where a frame of snapshots.h5 records its contacts; frames that do not hold no contact rows.
 std::vector<int> contacts_recorded(const fs::path& snapshots) {
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);
