@@ -181,7 +181,13 @@ void restore_pairs(const h5::Location& g, Simulation& sim,
     const auto a = index.find(ids.data[2 * k]), b = index.find(ids.data[2 * k + 1]);
     if (a == index.end() || b == index.end()) g.fail("pair history names an unknown particle id");
     const std::size_t entry = list.find(a->second, b->second);
-    if (entry == NeighbourList::npos) g.fail("pair history for a pair the neighbour list does not hold");
+    if (entry == NeighbourList::npos) {
+      // Beyond this scene's list: a wet checkpoint continued dry, whose bridges reached further
+      // than the dry list does. Only a bridge holds a pair that far apart, and without the
+      // liquid it breaks; a pair with springs there does not come from a valid run.
+      if (h.tangential[k] == Vec3::Zero() && h.rolling[k] == Vec3::Zero()) continue;
+      g.fail("pair history for a touching pair the neighbour list does not hold");
+    }
     list.history(entry) = h.at(k);
   }
 }
@@ -262,6 +268,10 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
   restore_pairs(f.group("pairs"), sim, index);
   restore_walls(f.group("walls"), sim, index);
   return sim;
+}
+
+std::string checkpoint_scene(const std::filesystem::path& path) {
+  return h5::File::open(path).string_attribute("scene");
 }
 
 }  // namespace grainbridge::dem

@@ -2,6 +2,7 @@
 // checkpoint.h5: the complete state of a run, so that a restart continues bit for bit
 // (docs/dem.md "Checkpoint and restart" describes the layout).
 #include <filesystem>
+#include <string>
 
 #include "dem/simulation/simulation.hpp"
 
@@ -10,9 +11,12 @@ namespace grainbridge::dem {
 // Written atomically: a crash while writing leaves the previous checkpoint intact.
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim);
 
-// A simulation of `scene` continuing from the checkpoint. The scene may differ from the one that
-// wrote it in its [liquid] table (fill dry, then wet), its output settings and duration; the
-// particles, histories, clock and drum angle come from the checkpoint.
+// A simulation of `scene` continuing from the checkpoint; the particles, histories, clock and
+// drum angle come from the checkpoint. `run --restart` allows the scene only the changes that
+// restart_changes (dem/scene/scene.hpp) lets through.
 Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene);
+
+// The resolved scene the checkpoint was written under (its attribute `scene`).
+std::string checkpoint_scene(const std::filesystem::path& path);
 
 }  // namespace grainbridge::dem

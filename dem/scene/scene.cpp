@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -478,6 +479,66 @@ std::string resolved_toml(const Scene& s) {
       << number_text(s.output.contact_interval.value_or(s.output.snapshot_interval))
       << "\ncheckpoint_interval = " << number_text(s.output.checkpoint_interval) << "\n";
   return out.str();
+}
+
+namespace {
+
+// Every leaf of a table as "a.b" -> its TOML text; arrays (also of tables) are leaves.
+void flatten(const toml::table& table, const std::string& prefix, std::map<std::string, std::string>& out) {
+  for (const auto& [key, node] : table) {
+    const std::string path = prefix + std::string(key.str());
+    if (const auto* sub = node.as_table()) {
+      flatten(*sub, path + ".", out);
+      continue;
+    }
+    std::ostringstream text;
+    node.visit([&text](const auto& v) { text << v; });
+    out[path] = text.str();
+  }
+}
+
+std::map<std::string, std::string> flattened(const std::string& text, const std::string& what) {
+  try {
+    std::map<std::string, std::string> out;
+    flatten(toml::parse(text), "", out);
+    return out;
+  } catch (const toml::parse_error& e) {
+    throw InputError(what + ": the resolved scene does not parse: " + std::string(e.description()));
+  }
+}
+
+bool restart_may_change(const std::string& key) {
+  static const char* const tables[] = {"liquid.", "output.", "guard.", "checks."};
+  static const char* const keys[] = {"name", "contact.cohesion", "time.duration", "time.step",
+                                     "time.rayleigh_fraction"};
+  return std::ranges::any_of(tables, [&](const char* t) { return key.starts_with(t); }) ||
+         std::ranges::any_of(keys, [&](const char* k) { return key == k; });
+}
+
+std::string described(const std::string& key, const std::string& value) {
+  const auto dot = key.rfind('.');
+  if (dot == std::string::npos) return key + " = " + value;
+  return "[" + key.substr(0, dot) + "] " + key.substr(dot + 1) + " = " + value;
+}
+
+}  // namespace
+
+std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
+  const auto before = flattened(checkpoint_scene, "the checkpoint");
+  const auto now = flattened(scene, "the scene");
+  std::vector<std::string> changes;
+  for (const auto& [key, value] : now) {
+    if (restart_may_change(key)) continue;
+    const auto was = before.find(key);
+    if (was == before.end())
+      changes.push_back(described(key, value) + " (checkpoint: not set)");
+    else if (was->second != value)
+      changes.push_back(described(key, value) + " (checkpoint: " + was->second + ")");
+  }
+  for (const auto& [key, value] : before)
+    if (!restart_may_change(key) && !now.contains(key))
+      changes.push_back(described(key, "not set") + " (checkpoint: " + value + ")");
+  return changes;
 }
 
 }  // namespace grainbridge::dem

@@ -134,6 +134,13 @@ Scene parse_scene_text(const std::string& text, const std::string& name);
 // The scene with every default written out (resolved.toml), parseable by parse_scene_text.
 std::string resolved_toml(const Scene& scene);
 
+// The keys of a resolved scene that a restart from a checkpoint written under `checkpoint_scene`
+// may not change, one "[table] key = now (checkpoint: before)" per key. A restart may change only
+// [liquid] with [contact] cohesion, [output], [guard], [checks], the name and [time] duration and
+// step (the step itself must stay, which the checkpoint checks); the particles come from the
+// checkpoint, so their keys may not change either.
+std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene);
+
 // Steps above this many Rayleigh times are refused.
 inline constexpr double max_rayleigh_fraction = 0.3;
 

@@ -15,6 +15,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/snapshot_layout.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/snapshot_writer.hpp"
 #include "dem/io/vtk_writer.hpp"
@@ -77,6 +78,46 @@ class EnergyLog {
   std::filesystem::path path_;
   std::ofstream file_;
 };
+
+// A restart continues the run that wrote its checkpoint. Its scene may change only what
+// restart_changes allows, and an output directory that already holds snapshots must hold that
+// run's frames up to within one snapshot interval of the checkpoint: else the continued files
+// would splice the frames of two runs.
+void check_restart(const std::filesystem::path& checkpoint, const std::string& resolved,
+                   const std::filesystem::path& out, std::int64_t step, double dt) {
+  const std::string written_under = checkpoint_scene(checkpoint);
+  const auto list = [](const std::vector<std::string>& changes) {
+    std::string text;
+    for (const auto& c : changes) text += "\n  " + c;
+    return text;
+  };
+  if (const auto changes = restart_changes(written_under, resolved); !changes.empty())
+    throw InputError(checkpoint.string() +
+                     ": a restart may change only [liquid] (with [contact] cohesion), " +
+                     "[output], [guard], [checks], the name and [time] duration; the scene changes" +
+                     list(changes) + "\nStart a new run for these, or restore them in the scene.");
+  const std::filesystem::path snapshots = out / "snapshots.h5";
+  if (!std::filesystem::exists(snapshots)) return;
+  const h5::Location file = snapshot_layout::open_snapshots(snapshots);
+  const auto other_run = [&](const std::string& why) {
+    return InputError(out.string() + " holds the output of another run than " + checkpoint.string() + " (" +
+                      why + "); restart into the checkpoint's own directory or an empty one");
+  };
+  if (const auto parameters = file.group(snapshot_layout::parameters);
+      parameters.has_attribute(snapshot_layout::scene_attribute)) {
+    const auto changes =
+        restart_changes(written_under, parameters.string_attribute(snapshot_layout::scene_attribute));
+    if (!changes.empty()) throw other_run("its snapshots.h5 has another scene:" + list(changes));
+  }
+  const std::size_t frames = snapshot_layout::committed_frames(file);
+  const std::int64_t last =
+      frames == 0 ? -1 : file.read_rows<std::int64_t>(snapshot_layout::commit_step, frames - 1, 1).data.at(0);
+  const double interval = parse_scene_text(written_under, checkpoint.string()).output.snapshot_interval;
+  if (static_cast<double>(step - last - 1) * dt > interval)  // a step of slack for the schedule's rounding
+    throw other_run("its snapshots.h5 ends at step " + std::to_string(last) +
+                    ", more than one snapshot interval " + "before the checkpoint's step " +
+                    std::to_string(step));
+}
 
 std::optional<DrumGeometry> drum_geometry(const Simulation& sim) {
   if (!sim.scene().drum) return std::nullopt;
@@ -215,6 +256,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   // from them (gather, a collective) for every output.
   Simulation whole =
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
+  if (options.restart) check_restart(*options.restart, resolved, out, whole.steps(), whole.time_step());
   std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
   if (domain && !root)  // only rank 0 gathers the whole system again; the others keep their domain
     whole = Simulation(scene, ParticleStore{}, SimulationOptions{false, false, whole.system_max_radius()});

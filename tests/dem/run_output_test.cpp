@@ -117,6 +117,52 @@ TEST_F(RunOutput, ARestartKeepsTheCheckpointsOwnRowWhenItsPrintedTimeRoundsUp) {
   EXPECT_EQ(lines(dir / "energy.csv"), lines(aside() / "energy.csv"));
 }
 
+// A restart may change the liquid, the output and the duration, nothing of the particles or walls.
+TEST(RestartChanges, NameTheKeysARestartMustKeepAndNoneOfThoseItMayChange) {
+  Scene before = dropped_beads("out", 0.1);
+  Scene after = before;
+  after.name = "renamed";
+  after.time.duration = 0.3;
+  after.output.snapshot_interval = 0.02;
+  after.liquid = LiquidSettings{};
+  EXPECT_TRUE(restart_changes(resolved_toml(before), resolved_toml(after)).empty());
+  after.material.density = 2500;
+  after.planes.push_back(PlaneWall{Vec3(0.1, 0, 0), -Vec3::UnitX()});
+  const auto changes = restart_changes(resolved_toml(before), resolved_toml(after));
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[0].rfind("[material] density = 2500.0 (checkpoint: 2460.0)", 0), 0u) << changes[0];
+  EXPECT_EQ(changes[1].rfind("walls = [", 0), 0u) << changes[1];
+}
+
+TEST_F(RunOutput, ARestartWithAnotherMaterialIsRefusedNamingTheKey) {
+  run(dropped_beads(dir, 0.05));
+  Scene denser = dropped_beads(dir, 0.1);
+  denser.material.density = 2500;
+  try {
+    run(denser, dir / "checkpoint.h5");
+    FAIL() << "restarted with another density";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("[material] density"), std::string::npos) << e.what();
+  }
+}
+
+// The run in `aside` stopped at 0.02 s; the checkpoint is of t = 0.05 s. Continuing it there would
+// join the frames of two runs in one file.
+TEST_F(RunOutput, ARestartIntoAnotherRunsDirectoryIsRefused) {
+  run(dropped_beads(dir, 0.05));
+  run(dropped_beads(aside(), 0.02), std::nullopt, aside());
+  const auto before = lines(aside() / "energy.csv");
+  try {
+    run(dropped_beads(aside(), 0.1), dir / "checkpoint.h5", aside());
+    FAIL() << "continued into another run's directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the output of another run"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(lines(aside() / "energy.csv"), before) << "a refused restart must leave the files alone";
+  run(dropped_beads(dir, 0.1), dir / "checkpoint.h5");  // its own directory: continues
+  EXPECT_NEAR(std::stod(lines(dir / "energy.csv").back()), 0.1, 1e-9);
+}
+
 // 1 where a frame of snapshots.h5 records its contacts; frames that do not hold no contact rows.
 std::vector<int> contacts_recorded(const fs::path& snapshots) {
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);

@@ -65,5 +65,31 @@ TEST(FillDryThenWet, RestartedDryBedFormsBridgesAtItsContactsAndStaysBounded) {
   EXPECT_GE(bridges(wetted), formed / 2);
 }
 
+// The other way: a wet bed continued dry. Its bridges stretched past the dry list's reach are not
+// in the dry scene's list; they break with the liquid, and the run continues.
+TEST(FillDryThenWet, AWetBedContinuedDryLetsGoOfTheBridgesBeyondTheDryList) {
+  const auto wet = load_scene("wet", drum_scene +
+                                         "[time]\nsettle = 0.02\n[liquid]\nsurface_tension = 0.073\n"
+                                         "volume_fraction = 0.1\nbridge_share = 0.2\n");
+  Simulation wetted(wet, dem::scene_particles(wet));
+  ASSERT_TRUE(run(wetted, static_cast<std::int64_t>(0.08 / wetted.time_step()), 500).completed);
+  const auto dry = load_scene("dry", drum_scene + "[time]\nsettle = 0.02\n");
+  const double reach = dry.neighbour_skin();
+  int beyond = 0;
+  const auto& p = wetted.particles();
+  for (std::size_t k = 0; k < wetted.neighbours().pairs(); ++k) {
+    const std::size_t i = wetted.neighbours().owner(k), j = wetted.neighbours().partner(k);
+    const double gap = (p.position[i] - p.position[j]).norm() - p.radius[i] - p.radius[j];
+    beyond += wetted.neighbours().history(k).bridged && gap > reach;
+  }
+  ASSERT_GT(beyond, 0) << "no bridge reaches past the dry list: the case does not test what it is for";
+  const auto checkpoint = scratch_directory() / "wet-then-dry.h5";
+  dem::write_checkpoint(checkpoint, wetted);
+  Simulation dried = dem::read_checkpoint(checkpoint, dry);
+  EXPECT_LT(dried.neighbours().pairs(), wetted.neighbours().pairs());
+  const RunReport r = run(dried, static_cast<std::int64_t>(0.02 / dried.time_step()), 500);
+  EXPECT_TRUE(r.completed) << r.diagnostic;
+}
+
 }  // namespace
 }  // namespace grainbridge::stability
