@@ -243,6 +243,30 @@ TomlDocument TomlDocument::load(const std::filesystem::path& path) {
 
 TomlTable TomlDocument::root() const { return TomlTable(table_, file_, ""); }
 
+namespace {
+
+void collect_leaves(const toml::table& table, const std::string& prefix,
+                    std::map<std::string, std::string>& out) {
+  for (const auto& [key, node] : table) {
+    const std::string path = prefix + std::string(key.str());
+    if (const auto* sub = node.as_table()) {
+      collect_leaves(*sub, path + ".", out);
+      continue;
+    }
+    std::ostringstream text;
+    node.visit([&text](const auto& v) { text << v; });
+    out[path] = text.str();
+  }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> TomlDocument::leaves() const {
+  std::map<std::string, std::string> out;
+  collect_leaves(table_, "", out);
+  return out;
+}
+
 TomlEditor TomlEditor::load(const std::filesystem::path& path) {
   TomlEditor e;
   e.table_ = TomlDocument::load(path).raw();

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -83,6 +84,9 @@ class TomlDocument {
   static TomlDocument parse(std::string_view text, std::string name);
   TomlTable root() const;
   const toml::table& raw() const { return table_; }
+  // Every value that is not a table, as "table.key" -> its TOML text; arrays (also arrays of
+  // tables) are single values.
+  std::map<std::string, std::string> leaves() const;
 
  private:
   toml::table table_;

@@ -56,6 +56,14 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
     const double v = t->number(r.key, 0.0);
     if (v < r.lo || v > r.hi) refuse(*t, r.key, range_text(r.lo, r.hi, r.unit), v);
   }
+  if (const auto particles = root.table("particles")) {
+    const Range& diameter = ranges[4];
+    for (const TomlTable& p : particles->array_of_tables("list")) {
+      const double radius = p.number("radius", 0.0);
+      if (radius < 0.5 * diameter.lo || radius > 0.5 * diameter.hi)
+        refuse(p, "radius", range_text(0.5 * diameter.lo, 0.5 * diameter.hi, "m"), radius);
+    }
+  }
   if (scene.drum && scene.gravity.norm() > 0.0) {
     const double omega = scene.drum_omega();
     const double froude = omega * omega * scene.drum->walls.radius / scene.gravity.norm();

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -240,6 +239,14 @@ void check_consistency(const TomlTable& root, const Scene& s) {
         << *s.time.step;
     root.table("time")->fail("step", msg.str());
   }
+  if (const double steps = (s.time.settle + s.time.duration) / s.time_step(); !(steps <= max_steps)) {
+    std::ostringstream msg;
+    msg << "settle + duration of at most " << max_steps << " steps (" << max_steps * s.time_step()
+        << " s at the step of " << s.time_step() << " s), got " << steps << " steps";
+    if (const auto t = root.table("time"))
+      t->fail(s.time.duration >= s.time.settle ? "duration" : "settle", msg.str());
+    root.fail("time", msg.str());  // the defaults, with an automatic step of an implausible material
+  }
 }
 
 Scene parse_document(const TomlDocument& doc, const std::string& source) {
@@ -287,8 +294,8 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
     t.finish();
   });
   root.finish();
+  s.warnings = check_plausible(root, s, s.allow_implausible);  // first: an absurd value explains what follows
   check_consistency(root, s);
-  s.warnings = check_plausible(root, s, s.allow_implausible);
   if (!s.max_overlap_ratio_given) s.max_overlap_ratio = expected_overlap(s).limit;
   return s;
 }
@@ -483,30 +490,6 @@ std::string resolved_toml(const Scene& s) {
 
 namespace {
 
-// Every leaf of a table as "a.b" -> its TOML text; arrays (also of tables) are leaves.
-void flatten(const toml::table& table, const std::string& prefix, std::map<std::string, std::string>& out) {
-  for (const auto& [key, node] : table) {
-    const std::string path = prefix + std::string(key.str());
-    if (const auto* sub = node.as_table()) {
-      flatten(*sub, path + ".", out);
-      continue;
-    }
-    std::ostringstream text;
-    node.visit([&text](const auto& v) { text << v; });
-    out[path] = text.str();
-  }
-}
-
-std::map<std::string, std::string> flattened(const std::string& text, const std::string& what) {
-  try {
-    std::map<std::string, std::string> out;
-    flatten(toml::parse(text), "", out);
-    return out;
-  } catch (const toml::parse_error& e) {
-    throw InputError(what + ": the resolved scene does not parse: " + std::string(e.description()));
-  }
-}
-
 bool restart_may_change(const std::string& key) {
   static const char* const tables[] = {"liquid.", "output.", "guard.", "checks."};
   static const char* const keys[] = {"name", "contact.cohesion", "time.duration", "time.step",
@@ -524,8 +507,8 @@ std::string described(const std::string& key, const std::string& value) {
 }  // namespace
 
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
-  const auto before = flattened(checkpoint_scene, "the checkpoint");
-  const auto now = flattened(scene, "the scene");
+  const auto before = TomlDocument::parse(checkpoint_scene, "the checkpoint's scene").leaves();
+  const auto now = TomlDocument::parse(scene, "the scene").leaves();
   std::vector<std::string> changes;
   for (const auto& [key, value] : now) {
     if (restart_may_change(key)) continue;

@@ -141,6 +141,10 @@ std::string resolved_toml(const Scene& scene);
 // checkpoint, so their keys may not change either.
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene);
 
+// Runs of more steps are refused: at 1e7 particle-steps per second they would take years, and the
+// step counter must stay far inside 64 bits.
+inline constexpr double max_steps = 1e13;
+
 // Steps above this many Rayleigh times are refused.
 inline constexpr double max_rayleigh_fraction = 0.3;
 

@@ -104,6 +104,9 @@ const Malformed malformed[] = {
      "key 'contact.stiffness'"},
     {"unknown cohesion law", "[time]", "[contact]\ncohesion = \"rabinovich\"\n[time]",
      "key 'contact.cohesion'"},
+    {"a step too small for any run", "step = \"auto\"", "step = 1e-300",
+     "key 'time.duration': expected settle + duration"},
+    {"a duration beyond any run", "duration = 0.1", "duration = 1e20", "key 'time.duration'"},
     {"Hooke step above 0.3 sqrt(m/k)", "[time]\nstep = \"auto\"",
      "[contact]\nnormal = \"hooke\"\nstiffness = 1.0e6\n[time]\nstep = 1.0e-5",
      "sqrt(m*/k_n) of the Hooke spring"},
@@ -194,14 +197,19 @@ TEST(OverlapGuard, NeverFallsBelowFivePerCent) {
 TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
   struct Case {
     std::string from, to, expected;
+    std::string when_allowed = "";  // what still refuses it with [checks]: "" when nothing does
   };
   const Case cases[] = {
       {"density = 2460.0", "density = 2.46e33",
        "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
       {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]",
        "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m"},
-      {"[gravity]", "[liquid]\nviscosity = 1e308\n[gravity]", "key 'liquid.viscosity'"},
+      // Its lubrication limit makes the step 0 s: allowed, it still could never finish.
+      {"[gravity]", "[liquid]\nviscosity = 1e308\n[gravity]", "key 'liquid.viscosity'",
+       "key 'time.duration': expected settle + duration of at most 1e+13 steps"},
       {"[gravity]", "[liquid]\nvolume_fraction = 16\n[gravity]", "key 'liquid.volume_fraction'"},
+      {"count = 100\ndiameter = 2.0e-3", "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = 1e-7",
+       "key 'particles.list[0].radius': expected a plausible value in [5e-07, 0.5] m"},
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
        "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
   };
@@ -214,7 +222,17 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
     }
-    const Scene allowed = parse_scene_text(text + "[checks]\nallow_implausible = true\n", "scene.toml");
+    const std::string allowing = text + "[checks]\nallow_implausible = true\n";
+    if (!c.when_allowed.empty()) {
+      try {
+        parse_scene_text(allowing, "scene.toml");
+        ADD_FAILURE() << c.to << " accepted with [checks]";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(c.when_allowed), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    const Scene allowed = parse_scene_text(allowing, "scene.toml");
     ASSERT_FALSE(allowed.warnings.empty()) << c.to;
     EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
         << allowed.warnings[0];
