@@ -287,6 +287,9 @@ File File::open(const std::filesystem::path& path, bool writable) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
   if (!is_hdf5(path)) throw InputError(path.string() + ": not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  // A file a run writes in SWMR mode, or one whose writer was killed (which leaves it marked open
+  // for writing), opens for reading in SWMR read mode.
+  if (f < 0 && !writable) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   if (f < 0) throw InputError(path.string() + ": cannot open the HDF5 file (truncated or corrupt?)");
   return File(Handle(f, H5Fclose), path.string(), "/");
 }

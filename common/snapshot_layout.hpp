@@ -73,16 +73,9 @@ inline std::vector<std::string> contact_series() {
   return names;
 }
 
-// Opens snapshots.h5 for reading, also while a run writes it or after a run was killed: SWMR read
-// mode ignores the "open for writing" mark a killed writer leaves behind.
-inline h5::Location open_snapshots(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
-  if (!h5::is_hdf5(path)) throw InputError(path.string() + ": not an HDF5 file");
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);  // not written in SWMR mode
-  if (f < 0) throw InputError(path.string() + ": cannot open the HDF5 file (truncated or corrupt?)");
-  return h5::Location(h5::Handle(f, H5Fclose), path.string(), "/");
-}
+// Opens snapshots.h5 for reading, also while a run writes it or after a run was killed (h5::File
+// falls back to SWMR read mode, which ignores the "open for writing" mark a killed writer leaves).
+inline h5::Location open_snapshots(const std::filesystem::path& path) { return h5::File::open(path); }
 
 // Frames whose commit step was written: all their data is complete. Trailing rows of the commit
 // dataset that still hold the fill value -1 belong to an interrupted write.
