@@ -119,6 +119,26 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
                     std::to_string(step));
 }
 
+// A fresh run into a directory that holds an earlier run replaces it whole: the files it would
+// not overwrite at once go first, so that no frame, checkpoint or summary of the earlier run is
+// left to be read as this run's (a VTK frame of the earlier run would join ParaView's series).
+void clear_earlier_run(const std::filesystem::path& out, std::ostream& log) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> earlier;
+  for (const char* name : {"checkpoint.h5", "summary.json", "particles.pvd", "drum.pvd"})
+    if (fs::exists(out / name)) earlier.push_back(out / name);
+  if (fs::is_directory(out / "vtk"))
+    for (const auto& e : fs::directory_iterator(out / "vtk")) {
+      const std::string name = e.path().filename().string();
+      if (e.path().extension() == ".vtp" && (name.starts_with("particles_") || name.starts_with("drum_")))
+        earlier.push_back(e.path());
+    }
+  if (earlier.empty()) return;
+  log << "replacing the earlier run in " << out.string() << " (" << earlier.size() << " of its files removed)"
+      << std::endl;
+  for (const auto& f : earlier) fs::remove(f);
+}
+
 std::optional<DrumGeometry> drum_geometry(const Simulation& sim) {
   if (!sim.scene().drum) return std::nullopt;
   const DrumWalls& w = sim.scene().drum->walls;
@@ -284,6 +304,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   std::optional<EnergyLog> energy;
   on_rank_0_for_all(comm, [&] {
     std::filesystem::create_directories(out);
+    if (!resumed) clear_earlier_run(out, log);
     write_text_atomically(out / "resolved.toml", resolved);
     snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
     if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);

@@ -117,6 +117,16 @@ TEST_F(RunOutput, ARestartKeepsTheCheckpointsOwnRowWhenItsPrintedTimeRoundsUp) {
   EXPECT_EQ(lines(dir / "energy.csv"), lines(aside() / "energy.csv"));
 }
 
+// A shorter run into the same directory leaves none of the longer run's frames or checkpoint.
+TEST_F(RunOutput, AFreshRunReplacesTheEarlierRunInItsDirectory) {
+  run(dropped_beads(dir, 0.1));
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.h5"));
+  run(dropped_beads(dir, 0.02));
+  EXPECT_EQ(files_starting(dir / "vtk", "particles_"), 2);  // t = 0 and the end
+  EXPECT_EQ(lines(dir / "energy.csv").size(), 1u + 3u);
+  EXPECT_EQ(h5::File::open(dir / "checkpoint.h5").int_attribute("step"), 1000);  // the end, 0.02 s / 2e-5 s
+}
+
 // A restart may change the liquid, the output and the duration, nothing of the particles or walls.
 TEST(RestartChanges, NameTheKeysARestartMustKeepAndNoneOfThoseItMayChange) {
   Scene before = dropped_beads("out", 0.1);
