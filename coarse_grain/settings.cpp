@@ -1,5 +1,6 @@
 #include "coarse_grain/settings.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -9,6 +10,8 @@
 namespace grainbridge::coarse_grain {
 
 namespace {
+
+constexpr double max_grid_points = 2e8;
 
 double default_width_d(KernelType kernel) {
   switch (kernel) {
@@ -81,10 +84,31 @@ Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& h
   } else {
     r_lo = coordinates.resolve_point(lo), r_hi = coordinates.resolve_point(hi);
   }
+  // The counts are bounded in floating point before they become ints: the cast of a count beyond
+  // INT_MAX (a spacing far below the extent, or a coordinate of 1e300) is undefined and came out
+  // as a single cell, a grid of garbage instead of this error. A NaN count fails the bound too.
+  std::array<double, 3> count{1.0, 1.0, 1.0};
+  double points = 1.0;
+  for (int a = 0; a < dim; ++a) {
+    const double cells = std::ceil((r_hi[a] - r_lo[a] + 2.0 * margin) / spacing);
+    count[a] = cells < 1.0 ? 1.0 : cells;
+    points *= count[a];
+  }
+  if (!(points <= max_grid_points)) {
+    std::ostringstream what;
+    what << "grid spacing: the grid would have more than 2e8 points: " << count[0];
+    for (int a = 1; a < dim; ++a) what << " x " << count[a];
+    what << " cells of " << spacing << " m over";
+    for (int a = 0; a < dim; ++a) what << (a ? ", " : " ") << r_lo[a] << " .. " << r_hi[a] << " m";
+    what << " (the particles' bounding box) plus " << margin
+         << " m on each side; give a coarser --spacing or --width, or look for particles far away in "
+            "the input";
+    throw InputError(what.str());
+  }
   for (int a = 0; a < dim; ++a) {
     grid.origin[a] = r_lo[a] - margin;
     grid.spacing[a] = spacing;
-    grid.n[a] = std::max(1, static_cast<int>(std::ceil((r_hi[a] - r_lo[a] + 2.0 * margin) / spacing)));
+    grid.n[a] = static_cast<int>(count[a]);
   }
   if (dim < 3)
     grid.origin.z() = coordinates.z_min(), grid.spacing.z() = coordinates.z_max() - coordinates.z_min();
@@ -107,7 +131,6 @@ CoarseGrainConfig resolve(const CoarseGrainSettings& s, const FrameSummary& summ
                                                              : 0.5 * kernel.equivalent_gauss_width();
   if (!(spacing > 0.0)) throw InputError("grid spacing: expected a positive length");
   c.grid = covering_grid(c.coordinates, summary.lo, summary.hi, kernel.reach() + summary.max_radius, spacing);
-  if (c.grid.size() > 200'000'000) throw InputError("grid spacing: the grid would have more than 2e8 points");
   c.fields = s.fields;
   c.mean_diameter = d;
   c.surface_tension = s.surface_tension;

@@ -375,6 +375,34 @@ TEST(Settings, DefaultsFollowTheMeanDiameter) {
   EXPECT_DOUBLE_EQ(c2.coordinates.z_max(), 15 * d - 2 * mean_d);
 }
 
+// A grid too fine for the extent, or an extent of 1e300 m, has a point count far beyond int:
+// both are refused as too many points, not wrapped into a one-cell grid of garbage.
+TEST(Settings, GridCountsBeyondIntAreRefusedNotWrapped) {
+  const Frame f = random_frame(50, Vec3::Zero(), Vec3(40 * d, 40 * d, 10 * d), 9, d / 2);
+  const auto refused = [](const Frame& frame, const cg::CoarseGrainSettings& s) {
+    try {
+      const auto config = config_for(frame, s);
+      ADD_FAILURE() << "no error; grid " << config.grid.n[0] << " x " << config.grid.n[1];
+    } catch (const grainbridge::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 2e8 points"), std::string::npos) << e.what();
+    }
+  };
+  for (double width_d : {1e-6, 1e-9, 1e-15}) {
+    cg::CoarseGrainSettings s;
+    s.width_d = width_d;
+    refused(f, s);
+  }
+  Frame far = f;
+  far.position[3].x() = 1e300;
+  refused(far, {});
+  far.position[3].x() = 1e3;  // far, but the count fits an int: refused all along
+  refused(far, {});
+  cg::CoarseGrainSettings xyz;
+  xyz.coordinates = cg::CoordinateKind::xyz;
+  xyz.width_d = 2e-6;  // 4e7 cells a side, each an int, whose cube is bounded too
+  refused(f, xyz);
+}
+
 TEST(Settings, TomlTableIsCheckedKeyByKey) {
   const auto doc = grainbridge::TomlDocument::parse(
       "[coarse_grain]\nkernel = \"lucy\"\nwidth_d = 1.7\nspacing = 2.5e-4\nfields = \"density,velocity\"\n"
