@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 
 namespace grainbridge::coarse_grain {
 
@@ -31,8 +32,19 @@ std::string expect_line(TextLines& lines, const std::string& after) {
 std::int64_t parse_count(TextLines& lines, const std::string& item) {
   const std::string line = expect_line(lines, item);
   const auto words = split_words(line);
+  if (words.size() == 1) {
+    std::int64_t n = 0;
+    const char* begin = words[0].data();
+    const char* end = begin + words[0].size();
+    const auto [stop, ec] = std::from_chars(begin, end, n);
+    if (ec == std::errc() && stop == end && n >= 0) return n;
+    if (ec == std::errc::result_out_of_range)
+      lines.fail(item + ": expected one non-negative integer, found '" + std::string(words[0]) +
+                 "', which is too large");
+  }
+  // Also "1e3" and the like; the bounds come before the cast, which is undefined outside int64.
   const double v = words.size() == 1 ? parse_number(lines, words[0], item) : -1;
-  if (v < 0 || v != static_cast<double>(static_cast<std::int64_t>(v)))
+  if (!(v >= 0 && v <= 0x1p53 && v == std::floor(v)))
     lines.fail(item + ": expected one non-negative integer");
   return static_cast<std::int64_t>(v);
 }
@@ -47,21 +59,27 @@ void read_box(TextLines& lines, DumpBlock& block) {
   }
 }
 
+// The rows are stored as they are read, not reserved from the count in the header: a count the
+// file does not hold (99999999999) must end in the error below, not in a failed allocation.
 void read_rows(TextLines& lines, DumpBlock& block) {
   const std::size_t n = block.columns.size();
-  block.values.resize(block.rows * n);
+  block.values.clear();
+  block.values.reserve(std::min<std::size_t>(block.rows, 1 << 16) * n);
   std::string line;
+  const auto too_few = [&](std::size_t r) {
+    return "the block has " + std::to_string(r) + " of the " + std::to_string(block.rows) +
+           " rows that 'ITEM: NUMBER OF' on line " + std::to_string(block.count_line) + " announces";
+  };
   for (std::size_t r = 0; r < block.rows; ++r) {
-    if (!lines.next(line))
-      lines.fail("the file ends after " + std::to_string(r) + " of " + std::to_string(block.rows) +
-                 " rows (truncated dump?)");
+    if (!lines.next(line)) lines.fail("the file ends: " + too_few(r) + " (truncated dump?)");
     if (r == 0) block.first_row_line = lines.line_number();
+    if (line.starts_with("ITEM:")) lines.fail("found '" + line.substr(0, 40) + "': " + too_few(r));
     const auto words = split_words(line);
     if (words.size() != n)
       lines.fail("expected " + std::to_string(n) + " columns as the header names, found " +
                  std::to_string(words.size()));
     for (std::size_t c = 0; c < n; ++c)
-      block.values[r * n + c] = parse_number(lines, words[c], "column '" + block.columns[c] + "'");
+      block.values.push_back(parse_number(lines, words[c], "column '" + block.columns[c] + "'"));
   }
 }
 
@@ -90,6 +108,7 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
   while (true) {
     line = expect_line(lines, "ITEM: TIMESTEP");
     if (line.starts_with("ITEM: NUMBER OF")) {
+      block.count_line = lines.line_number() + 1;
       block.rows = static_cast<std::size_t>(parse_count(lines, line));
       have_count = true;
     } else if (line.starts_with("ITEM: BOX BOUNDS")) {

@@ -16,6 +16,7 @@ struct DumpBlock {
   std::optional<double> time;        // s, from `ITEM: TIME` when the dump has it
   std::vector<std::string> columns;  // as named in the header
   std::size_t header_line = 0;       // line of the ITEM: ATOMS / ENTRIES header
+  std::size_t count_line = 0;        // line of the row count under ITEM: NUMBER OF ...
   std::size_t first_row_line = 0;
   std::size_t rows = 0;
   std::vector<double> values;  // rows x columns, row-major

@@ -185,6 +185,31 @@ TEST(DumpReader, BadValuesNameTheRowLine) {
                      "does not increase");
 }
 
+// A count the file does not hold is reported when the rows run out, with the count's line; it is
+// never reserved up front (99999999999 rows of 9 columns: a failed allocation of 7 TB).
+TEST(DumpReader, HugeRowCountIsAnErrorWhenTheRowsRunOut) {
+  const std::string columns = "ITEM: ATOMS id x y z vx vy vz radius mass\n";
+  const std::string row = "1 0 0 0 0 0 0 1 1\n";
+  const std::string huge = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n99999999999\n";
+  expect_input_error("count_huge.dump", huge + columns + row,
+                     ":6: the file ends: the block has 1 of the 99999999999 rows that 'ITEM: NUMBER OF' on "
+                     "line 4 announces");
+  expect_input_error("count_next.dump", huge + columns + row + header + columns + row,
+                     ":7: found 'ITEM: TIMESTEP': the block has 1 of the 99999999999 rows");
+  expect_input_error(
+      "count_int64.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n99999999999999999999\n" + columns + row,
+      ":4: ITEM: NUMBER OF ATOMS: expected one non-negative integer, found '99999999999999999999', "
+      "which is too large");
+  expect_input_error("count_1e30.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1e30\n" + columns + row,
+                     ":4: ITEM: NUMBER OF ATOMS: expected one non-negative integer");
+  expect_input_error("step_1e30.dump", "ITEM: TIMESTEP\n1e30\n",
+                     ":2: ITEM: TIMESTEP: expected one non-negative");
+  const auto frames = read_frames(
+      {write_file("count_1e0.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1e0\n" + columns + row)},
+      with_step(1.0));
+  EXPECT_EQ(frames.at(0).size(), 1u);  // a count written as a float still reads
+}
+
 TEST(DumpReader, UnknownFormatIsAnError) {
   expect_input_error("notes.txt", "hello\n", "unknown format");
   EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
@@ -213,6 +238,10 @@ TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
   contacts_error("halfforce.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy\n1 2 0 0\n", "no column 'fz'");
   contacts_error("wall.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 -1 0 0 1\n",
                  ":6: partner id -1");
+  contacts_error("count_huge.pairs",
+                 "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n99999999999\nITEM: ENTRIES id1 id2 fx fy fz\n"
+                 "1 2 0 0 1\n",
+                 ":6: the file ends: the block has 1 of the 99999999999 rows");
   contacts_error("otherstep.pairs",
                  "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
                  "no entries for TIMESTEP 0");
