@@ -129,6 +129,19 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
   return true;
 }
 
+void require_finite(const DumpBlock& block, const TextLines& lines, const std::vector<std::size_t>& columns) {
+  for (std::size_t r = 0; r < block.rows; ++r)
+    for (std::size_t c : columns) {
+      const double v = block.at(r, c);
+      if (!std::isfinite(v))
+        lines.fail_at(block.first_row_line + r, "column '" + block.columns[c] +
+                                                    "': expected a finite number, found " +
+                                                    (std::isnan(v) ? "nan"
+                                                     : v > 0       ? "inf"
+                                                                   : "-inf"));
+    }
+}
+
 std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names) {
   for (const auto& name : names)
     for (std::size_t c = 0; c < block.columns.size(); ++c)

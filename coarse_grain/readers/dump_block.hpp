@@ -27,6 +27,11 @@ struct DumpBlock {
 // Reads the next block, false at the end of the file. `rows_item` is "ATOMS" or "ENTRIES".
 bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& block);
 
+// InputError naming the file, the row's line and the column for a value of `columns` that is not
+// finite: the parser reads nan and inf as numbers, and one of them in a column that is used would
+// spread through the fields (or, in a position, drop the particle from every grid cell).
+void require_finite(const DumpBlock& block, const TextLines& lines, const std::vector<std::size_t>& columns);
+
 // Index of the first of `names` among the block's columns (case-insensitive), if any.
 std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names);
 

@@ -67,6 +67,16 @@ AtomColumns atom_columns(const DumpBlock& b, TextLines& lines) {
   return c;
 }
 
+// The columns to_frame reads, for the check that their values are finite.
+std::vector<std::size_t> used_columns(const AtomColumns& c) {
+  std::vector<std::size_t> used{c.id};
+  for (const auto& three : {std::optional(c.x), std::optional(c.v), c.omega, c.f})
+    if (three) used.insert(used.end(), three->begin(), three->end());
+  used.push_back(c.radius ? *c.radius : *c.diameter);
+  if (c.mass) used.push_back(*c.mass);
+  return used;
+}
+
 Vec3 row_vector(const DumpBlock& b, std::size_t r, const std::array<std::size_t, 3>& c) {
   return Vec3(b.at(r, c[0]), b.at(r, c[1]), b.at(r, c[2]));
 }
@@ -86,6 +96,7 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
   const AtomColumns c = atom_columns(b, lines);
   if (!c.mass && !options.density)
     missing(b, lines, "'mass', and no particle density was given (--density RHO) to compute it");
+  require_finite(b, lines, used_columns(c));  // before the sort by id, which a NaN id would break
   std::vector<std::size_t> order(b.rows);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(),
@@ -98,6 +109,9 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
     if (id != std::floor(id))
       throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
                        ": column 'id': not an integer");
+    if (std::abs(id) > 0x1p53)  // beyond it the conversion to an integer id is inexact or undefined
+      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
+                       ": column 'id': expected an integer of magnitude at most 2^53");
     if (!f.id.empty() && static_cast<std::int64_t>(id) == f.id.back())
       throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
                        ": column 'id': duplicate id " + std::to_string(f.id.back()));

@@ -80,6 +80,30 @@ PairColumns pair_columns(const DumpBlock& b, const TextLines& lines) {
   return c;
 }
 
+// The columns to_contacts and branch_of read, for the check that their values are finite.
+std::vector<std::size_t> used_columns(const PairColumns& c) {
+  std::vector<std::size_t> used{c.id1, c.id2 ? *c.id2 : *c.mesh_id};
+  const auto add = [&](const Columns& three) {
+    if (three) used.insert(used.end(), three->begin(), three->end());
+  };
+  if (c.branch) {
+    add(c.branch);
+  } else if (c.x1 && c.x2) {
+    add(c.x1), add(c.x2);
+  } else {
+    add(c.contact_point);
+  }
+  if (c.normal) {
+    add(c.normal);
+    add(c.tangential ? c.tangential : c.force);
+  } else {
+    add(c.force);
+  }
+  add(c.capillary);
+  if (c.bridge) used.push_back(*c.bridge);
+  return used;
+}
+
 Vec3 at3(const DumpBlock& b, std::size_t r, const std::array<std::size_t, 3>& c) {
   return Vec3(b.at(r, c[0]), b.at(r, c[1]), b.at(r, c[2]));
 }
@@ -109,6 +133,7 @@ Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Fr
 
 FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& lines) {
   const PairColumns c = pair_columns(b, lines);
+  require_finite(b, lines, used_columns(c));
   FrameContacts out;
   for (std::size_t r = 0; r < b.rows; ++r) {
     out.pairs.push_back({static_cast<std::int64_t>(b.at(r, c.id1)), c.partner(b, r)});

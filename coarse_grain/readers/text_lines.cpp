@@ -30,8 +30,10 @@ bool TextLines::next(std::string& line) {
   return true;
 }
 
-void TextLines::fail(const std::string& what) const {
-  throw InputError(file_ + ":" + std::to_string(line_) + ": " + what);
+void TextLines::fail(const std::string& what) const { fail_at(line_, what); }
+
+void TextLines::fail_at(std::size_t line, const std::string& what) const {
+  throw InputError(file_ + ":" + std::to_string(line) + ": " + what);
 }
 
 std::vector<std::string_view> split_words(std::string_view line) {

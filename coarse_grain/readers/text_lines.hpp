@@ -20,8 +20,9 @@ class TextLines {
   bool next(std::string& line);  // false at the end of the file
   std::size_t line_number() const { return line_; }
   const std::string& file() const { return file_; }
-  // "file:line: what"
+  // "file:line: what", at the current line or at an earlier one
   [[noreturn]] void fail(const std::string& what) const;
+  [[noreturn]] void fail_at(std::size_t line, const std::string& what) const;
 
  private:
   gzFile gz_ = nullptr;

@@ -210,6 +210,34 @@ TEST(DumpReader, HugeRowCountIsAnErrorWhenTheRowsRunOut) {
   EXPECT_EQ(frames.at(0).size(), 1u);  // a count written as a float still reads
 }
 
+// nan and inf parse as numbers: in a column the reader uses they are an error naming the line and
+// the column; in one it ignores (here 'type') they are left alone.
+TEST(DumpReader, NonFiniteValuesInUsedColumnsAreErrors) {
+  const std::string columns = "ITEM: ATOMS id type x y z vx vy vz wx wy wz fx fy fz radius mass\n";
+  const auto with = [&](const std::string& row) { return header + columns + row + "\n"; };
+  expect_input_error("nan_x.dump", with("1 1 nan 0 0 0 0 0 0 0 0 0 0 0 1 1"),
+                     ":6: column 'x': expected a finite number, found nan");
+  expect_input_error("inf_z.dump", with("1 1 0 0 inf 0 0 0 0 0 0 0 0 0 1 1"),
+                     ":6: column 'z': expected a finite number, found inf");
+  expect_input_error("inf_vy.dump", with("1 1 0 0 0 0 -inf 0 0 0 0 0 0 0 1 1"),
+                     ":6: column 'vy': expected a finite number, found -inf");
+  expect_input_error("nan_wz.dump", with("1 1 0 0 0 0 0 0 0 0 NaN 0 0 0 1 1"), ":6: column 'wz'");
+  expect_input_error("inf_fx.dump", with("1 1 0 0 0 0 0 0 0 0 0 infinity 0 0 1 1"), ":6: column 'fx'");
+  expect_input_error("inf_radius.dump", with("1 1 0 0 0 0 0 0 0 0 0 0 0 0 inf 1"),
+                     ":6: column 'radius': expected a finite");
+  expect_input_error("nan_mass.dump", with("1 1 0 0 0 0 0 0 0 0 0 0 0 0 1 nan"),
+                     ":6: column 'mass': expected a finite");
+  expect_input_error("nan_id.dump",
+                     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n" + columns +
+                         "1 1 0 0 0 0 0 0 0 0 0 0 0 0 1 1\nnan 1 0 0 0 0 0 0 0 0 0 0 0 0 1 1\n",
+                     ":7: column 'id': expected a finite number, found nan");
+  expect_input_error("huge_id.dump", with("1e300 1 0 0 0 0 0 0 0 0 0 0 0 0 1 1"),
+                     ":6: column 'id': expected an integer");
+  const auto frames =
+      read_frames({write_file("nan_type.dump", with("1 nan 0 0 0 0 0 0 0 0 0 0 0 0 1 1"))}, with_step(1.0));
+  EXPECT_EQ(frames.at(0).size(), 1u);
+}
+
 TEST(DumpReader, UnknownFormatIsAnError) {
   expect_input_error("notes.txt", "hello\n", "unknown format");
   EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
@@ -242,6 +270,18 @@ TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
                  "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n99999999999\nITEM: ENTRIES id1 id2 fx fy fz\n"
                  "1 2 0 0 1\n",
                  ":6: the file ends: the block has 1 of the 99999999999 rows");
+  contacts_error("nan_fx.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz bx by bz\n1 2 nan 0 1 0 0 1\n",
+                 ":6: column 'fx': expected a finite number, found nan");
+  contacts_error("inf_fz.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz bx by bz\n1 2 0 0 inf 0 0 1\n",
+                 ":6: column 'fz': expected a finite number, found inf");
+  contacts_error(
+      "inf_ft.pairs",
+      pair_header + "ITEM: ENTRIES id1 id2 fnx fny fnz ftx fty ftz bx by bz\n1 2 0 0 1 0 -inf 0 0 0 1\n",
+      ":6: column 'fty': expected a finite number, found -inf");
+  contacts_error("nan_bz.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz bx by bz\n1 2 0 0 1 0 0 nan\n",
+                 ":6: column 'bz'");
+  contacts_error("nan_id2.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 nan 0 0 1\n",
+                 ":6: column 'id2'");
   contacts_error("otherstep.pairs",
                  "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
                  "no entries for TIMESTEP 0");
