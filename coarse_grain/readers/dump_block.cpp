@@ -49,13 +49,25 @@ std::int64_t parse_count(TextLines& lines, const std::string& item) {
   return static_cast<std::int64_t>(v);
 }
 
-void read_box(TextLines& lines, DumpBlock& block) {
+// `item` is the ITEM: BOX BOUNDS line, whose last words may be the boundary flags (pp, ff, fs, mm
+// ...; triclinic boxes put "xy xz yz" before them).
+void read_box(TextLines& lines, const std::string& item, DumpBlock& block) {
+  block.has_box = true;
+  block.box_line = lines.line_number();
+  std::vector<std::string_view> flags;
+  for (auto w : split_words(std::string_view(item).substr(16)))
+    if (w.size() == 2 && std::string_view("pfsm").find(w[0]) != std::string_view::npos) flags.push_back(w);
+  for (int d = 0; d < 3; ++d) block.periodic[d] = flags.size() != 3 || flags[d][0] == 'p';
   for (int d = 0; d < 3; ++d) {
     const std::string line = expect_line(lines, "ITEM: BOX BOUNDS");
     const auto words = split_words(line);
     if (words.size() < 2) lines.fail("ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
     block.box_lo[d] = parse_number(lines, words[0], "box lower bound");
     block.box_hi[d] = parse_number(lines, words[1], "box upper bound");
+    if (!std::isfinite(block.box_lo[d]) || !std::isfinite(block.box_hi[d]) ||
+        block.box_lo[d] > block.box_hi[d])
+      lines.fail("ITEM: BOX BOUNDS: expected finite bounds 'lo hi' with lo <= hi, found '" +
+                 line.substr(0, 60) + "'");
   }
 }
 
@@ -112,7 +124,7 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
       block.rows = static_cast<std::size_t>(parse_count(lines, line));
       have_count = true;
     } else if (line.starts_with("ITEM: BOX BOUNDS")) {
-      read_box(lines, block);
+      read_box(lines, line, block);
     } else if (line.starts_with("ITEM: " + rows_item)) {
       break;
     } else {

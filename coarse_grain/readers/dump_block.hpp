@@ -20,7 +20,10 @@ struct DumpBlock {
   std::size_t first_row_line = 0;
   std::size_t rows = 0;
   std::vector<double> values;  // rows x columns, row-major
+  bool has_box = false;        // ITEM: BOX BOUNDS was given; else box_lo/hi are the unit cube
   std::array<double, 3> box_lo{0, 0, 0}, box_hi{1, 1, 1};
+  std::array<bool, 3> periodic{true, true, true};  // by the boundary flags (pp); true without flags
+  std::size_t box_line = 0;                        // line of ITEM: BOX BOUNDS
   double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
 };
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <numbers>
 #include <numeric>
+#include <sstream>
 
 #include "coarse_grain/readers/dump_block.hpp"
 #include "coarse_grain/readers/pair_dump.hpp"
@@ -22,7 +23,8 @@ struct AtomColumns {
   std::array<std::size_t, 3> x, v;
   std::optional<std::array<std::size_t, 3>> omega, f;
   std::optional<std::size_t> radius, diameter, mass;
-  bool scaled = false;  // xs ys zs: fractions of the box
+  bool scaled = false;     // xs ys zs: fractions of the box
+  bool unwrapped = false;  // xu yu zu or xsu ysu zsu: may lie periodic images away from the box
 };
 
 [[noreturn]] void missing(const DumpBlock& b, TextLines& lines, const std::string& what) {
@@ -55,6 +57,7 @@ AtomColumns atom_columns(const DumpBlock& b, TextLines& lines) {
   }
   if (!x) missing(b, lines, "'x' (positions x y z, xu yu zu or xs ys zs)");
   c.x = *x;
+  c.unwrapped = b.columns[c.x[0]].ends_with('u') || b.columns[c.x[0]].ends_with('U');
   auto v = triple(b, lines, {Names{"vx"}, Names{"vy"}, Names{"vz"}});
   if (!v) missing(b, lines, "'vx' (velocities vx vy vz)");
   c.v = *v;
@@ -75,6 +78,26 @@ std::vector<std::size_t> used_columns(const AtomColumns& c) {
   used.push_back(c.radius ? *c.radius : *c.diameter);
   if (c.mass) used.push_back(*c.mass);
   return used;
+}
+
+// A dump's positions lie inside its box, give or take the motion since the last reneighbouring
+// (LAMMPS wraps periodic ones and drops atoms lost through fixed walls then); unwrapped ones only
+// along the non-periodic axes. One that is off by more than the box's largest side is a broken
+// dump, not a particle far away: 1e300 m, say, would stretch the grid over nothing.
+void check_in_box(const DumpBlock& b, const AtomColumns& c, const TextLines& lines, std::size_t r,
+                  const Vec3& x) {
+  if (!b.has_box) return;
+  double margin = 0.0;
+  for (int d = 0; d < 3; ++d) margin = std::max(margin, b.box_hi[d] - b.box_lo[d]);
+  for (int d = 0; d < 3; ++d) {
+    if (c.unwrapped && b.periodic[d]) continue;
+    if (x[d] >= b.box_lo[d] - margin && x[d] <= b.box_hi[d] + margin) continue;
+    std::ostringstream what;
+    what << "column '" << b.columns[c.x[d]] << "': the position " << x[d] << " m lies outside the box bounds "
+         << b.box_lo[d] << " .. " << b.box_hi[d] << " m (line " << b.box_line + 1 + d
+         << ") by more than the box's largest side, " << margin << " m";
+    lines.fail_at(b.first_row_line + r, what.str());
+  }
 }
 
 Vec3 row_vector(const DumpBlock& b, std::size_t r, const std::array<std::size_t, 3>& c) {
@@ -119,6 +142,7 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
     Vec3 x = row_vector(b, r, c.x);
     if (c.scaled)
       for (int d = 0; d < 3; ++d) x[d] = b.box_lo[d] + x[d] * (b.box_hi[d] - b.box_lo[d]);
+    check_in_box(b, c, lines, r, x);
     f.position.push_back(x);
     f.velocity.push_back(row_vector(b, r, c.v));
     f.angular_velocity.push_back(c.omega ? row_vector(b, r, *c.omega) : Vec3::Zero());

@@ -238,6 +238,46 @@ TEST(DumpReader, NonFiniteValuesInUsedColumnsAreErrors) {
   EXPECT_EQ(frames.at(0).size(), 1u);
 }
 
+// Positions more than the box's largest side outside BOX BOUNDS are refused: wrapped coordinates
+// on every axis, unwrapped ones on the non-periodic axes only (periodic images lie any number of
+// boxes away). Without BOX BOUNDS nothing is known, and positions are taken as they are.
+TEST(DumpReader, PositionsFarOutsideTheBoxAreErrors) {
+  const auto block = [](const std::string& flags, const std::string& columns, const std::string& row) {
+    return "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS " + flags +
+           "\n-1 1\n-1 1\n0 0.5\nITEM: ATOMS id " + columns + " vx vy vz radius mass\n1 " + row +
+           " 0 0 0 1e-3 1e-6\n";
+  };
+  expect_input_error(
+      "huge_x.dump", block("ff ff ff", "x y z", "1e300 0 0"),
+      ":10: column 'x': the position 1e+300 m lies outside the box bounds -1 .. 1 m (line 6) by "
+      "more than the box's largest side, 2 m");
+  expect_input_error("far_z.dump", block("pp pp ff", "x y z", "0 0 -2.6"),
+                     ":10: column 'z': the position -2.6 m");
+  expect_input_error("far_zu.dump", block("pp pp ff", "xu yu zu", "0 0 2.6"), ":10: column 'zu'");
+  expect_input_error("far_xs.dump", block("ff ff ff", "xs ys zs", "0.5 0.5 1e300"), ":10: column 'zs'");
+  expect_input_error("far_x_triclinic.dump", block("xy xz yz ff pp pp", "x y z", "3.5 0 0"),
+                     ":10: column 'x'");
+  // Inside the margin, an unwrapped periodic image far away, a box without flags (maybe periodic)
+  // for unwrapped positions, and no box at all: all read.
+  const std::vector<std::pair<std::string, std::string>> fine = {
+      {block("ff ff ff", "x y z", "2.9 -2.9 2.4"), "inside_margin"},
+      {block("pp pp ff", "xu yu zu", "1e6 -1e6 0.1"), "unwrapped_image"},
+      {block("", "xu yu zu", "0 0 1e6"), "unwrapped_no_flags"},
+      {header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 1e6 0 0 0 0 0 1e-3 1e-6\n", "no_box"}};
+  for (const auto& [text, name] : fine)
+    EXPECT_EQ(read_frames({write_file(name + ".dump", text)}, with_step(1.0)).at(0).size(), 1u) << name;
+}
+
+TEST(DumpReader, BoxBoundsMustBeFiniteAndOrdered) {
+  const std::string rest = "0 1\n0 1\nITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n";
+  expect_input_error("box_inf.dump", header + "ITEM: BOX BOUNDS ff ff ff\n-inf 1\n" + rest,
+                     ":6: ITEM: BOX BOUNDS: expected finite bounds");
+  expect_input_error("box_nan.dump", header + "ITEM: BOX BOUNDS ff ff ff\n0 nan\n" + rest,
+                     ":6: ITEM: BOX BOUNDS: expected finite bounds");
+  expect_input_error("box_backwards.dump", header + "ITEM: BOX BOUNDS ff ff ff\n1 0\n" + rest,
+                     ":6: ITEM: BOX BOUNDS: expected finite bounds 'lo hi' with lo <= hi");
+}
+
 TEST(DumpReader, UnknownFormatIsAnError) {
   expect_input_error("notes.txt", "hello\n", "unknown format");
   EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
