@@ -57,6 +57,11 @@ AtomColumns atom_columns(const DumpBlock& b, TextLines& lines) {
   }
   if (!x) missing(b, lines, "'x' (positions x y z, xu yu zu or xs ys zs)");
   c.x = *x;
+  if (c.scaled && !b.has_box)
+    throw InputError(
+        lines.file() + ":" + std::to_string(b.header_line) + ": columns '" + b.columns[c.x[0]] + " " +
+        b.columns[c.x[1]] + " " + b.columns[c.x[2]] +
+        "' are fractions of the box, but the block has no ITEM: BOX BOUNDS to map them to metres");
   c.unwrapped = b.columns[c.x[0]].ends_with('u') || b.columns[c.x[0]].ends_with('U');
   auto v = triple(b, lines, {Names{"vx"}, Names{"vy"}, Names{"vz"}});
   if (!v) missing(b, lines, "'vx' (velocities vx vy vz)");

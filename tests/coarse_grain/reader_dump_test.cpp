@@ -278,6 +278,13 @@ TEST(DumpReader, BoxBoundsMustBeFiniteAndOrdered) {
                      ":6: ITEM: BOX BOUNDS: expected finite bounds 'lo hi' with lo <= hi");
 }
 
+TEST(DumpReader, ScaledCoordinatesWithoutABoxAreAnError) {
+  expect_input_error(
+      "nobox_scaled.dump",
+      header + "ITEM: ATOMS id type xs ys zs vx vy vz radius mass\n1 1 0.2 0.5 0.7 0 0 0 1e-3 1e-5\n",
+      ":5: columns 'xs ys zs' are fractions of the box, but the block has no ITEM: BOX BOUNDS");
+}
+
 TEST(DumpReader, UnknownFormatIsAnError) {
   expect_input_error("notes.txt", "hello\n", "unknown format");
   EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
