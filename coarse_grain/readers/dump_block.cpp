@@ -137,6 +137,13 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
   const auto words = split_words(std::string_view(line).substr(6 + rows_item.size()));
   for (auto w : words) block.columns.emplace_back(w);
   if (block.columns.empty()) lines.fail("'ITEM: " + rows_item + "' names no columns");
+  // Columns are looked up by name, case-insensitively: of two with one name only the first would
+  // be read, whichever of them the dump meant.
+  for (std::size_t c = 1; c < block.columns.size(); ++c)
+    for (std::size_t e = 0; e < c; ++e)
+      if (lower(block.columns[e]) == lower(block.columns[c]))
+        lines.fail("'ITEM: " + rows_item + "' names the column '" + block.columns[c] + "' twice (columns " +
+                   std::to_string(e + 1) + " and " + std::to_string(c + 1) + ")");
   read_rows(lines, block);
   return true;
 }

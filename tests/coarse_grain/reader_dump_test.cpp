@@ -285,6 +285,15 @@ TEST(DumpReader, ScaledCoordinatesWithoutABoxAreAnError) {
       ":5: columns 'xs ys zs' are fractions of the box, but the block has no ITEM: BOX BOUNDS");
 }
 
+TEST(DumpReader, DuplicateColumnNamesAreAnError) {
+  expect_input_error("two_x.dump",
+                     header + "ITEM: ATOMS id x y z x vx vy vz radius mass\n1 0 0 0 5 0 0 0 1 1\n",
+                     ":5: 'ITEM: ATOMS' names the column 'x' twice (columns 2 and 5)");
+  expect_input_error("two_mass.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass MASS\n1 0 0 0 0 0 0 1 1 2\n",
+                     ":5: 'ITEM: ATOMS' names the column 'MASS' twice (columns 9 and 10)");
+}
+
 TEST(DumpReader, UnknownFormatIsAnError) {
   expect_input_error("notes.txt", "hello\n", "unknown format");
   EXPECT_THROW(read_frames({dir() / "absent.dump"}, {}), InputError);
@@ -329,6 +338,9 @@ TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
                  ":6: column 'bz'");
   contacts_error("nan_id2.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 nan 0 0 1\n",
                  ":6: column 'id2'");
+  contacts_error("two_fx.pairs",
+                 pair_header + "ITEM: ENTRIES id1 id2 fx fy fz fx bx by bz\n1 2 0 0 1 3 0 0 1\n",
+                 ":5: 'ITEM: ENTRIES' names the column 'fx' twice (columns 3 and 6)");
   contacts_error("otherstep.pairs",
                  "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
                  "no entries for TIMESTEP 0");
