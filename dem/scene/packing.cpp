@@ -21,7 +21,7 @@ void PortableRng::restore(const std::string& state) {
   in >> engine_;
 }
 
-std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max) {
+std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max, std::size_t wanted) {
   const DrumWalls& w = drum.walls;
   const double a = lattice_gap * d_max;
   const double r_max = 0.5 * d_max;
@@ -36,7 +36,9 @@ std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max) {
     for (std::int64_t ix = -n_xy; ix <= n_xy; ++ix) {
       const double x = ix * a, y = iy * a;
       if (std::hypot(x, y) > rho_max) continue;
-      for (std::int64_t iz = 0; iz < n_z; ++iz) sites.emplace_back(x, y, z_lo + iz * a);
+      for (std::int64_t iz = 0; iz < n_z && sites.size() < wanted; ++iz)
+        sites.emplace_back(x, y, z_lo + iz * a);
+      if (sites.size() == wanted) return sites;
     }
   return sites;  // generated in increasing y, then x, then z: lowest first
 }
@@ -44,10 +46,10 @@ std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max) {
 std::vector<ExplicitParticle> generate_packing(const GeneratedPacking& packing, const DrumSettings& drum,
                                                PortableRng& rng) {
   const double d_max = packing.diameter * (1.0 + packing.size_spread);
-  const std::vector<Vec3> sites = packing_sites(drum, d_max);
+  const std::vector<Vec3> sites = packing_sites(drum, d_max, static_cast<std::size_t>(packing.count));
   const double a = lattice_gap * d_max;
   std::vector<ExplicitParticle> out;
-  const auto count = std::min<std::size_t>(static_cast<std::size_t>(packing.count), sites.size());
+  const std::size_t count = sites.size();
   out.reserve(count);
   for (std::size_t k = 0; k < count; ++k) {
     ExplicitParticle p;

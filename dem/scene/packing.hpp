@@ -24,8 +24,9 @@ class PortableRng {
   std::mt19937_64 engine_;
 };
 
-// Lattice sites available in the drum for particles of diameter up to d_max, lowest first.
-std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max);
+// Lattice sites available in the drum for particles of diameter up to d_max, lowest first; at
+// most `wanted` of them (a large drum holds billions of sites that a packing of a few does not use).
+std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max, std::size_t wanted);
 std::vector<ExplicitParticle> generate_packing(const GeneratedPacking& packing, const DrumSettings& drum,
                                                PortableRng& rng);
 

@@ -203,9 +203,10 @@ void with_table(const TomlTable& root, std::string_view key, F&& f) {
 void check_consistency(const TomlTable& root, const Scene& s) {
   if (s.packing && !s.drum) root.fail("particles.count", "a [drum] to fill (a generated packing needs one)");
   if (s.packing) {
+    const auto count = static_cast<std::size_t>(s.packing->count);
     const std::size_t capacity =
-        packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread)).size();
-    if (static_cast<std::size_t>(s.packing->count) > capacity)
+        packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread), count).size();
+    if (capacity < count)  // then every site of the drum was counted
       root.table("particles")
           ->fail("count", "at most " + std::to_string(capacity) +
                               " particles, the most that fit without overlap inside this drum");

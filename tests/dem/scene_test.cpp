@@ -10,6 +10,7 @@
 
 #include "common/error.hpp"
 #include "dem/scene/overlap_guard.hpp"
+#include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
 namespace {
@@ -237,6 +238,22 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
     EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
         << allowed.warnings[0];
   }
+}
+
+// A drum of 1 m x 1 m holds ~1e8 lattice sites; 200 beads take the lowest 200 of them, without
+// the others ever being listed (listing them all took 3 GB).
+TEST(Packing, AFewBeadsInALargeDrumTakeTheLowestSitesOnly) {
+  std::string text = base;
+  text.replace(text.find("radius = 0.02"), 13, "radius = 1.0");
+  text.replace(text.find("depth = 0.006"), 13, "depth = 1.0");
+  text.replace(text.find("count = 100"), 11, "count = 200");
+  const Scene s = parse_scene_text(text, "scene.toml");
+  PortableRng rng(s.packing->seed);
+  const auto beads = generate_packing(*s.packing, *s.drum, rng);
+  ASSERT_EQ(beads.size(), 200u);
+  double highest = -1.0;
+  for (const auto& b : beads) highest = std::max(highest, b.position.y());
+  EXPECT_LT(highest, -0.9) << "the lowest sites lie at the bottom of the drum, y near -1 m";
 }
 
 TEST(Plausibility, ACentrifugingDrumWarns) {
