@@ -16,14 +16,14 @@ namespace {
 
 void print_dimensionless(const dem::Scene& scene, std::ostream& out) {
   if (!scene.drum) return;
-  grainbridge::DrumState s;
-  s.omega_rpm = std::abs(scene.drum->speed_rpm);
-  s.surface_tension = scene.liquid ? scene.liquid->properties.surface_tension : 0.0;
-  s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
-  s.drum_radius = scene.drum->walls.radius;
-  s.particle_radius = 0.5 * scene.mean_diameter();
-  s.density = scene.material.density;
-  if (scene.gravity.norm() > 0.0) s.gravity = scene.gravity.norm();
+  const grainbridge::DrumState s = dem::drum_state(scene);
+  if (!(s.gravity > 0.0)) {
+    out << "# Fr, Bo, We and C_E are not defined: no gravity across the drum's axis (z)\n";
+    return;
+  }
+  if (s.gravity < (1.0 - 1e-9) * scene.gravity.norm())
+    out << "# gravity has a part along the drum's axis (z); Fr and Bo use the part across it, " << s.gravity
+        << " m/s^2\n";
   const auto n = grainbridge::dimensionless_numbers(s);
   out << "Fr = " << n.Fr << "\nBo = " << n.Bo << "\nWe = " << n.We << "  # SI\nWe_paper = " << n.We_paper
       << "  # omega in rpm, the paper's convention\nC_E = " << n.C_E << "  # Bo^(1/2) + "

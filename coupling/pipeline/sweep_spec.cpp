@@ -168,14 +168,9 @@ std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
 // The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline
 // never sees a drum different from the one simulated.
 grainbridge::DrumState drum_state(const fs::path& base_scene, const SweepCase& c) {
-  const auto scene = dem::parse_scene(base_scene);
-  grainbridge::DrumState s;
+  grainbridge::DrumState s = dem::drum_state(dem::parse_scene(base_scene));
   s.omega_rpm = c.omega_rpm;
   s.surface_tension = c.surface_tension;
-  if (scene.drum) s.drum_radius = scene.drum->walls.radius;
-  s.particle_radius = 0.5 * scene.mean_diameter();
-  s.density = scene.material.density;
-  s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
   return s;
 }
 

@@ -456,6 +456,20 @@ Scene parse_scene_text(const std::string& text, const std::string& name) {
   return parse_document(TomlDocument::parse(text, name), name);
 }
 
+grainbridge::DrumState drum_state(const Scene& scene) {
+  grainbridge::DrumState s;
+  if (scene.drum) {
+    s.omega_rpm = std::abs(scene.drum->speed_rpm);
+    s.drum_radius = scene.drum->walls.radius;
+  }
+  s.surface_tension = scene.liquid ? scene.liquid->properties.surface_tension : 0.0;
+  s.contact_angle_deg = scene.liquid ? scene.liquid->contact_angle_deg : 0.0;
+  s.particle_radius = 0.5 * scene.mean_diameter();
+  s.density = scene.material.density;
+  s.gravity = std::hypot(scene.gravity.x(), scene.gravity.y());
+  return s;
+}
+
 std::string resolved_toml(const Scene& s) {
   std::ostringstream out;
   out << "# resolved scene: every default written out\nname = " << quoted(s.name) << "\n";

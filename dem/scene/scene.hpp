@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/frame.hpp"
+#include "common/scales.hpp"
 #include "dem/contact/capillary_bridge.hpp"
 #include "dem/contact/material.hpp"
 #include "dem/walls/walls.hpp"
@@ -127,6 +128,11 @@ struct Scene {
   double time_step() const;
   bool wet() const { return liquid.has_value(); }
 };
+
+// The drum's state for the dimensionless numbers (Fr, Bo, We, C_E): its speed, liquid, radius,
+// mean particle and density, and the part of gravity across the drum's axis (z), which drives the
+// flow; 0 without gravity, where the numbers are not defined.
+grainbridge::DrumState drum_state(const Scene& scene);
 
 // Parses and validates; every problem is an InputError "file:line: key 'a.b': expected ...".
 Scene parse_scene(const std::filesystem::path& path);

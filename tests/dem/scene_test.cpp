@@ -256,6 +256,22 @@ TEST(Packing, AFewBeadsInALargeDrumTakeTheLowestSitesOnly) {
   EXPECT_LT(highest, -0.9) << "the lowest sites lie at the bottom of the drum, y near -1 m";
 }
 
+// Fr and Bo take the gravity that drives the flow: its part across the drum's axis (z).
+TEST(DrumState, TakesTheScenesGravityAcrossTheAxis) {
+  const auto with_gravity = [](const std::string& g) {
+    std::string text = base;
+    text.replace(text.find("acceleration = [0.0, -9.81, 0.0]"), 32, "acceleration = " + g);
+    return drum_state(parse_scene_text(text, "scene.toml"));
+  };
+  const grainbridge::DrumState s = with_gravity("[0.0, -9.81, 0.0]");
+  EXPECT_EQ(s.gravity, 9.81);
+  EXPECT_EQ(s.drum_radius, 0.02);
+  EXPECT_EQ(s.density, 2460.0);
+  EXPECT_EQ(with_gravity("[3.0, -4.0, 7.0]").gravity, 5.0);
+  EXPECT_EQ(with_gravity("[0.0, 0.0, -9.81]").gravity, 0.0);
+  EXPECT_EQ(with_gravity("[0.0, 0.0, 0.0]").gravity, 0.0);
+}
+
 TEST(Plausibility, ACentrifugingDrumWarns) {
   std::string text = base;
   text.replace(text.find("lifters = 4"), 11, "lifters = 4\nspeed_rpm = 250.0");  // Fr = 1.4 at R = 20 mm
