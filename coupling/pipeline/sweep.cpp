@@ -169,7 +169,7 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   const auto from = std::find(cg.begin(), cg.end(), "--from");
   const std::string steady_from = from != cg.end() && from + 1 != cg.end()
                                       ? *(from + 1)
-                                      : argument_text(steady_window(spec.base_scene).from);
+                                      : argument_text(steady_window(spec.base_scene, spec.steps).from);
   if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
   runner.step("coarse-grain", cg, c.dir / "fields.h5");
   std::vector<std::string> analyze{"analyze",
@@ -312,9 +312,19 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
 
 }  // namespace
 
-SteadyWindow steady_window(const fs::path& base_scene) {
-  const auto time = dem::parse_scene(base_scene).time;
-  return {time.settle + 0.5 * time.duration, time.settle + time.duration};
+SteadyWindow steady_window(const fs::path& base_scene, std::optional<long> steps) {
+  const auto scene = dem::parse_scene(base_scene);
+  const double settle = scene.time.settle;
+  double end = settle + scene.time.duration;
+  if (steps) {
+    end = std::min(end, static_cast<double>(*steps) * scene.time_step());
+    if (!(end > settle))
+      throw InputError(
+          "--steps " + std::to_string(*steps) + ": the runs would end at t = " + argument_text(end) +
+          " s, before " + base_scene.string() +
+          "'s drum starts turning at [time] settle = " + argument_text(settle) + " s: nothing to analyse");
+  }
+  return {settle + 0.5 * (end - settle), end};
 }
 
 namespace {
@@ -365,6 +375,7 @@ void run_cases(const SweepSpec& spec, const SweepRun& run, SweepOutcome& out) {
 
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepRun& run) {
   if (spec.cases.empty()) throw InputError("sweep '" + spec.name + "': no cases");
+  steady_window(spec.base_scene, spec.steps);  // before any case runs: --steps that end while settling
   SweepOutcome out;
   for (const auto& s : spec.cases) {
     CaseOutcome c;

@@ -258,3 +258,24 @@ TEST(SweepSpecFile, TheShippedSweepsParse) {
                               [](const SweepCase& c) { return c.role == "test"; }),
             12);  // at least a third held out
 }
+
+// A sweep cut short with --steps coarse-grains the second half of the rotation it ran, not the
+// scene's full window, which the shortened runs never reach.
+TEST(SteadyWindow, FollowsARunCutShortAndRefusesOneThatNeverTurns) {
+  TempDir dir("steady");
+  write(dir.path / "scene.toml",
+        std::string(base_scene) + "[time]\nstep = 1e-7\nsettle = 0.1\nduration = 1.0\n");
+  const SteadyWindow full = steady_window(dir.path / "scene.toml");
+  EXPECT_DOUBLE_EQ(full.from, 0.6);
+  EXPECT_DOUBLE_EQ(full.to, 1.1);
+  const SteadyWindow cut = steady_window(dir.path / "scene.toml", 3'000'000);  // ends at t = 0.3 s
+  EXPECT_DOUBLE_EQ(cut.from, 0.2);
+  EXPECT_DOUBLE_EQ(cut.to, 0.3);
+  EXPECT_DOUBLE_EQ(steady_window(dir.path / "scene.toml", 100'000'000).from, 0.6);  // longer than the scene
+  try {
+    steady_window(dir.path / "scene.toml", 500'000);
+    FAIL() << "a run that ends while settling has no window";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("before"), std::string::npos) << e.what();
+  }
+}
