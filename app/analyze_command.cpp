@@ -17,6 +17,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/scales.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/report/analysis_json.hpp"
 #include "dem/scene/scene.hpp"
 
@@ -312,67 +313,67 @@ void add_analysis_options(CLI::App* sub, AnalyzeOptions& o) {
   sub->add_option("--level-fraction", a.surface.level_fraction,
                   "free surface at this share of the bed solid fraction")
       ->capture_default_str()
-      ->check(CLI::Range(0.05, 0.95));
+      ->check(number_in(Bounds::closed(0.05, 0.95)));
   sub->add_option("--bed-percentile", a.surface.bed_percentile,
                   "bed solid fraction = this percentile of filled cells")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(Bounds::closed(0.0, 1.0)));
   sub->add_option("--window-d", a.repose.half_window_d, "local slope fit over +- this many d")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--central-fraction", a.repose.central_fraction, "share of the surface for the mean slope")
       ->capture_default_str()
-      ->check(CLI::Range(0.05, 1.0));
+      ->check(number_in(Bounds::closed(0.05, 1.0)));
   sub->add_option("--straight-tolerance-deg", a.repose.straight_tolerance_deg,
                   "straight part: local slopes within this of the central slope")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--slumping-spread-deg", o.flow_mode.slumping_spread_deg,
                   "flow mode: slumping when the per-frame slope's p95 - p05 reaches this")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--cascading-curvature-deg", o.flow_mode.cascading_curvature_deg,
                   "flow mode: cascading when the surface's head is this much steeper than its toe")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--critical-factor", a.interface.critical_factor,
                   "interface at |eps_dot_s| = factor * omega (rad/s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   add_shear_frame_option(sub, a.shear_frame);
   sub->add_option("--shear-band-fraction", a.interface.shear_band_fraction,
                   "shear band where |eps_dot_s| >= this share of the column maximum")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(Bounds::closed(0.0, 1.0)));
   sub->add_option("--skin-d", a.max_skin_depth_d,
                   "the flowing layer starts within this many d below the surface")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--segment-d", a.depth.segment_length_d, "interface segment for the normal, in d")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   auto& c = o.clusters;
   sub->add_option("--force-factor", c.force_factor, "cluster contacts: |F_n| >= factor * gamma * r_p")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--max-angle-deg", c.max_angle_deg, "cluster contacts: angle between fluctuations <= this")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(number_in(Bounds::closed(0.0, 180.0)));
   sub->add_option("--min-points", c.min_points, "DBSCAN minimum points of a core particle (itself included)")
       ->capture_default_str()
-      ->check(CLI::Range(2, 1000));
+      ->check(whole_number_in(2, 1000));
   sub->add_option("--min-frames", c.min_frames, "frames the local mean velocity must average")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000000000));
+      ->check(whole_number_in(1, 1000000000));
   sub->add_option("--velocity-cell-d", o.velocity_cell_d, "cell of the local mean velocity, in d")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--min-tail", o.power_law.min_tail, "power law: fewest cluster sizes in the fitted tail")
       ->capture_default_str()
-      ->check(CLI::Range(2, 1000000000));
+      ->check(whole_number_in(2, 1000000000));
   sub->add_option("--confidence", o.power_law.confidence, "confidence level of the alpha interval")
       ->capture_default_str()
-      ->check(CLI::Range(0.5, 0.999));
+      ->check(number_in(Bounds::closed(0.5, 0.999)));
 }
 
 }  // namespace
@@ -392,26 +393,23 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--no-clusters", o->no_clusters, "use the frames for the per-frame angles only");
   sub->add_option("--format", o->format, "format of --frames: auto|grainbridge|liggghts|lammps")
       ->capture_default_str();
-  sub->add_option("--from", o->time_from, "first frame time (s)");
-  sub->add_option("--to", o->time_to, "last frame time (s)");
+  sub->add_option("--from", o->time_from, "first frame time (s)")->check(finite());
+  sub->add_option("--to", o->time_to, "last frame time (s)")->check(finite());
   sub->add_option("--time-step", o->time_step,
                   "s per dump timestep, for dumps that store steps only (LIGGGHTS 3.8)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
-  sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")
-      ->check(CLI::NonNegativeNumber);
+      ->check(positive());
+  sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(positive());
+  sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")->check(non_negative());
   sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")
-      ->check(CLI::Range(0.0, 90.0));
-  sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(Bounds::closed(0.0, 90.0)));
+  sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")->check(positive());
+  sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")->check(positive());
   sub->add_option("--mean-diameter", o->mean_diameter,
                   "mean particle diameter d (m), default from the fields file")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--width-d", o->width_d, "CG width (mean diameters) when INPUT holds particles")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   add_analysis_options(sub, *o);
   sub->callback([o, &exit_code] {
     const auto result = analyze(*o);

@@ -10,6 +10,7 @@
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
+#include "coupling/command_line/option_checks.hpp"
 
 namespace grainbridge::cli {
 
@@ -38,7 +39,12 @@ void check_counts(const std::vector<double>& values, std::size_t files, const ch
 
 double surface_tension_from_file(const std::string& path) {
   const auto parameters = coarse_grain::read_fields_parameters(path);
-  if (const auto it = parameters.find("surface_tension"); it != parameters.end()) return it->second;
+  if (const auto it = parameters.find("surface_tension"); it != parameters.end()) {
+    if (!Bounds::non_negative().contains(it->second))
+      throw InputError(path + ": surface_tension attribute " + std::to_string(it->second) + ": expected " +
+                       Bounds::non_negative().describe() + ": give --surface-tension");
+    return it->second;
+  }
   throw InputError(path + ": no surface_tension attribute: give --surface-tension");
 }
 
@@ -108,44 +114,64 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
   sub->add_option("--json", a.json, "calibration report (default: calibration.json beside --out)");
   sub->add_option("--dry", a.dry, "fields of a dry case (surface tension 0) for the mu(I) fit")
       ->check(CLI::ExistingFile);
-  sub->add_option("--dry-rpm", a.dry_rpm, "drum speed of the --dry case (default: that of the first file)");
+  sub->add_option("--dry-rpm", a.dry_rpm, "drum speed of the --dry case (default: that of the first file)")
+      ->check(positive());
   sub->add_option("--mu-from", a.mu_from, "hold mu_s, mu_2, I_0 from this rheology file when no case is dry")
       ->check(CLI::ExistingFile);
   sub->add_option("--surface-tension", a.surface_tension,
-                  "N/m, one or one per file (default: the file's attribute)");
-  sub->add_option("--rpm", a.rpm, "drum speed, rpm, one or one per file")->required();
-  sub->add_option("--theta-deg", a.theta_deg, "measured surface slope per file (deg): the theta-vs-C_E line");
-  sub->add_option("--h-max", a.h_max, "the DEM's h_max per file (m): the layer model's slope deficit");
+                  "N/m, one or one per file (default: the file's attribute)")
+      ->check(non_negative());
+  sub->add_option("--rpm", a.rpm, "drum speed, rpm, one or one per file")->required()->check(positive());
+  sub->add_option("--theta-deg", a.theta_deg, "measured surface slope per file (deg): the theta-vs-C_E line")
+      ->check(number_in(Bounds::open(0.0, 90.0)));
+  sub->add_option("--h-max", a.h_max, "the DEM's h_max per file (m): the layer model's slope deficit")
+      ->check(positive());
   auto& o = a.options;
   auto& s = o.selection;
   sub->add_option("--interface-factor", s.interface_factor, "flowing: |eps_s| > this x omega")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   add_shear_frame_option(sub, o.shear_frame);
   sub->add_option("--shear-rate-factor", s.shear_rate_factor, "flowing: gamma_dot > this x omega")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--surface-distance-d", s.surface_distance_d, "diameters below the free surface")
-      ->capture_default_str();
-  sub->add_option("--bed-fraction", s.bed_fraction, "phi > this x phi_bed")->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
+  sub->add_option("--bed-fraction", s.bed_fraction, "phi > this x phi_bed")
+      ->capture_default_str()
+      ->check(number_in(Bounds::closed(0.0, 1.0)));
   sub->add_option("--interface-distance-d", s.interface_distance_d, "diameters above the interface")
-      ->capture_default_str();
-  sub->add_option("--min-inertial-number", s.min_inertial_number, "I above this")->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
+  sub->add_option("--min-inertial-number", s.min_inertial_number, "I above this")
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--max-mu-error", s.max_mu_relative_error, "relative block error of mu below this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
   sub->add_option("--wall-distance-widths", o.wall_distance_widths, "CG widths from the mantle and bulges")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   sub->add_option("--max-fit-iterations", o.max_fit_iterations,
                   "Levenberg-Marquardt iterations of the mu(I) fit")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--particle-diameter", o.particle_diameter, "m (default: the file's mean_diameter)");
-  sub->add_option("--density", o.particle_density, "kg/m^3 (default: the file's particle_density)");
+      ->check(whole_number_in(1, 1000000));
+  sub->add_option("--particle-diameter", o.particle_diameter, "m (default: the file's mean_diameter)")
+      ->check(positive());
+  sub->add_option("--density", o.particle_density, "kg/m^3 (default: the file's particle_density)")
+      ->check(positive());
   sub->add_option("--contact-angle-deg", o.contact_angle_deg,
                   "theta_C of F0 = 2 pi gamma r_p cos(theta_C) (default: the fields files' own, else 0)")
-      ->check(CLI::Range(0.0, 90.0));
-  sub->add_option("--drum-radius", o.drum.radius, "m")->capture_default_str();
-  sub->add_option("--drum-depth", o.drum.depth, "m")->capture_default_str();
-  sub->add_option("--fill-fraction", o.drum.fill_fraction, "")->capture_default_str();
-  sub->add_option("--lifter-diameter", o.drum.lifter_diameter, "m")->capture_default_str();
+      ->check(number_in(Bounds::closed(0.0, 90.0)));
+  sub->add_option("--drum-radius", o.drum.radius, "m")->capture_default_str()->check(positive());
+  sub->add_option("--drum-depth", o.drum.depth, "m")->capture_default_str()->check(positive());
+  sub->add_option("--fill-fraction", o.drum.fill_fraction, "")
+      ->capture_default_str()
+      ->check(number_in(Bounds::open(0.0, 1.0)));
+  sub->add_option("--lifter-diameter", o.drum.lifter_diameter, "m")
+      ->capture_default_str()
+      ->check(non_negative());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // `grainbridge coarse-grain INPUT... --out FIELDS.h5`: particle frames (our snapshots or other
 // codes' dumps) to time-averaged continuum fields. Two passes over the input: the first finds the
 // bounding box and the mean diameter (defaults are in diameters), the second coarse-grains.
+#include <cmath>
 #include <iostream>
 #include <numbers>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
+#include "coupling/command_line/option_checks.hpp"
 
 namespace grainbridge::cli {
 
@@ -29,11 +31,12 @@ struct CoarseGrainArguments {
 
 Eigen::Vector3d planar_vector(const std::vector<std::string>& values, const char* option) {
   if (values.size() != 2) throw InputError(std::string(option) + ": expected two numbers X Y (m)");
-  try {
-    return {std::stod(values[0]), std::stod(values[1]), 0.0};
-  } catch (const std::exception&) {
-    throw InputError(std::string(option) + ": expected two numbers X Y (m)");
-  }
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 2; ++k)
+    if (!CLI::detail::lexical_cast(values[k], v[k]) || !std::isfinite(v[k]))
+      throw InputError(std::string(option) + ": expected two finite numbers X Y (m), got " + values[0] + " " +
+                       values[1]);
+  return v;
 }
 
 // The [coarse_grain] table first, then every option given on the command line over it.
@@ -120,38 +123,46 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
                   "TOML file with a [coarse_grain] table (options given here override it)");
   sub->add_option("--kernel", a.kernel, "gauss | lucy | heaviside (default gauss)");
   auto* width =
-      sub->add_option("--width", a.width, "kernel width in m (Gauss w, Lucy support c, Heaviside bin)");
+      sub->add_option("--width", a.width, "kernel width in m (Gauss w, Lucy support c, Heaviside bin)")
+          ->check(positive());
   sub->add_option("--width-d", a.width_d, "kernel width in mean diameters (default 0.5 / 1.7 / 2)")
-      ->excludes(width);
-  auto* spacing = sub->add_option("--spacing", a.spacing, "grid spacing in m");
+      ->excludes(width)
+      ->check(positive());
+  auto* spacing = sub->add_option("--spacing", a.spacing, "grid spacing in m")->check(positive());
   sub->add_option("--spacing-d", a.spacing_d,
                   "grid spacing in mean diameters (default w/2; one bin for heaviside)")
-      ->excludes(spacing);
+      ->excludes(spacing)
+      ->check(positive());
   sub->add_option("--coordinates", a.coordinates, "xy (cross-section averaged over z, default) | xyz | line");
   sub->add_option("--fields", a.fields, "comma-separated field names (default: all the data supports)");
-  sub->add_option("--from", a.from, "first time (s), inclusive");
-  sub->add_option("--to", a.to, "last time (s), inclusive");
+  sub->add_option("--from", a.from, "first time (s), inclusive")->check(finite());
+  sub->add_option("--to", a.to, "last time (s), inclusive")->check(finite());
   sub->add_option("--format", a.format, "auto | grainbridge | liggghts | lammps");
-  sub->add_option("--density", a.density, "particle density (kg/m^3) for dumps without a mass column");
-  sub->add_option("--time-step", a.time_step, "s per dump timestep, for dumps that store steps only");
+  sub->add_option("--density", a.density, "particle density (kg/m^3) for dumps without a mass column")
+      ->check(positive());
+  sub->add_option("--time-step", a.time_step, "s per dump timestep, for dumps that store steps only")
+      ->check(positive());
   sub->add_option("--contacts", a.contact_dumps, "pair-local dumps with the contacts, matched by timestep");
   sub->add_option(
       "--contact-columns", a.contact_columns,
       "names for unnamed c_ID[k] columns: the LIGGGHTS compute, e.g. pair/gran/local, wall/gran/local, "
       "or pair/gran/local:id,force,delta with its keywords");
   sub->add_option("--surface-tension", a.surface_tension,
-                  "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)");
+                  "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)")
+      ->check(positive());
   sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(number_in(Bounds::closed(0.0, 90.0)));
   sub->add_option("--vti", a.vti, "also write the fields as VTK image data for ParaView");
   sub->add_option("--slab", a.slab, "whole (default) | core: |z - T/2| < T/2 - 2d");
   sub->add_option("--depth", a.depth,
-                  "drum depth T in m (end plates at 0 and T; default: the particles' z extent)");
-  sub->add_option("--z-min", a.z_min, "lower end of the averaging slab (m)");
-  sub->add_option("--z-max", a.z_max, "upper end of the averaging slab (m)");
+                  "drum depth T in m (end plates at 0 and T; default: the particles' z extent)")
+      ->check(positive());
+  sub->add_option("--z-min", a.z_min, "lower end of the averaging slab (m)")->check(finite());
+  sub->add_option("--z-max", a.z_max, "upper end of the averaging slab (m)")->check(finite());
   sub->add_option("--line-origin", a.line_origin, "X Y: a point of the profile line (m)")->expected(2);
   sub->add_option("--line-direction", a.line_direction, "X Y: direction of the profile line")->expected(2);
-  sub->add_option("--strip-width", a.strip_width, "width of the strip averaged across the line (m)");
+  sub->add_option("--strip-width", a.strip_width, "width of the strip averaged across the line (m)")
+      ->check(non_negative());
   sub->add_option("--threads", a.threads, "OpenMP threads (default: all cores)");
   sub->callback([args] { run(*args); });
 }

@@ -16,6 +16,7 @@
 #include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/report/figures.hpp"
 
 namespace grainbridge::cli {
@@ -274,14 +275,15 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option("--rheology", options->rheology, "rheology TOML file")
       ->required()
       ->check(CLI::ExistingFile);
-  auto* rpm = sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->check(CLI::PositiveNumber);
+  auto* rpm = sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->check(positive());
   auto* gamma =
       sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")
-          ->check(CLI::NonNegativeNumber);
+          ->check(non_negative());
   sub->add_option("--theta-deg", options->theta_deg,
-                  "dynamic angle of the free surface (deg); default: the file's [theta] fit in C_E");
+                  "dynamic angle of the free surface (deg); default: the file's [theta] fit in C_E")
+      ->check(number_in(Bounds::open(0.0, 90.0)));
   sub->add_option("--cells", options->cells, "grid cells N along the surface (default 200)")
-      ->check(CLI::Range(4, 1000000));
+      ->check(whole_number_in(4, 1000000));
   sub->add_option("--out", options->out,
                   "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
       ->required();
@@ -289,10 +291,12 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
                             "solve a (surface tension, rpm) grid in one process: map.csv and map.png");
   sub->add_option("--map-rpm", options->map_rpm, "MIN MAX N: the map's speeds (rpm; default 5 30 40)")
       ->expected(3)
+      ->check(positive())
       ->needs(map);
   sub->add_option("--map-surface-tension", options->map_surface_tension,
                   "MIN MAX N: the map's surface tensions (N/m; default 0 0.146 25)")
       ->expected(3)
+      ->check(non_negative())
       ->needs(map);
   rpm->excludes(map);
   gamma->excludes(map);

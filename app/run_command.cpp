@@ -1,11 +1,14 @@
 // `grainbridge run SCENE`: run a DEM scene and write its output directory.
+#include <cstdint>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "dem/scene/scene.hpp"
 #include "dem/simulation/run.hpp"
 
@@ -30,7 +33,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   sub->add_option("--out", a->out, "output directory (default: the scene's output.directory)");
   sub->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   sub->add_option("--steps", a->steps, "run exactly N steps from where the run starts")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_in(0, std::numeric_limits<std::int64_t>::max()));
   sub->add_option("--restart", a->restart, "continue from this checkpoint.h5");
   sub->add_flag("--explain", a->explain, "print which effects are on and off, and why");
   sub->callback([a, &exit_code] {

@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/study.hpp"
 
@@ -26,7 +27,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
       ->required();
   sub->add_option("--threads", args->threads, "DEM threads per run (default: the run's default)");
   sub->add_option("--jobs", args->jobs, "a level's cases run at once, each with --threads")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_in(1, 1000000));
   sub->add_flag("--resume", args->resume, "keep the steps whose outputs already exist in --out");
   sub->add_option("--reuse", args->reuse,
                   "a study.csv of this spec: its levels are taken as measured, only the others run")

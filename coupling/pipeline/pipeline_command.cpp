@@ -3,9 +3,11 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/sweep.hpp"
 
@@ -20,9 +22,9 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
   sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)");
   sub->add_option("--jobs", o.jobs,
                   "cases run at once, each with --threads (e.g. --jobs 2 --threads 1 on 2 cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::whole_number_in(1, 1000000));
   sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::whole_number_in(1, std::numeric_limits<long>::max()));
   sub->add_flag("--resume", o.resume, "keep the steps whose outputs already exist in --out");
   sub->add_option("--exe", o.executable,
                   "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");

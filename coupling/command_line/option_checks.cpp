@@ -1,0 +1,41 @@
+#include "coupling/command_line/option_checks.hpp"
+
+#include <string>
+
+namespace grainbridge::cli {
+
+namespace {
+
+std::string whole_range(std::int64_t lo, std::int64_t hi) {
+  return "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+CLI::Validator whole_number_check(std::int64_t lo, std::int64_t hi, const std::string& expected) {
+  return CLI::Validator(
+      [lo, hi, expected](std::string& input) {
+        std::int64_t value = 0;
+        if (CLI::detail::lexical_cast(input, value) && value >= lo && value <= hi) return std::string();
+        return "expected " + expected + ", got " + input;
+      },
+      expected);
+}
+
+}  // namespace
+
+CLI::Validator number_in(const Bounds& bounds) {
+  const std::string expected = bounds.describe();
+  return CLI::Validator(
+      [bounds, expected](std::string& input) {
+        double value = 0.0;
+        // Bounds::contains refuses nan and inf whatever the interval.
+        if (CLI::detail::lexical_cast(input, value) && bounds.contains(value)) return std::string();
+        return "expected " + expected + ", got " + input;
+      },
+      expected);
+}
+
+CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi) {
+  return whole_number_check(lo, hi, whole_range(lo, hi));
+}
+
+}  // namespace grainbridge::cli

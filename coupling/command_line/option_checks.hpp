@@ -1,0 +1,23 @@
+#pragma once
+// The checks of every command's numeric options. A number must be finite and inside its option's
+// interval, in the words scene and spec files get for their keys (Bounds, common/toml_input.hpp);
+// a count must be a whole number in its range. CLI11's own PositiveNumber and Range let nan through
+// (every comparison with nan is false) and print their limits with hundreds of digits. No option
+// takes inf: where an option means "no limit", leaving it out says so.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+
+#include "common/toml_input.hpp"
+
+namespace grainbridge::cli {
+
+// A finite number within `bounds`: "--rpm: expected a number > 0, got nan".
+CLI::Validator number_in(const Bounds& bounds);
+inline CLI::Validator positive() { return number_in(Bounds::positive()); }
+inline CLI::Validator non_negative() { return number_in(Bounds::non_negative()); }
+inline CLI::Validator finite() { return number_in(Bounds::any()); }
+
+// A whole number in [lo, hi]: "--cells: expected a whole number in [4, 1000000], got 2.5".
+CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);
+
+}  // namespace grainbridge::cli

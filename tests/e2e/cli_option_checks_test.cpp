@@ -1,0 +1,97 @@
+// Bad command-line values are refused before any work, with exit status 2 and a message naming the
+// option and what it takes: nan and inf as much as values outside the option's interval.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "program.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class CliOptionChecks : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "fields.h5") << "";  // never opened: every case fails while parsing
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `grainbridge ARGS`; expects exit status 2 and a message with every one of `words`.
+  void expect_refused(const std::string& args, const std::vector<std::string>& words) const {
+    const int status = program::run(args, dir_ / "log.txt");
+    const std::string log = program::read(dir_ / "log.txt");
+    EXPECT_EQ(status, 2) << args << "\n" << log;
+    for (const auto& w : words)
+      EXPECT_NE(log.find(w), std::string::npos) << args << ": no '" << w << "'\n" << log;
+  }
+
+  std::string fields() const { return "'" + (dir_ / "fields.h5").string() + "'"; }
+  std::string out(const char* name) const { return "'" + (dir_ / name).string() + "'"; }
+  static std::string rheology() {
+    return "'" + (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "rheology" / "jop_glass_beads.toml").string() +
+           "'";
+  }
+
+  fs::path dir_ = fs::temp_directory_path() / ("gb_cli_checks_" + std::to_string(::getpid()));
+};
+
+}  // namespace
+
+TEST_F(CliOptionChecks, NanAndInfinityAreRefusedNamingTheOption) {
+  expect_refused("numbers --rpm nan --surface-tension 0.073", {"--rpm", "expected a number >= 0, got nan"});
+  expect_refused("numbers --rpm 15 --surface-tension inf", {"--surface-tension", "got inf"});
+  expect_refused("numbers --rpm 15 --surface-tension 0.073 --lambda nan", {"--lambda", "got nan"});
+  expect_refused("numbers --rpm 15 --surface-tension 0.073 --contact-angle-deg nan",
+                 {"--contact-angle-deg", "expected a number in [0, 90], got nan"});
+  expect_refused("analyze " + fields() + " --out " + out("a.json") + " --rpm 15 --surface-tension nan",
+                 {"--surface-tension", "got nan"});
+  expect_refused("analyze " + fields() + " --out " + out("a.json") + " --rpm 15 --to nan",
+                 {"--to", "got nan"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --width nan",
+                 {"--width", "got nan"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --line-origin nan 0",
+                 {"--line-origin", "finite"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --surface-tension -inf",
+                 {"--surface-tension", "expected a number > 0"});
+}
+
+TEST_F(CliOptionChecks, PredictNamesRpmNotTheAngleItWouldGive) {
+  expect_refused("predict --rheology " + rheology() + " --rpm nan --surface-tension 0.073 --out " + out("p"),
+                 {"--rpm", "expected a number > 0, got nan"});
+  expect_refused("predict --rheology " + rheology() +
+                     " --rpm 15 --surface-tension 0.073 --theta-deg 90 --out " + out("p"),
+                 {"--theta-deg", "expected a number in (0, 90), got 90"});
+  expect_refused("predict --rheology " + rheology() + " --map --map-rpm 5 nan 3 --out " + out("p"),
+                 {"--map-rpm", "got nan"});
+}
+
+TEST_F(CliOptionChecks, CalibrateRefusesBadSpeedsAndSurfaceTensionsUpFront) {
+  const std::string calibrate =
+      "calibrate " + fields() + " --out " + out("r.toml") + " --mu-from " + rheology();
+  // A nan or negative surface tension was taken as wet-but-not-quite and the case fitted as dry.
+  expect_refused(calibrate + " --rpm 15 --surface-tension nan", {"--surface-tension", "got nan"});
+  expect_refused(calibrate + " --rpm 15 --surface-tension -1",
+                 {"--surface-tension", "expected a number >= 0"});
+  expect_refused(calibrate + " --rpm 15 --surface-tension 0.01 nan", {"--surface-tension", "got nan"});
+  // A speed of nan was accepted; 0 or -15 failed at the end on layer.mu_w.
+  for (const char* rpm : {"nan", "0", "-15", "inf"})
+    expect_refused(calibrate + " --surface-tension 0.0365 --rpm " + rpm,
+                   {"--rpm", std::string("expected a number > 0, got ") + rpm});
+  expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --fill-fraction 1.5", {"--fill-fraction"});
+  expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --max-fit-iterations 2.5",
+                 {"--max-fit-iterations", "expected a whole number in [1, 1000000], got 2.5"});
+}
+
+TEST_F(CliOptionChecks, CountsAreWholeNumbersInTheirRange) {
+  expect_refused(
+      "predict --rheology " + rheology() + " --rpm 15 --surface-tension 0.073 --cells 2 --out " + out("p"),
+      {"--cells", "expected a whole number in [4, 1000000], got 2"});
+  expect_refused("run scene.toml --steps -1", {"--steps", "expected a whole number in [0, "});
+}
