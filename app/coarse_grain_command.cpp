@@ -163,7 +163,7 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option("--line-direction", a.line_direction, "X Y: direction of the profile line")->expected(2);
   sub->add_option("--strip-width", a.strip_width, "width of the strip averaged across the line (m)")
       ->check(non_negative());
-  sub->add_option("--threads", a.threads, "OpenMP threads (default: all cores)");
+  sub->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(thread_count());
   sub->callback([args] { run(*args); });
 }
 

@@ -31,7 +31,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       app.add_subcommand("run", "run a DEM scene (snapshots, VTK, energy.csv, checkpoint.h5, summary.json)");
   sub->add_option("SCENE", a->scene, "scene file (TOML)")->required();
   sub->add_option("--out", a->out, "output directory (default: the scene's output.directory)");
-  sub->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(thread_count());
   sub->add_option("--steps", a->steps, "run exactly N steps from where the run starts")
       ->check(whole_number_in(0, std::numeric_limits<std::int64_t>::max()));
   sub->add_option("--restart", a->restart, "continue from this checkpoint.h5");

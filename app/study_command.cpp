@@ -25,7 +25,8 @@ void add_study_command(CLI::App& app, int& exit_code) {
   sub->add_option("--out", args->out,
                   "output directory (study.csv, study.json, advice.txt, pareto_*.png, levels/)")
       ->required();
-  sub->add_option("--threads", args->threads, "DEM threads per run (default: the run's default)");
+  sub->add_option("--threads", args->threads, "DEM threads per run (default: the run's default)")
+      ->check(thread_count());
   sub->add_option("--jobs", args->jobs, "a level's cases run at once, each with --threads")
       ->check(whole_number_in(1, 1000000));
   sub->add_flag("--resume", args->resume, "keep the steps whose outputs already exist in --out");

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/thread_limit.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -178,7 +179,7 @@ void read_settings(const TomlTable& t, CoarseGrainSettings& s) {
   }
   s.time_from = t.number("from", s.time_from);
   s.time_to = t.number("to", s.time_to);
-  s.threads = static_cast<int>(t.integer("threads", s.threads, 0, 1024));
+  s.threads = static_cast<int>(t.integer("threads", s.threads, 0, max_threads));
 }
 
 }  // namespace grainbridge::coarse_grain

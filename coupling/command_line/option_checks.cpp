@@ -38,4 +38,8 @@ CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi) {
   return whole_number_check(lo, hi, whole_range(lo, hi));
 }
 
+CLI::Validator thread_count() {
+  return whole_number_check(1, max_threads, "a thread count, " + whole_range(1, max_threads));
+}
+
 }  // namespace grainbridge::cli

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 
+#include "common/thread_limit.hpp"
 #include "common/toml_input.hpp"
 
 namespace grainbridge::cli {
@@ -19,5 +20,9 @@ inline CLI::Validator finite() { return number_in(Bounds::any()); }
 
 // A whole number in [lo, hi]: "--cells: expected a whole number in [4, 1000000], got 2.5".
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);
+
+// --threads of every command: a whole number in [1, max_threads] (common/thread_limit.hpp). 0 and
+// negative counts are refused rather than read as "all cores": leaving the option out says that.
+CLI::Validator thread_count();
 
 }  // namespace grainbridge::cli

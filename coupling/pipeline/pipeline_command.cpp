@@ -19,7 +19,8 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
   auto* out =
       sub->add_option("--out", o.out, "output directory (report.json, report.csv, README.txt, cases/)");
   if (out_required) out->required();
-  sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)");
+  sub->add_option("--threads", o.threads, "DEM threads per case (default: the run's default)")
+      ->check(cli::thread_count());
   sub->add_option("--jobs", o.jobs,
                   "cases run at once, each with --threads (e.g. --jobs 2 --threads 1 on 2 cores)")
       ->check(cli::whole_number_in(1, 1000000));

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/thread_limit.hpp"
 #include "common/toml_input.hpp"
 #include "dem/scene/scene.hpp"
 
@@ -87,7 +88,7 @@ std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::v
 
 void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   if (const auto run = root.table("run")) {
-    spec.threads = static_cast<int>(run->integer("threads", 0, 0, 1024));
+    spec.threads = static_cast<int>(run->integer("threads", 0, 0, max_threads));
     if (run->has("steps")) spec.steps = run->integer("steps", 1, 1, std::numeric_limits<std::int64_t>::max());
     run->finish();
   }

@@ -95,3 +95,27 @@ TEST_F(CliOptionChecks, CountsAreWholeNumbersInTheirRange) {
       {"--cells", "expected a whole number in [4, 1000000], got 2"});
   expect_refused("run scene.toml --steps -1", {"--steps", "expected a whole number in [0, "});
 }
+
+// Every command's --threads is a whole number in [1, 1024]. 100000 crashed run and coarse-grain in
+// libgomp (the team's start data overran the main stack); 0 and negative counts were taken as
+// "all cores" by sweep and study and passed on to coarse-grain's OpenMP loops.
+TEST_F(CliOptionChecks, ThreadsIsAWholeNumberFromOneTo1024InEveryCommand) {
+  const std::string scene =
+      "'" + (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_dry.toml").string() + "'";
+  const std::string expected = "--threads: expected a thread count, a whole number in [1, 1024], got ";
+  for (const char* threads : {"100000", "0", "-1", "abc", "2.5"}) {
+    const std::string t = threads;
+    expect_refused("run " + scene + " --steps 1 --out " + out("run") + " --threads " + t, {expected + t});
+    expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --threads " + t, {expected + t});
+    expect_refused("sweep " + fields() + " --out " + out("sweep") + " --threads " + t, {expected + t});
+    // --exe names no program, so that a demo let through stops before its first case.
+    expect_refused("demo --out " + out("demo") + " --exe " + out("none") + " --threads " + t, {expected + t});
+    expect_refused("study " + fields() + " --out " + out("study") + " --threads " + t, {expected + t});
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "run"));  // refused before the run started
+  // The limit prints as the number it is, not with the 300 digits of the largest double.
+  const int status = program::run("run " + scene + " --threads 0", dir_ / "log.txt");
+  EXPECT_EQ(status, 2);
+  EXPECT_EQ(program::read(dir_ / "log.txt").find("179769"), std::string::npos)
+      << program::read(dir_ / "log.txt");
+}
