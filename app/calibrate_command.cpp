@@ -7,6 +7,7 @@
 #include "app/shear_frame_option.hpp"
 #include "coarse_grain/fields/fields.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
 #include "coupling/calibration/calibration_output.hpp"
@@ -182,11 +183,13 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
   add_options(sub, *args);
   sub->callback([args] {
     auto& a = *args;
-    if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
-    const auto result = cal::calibrate(case_inputs(a), a.options);
     const std::filesystem::path out(a.out);
     const std::filesystem::path json =
         a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
+    check_file_path(out, "--out");
+    check_file_path(json, a.json.empty() ? "the report beside --out," : "--json");
+    if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
+    const auto result = cal::calibrate(case_inputs(a), a.options);
     cal::write_calibration(result, out, json);
     if (!result.ok()) throw RunError(result.failure + " (selection per case in " + json.string() + ")");
     print_summary(result, out.string(), json.string());

@@ -13,6 +13,7 @@
 #include "app/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
 #include "continuum/rheology_file.hpp"
@@ -302,6 +303,7 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
   gamma->excludes(map);
   sub->allow_extras();
   sub->callback([options, sub] {
+    check_directory_path(options->out, "--out");
     if (options->map) return predict_map(*options, sub->remaining());
     if (sub->count("--rpm") == 0 || sub->count("--surface-tension") == 0)
       throw InputError("predict: --rpm and --surface-tension are required (or --map for a grid)");

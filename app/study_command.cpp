@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/study.hpp"
@@ -43,6 +44,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
         args->executable.empty() ? pipeline::pipeline_executable() : std::filesystem::path(args->executable);
     if (!std::filesystem::exists(run.executable))
       throw InputError("option --exe: " + run.executable.string() + " not found");
+    check_directory_path(args->out, "--out");
     run.out = std::filesystem::absolute(args->out);
     run.resume = args->resume;
     run.jobs = args->jobs;

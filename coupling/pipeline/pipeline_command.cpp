@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/sweep.hpp"
@@ -88,6 +89,7 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   run.executable = o.executable.empty() ? pipeline_executable() : fs::path(o.executable);
   if (!fs::exists(run.executable))
     throw InputError("option --exe: " + run.executable.string() + " not found");
+  check_directory_path(o.out, "--out");
   run.out = fs::absolute(o.out);
   run.resume = o.resume;
   run.only_case = o.only_case;

@@ -119,3 +119,29 @@ TEST_F(CliOptionChecks, ThreadsIsAWholeNumberFromOneTo1024InEveryCommand) {
   EXPECT_EQ(program::read(dir_ / "log.txt").find("179769"), std::string::npos)
       << program::read(dir_ / "log.txt");
 }
+
+// An --out that cannot be what the command writes is bad input named as such, found before any
+// work; it was an internal error (exit 1) from create_directories after the run or the fit.
+TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
+  std::ofstream(dir_ / "afile") << "";
+  fs::create_directories(dir_ / "adir");
+  const std::string scene =
+      "'" + (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_dry.toml").string() + "'";
+  const std::string file = (dir_ / "afile").string();
+  expect_refused("run " + scene + " --threads 1 --steps 1 --out " + out("afile"),
+                 {"--out " + file + ": exists and is not a directory"});
+  expect_refused("run " + scene + " --threads 1 --steps 1 --out " + out("afile/run"),
+                 {"--out " + file + "/run: " + file + " exists and is not a directory"});
+  // calibrate's --out is the rheology file; its directory, and --json's, must be able to exist.
+  const std::string calibrate =
+      "calibrate " + fields() + " --rpm 15 --surface-tension 0.0365 --mu-from " + rheology();
+  expect_refused(calibrate + " --out " + out("afile/r.toml"),
+                 {"--out " + file + "/r.toml: " + file + " exists and is not a directory"});
+  expect_refused(calibrate + " --out " + out("r.toml") + " --json " + out("afile/c.json"),
+                 {"--json " + file + "/c.json: " + file + " exists and is not a directory"});
+  expect_refused(calibrate + " --out " + out("adir"),
+                 {"--out " + (dir_ / "adir").string() + ": is a directory"});
+  expect_refused(
+      "predict --rheology " + rheology() + " --rpm 15 --surface-tension 0.073 --out " + out("afile"),
+      {"--out " + file + ": exists and is not a directory"});
+}

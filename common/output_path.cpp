@@ -1,0 +1,39 @@
+#include "common/output_path.hpp"
+
+#include "common/error.hpp"
+
+namespace grainbridge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Throws unless the nearest of `dir` and its parents that exists is a directory; the message starts
+// with `what` and `path`, the path as given.
+void check_nearest_is_directory(const fs::path& dir, const std::string& what, const fs::path& path) {
+  std::error_code ec;
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    const auto status = fs::status(p, ec);
+    if (fs::exists(status)) {
+      if (fs::is_directory(status)) return;
+      throw InputError(what + " " + path.string() + ": " + (p == path ? "" : p.string() + " ") +
+                       "exists and is not a directory");
+    }
+    if (p == p.parent_path()) return;
+  }
+}
+
+}  // namespace
+
+void check_directory_path(const fs::path& dir, const std::string& what) {
+  check_nearest_is_directory(dir, what, dir);
+}
+
+void check_file_path(const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec))
+    throw InputError(what + " " + file.string() + ": is a directory, expected a file to write");
+  if (file.has_parent_path()) check_nearest_is_directory(file.parent_path(), what, file);
+}
+
+}  // namespace grainbridge
