@@ -1,4 +1,5 @@
 // grainbridge: wet granular flow in rotating drums, from DEM to a continuum prediction.
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
     return fail("run failed: ", e, 1);
   } catch (const dem::AgreedError& e) {
     return fail(e.exit_code() == 2 ? "error: " : "run failed: ", e, e.exit_code());
+  } catch (const std::filesystem::filesystem_error& e) {  // the disk or a path, not a bug
+    return fail("run failed: ", e, 1);
   } catch (const std::exception& e) {
     return fail("internal error: ", e, 1);
   }

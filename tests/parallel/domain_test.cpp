@@ -267,9 +267,9 @@ TEST(Failure, AnUnstableRunStopsEveryRankWithOneMessageAndExit1) {
 TEST(Failure, RankZeroUnableToWriteEndsEveryRank) {
   const fs::path dir = scratch("unwritable");
   const fs::path scene = quick_wet_scene(dir, false);
-  std::ofstream(dir / "a_file") << "not a directory\n";
+  fs::create_directories(dir / "run" / "snapshots.h5");  // rank 0's first snapshot cannot take its place
   const fs::path log = dir / "log.txt";
-  EXPECT_EQ(program::mpirun(2, "run " + q(scene) + " --steps 10 --out " + q(dir / "a_file" / "run"), log), 1);
+  EXPECT_EQ(program::mpirun(2, "run " + q(scene) + " --steps 10 --out " + q(dir / "run"), log), 1);
   EXPECT_NE(program::read(log).find("grainbridge: run failed: filesystem error"), std::string::npos)
       << program::read(log);
 }
