@@ -234,6 +234,9 @@ TomlDocument TomlDocument::parse(std::string_view text, std::string name) {
 }
 
 TomlDocument TomlDocument::load(const std::filesystem::path& path) {
+  // A directory, a device (/dev/zero never ends) or a pipe is no scene file.
+  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+    throw InputError(path.string() + ": not a regular file (a TOML file was expected)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the file");
   std::stringstream buffer;

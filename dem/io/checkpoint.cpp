@@ -1,5 +1,7 @@
 #include "dem/io/checkpoint.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <unordered_map>
 
 #include "common/atomic_file.hpp"
@@ -162,6 +164,9 @@ ParticleStore read_particles(const h5::Location& g) {
   p.radius = read_column<double>(g, "radius", n);
   p.mass = read_column<double>(g, "mass", n);
   p.fixed = read_column<std::uint8_t>(g, "fixed", n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.mass[i] > 0.0 && std::isfinite(p.mass[i]) && p.radius[i] > 0.0 && std::isfinite(p.radius[i])))
+      g.fail("particle " + std::to_string(i) + ": expected a positive, finite mass and radius");
   for (std::size_t i = 0; i < n; ++i) {
     const bool fixed = p.fixed[i] != 0;
     p.inverse_mass.push_back(fixed ? 0.0 : 1.0 / p.mass[i]);
@@ -244,10 +249,14 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
     f.fail("not a grainbridge checkpoint (attribute 'format' missing)");
   if (f.int_attribute("version") != format_version) f.fail("unsupported checkpoint version");
   Simulation sim(scene, read_particles(f.group("particles")), SimulationOptions{false, false});
-  if (sim.time_step() != f.double_attribute("time_step"))
-    throw InputError(path.string() + ": the checkpoint was written with time step " +
-                     std::to_string(f.double_attribute("time_step")) + " s, the scene now gives " +
-                     std::to_string(sim.time_step()) + " s; a restart must keep the step (set [time] step)");
+  if (sim.time_step() != f.double_attribute("time_step")) {
+    std::ostringstream msg;
+    msg.precision(17);
+    msg << path.string() << ": the checkpoint was written with time step " << f.double_attribute("time_step")
+        << " s, the scene now gives " << sim.time_step()
+        << " s; a restart must keep the step (set [time] step)";
+    throw InputError(msg.str());
+  }
   ClockState& c = sim.clock();
   c.step = f.int_attribute("step");
   c.time = f.double_attribute("time");

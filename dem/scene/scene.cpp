@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -40,9 +41,11 @@ Material parse_material(const TomlTable& t) {
 void parse_particles(const TomlTable& t, Scene& s) {
   const auto list = t.array_of_tables("list");
   const bool generated = t.has("count");
-  if (generated == !list.empty())
-    t.fail(generated ? "list" : "count",
-           "either 'count' (a generated packing) or [[particles.list]], not both");
+  if (generated && !list.empty())
+    t.fail("list", "either 'count' (a generated packing) or [[particles.list]], not both");
+  if (!generated && list.empty())
+    t.fail("count",
+           "'count' (a generated packing) or a non-empty [[particles.list]]: the scene has no particles");
   if (generated) {
     GeneratedPacking g;
     g.count = t.integer("count", 0, 1, 100'000'000);
@@ -317,8 +320,16 @@ std::string vector_text(const Vec3& v) {
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {  // a control character: \uXXXX
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += escaped;
+    } else {
+      out += c;
+    }
   }
   return out + "\"";
 }

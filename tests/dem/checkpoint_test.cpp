@@ -87,5 +87,20 @@ TEST(Checkpoint, ForeignFileIsAnInputError) {
   EXPECT_THROW(read_checkpoint(path, rotating_drum()), InputError);
 }
 
+// A mass of 0 would make the inverse mass infinite; the reader names the particle instead.
+TEST(Checkpoint, AParticleWithoutMassIsAnInputError) {
+  Simulation sim = make(rotating_drum());
+  sim.particles().mass[5] = 0.0;
+  const auto path = temp_file("massless.h5");
+  write_checkpoint(path, sim);
+  try {
+    read_checkpoint(path, rotating_drum());
+    FAIL() << "read a particle of mass 0";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 5: expected a positive, finite mass"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace grainbridge::dem

@@ -93,6 +93,8 @@ const Malformed malformed[] = {
     {"particle outside the drum", "count = 100\ndiameter = 2.0e-3",
      "[[particles.list]]\nposition = [0.5, 0.0, 0.003]\nradius = 1e-3", "inside the drum"},
     {"no particles", "[particles]\ncount = 100\ndiameter = 2.0e-3", "", "key 'particles'"},
+    {"a particles table without particles", "count = 100\ndiameter = 2.0e-3", "diameter = 2.0e-3",
+     "the scene has no particles"},
     {"not TOML", "[material]", "[material", "not valid TOML"},
     {"unknown normal model", "[time]", "[contact]\nnormal = \"dmt\"\n[time]", "key 'contact.normal'"},
     {"Hooke without a stiffness", "[time]", "[contact]\nnormal = \"hooke\"\n[time]",
@@ -353,6 +355,28 @@ TEST(SceneParsing, ResolvedSceneParsesBackToItself) {
   const std::string twice = resolved_toml(parse_scene_text(once, "resolved.toml"));
   EXPECT_EQ(once, twice);
   EXPECT_NE(once.find("surface_tension = 0.10000000000000001"), std::string::npos) << once;
+}
+
+// /dev/zero would be read for ever; a directory read as empty would say [particles] is missing.
+TEST(SceneParsing, ADeviceOrADirectoryIsNoSceneFile) {
+  for (const char* path : {"/dev/zero", "/tmp"}) {
+    try {
+      parse_scene(path);
+      ADD_FAILURE() << path << " read as a scene";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SceneParsing, ANameWithControlCharactersIsWrittenEscaped) {
+  std::string text = base;
+  text.replace(text.find("name = \"base\""), 13, "name = \"a\\nb\\t\\\"c\\\"\"");
+  const Scene s = parse_scene_text(text, "scene.toml");
+  ASSERT_EQ(s.name, "a\nb\t\"c\"");
+  const std::string resolved = resolved_toml(s);
+  EXPECT_NE(resolved.find("name = \"a\\u000ab\\u0009\\\"c\\\"\"\n"), std::string::npos) << resolved;
+  EXPECT_EQ(parse_scene_text(resolved, "resolved.toml").name, s.name);
 }
 
 }  // namespace
