@@ -34,7 +34,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   sub->add_option("--out", a->out, "output directory (default: the scene's output.directory)");
   sub->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(thread_count());
   sub->add_option("--steps", a->steps, "run exactly N steps from where the run starts")
-      ->check(whole_number_in(0, std::numeric_limits<std::int64_t>::max()));
+      ->check(whole_number_in(0, static_cast<std::int64_t>(dem::max_steps)));
   sub->add_option("--restart", a->restart, "continue from this checkpoint.h5");
   sub->add_flag("--explain", a->explain, "print which effects are on and off, and why");
   sub->callback([a, &exit_code] {

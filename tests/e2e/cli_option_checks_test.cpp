@@ -94,6 +94,9 @@ TEST_F(CliOptionChecks, CountsAreWholeNumbersInTheirRange) {
       "predict --rheology " + rheology() + " --rpm 15 --surface-tension 0.073 --cells 2 --out " + out("p"),
       {"--cells", "expected a whole number in [4, 1000000], got 2"});
   expect_refused("run scene.toml --steps -1", {"--steps", "expected a whole number in [0, "});
+  // Beyond int64 it was clamped to 2^63 - 1 steps and ran for ever; the scenes' own cap holds here too.
+  expect_refused("run scene.toml --steps 99999999999999999999",
+                 {"--steps", "expected a whole number in [0, 10000000000000], got 99999999999999999999"});
 }
 
 // Every command's --threads is a whole number in [1, 1024]. 100000 crashed run and coarse-grain in
