@@ -5,7 +5,9 @@
 #include <iomanip>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
+#include <tuple>
 
 #include "common/error.hpp"
 #include "common/thread_limit.hpp"
@@ -72,13 +74,15 @@ std::string SweepCase::name() const {
   return "gamma" + number_text(surface_tension) + "_rpm" + number_text(omega_rpm);
 }
 
+// Grid values equal to round-off (a value written as 0.073 and as 7.3e-2).
+bool contains(std::span<const double> v, double x) {
+  return std::any_of(v.begin(), v.end(),
+                     [x](double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); });
+}
+
 std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::vector<double>& rpm,
                                   const std::vector<double>& test_rpm,
                                   const std::vector<double>& test_gamma) {
-  auto contains = [](const std::vector<double>& v, double x) {
-    return std::any_of(v.begin(), v.end(),
-                       [x](double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); });
-  };
   std::vector<SweepCase> cases;
   for (double g : gamma)
     for (double w : rpm)
@@ -137,6 +141,19 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   grid->finish();  // a misspelt key first: it is why a required one is missing
   for (const auto& [key, values] : {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}})
     if (values->empty()) grid->fail(key, "an array of at least one number >= 0");
+  // A value twice would give two cases of one name, run into one directory.
+  for (const auto& [key, values] :
+       {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}, std::pair{"test_rpm", &test_rpm},
+        std::pair{"test_surface_tension", &test_gamma}})
+    for (std::size_t k = 1; k < values->size(); ++k)
+      if (contains(std::span(values->data(), k), (*values)[k]))
+        grid->fail(key, "distinct values; " + number_text((*values)[k]) + " is given twice");
+  // A held-out value the grid does not have would hold out nothing, silently.
+  for (const auto& [key, held_out, values] :
+       {std::tuple{"test_rpm", &test_rpm, &rpm}, std::tuple{"test_surface_tension", &test_gamma, &gamma}})
+    for (double v : *held_out)
+      if (!contains(*values, v))
+        grid->fail(key, "values of the grid's own list; " + number_text(v) + " is not in it");
   spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
   read_pipeline_tables(root, spec);
   root.finish();

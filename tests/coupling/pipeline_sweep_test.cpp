@@ -125,6 +125,29 @@ TEST(SweepSpecFile, ReadsTheGridAndRejectsUnknownKeys) {
   EXPECT_THROW(read_sweep_spec(tmp.path / "noscene.toml"), InputError);
 }
 
+// A value twice made two cases of one name run into one directory; a held-out value the grid does
+// not have held out nothing.
+TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
+  TempDir tmp("grid");
+  write(tmp.path / "scene.toml", base_scene);
+  const auto refused = [&](const std::string& grid, const std::string& expected) {
+    write(tmp.path / "spec.toml", "base_scene = \"scene.toml\"\n[grid]\n" + grid);
+    try {
+      read_sweep_spec(tmp.path / "spec.toml");
+      ADD_FAILURE() << grid << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  refused("surface_tension = [0.0, 0.0]\nrpm = [10.0]\n",
+          "key 'grid.surface_tension': expected distinct values");
+  refused("surface_tension = [0.0]\nrpm = [10.0, 20.0, 10.0]\n",
+          "key 'grid.rpm': expected distinct values; 10");
+  refused("surface_tension = [0.0]\nrpm = [10.0, 20.0]\ntest_rpm = [15.0]\n", "key 'grid.test_rpm'");
+  refused("surface_tension = [0.0, 0.05]\nrpm = [10.0]\ntest_surface_tension = [0.073]\n",
+          "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073");
+}
+
 TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   FakePipeline p;
   auto outcome = run_sweep(p.spec, p.run);
