@@ -168,9 +168,11 @@ def layer_profiles_figure(report_dir, cases, out_dir):
         directory = os.path.join(report_dir, c["directory"])
         analysis_path, profile_path = os.path.join(directory, "analysis.json"), os.path.join(directory, "predict", "profile.csv")
         if os.path.exists(analysis_path) and os.path.exists(profile_path):
-            shown.append((c, analysis_path, profile_path))
+            with open(analysis_path) as f:
+                if json.load(f).get("flow_depth"):  # a run too short to flow has none
+                    shown.append((c, analysis_path, profile_path))
     if not shown:
-        return note("layer_profiles.png skipped: no case has both analysis.json and predict/profile.csv")
+        return note("layer_profiles.png skipped: no case has a flow depth in analysis.json and predict/profile.csv")
     columns = min(3, len(shown))
     rows = math.ceil(len(shown) / columns)
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows), squeeze=False)
@@ -221,6 +223,7 @@ def main():
     parser.add_argument("--out", required=True)
     parser.add_argument("--fields")
     args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
     with open(args.report) as f:
         report = json.load(f)
     runs, fits = report["runs"], report.get("fits", {})
