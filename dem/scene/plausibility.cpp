@@ -1,7 +1,9 @@
 #include "dem/scene/plausibility.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "dem/scene/scene.hpp"
 
@@ -24,6 +26,9 @@ constexpr Range ranges[] = {
     {"walls_material", "density", 100.0, 25000.0, "kg/m^3"},
     {"walls_material", "youngs_modulus", 1e3, 1e12, "Pa"},
     {"particles", "diameter", 1e-6, 1.0, "m"},
+    // EPSD's eta_r, a fraction of critical damping; an explicit step is unstable far beyond 1.
+    {"material", "rolling_damping", 0.0, 1.0, "of the critical rolling damping"},
+    {"walls_material", "rolling_damping", 0.0, 1.0, "of the critical rolling damping"},
     {"liquid", "surface_tension", 0.0, 2.0, "N/m"},
     {"liquid", "viscosity", 0.0, 100.0, "Pa s"},
     {"liquid", "volume_fraction", 0.0, 1.0, "liquid volume per grain volume"},
@@ -57,7 +62,8 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
     if (v < r.lo || v > r.hi) refuse(*t, r.key, range_text(r.lo, r.hi, r.unit), v);
   }
   if (const auto particles = root.table("particles")) {
-    const Range& diameter = ranges[4];
+    const Range& diameter =
+        *std::ranges::find_if(ranges, [](const Range& r) { return r.key == std::string_view("diameter"); });
     for (const TomlTable& p : particles->array_of_tables("list")) {
       const double radius = p.number("radius", 0.0);
       if (radius < 0.5 * diameter.lo || radius > 0.5 * diameter.hi)

@@ -213,6 +213,9 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
       {"[gravity]", "[liquid]\nvolume_fraction = 16\n[gravity]", "key 'liquid.volume_fraction'"},
       {"count = 100\ndiameter = 2.0e-3", "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = 1e-7",
        "key 'particles.list[0].radius': expected a plausible value in [5e-07, 0.5] m"},
+      {"density = 2460.0", "density = 2460.0\nrolling_damping = 1e9",
+       "key 'material.rolling_damping': expected a plausible value in [0, 1] of the critical rolling "
+       "damping"},
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
        "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
   };
