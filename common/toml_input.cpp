@@ -62,7 +62,8 @@ double TomlTable::to_number(std::string_view key, const toml::node& n, Bounds bo
   if (!value) {
     std::ostringstream type;
     type << n.type();
-    fail(key, bounds.describe() + ", got a " + type.str());
+    const std::string name = type.str();
+    fail(key, bounds.describe() + ", got " + (name.find_first_of("aeiou") == 0 ? "an " : "a ") + name);
   }
   if (!bounds.contains(*value)) fail(key, bounds.describe() + ", got " + format_number(*value));
   return *value;

@@ -39,6 +39,9 @@ TEST(TomlInput, WrongTypeAndSyntaxErrors) {
   const auto doc = TomlDocument::parse("density = \"heavy\"\n", "s.toml");
   EXPECT_NE(error_of([&] { doc.root().number("density", 1.0, Bounds::positive()); }).find("got a string"),
             std::string::npos);
+  const auto array = TomlDocument::parse("density = [1.0]\n", "s.toml");
+  EXPECT_NE(error_of([&] { array.root().number("density", 1.0, Bounds::positive()); }).find("got an array"),
+            std::string::npos);
   EXPECT_NE(error_of([] { TomlDocument::parse("a = [1,\n", "bad.toml"); }).find("bad.toml"),
             std::string::npos);
 }
