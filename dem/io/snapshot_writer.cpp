@@ -461,7 +461,14 @@ void SnapshotWriter::Impl::publish(const Frame& first) {
   datasets.clear();  // SWMR wants the objects closed while it switches
   if (H5Fstart_swmr_write(file.id()) < 0) fail("cannot switch to SWMR writing");
   fsync_file(file.id());
-  fs::rename(tmp, path);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {  // e.g. a directory of that name: the run ends, and leaves no half-made file behind
+    const std::string why = ec.message();
+    file = Handle();
+    fs::remove(tmp, ec);
+    fail("cannot move the new file into place (" + why + ")");
+  }
   sync_path(path.parent_path().empty() ? fs::path(".") : path.parent_path());
 }
 

@@ -127,6 +127,13 @@ TEST_F(RunOutput, AFreshRunReplacesTheEarlierRunInItsDirectory) {
   EXPECT_EQ(h5::File::open(dir / "checkpoint.h5").int_attribute("step"), 1000);  // the end, 0.02 s / 2e-5 s
 }
 
+// A directory where snapshots.h5 must go ends the run, and no half-made file is left beside it.
+TEST_F(RunOutput, ASnapshotFileThatCannotTakeItsPlaceEndsTheRunAndLeavesNoTemporaryFile) {
+  fs::create_directories(dir / "snapshots.h5");
+  EXPECT_THROW(run(dropped_beads(dir, 0.02)), RunError);
+  EXPECT_FALSE(fs::exists(dir / "snapshots.h5.tmp"));
+}
+
 // A restart may change the liquid, the output and the duration, nothing of the particles or walls.
 TEST(RestartChanges, NameTheKeysARestartMustKeepAndNoneOfThoseItMayChange) {
   Scene before = dropped_beads("out", 0.1);

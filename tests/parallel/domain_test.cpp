@@ -270,7 +270,7 @@ TEST(Failure, RankZeroUnableToWriteEndsEveryRank) {
   fs::create_directories(dir / "run" / "snapshots.h5");  // rank 0's first snapshot cannot take its place
   const fs::path log = dir / "log.txt";
   EXPECT_EQ(program::mpirun(2, "run " + q(scene) + " --steps 10 --out " + q(dir / "run"), log), 1);
-  EXPECT_NE(program::read(log).find("grainbridge: run failed: filesystem error"), std::string::npos)
+  EXPECT_NE(program::read(log).find("cannot move the new file into place"), std::string::npos)
       << program::read(log);
 }
 
