@@ -12,6 +12,7 @@ namespace grainbridge::continuum {
 namespace {
 
 constexpr double rad_to_deg = 180.0 / std::numbers::pi;
+constexpr double max_diameter_per_radius = 0.2;
 
 void check_problem(const LayerProblem& p) {
   if (!(p.phi_layer > 0.0 && p.phi_layer <= 1.0 && p.phi_bed > 0.0 && p.phi_bed <= 1.0))
@@ -30,6 +31,15 @@ void check_problem(const LayerProblem& p) {
   if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5))
     throw InputError("upstream offset: expected (0, 0.5)");
   if (p.cells < 4) throw InputError("cells: expected at least 4");
+  // A depth-averaged continuum needs many grains across the drum (the paper's drum is 48 d in
+  // radius, the quick drum 10 d); a grain of a fifth of the radius leaves none to average over.
+  if (!(p.grains.diameter > 0.0 && p.grains.diameter <= max_diameter_per_radius * p.drum_radius)) {
+    std::ostringstream msg;
+    msg << "drum.particle_diameter: expected a grain of at most " << max_diameter_per_radius
+        << " x the drum radius (" << max_diameter_per_radius * p.drum_radius << " m), got "
+        << p.grains.diameter << " m";
+    throw InputError(msg.str());
+  }
 }
 
 }  // namespace

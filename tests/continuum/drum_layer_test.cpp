@@ -65,6 +65,20 @@ INSTANTIATE_TEST_SUITE_P(Table, PrototypeRegression,
                                          PrototypeValue{28, 25, 10.0, 17.0},
                                          PrototypeValue{32, 15, 3.3, 10.9}));
 
+// A grain half a metre across in a drum of 0.1 m had given h_max = 0.13 d with exit 0.
+TEST(DrumLayerInput, AGrainTooLargeForAContinuumIsAnInputError) {
+  LayerProblem p = prototype(28, 15, true);
+  p.grains.diameter = 0.25 * p.drum_radius;
+  try {
+    DrumLayerModel().solve(p);
+    FAIL() << "solved a layer of grains a quarter of the drum radius across";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("drum.particle_diameter: expected a grain of at most 0.2 x"));
+  }
+  p.grains.diameter = 0.1 * p.drum_radius;  // the quick drum's 10 d radius
+  EXPECT_NO_THROW(DrumLayerModel().solve(p));
+}
+
 }  // namespace
 }  // namespace grainbridge::continuum
 
