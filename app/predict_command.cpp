@@ -191,11 +191,16 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
             << (dir / "prediction.json").string() << "\n";
 }
 
+// A map's levels per axis: 1000 x 1000 solves take hours; 1e8 had run without end.
+constexpr int max_map_levels = 1000;
+
 // MIN MAX N: N evenly spaced values (N = 1: MIN).
 std::vector<double> levels(const std::vector<double>& range, const char* option) {
-  if (range.size() != 3 || !(range[2] >= 1.0) || range[2] != std::floor(range[2]) || range[1] < range[0])
+  if (range.size() != 3 || !(range[2] >= 1.0 && range[2] <= max_map_levels) ||
+      range[2] != std::floor(range[2]) || range[1] < range[0])
     throw InputError(std::string("option ") + option +
-                     ": expected MIN MAX N with MIN <= MAX and N a whole number >= 1");
+                     ": expected MIN MAX N with MIN <= MAX and N a whole number in [1, " +
+                     std::to_string(max_map_levels) + "]");
   const int n = static_cast<int>(range[2]);
   std::vector<double> out;
   for (int k = 0; k < n; ++k)

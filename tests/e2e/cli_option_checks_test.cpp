@@ -70,6 +70,8 @@ TEST_F(CliOptionChecks, PredictNamesRpmNotTheAngleItWouldGive) {
                  {"--theta-deg", "expected a number in (0, 90), got 90"});
   expect_refused("predict --rheology " + rheology() + " --map --map-rpm 5 nan 3 --out " + out("p"),
                  {"--map-rpm", "got nan"});
+  expect_refused("predict --rheology " + rheology() + " --map --map-rpm 5 30 1e8 --out " + out("p"),
+                 {"--map-rpm", "N a whole number in [1, 1000]"});  // it had run without end
 }
 
 TEST_F(CliOptionChecks, CalibrateRefusesBadSpeedsAndSurfaceTensionsUpFront) {
