@@ -115,8 +115,7 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
   const double interval = parse_scene_text(written_under, checkpoint.string()).output.snapshot_interval;
   if (static_cast<double>(step - last - 1) * dt > interval)  // a step of slack for the schedule's rounding
     throw other_run("its snapshots.h5 ends at step " + std::to_string(last) +
-                    ", more than one snapshot interval " + "before the checkpoint's step " +
-                    std::to_string(step));
+                    ", more than one snapshot interval before the checkpoint's step " + std::to_string(step));
 }
 
 // A fresh run into a directory that holds an earlier run replaces it whole: the files it would
