@@ -516,6 +516,8 @@ std::string resolved_toml(const Scene& s) {
 
 namespace {
 
+// The keys behind restart_may_change_text(); time.step and rayleigh_fraction may be spelt another
+// way as long as the step itself stays, which read_checkpoint checks.
 bool restart_may_change(const std::string& key) {
   static const char* const tables[] = {"liquid.", "output.", "guard.", "checks."};
   static const char* const keys[] = {"name", "contact.cohesion", "time.duration", "time.step",
@@ -531,6 +533,10 @@ std::string described(const std::string& key, const std::string& value) {
 }
 
 }  // namespace
+
+std::string restart_may_change_text() {
+  return "[liquid] (with [contact] cohesion), [output], [guard], [checks], the name and [time] duration";
+}
 
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
   const auto before = TomlDocument::parse(checkpoint_scene, "the checkpoint's scene").leaves();

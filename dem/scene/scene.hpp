@@ -146,6 +146,8 @@ std::string resolved_toml(const Scene& scene);
 // step (the step itself must stay, which the checkpoint checks); the particles come from the
 // checkpoint, so their keys may not change either.
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene);
+// What restart_changes lets through, in words for messages.
+std::string restart_may_change_text();
 
 // Runs of more steps are refused: at 1e7 particle-steps per second they would take years, and the
 // step counter must stay far inside 64 bits.

@@ -92,10 +92,9 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
     return text;
   };
   if (const auto changes = restart_changes(written_under, resolved); !changes.empty())
-    throw InputError(checkpoint.string() +
-                     ": a restart may change only [liquid] (with [contact] cohesion), " +
-                     "[output], [guard], [checks], the name and [time] duration; the scene changes" +
-                     list(changes) + "\nStart a new run for these, or restore them in the scene.");
+    throw InputError(checkpoint.string() + ": a restart may change only " + restart_may_change_text() +
+                     "; the scene changes" + list(changes) +
+                     "\nStart a new run for these, or restore them in the scene.");
   const std::filesystem::path snapshots = out / "snapshots.h5";
   if (!std::filesystem::exists(snapshots)) return;
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);
