@@ -16,6 +16,7 @@
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "common/scales.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/report/analysis_json.hpp"
@@ -412,6 +413,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
       ->check(positive());
   add_analysis_options(sub, *o);
   sub->callback([o, &exit_code] {
+    check_file_path(o->out, "--out");
     const auto result = analyze(*o);
     write_text_atomically(o->out, result.dump(1) + "\n");
     exit_code = 0;

@@ -12,6 +12,7 @@
 #include "coarse_grain/readers/read_frames.hpp"
 #include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "common/toml_input.hpp"
 #include "coupling/command_line/option_checks.hpp"
 
@@ -93,6 +94,8 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
 void run(CoarseGrainArguments& a) {
   cg::ReadOptions read;
   const cg::CoarseGrainSettings settings = make_settings(a, read);
+  check_file_path(a.out, "--out");
+  if (!a.vti.empty()) check_file_path(a.vti, "--vti");
   const std::vector<std::filesystem::path> inputs(a.inputs.begin(), a.inputs.end());
   cg::FrameSummary summary;
   cg::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });

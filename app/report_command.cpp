@@ -7,6 +7,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "common/output_path.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
 
@@ -34,6 +35,7 @@ fs::path analysis_file(const fs::path& run) {
 }
 
 void make_report(const ReportOptions& o) {
+  check_directory_path(o.out, "--out");
   std::vector<report::RunRecord> records;
   for (const auto& run : o.runs) records.push_back(report::read_run_record(analysis_file(run)));
   const auto built = report::build_report(std::move(records));

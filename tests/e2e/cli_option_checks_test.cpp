@@ -149,4 +149,16 @@ TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
   expect_refused(
       "predict --rheology " + rheology() + " --rpm 15 --surface-tension 0.073 --out " + out("afile"),
       {"--out " + file + ": exists and is not a directory"});
+  // The input (an empty file) is never opened: the outputs are checked first.
+  const std::string adir = (dir_ / "adir").string();
+  expect_refused("analyze " + fields() + " --rpm 15 --out " + out("adir"),
+                 {"--out " + adir + ": is a directory"});
+  expect_refused("analyze " + fields() + " --rpm 15 --out " + out("afile/a.json"),
+                 {"--out " + file + "/a.json: " + file + " exists and is not a directory"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("adir"),
+                 {"--out " + adir + ": is a directory"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --vti " + out("afile/f.vti"),
+                 {"--vti " + file + "/f.vti: " + file + " exists and is not a directory"});
+  expect_refused("report " + fields() + " --no-figures --out " + out("afile"),
+                 {"--out " + file + ": exists and is not a directory"});
 }
