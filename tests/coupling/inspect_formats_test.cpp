@@ -9,8 +9,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 
 #include "coarse_grain/readers/read_frames.hpp"
+#include "common/error.hpp"
 #include "common/hdf5.hpp"
 #include "dem/io/snapshot_writer.hpp"
 #include "tests/coupling/liggghts_dump_writer.hpp"
@@ -21,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::write_liggghts;
+using testing::AllOf;
 using testing::HasSubstr;
 
 fs::path dir() {
@@ -66,6 +70,45 @@ TEST(Readers, SnapshotTimeWindowAndFormatOption) {
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(frames[0].step, 2000);
   EXPECT_EQ(frames[1].step, 3000);
+}
+
+// A stored value the DEM cannot have written is refused naming the frame, the particle (by id) or
+// the contact, and the dataset; frames outside --from/--to are not read, so they are not checked.
+TEST(Readers, SnapshotFramesWithNonFiniteOrNonPositiveValuesAreRefused) {
+  const auto refusal = [](const char* name, const std::function<void(Frame&)>& spoil) {
+    const fs::path snapshot = dir() / (std::string("spoilt_") + name + ".h5");
+    {
+      dem::SnapshotWriter writer(snapshot, "", false);
+      writer.write(test::test_frame(0, 40));
+      Frame bad = test::test_frame(1000, 40);  // t = 0.01 s
+      spoil(bad);
+      writer.write(bad);
+    }
+    coarse_grain::ReadOptions first_only;
+    first_only.time_to = 0.005;
+    EXPECT_EQ(coarse_grain::read_frames({snapshot}, first_only).size(), 1u) << name;
+    try {
+      coarse_grain::read_frames({snapshot}, {});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read without an error");
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(refusal("position", [&](Frame& f) { f.position[3].y() = nan; }),
+              AllOf(HasSubstr("frame 1 (t = 0.01 s)"),
+                    HasSubstr("particle id " + std::to_string(test::test_frame(1000, 40).id[3])),
+                    HasSubstr("/particles/all/position/value' is not finite")));
+  EXPECT_THAT(refusal("force", [&](Frame& f) { f.force[0].z() = -inf; }),
+              HasSubstr("/particles/all/force/value' is not finite"));
+  EXPECT_THAT(refusal("radius", [](Frame& f) { f.radius[5] = 0.0; }),
+              AllOf(HasSubstr("/particles/all/radius/value' is 0"), HasSubstr("finite positive")));
+  EXPECT_THAT(refusal("mass", [&](Frame& f) { f.mass[2] = inf; }),
+              HasSubstr("/particles/all/mass/value' is inf"));
+  EXPECT_THAT(
+      refusal("contact", [&](Frame& f) { f.contacts.force_tangential.at(1).x() = nan; }),
+      AllOf(HasSubstr("contact 1 of the frame"), HasSubstr("/contacts/force_tangential' is not finite")));
 }
 
 struct Output {
