@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <sstream>
 
 #include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
@@ -179,12 +180,29 @@ Fields CoarseGrainer::finish() {
   Sums total = std::move(total_);
   total.add(block_);  // a last, incomplete block enters the mean but not the errors
   total.to_mean();
+  check_finite(total);
   Fields fields;
   fields.grid = config_.grid;
   fields.arrays = derive_fields(total, ctx, names);
   add_errors(fields);
   set_parameters(fields, ctx);
   return fields;
+}
+
+// Finite inputs can still overflow: a velocity of 1e300 m/s squares to inf in the momentum flux.
+// The fields would then hold inf and nan where nan otherwise means "no particles here".
+void CoarseGrainer::check_finite(const Sums& total) const {
+  const auto bad = total.first_non_finite();
+  if (!bad) return;
+  const Grid& g = config_.grid;
+  const auto p = static_cast<int>(bad->second);
+  const int i = p % g.n[0], j = (p / g.n[0]) % g.n[1], k = p / (g.n[0] * g.n[1]);
+  const Vec3 x = g.point(i, j, k);
+  std::ostringstream s;
+  s << "coarse-graining: the sums of the input's " << bad->first << " are not finite at grid point (" << i
+    << ", " << j << ", " << k << "), at (" << x.x() << ", " << x.y() << ", " << x.z()
+    << "): the input holds values too large to coarse-grain; expected SI values of a granular flow";
+  throw InputError(s.str());
 }
 
 // Standard error of the mean of each written field over the blocks of frames.

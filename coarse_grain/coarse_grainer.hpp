@@ -56,6 +56,7 @@ class CoarseGrainer {
   void close_block();
   std::vector<std::string> output_fields() const;
   std::vector<std::string> trackable_fields() const;
+  void check_finite(const Sums& total) const;
   void add_errors(Fields& fields) const;
   DerivationContext context() const;
   void set_parameters(Fields& fields, const DerivationContext& context) const;

@@ -1,6 +1,7 @@
 #include "coarse_grain/accumulation/sums.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace grainbridge::coarse_grain {
 
@@ -60,6 +61,24 @@ void Sums::to_mean() {
     for_each_contact_array(*this, [&](std::vector<double>& v) { scale(v, 1.0 / contact_frames); });
   frames = std::min<std::size_t>(frames, 1);
   contact_frames = std::min<std::size_t>(contact_frames, 1);
+}
+
+std::optional<std::pair<std::string, std::size_t>> Sums::first_non_finite() const {
+  const std::pair<const std::vector<double>*, const char*> arrays[] = {
+      {&mass, "mass"},
+      {&volume, "radius"},
+      {&momentum, "mass and velocity"},
+      {&momentum_flux, "mass and velocity"},
+      {&contact, "contact force and branch vector"},
+      {&capillary, "capillary force and branch vector"}};
+  const auto components = [&](const std::vector<double>& v) { return points == 0 ? 1 : v.size() / points; };
+  for (const auto& [v, inputs] : arrays)
+    for (std::size_t i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i])) return std::pair{std::string(inputs), i / components(*v)};
+  for (const auto& b : boundary)
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (!std::isfinite(b[i])) return std::pair{std::string("wall contact force"), i / 3};
+  return std::nullopt;
 }
 
 void Sums::clear() {

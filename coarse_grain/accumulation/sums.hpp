@@ -4,6 +4,9 @@
 // requested fields need are allocated and filled.
 #include <array>
 #include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace grainbridge::coarse_grain {
@@ -39,6 +42,9 @@ struct Sums {
   // no frames stays zero). The counts become 1, or 0 for a group with none.
   void to_mean();
   void clear();
+  // The first sum holding inf or nan, as the inputs it is made of ("velocity", ...), and the grid
+  // point; nothing when every sum is finite.
+  std::optional<std::pair<std::string, std::size_t>> first_non_finite() const;
   double* boundary_at(Boundary b, std::size_t point) { return &boundary[static_cast<int>(b)][3 * point]; }
 };
 

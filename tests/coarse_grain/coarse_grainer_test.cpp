@@ -8,6 +8,7 @@
 
 #include "cg_frames.hpp"
 #include "coarse_grain/fields/derived_fields.hpp"
+#include "common/error.hpp"
 
 namespace cg = grainbridge::coarse_grain;
 using namespace cg::testing;
@@ -197,5 +198,21 @@ TEST(CoarseGrainKineticStress, EqualsTheSumOfVelocityFluctuationsAboutTheLocalMe
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
         EXPECT_NEAR(fields.at("stress_kinetic").at(g, 3 * a + b), expected(a, b), 1e-12 * scale);
+  }
+}
+
+// Finite inputs that overflow the sums (1e300 m/s squares to inf in the momentum flux) are refused
+// naming the inputs and the grid point, not written as inf and nan among the nan of empty points.
+TEST(CoarseGrainOverflow, SumsThatAreNotFiniteAreRefusedNamingTheInputs) {
+  Frame f = random_frame(50, Vec3::Zero(), Vec3(10 * d, 10 * d, 5 * d), 13);
+  const auto config = config_for(f, settings(cg::KernelType::heaviside));
+  EXPECT_NO_THROW(coarse_grain({f}, config));
+  f.velocity[7] = Vec3(1e300, 0, 0);
+  try {
+    coarse_grain({f}, config);
+    FAIL() << "coarse-grained a velocity of 1e300 m/s";
+  } catch (const grainbridge::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mass and velocity are not finite at grid point"), std::string::npos) << what;
   }
 }
