@@ -161,6 +161,15 @@ void require_finite(const DumpBlock& block, const TextLines& lines, const std::v
     }
 }
 
+std::int64_t integer_at(const DumpBlock& block, const TextLines& lines, std::size_t row, std::size_t column) {
+  const double v = block.at(row, column);
+  const std::string name = "column '" + block.columns[column] + "': ";
+  if (v != std::floor(v)) lines.fail_at(block.first_row_line + row, name + "not an integer");
+  if (std::abs(v) > 0x1p53)
+    lines.fail_at(block.first_row_line + row, name + "expected an integer of magnitude at most 2^53");
+  return static_cast<std::int64_t>(v);
+}
+
 std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names) {
   for (const auto& name : names)
     for (std::size_t c = 0; c < block.columns.size(); ++c)

@@ -35,6 +35,10 @@ bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& 
 // spread through the fields (or, in a position, drop the particle from every grid cell).
 void require_finite(const DumpBlock& block, const TextLines& lines, const std::vector<std::size_t>& columns);
 
+// The value of row `row`, column `column` as an id: InputError naming the file, line and column
+// unless it is a whole number of magnitude at most 2^53 (beyond it the conversion is inexact).
+std::int64_t integer_at(const DumpBlock& block, const TextLines& lines, std::size_t row, std::size_t column);
+
 // Index of the first of `names` among the block's columns (case-insensitive), if any.
 std::optional<std::size_t> find_column(const DumpBlock& block, const std::vector<std::string>& names);
 

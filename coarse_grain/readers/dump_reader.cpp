@@ -133,17 +133,11 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
   f.step = b.step;
   f.time = frame_time(b, options, lines.file());
   for (std::size_t r : order) {
-    const double id = b.at(r, c.id);
-    if (id != std::floor(id))
-      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
-                       ": column 'id': not an integer");
-    if (std::abs(id) > 0x1p53)  // beyond it the conversion to an integer id is inexact or undefined
-      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
-                       ": column 'id': expected an integer of magnitude at most 2^53");
-    if (!f.id.empty() && static_cast<std::int64_t>(id) == f.id.back())
+    const std::int64_t id = integer_at(b, lines, r, c.id);
+    if (!f.id.empty() && id == f.id.back())
       throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
                        ": column 'id': duplicate id " + std::to_string(f.id.back()));
-    f.id.push_back(static_cast<std::int64_t>(id));
+    f.id.push_back(id);
     Vec3 x = row_vector(b, r, c.x);
     if (c.scaled)
       for (int d = 0; d < 3; ++d) x[d] = b.box_lo[d] + x[d] * (b.box_hi[d] - b.box_lo[d]);

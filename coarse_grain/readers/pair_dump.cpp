@@ -18,9 +18,8 @@ struct PairColumns {
   Columns force, normal, tangential, capillary, branch, x1, x2, contact_point;
   std::optional<std::size_t> bridge;
   // The partner of row r: its id, or for the wall of mesh m the wall id -1000 - m.
-  std::int64_t partner(const DumpBlock& b, std::size_t r) const {
-    return id2 ? static_cast<std::int64_t>(b.at(r, *id2))
-               : -1000 - static_cast<std::int64_t>(b.at(r, *mesh_id));
+  std::int64_t partner(const DumpBlock& b, const TextLines& lines, std::size_t r) const {
+    return id2 ? integer_at(b, lines, r, *id2) : -1000 - integer_at(b, lines, r, *mesh_id);
   }
 };
 
@@ -118,7 +117,7 @@ Vec3 branch_of(const DumpBlock& b, const PairColumns& c, std::size_t r, const Fr
                const TextLines& lines) {
   if (c.branch) return at3(b, r, *c.branch);
   if (c.x1 && c.x2) return at3(b, r, *c.x1) - at3(b, r, *c.x2);
-  const auto i = static_cast<std::int64_t>(b.at(r, c.id1)), j = c.partner(b, r);
+  const std::int64_t i = integer_at(b, lines, r, c.id1), j = c.partner(b, lines, r);
   const Vec3* xi = position_of(f, i);
   if (!xi)
     fail_at(lines, b.first_row_line + r,
@@ -136,7 +135,7 @@ FrameContacts to_contacts(const DumpBlock& b, const Frame& f, const TextLines& l
   require_finite(b, lines, used_columns(c));
   FrameContacts out;
   for (std::size_t r = 0; r < b.rows; ++r) {
-    out.pairs.push_back({static_cast<std::int64_t>(b.at(r, c.id1)), c.partner(b, r)});
+    out.pairs.push_back({integer_at(b, lines, r, c.id1), c.partner(b, lines, r)});
     const Vec3 branch = branch_of(b, c, r, f, lines);
     out.branch.push_back(branch);
     Vec3 fn, ft;

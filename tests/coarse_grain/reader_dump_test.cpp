@@ -344,6 +344,27 @@ TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
   contacts_error("otherstep.pairs",
                  "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n0\nITEM: ENTRIES id1 id2 fx fy fz\n",
                  "no entries for TIMESTEP 0");
+  // Ids are whole numbers: 1.5 had been truncated to particle 1, 1e300 cast to an undefined integer.
+  contacts_error("half_id1.pairs",
+                 pair_header + "ITEM: ENTRIES id1 id2 fx fy fz bx by bz\n1.5 2 0 0 1 0 0 1\n",
+                 ":6: column 'id1': not an integer");
+  contacts_error("huge_id2.pairs",
+                 pair_header + "ITEM: ENTRIES id1 id2 fx fy fz bx by bz\n1 1e300 0 0 1 0 0 1\n",
+                 ":6: column 'id2': expected an integer of magnitude at most 2^53");
+  contacts_error("half_id2_no_branch.pairs", pair_header + "ITEM: ENTRIES id1 id2 fx fy fz\n1 2.5 0 0 1\n",
+                 ":6: column 'id2': not an integer");
+  contacts_error("half_mesh.pairs",
+                 pair_header + "ITEM: ENTRIES id1 mesh_id fx fy fz cpx cpy cpz\n1 0.5 0 0 1 0 0 0\n",
+                 ":6: column 'mesh_id': not an integer");
+}
+
+TEST(DumpReader, IdsMustBeWholeNumbersWithinTwoToThe53) {
+  expect_input_error("half_id.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1.5 0 0 0 0 0 0 1 1\n",
+                     ":6: column 'id': not an integer");
+  expect_input_error("huge_id.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1e17 0 0 0 0 0 0 1 1\n",
+                     ":6: column 'id': expected an integer of magnitude at most 2^53");
 }
 
 }  // namespace
