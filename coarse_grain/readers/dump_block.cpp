@@ -55,15 +55,24 @@ void read_box(TextLines& lines, const std::string& item, DumpBlock& block) {
   block.has_box = true;
   block.box_line = lines.line_number();
   std::vector<std::string_view> flags;
-  for (auto w : split_words(std::string_view(item).substr(16)))
+  for (auto w : split_words(std::string_view(item).substr(16))) {
+    if (w == "xy") block.triclinic = true;
     if (w.size() == 2 && std::string_view("pfsm").find(w[0]) != std::string_view::npos) flags.push_back(w);
+  }
+  double* tilt[] = {&block.xy, &block.xz, &block.yz};
   for (int d = 0; d < 3; ++d) block.periodic[d] = flags.size() != 3 || flags[d][0] == 'p';
   for (int d = 0; d < 3; ++d) {
     const std::string line = expect_line(lines, "ITEM: BOX BOUNDS");
     const auto words = split_words(line);
-    if (words.size() < 2) lines.fail("ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
+    if (words.size() < (block.triclinic ? 3u : 2u))
+      lines.fail(block.triclinic ? "ITEM: BOX BOUNDS xy xz yz: expected 'lo hi tilt' on each of three lines"
+                                 : "ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
     block.box_lo[d] = parse_number(lines, words[0], "box lower bound");
     block.box_hi[d] = parse_number(lines, words[1], "box upper bound");
+    if (block.triclinic) {
+      *tilt[d] = parse_number(lines, words[2], "box tilt factor");
+      if (!std::isfinite(*tilt[d])) lines.fail("ITEM: BOX BOUNDS xy xz yz: expected a finite tilt factor");
+    }
     if (!std::isfinite(block.box_lo[d]) || !std::isfinite(block.box_hi[d]) ||
         block.box_lo[d] > block.box_hi[d])
       lines.fail("ITEM: BOX BOUNDS: expected finite bounds 'lo hi' with lo <= hi, found '" +
@@ -159,6 +168,19 @@ void require_finite(const DumpBlock& block, const TextLines& lines, const std::v
                                                      : v > 0       ? "inf"
                                                                    : "-inf"));
     }
+}
+
+std::array<double, 3> from_scaled(const DumpBlock& b, const std::array<double, 3>& s) {
+  double xlo = b.box_lo[0], xhi = b.box_hi[0], ylo = b.box_lo[1], yhi = b.box_hi[1];
+  if (b.triclinic) {
+    xlo -= std::min({0.0, b.xy, b.xz, b.xy + b.xz});
+    xhi -= std::max({0.0, b.xy, b.xz, b.xy + b.xz});
+    ylo -= std::min(0.0, b.yz);
+    yhi -= std::max(0.0, b.yz);
+  }
+  const double zlo = b.box_lo[2], lz = b.box_hi[2] - zlo;
+  return {xlo + s[0] * (xhi - xlo) + s[1] * b.xy + s[2] * b.xz, ylo + s[1] * (yhi - ylo) + s[2] * b.yz,
+          zlo + s[2] * lz};
 }
 
 std::int64_t integer_at(const DumpBlock& block, const TextLines& lines, std::size_t row, std::size_t column) {

@@ -24,8 +24,18 @@ struct DumpBlock {
   std::array<double, 3> box_lo{0, 0, 0}, box_hi{1, 1, 1};
   std::array<bool, 3> periodic{true, true, true};  // by the boundary flags (pp); true without flags
   std::size_t box_line = 0;                        // line of ITEM: BOX BOUNDS
+  // A triclinic box ("ITEM: BOX BOUNDS xy xz yz ..."): box_lo/hi are then its bounding box, as
+  // LAMMPS writes them, and these its tilt factors (m).
+  bool triclinic = false;
+  double xy = 0, xz = 0, yz = 0;
   double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
 };
+
+// A position given in fractions of the box (xs ys zs) in m. A triclinic box's edge vectors are
+// a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz) from its lower corner, which LAMMPS' bounding
+// box hides: xlo = xlo_bound - min(0, xy, xz, xy + xz), xhi = xhi_bound - max(0, xy, xz, xy + xz),
+// ylo = ylo_bound - min(0, yz), yhi = yhi_bound - max(0, yz) (LAMMPS manual, "Triclinic boxes").
+std::array<double, 3> from_scaled(const DumpBlock& block, const std::array<double, 3>& s);
 
 // Reads the next block, false at the end of the file. `rows_item` is "ATOMS" or "ENTRIES".
 bool read_dump_block(TextLines& lines, const std::string& rows_item, DumpBlock& block);

@@ -139,8 +139,10 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
                        ": column 'id': duplicate id " + std::to_string(f.id.back()));
     f.id.push_back(id);
     Vec3 x = row_vector(b, r, c.x);
-    if (c.scaled)
-      for (int d = 0; d < 3; ++d) x[d] = b.box_lo[d] + x[d] * (b.box_hi[d] - b.box_lo[d]);
+    if (c.scaled) {
+      const auto unscaled = from_scaled(b, {x[0], x[1], x[2]});
+      x = Vec3(unscaled[0], unscaled[1], unscaled[2]);
+    }
     check_in_box(b, c, lines, r, x);
     f.position.push_back(x);
     f.velocity.push_back(row_vector(b, r, c.v));

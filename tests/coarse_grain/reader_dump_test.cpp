@@ -255,8 +255,13 @@ TEST(DumpReader, PositionsFarOutsideTheBoxAreErrors) {
                      ":10: column 'z': the position -2.6 m");
   expect_input_error("far_zu.dump", block("pp pp ff", "xu yu zu", "0 0 2.6"), ":10: column 'zu'");
   expect_input_error("far_xs.dump", block("ff ff ff", "xs ys zs", "0.5 0.5 1e300"), ":10: column 'zs'");
-  expect_input_error("far_x_triclinic.dump", block("xy xz yz ff pp pp", "x y z", "3.5 0 0"),
-                     ":10: column 'x'");
+  expect_input_error(
+      "far_x_triclinic.dump",
+      "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz ff pp pp\n"
+      "-1 1 0.1\n-1 1 0\n0 0.5 0\nITEM: ATOMS id x y z vx vy vz radius mass\n1 3.5 0 0 0 0 0 1e-3 1e-6\n",
+      ":10: column 'x'");
+  expect_input_error("triclinic_no_tilt.dump", block("xy xz yz ff pp pp", "x y z", "0 0 0"),
+                     ":6: ITEM: BOX BOUNDS xy xz yz: expected 'lo hi tilt' on each of three lines");
   // Inside the margin, an unwrapped periodic image far away, a box without flags (maybe periodic)
   // for unwrapped positions, and no box at all: all read.
   const std::vector<std::pair<std::string, std::string>> fine = {

@@ -88,5 +88,25 @@ TEST(LiggghtsLocalDump, AColumnMapThatDoesNotFitIsAnInputErrorNamingTheCounts) {
   }
 }
 
+// A triclinic box's BOX BOUNDS line holds its bounding box and tilt factors; scaled positions are
+// fractions along the tilted edges. Both dumps (tests/data/README.md) hold the same four beads.
+TEST(LiggghtsDump, ScaledPositionsInATriclinicBoxLandWhereLiggghtsPutTheBeads) {
+  ReadOptions o;
+  o.format = DumpFormat::liggghts;
+  o.time_step = 1e-7;
+  const auto scaled = read_frames({data / "triclinic_scaled.dump"}, o);
+  const auto plain = read_frames({data / "triclinic.dump"}, o);
+  ASSERT_EQ(scaled.size(), 1u);
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(scaled[0].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(scaled[0].id[i], plain[0].id[i]);
+    // 6 printed digits of fractions of a 0.02 m box
+    EXPECT_LT((scaled[0].position[i] - plain[0].position[i]).norm(), 1e-8)
+        << "bead " << plain[0].id[i] << ": " << scaled[0].position[i].transpose() << " vs "
+        << plain[0].position[i].transpose();
+  }
+}
+
 }  // namespace
 }  // namespace grainbridge::coarse_grain
