@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "common/error.hpp"
+#include "common/thread_limit.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -208,7 +209,7 @@ Deposition::Deposition(const Kernel& kernel, const Coordinates& coordinates, con
     : kernel_(kernel),
       coordinates_(coordinates),
       grid_(grid),
-      threads_(threads),
+      threads_(team_size(threads, 0, "coarse-graining: CoarseGrainConfig::threads")),
       buffers_(std::make_unique<Buffers>()) {}
 Deposition::~Deposition() = default;
 Deposition::Deposition(Deposition&&) noexcept = default;

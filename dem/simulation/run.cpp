@@ -16,6 +16,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/snapshot_layout.hpp"
+#include "common/thread_limit.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/snapshot_writer.hpp"
 #include "dem/io/vtk_writer.hpp"
@@ -265,7 +266,7 @@ bool state_is_finite(const Simulation& sim) {
 void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
   const Communicator& comm = Communicator::world();
   const bool root = comm.rank() == 0;  // the rank that writes
-  const int threads = options.threads > 0 ? options.threads : omp_get_num_procs();
+  const int threads = team_size(options.threads, omp_get_num_procs(), "run: RunOptions::threads");
   omp_set_num_threads(threads);
   const std::filesystem::path out = options.output_directory;
   const std::string resolved = resolved_toml(scene);

@@ -216,3 +216,12 @@ TEST(CoarseGrainOverflow, SumsThatAreNotFiniteAreRefusedNamingTheInputs) {
     EXPECT_NE(what.find("mass and velocity are not finite at grid point"), std::string::npos) << what;
   }
 }
+
+TEST(CoarseGrainThreads, MoreThreadsThanTheLimitAreRefused) {
+  const Frame f = random_frame(10, Vec3::Zero(), Vec3(10 * d, 10 * d, 5 * d), 14);
+  auto config = config_for(f, settings(cg::KernelType::heaviside));
+  config.threads = 5000;
+  EXPECT_THROW(cg::CoarseGrainer{config}, grainbridge::InputError);
+  config.threads = 2;
+  EXPECT_NO_THROW(coarse_grain({f}, config));
+}

@@ -70,6 +70,23 @@ class RunOutput : public ::testing::Test {
   fs::path dir;
 };
 
+// The command line caps --threads; a program calling run_scene gets the same cap as bad input,
+// before any output, not libgomp's segmentation fault (common/thread_limit.hpp).
+TEST_F(RunOutput, MoreThreadsThanTheLimitAreRefusedBeforeAnyOutput) {
+  RunOptions o;
+  o.output_directory = dir;
+  o.threads = 100000;
+  std::ostringstream log;
+  try {
+    run_scene(dropped_beads(dir, 0.1), o, log);
+    FAIL() << "ran with 100000 threads";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("100000 threads; expected at most 1024"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "energy.csv"));
+}
+
 TEST_F(RunOutput, VtkFramesComeAtTheirOwnIntervalAndEnergyRowsAtEverySnapshot) {
   run(dropped_beads(dir, 0.1));
   EXPECT_EQ(files_starting(dir / "vtk", "particles_"), 4);  // t = 0, 0.04, 0.08 and the end
