@@ -130,17 +130,66 @@ LayerPhysics::SurfaceAndPlug LayerPhysics::surface_and_plug(double s, double h) 
   return {u_s, std::min(h, layer_->plug_depth(t))};
 }
 
+bool has_cohesion(const LayerProblem& p) {
+  if (p.surface_tension <= 0.0) return false;
+  switch (p.rheology.form) {
+    case RheologyForm::cohesive_stress:
+      return p.rheology.kappa_c > 0.0;
+    case RheologyForm::effective_pressure:
+      return p.rheology.kappa_p > 0.0;
+    case RheologyForm::tabulated:
+      return true;
+  }
+  return false;
+}
+
+namespace {
+
+double driving_slope(const LayerProblem& p) { return std::tan(p.theta) - p.total_slope_deficit(); }
+
+// The thickest layer the side walls let flow: mu_s + mu_w h / W = tan(theta) - slope deficit.
+double wall_limited_thickness(const LayerProblem& p) {
+  return (driving_slope(p) - p.rheology.dry.mu_s) * p.drum_depth / p.mu_w;
+}
+
+}  // namespace
+
+ShallowCause shallow_cause(const LayerProblem& p) {
+  if (p.rheology.dry.mu_s >= driving_slope(p)) return ShallowCause::stop_angle;
+  if (p.mu_w > 0.0 && (!has_cohesion(p) || wall_limited_thickness(p) <= p.h_min_d * p.grains.diameter))
+    return ShallowCause::side_walls;
+  return has_cohesion(p) ? ShallowCause::cohesion : ShallowCause::closing_thickness;
+}
+
 std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerProblem& p, double s) {
   std::ostringstream out;
   out << "theta = " << p.theta * rad_to_deg << " deg ";
-  if (failure == EquilibriumFailure::too_steep)
+  if (failure == EquilibriumFailure::too_steep) {
     out << "is too steep for the rheology: even the thinnest layer at s = " << s
         << " m slides faster than the bed feeds it (the basal friction would need mu >= mu_2 = "
         << p.rheology.dry.mu_2 << ")";
-  else
-    out << "is too shallow for the cohesion: no layer at s = " << s
-        << " m can carry the flux from the bed (it is thinner than its cohesive plug or below the stop "
-           "angle)";
+    return out.str();
+  }
+  out << "leaves no layer at s = " << s << " m that can carry the flux from the bed: ";
+  switch (shallow_cause(p)) {
+    case ShallowCause::stop_angle:
+      out << "it is below the stop angle, the driving tan(theta) - slope deficit = " << driving_slope(p)
+          << " not exceeding mu_s = " << p.rheology.dry.mu_s;
+      break;
+    case ShallowCause::side_walls: {
+      const double h = wall_limited_thickness(p);
+      out << "the side walls hold it: with their friction mu_w h / W (layer.mu_w = " << p.mu_w
+          << ", drum.depth W = " << p.drum_depth << " m) a layer flows only up to h = " << h << " m ("
+          << h / p.grains.diameter << " d), too thin for the flux";
+      break;
+    }
+    case ShallowCause::cohesion:
+      out << "it is too shallow for the cohesion (every such layer is thinner than its cohesive plug)";
+      break;
+    case ShallowCause::closing_thickness:
+      out << "no layer up to the bed's closing thickness carries it";
+      break;
+  }
   return out.str();
 }
 

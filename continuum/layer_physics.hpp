@@ -67,6 +67,16 @@ class LayerPhysics {
   std::unique_ptr<InclinedLayer> layer_;
 };
 
+// Whether the rheology adds cohesion at this surface tension.
+bool has_cohesion(const LayerProblem& problem);
+
+// Why no layer can flow (a too_shallow failure): the stop angle (tan(theta) - slope deficit <= mu_s);
+// the side walls, whose friction mu_w h / W stops every layer thick enough for the flux (in a dry
+// drum, or already in the thinnest layer); else the cohesion, or in a dry drum without walls the
+// closing thickness.
+enum class ShallowCause { stop_angle, side_walls, cohesion, closing_thickness };
+ShallowCause shallow_cause(const LayerProblem& problem);
+
 std::string equilibrium_failure_message(EquilibriumFailure failure, const LayerProblem& problem, double s);
 
 }  // namespace grainbridge::continuum

@@ -11,27 +11,16 @@
 namespace grainbridge::continuum {
 namespace {
 
-bool has_cohesion(const LayerProblem& p) {
-  if (p.surface_tension <= 0.0) return false;
-  switch (p.rheology.form) {
-    case RheologyForm::cohesive_stress:
-      return p.rheology.kappa_c > 0.0;
-    case RheologyForm::effective_pressure:
-      return p.rheology.kappa_p > 0.0;
-    case RheologyForm::tabulated:
-      return true;
-  }
-  return false;
-}
-
 // Cutting the grid to the first station with a local equilibrium needs one at the centre, where the
 // bed feeds most; without it there is no layer to start from.
 void check_centre_equilibrium(const LayerPhysics& physics, const LayerProblem& problem) {
   if (const auto centre = physics.equilibrium(0.0); centre.failure)
     throw RunError(equilibrium_failure_message(*centre.failure, problem, 0.0) +
-                   (*centre.failure == EquilibriumFailure::too_shallow
+                   (*centre.failure == EquilibriumFailure::too_steep
+                        ? "; no layer thickness balances gravity anywhere on the surface"
+                    : shallow_cause(problem) == ShallowCause::cohesion
                         ? "; the layer would be thinner than its plug everywhere"
-                        : "; no layer thickness balances gravity anywhere on the surface"));
+                        : ""));
 }
 
 // First station (upstream end towards the centre) where a local equilibrium exists.

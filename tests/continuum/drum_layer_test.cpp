@@ -172,6 +172,39 @@ TEST(CohesiveLayer, HmaxRisesMonotonicallyWithKappa) {
   }
 }
 
+// A layer that cannot flow names what holds it. The stop angle had been reported as "too shallow
+// for the cohesion" in a dry drum, and a drum too narrow for its wall friction the same way.
+TEST(NoFlowingLayer, TheMessageNamesTheStopAngleTheSideWallsOrTheCohesion) {
+  const auto failure = [](const LayerProblem& p) {
+    try {
+      local_equilibrium_thickness(p, 0.0);
+    } catch (const RunError& e) {
+      return std::string(e.what());
+    }
+    return std::string("a layer flows");
+  };
+  using testing::HasSubstr;
+  LayerProblem stopped = prototype(20, 15, false);  // tan 20 deg = 0.364 < mu_s = 0.38
+  EXPECT_EQ(shallow_cause(stopped), ShallowCause::stop_angle);
+  EXPECT_THAT(failure(stopped), HasSubstr("below the stop angle"));
+  // The walls let a layer flow up to h = (tan 30 deg - mu_s) W / mu_w: 1e-5 m (below the thinnest
+  // layer, 0.05 d = 1e-4 m) at mu_w = 100, 0.02 m at mu_w = 0.1, which the bed's flux overfills.
+  LayerProblem walls = prototype(30, 15, false);
+  walls.drum_depth = 0.01;
+  for (double mu_w : {100.0, 0.1}) {
+    walls.mu_w = mu_w;
+    EXPECT_EQ(shallow_cause(walls), ShallowCause::side_walls);
+    EXPECT_THAT(failure(walls), HasSubstr("the side walls hold it")) << "mu_w " << mu_w;
+  }
+  EXPECT_THAT(failure(walls), HasSubstr("a layer flows only up to h = 0.0197"));
+  walls.mu_w = 0.01;
+  EXPECT_GT(local_equilibrium_thickness(walls, 0.0), 0.0);
+  LayerProblem sticky = cohesive(22, 1.0, 0.3);  // tan 22 deg = 0.404 > mu_s, 1 N/m
+  EXPECT_EQ(shallow_cause(sticky), ShallowCause::cohesion);
+  EXPECT_THAT(failure(sticky), HasSubstr("too shallow for the cohesion"));
+  EXPECT_THAT(failure(cohesive(22, 0.0, 0.3)), testing::Not(HasSubstr("too shallow")));
+}
+
 TEST(CohesiveLayer, SanityValuesAtThirtyThreeDegrees) {
   const double wet = DrumLayerModel().solve(cohesive(33, 0.0365, 0.3)).h_max / d;
   const double wetter = DrumLayerModel().solve(cohesive(33, 0.146, 0.3)).h_max / d;

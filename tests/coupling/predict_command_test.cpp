@@ -110,7 +110,7 @@ TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
   const CommandResult run =
       predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.146 --theta-deg 15", dir);
   EXPECT_EQ(run.status, 1);
-  EXPECT_NE(run.err.find("too shallow for the cohesion"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("below the stop angle"), std::string::npos) << run.err;  // tan 15 deg < mu_s
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_FALSE(json["converged"].get<bool>());
   EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));

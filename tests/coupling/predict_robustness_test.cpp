@@ -17,7 +17,8 @@ namespace grainbridge {
 namespace {
 
 bool physical_failure(const std::string& message) {
-  for (const char* reason : {"too steep for the rheology", "too shallow for the cohesion", "the layer stops"})
+  for (const char* reason : {"too steep for the rheology", "too shallow for the cohesion",
+                             "below the stop angle", "the side walls hold it", "the layer stops"})
     if (message.find(reason) != std::string::npos) return true;
   return false;
 }
