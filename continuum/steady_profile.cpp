@@ -18,8 +18,6 @@ void check_centre_equilibrium(const LayerPhysics& physics, const LayerProblem& p
     throw RunError(equilibrium_failure_message(*centre.failure, problem, 0.0) +
                    (*centre.failure == EquilibriumFailure::too_steep
                         ? "; no layer thickness balances gravity anywhere on the surface"
-                    : shallow_cause(problem) == ShallowCause::cohesion
-                        ? "; the layer would be thinner than its plug everywhere"
                         : ""));
 }
 
