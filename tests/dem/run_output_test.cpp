@@ -144,6 +144,19 @@ TEST_F(RunOutput, AFreshRunReplacesTheEarlierRunInItsDirectory) {
   EXPECT_EQ(h5::File::open(dir / "checkpoint.h5").int_attribute("step"), 1000);  // the end, 0.02 s / 2e-5 s
 }
 
+// A run the guard stops before its first checkpoint leaves none: the earlier run's checkpoint,
+// which the stop message would point the user to, is gone with the rest of that run.
+TEST_F(RunOutput, AStoppedRunLeavesNoCheckpointOfTheEarlierRun) {
+  run(dropped_beads(dir, 0.1));
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.h5"));
+  Scene buried = dropped_beads(dir, 0.1);
+  buried.particles[0].position.y() = 0.1e-3;  // 90 % of its radius inside the plane
+  buried.max_overlap_ratio = 0.5;
+  EXPECT_THROW(run(buried), RunError);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.h5"));
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));  // the stopped run's own, written at the stop
+}
+
 // A directory where snapshots.h5 must go ends the run, and no half-made file is left beside it.
 TEST_F(RunOutput, ASnapshotFileThatCannotTakeItsPlaceEndsTheRunAndLeavesNoTemporaryFile) {
   fs::create_directories(dir / "snapshots.h5");
