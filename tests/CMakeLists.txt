@@ -56,6 +56,12 @@ add_test(NAME CrossCode.FrozenForcesAgreeWithLiggghts
          COMMAND sh ${PROJECT_SOURCE_DIR}/bench/cross_code/run.sh $<TARGET_FILE:grainbridge> ${CMAKE_BINARY_DIR}/cross_code_run)
 set_tests_properties(CrossCode.FrozenForcesAgreeWithLiggghts PROPERTIES SKIP_RETURN_CODE 77 LABELS cross_code)
 
+# The figure script's layer profiles with a case that has no flow depth (Debian's python3 with
+# matplotlib and numpy, test dependencies as for the report's figures).
+add_test(NAME Figures.LayerProfilesLeaveOutACaseWithoutFlowDepth
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/paper_figures_test.py)
+set_tests_properties(Figures.LayerProfilesLeaveOutACaseWithoutFlowDepth PROPERTIES LABELS coupling)
+
 # The sources match .clang-format (scripts/check_format.sh; clang-format is a test dependency).
 add_test(NAME Format.SourcesMatchClangFormat COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(Format.SourcesMatchClangFormat PROPERTIES LABELS common)
