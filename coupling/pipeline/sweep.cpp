@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "common/atomic_file.hpp"
@@ -71,6 +74,37 @@ std::string file_text_or_empty(const fs::path& path) {
   return text.str();
 }
 
+// What a step ran on, for a resume to tell a step it may keep from one it must run again: its
+// arguments (not the program's path, which a build elsewhere changes, nor a --restart, nor
+// --threads, which results do not depend on) and the contents of the small files it reads (a
+// case's scene, the rheology), hashed (FNV-1a, 64 bit).
+std::string inputs_fingerprint(const std::vector<std::string>& arguments,
+                               const std::vector<fs::path>& inputs) {
+  std::vector<std::string> kept;
+  for (std::size_t k = 0; k < arguments.size(); ++k)
+    if (arguments[k] == "--threads")
+      ++k;
+    else
+      kept.push_back(arguments[k]);
+  std::string text = command_line(kept);
+  for (const auto& f : inputs) text += '\0' + file_text_or_empty(f);
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
+  return hex.str();
+}
+
+constexpr std::string_view inputs_prefix = "inputs ";
+
+// The fingerprint a done file recorded; nothing for files written before they recorded one.
+std::optional<std::string> recorded_fingerprint(const fs::path& done) {
+  std::ifstream in(done);
+  for (std::string line; std::getline(in, line);)
+    if (line.starts_with(inputs_prefix)) return line.substr(inputs_prefix.size());
+  return std::nullopt;
+}
+
 // A DEM run's summary.json: total steps over the steps of its last segment (1 unless restarted).
 double restart_cost_factor(const std::optional<json>& summary) {
   const auto steps = number_at(summary, "steps"), segment = number_at(summary, "steps_this_run");
@@ -88,21 +122,28 @@ class CaseRunner {
 
   // Runs one step unless the case already failed (or, with resume, the step succeeded before: its
   // product exists and logs/NAME.done records the success; a failed step may leave a product).
+  // A resumed step is kept only if it ran on the same arguments and `inputs` (their contents) and
+  // no step of the case before it ran again: a predict made with an earlier calibration, or
+  // fields of a DEM run since replaced, are not kept.
   // A failed step fails the case unless it is optional (a diagnosis).
   // A DEM step names its `checkpoint`: on resume, a run that did not finish (killed, out of time)
   // continues from its last checkpoint instead of starting over, and its cost is scaled from the
   // last segment to the whole run (the killed segments' times are lost with their process).
   bool step(const std::string& name, std::vector<std::string> args, const fs::path& product,
-            bool optional = false, const fs::path& checkpoint = {}) {
+            bool optional = false, const fs::path& checkpoint = {},
+            const std::vector<fs::path>& inputs = {}) {
     if (!outcome_.ok()) return false;
+    const std::string fingerprint = inputs_fingerprint(args, inputs);
     args.insert(args.begin(), run_.executable.string());
     const fs::path done = outcome_.dir / "logs" / (name + ".done");
-    const bool keep = run_.resume || !run_missing_ || (name == "run" && run_.reuse_dem);
-    if (keep && fs::exists(product) && fs::exists(done)) {
+    const bool shared_dem = name == "run" && run_.reuse_dem;
+    if ((run_.resume || !run_missing_ || shared_dem) && fs::exists(product) && fs::exists(done) &&
+        (shared_dem || !run_missing_ || still_valid(done, fingerprint))) {
       commands_.push_back(command_line(args));
       outcome_.step_costs[name] = read_step_cost(done);
       return true;
     }
+    ran_ = true;
     const bool restart = run_.resume && run_missing_ && !checkpoint.empty() && fs::exists(checkpoint);
     if (restart) args.insert(args.end(), {"--restart", checkpoint.string()});
     commands_.push_back(command_line(args));
@@ -122,7 +163,8 @@ class CaseRunner {
           done, command_line(args) + "\n" + step_cost_line(outcome_.step_costs[name]) + "\n" +
                     (factor != 1.0
                          ? "restarted: cost scaled by " + argument_text(factor) + " from the last segment\n"
-                         : ""));
+                         : "") +
+                    std::string(inputs_prefix) + fingerprint + "\n");
       return true;
     }
     if (optional) return false;
@@ -132,10 +174,17 @@ class CaseRunner {
   }
 
  private:
+  // Done files from before fingerprints were recorded are kept as they were.
+  bool still_valid(const fs::path& done, const std::string& fingerprint) const {
+    const auto recorded = recorded_fingerprint(done);
+    return !ran_ && (!recorded || *recorded == fingerprint);
+  }
+
   const SweepRun& run_;
   CaseOutcome& outcome_;
   std::vector<std::string>& commands_;
   bool run_missing_;
+  bool ran_ = false;  // a step of this case ran in this sweep: the later ones run too
 };
 
 void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcome& c,
@@ -153,7 +202,7 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   // scene continues from its checkpoint; a fixed-step run (--steps counts from a restart) starts over.
   const bool killed = same_scene && !spec.steps && !fs::exists(c.dir / "run" / "summary.json");
   runner.step("run", run_args, c.dir / "run" / "summary.json", false,
-              killed ? c.dir / "run" / "checkpoint.h5" : fs::path());
+              killed ? c.dir / "run" / "checkpoint.h5" : fs::path(), {c.dir / "scene.toml"});
   // All the fields the data supports: calibration and analysis read different ones.
   std::vector<std::string> cg{"coarse-grain",  (c.dir / "run" / "snapshots.h5").string(),
                               "--out",         (c.dir / "fields.h5").string(),
@@ -297,7 +346,7 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
                                   dir.string()};
     if (theta) args.insert(args.end(), {"--theta-deg", argument_text(*theta)});
     args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
-    runner.step(name, args, dir / "prediction.json", optional);
+    runner.step(name, args, dir / "prediction.json", optional, {}, {out.rheology});
     return read_prediction(dir / "prediction.json");
   };
   c.h_max_continuum_dem_theta =

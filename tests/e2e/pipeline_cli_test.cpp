@@ -5,10 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -94,6 +96,38 @@ TEST(SweepCommand, ResumeRedoesOnlyTheStepsThatDidNotSucceed) {
   EXPECT_EQ(nlohmann::json::parse(in)["summary"]["cases_ok"].get<int>(), 2);
 }
 
+// The step names of calls.log, in order.
+std::vector<std::string> called_steps(const Workspace& w) {
+  std::ifstream calls(w.dir / "calls.log");
+  std::vector<std::string> steps;
+  for (std::string line; std::getline(calls, line);) steps.push_back(line.substr(0, line.find(' ')));
+  return steps;
+}
+
+// A prediction made with an earlier calibration is not kept: once the cases that failed analyse
+// on --resume, the calibration is fitted to more cases and every case is predicted with it. Had
+// the other cases kept theirs, the report would mix two rheologies under one file name.
+TEST(SweepCommand, ResumePredictsAgainWhenTheCalibrationChanged) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\n"
+         "rpm = [20.0, 30.0]\ntest_rpm = [20.0]\n";
+  const std::string sweep =
+      "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'";
+  EXPECT_EQ(w.grainbridge(sweep, "FAKE_ANALYZE_FAILS=0.073"), 1) << w.output();
+  fs::remove(w.dir / "calls.log");
+  ASSERT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
+  const std::vector<std::string> analyse_and_calibrate{"analyze", "analyze", "calibrate"};
+  auto steps = called_steps(w);
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), "predict"), 8) << w.output();  // 4 cases, 2 each
+  steps.erase(std::remove(steps.begin(), steps.end(), "predict"), steps.end());
+  EXPECT_EQ(steps, analyse_and_calibrate);
+  // Resumed again, the calibration comes out the same: every prediction is kept.
+  fs::remove(w.dir / "calls.log");
+  ASSERT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
+  EXPECT_EQ(called_steps(w), std::vector<std::string>{"calibrate"});
+}
+
 // A DEM run killed before it finished (no run.done) but past a checkpoint continues from the
 // checkpoint on --resume; a case whose run had finished is not run again.
 TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
@@ -142,8 +176,13 @@ TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
   ASSERT_EQ(w.grainbridge(sweep + " --resume"), 0) << w.output();
   std::ifstream again(w.dir / "calls.log");
   bool restarted = false;
-  for (std::string line; std::getline(again, line);) restarted |= line.find("--restart") != std::string::npos;
+  int runs_again = 0;
+  for (std::string line; std::getline(again, line);) {
+    restarted |= line.find("--restart") != std::string::npos;
+    runs_again += line.rfind("run ", 0) == 0;
+  }
   EXPECT_FALSE(restarted) << "a changed scene must start over";
+  EXPECT_EQ(runs_again, 2) << "the finished case's run is of the old scene too";
 }
 
 // A sweep run again into the same directory (not --resume) runs every step afresh, and each log
