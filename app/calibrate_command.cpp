@@ -188,10 +188,16 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
         a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
     check_file_path(out, "--out");
     check_file_path(json, a.json.empty() ? "the report beside --out," : "--json");
+    if (std::filesystem::weakly_canonical(json) == std::filesystem::weakly_canonical(out))
+      throw InputError("--json " + json.string() +
+                       ": the same file as --out; expected another file for the report");
     if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
     const auto result = cal::calibrate(case_inputs(a), a.options);
     cal::write_calibration(result, out, json);
-    if (!result.ok()) throw RunError(result.failure + " (selection per case in " + json.string() + ")");
+    if (!result.ok())
+      throw RunError(result.failure + " (selection per case in " + cal::failure_report_path(json).string() +
+                     "; an earlier " + out.filename().string() + " and " + json.filename().string() +
+                     " are left as they were)");
     print_summary(result, out.string(), json.string());
   });
 }

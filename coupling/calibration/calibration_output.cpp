@@ -179,12 +179,19 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   return j;
 }
 
+std::filesystem::path failure_report_path(const std::filesystem::path& json_path) {
+  return json_path.parent_path() / (json_path.stem().string() + ".failed" + json_path.extension().string());
+}
+
 void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
                        const std::filesystem::path& json_path) {
   for (const auto& path : {rheology_path, json_path})
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  if (result.ok()) write_text_atomically(rheology_path, rheology_toml(result));
-  write_text_atomically(json_path, calibration_json(result).dump(2) + "\n");
+  const std::string report = calibration_json(result).dump(2) + "\n";
+  if (!result.ok()) return write_text_atomically(failure_report_path(json_path), report);
+  write_text_atomically(rheology_path, rheology_toml(result));
+  write_text_atomically(json_path, report);
+  std::filesystem::remove(failure_report_path(json_path));
 }
 
 }  // namespace grainbridge::calibration

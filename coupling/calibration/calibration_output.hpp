@@ -19,7 +19,13 @@ std::string rheology_toml(const CalibrationResult& result);
 nlohmann::json calibration_json(const CalibrationResult& result);
 nlohmann::json estimate_json(const Estimate& e);
 
-// Writes both files atomically; calibration.json only (with its "error") when a fit failed.
+// Where a failed fit's report goes: beside `json_path`, "calibration.failed.json" for
+// "calibration.json", so that a failure never overwrites the report of an earlier good fit that
+// its rheology file names.
+std::filesystem::path failure_report_path(const std::filesystem::path& json_path);
+
+// Writes both files atomically and removes an earlier failure report; when a fit failed, only the
+// failure report (with its "error"), leaving an earlier good pair as it was.
 void write_calibration(const CalibrationResult& result, const std::filesystem::path& rheology_path,
                        const std::filesystem::path& json_path);
 

@@ -144,6 +144,8 @@ TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
                  {"--out " + file + "/r.toml: " + file + " exists and is not a directory"});
   expect_refused(calibrate + " --out " + out("r.toml") + " --json " + out("afile/c.json"),
                  {"--json " + file + "/c.json: " + file + " exists and is not a directory"});
+  expect_refused(calibrate + " --out " + out("r.toml") + " --json " + out("r.toml"),
+                 {"--json " + (dir_ / "r.toml").string() + ": the same file as --out"});
   expect_refused(calibrate + " --out " + out("adir"),
                  {"--out " + (dir_ / "adir").string() + ": is a directory"});
   expect_refused(

@@ -161,7 +161,30 @@ TEST(RealFieldsUpscaling, ANonConvergedFitWritesNoRheologyFile) {
   EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
   EXPECT_NE(read(w.dir / "calibrate.txt").find("did not converge"), std::string::npos)
       << read(w.dir / "calibrate.txt");
-  EXPECT_TRUE(json::parse(read(w.dir / "calibration.json")).contains("error"));
+  EXPECT_TRUE(json::parse(read(w.dir / "calibration.failed.json")).contains("error"));
+  EXPECT_FALSE(fs::exists(w.dir / "calibration.json"));
+}
+
+// A failed fit leaves an earlier good rheology file and its report as they were (the rheology's
+// comment points to that report), and the next good fit removes the failure report.
+TEST(RealFieldsUpscaling, AFailedFitLeavesTheEarlierGoodPairAlone) {
+  Workspace w;
+  const std::string calibrate =
+      "calibrate '" + (data / "gamma0_rpm10" / "fields.h5").string() + "' '" +
+      (data / "gamma0_rpm20" / "fields.h5").string() +
+      "' --surface-tension 0 0 --rpm 10 20 --drum-radius 0.04 --drum-depth 0.01 --interface-factor 3"
+      " --shear-rate-factor 6 --interface-distance-d 1 --out '" +
+      (w.dir / "rheology.toml").string() + "'";
+  ASSERT_EQ(run(calibrate, w.dir / "good.txt"), 0) << read(w.dir / "good.txt");
+  const std::string rheology = read(w.dir / "rheology.toml"), report = read(w.dir / "calibration.json");
+  EXPECT_EQ(run(calibrate + " --max-fit-iterations 1", w.dir / "bad.txt"), 1) << read(w.dir / "bad.txt");
+  EXPECT_NE(read(w.dir / "bad.txt").find("are left as they were"), std::string::npos)
+      << read(w.dir / "bad.txt");
+  EXPECT_EQ(read(w.dir / "rheology.toml"), rheology);
+  EXPECT_EQ(read(w.dir / "calibration.json"), report);
+  EXPECT_TRUE(json::parse(read(w.dir / "calibration.failed.json")).contains("error"));
+  ASSERT_EQ(run(calibrate, w.dir / "good.txt"), 0) << read(w.dir / "good.txt");
+  EXPECT_FALSE(fs::exists(w.dir / "calibration.failed.json"));
 }
 
 // predict --map: a grid in one process, one CSV row per point, the unsolvable points with their reason.
