@@ -66,6 +66,17 @@ void hold_from_rheology_file(const std::string& path, cal::CalibrationOptions& o
   u.source = "from " + path;
 }
 
+// A fields file given twice would count its cells twice: the fit would look twice as certain.
+void check_distinct_fields(const std::vector<cal::CaseInput>& cases) {
+  for (std::size_t k = 1; k < cases.size(); ++k)
+    for (std::size_t e = 0; e < k; ++e)
+      if (std::filesystem::weakly_canonical(cases[k].fields) ==
+          std::filesystem::weakly_canonical(cases[e].fields))
+        throw InputError("fields file " + cases[k].fields.string() + ": given twice (cases " +
+                         std::to_string(e + 1) + " and " + std::to_string(k + 1) +
+                         "); expected each case's fields once");
+}
+
 std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   const std::size_t n = a.fields.size();
   check_counts(a.surface_tension, n, "--surface-tension");
@@ -89,6 +100,7 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   if (!a.dry.empty())
     cases.push_back(
         {a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
+  check_distinct_fields(cases);
   return cases;
 }
 
@@ -196,8 +208,10 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
     cal::write_calibration(result, out, json);
     if (!result.ok())
       throw RunError(result.failure + " (selection per case in " + cal::failure_report_path(json).string() +
-                     "; an earlier " + out.filename().string() + " and " + json.filename().string() +
-                     " are left as they were)");
+                     (std::filesystem::exists(out) ? "; the earlier " + out.string() + " and " +
+                                                         json.filename().string() + " are left as they were"
+                                                   : "") +
+                     ")");
     print_summary(result, out.string(), json.string());
   });
 }

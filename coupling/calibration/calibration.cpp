@@ -123,12 +123,14 @@ void fit_cases(CalibrationResult& result, const CalibrationOptions& options, boo
                      " Levenberg-Marquardt iterations over " + std::to_string(result.dry->cells) + " cells" +
                      narrow_range_hint);
     // mu_s and I_0 are fitted as logarithms, so a law the cells do not constrain runs towards zero
-    // instead of failing: say so rather than write a rheology file no one can use.
+    // or, when the cells see no saturation (one rotation rate), mu_2 and I_0 run off together to
+    // a straight mu(I): say so rather than write a rheology file no one can use. A friction of 10
+    // (84 deg) or a saturation at I = 10 lies far outside dense granular flow.
     const auto& law = result.dry->law;
-    if (law.mu_s < 1e-3 || law.I_0 < 1e-6)
+    if (law.mu_s < 1e-3 || law.I_0 < 1e-6 || law.mu_2 > 10.0 || law.I_0 > 10.0)
       throw RunError("the dry mu(I) fit ran to a degenerate law (mu_s = " + std::to_string(law.mu_s) +
-                     ", I_0 = " + std::to_string(law.I_0) + ") over " + std::to_string(result.dry->cells) +
-                     " cells" + narrow_range_hint);
+                     ", mu_2 = " + std::to_string(law.mu_2) + ", I_0 = " + std::to_string(law.I_0) +
+                     ") over " + std::to_string(result.dry->cells) + " cells" + narrow_range_hint);
   } else {
     result.mu_i = *options.held_mu_i;
   }

@@ -114,8 +114,9 @@ TEST(CalibrationFromFields, AFitWithoutCellsFailsButStillReportsTheSelection) {
   EXPECT_EQ(result.cases[0].selection.selected, 0);
   EXPECT_GT(result.cases[0].selection.rejected_by.at(0).second, 0);
   write_calibration(result, tmp.path / "rheology.toml", tmp.path / "calibration.json");
-  EXPECT_FALSE(fs::exists(tmp.path / "rheology.toml"));  // never a rheology file from a failed fit
-  std::ifstream json(tmp.path / "calibration.json");
+  EXPECT_FALSE(fs::exists(tmp.path / "rheology.toml"));     // never a rheology file from a failed fit
+  EXPECT_FALSE(fs::exists(tmp.path / "calibration.json"));  // the report of a good fit's name
+  std::ifstream json(tmp.path / "calibration.failed.json");
   EXPECT_TRUE(nlohmann::json::parse(json).contains("error"));
 }
 

@@ -144,6 +144,10 @@ TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
                  {"--out " + file + "/r.toml: " + file + " exists and is not a directory"});
   expect_refused(calibrate + " --out " + out("r.toml") + " --json " + out("afile/c.json"),
                  {"--json " + file + "/c.json: " + file + " exists and is not a directory"});
+  expect_refused("calibrate " + fields() + " " + fields() +
+                     " --rpm 15 15 --surface-tension 0.0365 0.0365 --mu-from " + rheology() + " --out " +
+                     out("r.toml"),
+                 {"given twice (cases 1 and 2)"});
   expect_refused(calibrate + " --out " + out("r.toml") + " --json " + out("r.toml"),
                  {"--json " + (dir_ / "r.toml").string() + ": the same file as --out"});
   expect_refused(calibrate + " --out " + out("adir"),

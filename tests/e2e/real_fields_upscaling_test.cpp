@@ -165,6 +165,22 @@ TEST(RealFieldsUpscaling, ANonConvergedFitWritesNoRheologyFile) {
   EXPECT_FALSE(fs::exists(w.dir / "calibration.json"));
 }
 
+// Dry cells of one rotation rate see no saturation of mu(I): mu_2 and I_0 ran off together to
+// 7e9 and 2e10 with intervals of zero width, and exit 0. Such a law is refused, naming it.
+TEST(RealFieldsUpscaling, OneDryRotationRateGivesNoRheologyButADegenerateLawNamed) {
+  Workspace w;
+  const int status =
+      run("calibrate '" + (data / "gamma0_rpm10" / "fields.h5").string() +
+              "' --surface-tension 0 --rpm 10 --interface-factor 3 --shear-rate-factor 6 --out '" +
+              (w.dir / "rheology.toml").string() + "'",
+          w.dir / "calibrate.txt");
+  EXPECT_EQ(status, 1) << read(w.dir / "calibrate.txt");
+  EXPECT_NE(read(w.dir / "calibrate.txt").find("degenerate law (mu_s = "), std::string::npos)
+      << read(w.dir / "calibrate.txt");
+  EXPECT_NE(read(w.dir / "calibrate.txt").find("two or more rotation rates"), std::string::npos);
+  EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
+}
+
 // A failed fit leaves an earlier good rheology file and its report as they were (the rheology's
 // comment points to that report), and the next good fit removes the failure report.
 TEST(RealFieldsUpscaling, AFailedFitLeavesTheEarlierGoodPairAlone) {
