@@ -157,8 +157,23 @@ void fit_cases(CalibrationResult& result, const CalibrationOptions& options, boo
 
 // delta fitted with the calibrated layer model, read back through the rheology file's own reader
 // so that it is the model `predict` will solve.
+// The calibrated parameters read back as the rheology file predict will read. A value outside a
+// key's range (a negative mu_w from end-plate forces, a kappa_c that overflowed) is a fit that
+// failed on these inputs, not bad syntax in a file the user never wrote.
+continuum::RheologyFile calibrated_file(const CalibrationResult& result) {
+  try {
+    return continuum::parse_rheology_file(rheology_toml(result), "calibrated rheology");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    const auto key = what.find("key '");
+    throw RunError("the calibration gave a rheology outside its ranges: " +
+                   (key == std::string::npos ? what : what.substr(key)) +
+                   " (do each case's --rpm and --surface-tension belong to its fields file?)");
+  }
+}
+
 void fit_slope_deficits(CalibrationResult& result) {
-  const auto file = continuum::parse_rheology_file(rheology_toml(result), "calibrated rheology");
+  const auto file = calibrated_file(result);
   std::vector<DeficitCase> inputs;
   std::vector<CaseCalibration*> owners;
   for (auto& c : result.cases) {

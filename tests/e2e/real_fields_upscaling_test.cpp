@@ -181,6 +181,22 @@ TEST(RealFieldsUpscaling, OneDryRotationRateGivesNoRheologyButADegenerateLawName
   EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
 }
 
+// A wrong --rpm (0.1 for fields of 10 rpm) makes the end plates' friction negative in the layer
+// measure. The fit fails naming the key and the likely cause, not the line of an internal file.
+TEST(RealFieldsUpscaling, ACalibrationOutsideTheRheologyRangesFailsNamingTheKey) {
+  Workspace w;
+  const int status =
+      run("calibrate '" + (data / "gamma0.0365_rpm10" / "fields.h5").string() + "' --rpm 0.1 --mu-from '" +
+              (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "rheology" / "jop_glass_beads.toml").string() +
+              "' --out '" + (w.dir / "rheology.toml").string() + "'",
+          w.dir / "calibrate.txt");
+  const std::string text = read(w.dir / "calibrate.txt");
+  EXPECT_EQ(status, 1) << text;
+  EXPECT_NE(text.find("outside its ranges: key 'layer.mu_w'"), std::string::npos) << text;
+  EXPECT_EQ(text.find("calibrated rheology:"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
+}
+
 // A failed fit leaves an earlier good rheology file and its report as they were (the rheology's
 // comment points to that report), and the next good fit removes the failure report.
 TEST(RealFieldsUpscaling, AFailedFitLeavesTheEarlierGoodPairAlone) {
