@@ -1,4 +1,6 @@
 #include <cmath>
+#include <sstream>
+#include <string_view>
 
 #include "coarse_grain/fields/fields.hpp"
 #include "common/atomic_file.hpp"
@@ -104,10 +106,41 @@ h5::Location fields_group(const h5::File& file) {
   return file.group("fields");
 }
 
+// The attributes that are sizes or counts: positive, or for the liquid and the counts of blocks
+// at least zero. Every attribute is finite. A fields file edited or written elsewhere with a zero
+// or nan diameter had been read as if the attribute were absent, or not noticed at all.
+bool must_be_positive(std::string_view name) {
+  for (std::string_view p :
+       {"width", "cutoff", "mean_diameter", "particle_density", "averaged_measure", "frames"})
+    if (name == p) return true;
+  return false;
+}
+
+bool must_be_non_negative(std::string_view name) {
+  for (std::string_view p :
+       {"surface_tension", "contact_angle", "capillary_force_scale", "blocks", "block_frames", "strip_width"})
+    if (name == p) return true;
+  return false;
+}
+
 std::map<std::string, double> parameters_of(const h5::Location& root) {
   std::map<std::string, double> out;
-  for (const char* name : parameter_names)
-    if (root.has_attribute(name)) out[name] = root.double_attribute(name);
+  for (const char* name : parameter_names) {
+    if (!root.has_attribute(name)) continue;
+    const double v = root.double_attribute(name);
+    const bool bad = !std::isfinite(v) || (must_be_positive(name) && !(v > 0.0)) ||
+                     (must_be_non_negative(name) && !(v >= 0.0));
+    if (bad) {
+      std::ostringstream what;
+      what << "attribute '" << name << "' = " << v << ": expected a finite"
+           << (must_be_positive(name)       ? " positive"
+               : must_be_non_negative(name) ? " non-negative"
+                                            : "")
+           << " number";
+      root.fail(what.str());
+    }
+    out[name] = v;
+  }
   return out;
 }
 

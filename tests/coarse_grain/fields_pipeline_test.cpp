@@ -269,6 +269,33 @@ TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
 
 // A file written by another tool (h5py) holds only the cell-centre coordinates: the grid comes
 // from them, and coordinates that are not evenly spaced are refused with the dataset named.
+// An attribute that is there but not a number it can be (a zero or nan diameter, a negative
+// width) is an error naming it; it had read as absent, or been used as it was.
+TEST(FieldsFile, AttributesOutOfTheirRangeAreRefusedNamingThem) {
+  const Frame f = packing_with_contacts(6);
+  const auto good = coarse_grain_frames({f}, config_for(f, cg::CoarseGrainSettings{}));
+  const auto refusal = [&](const std::string& name, double value) {
+    auto fields = good;
+    fields.parameters[name] = value;
+    const auto path = temp_path("spoilt_" + name + ".h5");
+    cg::write_fields(fields, path);
+    try {
+      cg::read_fields(path);
+    } catch (const grainbridge::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read without an error");
+  };
+  EXPECT_NE(
+      refusal("mean_diameter", 0.0).find("attribute 'mean_diameter' = 0: expected a finite positive number"),
+      std::string::npos);
+  EXPECT_NE(refusal("mean_diameter", std::nan("")).find("'mean_diameter' = nan"), std::string::npos);
+  EXPECT_NE(refusal("width", -1e-3).find("'width' = -0.001"), std::string::npos);
+  EXPECT_NE(refusal("surface_tension", -1.0).find("finite non-negative number"), std::string::npos);
+  EXPECT_NE(refusal("z_min", INFINITY).find("'z_min' = inf: expected a finite number"), std::string::npos);
+  EXPECT_EQ(refusal("z_min", -1.0), "read without an error");
+}
+
 TEST(FieldsFile, GridFromCoordinatesAloneWhenTheGridAttributesAreAbsent) {
   const auto path = temp_path("coordinates_only.h5");
   const std::vector<double> x{0.5e-3, 1.5e-3, 2.5e-3}, y{-1.0e-3, 1.0e-3};
