@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "coarse_grain/fields/fields.hpp"
 #include "common/error.hpp"
 #include "common/output_path.hpp"
 #include "coupling/report/figures.hpp"
@@ -14,6 +15,7 @@
 namespace grainbridge::cli {
 
 namespace fs = std::filesystem;
+namespace cg = coarse_grain;
 namespace report = coupling::report;
 
 namespace {
@@ -34,10 +36,23 @@ fs::path analysis_file(const fs::path& run) {
   return run / "analysis.json";
 }
 
+// One run given twice would count twice in every fit.
+void check_distinct(const std::vector<fs::path>& analyses) {
+  for (std::size_t k = 1; k < analyses.size(); ++k)
+    for (std::size_t e = 0; e < k; ++e)
+      if (fs::weakly_canonical(analyses[k]) == fs::weakly_canonical(analyses[e]))
+        throw InputError(analyses[k].string() + ": given twice (runs " + std::to_string(e + 1) + " and " +
+                         std::to_string(k + 1) + "); expected each run once");
+}
+
 void make_report(const ReportOptions& o) {
   check_directory_path(o.out, "--out");
+  if (o.fields) cg::read_fields_parameters(*o.fields);  // a file that is not one: bad input, before any work
+  std::vector<fs::path> analyses;
+  for (const auto& run : o.runs) analyses.push_back(analysis_file(run));
+  check_distinct(analyses);
   std::vector<report::RunRecord> records;
-  for (const auto& run : o.runs) records.push_back(report::read_run_record(analysis_file(run)));
+  for (const auto& a : analyses) records.push_back(report::read_run_record(a));
   const auto built = report::build_report(std::move(records));
   report::write_report(built, o.out);
   std::cout << "wrote " << (o.out / "report.csv").string() << " and " << (o.out / "report.json").string()

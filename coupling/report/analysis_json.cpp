@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "common/error.hpp"
 
@@ -103,6 +104,34 @@ json parameters_json(const analysis::DrumAnalysisOptions& o) {
           {"segment_length_d", o.depth.segment_length_d}};
 }
 
+// The report's numbers within what a drum analysis can give: an angle in [0, 90] deg, depths,
+// speeds and dimensionless numbers finite and not negative. An edited or broken analysis.json
+// (theta = 1e300, gamma = -1) had entered the fits as it was.
+void check_ranges(const RunRecord& r, const std::filesystem::path& path) {
+  const auto fail = [&](const char* key, double v, const char* expected) {
+    std::ostringstream s;
+    s << path.string() << ": key '" << key << "' = " << v << ": expected " << expected;
+    throw InputError(s.str());
+  };
+  if (!(r.theta_deg >= 0.0 && r.theta_deg <= 90.0))
+    fail("repose_angle_deg", r.theta_deg, "an angle in [0, 90] deg");
+  const std::pair<const char*, std::optional<double>> non_negative[] = {
+      {"h_max", r.h_max},
+      {"h_max_d", r.h_max_d},
+      {"surface_tension", r.surface_tension},
+      {"Fr", r.Fr},
+      {"Bo", r.Bo},
+      {"We", r.We},
+      {"We_paper", r.We_paper},
+      {"C_E", r.C_E}};
+  for (const auto& [key, v] : non_negative)
+    if (v && !(std::isfinite(*v) && *v >= 0.0)) fail(key, *v, "a finite number >= 0");
+  if (r.omega_rpm && !(std::isfinite(*r.omega_rpm) && *r.omega_rpm > 0.0))
+    fail("omega_rpm", *r.omega_rpm, "a finite number > 0");
+  if (r.surface_slope_deg && !(*r.surface_slope_deg >= -90.0 && *r.surface_slope_deg <= 90.0))
+    fail("surface_slope_deg", *r.surface_slope_deg, "an angle in [-90, 90] deg");
+}
+
 template <class Required>
 void fill_record(const json& j, RunRecord& r, const Required& required) {
   r.theta_deg = required("repose_angle_deg");
@@ -148,6 +177,7 @@ RunRecord read_run_record(const std::filesystem::path& path) {
   } catch (const json::exception& e) {
     throw InputError(path.string() + ": expected numbers for the report keys (" + e.what() + ")");
   }
+  check_ranges(r, path);
   return r;
 }
 

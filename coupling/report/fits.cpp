@@ -45,7 +45,7 @@ std::optional<LineWithR2> fit_line_r2(std::span<const double> x, std::span<const
 
 std::optional<double> pearson(std::span<const double> x, std::span<const double> y) {
   check_same_length(x, y);
-  if (x.size() < 2) return std::nullopt;
+  if (x.size() < 3) return std::nullopt;  // two points are always on a line: r = +-1 says nothing
   const double mx = mean(x), my = mean(y);
   double sxy = 0.0;
   for (std::size_t k = 0; k < x.size(); ++k) sxy += (x[k] - mx) * (y[k] - my);

@@ -63,4 +63,5 @@ TEST(Pearson, MatchesHandComputedValues) {
   // deviations (-2 -1 0 1 2) and (-1 -2 1 0 2): sxy = 8, sxx = syy = 10
   EXPECT_NEAR(*pearson(x, std::vector<double>{2, 1, 4, 3, 5}), 0.8, 1e-12);
   EXPECT_FALSE(pearson(x, std::vector<double>(5, 1.0)));
+  EXPECT_FALSE(pearson(std::vector<double>{1, 2}, std::vector<double>{3, 1}));  // -1 from two runs
 }

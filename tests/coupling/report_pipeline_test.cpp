@@ -236,6 +236,43 @@ TEST(ReportCommand, RejectsAFileThatIsNotAnAnalysis) {
   EXPECT_NE(result.output.find("repose_angle_deg"), std::string::npos) << result.output;
 }
 
+// Inputs that would enter the fits as garbage are refused naming the file and key: a run given
+// twice, values no drum analysis gives, a --fields file that is not one.
+TEST(ReportCommand, RefusesRepeatedRunsImpossibleValuesAndABadFieldsFile) {
+  const nlohmann::json good = {{"repose_angle_deg", 35.0},
+                               {"h_max", 0.01},
+                               {"h_max_d", 5.0},
+                               {"omega_rpm", 15.0},
+                               {"surface_tension", 0.073}};
+  const auto write = [](const std::string& name, const nlohmann::json& j) {
+    const auto path = scratch(name);
+    std::ofstream(path) << j.dump();
+    return path.string();
+  };
+  const std::string a = write("good_a.json", good),
+                    out = " --no-figures --out " + scratch("refused").string();
+  auto twice = run("report " + a + " " + a + out);
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.output.find("given twice (runs 1 and 2)"), std::string::npos) << twice.output;
+  auto steep = good;
+  steep["repose_angle_deg"] = 1e300;
+  auto impossible = run("report " + write("steep.json", steep) + out);
+  EXPECT_EQ(impossible.status, 2);
+  EXPECT_NE(impossible.output.find("key 'repose_angle_deg' = 1e+300: expected an angle in [0, 90] deg"),
+            std::string::npos)
+      << impossible.output;
+  auto negative = good;
+  negative["surface_tension"] = -1.0;
+  EXPECT_NE(run("report " + write("negative.json", negative) + out).output.find("key 'surface_tension' = -1"),
+            std::string::npos);
+  const auto junk = scratch("junk_fields.h5");
+  std::ofstream(junk) << "junk";
+  auto fields =
+      run("report " + a + " --out " + scratch("refused_fields").string() + " --fields " + junk.string());
+  EXPECT_EQ(fields.status, 2) << fields.output;
+  EXPECT_FALSE(fs::exists(scratch("refused_fields") / "report.json"));
+}
+
 TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
   const auto fields = scratch("figure_fields.h5"), analysis = scratch("figure_analysis.json");
   write_fields(fields);
