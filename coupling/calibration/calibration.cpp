@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "common/error.hpp"
 #include "common/scales.hpp"
@@ -32,6 +33,33 @@ double capillary_contact_angle(const CalibrationOptions& options, const FieldsCe
   return given.value_or(fields.contact_angle.value_or(0.0));
 }
 
+// The surface tension given for a case, and the F0 it makes with the contact angle and the
+// grain, must be those the fields were coarse-grained with: the fields' reduced pressure and the
+// fitted kappa_c share that scale. A file that records neither is taken as given.
+void check_capillary_scale(const CaseInput& input, const FieldsCells& fields, double contact_angle) {
+  const auto differ = [](double a, double b) {
+    return std::abs(a - b) > 1e-6 * std::max(std::abs(a), std::abs(b));
+  };
+  std::ostringstream what;
+  what << input.fields.string() << ": ";
+  if (fields.surface_tension && differ(*fields.surface_tension, input.surface_tension)) {
+    what << "coarse-grained with surface tension " << *fields.surface_tension
+         << " N/m, --surface-tension gives " << input.surface_tension
+         << " N/m; expected the fields' own value";
+    throw InputError(what.str());
+  }
+  if (!fields.capillary_force_scale || input.surface_tension <= 0.0) return;
+  const double f0 = capillary_force_scale(input.surface_tension, fields.particle_diameter, contact_angle);
+  if (differ(f0, *fields.capillary_force_scale)) {
+    what << "coarse-grained with the capillary force scale F0 = " << *fields.capillary_force_scale
+         << " N; gamma = " << input.surface_tension << " N/m, contact angle "
+         << contact_angle * 180.0 / std::numbers::pi << " deg and d = " << fields.particle_diameter
+         << " m give " << f0
+         << " N: the capillary scales would differ (--contact-angle-deg, --particle-diameter)";
+    throw InputError(what.str());
+  }
+}
+
 CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& options) {
   FieldsCellsOptions read;
   read.omega = grainbridge::rpm_to_rad_per_s(input.omega_rpm);
@@ -59,6 +87,7 @@ CaseCalibration select_case(const CaseInput& input, const CalibrationOptions& op
   out.phi_bed = fields.phi_bed;
   out.phi_layer = fields.phi_layer;
   out.contact_angle = capillary_contact_angle(options, fields, input.fields);
+  check_capillary_scale(input, fields, out.contact_angle);
   out.stress_scale =
       capillary_stress_scale(input.surface_tension, fields.particle_diameter, out.contact_angle);
   out.layer = measure_layer(

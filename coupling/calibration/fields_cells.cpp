@@ -82,8 +82,13 @@ FieldsCells read_fields_cells(const std::filesystem::path& path, const FieldsCel
   out.particle_diameter = parameter_or(root, "mean_diameter", options.particle_diameter);
   out.particle_density = parameter_or(root, "particle_density", options.particle_density);
   out.width = parameter_or(root, "width", 0.0);
-  if (const auto it = root.parameters.find("contact_angle"); it != root.parameters.end())
-    out.contact_angle = it->second;
+  const auto recorded = [&](const char* name) {
+    const auto it = root.parameters.find(name);
+    return it == root.parameters.end() ? std::nullopt : std::optional(it->second);
+  };
+  out.contact_angle = recorded("contact_angle");
+  out.surface_tension = recorded("surface_tension");
+  out.capillary_force_scale = recorded("capillary_force_scale");
   if (out.particle_diameter <= 0.0)
     throw InputError(path.string() + ": no mean_diameter attribute: give --particle-diameter");
   if (out.particle_density <= 0.0)

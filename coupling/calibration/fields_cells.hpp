@@ -29,9 +29,10 @@ struct FieldsCells {
   double particle_density = 0.0;
   double width = 0.0;                   // CG kernel width from the file, 0 if not recorded
   std::optional<double> contact_angle;  // rad, of the file's capillary force scale when it records one
-  double phi_bed = 0.0;                 // median solid fraction of the non-flowing dense cells
-  double phi_layer = 0.0;               // mean solid fraction of the flowing cells below the surface
-  std::vector<std::string> notes;       // what was missing or assumed
+  std::optional<double> surface_tension, capillary_force_scale;  // N/m, N: when the file records them
+  double phi_bed = 0.0;            // median solid fraction of the non-flowing dense cells
+  double phi_layer = 0.0;          // mean solid fraction of the flowing cells below the surface
+  std::vector<std::string> notes;  // what was missing or assumed
 };
 
 // InputError naming the file and dataset when a required dataset is missing or misshaped.

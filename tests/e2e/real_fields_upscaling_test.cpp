@@ -197,6 +197,24 @@ TEST(RealFieldsUpscaling, ACalibrationOutsideTheRheologyRangesFailsNamingTheKey)
   EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
 }
 
+// The fields record the surface tension and F0 they were coarse-grained with (not the angle): a
+// case given another gamma, or an angle that changes F0, would put kappa_c on another scale.
+TEST(RealFieldsUpscaling, ASurfaceTensionOrContactAngleContradictingTheFieldsIsRefused) {
+  Workspace w;
+  const std::string calibrate =
+      "calibrate '" + (data / "gamma0.0365_rpm10" / "fields.h5").string() + "' --rpm 10 --mu-from '" +
+      (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "rheology" / "jop_glass_beads.toml").string() +
+      "' --out '" + (w.dir / "rheology.toml").string() + "'";
+  EXPECT_EQ(run(calibrate + " --surface-tension 0.073", w.dir / "gamma.txt"), 2);
+  EXPECT_NE(read(w.dir / "gamma.txt").find("coarse-grained with surface tension 0.0365 N/m"),
+            std::string::npos)
+      << read(w.dir / "gamma.txt");
+  EXPECT_EQ(run(calibrate + " --surface-tension 0.0365 --contact-angle-deg 30", w.dir / "angle.txt"), 2);
+  EXPECT_NE(read(w.dir / "angle.txt").find("the capillary scales would differ"), std::string::npos)
+      << read(w.dir / "angle.txt");
+  EXPECT_FALSE(fs::exists(w.dir / "rheology.toml"));
+}
+
 // A failed fit leaves an earlier good rheology file and its report as they were (the rheology's
 // comment points to that report), and the next good fit removes the failure report.
 TEST(RealFieldsUpscaling, AFailedFitLeavesTheEarlierGoodPairAlone) {
