@@ -1,6 +1,8 @@
 #include "coupling/pipeline/sweep_spec.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -24,6 +26,12 @@ std::string number_text(double v) {
   std::ostringstream s;
   s << std::setprecision(6) << v;
   return s.str();
+}
+
+// The shortest text that reads back as `v`, to tell apart values that number_text does not.
+std::string exact_text(double v) {
+  std::array<char, 32> text{};
+  return {text.data(), std::to_chars(text.data(), text.data() + text.size(), v).ptr};
 }
 
 void option(std::vector<std::string>& out, const std::string& flag, const std::optional<double>& v) {
@@ -70,8 +78,21 @@ void interface_options(const TomlTable& t, SweepSpec& spec) {
 
 }  // namespace
 
-std::string SweepCase::name() const {
-  return "gamma" + number_text(surface_tension) + "_rpm" + number_text(omega_rpm);
+std::string gamma_name(double surface_tension) { return "gamma" + number_text(surface_tension); }
+std::string rpm_name(double rpm) { return "rpm" + number_text(rpm); }
+
+std::string SweepCase::name() const { return gamma_name(surface_tension) + "_" + rpm_name(omega_rpm); }
+
+void check_distinct_names(const TomlTable& t, std::string_view key, const std::vector<double>& values,
+                          const std::function<std::string(double)>& name) {
+  for (std::size_t k = 1; k < values.size(); ++k)
+    for (std::size_t j = 0; j < k; ++j) {
+      if (name(values[j]) != name(values[k])) continue;
+      if (values[j] == values[k])
+        t.fail(key, "distinct values; " + exact_text(values[k]) + " is given twice");
+      t.fail(key, "values of distinct names; " + exact_text(values[j]) + " and " + exact_text(values[k]) +
+                      " are both named " + name(values[k]));
+    }
 }
 
 // Grid values equal to round-off (a value written as 0.073 and as 7.3e-2).
@@ -141,13 +162,10 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   grid->finish();  // a misspelt key first: it is why a required one is missing
   for (const auto& [key, values] : {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}})
     if (values->empty()) grid->fail(key, "an array of at least one number >= 0");
-  // A value twice would give two cases of one name, run into one directory.
-  for (const auto& [key, values] :
-       {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}, std::pair{"test_rpm", &test_rpm},
-        std::pair{"test_surface_tension", &test_gamma}})
-    for (std::size_t k = 1; k < values->size(); ++k)
-      if (contains(std::span(values->data(), k), (*values)[k]))
-        grid->fail(key, "distinct values; " + number_text((*values)[k]) + " is given twice");
+  check_distinct_names(*grid, "surface_tension", gamma, gamma_name);
+  check_distinct_names(*grid, "rpm", rpm, rpm_name);
+  check_distinct_names(*grid, "test_rpm", test_rpm, rpm_name);
+  check_distinct_names(*grid, "test_surface_tension", test_gamma, gamma_name);
   // A held-out value the grid does not have would hold out nothing, silently.
   for (const auto& [key, held_out, values] :
        {std::tuple{"test_rpm", &test_rpm, &rpm}, std::tuple{"test_surface_tension", &test_gamma, &gamma}})

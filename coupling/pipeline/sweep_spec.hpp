@@ -20,6 +20,15 @@ struct SweepCase {
   std::string name() const;    // gamma0.073_rpm15
 };
 
+// The parts of a case's name, with 6 significant digits: "gamma0.073", "rpm15".
+std::string gamma_name(double surface_tension);
+std::string rpm_name(double rpm);
+
+// Refuses two values of `key` that give one name (`name(value)`): names keep 6 significant
+// digits, so values apart by less would run into one directory.
+void check_distinct_names(const TomlTable& t, std::string_view key, const std::vector<double>& values,
+                          const std::function<std::string(double)>& name);
+
 struct SweepSpec {
   std::string name;
   std::string description;

@@ -125,8 +125,8 @@ TEST(SweepSpecFile, ReadsTheGridAndRejectsUnknownKeys) {
   EXPECT_THROW(read_sweep_spec(tmp.path / "noscene.toml"), InputError);
 }
 
-// A value twice made two cases of one name run into one directory; a held-out value the grid does
-// not have held out nothing.
+// A value twice made two cases of one name run into one directory, and so did two values that
+// differ below the name's 6 digits; a held-out value the grid does not have held out nothing.
 TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
   TempDir tmp("grid");
   write(tmp.path / "scene.toml", base_scene);
@@ -143,6 +143,10 @@ TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
           "key 'grid.surface_tension': expected distinct values");
   refused("surface_tension = [0.0]\nrpm = [10.0, 20.0, 10.0]\n",
           "key 'grid.rpm': expected distinct values; 10");
+  refused("surface_tension = [0.0]\nrpm = [10.0, 20.0, 10.0000001]\n",
+          "key 'grid.rpm': expected values of distinct names; 10 and 10.0000001 are both named rpm10");
+  refused("surface_tension = [0.073, 0.0730000001]\nrpm = [10.0]\n",
+          "key 'grid.surface_tension': expected values of distinct names; 0.073 and 0.0730000001");
   refused("surface_tension = [0.0]\nrpm = [10.0, 20.0]\ntest_rpm = [15.0]\n", "key 'grid.test_rpm'");
   refused("surface_tension = [0.0, 0.05]\nrpm = [10.0]\ntest_surface_tension = [0.073]\n",
           "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073");
