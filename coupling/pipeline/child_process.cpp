@@ -34,11 +34,16 @@ std::string command_line(const std::vector<std::string>& argv) {
 
 namespace {
 
-std::string last_line(const fs::path& log) {
+// CLI11 ends an option error with "Run with --help for more information.", below the message.
+bool cli_trailer(const std::string& line) {
+  return line.starts_with("Run with ") && line.ends_with(" for more information.");
+}
+
+std::string message_line(const fs::path& log) {
   std::ifstream in(log);
   std::string line, last;
   while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+    if (line.find_first_not_of(" \t\r") != std::string::npos && !cli_trailer(line)) last = line;
   return last;
 }
 
@@ -86,7 +91,7 @@ StepResult run_step(const std::vector<std::string>& argv, const fs::path& log, L
   if (spawned != 0)
     result.last_error = "cannot start " + argv.front();
   else if (result.exit_code != 0)
-    result.last_error = last_line(log);
+    result.last_error = message_line(log);
   return result;
 }
 

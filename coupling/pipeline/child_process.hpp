@@ -9,7 +9,7 @@ namespace grainbridge::pipeline {
 
 struct StepResult {
   int exit_code = 0;           // the child's status, 128 + signal when killed
-  std::string last_error;      // last non-empty line of the log when the step failed
+  std::string last_error;      // why it failed: the log's last line, above CLI11's "Run with --help" trailer
   double wall_time = 0.0;      // s
   double cpu_time = 0.0;       // s, user + system of the child and its threads
   long peak_memory_bytes = 0;  // the child's maximum resident set size
