@@ -54,13 +54,19 @@ std::vector<std::string> coarse_grain_options(const TomlTable& t) {
   return out;
 }
 
+// The bounds are those of calibrate's own options (app/calibrate_command.cpp), so that a value it
+// would refuse is refused here, before any DEM runs.
 std::vector<std::string> calibrate_options(const TomlTable& t) {
+  const std::pair<const char*, Bounds> keys[] = {
+      {"shear_rate_factor", Bounds::positive()},       {"surface_distance_d", Bounds::non_negative()},
+      {"bed_fraction", Bounds::closed(0.0, 1.0)},      {"interface_distance_d", Bounds::non_negative()},
+      {"min_inertial_number", Bounds::non_negative()}, {"max_mu_error", Bounds::positive()},
+      {"wall_distance_widths", Bounds::non_negative()}};
   std::vector<std::string> out;
-  for (const char* key : {"shear_rate_factor", "surface_distance_d", "bed_fraction", "interface_distance_d",
-                          "min_inertial_number", "max_mu_error", "wall_distance_widths"}) {
+  for (const auto& [key, bounds] : keys) {
     std::string flag = std::string("--") + key;
     std::replace(flag.begin(), flag.end(), '_', '-');
-    option(out, flag, optional_number(t, key, Bounds::positive()));
+    option(out, flag, optional_number(t, key, bounds));
   }
   return out;
 }
@@ -155,13 +161,16 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   }
   const auto grid = root.table("grid");
   if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
-  const auto gamma = grid->numbers("surface_tension", Bounds::non_negative());
-  const auto rpm = grid->numbers("rpm", Bounds::non_negative());
-  const auto test_rpm = grid->numbers("test_rpm", Bounds::non_negative());
-  const auto test_gamma = grid->numbers("test_surface_tension", Bounds::non_negative());
+  // calibrate and predict take a speed > 0 rpm and a surface tension >= 0.
+  const Bounds gamma_bounds = Bounds::non_negative(), rpm_bounds = Bounds::positive();
+  const auto gamma = grid->numbers("surface_tension", gamma_bounds);
+  const auto rpm = grid->numbers("rpm", rpm_bounds);
+  const auto test_rpm = grid->numbers("test_rpm", rpm_bounds);
+  const auto test_gamma = grid->numbers("test_surface_tension", gamma_bounds);
   grid->finish();  // a misspelt key first: it is why a required one is missing
-  for (const auto& [key, values] : {std::pair{"surface_tension", &gamma}, std::pair{"rpm", &rpm}})
-    if (values->empty()) grid->fail(key, "an array of at least one number >= 0");
+  if (gamma.empty())
+    grid->fail("surface_tension", "an array of at least one, each " + gamma_bounds.describe());
+  if (rpm.empty()) grid->fail("rpm", "an array of at least one, each " + rpm_bounds.describe());
   check_distinct_names(*grid, "surface_tension", gamma, gamma_name);
   check_distinct_names(*grid, "rpm", rpm, rpm_name);
   check_distinct_names(*grid, "test_rpm", test_rpm, rpm_name);

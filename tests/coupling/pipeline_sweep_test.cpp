@@ -152,6 +152,30 @@ TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
           "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073");
 }
 
+// A speed of 0 and a bed fraction above 1 were accepted and failed calibrate and predict only
+// after every DEM run; 0 for the calibrate keys that take it was refused.
+TEST(SweepSpecFile, TakesWhatCalibrateAndPredictTake) {
+  TempDir tmp("bounds");
+  write(tmp.path / "scene.toml", base_scene);
+  const auto error_of = [&](const std::string& body) -> std::string {
+    write(tmp.path / "spec.toml", "base_scene = \"scene.toml\"\n" + body);
+    try {
+      read_sweep_spec(tmp.path / "spec.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string grid = "[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n";
+  EXPECT_NE(error_of("[grid]\nsurface_tension = [0.0]\nrpm = [0.0, 10.0]\n")
+                .find("key 'grid.rpm': expected an array, each a number > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of(grid + "[calibrate]\nbed_fraction = 1.5\n")
+                .find("key 'calibrate.bed_fraction': expected a number in [0, 1], got 1.5"),
+            std::string::npos);
+  EXPECT_EQ(error_of(grid + "[calibrate]\nbed_fraction = 1.0\nsurface_distance_d = 0.0\n"), "");
+}
+
 TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   FakePipeline p;
   auto outcome = run_sweep(p.spec, p.run);

@@ -217,6 +217,30 @@ TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
   EXPECT_FALSE(fs::exists(w.dir / "out" / "report.json"));
 }
 
+// The spec's [calibrate] keys are calibrate's options: a value the option refuses must be
+// refused in the spec, before any DEM runs, and one it takes must be taken.
+TEST(SweepCommand, TheCalibrateKeysTakeWhatCalibrateTakes) {
+  Workspace w;
+  std::ofstream(w.dir / "fields.h5") << "";
+  for (const std::string key :
+       {"shear_rate_factor", "surface_distance_d", "bed_fraction", "interface_distance_d",
+        "min_inertial_number", "max_mu_error", "wall_distance_widths"})
+    for (const std::string value : {"0.0", "1.0", "1.5"}) {
+      std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\n"
+                                            "rpm = [10.0]\n[calibrate]\n"
+                                         << key << " = " << value << "\n";
+      w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() +
+                    "' --emit commands '" + (w.dir / "jobs").string() + "'");
+      const bool spec_refuses = w.output().find("calibrate." + key) != std::string::npos;
+      std::string flag = "--" + key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      w.grainbridge("calibrate '" + (w.dir / "fields.h5").string() + "' --rpm 10 --out '" +
+                    (w.dir / "r.toml").string() + "' " + flag + " " + value);
+      const bool calibrate_refuses = w.output().find(flag + ":") != std::string::npos;
+      EXPECT_EQ(spec_refuses, calibrate_refuses) << key << " = " << value << ": " << w.output();
+    }
+}
+
 TEST(DemoCommand, RunsTheGivenSceneEndToEnd) {
   Workspace w;
   std::ofstream(w.dir / "given.toml") << "[rheology]\nmu_s = 0.38\nmu_2 = 0.64\nI_0 = 0.279\n";
