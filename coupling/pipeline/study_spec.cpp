@@ -101,6 +101,7 @@ StudyKnob read_knob(const TomlTable& t, const std::map<std::string, double>& bas
   const auto& info = knob_info(knob.name);
   knob.levels = t.numbers("levels", info.bounds);
   if (knob.levels.empty()) t.fail("levels", "an array of at least one level, each " + info.bounds.describe());
+  check_distinct_names(t, "levels", knob.levels, [&](double v) { return setting_name({{knob.name, v}}); });
   for (double v : knob.levels) {
     if (knob.name == "continuum_cells" && v != std::round(v))
       t.fail("levels", "whole numbers of cells, got " + number_text(v));
@@ -204,12 +205,17 @@ StudySpec read_study_spec(const fs::path& path) {
   auto rpm = root.is_array("rpm") ? root.numbers("rpm", Bounds::positive())
                                   : std::vector<double>{root.number("rpm", 15.0, Bounds::positive())};
   if (rpm.empty()) root.fail("rpm", "a rotation rate or an array of at least one");
+  check_distinct_names(root, "surface_tension", gamma, gamma_name);
+  check_distinct_names(root, "rpm", rpm, rpm_name);
   spec.pipeline.cases = grid_cases(gamma, rpm, {}, {});
   spec.observables = root.strings("observables");
   if (spec.observables.empty()) spec.observables = study_observables();
-  for (const auto& o : spec.observables)
-    if (std::find(study_observables().begin(), study_observables().end(), o) == study_observables().end())
-      root.fail("observables", "names among " + known_list(study_observables()) + ", got \"" + o + "\"");
+  for (auto o = spec.observables.begin(); o != spec.observables.end(); ++o) {
+    if (std::find(study_observables().begin(), study_observables().end(), *o) == study_observables().end())
+      root.fail("observables", "names among " + known_list(study_observables()) + ", got \"" + *o + "\"");
+    if (std::find(spec.observables.begin(), o, *o) != o)
+      root.fail("observables", "each observable once, got \"" + *o + "\" twice");
+  }
   spec.blocks = static_cast<int>(root.integer("blocks", spec.blocks, 1, 64));
   for (const auto& o : spec.observables) spec.tolerance[o] = default_tolerance(o);
   if (const auto t = root.table("tolerance")) {

@@ -101,6 +101,27 @@ TEST_F(StudySpecTest, BadInputsNameTheKey) {
             std::string::npos);
 }
 
+// A value twice gave duplicate study.csv rows, and two levels of one directory name (names keep 6
+// significant digits) ended the study with a filesystem error after the first of them ran.
+TEST_F(StudySpecTest, RepeatedValuesAndValuesOfOneNameAreRefused) {
+  const auto expect_refused = [&](const std::string& body, const std::string& expected) {
+    const auto error = error_of(body);
+    EXPECT_NE(error.find(expected), std::string::npos) << body << " gives: " << error;
+  };
+  const std::string knob = "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\n";
+  expect_refused("surface_tension = [0.0, 0.0]\n" + knob,
+                 "key 'surface_tension': expected distinct values; 0 is given twice");
+  expect_refused("rpm = [10.0, 10.0000001]\n" + knob,
+                 "key 'rpm': expected values of distinct names; 10 and 10.0000001 are both named rpm10");
+  expect_refused("observables = [\"theta\", \"h_max\", \"theta\"]\n" + knob,
+                 "key 'observables': expected each observable once, got \"theta\" twice");
+  expect_refused("[[knob]]\nname = \"cg_width_d\"\nlevels = [2.0, 2.0, 1.0]\n",
+                 "key 'knob[0].levels': expected distinct values; 2 is given twice");
+  expect_refused("[[knob]]\nname = \"cg_width_d\"\nlevels = [2.0, 2.0000001, 1.0]\n",
+                 "key 'knob[0].levels': expected values of distinct names; 2 and 2.0000001 are both named "
+                 "cg_width_d=2");
+}
+
 // The drum-size knob: a level's drum has the radius asked for in mean diameters and the bead
 // count that keeps the fill fraction, the largest drum being the reference.
 TEST_F(StudySpecTest, TheDrumSizeKnobScalesTheRadiusAndTheCountTogether) {
