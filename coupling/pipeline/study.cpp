@@ -414,16 +414,20 @@ std::vector<StudyRow> reused_level(const StudySpec& spec, const std::vector<Stud
 StudyOutcome run_study(const StudySpec& spec, const StudyRun& run) {
   StudyOutcome outcome;
   const auto reused = run.reuse.empty() ? std::vector<StudyRow>{} : reusable_rows(spec, run.reuse);
-  // A setting runs unless every knob level that is this setting has all its rows in --reuse.
-  std::set<StudySetting> needed;
+  // A setting runs unless every knob level that is this setting has all its rows in --reuse; the
+  // base runs only when a knob level is the base, as no row is the base's alone.
+  std::set<StudySetting> of_levels, needed;
   for (const auto& knob : spec.knobs)
-    for (double value : knob.levels)
-      if (reused_level(spec, reused, knob.name, value).empty())
-        needed.insert(normalized(spec, {{knob.name, value}}));
+    for (double value : knob.levels) {
+      const auto setting = normalized(spec, {{knob.name, value}});
+      of_levels.insert(setting);
+      if (reused_level(spec, reused, knob.name, value).empty()) needed.insert(setting);
+    }
   std::vector<StudySetting> settings;
   for (const auto& s : study_settings(spec)) {
     const auto n = normalized(spec, s);
-    if (std::find(settings.begin(), settings.end(), n) == settings.end()) settings.push_back(n);
+    if (of_levels.count(n) && std::find(settings.begin(), settings.end(), n) == settings.end())
+      settings.push_back(n);
   }
   std::map<StudySetting, fs::path> dem_owner;
   std::map<StudySetting, std::string> reused_dem;  // the DEM of a reused level, not in --out

@@ -123,14 +123,24 @@ StudyKnob read_knob(const TomlTable& t, const std::map<std::string, double>& bas
   return knob;
 }
 
-std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& window,
-                                 const std::string& knob) {
+std::optional<double> option_value(const std::vector<std::string>& options, const std::string& flag) {
+  auto it = std::find(options.begin(), options.end(), flag);
+  if (it == options.end() || it + 1 == options.end()) return std::nullopt;
+  return std::stod(*(it + 1));
+}
+
+// The base's value of a knob: the scene's own, or for the coarse-graining and the continuum's grid
+// the one the spec passes to them (none when it leaves them to the step's default).
+std::optional<double> base_value(const dem::Scene& scene, const StudySpec& spec, const std::string& knob) {
   const auto* liquid = scene.liquid ? &*scene.liquid : nullptr;
   const auto* drum = scene.drum ? &scene.drum->walls : nullptr;
   if (knob == "youngs_modulus" && scene.material.youngs_modulus == scene.wall_material().youngs_modulus)
     return scene.material.youngs_modulus;
   if (knob == "rayleigh_fraction" && !scene.time.step) return scene.time.rayleigh_fraction;
-  if (knob == "window") return window.length();
+  if (knob == "window") return spec.window.length();
+  if (knob == "cg_width_d") return option_value(spec.pipeline.coarse_grain_options, "--width-d");
+  if (knob == "cg_spacing_d") return option_value(spec.pipeline.coarse_grain_options, "--spacing-d");
+  if (knob == "continuum_cells") return option_value(spec.pipeline.predict_options, "--cells");
   if (liquid && knob == "bridge_share") return liquid->properties.bridge_share;
   if (liquid && knob == "film_thickness_ratio") return liquid->properties.film_thickness_ratio;
   if (liquid && knob == "viscosity") return liquid->properties.viscosity;
@@ -143,12 +153,6 @@ std::optional<double> base_value(const dem::Scene& scene, const SteadyWindow& wi
   return std::nullopt;
 }
 
-std::optional<double> option_value(const std::vector<std::string>& options, const std::string& flag) {
-  auto it = std::find(options.begin(), options.end(), flag);
-  if (it == options.end() || it + 1 == options.end()) return std::nullopt;
-  return std::stod(*(it + 1));
-}
-
 // The scene's steady part, the base window within it and the scene's value of every knob, read
 // once: the levels are compared with, and normalised against, these.
 void read_base(StudySpec& spec) {
@@ -158,7 +162,7 @@ void read_base(StudySpec& spec) {
   spec.window.from = option_value(cg, "--from").value_or(spec.steady.from);
   spec.window.to = std::min(spec.steady.to, option_value(cg, "--to").value_or(spec.steady.to));
   for (const auto& k : study_knobs())
-    if (const auto v = base_value(scene, spec.window, k.name)) spec.base_values[k.name] = *v;
+    if (const auto v = base_value(scene, spec, k.name)) spec.base_values[k.name] = *v;
   if (scene.drum && scene.packing)
     spec.drum = StudySpec::Drum{scene.drum->walls.radius, scene.mean_diameter(), scene.packing->count};
 }

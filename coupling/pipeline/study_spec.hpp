@@ -52,7 +52,8 @@ struct StudySpec {
   std::vector<StudyKnob> knobs;
   SteadyWindow steady;  // the base scene's steady part, to the end of its run
   SteadyWindow window;  // the base averaging window: [coarse_grain] from/to within it, else all of it
-  // The base scene's own value of each knob it fixes (the window: the base window's length).
+  // The base scene's own value of each knob it fixes (the window: the base window's length), and
+  // the CG width and spacing and the continuum's cells that the spec's own tables set.
   std::map<std::string, double> base_values;
   // The base drum that drum_radius_d scales: radius (m), the beads' mean diameter (m) and count.
   struct Drum {

@@ -142,6 +142,50 @@ TEST_F(StudySpecTest, TheDrumSizeKnobScalesTheRadiusAndTheCountTogether) {
   EXPECT_LT(small.packing->count, base.packing->count);
 }
 
+// The CG width and spacing and the continuum's cells of the base are the spec's own [coarse_grain]
+// and [predict] values; a level equal to one is the base, not a second run of it.
+TEST_F(StudySpecTest, TheBaseOfTheCoarseGrainingAndContinuumKnobsIsTheSpecsOwn) {
+  const std::string knobs =
+      "[[knob]]\nname = \"cg_width_d\"\nlevels = [2.0, 1.0]\n"
+      "[[knob]]\nname = \"cg_spacing_d\"\nlevels = [0.5, 0.25]\n"
+      "[[knob]]\nname = \"continuum_cells\"\nlevels = [100, 200]\n";
+  const auto s = read_study_spec(
+      spec("[coarse_grain]\nwidth_d = 2.0\nspacing_d = 0.5\n[predict]\ncells = 100\n" + knobs));
+  EXPECT_EQ(s.base_values.at("cg_width_d"), 2.0);
+  EXPECT_EQ(s.base_values.at("cg_spacing_d"), 0.5);
+  EXPECT_EQ(s.base_values.at("continuum_cells"), 100.0);
+  const auto defaults = read_study_spec(spec(knobs));  // left to the steps: not known here
+  for (const char* knob : {"cg_width_d", "cg_spacing_d", "continuum_cells"})
+    EXPECT_FALSE(defaults.base_values.count(knob)) << knob;
+}
+
+// The levels of a study whose base is no knob's level, run with the fake steps: the base was not
+// run but was reported as reused ("rows reused from " with no file), and a level said it ran its
+// own DEM though the levels shared one. A level equal to the spec's own width is the base.
+TEST_F(StudySpecTest, ABaseThatIsNoLevelIsNotRunAndNotCalledReused) {
+  fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh", dir_ / "fake");
+  fs::permissions(dir_ / "fake", fs::perms::owner_all);
+  const auto levels_run = [&](const std::string& body) {
+    const fs::path out = dir_ / "out";
+    fs::remove_all(out);
+    const int status = program::run("study '" + spec("blocks = 1\n" + body).string() + "' --out '" +
+                                        out.string() + "' --exe '" + (dir_ / "fake").string() + "'",
+                                    dir_ / "log.txt");
+    const auto log = program::read(dir_ / "log.txt");
+    EXPECT_LE(status, 1) << log;
+    EXPECT_EQ(log.find("reused"), std::string::npos) << log;
+    EXPECT_EQ(log.find("runs its own DEM"), std::string::npos) << log;
+    std::set<std::string> levels;
+    for (const auto& entry : fs::directory_iterator(out / "levels")) levels.insert(entry.path().filename());
+    return levels;
+  };
+  const std::string widths = "[[knob]]\nname = \"cg_width_d\"\nlevels = [2.0, 1.0]\n";
+  EXPECT_EQ(levels_run(widths), (std::set<std::string>{"cg_width_d=1", "cg_width_d=2"}));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "out" / "levels" / "cg_width_d=1" / "cases" / "gamma0_rpm15" / "run"));
+  EXPECT_EQ(levels_run("[coarse_grain]\nwidth_d = 2.0\n" + widths),
+            (std::set<std::string>{"base", "cg_width_d=1"}));
+}
+
 TEST(StudySpecFile, TheShippedStudiesParse) {
   const fs::path studies = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "studies";
   const auto accuracy = read_study_spec(studies / "accuracy_cost.toml");
