@@ -147,25 +147,25 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
   add_shear_frame_option(sub, o.shear_frame);
   sub->add_option("--shear-rate-factor", s.shear_rate_factor, "flowing: gamma_dot > this x omega")
       ->capture_default_str()
-      ->check(positive());
+      ->check(number_in(cal::selection_bounds("shear_rate_factor")));
   sub->add_option("--surface-distance-d", s.surface_distance_d, "diameters below the free surface")
       ->capture_default_str()
-      ->check(non_negative());
+      ->check(number_in(cal::selection_bounds("surface_distance_d")));
   sub->add_option("--bed-fraction", s.bed_fraction, "phi > this x phi_bed")
       ->capture_default_str()
-      ->check(number_in(Bounds::closed(0.0, 1.0)));
+      ->check(number_in(cal::selection_bounds("bed_fraction")));
   sub->add_option("--interface-distance-d", s.interface_distance_d, "diameters above the interface")
       ->capture_default_str()
-      ->check(non_negative());
+      ->check(number_in(cal::selection_bounds("interface_distance_d")));
   sub->add_option("--min-inertial-number", s.min_inertial_number, "I above this")
       ->capture_default_str()
-      ->check(non_negative());
+      ->check(number_in(cal::selection_bounds("min_inertial_number")));
   sub->add_option("--max-mu-error", s.max_mu_relative_error, "relative block error of mu below this")
       ->capture_default_str()
-      ->check(positive());
+      ->check(number_in(cal::selection_bounds("max_mu_error")));
   sub->add_option("--wall-distance-widths", o.wall_distance_widths, "CG widths from the mantle and bulges")
       ->capture_default_str()
-      ->check(non_negative());
+      ->check(number_in(cal::selection_bounds("wall_distance_widths")));
   sub->add_option("--max-fit-iterations", o.max_fit_iterations,
                   "Levenberg-Marquardt iterations of the mu(I) fit")
       ->capture_default_str()

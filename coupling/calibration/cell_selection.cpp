@@ -3,8 +3,15 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <stdexcept>
 
 namespace grainbridge::calibration {
+
+Bounds selection_bounds(std::string_view key) {
+  for (const auto& [name, bounds] : selection_option_bounds)
+    if (key == name) return bounds;
+  throw std::logic_error("selection_bounds: no option '" + std::string(key) + "'");
+}
 
 double mu_relative_error(const CellSample& c) {
   return std::hypot(c.shear_stress_error / c.shear_stress, c.pressure_error / c.pressure);

@@ -2,8 +2,10 @@
 // Which cells enter the fit (docs/calibration.md, "Cell selection"). Each criterion is a parameter; a
 // criterion whose input is unknown for a cell (NaN distance, missing error) is skipped and counted as such.
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "common/toml_input.hpp"
 #include "coupling/calibration/cell_sample.hpp"
 
 namespace grainbridge::calibration {
@@ -21,6 +23,20 @@ struct SelectionCriteria {
   double wall_distance = 0.0;           // m, 3 w for a CG width w
   double max_mu_relative_error = 0.10;  // block-error of mu = tau/P
 };
+
+// The ranges of calibrate's selection options, by the name a sweep spec's [calibrate] table gives
+// them (the option is --NAME with dashes): one list, so that a spec refuses what calibrate would,
+// before any DEM runs.
+struct SelectionOptionBounds {
+  const char* key;
+  Bounds bounds;
+};
+inline const SelectionOptionBounds selection_option_bounds[] = {
+    {"shear_rate_factor", Bounds::positive()},       {"surface_distance_d", Bounds::non_negative()},
+    {"bed_fraction", Bounds::closed(0.0, 1.0)},      {"interface_distance_d", Bounds::non_negative()},
+    {"min_inertial_number", Bounds::non_negative()}, {"max_mu_error", Bounds::positive()},
+    {"wall_distance_widths", Bounds::non_negative()}};
+Bounds selection_bounds(std::string_view key);  // of one of selection_option_bounds' keys
 
 struct SelectionReport {
   int cells = 0;     // cells offered

@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/thread_limit.hpp"
 #include "common/toml_input.hpp"
+#include "coupling/calibration/cell_selection.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
@@ -54,16 +55,9 @@ std::vector<std::string> coarse_grain_options(const TomlTable& t) {
   return out;
 }
 
-// The bounds are those of calibrate's own options (app/calibrate_command.cpp), so that a value it
-// would refuse is refused here, before any DEM runs.
 std::vector<std::string> calibrate_options(const TomlTable& t) {
-  const std::pair<const char*, Bounds> keys[] = {
-      {"shear_rate_factor", Bounds::positive()},       {"surface_distance_d", Bounds::non_negative()},
-      {"bed_fraction", Bounds::closed(0.0, 1.0)},      {"interface_distance_d", Bounds::non_negative()},
-      {"min_inertial_number", Bounds::non_negative()}, {"max_mu_error", Bounds::positive()},
-      {"wall_distance_widths", Bounds::non_negative()}};
   std::vector<std::string> out;
-  for (const auto& [key, bounds] : keys) {
+  for (const auto& [key, bounds] : calibration::selection_option_bounds) {
     std::string flag = std::string("--") + key;
     std::replace(flag.begin(), flag.end(), '_', '-');
     option(out, flag, optional_number(t, key, bounds));
