@@ -67,12 +67,6 @@ bool relative_observable(const std::string& o) { return o != "theta" && o != "re
 
 namespace {
 
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
-}
-
 std::string known_list(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;

@@ -21,22 +21,23 @@ namespace grainbridge::pipeline {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 std::string number_text(double v) {
   std::ostringstream s;
   s << std::setprecision(6) << v;
   return s.str();
 }
 
-// The shortest text that reads back as `v`, to tell apart values that number_text does not.
+namespace {
+
+// The shortest text that reads back as `v`, to tell apart values that number_text does not, and
+// to pass a spec's value to a step as it was written.
 std::string exact_text(double v) {
   std::array<char, 32> text{};
   return {text.data(), std::to_chars(text.data(), text.data() + text.size(), v).ptr};
 }
 
 void option(std::vector<std::string>& out, const std::string& flag, const std::optional<double>& v) {
-  if (v) out.insert(out.end(), {flag, number_text(*v)});
+  if (v) out.insert(out.end(), {flag, exact_text(*v)});
 }
 
 std::optional<double> optional_number(const TomlTable& t, const char* key, Bounds b = Bounds::any()) {

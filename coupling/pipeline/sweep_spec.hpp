@@ -20,6 +20,9 @@ struct SweepCase {
   std::string name() const;    // gamma0.073_rpm15
 };
 
+// A number in names and messages: 6 significant digits ("0.073", "15").
+std::string number_text(double v);
+
 // The parts of a case's name, with 6 significant digits: "gamma0.073", "rpm15".
 std::string gamma_name(double surface_tension);
 std::string rpm_name(double rpm);

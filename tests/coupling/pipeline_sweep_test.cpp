@@ -107,9 +107,12 @@ TEST(SweepSpecFile, ReadsTheGridAndRejectsUnknownKeys) {
   write(tmp.path / "scene.toml", base_scene);
   write(tmp.path / "spec.toml",
         "name = \"s\"\nbase_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\n"
-        "rpm = [15.0, 20.0]\ntest_rpm = [20.0]\n[run]\nsteps = 100\n[coarse_grain]\nwidth_d = 1.0\n");
+        "rpm = [15.0, 20.0]\ntest_rpm = [20.0]\n[run]\nsteps = 100\n[coarse_grain]\nwidth_d = 1.0000001\n");
   const auto spec = read_sweep_spec(tmp.path / "spec.toml");
   EXPECT_EQ(spec.cases.size(), 4u);
+  // passed on as written, not cut to the 6 digits of names ("1")
+  EXPECT_EQ(spec.coarse_grain_options,
+            (std::vector<std::string>{"--kernel", "gauss", "--width-d", "1.0000001"}));
   EXPECT_EQ(*spec.steps, 100);
   EXPECT_EQ(spec.base_scene, tmp.path / "scene.toml");
   write(tmp.path / "typo.toml",
