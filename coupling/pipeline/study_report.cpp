@@ -305,6 +305,9 @@ std::vector<StudyRow> read_study_csv(const std::filesystem::path& file) {
       const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
       if (ec != std::errc() || end != t.data() + t.size())
         throw InputError(where + ": column '" + name + "': '" + t + "' is not a number");
+      if (!std::isfinite(v))  // a study writes an empty cell where it has no number
+        throw InputError(where + ": column '" + name + "': '" + t +
+                         "'; expected a finite number or an empty cell");
       return v;
     };
     const auto required = [&](const std::string& name) {

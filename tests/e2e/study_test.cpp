@@ -408,6 +408,18 @@ TEST_F(StudySpecTest, TheCsvReaderTakesQuotedCellsAndCrlf) {
     EXPECT_NE(std::string(e.what()).find("line 6: column 'peak_memory_bytes'"), std::string::npos)
         << e.what();
   }
+  // A study writes no nan: one in an estimate had been reused and printed as "+nan" in advice.txt.
+  std::ofstream(csv)
+      << header << "\n"
+      << "window,0.25,false,theta,gamma0_rpm15,nan,0.25,,,,,,0.5,false,,12,10,20,5e6,1024,ok\n";
+  try {
+    (void)grainbridge::pipeline::read_study_csv(csv);
+    ADD_FAILURE() << "no error for nan";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'nan'; expected a finite number or an empty cell"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(StudySpecTest, AReusedCsvOfAnotherStudyOrMalformedStopsWithExitTwo) {
