@@ -93,6 +93,19 @@ std::string preset_description(const LiquidSettings& l) {
 
 namespace {
 
+// Soulie's law takes log V_b and Willett's sqrt(R / V_b): with surface tension, a bridge of no
+// liquid makes the first contact's force non-finite.
+void check_bridge_liquid(const TomlTable& t, const LiquidProperties& p) {
+  if (p.surface_tension == 0.0) return;
+  const auto refuse = [&](const char* key) {
+    t.fail(key,
+           "a number > 0 while surface_tension > 0: a capillary bridge needs a positive volume "
+           "(surface_tension = 0 switches the capillary force off), got 0");
+  };
+  if (p.volume_fraction == 0.0) refuse("volume_fraction");
+  if (p.bridge_volume == BridgeVolume::share && p.bridge_share == 0.0) refuse("bridge_share");
+}
+
 LiquidSettings parse_liquid(const TomlTable& t) {
   LiquidSettings l;
   LiquidProperties& p = l.properties;
@@ -118,6 +131,7 @@ LiquidSettings parse_liquid(const TomlTable& t) {
                                 ? FrictionNormalForce::contact
                                 : FrictionNormalForce::total;
   t.finish();
+  check_bridge_liquid(t, p);
   if (l.preset != "none") {
     if (p.bridge_volume != preset.bridge_volume) l.preset_overrides.push_back("bridge_volume");
     if (p.film_thickness_ratio != preset.film_thickness_ratio)

@@ -82,6 +82,11 @@ const Malformed malformed[] = {
      "key 'gravity.acceleration'"},
     {"contact angle above 90 degrees", "[gravity]", "[liquid]\ncontact_angle_deg = 120.0\n[gravity]",
      "key 'liquid.contact_angle_deg'"},
+    // Soulie's log V_b and Willett's sqrt(R / V_b) made the first step non-finite.
+    {"surface tension without liquid", "[gravity]", "[liquid]\nvolume_fraction = 0.0\n[gravity]",
+     "key 'liquid.volume_fraction': expected a number > 0 while surface_tension > 0"},
+    {"surface tension with bridges of no liquid", "[gravity]", "[liquid]\nbridge_share = 0.0\n[gravity]",
+     "key 'liquid.bridge_share': expected a number > 0 while surface_tension > 0"},
     {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]",
      "one of"},
     {"zero wall normal", "[time]", "[[walls]]\nnormal = [0.0, 0.0, 0.0]\n[time]", "key 'walls[0].normal'"},
@@ -296,6 +301,18 @@ TEST(SceneParsing, LiquidTableDefaults) {
   EXPECT_EQ(s.liquid->friction_normal_force, FrictionNormalForce::contact);
   EXPECT_TRUE(s.drum->walls.wall_bridges);
   EXPECT_FALSE(s.drum->walls.end_plate_bridges);
+}
+
+// Without surface tension no bridge forms, so no liquid is needed (a viscous-only liquid); the
+// geometric split does not use bridge_share.
+TEST(SceneParsing, BridgesNeedLiquidOnlyWithSurfaceTension) {
+  for (const char* liquid :
+       {"surface_tension = 0.0\nvolume_fraction = 0.0\nviscosity = 1e-3",
+        "surface_tension = 0.0\nbridge_share = 0.0", "bridge_volume = \"geometric\"\nbridge_share = 0.0"}) {
+    std::string text = base;
+    text.replace(text.find("[gravity]"), 9, std::string("[liquid]\n") + liquid + "\n[gravity]");
+    EXPECT_NO_THROW(parse_scene_text(text, "scene.toml")) << liquid;
+  }
 }
 
 TEST(SceneParsing, TheLiggghtsEasoPresetSetsEasosSwitchesAndGivenKeysWin) {
