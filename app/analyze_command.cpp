@@ -402,7 +402,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   sub->add_option("--rpm", o->omega_rpm, "drum rotation rate (rpm)")->check(positive());
   sub->add_option("--surface-tension", o->surface_tension, "gamma (N/m); 0: dry")->check(non_negative());
   sub->add_option("--contact-angle-deg", o->contact_angle_deg, "contact angle (degrees)")
-      ->check(number_in(Bounds::closed(0.0, 90.0)));
+      ->check(contact_angle_degrees());
   sub->add_option("--density", o->density, "particle density (kg/m^3), default 2460")->check(positive());
   sub->add_option("--drum-radius", o->drum_radius, "drum radius R (m), default 96 r_p")->check(positive());
   sub->add_option("--mean-diameter", o->mean_diameter,

@@ -176,7 +176,7 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
       ->check(positive());
   sub->add_option("--contact-angle-deg", o.contact_angle_deg,
                   "theta_C of F0 = 2 pi gamma r_p cos(theta_C) (default: the fields files' own, else 0)")
-      ->check(number_in(Bounds::closed(0.0, 90.0)));
+      ->check(contact_angle_degrees());
   sub->add_option("--drum-radius", o.drum.radius, "m")->capture_default_str()->check(positive());
   sub->add_option("--drum-depth", o.drum.depth, "m")->capture_default_str()->check(positive());
   sub->add_option("--fill-fraction", o.drum.fill_fraction, "")

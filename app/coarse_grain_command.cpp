@@ -154,7 +154,7 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
                   "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)")
       ->check(positive());
   sub->add_option("--contact-angle-deg", a.contact_angle_deg, "theta_C of F0 (degrees, default 0)")
-      ->check(number_in(Bounds::closed(0.0, 90.0)));
+      ->check(contact_angle_degrees());
   sub->add_option("--vti", a.vti, "also write the fields as VTK image data for ParaView");
   sub->add_option("--slab", a.slab, "whole (default) | core: |z - T/2| < T/2 - 2d");
   sub->add_option("--depth", a.depth,

@@ -48,7 +48,7 @@ void add_numbers_command(CLI::App& app, int& exit_code) {
       ->check(positive());
   sub->add_option("--contact-angle-deg", s.contact_angle_deg, "liquid contact angle (degrees)")
       ->capture_default_str()
-      ->check(number_in(Bounds::closed(0.0, 90.0)));
+      ->check(contact_angle_degrees());
   sub->add_option("--lambda", options->lambda, "lambda in C_E = Bo^(1/2) + lambda Fr")
       ->capture_default_str()
       ->check(non_negative());

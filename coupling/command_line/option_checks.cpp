@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "dem/scene/scene.hpp"
+
 namespace grainbridge::cli {
 
 namespace {
@@ -33,6 +35,8 @@ CLI::Validator number_in(const Bounds& bounds) {
       },
       expected);
 }
+
+CLI::Validator contact_angle_degrees() { return number_in(dem::contact_angle_deg_bounds); }
 
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi) {
   return whole_number_check(lo, hi, whole_range(lo, hi));

@@ -18,6 +18,9 @@ inline CLI::Validator positive() { return number_in(Bounds::positive()); }
 inline CLI::Validator non_negative() { return number_in(Bounds::non_negative()); }
 inline CLI::Validator finite() { return number_in(Bounds::any()); }
 
+// --contact-angle-deg of every command: [0, 90) degrees, as the scenes' contact_angle_deg.
+CLI::Validator contact_angle_degrees();
+
 // A whole number in [lo, hi]: "--cells: expected a whole number in [4, 1000000], got 2.5".
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);
 

@@ -82,6 +82,8 @@ const Malformed malformed[] = {
      "key 'gravity.acceleration'"},
     {"contact angle above 90 degrees", "[gravity]", "[liquid]\ncontact_angle_deg = 120.0\n[gravity]",
      "key 'liquid.contact_angle_deg'"},
+    {"contact angle of 90 degrees", "[gravity]", "[liquid]\ncontact_angle_deg = 90.0\n[gravity]",
+     "key 'liquid.contact_angle_deg': expected a number in [0, 90), got 90"},
     // Soulie's log V_b and Willett's sqrt(R / V_b) made the first step non-finite.
     {"surface tension without liquid", "[gravity]", "[liquid]\nvolume_fraction = 0.0\n[gravity]",
      "key 'liquid.volume_fraction': expected a number > 0 while surface_tension > 0"},

@@ -49,7 +49,7 @@ TEST_F(CliOptionChecks, NanAndInfinityAreRefusedNamingTheOption) {
   expect_refused("numbers --rpm 15 --surface-tension inf", {"--surface-tension", "got inf"});
   expect_refused("numbers --rpm 15 --surface-tension 0.073 --lambda nan", {"--lambda", "got nan"});
   expect_refused("numbers --rpm 15 --surface-tension 0.073 --contact-angle-deg nan",
-                 {"--contact-angle-deg", "expected a number in [0, 90], got nan"});
+                 {"--contact-angle-deg", "expected a number in [0, 90), got nan"});
   expect_refused("analyze " + fields() + " --out " + out("a.json") + " --rpm 15 --surface-tension nan",
                  {"--surface-tension", "got nan"});
   expect_refused("analyze " + fields() + " --out " + out("a.json") + " --rpm 15 --to nan",
@@ -89,6 +89,19 @@ TEST_F(CliOptionChecks, CalibrateRefusesBadSpeedsAndSurfaceTensionsUpFront) {
   expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --fill-fraction 1.5", {"--fill-fraction"});
   expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --max-fit-iterations 2.5",
                  {"--max-fit-iterations", "expected a whole number in [1, 1000000], got 2.5"});
+}
+
+// At 90 degrees cos(theta_C) is 6e-17, not 0: numbers gave We = 1.3e16 and calibrate a kappa_c of
+// 2.2e15, exit 0. Every command takes the scenes' [0, 90).
+TEST_F(CliOptionChecks, AContactAngleOf90DegreesIsRefusedByEveryCommand) {
+  const std::string refused = "--contact-angle-deg: expected a number in [0, 90), got 90";
+  expect_refused("numbers --rpm 15 --surface-tension 0.07 --contact-angle-deg 90", {refused});
+  expect_refused("calibrate " + fields() + " --out " + out("r.toml") + " --mu-from " + rheology() +
+                     " --rpm 10 --contact-angle-deg 90",
+                 {refused});
+  expect_refused("analyze " + fields() + " --out " + out("a.json") + " --rpm 15 --contact-angle-deg 90",
+                 {refused});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --contact-angle-deg 90", {refused});
 }
 
 TEST_F(CliOptionChecks, CountsAreWholeNumbersInTheirRange) {
