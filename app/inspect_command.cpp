@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "coarse_grain/readers/dump_block.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/snapshot_layout.hpp"
 
 namespace grainbridge::cli {
@@ -171,7 +172,7 @@ void add_inspect_command(CLI::App& app, int& exit_code) {
       ->required();
   sub->callback([&exit_code] {
     const fs::path path = file;
-    if (!fs::is_regular_file(path)) throw InputError(file + ": no such file");
+    check_input_file(path, "a snapshots.h5, checkpoint.h5, fields file or text dump");
     std::ostringstream out;
     out << "file: " << file << "\n";
     if (h5::is_hdf5(path)) {

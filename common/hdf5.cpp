@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 
 namespace grainbridge::h5 {
 
@@ -284,7 +285,7 @@ File File::create(const std::filesystem::path& path) {
 }
 
 File File::open(const std::filesystem::path& path, bool writable) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
+  check_input_file(path, "an HDF5 file");
   if (!is_hdf5(path)) throw InputError(path.string() + ": not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   // A file a run writes in SWMR mode, or one whose writer was killed (which leaves it marked open

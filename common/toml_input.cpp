@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 
 namespace grainbridge {
 
@@ -235,9 +236,7 @@ TomlDocument TomlDocument::parse(std::string_view text, std::string name) {
 }
 
 TomlDocument TomlDocument::load(const std::filesystem::path& path) {
-  // A directory, a device (/dev/zero never ends) or a pipe is no scene file.
-  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
-    throw InputError(path.string() + ": not a regular file (a TOML file was expected)");
+  check_input_file(path, "a TOML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the file");
   std::stringstream buffer;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -42,6 +44,26 @@ TEST(Hdf5, ForeignAndTruncatedFilesGiveInputErrors) {
   std::ofstream(path) << "this is not HDF5";
   EXPECT_THROW(h5::File::open(path), InputError);
   EXPECT_THROW(h5::File::open(path.string() + ".missing"), InputError);
+}
+
+// A symbolic link loop was a filesystem error (exit 1); a directory was "not an HDF5 file".
+TEST(Hdf5, APathThatIsNoRegularFileSaysWhatIsThere) {
+  const auto loop = std::filesystem::temp_directory_path() / "gb_hdf5_loop.h5";
+  std::filesystem::remove(loop);
+  std::filesystem::create_symlink(loop, loop);
+  const std::pair<std::filesystem::path, std::string> cases[] = {
+      {loop, "a symbolic link loop"}, {std::filesystem::temp_directory_path(), "a directory"}};
+  for (const auto& [path, cause] : cases) {
+    try {
+      h5::File::open(path);
+      ADD_FAILURE() << path << " opened";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(cause + ", not a regular file (an HDF5 file was expected)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove(loop);
 }
 
 TEST(AtomicFile, ReplacesWholeFileAndLeavesOldOneOnFailure) {

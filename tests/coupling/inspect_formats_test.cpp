@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -201,6 +202,26 @@ TEST(Inspect, MissingOrForeignFileExitsWithStatus2) {
   const Output out = inspect(dir() / "notes.txt");
   EXPECT_EQ(out.status, 2);
   EXPECT_THAT(out.text, HasSubstr("notes.txt"));
+}
+
+// A directory, a pipe and a device were each "no such file"; a symbolic link loop was a filesystem
+// error with exit 1.
+TEST(Inspect, APathThatIsNoRegularFileSaysWhatIsThere) {
+  fs::create_directory(dir() / "a_directory");
+  ASSERT_EQ(::mkfifo((dir() / "a_pipe").c_str(), 0600), 0);
+  fs::create_symlink(dir() / "loop_b", dir() / "loop_a");
+  fs::create_symlink(dir() / "loop_a", dir() / "loop_b");
+  const std::pair<fs::path, std::string> cases[] = {
+      {dir() / "a_directory", "a directory, not a regular file"},
+      {dir() / "a_pipe", "a named pipe, not a regular file"},
+      {"/dev/null", "a device, not a regular file"},
+      {dir() / "loop_a", "a symbolic link loop"},
+      {dir() / "absent.h5", "no such file"}};
+  for (const auto& [path, cause] : cases) {
+    const Output out = inspect(path);
+    EXPECT_EQ(out.status, 2) << path << ": " << out.text;
+    EXPECT_THAT(out.text, HasSubstr(path.string() + ": " + cause)) << path;
+  }
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 #include "dem/scene/scene.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <regex>
 #include <string>
@@ -379,16 +381,25 @@ TEST(SceneParsing, ResolvedSceneParsesBackToItself) {
   EXPECT_NE(once.find("surface_tension = 0.10000000000000001"), std::string::npos) << once;
 }
 
-// /dev/zero would be read for ever; a directory read as empty would say [particles] is missing.
+// /dev/zero would be read for ever; a directory read as empty would say [particles] is missing; a
+// symbolic link loop was a filesystem error (exit 1, "run failed").
 TEST(SceneParsing, ADeviceOrADirectoryIsNoSceneFile) {
-  for (const char* path : {"/dev/zero", "/tmp"}) {
+  const std::filesystem::path loop =
+      std::filesystem::temp_directory_path() / ("gb_scene_loop_" + std::to_string(::getpid()));
+  std::filesystem::remove(loop);
+  std::filesystem::create_symlink(loop, loop);
+  const std::pair<std::string, std::string> cases[] = {{"/dev/zero", "a device, not a regular file"},
+                                                       {"/tmp", "a directory, not a regular file"},
+                                                       {loop.string(), "a symbolic link loop"}};
+  for (const auto& [path, cause] : cases) {
     try {
       parse_scene(path);
       ADD_FAILURE() << path << " read as a scene";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path + ": " + cause), std::string::npos) << e.what();
     }
   }
+  std::filesystem::remove(loop);
 }
 
 TEST(SceneParsing, ANameWithControlCharactersIsWrittenEscaped) {
