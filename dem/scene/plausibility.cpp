@@ -34,9 +34,13 @@ constexpr Range ranges[] = {
     {"liquid", "volume_fraction", 0.0, 1.0, "liquid volume per grain volume"},
     {"drum", "radius", 1e-4, 100.0, "m"},
     {"drum", "depth", 1e-5, 100.0, "m"},
+    // From creep (0.1 mm/s) to a bullet; 1e-300 m/s gave a Hooke spring of 0 N/m.
+    {"contact", "characteristic_velocity", 1e-4, 1e3, "m/s"},
 };
 
-constexpr double max_froude = 10.0;  // omega^2 R / g: far into centrifuging
+// |g| up to 100 g, past the centrifuges granular drums have been spun in; 1e300 m/s^2 overflowed
+// to a nan impact speed.
+constexpr double max_gravity = 1e3;  // m/s^2
 
 std::string range_text(double lo, double hi, const char* unit) {
   std::ostringstream s;
@@ -69,6 +73,11 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
       if (radius < 0.5 * diameter.lo || radius > 0.5 * diameter.hi)
         refuse(p, "radius", range_text(0.5 * diameter.lo, 0.5 * diameter.hi, "m"), radius);
     }
+  }
+  if (const auto gravity = root.table("gravity"); gravity && gravity->has("acceleration")) {
+    const double g = scene.gravity.stableNorm();  // norm() overflows to inf beyond 1e154
+    if (g > max_gravity)
+      refuse(*gravity, "acceleration", range_text(0.0, max_gravity, "m/s^2 in magnitude"), g);
   }
   if (scene.drum && scene.gravity.norm() > 0.0) {
     const double omega = scene.drum_omega();

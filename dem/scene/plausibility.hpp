@@ -12,6 +12,10 @@ namespace grainbridge::dem {
 
 struct Scene;
 
+// The plausible drum speeds: omega^2 R / g up to this, far into centrifuging. `numbers --rpm`
+// takes the same limit.
+inline constexpr double max_froude = 10.0;
+
 // Checks the keys the file gives (defaults are plausible by construction). Returns the warnings;
 // throws InputError for an implausible value unless `allow_implausible`, which turns it into a warning.
 std::vector<std::string> check_plausible(const TomlTable& root, const Scene& scene, bool allow_implausible);

@@ -77,3 +77,27 @@ TEST(NumbersCommand, RejectsANegativeSurfaceTensionAndAMissingRate) {
   EXPECT_EQ(run_numbers("--rpm 15 --surface-tension -1").status, 2);
   EXPECT_EQ(run_numbers("--surface-tension 0.1").status, 2);
 }
+
+// 1e300 rpm printed Fr, We and C_E as null with exit 0. The limit is the scenes' drum speed,
+// omega^2 R / g <= 10: 303.7 rpm in the paper's drum (R = 96 r_p = 0.09696 m).
+TEST(NumbersCommand, ASpeedBeyondTheScenesLimitIsRefused) {
+  EXPECT_EQ(run_numbers("--rpm 300 --surface-tension 0.073").status, 0);
+  for (const char* rpm : {"310", "1e300"}) {
+    const auto out = run_numbers(std::string("--rpm ") + rpm + " --surface-tension 0.073");
+    EXPECT_EQ(out.status, 2) << out.text;
+    EXPECT_NE(out.text.find("--rpm: expected at most 303.7"), std::string::npos) << out.text;
+    EXPECT_NE(out.text.find(std::string("got ") + (rpm[1] == 'e' ? "1e+300" : rpm)), std::string::npos)
+        << out.text;
+  }
+}
+
+// Finite options whose groups overflow printed them as null with exit 0.
+TEST(NumbersCommand, GroupsThatOverflowAreRefusedNamingTheOptions) {
+  const auto out = run_numbers("--rpm 15 --surface-tension 1e308");
+  EXPECT_EQ(out.status, 2) << out.text;
+  EXPECT_NE(out.text.find("Bo, C_E overflow for --rpm 15 --surface-tension 1e+308"), std::string::npos)
+      << out.text;
+  const auto weber = run_numbers("--rpm 15 --surface-tension 1e-320");
+  EXPECT_EQ(weber.status, 2) << weber.text;
+  EXPECT_NE(weber.text.find("We, We_paper overflow"), std::string::npos) << weber.text;
+}

@@ -227,6 +227,14 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
        "damping"},
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
        "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
+      // check printed a Hertz impact at -nan m/s: |g| overflowed to inf.
+      {"acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -1e300, 0.0]",
+       "scene.toml:15: key 'gravity.acceleration': expected a plausible value in [0, 1000] m/s^2 in "
+       "magnitude, "
+       "got 1e+300"},
+      // A Hooke spring of 0 N/m: check printed a contact time of inf s.
+      {"[time]", "[contact]\nnormal = \"hooke\"\ncharacteristic_velocity = 1e-300\n[time]",
+       "key 'contact.characteristic_velocity': expected a plausible value in [0.0001, 1000] m/s, got 1e-300"},
   };
   for (const auto& c : cases) {
     std::string text = base;
