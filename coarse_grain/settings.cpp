@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/scales.hpp"
 #include "common/thread_limit.hpp"
 
 namespace grainbridge::coarse_grain {
@@ -164,7 +165,7 @@ void read_settings(const TomlTable& t, CoarseGrainSettings& s) {
   optional_length("surface_tension", s.surface_tension);
   if (t.has("contact_angle_deg"))
     s.contact_angle =
-        t.required_number("contact_angle_deg", Bounds::closed(0.0, 90.0)) * std::numbers::pi / 180.0;
+        t.required_number("contact_angle_deg", contact_angle_deg_bounds) * std::numbers::pi / 180.0;
   if (t.has("coordinates"))
     s.coordinates = parse_coordinate_kind(t.choice("coordinates", "xy", {"xy", "xyz", "line"}));
   s.slab = t.choice("slab", s.slab, {"whole", "core"});

@@ -10,7 +10,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/toml_input.hpp"
+
 namespace grainbridge {
+
+// Every contact angle a user gives, in degrees: a scene's [liquid] and [coarse_grain] keys and every
+// command's --contact-angle-deg. 90 degrees is left out: cos(pi / 2) is 6e-17, not 0, and what
+// divides by it (We, kappa_c) comes out near 1e16.
+inline constexpr Bounds contact_angle_deg_bounds{0.0, 90.0, false, true};
 
 inline double capillary_force_scale(double surface_tension, double diameter, double contact_angle = 0.0) {
   return std::numbers::pi * surface_tension * diameter * std::cos(contact_angle);

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "dem/scene/scene.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::cli {
 
@@ -36,7 +36,7 @@ CLI::Validator number_in(const Bounds& bounds) {
       expected);
 }
 
-CLI::Validator contact_angle_degrees() { return number_in(dem::contact_angle_deg_bounds); }
+CLI::Validator contact_angle_degrees() { return number_in(contact_angle_deg_bounds); }
 
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi) {
   return whole_number_check(lo, hi, whole_range(lo, hi));

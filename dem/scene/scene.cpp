@@ -113,7 +113,7 @@ LiquidSettings parse_liquid(const TomlTable& t) {
   const LiquidPreset preset = liquid_preset(l.preset);
   p.film_thickness_ratio = preset.film_thickness_ratio;
   p.surface_tension = t.number("surface_tension", 0.073, Bounds::non_negative());
-  l.contact_angle_deg = t.number("contact_angle_deg", 0.0, contact_angle_deg_bounds);
+  l.contact_angle_deg = t.number("contact_angle_deg", 0.0, grainbridge::contact_angle_deg_bounds);
   p.contact_angle = l.contact_angle_deg * std::numbers::pi / 180.0;
   p.volume_fraction = t.number("volume_fraction", p.volume_fraction, Bounds::non_negative());
   const bool share_given = t.has("bridge_share");

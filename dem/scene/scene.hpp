@@ -157,8 +157,4 @@ inline constexpr double max_steps = 1e13;
 // Steps above this many Rayleigh times are refused.
 inline constexpr double max_rayleigh_fraction = 0.3;
 
-// [liquid] contact_angle_deg, and every command's --contact-angle-deg. 90 degrees is left out:
-// cos(pi / 2) is 6e-17, not 0, and what divides by it (We, kappa_c) comes out near 1e16.
-inline constexpr grainbridge::Bounds contact_angle_deg_bounds{0.0, 90.0, false, true};
-
 }  // namespace grainbridge::dem

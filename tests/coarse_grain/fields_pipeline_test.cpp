@@ -452,4 +452,8 @@ TEST(Settings, TomlTableIsCheckedKeyByKey) {
   const auto typo_table = typo.root().table("coarse_grain");
   cg::read_settings(*typo_table, t);
   EXPECT_THROW(typo_table->finish(), grainbridge::InputError);
+  // 90 degrees as the scenes and options refuse it: cos(pi / 2) = 6e-17 scales F0 to nothing
+  const auto right_angle =
+      grainbridge::TomlDocument::parse("[coarse_grain]\ncontact_angle_deg = 90.0\n", "a.toml");
+  EXPECT_THROW(cg::read_settings(*right_angle.root().table("coarse_grain"), t), grainbridge::InputError);
 }
