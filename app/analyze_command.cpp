@@ -16,6 +16,7 @@
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/output_path.hpp"
 #include "common/scales.hpp"
 #include "coupling/command_line/option_checks.hpp"
@@ -264,8 +265,8 @@ nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields,
 }
 
 nlohmann::json analyze(AnalyzeOptions o) {
-  if (fs::is_directory(o.input)) resolve_run_directory(o);
-  if (!fs::exists(o.input)) throw InputError(o.input.string() + ": no such file or directory");
+  if (std::error_code ec; fs::is_directory(o.input, ec)) resolve_run_directory(o);
+  check_input_file(o.input, "a fields file, snapshots.h5, a dump or a run directory");
   analysis::PlaneFields fields;
   if (analysis::is_fields_file(o.input)) {
     fields = analysis::read_plane_fields(o.input, o.analysis.shear_frame);

@@ -10,6 +10,7 @@
 #include "coarse_grain/readers/dump_block.hpp"
 #include "coarse_grain/readers/pair_dump.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -173,7 +174,7 @@ bool looks_like_dump(const std::filesystem::path& path) {
 
 void for_each_dump_frame(const std::filesystem::path& path, const ReadOptions& options,
                          const std::function<void(const Frame&)>& visit) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": no such file");
+  check_input_file(path, "a LIGGGHTS/LAMMPS dump");
   TextLines lines(path);
   PairDumpCursor contacts(options.contact_dumps, options.contact_columns);
   DumpBlock block;

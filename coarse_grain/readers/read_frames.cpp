@@ -4,13 +4,14 @@
 #include "coarse_grain/readers/snapshot_reader.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
+#include "common/input_path.hpp"
 
 namespace grainbridge::coarse_grain {
 
 namespace {
 
 DumpFormat detect(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": no such file");
+  check_input_file(path, "snapshots.h5 or a LIGGGHTS/LAMMPS dump");
   if (h5::is_hdf5(path)) return DumpFormat::grainbridge;
   if (looks_like_dump(path)) return DumpFormat::liggghts;
   throw InputError(

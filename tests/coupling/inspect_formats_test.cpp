@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <vector>
 
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/error.hpp"
@@ -117,8 +118,8 @@ struct Output {
   std::string text;
 };
 
-Output inspect(const fs::path& file) {
-  const std::string command = std::string(GRAINBRIDGE_BINARY) + " inspect '" + file.string() + "' 2>&1";
+Output grainbridge(const std::string& args) {
+  const std::string command = std::string(GRAINBRIDGE_BINARY) + " " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   Output out{-1, ""};
   char buffer[4096];
@@ -127,6 +128,8 @@ Output inspect(const fs::path& file) {
   out.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
 }
+
+Output inspect(const fs::path& file) { return grainbridge("inspect '" + file.string() + "'"); }
 
 TEST(Inspect, SnapshotSummaryNamesFramesParticlesTimesAndDatasets) {
   const fs::path snapshot = dir() / "inspect.h5";
@@ -217,10 +220,15 @@ TEST(Inspect, APathThatIsNoRegularFileSaysWhatIsThere) {
       {"/dev/null", "a device, not a regular file"},
       {dir() / "loop_a", "a symbolic link loop"},
       {dir() / "absent.h5", "no such file"}};
+  const std::string out = " --out '" + (dir() / "out.h5").string() + "'";
   for (const auto& [path, cause] : cases) {
-    const Output out = inspect(path);
-    EXPECT_EQ(out.status, 2) << path << ": " << out.text;
-    EXPECT_THAT(out.text, HasSubstr(path.string() + ": " + cause)) << path;
+    std::vector<Output> runs{inspect(path), grainbridge("coarse-grain '" + path.string() + "'" + out)};
+    if (path != dir() / "a_directory")  // analyze reads a directory as a run's
+      runs.push_back(grainbridge("analyze '" + path.string() + "' --rpm 10" + out));
+    for (const Output& o : runs) {
+      EXPECT_EQ(o.status, 2) << path << ": " << o.text;
+      EXPECT_THAT(o.text, HasSubstr(path.string() + ": " + cause)) << path;
+    }
   }
 }
 
