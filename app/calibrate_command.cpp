@@ -7,6 +7,7 @@
 #include "app/shear_frame_option.hpp"
 #include "coarse_grain/fields/fields.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/output_path.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/calibration/calibration.hpp"
@@ -66,17 +67,6 @@ void hold_from_rheology_file(const std::string& path, cal::CalibrationOptions& o
   u.source = "from " + path;
 }
 
-// A fields file given twice would count its cells twice: the fit would look twice as certain.
-void check_distinct_fields(const std::vector<cal::CaseInput>& cases) {
-  for (std::size_t k = 1; k < cases.size(); ++k)
-    for (std::size_t e = 0; e < k; ++e)
-      if (std::filesystem::weakly_canonical(cases[k].fields) ==
-          std::filesystem::weakly_canonical(cases[e].fields))
-        throw InputError("fields file " + cases[k].fields.string() + ": given twice (cases " +
-                         std::to_string(e + 1) + " and " + std::to_string(k + 1) +
-                         "); expected each case's fields once");
-}
-
 std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   const std::size_t n = a.fields.size();
   check_counts(a.surface_tension, n, "--surface-tension");
@@ -100,7 +90,9 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
   if (!a.dry.empty())
     cases.push_back(
         {a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
-  check_distinct_fields(cases);
+  std::vector<std::filesystem::path> fields;
+  for (const auto& c : cases) fields.push_back(c.fields);
+  check_distinct_inputs(fields, "case");
   return cases;
 }
 

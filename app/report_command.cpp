@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "coarse_grain/fields/fields.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/output_path.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
@@ -36,21 +37,12 @@ fs::path analysis_file(const fs::path& run) {
   return run / "analysis.json";
 }
 
-// One run given twice would count twice in every fit.
-void check_distinct(const std::vector<fs::path>& analyses) {
-  for (std::size_t k = 1; k < analyses.size(); ++k)
-    for (std::size_t e = 0; e < k; ++e)
-      if (fs::weakly_canonical(analyses[k]) == fs::weakly_canonical(analyses[e]))
-        throw InputError(analyses[k].string() + ": given twice (runs " + std::to_string(e + 1) + " and " +
-                         std::to_string(k + 1) + "); expected each run once");
-}
-
 void make_report(const ReportOptions& o) {
   check_directory_path(o.out, "--out");
   if (o.fields) cg::read_fields_parameters(*o.fields);  // a file that is not one: bad input, before any work
   std::vector<fs::path> analyses;
   for (const auto& run : o.runs) analyses.push_back(analysis_file(run));
-  check_distinct(analyses);
+  check_distinct_inputs(analyses, "run");
   std::vector<report::RunRecord> records;
   for (const auto& a : analyses) records.push_back(report::read_run_record(a));
   const auto built = report::build_report(std::move(records));

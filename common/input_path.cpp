@@ -40,4 +40,12 @@ void check_input_file(const fs::path& path, const std::string& expected) {
   throw InputError(path.string() + ": " + what_is_there(status, error) + " (" + expected + " was expected)");
 }
 
+void check_distinct_inputs(const std::vector<fs::path>& paths, const std::string& item) {
+  for (std::size_t k = 1; k < paths.size(); ++k)
+    for (std::size_t e = 0; e < k; ++e)
+      if (fs::weakly_canonical(paths[k]) == fs::weakly_canonical(paths[e]))
+        throw InputError(paths[k].string() + ": given twice (" + item + "s " + std::to_string(e + 1) +
+                         " and " + std::to_string(k + 1) + "); expected each " + item + " once");
+}
+
 }  // namespace grainbridge

@@ -5,11 +5,16 @@
 // filesystem error (exit 1) nor a "no such file" for a path that is there.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace grainbridge {
 
 // Throws InputError unless `path` is a regular file after its links are followed. `expected` names
 // what the command reads there ("a TOML file").
 void check_input_file(const std::filesystem::path& path, const std::string& expected);
+
+// Throws InputError when two of `paths` name one file (after links and "..": a run or a fields
+// file given twice would count twice in every fit). `item` names what each path is ("run").
+void check_distinct_inputs(const std::vector<std::filesystem::path>& paths, const std::string& item);
 
 }  // namespace grainbridge

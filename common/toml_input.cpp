@@ -9,13 +9,11 @@
 
 namespace grainbridge {
 
-namespace {
 std::string format_number(double x) {
   std::ostringstream s;
   s << x;
   return s.str();
 }
-}  // namespace
 
 bool Bounds::contains(double x) const {
   if (!std::isfinite(x)) return false;

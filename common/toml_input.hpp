@@ -17,6 +17,9 @@
 
 namespace grainbridge {
 
+// A number as error messages print it (6 significant digits: "0.001", "1e+300", "nan").
+std::string format_number(double x);
+
 // An interval of allowed values, with the words used in error messages.
 struct Bounds {
   double lo = -std::numeric_limits<double>::infinity();

@@ -1,10 +1,10 @@
 #include "coarse_grain/readers/snapshot_reader.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "common/error.hpp"
 #include "common/snapshot_layout.hpp"
+#include "common/toml_input.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -12,14 +12,8 @@ namespace layout = snapshot_layout;
 
 namespace {
 
-std::string number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
 std::string where(std::size_t f, const Frame& frame) {
-  return "frame " + std::to_string(f) + " (t = " + number(frame.time) + " s)";
+  return "frame " + std::to_string(f) + " (t = " + format_number(frame.time) + " s)";
 }
 
 // A frame the DEM could not have written (a file edited or produced elsewhere, or a stored bit
@@ -37,7 +31,7 @@ void check_values(const h5::Location& file, std::size_t f, const Frame& frame) {
   const auto check_positive = [&](const std::vector<double>& values, const std::string& name) {
     for (std::size_t i = 0; i < values.size(); ++i)
       if (!(values[i] > 0 && std::isfinite(values[i])))
-        file.fail(where(f, frame) + ", " + particle(i) + ": '" + name + "' is " + number(values[i]) +
+        file.fail(where(f, frame) + ", " + particle(i) + ": '" + name + "' is " + format_number(values[i]) +
                   "; expected a finite positive number");
   };
   const std::vector<Vec3>* vectors[] = {&frame.position, &frame.velocity, &frame.angular_velocity,
