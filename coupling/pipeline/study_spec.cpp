@@ -173,13 +173,10 @@ void check_levels_against_scene(const StudySpec& spec, const std::vector<TomlTab
                                      " s (from " + number_text(window.from) + " s to " +
                                      number_text(window.to) + " s), got " + number_text(level));
       if (knob_info(knob.name).stage != KnobStage::dem) continue;
-      try {
-        (void)dem::parse_scene_text(study_scene(spec, {{knob.name, level}}),
-                                    spec.pipeline.base_scene.string());
-      } catch (const InputError& e) {
+      if (const auto refused = refused_case(spec.pipeline.base_scene, spec.pipeline.cases,
+                                            level_edit(spec, {{knob.name, level}})))
         tables[k].fail("levels", "levels the scene accepts; at " + knob.name + " = " + number_text(level) +
-                                     ": " + e.what());
-      }
+                                     ", " + *refused);
     }
   }
 }
@@ -290,13 +287,16 @@ void apply_dem_knob(TomlEditor& scene, const StudySpec& spec, const std::string&
 
 }  // namespace
 
-std::string study_scene(const StudySpec& spec, const StudySetting& setting) {
-  const auto dem = dem_part(setting);
-  const auto edit = [&](TomlEditor& scene) {
+std::function<void(TomlEditor&)> level_edit(const StudySpec& spec, const StudySetting& setting) {
+  return [&spec, dem = dem_part(setting)](TomlEditor& scene) {
     for (const auto& [knob, value] : dem) apply_dem_knob(scene, spec, knob, value);
     scene.set_bool("output", "vtk", false);
   };
-  return edited_scene(spec.pipeline.base_scene, edit, "study level " + setting_name(dem) + ", no VTK output");
+}
+
+std::string study_scene(const StudySpec& spec, const StudySetting& setting) {
+  return edited_scene(spec.pipeline.base_scene, level_edit(spec, setting),
+                      "study level " + setting_name(dem_part(setting)) + ", no VTK output");
 }
 
 }  // namespace grainbridge::pipeline

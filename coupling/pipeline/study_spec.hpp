@@ -3,6 +3,7 @@
 // (dry and wet, since softening acts on a bridged packing differently), and knobs varied one at a
 // time from the base, each against its own most accurate level.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -80,6 +81,9 @@ std::vector<StudySetting> study_settings(const StudySpec& spec);
 std::string setting_name(const StudySetting& setting);
 // The part of a setting that needs its own DEM run.
 StudySetting dem_part(const StudySetting& setting);
+
+// The edit that makes a setting's scene of the base scene (holds `spec` by reference).
+std::function<void(TomlEditor&)> level_edit(const StudySpec& spec, const StudySetting& setting);
 
 // The scene a setting runs (moduli, time step fraction), without VTK output, as TOML text.
 std::string study_scene(const StudySpec& spec, const StudySetting& setting);

@@ -179,6 +179,9 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
   read_pipeline_tables(root, spec);
   root.finish();
+  // A case whose scene `run` refuses would fail only after the cases before it had run.
+  if (const auto refused = refused_case(spec.base_scene, spec.cases))
+    grid->fail("surface_tension", "cases the base scene accepts; " + *refused);
   return spec;
 }
 
@@ -190,19 +193,43 @@ std::string edited_scene(const fs::path& base_scene, const std::function<void(To
          scene.text() + "\n";
 }
 
+namespace {
+
+void derive_case(TomlEditor& scene, const fs::path& base_scene, const SweepCase& c) {
+  if (!scene.has_table("drum"))
+    throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
+  scene.set_number("drum", "speed_rpm", c.omega_rpm);
+  if (c.surface_tension == 0.0)
+    scene.erase_table("liquid");
+  else
+    scene.set_number("liquid", "surface_tension", c.surface_tension);
+}
+
+}  // namespace
+
 std::string derived_scene(const fs::path& base_scene, const SweepCase& c) {
-  const auto edit = [&](TomlEditor& scene) {
-    if (!scene.has_table("drum"))
-      throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
-    scene.set_number("drum", "speed_rpm", c.omega_rpm);
-    if (c.surface_tension == 0.0)
-      scene.erase_table("liquid");
-    else
-      scene.set_number("liquid", "surface_tension", c.surface_tension);
-  };
-  return edited_scene(base_scene, edit,
-                      "[liquid].surface_tension = " + number_text(c.surface_tension) +
-                          " N/m, [drum].speed_rpm = " + number_text(c.omega_rpm));
+  return edited_scene(
+      base_scene, [&](TomlEditor& scene) { derive_case(scene, base_scene, c); },
+      "[liquid].surface_tension = " + number_text(c.surface_tension) +
+          " N/m, [drum].speed_rpm = " + number_text(c.omega_rpm));
+}
+
+std::optional<std::string> refused_case(const fs::path& base_scene, const std::vector<SweepCase>& cases,
+                                        const std::function<void(TomlEditor&)>& edit) {
+  for (const auto& c : cases) {
+    const auto derive = [&](TomlEditor& scene) {
+      if (edit) edit(scene);
+      derive_case(scene, base_scene, c);
+    };
+    // The line numbers are those of the derived text, so the name says it is not the base file.
+    const std::string name = base_scene.string() + " as case " + c.name() + " derives it";
+    try {
+      (void)dem::parse_scene_text(edited_scene(base_scene, derive, c.name()), name);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+  }
+  return std::nullopt;
 }
 
 // The base scene as `run` reads it (dem::parse_scene: its defaults, its checks), so the pipeline

@@ -62,6 +62,12 @@ std::vector<SweepCase> grid_cases(const std::vector<double>& surface_tension, co
 // gamma = 0: the case is dry), as TOML text.
 std::string derived_scene(const std::filesystem::path& base_scene, const SweepCase& c);
 
+// The first case whose scene (the base scene after `edit`, then derived as above) `run` would
+// refuse, named with the scene's error; nothing when every case's scene is accepted.
+std::optional<std::string> refused_case(const std::filesystem::path& base_scene,
+                                        const std::vector<SweepCase>& cases,
+                                        const std::function<void(TomlEditor&)>& edit = {});
+
 // The base scene's TOML after `edit`, headed by a comment line saying what was changed.
 std::string edited_scene(const std::filesystem::path& base_scene,
                          const std::function<void(TomlEditor&)>& edit, const std::string& change);

@@ -155,6 +155,31 @@ TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
           "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073");
 }
 
+// A case whose scene `run` refuses (here the wet case of a base scene whose own surface tension
+// is 0) had failed only after the cases before it had run.
+TEST(SweepSpecFile, RefusesACaseWhoseSceneRunWouldRefuse) {
+  TempDir tmp("case_scene");
+  std::string scene = base_scene;
+  scene.replace(scene.find("surface_tension = 0.05"), 22, "surface_tension = 0.0\nbridge_share = 0.0");
+  write(tmp.path / "scene.toml", scene);
+  write(tmp.path / "spec.toml",
+        "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n");
+  EXPECT_NO_THROW(read_sweep_spec(tmp.path / "spec.toml"));
+  write(tmp.path / "spec.toml",
+        "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\nrpm = [10.0]\n");
+  try {
+    read_sweep_spec(tmp.path / "spec.toml");
+    ADD_FAILURE() << "a case of bridge_share 0 at 0.05 N/m accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("key 'grid.surface_tension': expected cases the base scene accepts; "),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("as case gamma0.05_rpm10 derives it"), std::string::npos) << m;
+    EXPECT_NE(m.find("key 'liquid.bridge_share'"), std::string::npos) << m;
+  }
+}
+
 // A speed of 0 and a bed fraction above 1 were accepted and failed calibrate and predict only
 // after every DEM run; 0 for the calibrate keys that take it was refused.
 TEST(SweepSpecFile, TakesWhatCalibrateAndPredictTake) {

@@ -101,6 +101,25 @@ TEST_F(StudySpecTest, BadInputsNameTheKey) {
             std::string::npos);
 }
 
+// A level is checked in every case's scene: with the base scene's own surface tension at 0, a
+// bridge_share of 0 passed, and the study's wet case refused it only after the other levels ran.
+TEST_F(StudySpecTest, ALevelIsCheckedInTheScenesOfTheCases) {
+  auto scene = toml::parse_file((dir_ / "tiny.toml").string());
+  scene["liquid"].as_table()->insert_or_assign("surface_tension", 0.0);
+  {
+    std::ofstream out(dir_ / "tiny.toml");
+    out << toml::toml_formatter(scene) << "\n";
+  }
+  const std::string knob = "[[knob]]\nname = \"bridge_share\"\nlevels = [0.0, 0.05]\nreference = 0.05\n";
+  const auto refused = error_of("surface_tension = [0.0365]\n" + knob);
+  EXPECT_NE(refused.find("key 'knob[0].levels': expected levels the scene accepts; at bridge_share = 0, "),
+            std::string::npos)
+      << refused;
+  EXPECT_NE(refused.find("as case gamma0.0365_rpm15 derives it"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("key 'liquid.bridge_share'"), std::string::npos) << refused;
+  EXPECT_EQ(error_of("surface_tension = [0.0]\n" + knob), "");  // dry: bridge_share is unused
+}
+
 // A value twice gave duplicate study.csv rows, and two levels of one directory name (names keep 6
 // significant digits) ended the study with a filesystem error after the first of them ran.
 TEST_F(StudySpecTest, RepeatedValuesAndValuesOfOneNameAreRefused) {
