@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -174,23 +175,24 @@ TEST(Inspect, DumpSummaryAndGenericHdf5) {
   EXPECT_THAT(out.text, HasSubstr("state/\n    @time = 2.5\n    x [3]\n"));
 }
 
+// The writer runs in a process of its own, started afresh ("threadsafe" death-test style): a
+// plain fork() would inherit this process's OpenMP pool without its threads, and the writer's
+// parallel compression would wait for them forever. The child finds the path in its environment,
+// as its own dir() names another directory.
 TEST(Inspect, KilledRunIsReadableByTheReadersAndInspect) {
-  const fs::path snapshot = dir() / "killed.h5";
-  int ready[2];
-  ASSERT_EQ(::pipe(ready), 0);
-  const pid_t child = ::fork();
-  if (child == 0) {
-    dem::SnapshotWriter writer(snapshot, "", false);
-    for (int s = 0; s < 3; ++s) writer.write(test::test_frame(s, 8));
-    const char done = 1;
-    if (::write(ready[1], &done, 1) != 1) ::_exit(3);
-    ::pause();  // killed with the file still open for writing
-    ::_exit(0);
-  }
-  char done = 0;
-  ASSERT_EQ(::read(ready[0], &done, 1), 1);
-  ::kill(child, SIGKILL);
-  ::waitpid(child, nullptr, 0);
+  constexpr const char* path_variable = "GRAINBRIDGE_TEST_KILLED_SNAPSHOT";
+  const char* inherited = std::getenv(path_variable);
+  const fs::path snapshot = inherited ? fs::path(inherited) : dir() / "killed.h5";
+  ASSERT_EQ(::setenv(path_variable, snapshot.c_str(), 1), 0);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        dem::SnapshotWriter writer(snapshot, "", false);
+        for (int s = 0; s < 3; ++s) writer.write(test::test_frame(s, 8));
+        ::raise(SIGKILL);  // killed with the file still open for writing
+      },
+      testing::KilledBySignal(SIGKILL), "");
+  ::unsetenv(path_variable);
   const auto frames = coarse_grain::read_frames({snapshot}, {});
   ASSERT_EQ(frames.size(), 3u);
   EXPECT_TRUE(test::same_frame(frames[2], test::sorted_by_id(test::test_frame(2, 8))));
