@@ -289,7 +289,7 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
                   "dynamic angle of the free surface (deg); default: the file's [theta] fit in C_E")
       ->check(number_in(Bounds::open(0.0, 90.0)));
   sub->add_option("--cells", options->cells, "grid cells N along the surface (default 200)")
-      ->check(whole_number_in(4, 1000000));
+      ->check(whole_number_in(continuum::min_cells, continuum::max_cells));
   sub->add_option("--out", options->out,
                   "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
       ->required();

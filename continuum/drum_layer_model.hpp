@@ -2,6 +2,7 @@
 // Steady (and transient) depth-averaged model of the flowing layer in a partly filled rotating
 // drum (docs/continuum.md). No PETSc type appears here: the solvers live in the .cpp.
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ enum class SourceScheme { trapezoid, implicit_euler };  // 6.2
 // (exact for this triangular system; SNES then only polishes), or the pointwise local-equilibrium
 // profile followed by continuation in chi and cohesion, or a flat layer (tests the Newton path).
 enum class InitialGuess { marching, local_equilibrium, flat };
+
+// The grid sizes predict, a sweep's [predict] cells and a study's continuum_cells take.
+inline constexpr std::int64_t min_cells = 4, max_cells = 1000000;
 
 struct LayerProblem {
   RheologySpec rheology;
@@ -48,7 +52,7 @@ struct LayerProblem {
   FrictionClosure closure = FrictionClosure::T1;
   SourceScheme scheme = SourceScheme::trapezoid;
   double upstream_offset = 0.01;  // epsilon: the grid spans |s| <= (1 - epsilon) L
-  int cells = 200;                // N
+  int cells = 200;                // N, within cell_count_bounds
   double h_min_d = 0.05;          // lower bound on h in particle diameters
   double gravity = 9.81;
   InitialGuess initial_guess = InitialGuess::marching;

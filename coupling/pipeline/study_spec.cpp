@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
+#include "continuum/drum_layer_model.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
@@ -27,7 +28,8 @@ const std::vector<KnobInfo>& study_knobs() {
        "coarse-graining width in diameters"},
       {"cg_spacing_d", "d", KnobStage::coarse_grain, Bounds::positive(), R::smallest,
        "coarse-graining grid spacing in diameters"},
-      {"continuum_cells", "", KnobStage::continuum, Bounds::closed(8.0, 100000.0), R::largest,
+      {"continuum_cells", "", KnobStage::continuum,
+       Bounds::closed(continuum::min_cells, continuum::max_cells), R::largest,
        "cells of the continuum layer model along the surface"},
       // Wet model choices (docs/wet-physics.md): the reference is the base scene's choice.
       {"bridge_share", "", KnobStage::dem, Bounds::closed(0.0, 1.0), R::base,

@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/thread_limit.hpp"
 #include "common/toml_input.hpp"
+#include "continuum/drum_layer_model.hpp"
 #include "coupling/calibration/cell_selection.hpp"
 #include "dem/scene/scene.hpp"
 
@@ -133,7 +134,8 @@ void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   }
   if (const auto t = root.table("predict")) {
     if (t->has("cells"))
-      spec.predict_options = {"--cells", std::to_string(t->integer("cells", 200, 8, 100000))};
+      spec.predict_options = {
+          "--cells", std::to_string(t->integer("cells", 200, continuum::min_cells, continuum::max_cells))};
     t->finish();
   }
 }

@@ -202,6 +202,10 @@ TEST(SweepSpecFile, TakesWhatCalibrateAndPredictTake) {
                 .find("key 'calibrate.bed_fraction': expected a number in [0, 1], got 1.5"),
             std::string::npos);
   EXPECT_EQ(error_of(grid + "[calibrate]\nbed_fraction = 1.0\nsurface_distance_d = 0.0\n"), "");
+  // [predict] cells took 8 to 100000, predict --cells 4 to 1000000.
+  EXPECT_EQ(error_of(grid + "[predict]\ncells = 4\n"), "");
+  EXPECT_EQ(error_of(grid + "[predict]\ncells = 1000000\n"), "");
+  EXPECT_NE(error_of(grid + "[predict]\ncells = 3\n").find("key 'predict.cells'"), std::string::npos);
 }
 
 TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
