@@ -51,7 +51,7 @@ std::string TomlTable::where(std::string_view key) const {
 }
 
 void TomlTable::fail(std::string_view key, std::string_view expected) const {
-  throw InputError(where(key) + ": expected " + std::string(expected));
+  throw KeyError(where(key), prefix_ + std::string(key), std::string(expected));
 }
 
 double TomlTable::to_number(std::string_view key, const toml::node& n, Bounds bounds) const {

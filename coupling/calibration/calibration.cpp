@@ -192,12 +192,11 @@ void fit_cases(CalibrationResult& result, const CalibrationOptions& options, boo
 continuum::RheologyFile calibrated_file(const CalibrationResult& result) {
   try {
     return continuum::parse_rheology_file(rheology_toml(result), "calibrated rheology");
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    const auto key = what.find("key '");
-    throw RunError("the calibration gave a rheology outside its ranges: " +
-                   (key == std::string::npos ? what : what.substr(key)) +
-                   " (do each case's --rpm and --surface-tension belong to its fields file?)");
+  } catch (const KeyError& e) {
+    throw RunError("the calibration gave a rheology outside its ranges: key '" + e.key() + "': expected " +
+                   e.expected() + " (do each case's --rpm and --surface-tension belong to its fields file?)");
+  } catch (const InputError& e) {  // a check across keys
+    throw RunError(std::string("the calibration gave a rheology its reader refuses: ") + e.what());
   }
 }
 
