@@ -267,6 +267,11 @@ nlohmann::json interface_sensitivity(const analysis::PlaneFields& fields,
 nlohmann::json analyze(AnalyzeOptions o) {
   if (std::error_code ec; fs::is_directory(o.input, ec)) resolve_run_directory(o);
   check_input_file(o.input, "a fields file, snapshots.h5, a dump or a run directory");
+  if (!o.out.empty()) {
+    std::vector<NamedPath> read_paths{{o.input, "the input"}};
+    for (const auto& f : o.frames) read_paths.push_back({f, "the --frames input"});
+    check_writes_apart(o.out, "--out", read_paths);
+  }
   analysis::PlaneFields fields;
   if (analysis::is_fields_file(o.input)) {
     fields = analysis::read_plane_fields(o.input, o.analysis.shear_frame);

@@ -190,11 +190,16 @@ void add_calibrate_command(CLI::App& app, int& /*exit_code*/) {
     const std::filesystem::path out(a.out);
     const std::filesystem::path json =
         a.json.empty() ? out.parent_path() / "calibration.json" : std::filesystem::path(a.json);
+    std::vector<NamedPath> read_paths;
+    for (const auto& f : a.fields) read_paths.push_back({f, "the input"});
+    if (!a.dry.empty()) read_paths.push_back({a.dry, "the --dry input"});
+    if (!a.mu_from.empty()) read_paths.push_back({a.mu_from, "the --mu-from input"});
+    const std::string json_what = a.json.empty() ? "the report beside --out," : "--json";
     check_file_path(out, "--out");
-    check_file_path(json, a.json.empty() ? "the report beside --out," : "--json");
-    if (std::filesystem::weakly_canonical(json) == std::filesystem::weakly_canonical(out))
-      throw InputError("--json " + json.string() +
-                       ": the same file as --out; expected another file for the report");
+    check_file_path(json, json_what);
+    check_writes_apart(out, "--out", read_paths);
+    read_paths.push_back({out, "--out"});
+    check_writes_apart(json, json_what, read_paths);
     if (!a.mu_from.empty()) hold_from_rheology_file(a.mu_from, a.options);
     const auto result = cal::calibrate(case_inputs(a), a.options);
     cal::write_calibration(result, out, json);

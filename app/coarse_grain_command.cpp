@@ -94,9 +94,17 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
 void run(CoarseGrainArguments& a) {
   cg::ReadOptions read;
   const cg::CoarseGrainSettings settings = make_settings(a, read);
-  check_file_path(a.out, "--out");
-  if (!a.vti.empty()) check_file_path(a.vti, "--vti");
   const std::vector<std::filesystem::path> inputs(a.inputs.begin(), a.inputs.end());
+  std::vector<NamedPath> read_paths;
+  for (const auto& p : inputs) read_paths.push_back({p, "the input"});
+  for (const auto& p : read.contact_dumps) read_paths.push_back({p, "the --contacts input"});
+  check_file_path(a.out, "--out");
+  check_writes_apart(a.out, "--out", read_paths);
+  if (!a.vti.empty()) {
+    check_file_path(a.vti, "--vti");
+    read_paths.push_back({a.out, "--out"});
+    check_writes_apart(a.vti, "--vti", read_paths);
+  }
   cg::FrameSummary summary;
   cg::for_each_frame(inputs, read, [&](const Frame& f) { summary.add(f); });
   if (summary.frames == 0) throw InputError("coarse-grain: no frames between --from and --to in the input");

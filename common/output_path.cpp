@@ -36,4 +36,21 @@ void check_file_path(const fs::path& file, const std::string& what) {
   if (file.has_parent_path()) check_nearest_is_directory(file.parent_path(), what, file);
 }
 
+namespace {
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec) && !ec;
+}
+
+}  // namespace
+
+void check_writes_apart(const fs::path& file, const std::string& what, const std::vector<NamedPath>& others) {
+  for (const auto& other : others)
+    if (same_file(file, other.path))
+      throw InputError(what + " " + file.string() + ": the same file as " + other.name + " " +
+                       other.path.string() + ", which writing it would destroy; expected a path of its own");
+}
+
 }  // namespace grainbridge

@@ -4,6 +4,7 @@
 // ("--out out/run: exists and is not a directory", exit 2), not a filesystem error at the end.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace grainbridge {
 
@@ -13,5 +14,15 @@ void check_directory_path(const std::filesystem::path& dir, const std::string& w
 
 // `file` can be written: it is not a directory, and its parent can be a directory.
 void check_file_path(const std::filesystem::path& file, const std::string& what);
+
+// A path the command reads, or another it writes, with how the message names it ("the input").
+struct NamedPath {
+  std::filesystem::path path;
+  std::string name;
+};
+// `file` is none of `others` (after links and "..", or a hard link to one): writing it would
+// destroy an input the command reads, or the other output. `what` names where it came from.
+void check_writes_apart(const std::filesystem::path& file, const std::string& what,
+                        const std::vector<NamedPath>& others);
 
 }  // namespace grainbridge

@@ -138,6 +138,35 @@ TEST_F(CliOptionChecks, ThreadsIsAWholeNumberFromOneTo1024InEveryCommand) {
       << program::read(dir_ / "log.txt");
 }
 
+// An output that is one of the command's inputs was written over it: coarse-grain --out on its own
+// snapshots.h5 replaced the run's frames with fields, exit 0, and --vti on --out left a VTK file
+// where the fields had been. Each is refused before anything is read.
+TEST_F(CliOptionChecks, AnOutputThatIsAnInputOrTheOtherOutputIsRefused) {
+  const std::string input = (dir_ / "fields.h5").string();
+  const std::string same = " the same file as the input " + input + ", which writing it would destroy";
+  fs::create_hard_link(dir_ / "fields.h5", dir_ / "hard_link.h5");
+  expect_refused("coarse-grain " + fields() + " --out " + fields(), {"--out " + input + ":" + same});
+  expect_refused("coarse-grain " + fields() + " --out " + out("hard_link.h5"), {same});
+  expect_refused("coarse-grain " + fields() + " --out " + out("sub/../fields.h5"), {same});
+  expect_refused("coarse-grain " + fields() + " --contacts " + out("c.dump") + " --out " + out("c.dump"),
+                 {"the same file as the --contacts input"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --vti " + out("f.h5"),
+                 {"--vti " + (dir_ / "f.h5").string() + ": the same file as --out"});
+  expect_refused("analyze " + fields() + " --rpm 15 --out " + fields(), {"--out " + input + ":" + same});
+  std::ofstream(dir_ / "frames.h5") << "";
+  expect_refused(
+      "analyze " + fields() + " --rpm 15 --frames " + out("frames.h5") + " --out " + out("frames.h5"),
+      {"the same file as the --frames input"});
+  const std::string calibrate = "calibrate " + fields() + " --rpm 15 --surface-tension 0.0365";
+  expect_refused(calibrate + " --mu-from " + rheology() + " --out " + fields(), {same});
+  fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "rheology" / "jop_glass_beads.toml",
+                dir_ / "mu.toml");
+  expect_refused(calibrate + " --mu-from " + out("mu.toml") + " --out " + out("mu.toml"),
+                 {"the same file as the --mu-from input"});
+  expect_refused(calibrate + " --mu-from " + rheology() + " --out " + out("r.toml") + " --json " + fields(),
+                 {"--json " + input + ":" + same});
+}
+
 // An --out that cannot be what the command writes is bad input named as such, found before any
 // work; it was an internal error (exit 1) from create_directories after the run or the fit.
 TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
