@@ -23,8 +23,8 @@ namespace {
 namespace cg = coarse_grain;
 
 struct CoarseGrainArguments {
-  std::vector<std::string> inputs, contact_dumps, line_origin, line_direction;
-  std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab, contact_columns;
+  std::vector<std::string> inputs, contact_dumps, contact_columns, line_origin, line_direction;
+  std::string out, vti, config, kernel, coordinates, fields, format = "auto", slab;
   std::optional<double> width, width_d, spacing, spacing_d, from, to, density, surface_tension,
       contact_angle_deg, depth, z_min, z_max, strip_width, time_step;
   std::optional<int> threads;
@@ -157,7 +157,7 @@ void add_coarse_grain_command(CLI::App& app, int& /*exit_code*/) {
   sub->add_option(
       "--contact-columns", a.contact_columns,
       "names for unnamed c_ID[k] columns: the LIGGGHTS compute, e.g. pair/gran/local, wall/gran/local, "
-      "or pair/gran/local:id,force,delta with its keywords");
+      "or pair/gran/local:id,force,delta with its keywords; one for every --contacts file or one per file");
   sub->add_option("--surface-tension", a.surface_tension,
                   "N/m; enables reduced_pressure = P d^2 / F0, F0 = 2 pi gamma r_p cos(theta_C)")
       ->check(positive());

@@ -171,6 +171,21 @@ std::vector<std::string> numbered(const std::string& stem, std::size_t n) {
   return names;
 }
 
+// Adds `more` to `contacts`; a capillary force one of them lacks is zero for its contacts.
+void append(FrameContacts& contacts, FrameContacts more) {
+  if (contacts.force_capillary.empty() != more.force_capillary.empty()) {
+    if (contacts.force_capillary.empty()) contacts.force_capillary.assign(contacts.size(), Vec3::Zero());
+    if (more.force_capillary.empty()) more.force_capillary.assign(more.size(), Vec3::Zero());
+  }
+  const auto extend = [](auto& to, auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  extend(contacts.pairs, more.pairs);
+  extend(contacts.branch, more.branch);
+  extend(contacts.force_normal, more.force_normal);
+  extend(contacts.force_tangential, more.force_tangential);
+  extend(contacts.force_capillary, more.force_capillary);
+  extend(contacts.bridge, more.bridge);
+}
+
 }  // namespace
 
 std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns,
@@ -227,35 +242,44 @@ std::vector<std::string> contact_column_names(const std::string& spec, std::size
   return out;
 }
 
-PairDumpCursor::PairDumpCursor(std::vector<std::filesystem::path> paths, std::string column_spec)
-    : paths_(std::move(paths)), column_spec_(std::move(column_spec)) {
-  for (const auto& p : paths_)
-    if (!std::filesystem::is_regular_file(p)) throw InputError(p.string() + ": no such contact dump");
+PairDumpCursor::PairDumpCursor(const std::vector<std::filesystem::path>& paths,
+                               const std::vector<std::string>& column_specs) {
+  if (column_specs.size() > 1 && column_specs.size() != paths.size())
+    throw InputError(
+        "--contact-columns: expected one column map for every --contacts file or one per file, got " +
+        std::to_string(column_specs.size()) + " for " + std::to_string(paths.size()) + " files");
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    if (!std::filesystem::is_regular_file(paths[k]))
+      throw InputError(paths[k].string() + ": no such contact dump");
+    Source s;
+    s.path = paths[k];
+    if (!column_specs.empty()) s.column_spec = column_specs[column_specs.size() == 1 ? 0 : k];
+    s.lines = std::make_unique<TextLines>(paths[k]);
+    sources_.push_back(std::move(s));
+  }
 }
 
 PairDumpCursor::~PairDumpCursor() = default;
 
-bool PairDumpCursor::advance() {
-  while (true) {
-    if (lines_ && read_dump_block(*lines_, "ENTRIES", block_)) return true;
-    if (next_file_ == paths_.size()) return false;
-    lines_ = std::make_unique<TextLines>(paths_[next_file_++]);
-  }
-}
-
 void PairDumpCursor::attach(Frame& frame) {
-  if (paths_.empty()) return;
-  while (!have_block_ || block_.step < frame.step) {
-    have_block_ = advance();
-    if (!have_block_) break;
+  if (sources_.empty()) return;
+  bool found = false;
+  for (auto& s : sources_) {
+    while (!s.have_block || s.block.step < frame.step) {
+      s.have_block = read_dump_block(*s.lines, "ENTRIES", s.block);
+      if (!s.have_block) break;
+    }
+    if (!s.have_block || s.block.step != frame.step) continue;
+    if (!s.column_spec.empty())
+      s.block.columns = contact_column_names(s.column_spec, s.block.columns.size(), s.lines->file());
+    append(frame.contacts, to_contacts(s.block, frame, *s.lines));
+    s.have_block = false;
+    found = true;
   }
-  if (!have_block_ || block_.step != frame.step)
-    throw InputError(paths_.front().string() + (paths_.size() > 1 ? " (and the other contact dumps)" : "") +
+  if (!found)
+    throw InputError(sources_.front().path.string() +
+                     (sources_.size() > 1 ? " (and the other contact dumps)" : "") +
                      ": no entries for TIMESTEP " + std::to_string(frame.step) + " of the particle dump");
-  if (!column_spec_.empty())
-    block_.columns = contact_column_names(column_spec_, block_.columns.size(), lines_->file());
-  frame.contacts = to_contacts(block_, frame, *lines_);
-  have_block_ = false;
 }
 
 }  // namespace grainbridge::coarse_grain

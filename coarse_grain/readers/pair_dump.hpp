@@ -25,22 +25,28 @@ namespace grainbridge::coarse_grain {
 std::vector<std::string> contact_column_names(const std::string& spec, std::size_t columns,
                                               const std::string& source);
 
+// The contact dumps of a run read alongside its particle frames. Every file's block of a frame's
+// TIMESTEP is attached: a pair dump and a wall dump of one step add up, and a dump split in time
+// over several files gives each step from the file that holds it.
 class PairDumpCursor {
  public:
-  explicit PairDumpCursor(std::vector<std::filesystem::path> paths, std::string column_spec = {});
+  // `column_specs`: none (the dumps' own names), one for every file, or one per file.
+  explicit PairDumpCursor(const std::vector<std::filesystem::path>& paths,
+                          const std::vector<std::string>& column_specs = {});
   ~PairDumpCursor();
   // Fills frame.contacts from the entries with frame.step; the files are read forward once, so
-  // frames must come in increasing step. InputError if the contact dumps lack that step.
+  // frames must come in increasing step. InputError if no contact dump holds that step.
   void attach(Frame& frame);
 
  private:
-  bool advance();  // reads the next block of any remaining file into block_
-  std::vector<std::filesystem::path> paths_;
-  std::string column_spec_;
-  std::size_t next_file_ = 0;
-  std::unique_ptr<TextLines> lines_;
-  DumpBlock block_;
-  bool have_block_ = false;
+  struct Source {
+    std::filesystem::path path;
+    std::string column_spec;
+    std::unique_ptr<TextLines> lines;
+    DumpBlock block;
+    bool have_block = false;
+  };
+  std::vector<Source> sources_;
 };
 
 }  // namespace grainbridge::coarse_grain

@@ -22,8 +22,8 @@ struct ReadOptions {
   std::optional<double> time_step;                   // s per dump timestep, for dumps that store steps only
   std::vector<std::filesystem::path> contact_dumps;  // pair-local dumps matched by timestep
   // Names for the unnamed c_ID[k] columns of the contact dumps (pair_dump.hpp,
-  // contact_column_names); empty: the dumps' own column names.
-  std::string contact_columns;
+  // contact_column_names), one for every dump or one per dump; empty: the dumps' own column names.
+  std::vector<std::string> contact_columns;
 };
 
 // Calls visit(frame) for every frame of every input inside the time window, in order, without

@@ -306,6 +306,50 @@ TEST(DumpReader, UnknownFormatIsAnError) {
   EXPECT_EQ(parse_dump_format("lammps"), DumpFormat::lammps);
 }
 
+// Every contact dump's block of a frame's step is attached. A second file had been read only after
+// the first one ended, so a wall dump beside a pair dump was dropped with exit 0.
+TEST(PairDumpReader, TheBlocksOfAStepFromEveryFileAddUp) {
+  const auto atoms =
+      write_file("two_files_atoms.dump",
+                 "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                 "1 0 0 0 0 0 0 1e-3 1e-6\n2 0.002 0 0 0 0 0 1e-3 1e-6\n"
+                 "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id x y z vx vy vz radius mass\n"
+                 "1 0 0 0 0 0 0 1e-3 1e-6\n2 0.002 0 0 0 0 0 1e-3 1e-6\n");
+  const std::string entries = "ITEM: NUMBER OF ENTRIES\n1\nITEM: ENTRIES ";
+  const auto pairs =
+      write_file("two_files.pairs",
+                 "ITEM: TIMESTEP\n10\n" + entries + "id1 id2 fx fy fz fcx fcy fcz\n1 2 -3 0 0 -1 0 0\n" +
+                     "ITEM: TIMESTEP\n20\n" + entries + "id1 id2 fx fy fz fcx fcy fcz\n1 2 -4 0 0 -2 0 0\n");
+  const auto walls =
+      write_file("two_files.walls", "ITEM: TIMESTEP\n10\n" + entries +
+                                        "id1 id2 fx fy fz cpx cpy cpz\n2 -1000 0 5 0 0.002 -0.001 0\n");
+  ReadOptions o;
+  o.contact_dumps = {pairs, walls};
+  const auto frames = read_frames({atoms}, o);
+  ASSERT_EQ(frames.size(), 2u);
+  const FrameContacts& c = frames[0].contacts;
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.pairs[0], (std::array<std::int64_t, 2>{1, 2}));
+  EXPECT_EQ(c.pairs[1], (std::array<std::int64_t, 2>{2, -1000}));
+  EXPECT_EQ(c.branch[1], Vec3(0, 0.001, 0));  // from the contact point
+  ASSERT_EQ(c.force_capillary.size(), 2u);
+  EXPECT_EQ(c.force_capillary[0], Vec3(-1, 0, 0));
+  EXPECT_EQ(c.force_capillary[1], Vec3::Zero());  // the wall dump has none
+  ASSERT_EQ(frames[1].contacts.size(), 1u);       // the wall dump has no block of step 20
+  EXPECT_EQ(frames[1].contacts.force_normal[0], Vec3(-4, 0, 0));
+  // A dump split in time over two files gives each frame the block of its step.
+  const auto early =
+      write_file("early.pairs", "ITEM: TIMESTEP\n10\n" + entries + "id1 id2 fx fy fz\n1 2 -3 0 0\n");
+  const auto late =
+      write_file("late.pairs", "ITEM: TIMESTEP\n20\n" + entries + "id1 id2 fx fy fz\n1 2 -4 0 0\n");
+  o.contact_dumps = {early, late};
+  const auto split = read_frames({atoms}, o);
+  ASSERT_EQ(split.size(), 2u);
+  ASSERT_EQ(split[0].contacts.size(), 1u);
+  ASSERT_EQ(split[1].contacts.size(), 1u);
+  EXPECT_EQ(split[1].contacts.force_normal[0], Vec3(-4, 0, 0));
+}
+
 TEST(PairDumpReader, ErrorsNameFileLineAndColumns) {
   const std::string atoms = header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 1\n";
   auto contacts_error = [&](const std::string& name, const std::string& pair_text,

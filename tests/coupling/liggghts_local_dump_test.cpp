@@ -20,7 +20,7 @@ Frame read_with(const std::string& atoms, const std::string& contacts, const std
   ReadOptions o;
   o.format = DumpFormat::liggghts;
   o.contact_dumps = {data / contacts};
-  o.contact_columns = columns;
+  if (!columns.empty()) o.contact_columns = {columns};
   const auto frames = read_frames({data / atoms}, o);
   EXPECT_EQ(frames.size(), 1u);
   return frames.front();
@@ -67,6 +67,31 @@ TEST(LiggghtsLocalDump, WallGranLocalPlacesTheContactAtItsPointAndNamesTheMesh) 
   expect_close(c.branch[0], Vec3(0.0, 0.0, 0.00099));  // from the contact point on z = 0
   expect_close(c.force_normal[0] + c.force_tangential[0], particle_force(f, 1));
   EXPECT_GT(c.force_normal[0].z(), 0.0);  // the plane pushes the bead up
+}
+
+// The pair and the wall dump of one LIGGGHTS run, each with its own map, give both contacts.
+TEST(LiggghtsLocalDump, APairAndAWallDumpEachWithItsMapAddUp) {
+  ReadOptions o;
+  o.format = DumpFormat::liggghts;
+  o.contact_dumps = {data / "pairs_default.dump", data / "walls_default.dump"};
+  o.contact_columns = {"pair/gran/local", "wall/gran/local"};
+  const auto frames = read_frames({data / "atoms.dump"}, o);
+  ASSERT_EQ(frames.size(), 1u);
+  const auto& c = frames[0].contacts;
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.pairs[0], (std::array<std::int64_t, 2>{2, 3}));
+  EXPECT_EQ(c.pairs[1], (std::array<std::int64_t, 2>{1, -1000}));
+  expect_close(c.force_normal[1] + c.force_tangential[1], particle_force(frames[0], 1));
+  o.contact_columns = {"pair/gran/local", "wall/gran/local", "pair/gran/local"};
+  try {
+    read_frames({data / "atoms.dump"}, o);
+    ADD_FAILURE() << "three maps for two files accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--contact-columns: expected one column map for every --contacts "
+                                         "file or one per file, got 3 for 2 files"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(LiggghtsLocalDump, AColumnMapThatDoesNotFitIsAnInputErrorNamingTheCounts) {
