@@ -19,6 +19,10 @@ inline const std::string particles = "/particles/all";
 inline const std::string contacts = "/contacts";
 inline const std::string parameters = "/parameters";
 inline const std::string scene_attribute = "scene_toml";
+// The scene of the fresh run the file's frames began with, kept through restarts: a restart into
+// the directory must continue that run, not another one of a scene that differs only in what a
+// restart may change.
+inline const std::string origin_scene_attribute = "origin_scene_toml";
 inline const std::string format_version = "1.1";
 inline const std::string creator = "grainbridge";
 

@@ -1,12 +1,15 @@
 #include "dem/io/checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <unordered_map>
+#include <utility>
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
+#include "common/toml_input.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
@@ -131,7 +134,7 @@ void write_walls(const h5::Location& g, const Simulation& sim) {
   h.write(g);
 }
 
-void write_clock(const h5::Location& f, const Simulation& sim) {
+void write_clock(const h5::Location& f, const Simulation& sim, const std::string& origin_scene) {
   const ClockState& c = sim.clock();
   f.set_attribute("format", std::string(format_name));
   f.set_attribute("version", format_version);
@@ -144,12 +147,31 @@ void write_clock(const h5::Location& f, const Simulation& sim) {
   f.set_attribute("max_overlap_ratio", c.max_overlap_ratio);
   f.set_attribute("time_step", sim.time_step());
   f.set_attribute("scene", resolved_toml(sim.scene()));
+  f.set_attribute("origin_scene", origin_scene.empty() ? resolved_toml(sim.scene()) : origin_scene);
   if (sim.scene().packing) {
     // The generator's state after inserting the packing (nothing draws from it later).
     PortableRng rng(sim.scene().packing->seed);
     generate_packing(*sim.scene().packing, *sim.scene().drum, rng);
     f.set_attribute("rng_state", rng.state());
   }
+}
+
+// A clock no run writes (a nan angle, a negative step, a time that is not the step's) is a file
+// that was damaged or edited, not a state to continue.
+void check_clock(const h5::Location& f, const ClockState& c, double dt) {
+  if (c.step < 0) f.fail("attribute 'step': expected a step >= 0, got " + std::to_string(c.step));
+  const std::pair<const char*, double> values[] = {{"time", c.time},
+                                                   {"drum_angle", c.drum_angle},
+                                                   {"wall_work_base", c.wall_work},
+                                                   {"initial_energy", c.initial_energy},
+                                                   {"max_overlap_ratio", c.max_overlap_ratio}};
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v))
+      f.fail(std::string("attribute '") + name + "': expected a finite number, got " + format_number(v));
+  const double expected = static_cast<double>(c.step) * dt;
+  if (std::abs(c.time - expected) > 1e-9 * std::max(1.0, std::abs(expected)))
+    f.fail("attribute 'time': expected step x time_step = " + format_number(expected) + " s, got " +
+           format_number(c.time));
 }
 
 ParticleStore read_particles(const h5::Location& g) {
@@ -164,9 +186,14 @@ ParticleStore read_particles(const h5::Location& g) {
   p.radius = read_column<double>(g, "radius", n);
   p.mass = read_column<double>(g, "mass", n);
   p.fixed = read_column<std::uint8_t>(g, "fixed", n);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     if (!(p.mass[i] > 0.0 && std::isfinite(p.mass[i]) && p.radius[i] > 0.0 && std::isfinite(p.radius[i])))
       g.fail("particle " + std::to_string(i) + ": expected a positive, finite mass and radius");
+    if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite() &&
+          p.force[i].allFinite() && p.torque[i].allFinite()))
+      g.fail("particle " + std::to_string(i) +
+             ": expected a finite position, velocity, spin, force and torque");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const bool fixed = p.fixed[i] != 0;
     p.inverse_mass.push_back(fixed ? 0.0 : 1.0 / p.mass[i]);
@@ -230,10 +257,11 @@ void restore_losses(const h5::Location& g, Simulation& sim) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const Simulation& sim) {
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
+                      const std::string& origin_scene) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     const h5::File f = h5::File::create(tmp);
-    write_clock(f, sim);
+    write_clock(f, sim, origin_scene);
     write_particles(f.create_group("particles"), sim);
     write_pairs(f.create_group("pairs"), sim);
     write_walls(f.create_group("walls"), sim);
@@ -268,6 +296,7 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
     sim.wall_work() = read_column<double>(f.group("particles"), "wall_work", sim.particles().size());
   c.initial_energy = f.double_attribute("initial_energy");
   c.max_overlap_ratio = f.double_attribute("max_overlap_ratio");
+  check_clock(f, c, sim.time_step());
   sim.rebuild_neighbours_at(read_vectors(f.group("particles"), "build_position", sim.particles().size()));
   restore_losses(f.group("particles"), sim);
   std::unordered_map<std::int64_t, std::size_t> index;
@@ -281,6 +310,11 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
 
 std::string checkpoint_scene(const std::filesystem::path& path) {
   return h5::File::open(path).string_attribute("scene");
+}
+
+std::string checkpoint_origin_scene(const std::filesystem::path& path) {
+  const h5::File f = h5::File::open(path);
+  return f.string_attribute(f.has_attribute("origin_scene") ? "origin_scene" : "scene");
 }
 
 }  // namespace grainbridge::dem

@@ -204,7 +204,7 @@ FrameValues frame_values(const std::string& field, const std::vector<Vec3>& rows
 
 struct SnapshotWriter::Impl {
   fs::path path;
-  std::string scene_toml;
+  std::string scene_toml, origin_scene_toml;
   Handle file;
   std::map<std::string, Handle> datasets;
   std::size_t frames = 0;
@@ -456,7 +456,9 @@ void SnapshotWriter::Impl::publish(const Frame& first) {
     const h5::Location h5md = root.require_group(layout::h5md);
     h5md.set_attribute("version", layout::format_version);
     h5md.set_attribute("creator", layout::creator);
-    root.require_group(layout::parameters).set_attribute(layout::scene_attribute, scene_toml);
+    const h5::Location parameters = root.require_group(layout::parameters);
+    parameters.set_attribute(layout::scene_attribute, scene_toml);
+    parameters.set_attribute(layout::origin_scene_attribute, origin_scene_toml);
   }
   datasets.clear();  // SWMR wants the objects closed while it switches
   if (H5Fstart_swmr_write(file.id()) < 0) fail("cannot switch to SWMR writing");
@@ -473,10 +475,11 @@ void SnapshotWriter::Impl::publish(const Frame& first) {
 }
 
 SnapshotWriter::SnapshotWriter(const fs::path& path, const std::string& resolved_scene_toml, bool append,
-                               std::int64_t resume_after_step)
+                               std::int64_t resume_after_step, const std::string& origin_scene_toml)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->scene_toml = resolved_scene_toml;
+  impl_->origin_scene_toml = origin_scene_toml.empty() ? resolved_scene_toml : origin_scene_toml;
   if (append && fs::exists(path)) impl_->plan_resume(resume_after_step);
 }
 

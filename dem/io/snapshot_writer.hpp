@@ -14,9 +14,10 @@ class SnapshotWriter {
  public:
   // Creates `path`, or with `append` continues an existing file, first dropping any frame whose
   // step is greater than `resume_after_step` (frames written after the checkpoint we restart from).
-  // `resolved_scene_toml` is stored as the /parameters attribute.
+  // `resolved_scene_toml` is stored as the /parameters attribute, and `origin_scene_toml` (the fresh
+  // run's scene; empty: this one) beside it.
   SnapshotWriter(const std::filesystem::path& path, const std::string& resolved_scene_toml, bool append,
-                 std::int64_t resume_after_step = -1);
+                 std::int64_t resume_after_step = -1, const std::string& origin_scene_toml = {});
   ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;

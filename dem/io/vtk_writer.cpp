@@ -34,14 +34,26 @@ struct SeriesEntry {
   std::string file;  // relative to the output directory
 };
 
+// The step in a frame file's name (numbered() below), or -1 for a name that is not one.
+std::int64_t step_of(const std::string& file) {
+  static const std::regex name(R"re((?:^|/)(?:particles|drum)_(\d+)\.vtp$)re");
+  std::smatch m;
+  return std::regex_search(file, m, name) ? std::stoll(m[1].str()) : -1;
+}
+
 // A ParaView collection (.pvd): one DataSet per frame, one per line, so it can be read back.
 class PvdIndex {
  public:
-  PvdIndex(fs::path path, bool append, double resume_after_time) : path_(std::move(path)) {
-    if (append) load(resume_after_time);
+  PvdIndex(fs::path path, bool append, std::int64_t resume_after_step) : path_(std::move(path)) {
+    if (append) load(resume_after_step);
   }
   void add(double time, const std::string& file) {
     entries_.push_back({time, file});
+    save();
+  }
+
+ private:
+  void save() const {
     std::ostringstream xml;
     xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
            "byte_order=\"LittleEndian\">\n"
@@ -52,19 +64,24 @@ class PvdIndex {
     xml << "  </Collection>\n</VTKFile>\n";
     write_text_atomically(path_, xml.str());
   }
-
- private:
-  void load(double resume_after_time) {
+  // The frames up to the step a restart continues from; the index is written again at once if
+  // it listed later ones, so that it never names a file about to be removed.
+  void load(std::int64_t resume_after_step) {
     std::ifstream in(path_);
     if (!in) return;  // nothing written yet
     static const std::regex dataset(R"re(<DataSet\s+timestep="([^"]+)"[^>]*\sfile="([^"]+)")re");
     std::string line;
     std::smatch m;
+    bool dropped = false;
     while (std::getline(in, line)) {
       if (!std::regex_search(line, m, dataset)) continue;
-      const double time = std::stod(m[1].str());
-      if (resume_after_time < 0 || time <= resume_after_time) entries_.push_back({time, m[2].str()});
+      if (resume_after_step >= 0 && step_of(m[2].str()) > resume_after_step) {
+        dropped = true;
+        continue;
+      }
+      entries_.push_back({std::stod(m[1].str()), m[2].str()});
     }
+    if (dropped) save();
   }
   fs::path path_;
   std::vector<SeriesEntry> entries_;
@@ -186,14 +203,19 @@ struct VtkSeriesWriter::Impl {
   PvdIndex drum;
 };
 
-VtkSeriesWriter::VtkSeriesWriter(const fs::path& output_directory, bool append, double resume_after_time) {
+VtkSeriesWriter::VtkSeriesWriter(const fs::path& output_directory, bool append,
+                                 std::int64_t resume_after_step) {
+  const fs::path vtk = output_directory / "vtk";
   std::error_code ec;
-  fs::create_directories(output_directory / "vtk", ec);
-  if (ec)
-    throw RunError((output_directory / "vtk").string() + ": cannot create the directory: " + ec.message());
+  fs::create_directories(vtk, ec);
+  if (ec) throw RunError(vtk.string() + ": cannot create the directory: " + ec.message());
   impl_ = std::make_unique<Impl>(Impl{output_directory,
-                                      PvdIndex(output_directory / "particles.pvd", append, resume_after_time),
-                                      PvdIndex(output_directory / "drum.pvd", append, resume_after_time)});
+                                      PvdIndex(output_directory / "particles.pvd", append, resume_after_step),
+                                      PvdIndex(output_directory / "drum.pvd", append, resume_after_step)});
+  if (!append || resume_after_step < 0) return;
+  // Frames of the run after the checkpoint, listed or not (a crash between a file and its index).
+  for (const auto& entry : fs::directory_iterator(vtk, ec))
+    if (step_of(entry.path().filename().string()) > resume_after_step) fs::remove(entry.path(), ec);
 }
 
 VtkSeriesWriter::~VtkSeriesWriter() = default;

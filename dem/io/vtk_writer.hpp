@@ -21,9 +21,10 @@ struct DrumGeometry {
 class VtkSeriesWriter {
  public:
   // Writes into output_directory/vtk/ and output_directory/particles.pvd; with `append`
-  // continues an existing series, dropping entries with time > resume_after_time.
+  // continues an existing series, first dropping the frames of steps > resume_after_step from the
+  // indexes and from vtk/.
   VtkSeriesWriter(const std::filesystem::path& output_directory, bool append,
-                  double resume_after_time = -1.0);
+                  std::int64_t resume_after_step = -1);
   ~VtkSeriesWriter();
   VtkSeriesWriter(const VtkSeriesWriter&) = delete;
   VtkSeriesWriter& operator=(const VtkSeriesWriter&) = delete;

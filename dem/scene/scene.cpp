@@ -552,12 +552,15 @@ std::string restart_may_change_text() {
   return "[liquid] (with [contact] cohesion), [output], [guard], [checks], the name and [time] duration";
 }
 
-std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
+namespace {
+
+std::vector<std::string> differences(const std::string& checkpoint_scene, const std::string& scene,
+                                     bool (*ignored)(const std::string&)) {
   const auto before = TomlDocument::parse(checkpoint_scene, "the checkpoint's scene").leaves();
   const auto now = TomlDocument::parse(scene, "the scene").leaves();
   std::vector<std::string> changes;
   for (const auto& [key, value] : now) {
-    if (restart_may_change(key)) continue;
+    if (ignored(key)) continue;
     const auto was = before.find(key);
     if (was == before.end())
       changes.push_back(described(key, value) + " (checkpoint: not set)");
@@ -565,9 +568,21 @@ std::vector<std::string> restart_changes(const std::string& checkpoint_scene, co
       changes.push_back(described(key, value) + " (checkpoint: " + was->second + ")");
   }
   for (const auto& [key, value] : before)
-    if (!restart_may_change(key) && !now.contains(key))
+    if (!ignored(key) && !now.contains(key))
       changes.push_back(described(key, "not set") + " (checkpoint: " + value + ")");
   return changes;
+}
+
+}  // namespace
+
+std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
+  return differences(checkpoint_scene, scene, restart_may_change);
+}
+
+std::vector<std::string> trajectory_changes(const std::string& before, const std::string& now) {
+  return differences(before, now, [](const std::string& key) {
+    return restart_may_change(key) && !key.starts_with("liquid.") && key != "contact.cohesion";
+  });
 }
 
 }  // namespace grainbridge::dem

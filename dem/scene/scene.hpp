@@ -147,6 +147,10 @@ std::string resolved_toml(const Scene& scene);
 // step (the step itself must stay, which the checkpoint checks); the particles come from the
 // checkpoint, so their keys may not change either.
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene);
+// The keys two resolved scenes differ in that change what is simulated, as restart_changes lists
+// them: all but the name, [output], [guard], [checks] and [time] duration (two runs that differ
+// only in these are one run, stopped at other times or written otherwise).
+std::vector<std::string> trajectory_changes(const std::string& before, const std::string& now);
 // What restart_changes lets through, in words for messages.
 std::string restart_may_change_text();
 

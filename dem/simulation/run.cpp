@@ -17,6 +17,7 @@
 #include "common/error.hpp"
 #include "common/snapshot_layout.hpp"
 #include "common/thread_limit.hpp"
+#include "common/toml_input.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/snapshot_writer.hpp"
 #include "dem/io/vtk_writer.hpp"
@@ -103,11 +104,19 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
     return InputError(out.string() + " holds the output of another run than " + checkpoint.string() + " (" +
                       why + "); restart into the checkpoint's own directory or an empty one");
   };
-  if (const auto parameters = file.group(snapshot_layout::parameters);
-      parameters.has_attribute(snapshot_layout::scene_attribute)) {
+  const auto parameters = file.group(snapshot_layout::parameters);
+  if (parameters.has_attribute(snapshot_layout::scene_attribute)) {
     const auto changes =
         restart_changes(written_under, parameters.string_attribute(snapshot_layout::scene_attribute));
     if (!changes.empty()) throw other_run("its snapshots.h5 has another scene:" + list(changes));
+  }
+  if (parameters.has_attribute(snapshot_layout::origin_scene_attribute)) {
+    const auto changes =
+        trajectory_changes(checkpoint_origin_scene(checkpoint),
+                           parameters.string_attribute(snapshot_layout::origin_scene_attribute));
+    if (!changes.empty())
+      throw other_run("its snapshots.h5 began as a run of another scene than the checkpoint's run:" +
+                      list(changes));
   }
   const std::size_t frames = snapshot_layout::committed_frames(file);
   const std::int64_t last =
@@ -270,6 +279,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   omp_set_num_threads(threads);
   const std::filesystem::path out = options.output_directory;
   const std::string resolved = resolved_toml(scene);
+  const std::string origin = options.restart ? checkpoint_origin_scene(*options.restart) : resolved;
 
   // The whole system, on every rank; under MPI the domains step and rank 0's copy is refreshed
   // from them (gather, a collective) for every output.
@@ -295,6 +305,12 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const double dt = sim.time_step();
   const double end_time = scene.time.settle + scene.time.duration;
   const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(end_time / dt - 1e-9));
+  // A restart past its scene's end would run nothing and leave a resolved.toml whose duration
+  // ends before the frames do.
+  if (resumed && !options.steps && total_steps < sim.steps())
+    throw InputError(options.restart->string() + ": the checkpoint is at t = " + format_number(sim.time()) +
+                     " s, after the scene's end, [time] settle + duration = " + format_number(end_time) +
+                     " s; expected a duration that reaches it (or --steps N)");
   const std::int64_t to_run =
       options.steps ? *options.steps : std::max<std::int64_t>(total_steps - sim.steps(), 0);
 
@@ -305,8 +321,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
     std::filesystem::create_directories(out);
     if (!resumed) clear_earlier_run(out, log);
     write_text_atomically(out / "resolved.toml", resolved);
-    snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1);
-    if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.time() : -1.0);
+    snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1, origin);
+    if (scene.output.vtk) vtk.emplace(out, resumed, resumed ? sim.steps() : -1);
     energy.emplace(out / "energy.csv", resumed, sim.time() + 0.5 * dt);
   });
 
@@ -330,7 +346,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
       const Simulation& state = gathered();
       if (!root) return;
       energy->sync();
-      write_checkpoint(out / "checkpoint.h5", state);
+      write_checkpoint(out / "checkpoint.h5", state, origin);
     });
   };
   auto due = [&](double interval, std::int64_t& next) {

@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 
 #include "common/error.hpp"
+#include "common/hdf5.hpp"
 #include "dem_test_support.hpp"
 
 namespace grainbridge::dem {
@@ -100,6 +103,44 @@ TEST(Checkpoint, AParticleWithoutMassIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find("particle 5: expected a positive, finite mass"), std::string::npos)
         << e.what();
   }
+}
+
+// A clock or a particle no run writes was continued: a nan drum angle ran to the end and was
+// written on, a negative step ran on at a time that was not its own.
+TEST(Checkpoint, ADamagedClockOrStateIsAnInputErrorNamingIt) {
+  Simulation sim = make(rotating_drum());
+  sim.advance(10);
+  const auto path = temp_file("damaged.h5");
+  const auto refused = [&](const std::function<void(const h5::File&)>& damage, const std::string& expected) {
+    write_checkpoint(path, sim);
+    damage(h5::File::open(path, true));
+    try {
+      read_checkpoint(path, rotating_drum());
+      ADD_FAILURE() << "read a checkpoint with " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  refused([&](const h5::File& f) { f.set_attribute("drum_angle", nan); },
+          "attribute 'drum_angle': expected a finite number");
+  refused([&](const h5::File& f) { f.set_attribute("initial_energy", nan); },
+          "attribute 'initial_energy': expected a finite number");
+  refused([](const h5::File& f) { f.set_attribute("step", std::int64_t{-5}); },
+          "attribute 'step': expected a step >= 0, got -5");
+  refused([](const h5::File& f) { f.set_attribute("step", std::int64_t{11}); },
+          "attribute 'time': expected step x time_step");
+  refused(
+      [&](const h5::File& f) {
+        const auto g = f.group("particles");
+        auto v = g.read<double>("velocity");
+        v.data[7] = nan;
+        ASSERT_GE(H5Ldelete(g.id(), "velocity", H5P_DEFAULT), 0);
+        g.write("velocity", v.data.data(), v.dims);
+      },
+      "expected a finite position, velocity, spin, force and torque");
+  write_checkpoint(path, sim);
+  EXPECT_EQ(read_checkpoint(path, rotating_drum()).steps(), 10);  // the undamaged file reads
 }
 
 }  // namespace

@@ -210,6 +210,80 @@ TEST_F(RunOutput, ARestartIntoAnotherRunsDirectoryIsRefused) {
   EXPECT_NEAR(std::stod(lines(dir / "energy.csv").back()), 0.1, 1e-9);
 }
 
+// A wet and a dry run of the same beads, both at t = 0.05 s, differ only in what a restart may
+// change: the dry run's checkpoint had continued the wet run's files, joining two runs at a jump.
+TEST_F(RunOutput, ARestartFromAnotherRunOfTheSameStepIsRefused) {
+  Scene wet = dropped_beads(dir, 0.05);
+  LiquidSettings liquid;
+  liquid.properties.surface_tension = 0.073;
+  wet.liquid = liquid;
+  run(wet);
+  run(dropped_beads(aside(), 0.05), std::nullopt, aside());
+  const auto before = lines(dir / "energy.csv");
+  Scene longer = wet;
+  longer.time.duration = 0.1;
+  try {
+    run(longer, aside() / "checkpoint.h5");
+    FAIL() << "continued the wet run's files from the dry run's checkpoint";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("its snapshots.h5 began as a run of another scene than the checkpoint's run:"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("[liquid] surface_tension = 0.072999999999999995 (checkpoint: not set)"),
+              std::string::npos)
+        << what;
+  }
+  EXPECT_EQ(lines(dir / "energy.csv"), before);
+  // A restart that changes the liquid stays the run it was; a second restart into its files goes on.
+  Scene drier = longer;
+  drier.liquid->properties.surface_tension = 0.05;
+  run(drier, dir / "checkpoint.h5");
+  drier.time.duration = 0.12;
+  run(drier, dir / "checkpoint.h5");
+  EXPECT_NEAR(std::stod(lines(dir / "energy.csv").back()), 0.12, 1e-9);
+}
+
+// A restart whose scene ends before its checkpoint ran no step, exit 0, and its resolved.toml
+// gave a duration that ended before the frames did.
+TEST_F(RunOutput, ARestartOfAShorterDurationThanItsCheckpointIsRefused) {
+  run(dropped_beads(dir, 0.05));
+  const auto resolved = lines(dir / "resolved.toml");
+  try {
+    run(dropped_beads(dir, 0.02), dir / "checkpoint.h5");
+    FAIL() << "restarted past the scene's end";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the checkpoint is at t = 0.05 s, after the scene's end, [time] "
+                                         "settle + duration = 0.02 s"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(lines(dir / "resolved.toml"), resolved);
+  run(dropped_beads(dir, 0.05), dir / "checkpoint.h5");  // at its end: nothing to run, not an error
+}
+
+// A restart from an earlier checkpoint drops the later frames from vtk/ as from the indexes.
+TEST_F(RunOutput, ARestartFromAnEarlierCheckpointRemovesTheLaterVtkFrames) {
+  run(dropped_beads(dir, 0.05));
+  fs::copy_file(dir / "checkpoint.h5", dir / "early.h5");
+  run(dropped_beads(dir, 0.1), dir / "checkpoint.h5");
+  ASSERT_EQ(files_starting(dir / "vtk", "particles_"), 5);  // t = 0, 0.04, 0.05 and 0.08, 0.1
+  run(dropped_beads(dir, 0.06), dir / "early.h5");
+  // Kept: t = 0, 0.04 and 0.05 (the checkpoint's step), then the new end, 0.06.
+  EXPECT_EQ(files_starting(dir / "vtk", "particles_"), 4);
+  const auto index = lines(dir / "particles.pvd");
+  EXPECT_EQ(std::count_if(index.begin(), index.end(),
+                          [](const std::string& l) { return l.find("<DataSet") != std::string::npos; }),
+            4);
+  for (const auto& e : fs::directory_iterator(dir / "vtk")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(std::any_of(index.begin(), index.end(),
+                            [&](const std::string& l) { return l.find(name) != std::string::npos; }) ||
+                name.rfind("drum_", 0) == 0)
+        << name << " is in no index";
+  }
+}
+
 // 1 where a frame of snapshots.h5 records its contacts; frames that do not hold no contact rows.
 std::vector<int> contacts_recorded(const fs::path& snapshots) {
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);
