@@ -42,6 +42,9 @@ constexpr Range ranges[] = {
 // to a nan impact speed.
 constexpr double max_gravity = 1e3;  // m/s^2
 
+// What follows where(key) in the warning for an implausible value that [checks] allows.
+constexpr std::string_view allowed_marker = "': implausible, allowed by [checks]";
+
 std::string range_text(double lo, double hi, const char* unit) {
   std::ostringstream s;
   s << "a plausible value in [" << lo << ", " << hi << "] " << unit;
@@ -57,7 +60,7 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
     what << expected << ", got " << got;
     if (!allow_implausible)
       t.fail(key, what.str() + " (set [checks] allow_implausible = true to run it anyway)");
-    warnings.push_back(t.where(key) + ": implausible, allowed by [checks]: expected " + what.str());
+    warnings.push_back(t.where(key) + std::string(allowed_marker.substr(1)) + ": expected " + what.str());
   };
   for (const Range& r : ranges) {
     const auto t = root.table(r.table);
@@ -98,6 +101,23 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
         liquid->where("volume_fraction") +
         ": above 0.1 the liquid is no longer pendular; the bridge law assumes isolated bridges");
   return warnings;
+}
+
+std::optional<std::string> allowed_implausible_at(const std::vector<std::string>& warnings,
+                                                  std::string_view key) {
+  const auto brackets = key.find("[]");
+  for (const std::string& w : warnings) {
+    const auto end = w.find(allowed_marker);
+    const auto at = end == std::string::npos ? end : w.rfind("key '", end);
+    if (at == std::string::npos) continue;
+    const std::string_view given = std::string_view(w).substr(at + 5, end - at - 5);
+    const bool match = brackets == std::string_view::npos
+                           ? given == key
+                           : given.size() > key.size() && given.starts_with(key.substr(0, brackets + 1)) &&
+                                 given.ends_with(key.substr(brackets + 1));
+    if (match) return w.substr(0, end + 1);
+  }
+  return std::nullopt;
 }
 
 }  // namespace grainbridge::dem

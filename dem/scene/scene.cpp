@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -267,6 +268,69 @@ void check_consistency(const TomlTable& root, const Scene& s) {
   }
 }
 
+// A number derived from the scene that check prints and run uses, and the keys it comes from.
+struct DerivedNumber {
+  const char* name;
+  double value;
+  const char* unit;
+  std::vector<const char*> keys;
+};
+
+// The numbers check prints and run relies on must be finite. [checks] allow_implausible lets values
+// through from which they overflow (|g| = 1e300 m/s^2 gave a nan impact speed); this check it does
+// not lift. The error stands at the first of the number's keys that [checks] let through, if any.
+void check_derived_finite(const TomlTable& root, const Scene& s) {
+  const std::vector<const char*> grains = {"particles.diameter", "particles.list[].radius",
+                                           "material.density", "material.youngs_modulus"};
+  const auto with = [](std::vector<const char*> keys, const std::vector<const char*>& more) {
+    keys.insert(keys.end(), more.begin(), more.end());
+    return keys;
+  };
+  const std::vector<const char*> impact = {"gravity.acceleration", "drum.speed_rpm", "drum.radius",
+                                           "particles.list[].velocity"};
+  const std::vector<const char*> hooke = {"contact.stiffness", "contact.characteristic_velocity"};
+  const auto overlap = expected_overlap(s);
+  std::vector<DerivedNumber> derived = {
+      {"Rayleigh time", s.rayleigh_time(), "s", grains},
+      {"time step", s.time_step(), "s", with(with(grains, hooke), {"liquid.viscosity"})},
+      {"impact speed", overlap.impact_speed, "m/s", impact},
+      {"impact overlap", overlap.impact_ratio, "of the radius",
+       with(with(impact, grains), with(hooke, {"walls_material.youngs_modulus", "walls_material.density"}))},
+      {"bridge overlap", overlap.bridge_ratio, "of the radius",
+       with(with({"liquid.surface_tension"}, grains), hooke)},
+  };
+  if (s.contact.normal == NormalModel::hooke)
+    derived.push_back({"Hooke contact time", s.hooke_time_limit(), "s", with(hooke, grains)});
+  if (const grainbridge::DrumState state = drum_state(s); s.drum && state.gravity > 0.0) {
+    const auto n = grainbridge::dimensionless_numbers(state);
+    const std::vector<const char*> froude = {"gravity.acceleration", "drum.speed_rpm", "drum.radius"};
+    const std::vector<const char*> bond = with({"liquid.surface_tension", "gravity.acceleration"}, grains);
+    derived.push_back({"Fr", n.Fr, "", froude});
+    derived.push_back({"Bo", n.Bo, "", bond});
+    derived.push_back({"C_E", n.C_E, "", with(bond, froude)});
+    if (state.surface_tension > 0.0)  // dry, We is infinite by definition
+      derived.push_back(
+          {"We", n.We, "", with({"liquid.surface_tension", "drum.speed_rpm", "drum.radius"}, grains)});
+  }
+  for (const DerivedNumber& d : derived) {
+    if (std::isfinite(d.value)) continue;
+    std::string from;
+    for (std::size_t k = 0; k < d.keys.size(); ++k)
+      from += (k == 0 ? "" : k + 1 == d.keys.size() ? " and " : ", ") + std::string(d.keys[k]);
+    std::optional<std::string> where;
+    for (const char* key : d.keys)
+      if (!where) where = allowed_implausible_at(s.warnings, key);
+    const std::string expected = "the derived " + std::string(d.name) + " (from " + from + ") to be " +
+                                 Bounds::any().describe() + ", got " + format_number(d.value) +
+                                 (*d.unit ? " " : "") + d.unit +
+                                 " ([checks] allow_implausible does not lift this)";
+    if (where) throw InputError(*where + ": expected " + expected);
+    const auto table = [](std::string_view key) { return std::string(key.substr(0, key.find('.'))); };
+    const auto given = std::ranges::find_if(d.keys, [&](const char* key) { return root.has(table(key)); });
+    root.fail(table(given == d.keys.end() ? d.keys.front() : *given), expected);
+  }
+}
+
 Scene parse_document(const TomlDocument& doc, const std::string& source) {
   const TomlTable root = doc.root();
   Scene s;
@@ -314,6 +378,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   root.finish();
   s.warnings = check_plausible(root, s, s.allow_implausible);  // first: an absurd value explains what follows
   check_consistency(root, s);
+  check_derived_finite(root, s);
   if (!s.max_overlap_ratio_given) s.max_overlap_ratio = expected_overlap(s).limit;
   return s;
 }

@@ -215,7 +215,8 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
       {"density = 2460.0", "density = 2.46e33",
        "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
       {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]",
-       "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m"},
+       "key 'liquid.surface_tension': expected a plausible value in [0, 2] N/m",
+       "key 'liquid.surface_tension': expected the derived bridge overlap"},
       // Its lubrication limit makes the step 0 s: allowed, it still could never finish.
       {"[gravity]", "[liquid]\nviscosity = 1e308\n[gravity]", "key 'liquid.viscosity'",
        "key 'time.duration': expected settle + duration of at most 1e+13 steps"},
@@ -227,14 +228,17 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
        "damping"},
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
        "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
-      // check printed a Hertz impact at -nan m/s: |g| overflowed to inf.
+      // check printed a Hertz impact at -nan m/s: |g| overflowed to inf. Allowed, the impact
+      // speed is still not finite.
       {"acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -1e300, 0.0]",
        "scene.toml:15: key 'gravity.acceleration': expected a plausible value in [0, 1000] m/s^2 in "
        "magnitude, "
-       "got 1e+300"},
+       "got 1e+300",
+       "scene.toml:15: key 'gravity.acceleration': expected the derived impact speed"},
       // A Hooke spring of 0 N/m: check printed a contact time of inf s.
       {"[time]", "[contact]\nnormal = \"hooke\"\ncharacteristic_velocity = 1e-300\n[time]",
-       "key 'contact.characteristic_velocity': expected a plausible value in [0.0001, 1000] m/s, got 1e-300"},
+       "key 'contact.characteristic_velocity': expected a plausible value in [0.0001, 1000] m/s, got 1e-300",
+       "key 'contact.characteristic_velocity': expected the derived impact overlap"},
   };
   for (const auto& c : cases) {
     std::string text = base;
@@ -259,6 +263,51 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
     ASSERT_FALSE(allowed.warnings.empty()) << c.to;
     EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
         << allowed.warnings[0];
+  }
+}
+
+// [checks] allow_implausible lets a value through, never a derived number that is not finite:
+// check printed a nan impact speed for |g| = 1e300 m/s^2 (the norm overflows; without a drum the
+// fall height is 0 and inf x 0 is nan) and an infinite Fr, C_E and impact overlap for 1e300 rpm.
+TEST(Plausibility, DerivedNumbersThatAreNotFiniteAreRefusedEvenWhenAllowed) {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const std::string explicit_particles =
+      "[[particles.list]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-3\n"
+      "[[particles.list]]\nposition = [0.0, 0.003, 0.0]\nradius = 1e-3";
+  const Case cases[] = {
+      {"acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -1e300, 0.0]",
+       "scene.toml:15: key 'gravity.acceleration': expected the derived impact speed (from "
+       "gravity.acceleration, drum.speed_rpm, drum.radius and particles.list[].velocity) to be a finite "
+       "number, got inf m/s ([checks] allow_implausible does not lift this)"},
+      {"lifters = 4", "lifters = 4\nspeed_rpm = 1e300",
+       "scene.toml:21: key 'drum.speed_rpm': expected the derived impact overlap"},
+  };
+  for (const auto& c : cases) {
+    std::string text = base + "[checks]\nallow_implausible = true\n";
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    try {
+      parse_scene_text(text, "scene.toml");
+      ADD_FAILURE() << c.to << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+  }
+  std::string text = base + "[checks]\nallow_implausible = true\n";
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"[drum]\nradius = 0.02\ndepth = 0.006\nlifters = 4\n", ""},
+        {"count = 100\ndiameter = 2.0e-3", explicit_particles},
+        {"-9.81", "-1e300"}})
+    text.replace(text.find(from), from.size(), to);
+  try {
+    parse_scene_text(text, "scene.toml");
+    ADD_FAILURE() << "a nan impact speed accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("key 'gravity.acceleration': expected the derived impact speed"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("nan m/s"), std::string::npos) << msg;
   }
 }
 
