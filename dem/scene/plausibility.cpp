@@ -12,11 +12,17 @@ namespace grainbridge::dem {
 namespace {
 
 struct Range {
-  const char* table;
+  const char* table;  // dotted; an array of tables ("particles.list", "walls") checks every entry
   const char* key;
   double lo, hi;
   const char* unit;
+  bool magnitude = false;  // a vector key: the range bounds its length
 };
+
+// A bullet's speed, the fastest a scene may give (velocities) or ask for (a Hooke spring's
+// characteristic_velocity), m/s.
+constexpr double max_speed = 1e3;
+constexpr double min_diameter = 1e-6;  // m
 
 // Wide enough for any granular material, liquid and drum in the field; narrow enough to catch
 // a slip of units or exponent.
@@ -25,7 +31,7 @@ constexpr Range ranges[] = {
     {"material", "youngs_modulus", 1e3, 1e12, "Pa"},
     {"walls_material", "density", 100.0, 25000.0, "kg/m^3"},
     {"walls_material", "youngs_modulus", 1e3, 1e12, "Pa"},
-    {"particles", "diameter", 1e-6, 1.0, "m"},
+    {"particles", "diameter", min_diameter, 1.0, "m"},
     // EPSD's eta_r, a fraction of critical damping; an explicit step is unstable far beyond 1.
     {"material", "rolling_damping", 0.0, 1.0, "of the critical rolling damping"},
     {"walls_material", "rolling_damping", 0.0, 1.0, "of the critical rolling damping"},
@@ -35,12 +41,37 @@ constexpr Range ranges[] = {
     {"drum", "radius", 1e-4, 100.0, "m"},
     {"drum", "depth", 1e-5, 100.0, "m"},
     // From creep (0.1 mm/s) to a bullet; 1e-300 m/s gave a Hooke spring of 0 N/m.
-    {"contact", "characteristic_velocity", 1e-4, 1e3, "m/s"},
+    {"contact", "characteristic_velocity", 1e-4, max_speed, "m/s"},
+    // |g| up to 100 g, past the centrifuges granular drums have been spun in; 1e300 m/s^2
+    // overflowed to a nan impact speed.
+    {"gravity", "acceleration", 0.0, 1e3, "m/s^2 in magnitude", true},
+    // Given speeds up to a bullet's; 1e300 m/s gave an infinite impact speed. A spin up to that
+    // speed at the surface of the smallest grain.
+    {"particles.list", "velocity", 0.0, max_speed, "m/s in magnitude", true},
+    {"particles.list", "angular_velocity", 0.0, max_speed / (0.5 * min_diameter), "rad/s in magnitude", true},
+    {"walls", "velocity", 0.0, max_speed, "m/s in magnitude", true},
 };
 
-// |g| up to 100 g, past the centrifuges granular drums have been spun in; 1e300 m/s^2 overflowed
-// to a nan impact speed.
-constexpr double max_gravity = 1e3;  // m/s^2
+// The tables at a dotted path, every entry of an array of tables on the way.
+std::vector<TomlTable> tables_at(const TomlTable& root, std::string_view path) {
+  std::vector<TomlTable> at{root};
+  while (!path.empty()) {
+    const auto dot = path.find('.');
+    const std::string_view name = path.substr(0, dot);
+    std::vector<TomlTable> next;
+    for (const TomlTable& t : at) {
+      if (t.is_array(name)) {
+        const auto entries = t.array_of_tables(name);
+        next.insert(next.end(), entries.begin(), entries.end());
+      } else if (const auto sub = t.table(name)) {
+        next.push_back(*sub);
+      }
+    }
+    at = std::move(next);
+    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+  }
+  return at;
+}
 
 // What follows where(key) in the warning for an implausible value that [checks] allows.
 constexpr std::string_view allowed_marker = "': implausible, allowed by [checks]";
@@ -62,12 +93,13 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
       t.fail(key, what.str() + " (set [checks] allow_implausible = true to run it anyway)");
     warnings.push_back(t.where(key) + std::string(allowed_marker.substr(1)) + ": expected " + what.str());
   };
-  for (const Range& r : ranges) {
-    const auto t = root.table(r.table);
-    if (!t || !t->has(r.key)) continue;
-    const double v = t->number(r.key, 0.0);
-    if (v < r.lo || v > r.hi) refuse(*t, r.key, range_text(r.lo, r.hi, r.unit), v);
-  }
+  for (const Range& r : ranges)
+    for (const TomlTable& t : tables_at(root, r.table)) {
+      if (!t.has(r.key)) continue;
+      // stableNorm: norm() overflows to inf beyond 1e154
+      const double v = r.magnitude ? t.vector3(r.key, Vec3::Zero()).stableNorm() : t.number(r.key, 0.0);
+      if (v < r.lo || v > r.hi) refuse(t, r.key, range_text(r.lo, r.hi, r.unit), v);
+    }
   if (const auto particles = root.table("particles")) {
     const Range& diameter =
         *std::ranges::find_if(ranges, [](const Range& r) { return r.key == std::string_view("diameter"); });
@@ -76,11 +108,6 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
       if (radius < 0.5 * diameter.lo || radius > 0.5 * diameter.hi)
         refuse(p, "radius", range_text(0.5 * diameter.lo, 0.5 * diameter.hi, "m"), radius);
     }
-  }
-  if (const auto gravity = root.table("gravity"); gravity && gravity->has("acceleration")) {
-    const double g = scene.gravity.stableNorm();  // norm() overflows to inf beyond 1e154
-    if (g > max_gravity)
-      refuse(*gravity, "acceleration", range_text(0.0, max_gravity, "m/s^2 in magnitude"), g);
   }
   if (scene.drum && scene.gravity.norm() > 0.0) {
     const double omega = scene.drum_omega();

@@ -311,6 +311,62 @@ TEST(Plausibility, DerivedNumbersThatAreNotFiniteAreRefusedEvenWhenAllowed) {
   }
 }
 
+// Given particle and wall velocities had no range: 1e300 m/s gave an infinite impact speed. Up
+// to 1000 m/s, a spin up to that speed at the surface of the smallest plausible grain (2e9 rad/s);
+// allowed by [checks], a speed whose impact speed overflows is refused all the same, at its line.
+TEST(Plausibility, GivenParticleAndWallVelocitiesHaveAPlausibleRange) {
+  const auto particle = [](const std::string& key, const std::string& value) {
+    return "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = 1e-3\n" + key + " = " + value;
+  };
+  const std::string wall = "[[walls]]\nnormal = [0.0, 1.0, 0.0]\npoint = [0.0, -0.019, 0.0]\nvelocity = ";
+  struct Case {
+    std::string from, to, expected, when_allowed;
+  };
+  const Case cases[] = {
+      {"count = 100\ndiameter = 2.0e-3", particle("velocity", "[0.0, -1e300, 0.0]"),
+       "scene.toml:14: key 'particles.list[0].velocity': expected a plausible value in [0, 1000] m/s in "
+       "magnitude, got 1e+300",
+       "scene.toml:14: key 'particles.list[0].velocity': expected the derived impact speed"},
+      {"count = 100\ndiameter = 2.0e-3", particle("velocity", "[800.0, 0.0, -800.0]"),
+       "key 'particles.list[0].velocity': expected a plausible value in [0, 1000] m/s in magnitude, got "
+       "1131.37"},
+      {"count = 100\ndiameter = 2.0e-3", particle("angular_velocity", "[0.0, 0.0, 1e300]"),
+       "key 'particles.list[0].angular_velocity': expected a plausible value in [0, 2e+09] rad/s in "
+       "magnitude, got 1e+300"},
+      {"[time]", wall + "[0.0, 0.0, 1e300]\n[time]",
+       "scene.toml:25: key 'walls[0].velocity': expected a plausible value in [0, 1000] m/s in magnitude, "
+       "got "
+       "1e+300"},
+  };
+  for (const auto& c : cases) {
+    std::string text = base;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    try {
+      parse_scene_text(text, "scene.toml");
+      ADD_FAILURE() << c.to << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+    const std::string allowing = text + "[checks]\nallow_implausible = true\n";
+    if (!c.when_allowed.empty()) {
+      try {
+        parse_scene_text(allowing, "scene.toml");
+        ADD_FAILURE() << c.to << " accepted with [checks]";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(c.when_allowed), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    const Scene allowed = parse_scene_text(allowing, "scene.toml");
+    ASSERT_EQ(allowed.warnings.size(), 1u) << c.to;
+    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
+        << allowed.warnings[0];
+  }
+  std::string fast = base;
+  fast.replace(fast.find("[time]"), 6, wall + "[0.0, 999.0, 0.0]\n[time]");
+  EXPECT_NO_THROW(parse_scene_text(fast, "scene.toml"));
+}
+
 // A drum of 1 m x 1 m holds ~1e8 lattice sites; 200 beads take the lowest 200 of them, without
 // the others ever being listed (listing them all took 3 GB).
 TEST(Packing, AFewBeadsInALargeDrumTakeTheLowestSitesOnly) {
