@@ -22,6 +22,14 @@ using Vec3 = Eigen::Vector3d;
 // r_j -> infinity, takes half the grain's liquid).
 enum class BridgeVolume { share, geometric };
 
+// The least liquid a wet scene may give its grains (volume_fraction while surface_tension > 0). A
+// film of thickness h on a grain of radius r is a volume fraction of 3 h / r: 1e-9 is less than one
+// molecular layer of water (0.3 nm) even on the largest plausible grain (d = 1 m), so there is no
+// bridge to speak of below it. Near the floor of doubles V_b rounds to 0 or R / V_b overflows, and
+// the laws' constants are not finite (Willett's sqrt(R / V_b), Soulie's log V_b); at this fraction
+// they are, and Soulie's c stays positive, for every plausible radius and bridge_share.
+inline constexpr double min_volume_fraction = 1e-9;
+
 struct LiquidProperties {
   double surface_tension = 0;     // N/m
   double contact_angle = 0;       // rad

@@ -95,16 +95,20 @@ std::string preset_description(const LiquidSettings& l) {
 namespace {
 
 // Soulie's law takes log V_b and Willett's sqrt(R / V_b): with surface tension, a bridge of no
-// liquid makes the first contact's force non-finite.
+// liquid makes the first contact's force non-finite, and so does one of a subnormal volume
+// fraction (1e-320: V_b rounds to 0). Not lifted by [checks].
 void check_bridge_liquid(const TomlTable& t, const LiquidProperties& p) {
   if (p.surface_tension == 0.0) return;
-  const auto refuse = [&](const char* key) {
-    t.fail(key,
-           "a number > 0 while surface_tension > 0: a capillary bridge needs a positive volume "
-           "(surface_tension = 0 switches the capillary force off), got 0");
+  const auto refuse = [&](const char* key, const Bounds& bounds, const char* why, double got) {
+    t.fail(key, bounds.describe() + " while surface_tension > 0: " + why +
+                    " (surface_tension = 0 switches the capillary force off), got " + format_number(got));
   };
-  if (p.volume_fraction == 0.0) refuse("volume_fraction");
-  if (p.bridge_volume == BridgeVolume::share && p.bridge_share == 0.0) refuse("bridge_share");
+  if (const Bounds least{min_volume_fraction, std::numeric_limits<double>::infinity()};
+      !least.contains(p.volume_fraction))
+    refuse("volume_fraction", least, "less is not even a molecular film, and leaves no bridge",
+           p.volume_fraction);
+  if (p.bridge_volume == BridgeVolume::share && p.bridge_share == 0.0)
+    refuse("bridge_share", Bounds::positive(), "a capillary bridge needs a positive volume", 0.0);
 }
 
 LiquidSettings parse_liquid(const TomlTable& t) {

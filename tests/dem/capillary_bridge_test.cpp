@@ -289,6 +289,31 @@ TEST(CapillaryBridge, NeighbourCutOffCoversTheLargestRupture) {
 // LIGGGHTS' easo split: grain i gives the liquid on the cap that its partner subtends,
 // 1/2 (1 - cos alpha) with sin alpha = r_j / (r_i + r_j): 1/2 (1 - sqrt(3)/2) = 0.0669873 of each
 // grain's liquid for equal spheres, half of it against a wall (r_j -> infinity).
+// Scenes refuse less liquid than min_volume_fraction (1e-320 made Willett's sqrt(R / V_b) inf and
+// the force at contact nan). At that fraction, on the smallest and the largest plausible grain, with
+// the least bridge_share and either law, every constant, force and energy is finite and attractive.
+TEST(CapillaryBridge, AtTheLeastVolumeFractionEveryBridgeIsFiniteAndAttractive) {
+  for (const CohesionModel law : {CohesionModel::soulie, CohesionModel::willett})
+    for (const double share : {1e-6, 0.05, 1.0})
+      for (const double r : {5e-7, 1e-3, 0.5}) {
+        LiquidProperties liquid = water(80.0 * deg);
+        liquid.law = law;
+        liquid.volume_fraction = min_volume_fraction;
+        liquid.bridge_share = share;
+        for (const CapillaryBridge& b : {form_bridge(r, r, liquid), form_wall_bridge(r, liquid)}) {
+          SCOPED_TRACE(testing::Message()
+                       << "law " << static_cast<int>(law) << ", share " << share << ", r " << r);
+          EXPECT_TRUE(std::isfinite(b.gap_scale));
+          EXPECT_GT(b.rupture_distance, 0.0);
+          for (const double gap : {-1e-3 * r, 0.0, 0.5 * b.rupture_distance, b.rupture_distance}) {
+            EXPECT_GT(capillary_force(b, law, gap), 0.0) << gap;
+            EXPECT_TRUE(std::isfinite(capillary_force(b, law, gap))) << gap;
+            EXPECT_TRUE(std::isfinite(capillary_energy(b, law, gap))) << gap;
+          }
+        }
+      }
+}
+
 TEST(BridgeVolume, TheGeometricRuleIsEasosCapSplit) {
   auto geometric = water();
   geometric.bridge_volume = BridgeVolume::geometric;

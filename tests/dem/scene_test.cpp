@@ -88,7 +88,7 @@ const Malformed malformed[] = {
      "key 'liquid.contact_angle_deg': expected a number in [0, 90), got 90"},
     // Soulie's log V_b and Willett's sqrt(R / V_b) made the first step non-finite.
     {"surface tension without liquid", "[gravity]", "[liquid]\nvolume_fraction = 0.0\n[gravity]",
-     "key 'liquid.volume_fraction': expected a number > 0 while surface_tension > 0"},
+     "key 'liquid.volume_fraction': expected a number >= 1e-09 while surface_tension > 0"},
     {"surface tension with bridges of no liquid", "[gravity]", "[liquid]\nbridge_share = 0.0\n[gravity]",
      "key 'liquid.bridge_share': expected a number > 0 while surface_tension > 0"},
     {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]",
@@ -429,6 +429,35 @@ TEST(SceneParsing, BridgesNeedLiquidOnlyWithSurfaceTension) {
     std::string text = base;
     text.replace(text.find("[gravity]"), 9, std::string("[liquid]\n") + liquid + "\n[gravity]");
     EXPECT_NO_THROW(parse_scene_text(text, "scene.toml")) << liquid;
+  }
+}
+
+// A subnormal volume fraction (1e-320) passed the check for 0: V_b rounded to 0, Willett's
+// sqrt(R / V_b) was inf and the force at contact nan. Less than min_volume_fraction (a molecular
+// film on the largest plausible grain) is refused with either law, [checks] or not.
+TEST(SceneParsing, AVolumeFractionBelowAMolecularFilmIsRefusedEvenWhenAllowed) {
+  const auto wet = [](const std::string& fraction, const std::string& law) {
+    std::string text = base + "[checks]\nallow_implausible = true\n";
+    text.replace(
+        text.find("[time]"), 6,
+        "[liquid]\nvolume_fraction = " + fraction + "\n[contact]\ncohesion = \"" + law + "\"\n[time]");
+    return text;
+  };
+  for (const char* law : {"willett", "soulie"}) {
+    SCOPED_TRACE(law);
+    try {
+      parse_scene_text(wet("1e-320", law), "scene.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(
+                    "scene.toml:23: key 'liquid.volume_fraction': expected a number >= 1e-09 while "
+                    "surface_tension > 0: less is not even a molecular film, and leaves no bridge "
+                    "(surface_tension = 0 switches the capillary force off), got 9.99989e-321"),
+                std::string::npos)
+          << e.what();
+    }
+    const Scene least = parse_scene_text(wet("1e-9", law), "scene.toml");
+    EXPECT_EQ(least.liquid->properties.volume_fraction, min_volume_fraction);
   }
 }
 
