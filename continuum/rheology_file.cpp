@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/scales.hpp"
 #include "common/toml_input.hpp"
 
 namespace grainbridge::continuum {
@@ -74,7 +75,7 @@ void read_drum(const TomlTable& t, LayerProblem& p) {
            "a fill fraction <= 0.5 (above one half the flat-surface layer model has a critical point)");
   p.grains.diameter = t.number("particle_diameter", p.grains.diameter, Bounds::positive());
   p.grains.density = t.number("density", p.grains.density, Bounds::positive());
-  p.contact_angle = t.number("contact_angle_deg", 0.0, Bounds::closed(0.0, 90.0)) * deg;
+  p.contact_angle = t.number("contact_angle_deg", 0.0, contact_angle_deg_bounds) * deg;
   p.gravity = t.number("gravity", p.gravity, Bounds::positive());
   t.finish();
 }

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <string_view>
 
@@ -6,6 +7,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
+#include "common/scales.hpp"
 
 namespace grainbridge::coarse_grain {
 
@@ -118,9 +120,21 @@ bool must_be_positive(std::string_view name) {
 
 bool must_be_non_negative(std::string_view name) {
   for (std::string_view p :
-       {"surface_tension", "contact_angle", "capillary_force_scale", "blocks", "block_frames", "strip_width"})
+       {"surface_tension", "capillary_force_scale", "blocks", "block_frames", "strip_width"})
     if (name == p) return true;
   return false;
+}
+
+// contact_angle is in rad, and in the range of every contact angle a user gives
+// (contact_angle_deg_bounds, common/scales.hpp): a file edited or written elsewhere had been read
+// with any non-negative angle, 90 degrees and beyond included.
+void check_contact_angle(const h5::Location& root, double v) {
+  const double degrees = v * 180.0 / std::numbers::pi;
+  if (contact_angle_deg_bounds.contains(degrees)) return;
+  std::ostringstream what;
+  what << "attribute 'contact_angle' = " << v << " rad (" << degrees << " degrees): expected "
+       << contact_angle_deg_bounds.describe() << " degrees";
+  root.fail(what.str());
 }
 
 std::map<std::string, double> parameters_of(const h5::Location& root) {
@@ -128,6 +142,7 @@ std::map<std::string, double> parameters_of(const h5::Location& root) {
   for (const char* name : parameter_names) {
     if (!root.has_attribute(name)) continue;
     const double v = root.double_attribute(name);
+    if (name == std::string_view("contact_angle")) check_contact_angle(root, v);
     const bool bad = !std::isfinite(v) || (must_be_positive(name) && !(v > 0.0)) ||
                      (must_be_non_negative(name) && !(v >= 0.0));
     if (bad) {

@@ -296,6 +296,42 @@ TEST(FieldsFile, AttributesOutOfTheirRangeAreRefusedNamingThem) {
   EXPECT_EQ(refusal("z_min", -1.0), "read without an error");
 }
 
+// The contact_angle attribute (rad) takes the range of every contact angle, [0, 90) degrees: a
+// file edited or written elsewhere with 90 degrees or more had been read as it was.
+TEST(FieldsFile, AContactAngleOutsideZeroToNinetyDegreesIsRefusedOnRead) {
+  const Frame f = packing_with_contacts(6);
+  const auto good = coarse_grain_frames({f}, config_for(f, cg::CoarseGrainSettings{}));
+  const auto read_with = [&](double contact_angle) {
+    auto fields = good;
+    fields.parameters["contact_angle"] = contact_angle;
+    const auto path = temp_path("contact_angle.h5");
+    cg::write_fields(fields, path);
+    std::string outcome = "read without an error";
+    try {
+      cg::read_fields(path);
+    } catch (const grainbridge::InputError& e) {
+      outcome = e.what();
+    }
+    try {
+      cg::read_fields_parameters(path);
+      EXPECT_EQ(outcome, "read without an error");
+    } catch (const grainbridge::InputError& e) {
+      EXPECT_EQ(outcome, e.what());
+    }
+    std::filesystem::remove(path);
+    return outcome;
+  };
+  EXPECT_EQ(read_with(0.0), "read without an error");
+  EXPECT_EQ(read_with(89.0 * std::numbers::pi / 180.0), "read without an error");
+  const std::string right = read_with(std::numbers::pi / 2.0);
+  EXPECT_NE(right.find("contact_angle.h5: /fields: attribute 'contact_angle' = 1.5708 rad (90 degrees): "
+                       "expected a number in [0, 90) degrees"),
+            std::string::npos)
+      << right;
+  EXPECT_NE(read_with(2.0).find("attribute 'contact_angle' = 2 rad (114.592 degrees)"), std::string::npos);
+  EXPECT_NE(read_with(-0.1).find("expected a number in [0, 90) degrees"), std::string::npos);
+}
+
 TEST(FieldsFile, GridFromCoordinatesAloneWhenTheGridAttributesAreAbsent) {
   const auto path = temp_path("coordinates_only.h5");
   const std::vector<double> x{0.5e-3, 1.5e-3, 2.5e-3}, y{-1.0e-3, 1.0e-3};

@@ -84,6 +84,22 @@ TEST(RheologyFile, BadValuesAreRefusedWithWhatWasExpected) {
               testing::ThrowsMessage<InputError>(testing::HasSubstr("key 'layer.closure'")));
 }
 
+// drum.contact_angle_deg took 90 degrees, which every scene and option refuses (cos(pi / 2) is
+// 6e-17, not 0): it takes their range, [0, 90), on read.
+TEST(RheologyFile, AContactAngleOfNinetyDegreesOrMoreIsRefusedOnRead) {
+  const auto drum = [](const std::string& angle) {
+    return parse_rheology_file("[rheology]\nmodel = \"mu_i\"\n[drum]\ncontact_angle_deg = " + angle + "\n",
+                               "r.toml");
+  };
+  EXPECT_DOUBLE_EQ(drum("89.5").problem.contact_angle, 89.5 * M_PI / 180.0);
+  for (const char* angle : {"90.0", "120.0", "-1.0"})
+    EXPECT_THAT([&] { drum(angle); },
+                testing::ThrowsMessage<InputError>(testing::HasSubstr(
+                    "r.toml:4: key 'drum.contact_angle_deg': expected a number in [0, 90), got " +
+                    std::string(angle).substr(0, std::string(angle).find(".0")))))
+        << angle;
+}
+
 TEST(RheologyFile, ReadsEveryTable) {
   const auto file = parse_rheology_file(
       "[rheology]\nmodel = \"mu_i_cohesive\"\nkappa_c = 0.2\n[layer]\nmu_w = 0.1\nscheme = "
