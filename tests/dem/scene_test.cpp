@@ -329,14 +329,17 @@ TEST(Plausibility, GivenParticleAndWallVelocitiesHaveAPlausibleRange) {
        "scene.toml:14: key 'particles.list[0].velocity': expected the derived impact speed"},
       {"count = 100\ndiameter = 2.0e-3", particle("velocity", "[800.0, 0.0, -800.0]"),
        "key 'particles.list[0].velocity': expected a plausible value in [0, 1000] m/s in magnitude, got "
-       "1131.37"},
+       "1131.37",
+       ""},
       {"count = 100\ndiameter = 2.0e-3", particle("angular_velocity", "[0.0, 0.0, 1e300]"),
        "key 'particles.list[0].angular_velocity': expected a plausible value in [0, 2e+09] rad/s in "
-       "magnitude, got 1e+300"},
+       "magnitude, got 1e+300",
+       ""},
       {"[time]", wall + "[0.0, 0.0, 1e300]\n[time]",
        "scene.toml:25: key 'walls[0].velocity': expected a plausible value in [0, 1000] m/s in magnitude, "
        "got "
-       "1e+300"},
+       "1e+300",
+       ""},
   };
   for (const auto& c : cases) {
     std::string text = base;
