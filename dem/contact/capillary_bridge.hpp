@@ -29,6 +29,9 @@ enum class BridgeVolume { share, geometric };
 // the laws' constants are not finite (Willett's sqrt(R / V_b), Soulie's log V_b); at this fraction
 // they are, and Soulie's c stays positive, for every plausible radius and bridge_share.
 inline constexpr double min_volume_fraction = 1e-9;
+// The least share of a grain's liquid a bridge may take (bridge_share): the constants stay finite
+// down to it at min_volume_fraction, and a subnormal share (1e-320) left V_b = 0 as above.
+inline constexpr double min_bridge_share = 1e-6;
 
 struct LiquidProperties {
   double surface_tension = 0;     // N/m

@@ -107,8 +107,9 @@ void check_bridge_liquid(const TomlTable& t, const LiquidProperties& p) {
       !least.contains(p.volume_fraction))
     refuse("volume_fraction", least, "less is not even a molecular film, and leaves no bridge",
            p.volume_fraction);
-  if (p.bridge_volume == BridgeVolume::share && p.bridge_share == 0.0)
-    refuse("bridge_share", Bounds::positive(), "a capillary bridge needs a positive volume", 0.0);
+  if (const Bounds least{min_bridge_share, 1.0};
+      p.bridge_volume == BridgeVolume::share && !least.contains(p.bridge_share))
+    refuse("bridge_share", least, "a capillary bridge needs a volume", p.bridge_share);
 }
 
 LiquidSettings parse_liquid(const TomlTable& t) {

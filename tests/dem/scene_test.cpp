@@ -90,7 +90,7 @@ const Malformed malformed[] = {
     {"surface tension without liquid", "[gravity]", "[liquid]\nvolume_fraction = 0.0\n[gravity]",
      "key 'liquid.volume_fraction': expected a number >= 1e-09 while surface_tension > 0"},
     {"surface tension with bridges of no liquid", "[gravity]", "[liquid]\nbridge_share = 0.0\n[gravity]",
-     "key 'liquid.bridge_share': expected a number > 0 while surface_tension > 0"},
+     "key 'liquid.bridge_share': expected a number in [1e-06, 1] while surface_tension > 0"},
     {"unknown friction normal force", "[gravity]", "[liquid]\nfriction_normal_force = \"both\"\n[gravity]",
      "one of"},
     {"zero wall normal", "[time]", "[[walls]]\nnormal = [0.0, 0.0, 0.0]\n[time]", "key 'walls[0].normal'"},
@@ -461,6 +461,20 @@ TEST(SceneParsing, AVolumeFractionBelowAMolecularFilmIsRefusedEvenWhenAllowed) {
     }
     const Scene least = parse_scene_text(wet("1e-9", law), "scene.toml");
     EXPECT_EQ(least.liquid->properties.volume_fraction, min_volume_fraction);
+    // A subnormal bridge share left V_b = 0 the same way.
+    std::string share = wet("0.02", law);
+    share.replace(share.find("[contact]"), 9, "bridge_share = 1e-320\n[contact]");
+    try {
+      parse_scene_text(share, "scene.toml");
+      ADD_FAILURE() << "a bridge share of 1e-320 accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("key 'liquid.bridge_share': expected a number in [1e-06, 1] while "
+                                           "surface_tension > 0: a capillary bridge needs a volume"),
+                std::string::npos)
+          << e.what();
+    }
+    share.replace(share.find("1e-320"), 6, "1e-6");
+    EXPECT_EQ(parse_scene_text(share, "scene.toml").liquid->properties.bridge_share, min_bridge_share);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -124,17 +125,26 @@ TEST(VtkSeriesWriter, DrumMantleAndLiftersSitAtTheDrumRadiusAndAngle) {
   EXPECT_EQ(poly->GetNumberOfLines(), 2);  // the two end-plate outlines
 }
 
-TEST(VtkSeriesWriter, AppendDropsEntriesAfterTheResumeTime) {
+// The entries and the files of steps after the one resumed from go; so does a file no index lists
+// (a crash between writing a frame and its index).
+TEST(VtkSeriesWriter, AppendDropsTheFramesAfterTheResumeStep) {
   const fs::path dir = fresh_dir("vtk_append");
   {
     dem::VtkSeriesWriter writer(dir, false);
     for (int s = 0; s < 4; ++s)
       writer.write(test::test_frame(s * 100000, 3), std::nullopt);  // t = 0, 1, 2, 3 s
   }
-  dem::VtkSeriesWriter(dir, true, 1.5).write(test::test_frame(200001, 3), std::nullopt);
-  EXPECT_THAT(pvd_files(dir / "particles.pvd"),
-              testing::ElementsAre("vtk/particles_000000000.vtp", "vtk/particles_000100000.vtp",
-                                   "vtk/particles_000200001.vtp"));
+  std::ofstream(dir / "vtk" / "particles_000400000.vtp") << "unlisted";
+  std::ofstream(dir / "vtk" / "notes.txt") << "not a frame";
+  dem::VtkSeriesWriter(dir, true, 150000).write(test::test_frame(200001, 3), std::nullopt);
+  const std::vector<std::string> kept = {"vtk/particles_000000000.vtp", "vtk/particles_000100000.vtp",
+                                         "vtk/particles_000200001.vtp"};
+  EXPECT_THAT(pvd_files(dir / "particles.pvd"), testing::ElementsAreArray(kept));
+  std::vector<std::string> on_disk;
+  for (const auto& e : fs::directory_iterator(dir / "vtk"))
+    on_disk.push_back("vtk/" + e.path().filename().string());
+  std::sort(on_disk.begin(), on_disk.end());
+  EXPECT_THAT(on_disk, testing::ElementsAre("vtk/notes.txt", kept[0], kept[1], kept[2]));
 }
 
 }  // namespace
