@@ -85,9 +85,9 @@ double LayerPhysics::excess_slope(double s, double h) const {
   return source(s, h) / (problem_.gravity * std::cos(problem_.theta) * h);
 }
 
-double LayerPhysics::upper_bound(double s) const {
-  return std::max(bed_.closing_thickness(s) * (1.0 - 1e-6), 2.0 * h_min());
-}
+// Not raised to h_min where the closing thickness is thinner: a bound above it would admit
+// layers with q < 0 (make_grid refuses an h_min that leaves no room).
+double LayerPhysics::upper_bound(double s) const { return bed_.closing_thickness(s) * (1.0 - 1e-6); }
 
 // The thinnest root of excess_slope on (h_min, closing thickness): a log-spaced scan for the first
 // sign change, then bisection with secant steps (Illinois). Without sidewall friction the excess
@@ -97,6 +97,7 @@ LayerPhysics::EquilibriumBracket LayerPhysics::equilibrium_bracket(double s) con
   const double lo_bound = h_min(), hi_bound = upper_bound(s);
   constexpr int samples = 24;
   EquilibriumBracket out{lo_bound, excess_slope(s, lo_bound), hi_bound, 0.0, false};
+  if (!(hi_bound > lo_bound)) return out;  // no room between the bounds (make_grid refuses it)
   for (int k = 1; k <= samples; ++k) {
     out.h_next = lo_bound * std::pow(hi_bound / lo_bound, static_cast<double>(k) / samples);
     out.f_next = excess_slope(s, out.h_next);

@@ -62,7 +62,7 @@ void read_layer(const TomlTable& t, LayerProblem& p) {
                  ? SourceScheme::trapezoid
                  : SourceScheme::implicit_euler;
   p.upstream_offset = t.number("upstream_offset", p.upstream_offset, Bounds::open(0.0, 0.5));
-  p.h_min_d = t.number("h_min_d", p.h_min_d, Bounds::positive());
+  p.h_min_d = t.number("h_min_d", p.h_min_d, Bounds::open_closed(0.0, 1.0));
   t.finish();
 }
 

@@ -139,6 +139,37 @@ void check_layer_flows(const LayerProblem& problem, const Grid& grid, const std:
   throw RunError(msg.str());
 }
 
+// h_min must lie below the closing thickness (q = 0) on every node, or no flowing layer fits
+// between the bounds there. The closing thickness is least at the ends of the grid, |s| = (1 -
+// epsilon) L, whether or not a cohesive layer's grid starts further down.
+void check_lower_bound_fits(const LayerPhysics& physics, double s_end) {
+  const LayerProblem& p = physics.problem();
+  const double h_min = physics.h_min(), room = physics.upper_bound(s_end), d = p.grains.diameter;
+  if (h_min < room) return;
+  std::ostringstream msg;
+  msg << "layer.h_min_d = " << p.h_min_d << " puts the lower bound on h (h_min = " << h_min
+      << " m) at or above the bed's closing thickness " << room << " m (" << room / d
+      << " d) at the ends of the grid, s = +/-" << s_end
+      << " m, where the layer flux vanishes: no flowing layer fits between the bounds; this drum needs "
+         "h_min_d below "
+      << room / d << " (or a larger layer.upstream_offset)";
+  throw RunError(msg.str());
+}
+
+// A profile held at the lower bound h_min over much of the surface is set by the bound, not by the
+// flow (a thin layer near the toe may touch it: that is the model's weak end, docs/continuum.md).
+void check_lower_bound_inactive(const LayerProblem& problem, const Grid& grid, const std::vector<double>& h) {
+  int pinned = 0;
+  for (int i = 0; i < grid.nodes(); ++i) pinned += h[i] <= grid.h_lower[i] * (1.0 + 1e-9) ? 1 : 0;
+  if (4 * pinned <= grid.nodes()) return;
+  std::ostringstream msg;
+  msg << "theta = " << problem.theta * 180.0 / std::numbers::pi << " deg: the layer sits on its lower bound "
+      << "h_min = layer.h_min_d d = " << grid.h_lower.front() << " m on " << 100 * pinned / grid.nodes()
+      << " % of the surface, so the bound, not the flow, sets the profile; lower layer.h_min_d (now "
+      << problem.h_min_d << ")";
+  throw RunError(msg.str());
+}
+
 }  // namespace
 
 std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme,
@@ -163,6 +194,7 @@ Grid make_grid(const LayerProblem& problem) {
   const double L = target.bed().geometry.half_length, eps = problem.upstream_offset;
   double s_first = -(1.0 - eps) * L;
   const double s_last = (1.0 - eps) * L;
+  check_lower_bound_fits(target, s_last);
   Inlet inlet = Inlet::local_equilibrium;
   if (const auto failure = target.equilibrium_failure(s_first)) {
     if (*failure == EquilibriumFailure::too_steep && problem.inertia && problem.chi > 0.0) {
@@ -257,6 +289,7 @@ LayerSolution solve_with_continuation(const LayerProblem& problem, const Grid& g
     throw RunError(msg.str());
   }
   check_layer_flows(problem, grid, c.h);
+  check_lower_bound_inactive(problem, grid, c.h);
   LayerSolution result = describe_profile(problem, grid, c.h);
   result.inlet_from_rest = grid.inlet == Inlet::from_rest;
   if (result.inlet_from_rest && LayerPhysics(problem, 1.0, 0.0).equilibrium_failure(0.0))

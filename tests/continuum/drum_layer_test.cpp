@@ -79,6 +79,41 @@ TEST(DrumLayerInput, AGrainTooLargeForAContinuumIsAnInputError) {
   EXPECT_NO_THROW(DrumLayerModel().solve(p));
 }
 
+// The lower bound h_min = h_min_d d had been raised past the closing thickness (q = 0) where it was
+// thinner: with epsilon = 0.001 the closing thickness at the ends of the grid is 0.13 d, and
+// h_min_d = 0.5 had solved with exit 0, the toe node held at 2 h_min with the layer flowing uphill.
+TEST(LowerBound, AnHMinAtOrAboveTheClosingThicknessIsRefusedNamingHMinD) {
+  LayerProblem p = prototype(28, 15, true);
+  p.upstream_offset = 0.001;
+  p.h_min_d = 0.5;
+  try {
+    const auto s = DrumLayerModel().solve(p);
+    FAIL() << "solved with h_min above the closing thickness: h at the toe " << s.h.back() / d
+           << " d, u_mean " << s.u_mean.back() << " m/s";
+  } catch (const RunError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("layer.h_min_d = 0.5 puts the lower bound on h"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("this drum needs h_min_d below 0.13"));
+  }
+  p.h_min_d = 0.05;
+  const auto s = DrumLayerModel().solve(p);
+  for (std::size_t i = 0; i < s.u_mean.size(); ++i) EXPECT_GE(s.u_mean[i], 0.0) << "node " << i;
+}
+
+// A layer thinner than h_min nearly everywhere (a slow drum) had been reported as h_max = h_min.
+TEST(LowerBound, AProfileHeldOnTheLowerBoundIsRefused) {
+  LayerProblem p = prototype(30, 0.01, true);
+  p.h_min_d = 1.0;  // below the closing thickness at the ends of the grid, 1.26 d
+  try {
+    const auto s = DrumLayerModel().solve(p);
+    FAIL() << "solved a profile on its lower bound: h_max = " << s.h_max / d << " d";
+  } catch (const RunError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("the layer sits on its lower bound"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("lower layer.h_min_d (now 1)"));
+  }
+  p.h_min_d = 0.05;
+  EXPECT_GT(DrumLayerModel().solve(p).h_max, 0.05 * d * 1.5);
+}
+
 }  // namespace
 }  // namespace grainbridge::continuum
 

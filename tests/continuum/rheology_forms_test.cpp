@@ -100,6 +100,16 @@ TEST(RheologyFile, AContactAngleOfNinetyDegreesOrMoreIsRefusedOnRead) {
         << angle;
 }
 
+// h_min_d = 1000 had been read and solved to h_max = 2000 d in a drum 20 d across.
+TEST(RheologyFile, HMinDAboveOneDiameterIsRefused) {
+  EXPECT_THAT([] { parse_rheology_file("[rheology]\n[layer]\nh_min_d = 5.0\n", "r.toml"); },
+              testing::ThrowsMessage<InputError>(
+                  testing::AllOf(testing::HasSubstr("r.toml:3"), testing::HasSubstr("key 'layer.h_min_d'"),
+                                 testing::HasSubstr("a number in (0, 1], got 5"))));
+  EXPECT_DOUBLE_EQ(parse_rheology_file("[rheology]\n[layer]\nh_min_d = 1.0\n", "r.toml").problem.h_min_d,
+                   1.0);
+}
+
 TEST(RheologyFile, ReadsEveryTable) {
   const auto file = parse_rheology_file(
       "[rheology]\nmodel = \"mu_i_cohesive\"\nkappa_c = 0.2\n[layer]\nmu_w = 0.1\nscheme = "

@@ -104,6 +104,30 @@ TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
   EXPECT_NE(run.err.find("above one half"), std::string::npos) << run.err;
 }
 
+// h_min_d = 1000 had exited 0 "converged" with h_max = 2000 d; 0.5 fits below no closing thickness
+// at the ends of this file's grid (1.26 d) once the grid reaches within 0.1 % of them.
+TEST(PredictCommand, HMinDOutsideItsRangeOrAboveTheClosingThicknessIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_h_min";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = read_text(case_file);
+  text.replace(text.find("inertia = true"), 14, "inertia = true\nh_min_d = 1000.0");
+  std::ofstream(dir / "thick.toml") << text;
+  const CommandResult thick =
+      predict("--rheology " + (dir / "thick.toml").string() + " --rpm 15 --surface-tension 0.0365", dir);
+  EXPECT_EQ(thick.status, 2) << thick.err;
+  EXPECT_NE(thick.err.find("thick.toml:"), std::string::npos) << thick.err;
+  EXPECT_NE(thick.err.find("key 'layer.h_min_d': expected a number in (0, 1]"), std::string::npos)
+      << thick.err;
+  text.replace(text.find("h_min_d = 1000.0"), 16, "h_min_d = 0.5\nupstream_offset = 0.001");
+  std::ofstream(dir / "tight.toml") << text;
+  const CommandResult tight =
+      predict("--rheology " + (dir / "tight.toml").string() + " --rpm 15 --surface-tension 0.0365", dir);
+  EXPECT_EQ(tight.status, 1) << tight.err;
+  EXPECT_NE(tight.err.find("layer.h_min_d = 0.5 puts the lower bound on h"), std::string::npos) << tight.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));
+}
+
 TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
   const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_shallow";
   fs::remove_all(dir);
