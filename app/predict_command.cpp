@@ -1,6 +1,7 @@
 // grainbridge predict: the continuum drum-layer prediction for one (rotation rate, surface tension)
 // from a rheology file (docs/continuum.md).
-// Arguments the command does not know (e.g. -snes_monitor -snes_type newtonls) go to PETSc.
+// Arguments with one dash that the command does not know (e.g. -snes_monitor -snes_type newtonls)
+// go to PETSc; an unknown `--` argument is refused, and PETSc options nothing read are warned of.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "common/output_path.hpp"
 #include "common/scales.hpp"
 #include "continuum/drum_layer_model.hpp"
+#include "continuum/petsc_session.hpp"
 #include "continuum/rheology_file.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/report/figures.hpp"
@@ -110,6 +112,18 @@ std::string profile_csv(const continuum::LayerSolution& s) {
   return csv.str();
 }
 
+// PETSc options given but read by nothing in the solve (a misspelling such as -snes_monitr, or an
+// option of a solver that did not run): a warning each, on stderr and in the report.
+std::vector<std::string> unused_option_warnings(const std::vector<std::string>& petsc_options) {
+  std::vector<std::string> out;
+  if (petsc_options.empty()) return out;
+  for (const auto& option : continuum::unused_petsc_options())
+    out.push_back("PETSc option " + option +
+                  " was given but never used (misspelt, or not read by this solver)");
+  for (const auto& warning : out) std::cerr << "grainbridge: warning: " << warning << "\n";
+  return out;
+}
+
 // One (rpm, surface tension) point: the problem, its numbers and theta (from the option or the
 // file's [theta] line in C_E with the file's lambda).
 struct PointProblem {
@@ -160,11 +174,14 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
     // A failed case leaves a record saying why, and no profile that could be mistaken for it.
     report["converged"] = false;
     report["error"] = e.what();
+    report["warnings"] = unused_option_warnings(petsc_options);
     report["wall_time"] = elapsed();
     std::filesystem::remove(dir / "profile.csv");
     write_text_atomically(dir / "prediction.json", report.dump(2) + "\n");
     throw;
   }
+  for (const auto& warning : solution.warnings) std::cerr << "grainbridge: warning: " << warning << "\n";
+  for (auto& warning : unused_option_warnings(petsc_options)) solution.warnings.push_back(std::move(warning));
   const double d = problem.grains.diameter;
   report.update({{"h_max", solution.h_max},
                  {"h_max_d", solution.h_max / d},
@@ -177,7 +194,6 @@ void predict(const PredictOptions& o, const std::vector<std::string>& petsc_opti
                  {"residual_norm_final", solution.residual_norm_final},
                  {"inlet", solution.inlet_from_rest ? "from_rest" : "local_equilibrium"},
                  {"warnings", solution.warnings}});
-  for (const auto& warning : solution.warnings) std::cerr << "grainbridge: warning: " << warning << "\n";
   for (const auto& step : solution.steps)
     report["continuation"].push_back({{"chi", step.chi},
                                       {"cohesion_fraction", step.cohesion_fraction},
@@ -251,6 +267,7 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
                     h / point.problem.grains.diameter, error.empty() && solution.converged ? 1 : 0, wall);
       csv << line << (error.empty() ? "" : csv_field(error)) << "\n";
     }
+  (void)unused_option_warnings(petsc_options);
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
   write_text_atomically(dir / "map.csv", csv.str());
@@ -308,6 +325,12 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
   gamma->excludes(map);
   sub->allow_extras();
   sub->callback([options, sub] {
+    // Only PETSc's options have one dash: a `--` argument left over is a misspelt option of
+    // predict's own (--theta for --theta-deg had solved at the fitted theta).
+    for (const auto& extra : sub->remaining())
+      if (extra.rfind("--", 0) == 0)
+        throw InputError("predict: unknown option " + extra +
+                         " (predict's options are listed by --help; PETSc options take one dash)");
     check_directory_path(options->out, "--out");
     if (options->map) return predict_map(*options, sub->remaining());
     if (sub->count("--rpm") == 0 || sub->count("--surface-tension") == 0)

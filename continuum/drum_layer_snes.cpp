@@ -27,6 +27,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 #include "continuum/drum_layer_model.hpp"
@@ -121,8 +122,11 @@ PetscErrorCode FormJacobianLocal(DMDALocalInfo* info, PetscScalar* h, Mat J, Mat
 // One DMDA + SNES for a fixed grid; stages of the continuation reuse it.
 class SteadySolver {
  public:
-  SteadySolver(const LayerProblem& problem, const Grid& grid) : grid_(grid) {
-    check_petsc(Create(problem), "setting up the steady solver");
+  SteadySolver(const LayerProblem& problem, const Grid& grid, const std::vector<std::string>& options)
+      : grid_(grid) {
+    const PetscErrorCode code = Create(problem);
+    if (code != 0 && reading_options_) check_petsc_options(code, options);
+    check_petsc(code, "setting up the steady solver");
   }
   ~SteadySolver() {
     (void)VecDestroy(&upper_);
@@ -162,7 +166,9 @@ class SteadySolver {
     ctx_.length_scale = problem.grains.diameter;
     ctx_.residual_scale = problem.gravity * problem.grains.diameter;
     PetscCall(DMDACreate1d(PETSC_COMM_SELF, DM_BOUNDARY_NONE, grid_.nodes(), 1, 1, nullptr, &da_));
+    reading_options_ = true;  // an error until it is cleared comes from an option's value
     PetscCall(DMSetFromOptions(da_));
+    reading_options_ = false;
     PetscCall(DMSetUp(da_));
     PetscCall(SNESCreate(PETSC_COMM_SELF, &snes_));
     PetscCall(DMSetApplicationContext(da_, snes_));
@@ -175,7 +181,9 @@ class SteadySolver {
     PetscCall(SNESSetTolerances(snes_, 1e-10 * std::sqrt(static_cast<double>(grid_.nodes())), 1e-10, 1e-14,
                                 50, 10000));
     PetscCall(use_backtracking_newton_with_lu(snes_));
+    reading_options_ = true;
     PetscCall(SNESSetFromOptions(snes_));
+    reading_options_ = false;
     PetscCall(DMCreateGlobalVector(da_, &x_));
     PetscCall(VecDuplicate(x_, &lower_));
     PetscCall(VecDuplicate(x_, &upper_));
@@ -229,6 +237,7 @@ class SteadySolver {
 
   Grid grid_;
   AppCtx ctx_;
+  bool reading_options_ = false;
   DM da_ = nullptr;
   SNES snes_ = nullptr;
   Vec x_ = nullptr, lower_ = nullptr, upper_ = nullptr;
@@ -241,7 +250,7 @@ DrumLayerModel::DrumLayerModel(std::vector<std::string> petsc_options) : options
 LayerSolution DrumLayerModel::solve(const LayerProblem& problem) const {
   ensure_petsc(options_);
   const Grid grid = make_grid(problem);
-  SteadySolver solver(problem, grid);
+  SteadySolver solver(problem, grid, options_);
   const StageFunction stage = [&](const LayerPhysics& physics, const std::vector<double>& guess,
                                   double h_inlet) {
     solver.set_state(guess);

@@ -35,4 +35,17 @@ void ensure_petsc(const std::vector<std::string>& options) {
     throw InputError("PETSc options '" + quoted_options(options) + "': could not be parsed");
 }
 
+std::vector<std::string> unused_petsc_options() {
+  PetscBool initialized = PETSC_FALSE;
+  if (PetscInitialized(&initialized) != 0 || !initialized) return {};
+  PetscInt count = 0;
+  char **names = nullptr, **values = nullptr;
+  if (PetscOptionsLeftGet(nullptr, &count, &names, &values) != 0) return {};
+  std::vector<std::string> out;
+  for (PetscInt i = 0; i < count; ++i)  // names are kept without their leading dash
+    out.push_back("-" + std::string(names[i]) + (values[i] ? " " + std::string(values[i]) : ""));
+  (void)PetscOptionsLeftRestore(nullptr, &count, &names, &values);
+  return out;
+}
+
 }  // namespace grainbridge::continuum

@@ -9,4 +9,8 @@ namespace grainbridge::continuum {
 
 void ensure_petsc(const std::vector<std::string>& options = {});
 
+// The options in PETSc's database that nothing has read so far ("-snes_monitr", "-snes_max_it 20"
+// with its value): misspelt, or not read by the solvers that ran. Empty before PETSc starts.
+std::vector<std::string> unused_petsc_options();
+
 }  // namespace grainbridge::continuum

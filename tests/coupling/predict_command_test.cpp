@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -75,6 +76,43 @@ TEST(PredictCommand, ThetaOptionOverridesTheFitAndPetscOptionsArePassedOn) {
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_DOUBLE_EQ(json["theta_deg"].get<double>(), 31.0);
   EXPECT_TRUE(json["We"].is_null());  // dry: infinite Weber number
+}
+
+// Every argument predict did not know went to PETSc, which ignored it: --theta 60 (for --theta-deg)
+// solved at the fitted theta with exit 0, and --cell 8 -snes_monitr at 200 cells without a monitor.
+TEST(PredictCommand, AMisspeltOptionOfPredictIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_misspelt";
+  fs::remove_all(dir);
+  for (const auto& [arguments, unknown] :
+       {std::pair{" --theta 60", "--theta"}, std::pair{" --cell 8 -snes_monitr", "--cell"}}) {
+    const CommandResult run =
+        predict("--rheology " + case_file + " --rpm 15 --surface-tension 0.0365" + arguments, dir);
+    EXPECT_EQ(run.status, 2) << arguments << ": " << run.err;
+    EXPECT_NE(run.err.find(std::string("unknown option ") + unknown + " "), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(dir / "out" / "prediction.json")) << arguments;
+  }
+}
+
+TEST(PredictCommand, APetscOptionNothingReadIsWarnedOfAndABadValueIsABadInput) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_petsc_left";
+  fs::remove_all(dir);
+  const CommandResult run =
+      predict("--rheology " + case_file +
+                  " --rpm 15 --surface-tension 0.0365 --cells 20 -snes_monitr -snes_max_it 20",
+              dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string warning = "PETSc option -snes_monitr was given but never used";
+  EXPECT_NE(run.err.find("grainbridge: warning: " + warning), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("-snes_max_it"), std::string::npos) << run.err;  // read: no warning
+  const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
+  ASSERT_EQ(json["warnings"].size(), 1u) << json["warnings"];
+  EXPECT_NE(json["warnings"][0].get<std::string>().find(warning), std::string::npos);
+
+  const CommandResult bogus = predict(
+      "--rheology " + case_file + " --rpm 15 --surface-tension 0.0365 --cells 20 -snes_type bogus", dir);
+  EXPECT_EQ(bogus.status, 2) << bogus.err;
+  EXPECT_NE(bogus.err.find("PETSc option -snes_type bogus: PETSc refused the value"), std::string::npos)
+      << bogus.err;
 }
 
 TEST(PredictCommand, UnknownRheologyKeyExitsWithTwoNamingTheKey) {
