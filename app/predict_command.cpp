@@ -132,26 +132,45 @@ struct PointProblem {
   double theta_deg = 0.0;
 };
 
-PointProblem point_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
-  PointProblem out{file.problem, {}, 0.0};
-  out.numbers =
-      numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : grainbridge::paper_lambda);
+void check_theta_source(const continuum::RheologyFile& file, const PredictOptions& o) {
   if (!o.theta_deg && !file.theta_fit)
     throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
+}
+
+// The problem with the file's setup and the grid, before any point's values.
+continuum::LayerProblem setup_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
+  continuum::LayerProblem p = file.problem;
+  p.cells = o.cells;
+  return p;
+}
+
+PointProblem point_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
+  check_theta_source(file, o);
+  PointProblem out{setup_problem(file, o), {}, 0.0};
+  out.numbers =
+      numbers_for(out.problem, o, file.theta_fit ? file.theta_fit->lambda : grainbridge::paper_lambda);
   out.theta_deg = o.theta_deg ? *o.theta_deg : file.theta_fit->theta_deg(out.numbers.C_E);
-  if (!(out.theta_deg > 0.0 && out.theta_deg < 90.0))
-    throw InputError("theta = " + std::to_string(out.theta_deg) + " deg: expected an angle in (0, 90) deg");
   out.problem.theta = out.theta_deg * deg;
   out.problem.omega = grainbridge::rpm_to_rad_per_s(o.rpm);
   out.problem.surface_tension = o.surface_tension;
-  out.problem.cells = o.cells;
   return out;
+}
+
+// InputError when the point's theta (from the option or the fit) is not an angle in (0, 90) deg.
+void check_point_theta(const PointProblem& point, const PredictOptions& o) {
+  if (point.theta_deg > 0.0 && point.theta_deg < 90.0) return;
+  std::ostringstream msg;
+  msg << "theta = " << point.theta_deg << " deg";
+  if (!o.theta_deg) msg << " (the file's [theta] line at C_E = " << point.numbers.C_E << ")";
+  msg << ": expected an angle in (0, 90) deg";
+  throw InputError(msg.str());
 }
 
 void predict(const PredictOptions& o, const std::vector<std::string>& petsc_options) {
   const auto start = std::chrono::steady_clock::now();
   const auto file = continuum::read_rheology_file(o.rheology);
   const auto point = point_problem(file, o);
+  check_point_theta(point, o);
   const auto& problem = point.problem;
   const auto& numbers = point.numbers;
   json report = {{"theta_deg", point.theta_deg},
@@ -230,7 +249,10 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-// The (surface tension, rpm) grid in one process: one PETSc start, then one solve per point.
+// The (surface tension, rpm) grid in one process: one PETSc start, then one solve per point. What
+// is wrong for every point (the file, the ranges, a missing theta, a PETSc option) is bad input
+// before any row; a point whose own values fail a check, or whose solve fails, gets a row with an
+// empty h_max and its reason.
 void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options) {
   const auto start = std::chrono::steady_clock::now();
   const auto file = continuum::read_rheology_file(o.rheology);
@@ -240,6 +262,8 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
     if (!(w > 0.0)) throw InputError("option --map-rpm: expected speeds > 0 rpm");
   if (gammas.front() < 0.0)
     throw InputError("option --map-surface-tension: expected surface tensions >= 0 N/m");
+  check_theta_source(file, o);
+  continuum::check_layer_setup(setup_problem(file, o));
   const continuum::DrumLayerModel model(petsc_options);
   std::ostringstream csv;
   csv << "rpm,surface_tension,Fr,Bo,C_E,theta_deg,h_max,h_max_d,converged,wall_time,error\n";
@@ -253,18 +277,31 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
       std::string error;
       continuum::LayerSolution solution;
       try {
-        solution = model.solve(point.problem);
-        ++solved;
-      } catch (const RunError& e) {
+        check_point_theta(point, o);
+        continuum::check_layer_point(point.problem);
+      } catch (const InputError& e) {
         error = e.what();
       }
+      if (error.empty()) try {
+          solution = model.solve(point.problem);
+          ++solved;
+        } catch (const RunError& e) {
+          error = e.what();
+        }
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
       char line[256];
-      const double h = error.empty() ? solution.h_max : std::nan("");
-      std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%.4g,", rpm, gamma,
-                    point.numbers.Fr, point.numbers.Bo, point.numbers.C_E, point.theta_deg, h,
-                    h / point.problem.grains.diameter, error.empty() && solution.converged ? 1 : 0, wall);
+      std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,", rpm, gamma, point.numbers.Fr,
+                    point.numbers.Bo, point.numbers.C_E, point.theta_deg);
+      csv << line;
+      if (error.empty()) {
+        std::snprintf(line, sizeof line, "%.8g,%.8g,%d,", solution.h_max,
+                      solution.h_max / point.problem.grains.diameter, solution.converged ? 1 : 0);
+        csv << line;
+      } else {
+        csv << ",,0,";  // no h_max: the reason is in the row
+      }
+      std::snprintf(line, sizeof line, "%.4g,", wall);
       csv << line << (error.empty() ? "" : csv_field(error)) << "\n";
     }
   (void)unused_option_warnings(petsc_options);

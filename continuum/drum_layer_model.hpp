@@ -81,6 +81,13 @@ struct LayerSolution {
   std::vector<ContinuationStep> steps;
 };
 
+// The checks every solve makes of its problem (InputError saying what was expected), in two parts
+// for a map of points: those of the drum, grains, layer closure and grid, which hold for every
+// point, and those of one point's rotation rate, surface tension and theta (with the slope deficit
+// that depends on them).
+void check_layer_setup(const LayerProblem& problem);
+void check_layer_point(const LayerProblem& problem);
+
 // Local-equilibrium thickness at station s: T_b(q(s,h), h) + mu_w h / W = tan theta.
 // Throws RunError naming the failure (theta too steep or too shallow) if no root exists.
 double local_equilibrium_thickness(const LayerProblem& problem, double s);

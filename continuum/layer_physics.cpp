@@ -14,23 +14,18 @@ namespace {
 constexpr double rad_to_deg = 180.0 / std::numbers::pi;
 constexpr double max_diameter_per_radius = 0.2;
 
-void check_problem(const LayerProblem& p) {
+}  // namespace
+
+void check_layer_setup(const LayerProblem& p) {
   if (!(p.phi_layer > 0.0 && p.phi_layer <= 1.0 && p.phi_bed > 0.0 && p.phi_bed <= 1.0))
     throw InputError("layer: expected 0 < phi_layer, phi_bed <= 1");
-  if (!(p.theta > 0.0 && p.theta < 0.5 * std::numbers::pi))
-    throw InputError("theta: expected an angle in (0, 90) deg");
-  if (!(p.omega > 0.0)) throw InputError("rotation rate: expected omega > 0");
   if (!(p.chi >= 0.0)) throw InputError("layer.chi: expected a number >= 0");
   if (!(p.mu_w >= 0.0)) throw InputError("layer.mu_w: expected a number >= 0");
-  const double deficit = p.total_slope_deficit();
-  if (!(std::isfinite(deficit) && deficit < std::tan(p.theta)))
-    throw InputError("layer slope deficit = " + std::to_string(deficit) + ": expected below tan(theta) = " +
-                     std::to_string(std::tan(p.theta)) + " (the layer must keep some driving)");
   if (p.mu_w > 0.0 && !(p.drum_depth > 0.0)) throw InputError("drum.depth: expected a number > 0");
-  if (!(p.surface_tension >= 0.0)) throw InputError("surface tension: expected a number >= 0");
   if (!(p.upstream_offset > 0.0 && p.upstream_offset < 0.5))
     throw InputError("upstream offset: expected (0, 0.5)");
   if (p.cells < 4) throw InputError("cells: expected at least 4");
+  (void)DrumGeometry::from_fill(p.drum_radius, p.fill_fraction);  // InputError for f outside (0, 1/2]
   // A depth-averaged continuum needs many grains across the drum (the paper's drum is 48 d in
   // radius, the quick drum 10 d); a grain of a fifth of the radius leaves none to average over.
   if (!(p.grains.diameter > 0.0 && p.grains.diameter <= max_diameter_per_radius * p.drum_radius)) {
@@ -40,6 +35,24 @@ void check_problem(const LayerProblem& p) {
         << p.grains.diameter << " m";
     throw InputError(msg.str());
   }
+}
+
+void check_layer_point(const LayerProblem& p) {
+  if (!(p.theta > 0.0 && p.theta < 0.5 * std::numbers::pi))
+    throw InputError("theta: expected an angle in (0, 90) deg");
+  if (!(p.omega > 0.0)) throw InputError("rotation rate: expected omega > 0");
+  if (!(p.surface_tension >= 0.0)) throw InputError("surface tension: expected a number >= 0");
+  const double deficit = p.total_slope_deficit();
+  if (!(std::isfinite(deficit) && deficit < std::tan(p.theta)))
+    throw InputError("layer slope deficit = " + std::to_string(deficit) + ": expected below tan(theta) = " +
+                     std::to_string(std::tan(p.theta)) + " (the layer must keep some driving)");
+}
+
+namespace {
+
+void check_problem(const LayerProblem& p) {
+  check_layer_setup(p);
+  check_layer_point(p);
 }
 
 }  // namespace

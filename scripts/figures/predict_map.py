@@ -27,7 +27,7 @@ def read_map(path):
     c_e = np.full_like(h, np.nan)
     for r in rows:
         j, i = gamma.index(float(r["surface_tension"])), rpm.index(float(r["rpm"]))
-        value = float(r["h_max_d"])
+        value = float(r["h_max_d"]) if r["h_max_d"] else math.nan  # empty: not solvable
         h[j, i] = value if math.isfinite(value) else np.nan
         c_e[j, i] = float(r["C_E"])
     return np.array(rpm), np.array(gamma), h, c_e, len(rows)

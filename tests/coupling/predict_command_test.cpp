@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace {
 
@@ -176,6 +177,92 @@ TEST(PredictCommand, UnsolvableCaseExitsWithOneAndRecordsWhy) {
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
   EXPECT_FALSE(json["converged"].get<bool>());
   EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));
+}
+
+// map.csv's rows as fields; the last (error) field keeps its quotes.
+std::vector<std::vector<std::string>> map_rows(const fs::path& csv_path) {
+  std::istringstream csv(read_text(csv_path));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "rpm,surface_tension,Fr,Bo,C_E,theta_deg,h_max,h_max_d,converged,wall_time,error");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> fields;
+    std::size_t from = 0;
+    for (int k = 0; k < 10; ++k) {
+      const std::size_t comma = line.find(',', from);
+      fields.push_back(line.substr(from, comma - from));
+      from = comma + 1;
+    }
+    fields.push_back(line.substr(from));
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+// One point that failed an input check (theta from the fit at 100 N/m: 125 deg) had ended the
+// whole map with exit 2 and no map.csv; a point the solver could not solve had h_max = nan.
+TEST(PredictCommand, MapGivesAnUnsolvablePointAnEmptyHMaxAndItsReason) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_map_points";
+  fs::remove_all(dir);
+  const CommandResult run = predict(
+      "--rheology " + case_file + " --map --map-rpm 15 20 2 --map-surface-tension 0 100 2 --cells 20", dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto rows = map_rows(dir / "out" / "map.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& row : rows) {
+    const bool wet = row[1] == "100";
+    EXPECT_EQ(row[6].empty(), wet) << row[6];  // h_max
+    EXPECT_EQ(row[7].empty(), wet) << row[7];  // h_max_d
+    EXPECT_EQ(row[8], wet ? "0" : "1");
+    if (wet)
+      EXPECT_NE(row[10].find("(the file's [theta] line at C_E = "), std::string::npos) << row[10];
+    else
+      EXPECT_EQ(row[10], "");
+  }
+  const CommandResult shallow =
+      predict("--rheology " + case_file +
+                  " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 2 --cells 20 --theta-deg 15",
+              dir);
+  ASSERT_EQ(shallow.status, 0) << shallow.err;
+  EXPECT_EQ(read_text(dir / "out" / "map.csv").find("nan"), std::string::npos);
+  for (const auto& row : map_rows(dir / "out" / "map.csv")) {
+    EXPECT_EQ(row[6], "");
+    EXPECT_NE(row[10].find("below the stop angle"), std::string::npos) << row[10];
+  }
+  fs::create_directories(dir);
+  std::string text = read_text(case_file);
+  text.replace(text.find("inertia = true"), 14, "inertia = true\nslope_deficit = 0.1");
+  std::ofstream(dir / "deficit.toml") << text;
+  const CommandResult deficit =
+      predict("--rheology " + (dir / "deficit.toml").string() +
+                  " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 1 --theta-deg 3",
+              dir);
+  ASSERT_EQ(deficit.status, 0) << deficit.err;
+  for (const auto& row : map_rows(dir / "out" / "map.csv"))
+    EXPECT_NE(row[10].find("layer slope deficit = 0.1"), std::string::npos) << row[10];
+}
+
+// What is wrong for every point is still bad input before any row: a PETSc option's value, a grain
+// too large for the drum.
+TEST(PredictCommand, MapRefusesWhatIsBadForEveryPointUpFront) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_map_bad";
+  fs::remove_all(dir);
+  const CommandResult bogus = predict(
+      "--rheology " + case_file + " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 2 -snes_type bogus",
+      dir);
+  EXPECT_EQ(bogus.status, 2) << bogus.err;
+  EXPECT_NE(bogus.err.find("-snes_type bogus"), std::string::npos) << bogus.err;
+  std::string text = read_text(case_file);
+  text.replace(text.find("particle_diameter = 2.02e-3"), 27, "particle_diameter = 0.05");
+  std::ofstream(dir / "coarse.toml") << text;
+  const CommandResult coarse = predict("--rheology " + (dir / "coarse.toml").string() +
+                                           " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 2",
+                                       dir);
+  EXPECT_EQ(coarse.status, 2) << coarse.err;
+  EXPECT_NE(coarse.err.find("drum.particle_diameter: expected a grain of at most 0.2 x"), std::string::npos)
+      << coarse.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "map.csv"));
 }
 
 // Steeper than atan(mu_2) everywhere: the layer is born from rest at the upper end and accelerates
