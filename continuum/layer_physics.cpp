@@ -144,6 +144,14 @@ LayerPhysics::SurfaceAndPlug LayerPhysics::surface_and_plug(double s, double h) 
   return {u_s, std::min(h, layer_->plug_depth(t))};
 }
 
+std::optional<double> LayerPhysics::capped_flux_fraction(double s, double h) const {
+  const double q = flux(s, h);
+  if (problem_.closure != FrictionClosure::T1 || !(q > 0.0)) return std::nullopt;
+  const double t = layer_->friction_for_flux(q, h);
+  if (t < layer_->limit_ratio(h)) return std::nullopt;
+  return layer_->flux(h, t) / q;
+}
+
 bool has_cohesion(const LayerProblem& p) {
   if (p.surface_tension <= 0.0) return false;
   switch (p.rheology.form) {

@@ -39,6 +39,10 @@ class LayerPhysics {
     double surface_velocity, plug_depth;
   };
   SurfaceAndPlug surface_and_plug(double s, double h) const;
+  // T1: where T_b(q, h) stops at the limit ratio because the uniform layer, as its quadrature
+  // resolves it, carries less than q at every friction the rheology admits (a cohesive layer's
+  // flux diverges only logarithmically there), the fraction of q it carries; nullopt elsewhere.
+  std::optional<double> capped_flux_fraction(double s, double h) const;
 
   const BedKinematics& bed() const { return bed_; }
   const LayerProblem& problem() const { return problem_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 
@@ -170,6 +171,33 @@ void check_lower_bound_inactive(const LayerProblem& problem, const Grid& grid, c
   throw RunError(msg.str());
 }
 
+// Where T_b stopped at the limit ratio without carrying the flux, the reported u_surface and plug
+// depth come from a uniform-layer profile that carries less than u_mean h: u_surface can fall below
+// u_mean. T_b itself is close (the flux diverges logarithmically at the limit: at the demo's toe
+// nodes the finely resolved root lies 1e-4 below the limit), so h is little affected; the profile
+// there is not to be read, and where the layer carries a small part of q the closure is past its use.
+void capped_closure_warning(const LayerPhysics& physics, const Grid& grid, const std::vector<double>& h,
+                            std::vector<std::string>& warnings) {
+  int capped = 0;
+  double s_from = 0.0, s_to = 0.0, least = 1.0;
+  for (int i = 0; i < grid.nodes(); ++i) {
+    const auto carried = physics.capped_flux_fraction(grid.s(i), h[i]);
+    if (!carried) continue;
+    if (capped++ == 0) s_from = grid.s(i);
+    s_to = grid.s(i);
+    least = std::min(least, *carried);
+  }
+  if (capped == 0) return;
+  std::ostringstream msg;
+  msg << "at " << capped << " of " << grid.nodes() << " nodes (s = " << s_from << " .. " << s_to
+      << " m) the basal friction is held at its limit ratio, where the uniform-layer profile carries as "
+         "little as "
+      << std::setprecision(2) << 100.0 * least
+      << " % of the bed's flux: u_surface and plug_depth there come from that "
+      << "profile (u_surface can fall below u_mean); h is little affected where the share is near 100 %";
+  warnings.push_back(msg.str());
+}
+
 }  // namespace
 
 std::vector<double> march(const LayerPhysics& physics, const Grid& grid, SourceScheme scheme,
@@ -262,6 +290,7 @@ LayerSolution describe_profile(const LayerProblem& problem, const Grid& grid, co
   const auto peak = profile_peak(grid, h);
   out.h_max = peak.h_max;
   out.s_at_h_max = peak.s_at_h_max;
+  capped_closure_warning(physics, grid, h, out.warnings);
   return out;
 }
 

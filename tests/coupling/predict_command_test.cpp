@@ -106,8 +106,14 @@ TEST(PredictCommand, APetscOptionNothingReadIsWarnedOfAndABadValueIsABadInput) {
   EXPECT_NE(run.err.find("grainbridge: warning: " + warning), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find("-snes_max_it"), std::string::npos) << run.err;  // read: no warning
   const auto json = nlohmann::json::parse(read_text(dir / "out" / "prediction.json"));
-  ASSERT_EQ(json["warnings"].size(), 1u) << json["warnings"];
-  EXPECT_NE(json["warnings"][0].get<std::string>().find(warning), std::string::npos);
+  int petsc_warnings = 0;
+  for (const auto& entry : json["warnings"]) {
+    const auto text = entry.get<std::string>();
+    if (text.find("PETSc option") == std::string::npos) continue;
+    ++petsc_warnings;
+    EXPECT_NE(text.find(warning), std::string::npos) << text;
+  }
+  EXPECT_EQ(petsc_warnings, 1) << json["warnings"];
 
   const CommandResult bogus = predict(
       "--rheology " + case_file + " --rpm 15 --surface-tension 0.0365 --cells 20 -snes_type bogus", dir);

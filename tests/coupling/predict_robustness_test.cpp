@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/error.hpp"
 #include "common/scales.hpp"
@@ -62,6 +63,39 @@ TEST(PredictRobustness, PaperRangeConvergesOrFailsWithTheDocumentedReason) {
   std::cout << "robustness grid: " << converged << " converged, " << failed
             << " failed for a physical reason\n";
   EXPECT_GT(converged, failed);
+}
+
+// The profile reported a surface velocity below the mean (impossible for a profile that rises towards
+// the surface) without a word: at the toe of the paper's wet drum (15 rpm, 0.0365 N/m) and at every
+// node at 80 deg. There T_b stops at the limit ratio mu_2 + c/P, where the uniform layer's flux
+// diverges only logarithmically, and the quadrature's profile carries less than q. Such nodes are
+// now named in a warning; a dry layer (flux infinite at mu_2) has none.
+TEST(PredictRobustness, ASurfaceVelocityBelowTheMeanIsWarnedOf) {
+  const auto file = continuum::read_rheology_file(std::string(GRAINBRIDGE_SOURCE_DIR) +
+                                                  "/cases/rheology/jop_glass_beads.toml");
+  const continuum::DrumLayerModel model;
+  for (const auto& [gamma, theta_deg] :
+       {std::pair{0.0365, 31.0}, std::pair{0.0365, 80.0}, std::pair{0.0, 31.0}}) {
+    continuum::LayerProblem p = file.problem;
+    p.theta = theta_deg * M_PI / 180.0;
+    p.omega = grainbridge::rpm_to_rad_per_s(15.0);
+    p.surface_tension = gamma;
+    p.cells = 100;
+    const auto s = model.solve(p);
+    int below = 0;
+    for (std::size_t i = 0; i < s.h.size(); ++i) below += s.u_surface[i] < s.u_mean[i] ? 1 : 0;
+    int warned = 0;
+    for (const auto& warning : s.warnings)
+      if (warning.find("the basal friction is held at its limit ratio") != std::string::npos)
+        warned = std::stoi(warning.substr(3));  // "at N of M nodes"
+    if (gamma == 0.0) {
+      EXPECT_EQ(below, 0);
+      EXPECT_EQ(warned, 0);
+    } else {
+      EXPECT_GT(below, 0) << theta_deg << " deg";  // the premise
+      EXPECT_GE(warned, below) << theta_deg << " deg";
+    }
+  }
 }
 
 }  // namespace
