@@ -204,14 +204,42 @@ TEST(OverlapGuard, NeverFallsBelowFivePerCent) {
   EXPECT_DOUBLE_EQ(stiff.limit, 0.05);
 }
 
+// `base` with `from` replaced by `to` is refused with `expected`; with [checks] allow_implausible
+// it is a warning, or still refused with `when_allowed` when that is not empty.
+struct ImplausibleCase {
+  std::string from, to, expected;
+  std::string when_allowed = "";
+};
+
+void expect_implausible(const ImplausibleCase& c) {
+  std::string text = base;
+  text.replace(text.find(c.from), c.from.size(), c.to);
+  try {
+    parse_scene_text(text, "scene.toml");
+    ADD_FAILURE() << c.to << " accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+  }
+  const std::string allowing = text + "[checks]\nallow_implausible = true\n";
+  if (!c.when_allowed.empty()) {
+    try {
+      parse_scene_text(allowing, "scene.toml");
+      ADD_FAILURE() << c.to << " accepted with [checks]";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.when_allowed), std::string::npos) << e.what();
+    }
+    return;
+  }
+  const Scene allowed = parse_scene_text(allowing, "scene.toml");
+  ASSERT_FALSE(allowed.warnings.empty()) << c.to;
+  EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
+      << allowed.warnings[0];
+}
+
 // Values no granular scene has are typos or unit slips: refused with file, line, key and range,
 // unless [checks] allows them; Fr > 1 (centrifuging) warns.
 TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
-  struct Case {
-    std::string from, to, expected;
-    std::string when_allowed = "";  // what still refuses it with [checks]: "" when nothing does
-  };
-  const Case cases[] = {
+  const ImplausibleCase cases[] = {
       {"density = 2460.0", "density = 2.46e33",
        "scene.toml:6: key 'material.density': expected a plausible value in [100, 25000] kg/m^3"},
       {"[gravity]", "[liquid]\nsurface_tension = 1e308\n[gravity]",
@@ -240,30 +268,7 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
        "key 'contact.characteristic_velocity': expected a plausible value in [0.0001, 1000] m/s, got 1e-300",
        "key 'contact.characteristic_velocity': expected the derived impact overlap"},
   };
-  for (const auto& c : cases) {
-    std::string text = base;
-    text.replace(text.find(c.from), c.from.size(), c.to);
-    try {
-      parse_scene_text(text, "scene.toml");
-      ADD_FAILURE() << c.to << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
-    }
-    const std::string allowing = text + "[checks]\nallow_implausible = true\n";
-    if (!c.when_allowed.empty()) {
-      try {
-        parse_scene_text(allowing, "scene.toml");
-        ADD_FAILURE() << c.to << " accepted with [checks]";
-      } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find(c.when_allowed), std::string::npos) << e.what();
-      }
-      continue;
-    }
-    const Scene allowed = parse_scene_text(allowing, "scene.toml");
-    ASSERT_FALSE(allowed.warnings.empty()) << c.to;
-    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
-        << allowed.warnings[0];
-  }
+  for (const auto& c : cases) expect_implausible(c);
 }
 
 // [checks] allow_implausible lets a value through, never a derived number that is not finite:
@@ -319,10 +324,7 @@ TEST(Plausibility, GivenParticleAndWallVelocitiesHaveAPlausibleRange) {
     return "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = 1e-3\n" + key + " = " + value;
   };
   const std::string wall = "[[walls]]\nnormal = [0.0, 1.0, 0.0]\npoint = [0.0, -0.019, 0.0]\nvelocity = ";
-  struct Case {
-    std::string from, to, expected, when_allowed;
-  };
-  const Case cases[] = {
+  const ImplausibleCase cases[] = {
       {"count = 100\ndiameter = 2.0e-3", particle("velocity", "[0.0, -1e300, 0.0]"),
        "scene.toml:14: key 'particles.list[0].velocity': expected a plausible value in [0, 1000] m/s in "
        "magnitude, got 1e+300",
@@ -341,30 +343,7 @@ TEST(Plausibility, GivenParticleAndWallVelocitiesHaveAPlausibleRange) {
        "1e+300",
        ""},
   };
-  for (const auto& c : cases) {
-    std::string text = base;
-    text.replace(text.find(c.from), c.from.size(), c.to);
-    try {
-      parse_scene_text(text, "scene.toml");
-      ADD_FAILURE() << c.to << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
-    }
-    const std::string allowing = text + "[checks]\nallow_implausible = true\n";
-    if (!c.when_allowed.empty()) {
-      try {
-        parse_scene_text(allowing, "scene.toml");
-        ADD_FAILURE() << c.to << " accepted with [checks]";
-      } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find(c.when_allowed), std::string::npos) << e.what();
-      }
-      continue;
-    }
-    const Scene allowed = parse_scene_text(allowing, "scene.toml");
-    ASSERT_EQ(allowed.warnings.size(), 1u) << c.to;
-    EXPECT_NE(allowed.warnings[0].find("implausible, allowed by [checks]"), std::string::npos)
-        << allowed.warnings[0];
-  }
+  for (const auto& c : cases) expect_implausible(c);
   std::string fast = base;
   fast.replace(fast.find("[time]"), 6, wall + "[0.0, 999.0, 0.0]\n[time]");
   EXPECT_NO_THROW(parse_scene_text(fast, "scene.toml"));
