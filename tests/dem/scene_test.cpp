@@ -211,15 +211,22 @@ struct ImplausibleCase {
   std::string when_allowed = "";
 };
 
-void expect_implausible(const ImplausibleCase& c) {
-  std::string text = base;
-  text.replace(text.find(c.from), c.from.size(), c.to);
+// `text` with `from` replaced by `to` is refused with a message holding `expected`.
+void expect_refused(std::string text, const std::string& from, const std::string& to,
+                    const std::string& expected) {
+  text.replace(text.find(from), from.size(), to);
   try {
     parse_scene_text(text, "scene.toml");
-    ADD_FAILURE() << c.to << " accepted";
+    ADD_FAILURE() << to << " accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
   }
+}
+
+void expect_implausible(const ImplausibleCase& c) {
+  expect_refused(base, c.from, c.to, c.expected);
+  std::string text = base;
+  text.replace(text.find(c.from), c.from.size(), c.to);
   const std::string allowing = text + "[checks]\nallow_implausible = true\n";
   if (!c.when_allowed.empty()) {
     try {
@@ -289,16 +296,8 @@ TEST(Plausibility, DerivedNumbersThatAreNotFiniteAreRefusedEvenWhenAllowed) {
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1e300",
        "scene.toml:21: key 'drum.speed_rpm': expected the derived impact overlap"},
   };
-  for (const auto& c : cases) {
-    std::string text = base + "[checks]\nallow_implausible = true\n";
-    text.replace(text.find(c.from), c.from.size(), c.to);
-    try {
-      parse_scene_text(text, "scene.toml");
-      ADD_FAILURE() << c.to << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
-    }
-  }
+  for (const auto& c : cases)
+    expect_refused(base + "[checks]\nallow_implausible = true\n", c.from, c.to, c.expected);
   std::string text = base + "[checks]\nallow_implausible = true\n";
   for (const auto& [from, to] :
        {std::pair<std::string, std::string>{"[drum]\nradius = 0.02\ndepth = 0.006\nlifters = 4\n", ""},
