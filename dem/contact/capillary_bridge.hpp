@@ -98,6 +98,25 @@ inline bool bridge_present_after(bool present, double gap, double birth, double 
   return present ? gap <= rupture : gap <= birth;
 }
 
+// One step of a pair's bridge at `gap`: the rule above, except that a bridge forms only within
+// the rupture distance of the constants form() gives it. With little liquid (volume_fraction below
+// about 6e-6 at the default film) the films meet before the bridge could span the gap; such a
+// bridge would pull from beyond its own rupture and reach past the neighbour list's cut-off.
+// Returns whether a bridge formed; `bridged` and, if one formed, `bridge` are updated.
+template <class Form>
+inline bool step_bridge(bool& bridged, CapillaryBridge& bridge, double gap, double birth, Form&& form) {
+  const bool present = bridge_present_after(bridged, gap, birth, bridge.rupture_distance);
+  if (bridged || !present) {
+    bridged = present;
+    return false;
+  }
+  const CapillaryBridge formed = form();
+  if (gap > formed.rupture_distance) return false;
+  bridge = formed;
+  bridged = true;
+  return true;
+}
+
 inline BridgeEvent bridge_event(bool present_before, bool present_after) {
   if (present_before == present_after) return BridgeEvent::none;
   return present_after ? BridgeEvent::formed : BridgeEvent::ruptured;

@@ -77,10 +77,8 @@ inline ContactForces contact_forces(const ContactKinematics& k, History&& h, con
   Vec3 viscous_tangential = Vec3::Zero();
   if constexpr (E::bridges) {
     const double gap = k.gap();
-    const bool present = bridge_present_after(h.bridged, gap, birth, h.bridge.rupture_distance);
-    const bool forms = present && !h.bridged;
-    if (forms) h.bridge = form();
-    h.bridged = present;
+    const bool forms = step_bridge(h.bridged, h.bridge, gap, birth, form);
+    const bool present = h.bridged;
     if (present) {
       if constexpr (E::capillary) {
         f.capillary = capillary_force<E::cohesion>(h.bridge, gap);

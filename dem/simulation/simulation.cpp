@@ -333,14 +333,11 @@ void Simulation::queue_wet_pairs(std::size_t i, PackQueue& queue) {
       continue;
     }
     const double gap = -(bi.r + bj.r - std::sqrt(dist2));
-    const bool present =
-        bridge_present_after(h.bridged, gap, birth_distance(bi.r, bj.r, liquid), h.bridge.rupture_distance);
+    const bool formed = step_bridge(h.bridged, h.bridge, gap, birth_distance(bi.r, bj.r, liquid),
+                                    [&] { return form_bridge(bi.r, bj.r, liquid); });
     double formation = 0.0;
-    if (present && !h.bridged) {
-      h.bridge = form_bridge(bi.r, bj.r, liquid);
-      if constexpr (E::capillary) formation = capillary_energy(h.bridge, E::cohesion, gap);
-    }
-    h.bridged = present;
+    if constexpr (E::capillary)
+      if (formed) formation = capillary_energy(h.bridge, E::cohesion, gap);
     queue.formation[queue.stage(i, j, k, dist2)] = formation;
     if (++queue.size == pack_width) contact_pack<E>(queue);
   }

@@ -136,6 +136,34 @@ TEST(CapillaryBridge, HysteresisFormsAtBirthAndBreaksAtRupture) {
   EXPECT_EQ(bridge_event(false, false), BridgeEvent::none);
 }
 
+// With little liquid the films meet (birth, 0.007 (r_i + r_j) = 14 um) before the bridge could span
+// the gap (its rupture distance, 7.5 um at 1e-6 of the grain's volume): a bridge formed at 10 um
+// pulled the grains together from beyond its own rupture.
+TEST(CapillaryBridge, ABridgeFormsOnlyWithinItsOwnRuptureDistance) {
+  LiquidProperties scant = water();
+  scant.volume_fraction = 1e-6;
+  const double birth = birth_distance(1e-3, 1e-3, scant);
+  const auto formed = form_bridge(1e-3, 1e-3, scant);
+  ASSERT_GT(birth, formed.rupture_distance);
+  const auto form = [&] { return formed; };
+  bool bridged = false;
+  CapillaryBridge bridge{};
+  EXPECT_FALSE(step_bridge(bridged, bridge, 0.5 * (birth + formed.rupture_distance), birth, form));
+  EXPECT_FALSE(bridged);
+  EXPECT_TRUE(step_bridge(bridged, bridge, formed.rupture_distance, birth, form));
+  EXPECT_TRUE(bridged);
+  EXPECT_EQ(bridge.rupture_distance, formed.rupture_distance);
+  EXPECT_FALSE(step_bridge(bridged, bridge, 0.5 * formed.rupture_distance, birth, form));  // held
+  EXPECT_TRUE(bridged);
+  EXPECT_FALSE(step_bridge(bridged, bridge, 1.000001 * formed.rupture_distance, birth, form));
+  EXPECT_FALSE(bridged);  // ruptured
+  // With the default liquid the films meet well inside the rupture distance: as before.
+  const auto ample = form_bridge(1e-3, 1e-3, water());
+  bridged = false;
+  EXPECT_TRUE(step_bridge(bridged, bridge, birth_distance(1e-3, 1e-3, water()),
+                          birth_distance(1e-3, 1e-3, water()), [&] { return ample; }));
+}
+
 struct QuasiStaticSample {
   double gap;
   double force;

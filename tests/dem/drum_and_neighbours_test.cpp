@@ -290,6 +290,33 @@ TEST(NeighbourList, ForcesDoNotDependOnSkinOrBinSizeN2) {
   for (std::size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << "particle " << i;
 }
 
+// Two beads 10 um apart with scant liquid: the films meet (14 um) but a bridge ruptures beyond
+// 7.5 um. It had formed from beyond its rupture distance when the list (cut off at the rupture
+// distance + skin) held the pair, and not with a skin of 1 um: the result depended on the skin.
+TEST(NeighbourList, ABridgeTooShortForItsBirthGapFormsForNoSkin) {
+  Scene s = bare_scene(material(1e7, 0.25, 2460, 0.9, 0.5), 1e-6);
+  s.particles.push_back(sphere(Vec3(-1.005e-3, 0, 0), Vec3::Zero(), 1e-3));
+  s.particles.push_back(sphere(Vec3(1.005e-3, 0, 0), Vec3::Zero(), 1e-3));
+  LiquidSettings liquid;
+  liquid.properties.surface_tension = 1.0;
+  liquid.properties.volume_fraction = 1e-6;
+  s.liquid = liquid;
+  Scene tight = s;
+  tight.skin = 1e-6;
+  s.skin = 2e-4;
+  const auto after = [](const Scene& scene) {
+    Simulation sim = make(scene);
+    sim.advance(2000);
+    EXPECT_EQ(sim.frame().contacts.size(), 0u);  // no bridge, no contact
+    return sim.particles().position;
+  };
+  const auto wide_list = after(s);
+  const auto tight_list = after(tight);
+  EXPECT_EQ(wide_list[0], tight_list[0]);
+  EXPECT_EQ(wide_list[1], tight_list[1]);
+  EXPECT_EQ(wide_list[1].x() - wide_list[0].x(), 2.0 * 1.005e-3);  // nothing pulled them together
+}
+
 // The list against every pair counted by hand: row i holds, in ascending order, each j > i closer
 // than r_i + r_j + reach + skin, except the pairs of two ghosts; whatever the cell size and the
 // thread count.
