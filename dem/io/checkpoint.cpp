@@ -269,13 +269,22 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
   });
 }
 
-Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene) {
+namespace {
+
+h5::File open_checkpoint(const std::filesystem::path& path) {
   if (!h5::is_hdf5(path))
     throw InputError(path.string() + ": not an HDF5 checkpoint (missing or wrong file)");
-  const h5::File f = h5::File::open(path);
+  h5::File f = h5::File::open(path);
   if (!f.has_attribute("format") || f.string_attribute("format") != format_name)
     f.fail("not a grainbridge checkpoint (attribute 'format' missing)");
   if (f.int_attribute("version") != format_version) f.fail("unsupported checkpoint version");
+  return f;
+}
+
+}  // namespace
+
+Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene) {
+  const h5::File f = open_checkpoint(path);
   Simulation sim(scene, read_particles(f.group("particles")), SimulationOptions{false, false});
   if (sim.time_step() != f.double_attribute("time_step")) {
     std::ostringstream msg;
@@ -309,11 +318,11 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
 }
 
 std::string checkpoint_scene(const std::filesystem::path& path) {
-  return h5::File::open(path).string_attribute("scene");
+  return open_checkpoint(path).string_attribute("scene");
 }
 
 std::string checkpoint_origin_scene(const std::filesystem::path& path) {
-  const h5::File f = h5::File::open(path);
+  const h5::File f = open_checkpoint(path);
   return f.string_attribute(f.has_attribute("origin_scene") ? "origin_scene" : "scene");
 }
 

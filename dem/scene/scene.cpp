@@ -604,8 +604,8 @@ namespace {
 // way as long as the step itself stays, which read_checkpoint checks.
 bool restart_may_change(const std::string& key) {
   static const char* const tables[] = {"liquid.", "output.", "guard.", "checks."};
-  static const char* const keys[] = {"name", "contact.cohesion", "time.duration", "time.step",
-                                     "time.rayleigh_fraction"};
+  static const char* const keys[] = {"name",        "contact.cohesion", "time.duration",
+                                     "time.settle", "time.step",        "time.rayleigh_fraction"};
   return std::ranges::any_of(tables, [&](const char* t) { return key.starts_with(t); }) ||
          std::ranges::any_of(keys, [&](const char* k) { return key == k; });
 }
@@ -619,7 +619,8 @@ std::string described(const std::string& key, const std::string& value) {
 }  // namespace
 
 std::string restart_may_change_text() {
-  return "[liquid] (with [contact] cohesion), [output], [guard], [checks], the name and [time] duration";
+  return "[liquid] (with [contact] cohesion), [output], [guard], [checks], the name and [time] duration and "
+         "settle";
 }
 
 namespace {
@@ -651,7 +652,8 @@ std::vector<std::string> restart_changes(const std::string& checkpoint_scene, co
 
 std::vector<std::string> trajectory_changes(const std::string& before, const std::string& now) {
   return differences(before, now, [](const std::string& key) {
-    return restart_may_change(key) && !key.starts_with("liquid.") && key != "contact.cohesion";
+    return restart_may_change(key) && !key.starts_with("liquid.") && key != "contact.cohesion" &&
+           key != "time.settle";
   });
 }
 

@@ -143,8 +143,9 @@ std::string resolved_toml(const Scene& scene);
 
 // The keys of a resolved scene that a restart from a checkpoint written under `checkpoint_scene`
 // may not change, one "[table] key = now (checkpoint: before)" per key. A restart may change only
-// [liquid] with [contact] cohesion, [output], [guard], [checks], the name and [time] duration and
-// step (the step itself must stay, which the checkpoint checks); the particles come from the
+// [liquid] with [contact] cohesion, [output], [guard], [checks], the name and [time] duration,
+// settle (when the drum turns: fill dry, then wet) and step (the step itself must stay, which the
+// checkpoint checks); the particles come from the
 // checkpoint, so their keys may not change either.
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene);
 // The keys two resolved scenes differ in that change what is simulated, as restart_changes lists

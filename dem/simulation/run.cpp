@@ -81,22 +81,28 @@ class EnergyLog {
   std::ofstream file_;
 };
 
-// A restart continues the run that wrote its checkpoint. Its scene may change only what
-// restart_changes allows, and an output directory that already holds snapshots must hold that
-// run's frames up to within one snapshot interval of the checkpoint: else the continued files
-// would splice the frames of two runs.
-void check_restart(const std::filesystem::path& checkpoint, const std::string& resolved,
-                   const std::filesystem::path& out, std::int64_t step, double dt) {
-  const std::string written_under = checkpoint_scene(checkpoint);
-  const auto list = [](const std::vector<std::string>& changes) {
-    std::string text;
-    for (const auto& c : changes) text += "\n  " + c;
-    return text;
-  };
-  if (const auto changes = restart_changes(written_under, resolved); !changes.empty())
+std::string listed(const std::vector<std::string>& changes) {
+  std::string text;
+  for (const auto& c : changes) text += "\n  " + c;
+  return text;
+}
+
+// A restart continues the run that wrote its checkpoint: its scene may change only what
+// restart_changes allows. Checked before the checkpoint is read, so that a changed material is
+// named as such, not as the time step it changes.
+void check_restart_scene(const std::filesystem::path& checkpoint, const std::string& resolved) {
+  if (const auto changes = restart_changes(checkpoint_scene(checkpoint), resolved); !changes.empty())
     throw InputError(checkpoint.string() + ": a restart may change only " + restart_may_change_text() +
-                     "; the scene changes" + list(changes) +
+                     "; the scene changes" + listed(changes) +
                      "\nStart a new run for these, or restore them in the scene.");
+}
+
+// An output directory that already holds snapshots must hold the checkpoint's run's frames up to
+// within one snapshot interval of the checkpoint: else the continued files would splice the frames
+// of two runs.
+void check_restart_directory(const std::filesystem::path& checkpoint, const std::filesystem::path& out,
+                             std::int64_t step, double dt) {
+  const std::string written_under = checkpoint_scene(checkpoint);
   const std::filesystem::path snapshots = out / "snapshots.h5";
   if (!std::filesystem::exists(snapshots)) return;
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);
@@ -108,7 +114,7 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
   if (parameters.has_attribute(snapshot_layout::scene_attribute)) {
     const auto changes =
         restart_changes(written_under, parameters.string_attribute(snapshot_layout::scene_attribute));
-    if (!changes.empty()) throw other_run("its snapshots.h5 has another scene:" + list(changes));
+    if (!changes.empty()) throw other_run("its snapshots.h5 has another scene:" + listed(changes));
   }
   if (parameters.has_attribute(snapshot_layout::origin_scene_attribute)) {
     const auto changes =
@@ -116,7 +122,7 @@ void check_restart(const std::filesystem::path& checkpoint, const std::string& r
                            parameters.string_attribute(snapshot_layout::origin_scene_attribute));
     if (!changes.empty())
       throw other_run("its snapshots.h5 began as a run of another scene than the checkpoint's run:" +
-                      list(changes));
+                      listed(changes));
   }
   const std::size_t frames = snapshot_layout::committed_frames(file);
   const std::int64_t last =
@@ -283,9 +289,10 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
 
   // The whole system, on every rank; under MPI the domains step and rank 0's copy is refreshed
   // from them (gather, a collective) for every output.
+  if (options.restart) check_restart_scene(*options.restart, resolved);
   Simulation whole =
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
-  if (options.restart) check_restart(*options.restart, resolved, out, whole.steps(), whole.time_step());
+  if (options.restart) check_restart_directory(*options.restart, out, whole.steps(), whole.time_step());
   std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
   if (domain && !root)  // only rank 0 gathers the whole system again; the others keep their domain
     whole = Simulation(scene, ParticleStore{}, SimulationOptions{false, false, whole.system_max_radius()});

@@ -170,6 +170,7 @@ TEST(RestartChanges, NameTheKeysARestartMustKeepAndNoneOfThoseItMayChange) {
   Scene after = before;
   after.name = "renamed";
   after.time.duration = 0.3;
+  after.time.settle = 0.2;  // fill dry, then wet: the wet bed settles before the drum turns
   after.output.snapshot_interval = 0.02;
   after.liquid = LiquidSettings{};
   EXPECT_TRUE(restart_changes(resolved_toml(before), resolved_toml(after)).empty());
@@ -181,15 +182,24 @@ TEST(RestartChanges, NameTheKeysARestartMustKeepAndNoneOfThoseItMayChange) {
   EXPECT_EQ(changes[1].rfind("walls = [", 0), 0u) << changes[1];
 }
 
+// With the automatic step the density also changes the step; the refusal had named the step
+// ("set [time] step"), and doing so led only to a second refusal naming the density.
 TEST_F(RunOutput, ARestartWithAnotherMaterialIsRefusedNamingTheKey) {
-  run(dropped_beads(dir, 0.05));
-  Scene denser = dropped_beads(dir, 0.1);
-  denser.material.density = 2500;
-  try {
-    run(denser, dir / "checkpoint.h5");
-    FAIL() << "restarted with another density";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("[material] density"), std::string::npos) << e.what();
+  for (const bool automatic_step : {false, true}) {
+    Scene first = dropped_beads(dir, 0.05);
+    if (automatic_step) first.time.step.reset();
+    run(first);
+    Scene denser = first;
+    denser.time.duration = 0.1;
+    denser.material.density = 2500;
+    try {
+      run(denser, dir / "checkpoint.h5");
+      FAIL() << "restarted with another density";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("[material] density"), std::string::npos) << what;
+      EXPECT_EQ(what.find("time step"), std::string::npos) << what;
+    }
   }
 }
 
