@@ -111,15 +111,17 @@ std::vector<std::string> check_plausible(const TomlTable& root, const Scene& sce
   }
   if (scene.drum && scene.gravity.norm() > 0.0) {
     const double omega = scene.drum_omega();
-    const double froude = omega * omega * scene.drum->walls.radius / scene.gravity.norm();
+    // omega^2 R / g, the square of the Fr that check prints and C_E takes (common/scales.hpp).
+    const double centripetal_ratio = omega * omega * scene.drum->walls.radius / scene.gravity.norm();
     const auto drum = root.table("drum");
     if (drum && drum->has("speed_rpm")) {
-      std::ostringstream fr;
-      fr << "Fr = omega^2 R / g = " << froude;
-      if (froude > max_froude)
-        refuse(*drum, "speed_rpm", "a speed with Fr = omega^2 R / g <= 10", froude);
-      else if (froude > 1.0)
-        warnings.push_back(drum->where("speed_rpm") + ": " + fr.str() + " > 1: the drum centrifuges");
+      std::ostringstream ratio;
+      ratio << "omega^2 R / g = " << centripetal_ratio << " (Fr = " << std::sqrt(centripetal_ratio) << ")";
+      if (centripetal_ratio > max_froude)
+        refuse(*drum, "speed_rpm", "a speed with omega^2 R / g <= 10 (Fr = sqrt(omega^2 R / g) <= 3.16)",
+               centripetal_ratio);
+      else if (centripetal_ratio > 1.0)
+        warnings.push_back(drum->where("speed_rpm") + ": " + ratio.str() + " > 1: the drum centrifuges");
     }
   }
   if (const auto liquid = root.table("liquid"); liquid && liquid->has("volume_fraction") && scene.liquid &&

@@ -262,7 +262,7 @@ TEST(Plausibility, RefusesAbsurdValuesNamingTheLineAndTheRange) {
        "key 'material.rolling_damping': expected a plausible value in [0, 1] of the critical rolling "
        "damping"},
       {"lifters = 4", "lifters = 4\nspeed_rpm = 1.5e10",
-       "key 'drum.speed_rpm': expected a speed with Fr = omega^2 R / g <= 10"},
+       "key 'drum.speed_rpm': expected a speed with omega^2 R / g <= 10 (Fr = sqrt(omega^2 R / g) <= 3.16)"},
       // check printed a Hertz impact at -nan m/s: |g| overflowed to inf. Allowed, the impact
       // speed is still not finite.
       {"acceleration = [0.0, -9.81, 0.0]", "acceleration = [0.0, -1e300, 0.0]",
