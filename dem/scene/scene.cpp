@@ -385,6 +385,7 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   check_consistency(root, s);
   check_derived_finite(root, s);
   if (!s.max_overlap_ratio_given) s.max_overlap_ratio = expected_overlap(s).limit;
+  if (const auto capped = capped_overlap_guard(s)) s.warnings.push_back(source + ": " + *capped);
   return s;
 }
 

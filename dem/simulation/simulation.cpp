@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/reorder.hpp"
 #include "dem/neighbour/sort_key.hpp"
+#include "dem/scene/overlap_guard.hpp"
 #include "dem/scene/packing.hpp"
 
 namespace grainbridge::dem {
@@ -818,6 +819,7 @@ std::vector<double> Simulation::full_overlap_ratios() const {
 void Simulation::report_instability() {
   const WallState ws = wall_state();
   const std::vector<double> overlap_ratio = full_overlap_ratios();
+  const std::optional<std::string> capped = capped_overlap_guard(scene_);  // the overlaps may be physics
   std::optional<Instability> found;
   std::size_t i = 0;
   for (; i < p_.owned && !found; ++i) {
@@ -829,8 +831,8 @@ void Simulation::report_instability() {
       reason = "left the domain";
     else if (overlap_ratio[i] > scene_.max_overlap_ratio)
       reason = "overlap " + std::to_string(overlap_ratio[i]) + " of the radius exceeds max_overlap_ratio " +
-               std::to_string(scene_.max_overlap_ratio) +
-               " (time step too large, or particles too fast or inserted overlapping)";
+               std::to_string(scene_.max_overlap_ratio) + " (" +
+               capped.value_or("time step too large, or particles too fast or inserted overlapping") + ")";
     if (reason.empty()) continue;
     std::ostringstream what;
     what.precision(9);

@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "dem/scene/overlap_guard.hpp"
 #include "dem_test_support.hpp"
 
 namespace grainbridge::dem {
@@ -20,6 +21,33 @@ TEST(InstabilityGuard, ExcessiveOverlapStopsTheRunNamingTheParticle) {
   EXPECT_NE(sim.instability()->reason.find("max_overlap_ratio"), std::string::npos);
   EXPECT_EQ(sim.instability()->step, sim.steps());
   EXPECT_LT(sim.steps(), 1000);
+}
+
+// Grains too soft for the contact law at the scene's own impact speed (E = 1e4 Pa meeting at 1 m/s
+// overlap by about the radius): the derived guard is held at its cap, and the stop names that
+// cause, not the time step; the same limit given in [guard] keeps the message it had.
+TEST(InstabilityGuard, AStopAtTheCappedDerivedLimitNamesTheSoftGrains) {
+  Scene s = pair_impact(material(1e4, 0.25, 2460, 0.9), 1e-3, 0.5, 1e-5);
+  const OverlapEstimate e = expected_overlap(s);
+  ASSERT_TRUE(e.capped());
+  s.max_overlap_ratio = e.limit;  // what parse_scene derives without the key
+  Simulation sim = make(s);
+  sim.advance(1000);
+  ASSERT_TRUE(sim.instability());
+  const std::string& reason = sim.instability()->reason;
+  EXPECT_NE(reason.find("exceeds max_overlap_ratio 0.5"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("the grains are too soft for the small-strain contact law at this impact speed"),
+            std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find("set [guard] max_overlap_ratio"), std::string::npos) << reason;
+  EXPECT_EQ(reason.find("time step too large"), std::string::npos) << reason;
+
+  s.max_overlap_ratio_given = true;
+  Simulation given = make(s);
+  given.advance(1000);
+  ASSERT_TRUE(given.instability());
+  EXPECT_NE(given.instability()->reason.find("time step too large"), std::string::npos);
+  EXPECT_EQ(given.instability()->reason.find("too soft"), std::string::npos);
 }
 
 TEST(InstabilityGuard, ParticleLeavingTheDrumStopsTheRun) {

@@ -204,6 +204,51 @@ TEST(OverlapGuard, NeverFallsBelowFivePerCent) {
   EXPECT_DOUBLE_EQ(stiff.limit, 0.05);
 }
 
+// Grains too soft for the small-strain contact law: E = 1e4 Pa (plausible) lands at 0.92 m/s with a
+// Hertz overlap above the radius, so twice it is held at the cap. The limit stays the cap, and the
+// scene warns plainly, with its own estimate and what to do; a limit given in [guard] does not.
+TEST(OverlapGuard, WarnsWhenTheDerivedLimitIsHeldAtTheCap) {
+  std::string text = base;
+  text.replace(text.find("1.0e7"), 5, "1.0e4");
+  const Scene soft = parse_scene_text(text, "scene.toml");
+  const auto e = expected_overlap(soft);
+  ASSERT_GT(e.impact_ratio, 1.0);
+  EXPECT_TRUE(e.capped());
+  EXPECT_DOUBLE_EQ(soft.max_overlap_ratio, OverlapEstimate::cap);
+  ASSERT_EQ(soft.warnings.size(), 1u);
+  const std::string& w = soft.warnings.front();
+  EXPECT_EQ(
+      w.find("scene.toml: the grains are too soft for the small-strain contact law at this impact speed: "
+             "expected overlap 1.1"),
+      0u)
+      << w;
+  EXPECT_NE(w.find("held at its cap 0.5"), std::string::npos) << w;
+  EXPECT_NE(w.find("set [guard] max_overlap_ratio (at most 1) to run anyway, or stiffen the grains"),
+            std::string::npos)
+      << w;
+  EXPECT_EQ(capped_overlap_guard(soft), w.substr(std::string("scene.toml: ").size()));
+  EXPECT_NE(describe_overlap_guard(soft, true).find("held at the cap"), std::string::npos);
+
+  const Scene given = parse_scene_text(text + "[guard]\nmax_overlap_ratio = 1.0\n", "scene.toml");
+  EXPECT_TRUE(given.warnings.empty());
+  EXPECT_FALSE(capped_overlap_guard(given));
+  const Scene stiff = parse_scene_text(base, "scene.toml");
+  EXPECT_TRUE(stiff.warnings.empty());
+  EXPECT_FALSE(capped_overlap_guard(stiff));
+  EXPECT_EQ(describe_overlap_guard(stiff, true).find("held at the cap"), std::string::npos);
+
+  // Wet, E = 1e5 Pa, gamma = 1 N/m: the landing and a bridge's pull together.
+  text = base;
+  text.replace(text.find("1.0e7"), 5, "1.0e5");
+  text.replace(text.find("[gravity]"), 9, "[liquid]\nsurface_tension = 1.0\n[gravity]");
+  const Scene wet = parse_scene_text(text, "scene.toml");
+  ASSERT_EQ(wet.warnings.size(), 1u);
+  EXPECT_NE(wet.warnings.front().find("too soft for the small-strain contact law at this impact speed and "
+                                      "bridge pull"),
+            std::string::npos)
+      << wet.warnings.front();
+}
+
 // `base` with `from` replaced by `to` is refused with `expected`; with [checks] allow_implausible
 // it is a warning, or still refused with `when_allowed` when that is not empty.
 struct ImplausibleCase {
