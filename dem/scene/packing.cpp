@@ -8,7 +8,26 @@ namespace grainbridge::dem {
 
 namespace {
 constexpr double lattice_gap = 1.02;  // lattice spacing / largest diameter
+
+// Where the lattice's centres may lie: within rho_max of the axis, between z_lo and z_hi.
+struct Room {
+  double a, rho_max, z_lo, z_hi;
+};
+
+Room room(const DrumWalls& w, double d_max) {
+  const double a = lattice_gap * d_max;
+  const double r_max = 0.5 * d_max;
+  const double margin = a - d_max;  // covers the jitter
+  return {a, w.radius - w.lifter_diameter - r_max - margin, r_max + margin, w.depth - r_max - margin};
 }
+
+std::string metres(double x) {
+  std::ostringstream out;
+  out.precision(4);
+  out << x << " m";
+  return out.str();
+}
+}  // namespace
 
 std::string PortableRng::state() const {
   std::ostringstream out;
@@ -22,12 +41,7 @@ void PortableRng::restore(const std::string& state) {
 }
 
 std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max, std::size_t wanted) {
-  const DrumWalls& w = drum.walls;
-  const double a = lattice_gap * d_max;
-  const double r_max = 0.5 * d_max;
-  const double margin = a - d_max;  // covers the jitter
-  const double rho_max = w.radius - w.lifter_diameter - r_max - margin;
-  const double z_lo = r_max + margin, z_hi = w.depth - r_max - margin;
+  const auto [a, rho_max, z_lo, z_hi] = room(drum.walls, d_max);
   std::vector<Vec3> sites;
   if (rho_max <= 0.0 || z_hi < z_lo) return sites;
   const auto n_xy = static_cast<std::int64_t>(std::floor(rho_max / a));
@@ -41,6 +55,21 @@ std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max, std::siz
       if (sites.size() == wanted) return sites;
     }
   return sites;  // generated in increasing y, then x, then z: lowest first
+}
+
+std::string packing_obstacle(const DrumSettings& drum, double d_max) {
+  const DrumWalls& w = drum.walls;
+  const Room r = room(w, d_max);
+  const double clearance = 2.0 * (r.a - d_max);  // the lattice slack, on both sides
+  std::string why;
+  if (r.z_hi < r.z_lo)
+    why = "the drum's depth " + metres(w.depth) + " between the end plates is below the " +
+          metres(d_max + clearance) + " that one particle needs";
+  if (r.rho_max <= 0.0)
+    why += (why.empty() ? "" : ", and ") + std::string("the drum's radius ") + metres(w.radius) +
+           (w.lifter_diameter > 0.0 ? " less its lifters' diameter " + metres(w.lifter_diameter) : "") +
+           " is not above the " + metres(0.5 * (d_max + clearance)) + " that one particle needs";
+  return why;
 }
 
 std::vector<ExplicitParticle> generate_packing(const GeneratedPacking& packing, const DrumSettings& drum,

@@ -27,6 +27,10 @@ class PortableRng {
 // Lattice sites available in the drum for particles of diameter up to d_max, lowest first; at
 // most `wanted` of them (a large drum holds billions of sites that a packing of a few does not use).
 std::vector<Vec3> packing_sites(const DrumSettings& drum, double d_max, std::size_t wanted);
+// Why not one lattice site is left for particles of diameter up to d_max: the drum's depth between
+// the end plates, or its radius less the lifters, against the room one particle needs; empty when
+// a site is left.
+std::string packing_obstacle(const DrumSettings& drum, double d_max);
 std::vector<ExplicitParticle> generate_packing(const GeneratedPacking& packing, const DrumSettings& drum,
                                                PortableRng& rng);
 

@@ -227,8 +227,13 @@ void check_consistency(const TomlTable& root, const Scene& s) {
   if (s.packing && !s.drum) root.fail("particles.count", "a [drum] to fill (a generated packing needs one)");
   if (s.packing) {
     const auto count = static_cast<std::size_t>(s.packing->count);
-    const std::size_t capacity =
-        packing_sites(*s.drum, s.packing->diameter * (1.0 + s.packing->size_spread), count).size();
+    const double d_max = s.packing->diameter * (1.0 + s.packing->size_spread);
+    const std::size_t capacity = packing_sites(*s.drum, d_max, count).size();
+    if (capacity == 0)  // not one fits: the count is not what to change
+      root.table("particles")
+          ->fail("diameter",
+                 "a diameter whose largest particle, d (1 + size_spread) = " + format_number(d_max) +
+                     " m, fits in the drum; " + packing_obstacle(*s.drum, d_max));
     if (capacity < count)  // then every site of the drum was counted
       root.table("particles")
           ->fail("count", "at most " + std::to_string(capacity) +

@@ -71,6 +71,17 @@ const Malformed malformed[] = {
     {"negative radius in a list", "count = 100\ndiameter = 2.0e-3",
      "[[particles.list]]\nposition = [0.0, 0.0, 0.003]\nradius = -1e-3", "key 'particles.list[0].radius'"},
     {"packing that cannot fit", "count = 100", "count = 100000", "at most"},
+    // Not one particle fits: the message names what prevents it, not the count.
+    {"particles wider than the drum is deep", "diameter = 2.0e-3", "diameter = 0.01",
+     "key 'particles.diameter': expected a diameter whose largest particle, d (1 + size_spread) = 0.0105 m, "
+     "fits in the drum; the drum's depth 0.006 m between the end plates is below the 0.01092 m that one "
+     "particle needs"},
+    {"drum shallower than a particle", "depth = 0.006", "depth = 0.0015",
+     "fits in the drum; the drum's depth 0.0015 m between the end plates is below the 0.002184 m"},
+    {"drum narrower than a particle with its lifters", "radius = 0.02", "radius = 0.0025",
+     "key 'particles.diameter': expected a diameter whose largest particle, d (1 + size_spread) = 0.0021 m, "
+     "fits in the drum; the drum's radius 0.0025 m less its lifters' diameter 0.002 m is not above the "
+     "0.001092 m that one particle needs"},
     {"packing without a drum", "[drum]\nradius = 0.02\ndepth = 0.006\nlifters = 4", "", "needs one"},
     {"drum without radius", "radius = 0.02\n", "", "key 'drum.radius'"},
     {"negative lifter count", "lifters = 4", "lifters = -1", "key 'drum.lifters'"},
