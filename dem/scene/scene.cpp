@@ -245,29 +245,27 @@ void check_consistency(const TomlTable& root, const Scene& s) {
       if (walls.outside(s.particles[k].position, WallState{}))
         root.fail("particles", "particle " + std::to_string(k) + " to lie inside the drum");
   }
-  if (s.time.step && *s.time.step > max_rayleigh_fraction * s.rayleigh_time()) {
+  // An explicit step above a stability limit is refused: "a step <before><limit><after>, got <step>".
+  const auto refuse_step_above = [&](double limit, const std::string& before, const std::string& after) {
+    if (!s.time.step || !(*s.time.step > limit)) return;
     std::ostringstream msg;
-    msg << "a step of at most " << max_rayleigh_fraction << " Rayleigh times ("
-        << max_rayleigh_fraction * s.rayleigh_time()
-        << " s for the smallest particle; explicit integration of Hertz contacts is unstable beyond that), "
-           "got "
-        << *s.time.step;
+    msg << "a step " << before << limit << after << ", got " << *s.time.step;
     root.table("time")->fail("step", msg.str());
-  }
-  if (s.time.step && *s.time.step > max_rayleigh_fraction * s.hooke_time_limit()) {
-    std::ostringstream msg;
-    msg << "a step of at most " << max_rayleigh_fraction << " sqrt(m*/k_n) of the Hooke spring ("
-        << max_rayleigh_fraction * s.hooke_time_limit() << " s for the smallest particle), got "
-        << *s.time.step;
-    root.table("time")->fail("step", msg.str());
-  }
-  if (s.time.step && *s.time.step > s.lubrication_time_limit()) {
-    std::ostringstream msg;
-    msg << "a step below the lubrication stability limit " << s.lubrication_time_limit()
-        << " s (2 m*/c at the minimum gap; the viscous damper creates energy beyond it), got "
-        << *s.time.step;
-    root.table("time")->fail("step", msg.str());
-  }
+  };
+  std::ostringstream fraction;
+  fraction << max_rayleigh_fraction;
+  const std::string at_most = "of at most " + fraction.str() + " ";
+  refuse_step_above(max_rayleigh_fraction * s.rayleigh_time(), at_most + "Rayleigh times (",
+                    " s for the smallest particle; explicit integration of Hertz contacts is unstable beyond "
+                    "that)");
+  refuse_step_above(max_rayleigh_fraction * s.hooke_time_limit(),
+                    at_most + "sqrt(m*/k_n) of the Hooke spring (", " s for the smallest particle)");
+  refuse_step_above(s.lubrication_time_limit(), "below the lubrication stability limit ",
+                    " s (2 m*/c at the minimum gap; the viscous damper creates energy beyond it)");
+  refuse_step_above(
+      s.rolling_time_limit(), "below the rolling stability limit ",
+      " s (EPSD's rolling spring and damper, (sqrt(1 + zeta^2) - zeta) / omega_r for the smallest "
+      "particle; the rolling torque creates energy beyond it)");
   if (const double steps = (s.time.settle + s.time.duration) / s.time_step(); !(steps <= max_steps)) {
     std::ostringstream msg;
     msg << "settle + duration of at most " << max_steps << " steps (" << max_steps * s.time_step()
@@ -302,7 +300,9 @@ void check_derived_finite(const TomlTable& root, const Scene& s) {
   const auto overlap = expected_overlap(s);
   std::vector<DerivedNumber> derived = {
       {"Rayleigh time", s.rayleigh_time(), "s", grains},
-      {"time step", s.time_step(), "s", with(with(grains, hooke), {"liquid.viscosity"})},
+      {"time step", s.time_step(), "s",
+       with(with(grains, hooke), {"liquid.viscosity", "material.rolling_friction", "material.rolling_damping",
+                                  "walls_material.rolling_friction", "walls_material.rolling_damping"})},
       {"impact speed", overlap.impact_speed, "m/s", impact},
       {"impact overlap", overlap.impact_ratio, "of the radius",
        with(with(impact, grains), with(hooke, {"walls_material.youngs_modulus", "walls_material.density"}))},
@@ -544,9 +544,41 @@ double Scene::hooke_time_limit() const {
   return std::min(limit(material, 0.5 * r, 0.5 * m), limit(wall_material(), r, m));
 }
 
+double Scene::rolling_time_limit() const {
+  constexpr double infinite = std::numeric_limits<double>::infinity();
+  if (material.rolling_model != RollingModel::epsd || !(material.rolling_friction > 0.0)) return infinite;
+  const double r = min_radius();
+  const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * material.density;
+  const double spin = 0.4 * m * r * r;  // the particle's moment of inertia
+  // k_r = 2.25 mu_r^2 R*^2 k_n turns the relative rotation, of inertia `inertia`, at
+  // omega_r = sqrt(k_r / inertia); the damper 2 eta_r sqrt(I_r k_r) takes its I_r from the kernel, so
+  // its damping ratio is zeta = eta_r sqrt(I_r / inertia). Velocity Verlet with the damper on the
+  // half-step rate is stable for omega_r dt < 2 (sqrt(1 + zeta^2) - zeta); the limit is half that,
+  // (sqrt(1 + zeta^2) - zeta) / omega_r, as sqrt(m*/k_n) is half of the Hooke spring's 2 / omega_n.
+  // Hertz's k_n follows the overlap, k_r with it: omega_r / omega_n = sqrt(2.25 mu_r^2 R*^2 m* /
+  // inertia) at any overlap, so the rolling spring is held where the Rayleigh time holds the normal
+  // one, at t_R omega_n / omega_r; Hooke's k_n is fixed and gives omega_r itself.
+  auto limit = [&](const Material& other, double r_eff, double m_eff, double inertia, double damper_inertia) {
+    const ContactParameters p = contact_parameters_with(other);
+    if (!(p.rolling_friction > 0.0)) return infinite;
+    const double stiffness_ratio =
+        2.25 * p.rolling_friction * p.rolling_friction * r_eff * r_eff;  // k_r / k_n
+    const double zeta = p.rolling_damping * std::sqrt(damper_inertia / inertia);
+    const double normal = contact.normal == NormalModel::hooke
+                              ? std::sqrt(m_eff / hooke_stiffness(r_eff, m_eff, p))  // 1 / omega_n
+                              : rayleigh_time();
+    return normal * std::sqrt(inertia / (stiffness_ratio * m_eff)) / (std::hypot(1.0, zeta) + zeta);
+  };
+  // An equal pair turns against each other (inertia I/2, I_r = rolling_inertia); on a wall the
+  // particle alone (I, I_r = 1.4 m r^2 as the wall contacts take it).
+  return std::min(limit(material, 0.5 * r, 0.5 * m, 0.5 * spin, rolling_inertia(m, r, m, r)),
+                  limit(wall_material(), r, m, spin, 1.4 * m * r * r));
+}
+
 double Scene::time_step() const {
   if (time.step) return *time.step;
-  return time.rayleigh_fraction * std::min({rayleigh_time(), lubrication_time_limit(), hooke_time_limit()});
+  return time.rayleigh_fraction *
+         std::min({rayleigh_time(), lubrication_time_limit(), hooke_time_limit(), rolling_time_limit()});
 }
 
 Scene parse_scene(const std::filesystem::path& path) {

@@ -124,8 +124,13 @@ struct Scene {
   double lubrication_time_limit() const;
   // 1 / omega = sqrt(m* / k_n) of the stiffest Hooke contact of the smallest particle (infinite for Hertz).
   double hooke_time_limit() const;
-  // "auto": rayleigh_fraction x the smallest of the Rayleigh time, the lubrication limit and the
-  // Hooke limit.
+  // Stability limit of EPSD's rolling spring and damper on the Rayleigh time's footing (infinite
+  // for other rolling models): (sqrt(1 + zeta^2) - zeta) / omega_r of the smallest particle's
+  // pair and wall contacts, with Hertz's omega_r taken at the Rayleigh time's omega_n. A large
+  // rolling friction with damping puts it far below the Rayleigh time.
+  double rolling_time_limit() const;
+  // "auto": rayleigh_fraction x the smallest of the Rayleigh time, the lubrication limit, the
+  // Hooke limit and the rolling limit.
   double time_step() const;
   bool wet() const { return liquid.has_value(); }
 };
