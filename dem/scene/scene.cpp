@@ -575,10 +575,42 @@ double Scene::rolling_time_limit() const {
                   limit(wall_material(), r, m, spin, 1.4 * m * r * r));
 }
 
+StepLimit Scene::step_limit() const {
+  StepLimit shortest{StepLimit::Kind::rayleigh, rayleigh_time()};
+  for (const StepLimit& l : {StepLimit{StepLimit::Kind::lubrication, lubrication_time_limit()},
+                             StepLimit{StepLimit::Kind::hooke, hooke_time_limit()},
+                             StepLimit{StepLimit::Kind::rolling, rolling_time_limit()}})
+    if (l.value < shortest.value) shortest = l;
+  return shortest;
+}
+
 double Scene::time_step() const {
   if (time.step) return *time.step;
-  return time.rayleigh_fraction *
-         std::min({rayleigh_time(), lubrication_time_limit(), hooke_time_limit(), rolling_time_limit()});
+  return time.rayleigh_fraction * step_limit().value;
+}
+
+std::string describe_time_step(const Scene& s) {
+  if (s.time.step) return "given in [time] step";
+  const StepLimit l = s.step_limit();
+  std::ostringstream out;
+  out << s.time.rayleigh_fraction << " (rayleigh_fraction) x the ";
+  switch (l.kind) {
+    case StepLimit::Kind::rayleigh:
+      out << "Rayleigh time";
+      return out.str();
+    case StepLimit::Kind::lubrication:
+      out << "lubrication limit " << l.value << " s (2 m*/c of the viscous damper at the minimum gap)";
+      break;
+    case StepLimit::Kind::hooke:
+      out << "Hooke limit " << l.value << " s (sqrt(m*/k_n) of the stiffest Hooke contact)";
+      break;
+    case StepLimit::Kind::rolling:
+      out << "rolling limit " << l.value
+          << " s (EPSD's rolling spring and damper, (sqrt(1 + zeta^2) - zeta) / omega_r)";
+      break;
+  }
+  out << ", shorter than the Rayleigh time";
+  return out.str();
 }
 
 Scene parse_scene(const std::filesystem::path& path) {

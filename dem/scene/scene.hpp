@@ -84,6 +84,14 @@ struct OutputSettings {
   double checkpoint_interval = 1.0;        // s
 };
 
+// What sets the automatic step, rayleigh_fraction x value: the shortest of the Rayleigh time and
+// the stability limits of Scene (the Rayleigh time on a tie).
+struct StepLimit {
+  enum class Kind { rayleigh, lubrication, hooke, rolling };
+  Kind kind = Kind::rayleigh;
+  double value = 0.0;  // s
+};
+
 struct Scene {
   std::string name;
   std::string source;  // the file it came from
@@ -129,8 +137,9 @@ struct Scene {
   // pair and wall contacts, with Hertz's omega_r taken at the Rayleigh time's omega_n. A large
   // rolling friction with damping puts it far below the Rayleigh time.
   double rolling_time_limit() const;
-  // "auto": rayleigh_fraction x the smallest of the Rayleigh time, the lubrication limit, the
-  // Hooke limit and the rolling limit.
+  // The shortest of the Rayleigh time, the lubrication limit, the Hooke limit and the rolling limit.
+  StepLimit step_limit() const;
+  // "auto": rayleigh_fraction x step_limit().
   double time_step() const;
   bool wet() const { return liquid.has_value(); }
 };
@@ -143,6 +152,9 @@ grainbridge::DrumState drum_state(const Scene& scene);
 // Parses and validates; every problem is an InputError "file:line: key 'a.b': expected ...".
 Scene parse_scene(const std::filesystem::path& path);
 Scene parse_scene_text(const std::string& text, const std::string& name);
+// For `check`, after the step in Rayleigh times: what set it, "given in [time] step" or
+// "0.2 (rayleigh_fraction) x the lubrication limit 9.87e-07 s (...), shorter than the Rayleigh time".
+std::string describe_time_step(const Scene& scene);
 // The scene with every default written out (resolved.toml), parseable by parse_scene_text.
 std::string resolved_toml(const Scene& scene);
 

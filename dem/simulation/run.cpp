@@ -436,7 +436,7 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
       << "radius_range = [" << r_min << ", " << r_max << "]  # m\n"
       << "rayleigh_time = " << scene.rayleigh_time() << "  # s, smallest particle\n"
       << "time_step = " << scene.time_step() << "  # s = " << scene.time_step() / scene.rayleigh_time()
-      << " Rayleigh times\n";
+      << " Rayleigh times, " << describe_time_step(scene) << "\n";
   const double wall_speed = scene.drum ? std::abs(scene.drum_omega()) * scene.drum->walls.radius : 0.0;
   if (scene.contact.normal == NormalModel::hooke) {
     const double duration = M_PI * scene.hooke_time_limit();

@@ -1,12 +1,15 @@
-// The automatic time step respects the stability limit of the explicit lubrication damper.
+// The automatic time step respects the stability limit of the explicit lubrication damper, and
+// check names the limit that set it.
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "common/error.hpp"
 #include "dem/contact/lubrication.hpp"
 #include "dem/scene/scene.hpp"
+#include "dem/simulation/run.hpp"
 
 namespace grainbridge::dem {
 namespace {
@@ -46,6 +49,50 @@ TEST(AutomaticTimeStep, AnExplicitStepAboveTheLimitIsRefused) {
     EXPECT_NE(std::string(e.what()).find("lubrication stability limit"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("time.step"), std::string::npos) << e.what();
   }
+}
+
+// check's time_step line, e.g. "time_step = 1.97e-07  # s = 0.00077 Rayleigh times, 0.1
+// (rayleigh_fraction) x the lubrication limit 1.97e-06 s (...), shorter than the Rayleigh time".
+std::string time_step_line(const Scene& s) {
+  std::ostringstream out;
+  print_derived_numbers(s, out);
+  std::istringstream lines(out.str());
+  for (std::string line; std::getline(lines, line);)
+    if (line.starts_with("time_step = ")) return line;
+  return "";
+}
+
+TEST(AutomaticTimeStep, CheckNamesTheLimitThatSetTheStep) {
+  const Scene viscous = parse_scene_text(viscous_pair(1e6, 1.0, "\"auto\""), "viscous.toml");
+  std::ostringstream limit;
+  limit << viscous.lubrication_time_limit();
+  EXPECT_NE(time_step_line(viscous).find("Rayleigh times, 0.1 (rayleigh_fraction) x the lubrication limit " +
+                                         limit.str() + " s (2 m*/c"),
+            std::string::npos)
+      << time_step_line(viscous);
+  EXPECT_NE(time_step_line(viscous).find("shorter than the Rayleigh time"), std::string::npos);
+
+  Scene water = parse_scene_text(viscous_pair(6e10, 8.9e-4, "\"auto\""), "water.toml");
+  EXPECT_TRUE(time_step_line(water).ends_with(
+      "# s = 0.1 Rayleigh times, 0.1 (rayleigh_fraction) x the Rayleigh time"))
+      << time_step_line(water);
+
+  Scene hooke = water;
+  hooke.contact.normal = NormalModel::hooke;
+  hooke.contact.stiffness = 1e9;  // sqrt(m*/k_n) = 7e-8 s, a fifth of the Rayleigh time
+  ASSERT_LT(hooke.hooke_time_limit(), hooke.rayleigh_time());
+  EXPECT_NE(time_step_line(hooke).find("x the Hooke limit"), std::string::npos) << time_step_line(hooke);
+
+  Scene rough = water;
+  rough.material.rolling_model = RollingModel::epsd;
+  rough.material.rolling_friction = 1.0;
+  rough.material.rolling_damping = 1.0;  // the limit is 0.106 Rayleigh times
+  ASSERT_LT(rough.rolling_time_limit(), rough.rayleigh_time());
+  EXPECT_NE(time_step_line(rough).find("x the rolling limit"), std::string::npos) << time_step_line(rough);
+
+  const Scene given = parse_scene_text(viscous_pair(1e6, 1.0, "1.0e-7"), "viscous.toml");
+  EXPECT_TRUE(time_step_line(given).ends_with("Rayleigh times, given in [time] step"))
+      << time_step_line(given);
 }
 
 }  // namespace
