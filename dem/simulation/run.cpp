@@ -90,8 +90,9 @@ std::string listed(const std::vector<std::string>& changes) {
 // A restart continues the run that wrote its checkpoint: its scene may change only what
 // restart_changes allows. Checked before the checkpoint is read, so that a changed material is
 // named as such, not as the time step it changes.
-void check_restart_scene(const std::filesystem::path& checkpoint, const std::string& resolved) {
-  if (const auto changes = restart_changes(checkpoint_scene(checkpoint), resolved); !changes.empty())
+void check_restart_scene(const std::filesystem::path& checkpoint, const std::string& written_under,
+                         const std::string& resolved) {
+  if (const auto changes = restart_changes(written_under, resolved); !changes.empty())
     throw InputError(checkpoint.string() + ": a restart may change only " + restart_may_change_text() +
                      "; the scene changes" + listed(changes) +
                      "\nStart a new run for these, or restore them in the scene.");
@@ -100,9 +101,10 @@ void check_restart_scene(const std::filesystem::path& checkpoint, const std::str
 // An output directory that already holds snapshots must hold the checkpoint's run's frames up to
 // within one snapshot interval of the checkpoint: else the continued files would splice the frames
 // of two runs.
-void check_restart_directory(const std::filesystem::path& checkpoint, const std::filesystem::path& out,
-                             std::int64_t step, double dt) {
-  const std::string written_under = checkpoint_scene(checkpoint);
+// `written_under` and `origin` are the checkpoint's scene and the scene of the run it continues.
+void check_restart_directory(const std::filesystem::path& checkpoint, const std::string& written_under,
+                             const std::string& origin, const std::filesystem::path& out, std::int64_t step,
+                             double dt) {
   const std::filesystem::path snapshots = out / "snapshots.h5";
   if (!std::filesystem::exists(snapshots)) return;
   const h5::Location file = snapshot_layout::open_snapshots(snapshots);
@@ -118,8 +120,7 @@ void check_restart_directory(const std::filesystem::path& checkpoint, const std:
   }
   if (parameters.has_attribute(snapshot_layout::origin_scene_attribute)) {
     const auto changes =
-        trajectory_changes(checkpoint_origin_scene(checkpoint),
-                           parameters.string_attribute(snapshot_layout::origin_scene_attribute));
+        trajectory_changes(origin, parameters.string_attribute(snapshot_layout::origin_scene_attribute));
     if (!changes.empty())
       throw other_run("its snapshots.h5 began as a run of another scene than the checkpoint's run:" +
                       listed(changes));
@@ -286,13 +287,15 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   const std::filesystem::path out = options.output_directory;
   const std::string resolved = resolved_toml(scene);
   const std::string origin = options.restart ? checkpoint_origin_scene(*options.restart) : resolved;
+  const std::string written_under = options.restart ? checkpoint_scene(*options.restart) : "";
+  if (options.restart) check_restart_scene(*options.restart, written_under, resolved);
 
   // The whole system, on every rank; under MPI the domains step and rank 0's copy is refreshed
   // from them (gather, a collective) for every output.
-  if (options.restart) check_restart_scene(*options.restart, resolved);
   Simulation whole =
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
-  if (options.restart) check_restart_directory(*options.restart, out, whole.steps(), whole.time_step());
+  if (options.restart)
+    check_restart_directory(*options.restart, written_under, origin, out, whole.steps(), whole.time_step());
   std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
   if (domain && !root)  // only rank 0 gathers the whole system again; the others keep their domain
     whole = Simulation(scene, ParticleStore{}, SimulationOptions{false, false, whole.system_max_radius()});
