@@ -71,19 +71,30 @@ OverlapEstimate expected_overlap(const Scene& s) {
   return e;
 }
 
+namespace {
+
+// "Hertz impact at 0.9173 m/s: 1.184 + one bridge's pull: 0", the parts of the estimate.
+std::string estimate_parts(const Scene& s, const OverlapEstimate& e) {
+  std::ostringstream out;
+  out.precision(4);
+  out << (s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz") << " impact at " << e.impact_speed
+      << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio;
+  return out.str();
+}
+
+}  // namespace
+
 std::optional<std::string> capped_overlap_guard(const Scene& s) {
   if (s.max_overlap_ratio_given) return std::nullopt;
   const auto e = expected_overlap(s);
   if (!e.capped() || s.max_overlap_ratio != e.limit) return std::nullopt;
-  const char* law = s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz";
   std::ostringstream out;
   out.precision(4);
   out << "the grains are too soft for the small-strain contact law "
       << (e.bridge_ratio == 0.0   ? "at this impact speed"
           : e.impact_ratio == 0.0 ? "under this bridge pull"
                                   : "at this impact speed and bridge pull")
-      << ": expected overlap " << e.expected() << " r (" << law << " impact at " << e.impact_speed
-      << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio
+      << ": expected overlap " << e.expected() << " r (" << estimate_parts(s, e)
       << "), so the derived [guard] max_overlap_ratio, " << OverlapEstimate::factor
       << " x that, is held at its cap " << OverlapEstimate::cap
       << " and can stop the run on physics, not instability; set [guard] "
@@ -100,9 +111,8 @@ std::string describe_overlap_guard(const Scene& s, bool derived) {
   }
   const auto e = expected_overlap(s);
   out << "max_overlap_ratio = " << e.limit << "  # derived: " << OverlapEstimate::factor << " x ("
-      << (s.contact.normal == NormalModel::hooke ? "Hooke" : "Hertz") << " impact at " << e.impact_speed
-      << " m/s: " << e.impact_ratio << " + one bridge's pull: " << e.bridge_ratio << "), within ["
-      << OverlapEstimate::floor << ", " << OverlapEstimate::cap << "]";
+      << estimate_parts(s, e) << "), within [" << OverlapEstimate::floor << ", " << OverlapEstimate::cap
+      << "]";
   if (e.capped()) out << ": held at the cap (see the warning)";
   return out.str();
 }
