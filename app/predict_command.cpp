@@ -252,7 +252,8 @@ std::string csv_field(const std::string& text) {
 // The (surface tension, rpm) grid in one process: one PETSc start, then one solve per point. What
 // is wrong for every point (the file, the ranges, a missing theta, a PETSc option) is bad input
 // before any row; a point whose own values fail a check, or whose solve fails, gets a row with an
-// empty h_max and its reason.
+// empty h_max and its reason. A map without one solved point is a failed run (exit 1), its map.csv
+// kept for the reasons.
 void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options) {
   const auto start = std::chrono::steady_clock::now();
   const auto file = continuum::read_rheology_file(o.rheology);
@@ -268,6 +269,7 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
   std::ostringstream csv;
   csv << "rpm,surface_tension,Fr,Bo,C_E,theta_deg,h_max,h_max_d,converged,wall_time,error\n";
   int solved = 0;
+  std::string first_error;
   for (double gamma : gammas)
     for (double rpm : rpms) {
       o.rpm = rpm;
@@ -288,6 +290,7 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
         } catch (const RunError& e) {
           error = e.what();
         }
+      if (first_error.empty()) first_error = error;
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
       char line[256];
@@ -323,6 +326,9 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
     std::cerr << "grainbridge: map.png not drawn: " << *why << "\n";
   else
     std::cout << "wrote " << (dir / "map.png").string() << "\n";
+  if (solved == 0)
+    throw RunError("map: not one of its " + std::to_string(points) +
+                   " points solved (map.csv gives each point's reason); the first: " + first_error);
 }
 
 }  // namespace

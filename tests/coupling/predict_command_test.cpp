@@ -230,7 +230,13 @@ TEST(PredictCommand, MapGivesAnUnsolvablePointAnEmptyHMaxAndItsReason) {
       predict("--rheology " + case_file +
                   " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 2 --cells 20 --theta-deg 15",
               dir);
-  ASSERT_EQ(shallow.status, 0) << shallow.err;
+  // Not one point solved: a failed map (it had exited 0), its rows kept for the reasons.
+  EXPECT_EQ(shallow.status, 1) << shallow.err;
+  EXPECT_NE(shallow.err.find("map: not one of its 4 points solved (map.csv gives each point's reason); "
+                             "the first: "),
+            std::string::npos)
+      << shallow.err;
+  EXPECT_NE(shallow.err.find("below the stop angle"), std::string::npos) << shallow.err;
   EXPECT_EQ(read_text(dir / "out" / "map.csv").find("nan"), std::string::npos);
   for (const auto& row : map_rows(dir / "out" / "map.csv")) {
     EXPECT_EQ(row[6], "");
@@ -244,7 +250,7 @@ TEST(PredictCommand, MapGivesAnUnsolvablePointAnEmptyHMaxAndItsReason) {
       predict("--rheology " + (dir / "deficit.toml").string() +
                   " --map --map-rpm 15 20 2 --map-surface-tension 0 0.1 1 --theta-deg 3",
               dir);
-  ASSERT_EQ(deficit.status, 0) << deficit.err;
+  EXPECT_EQ(deficit.status, 1) << deficit.err;
   for (const auto& row : map_rows(dir / "out" / "map.csv"))
     EXPECT_NE(row[10].find("layer slope deficit = 0.1"), std::string::npos) << row[10];
 }
