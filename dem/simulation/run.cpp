@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -277,6 +278,25 @@ bool state_is_finite(const Simulation& sim) {
   return true;
 }
 
+// The evaluation of the placed particles advances nothing, so an overlap beyond the guard there is
+// how they were placed, not a step's doing: bad input, named before any output (it had stopped at
+// step 1 as "time step too large, or particles too fast or inserted overlapping").
+void check_placed_overlaps(const Simulation& placed, const Scene& scene) {
+  const std::vector<double> ratio = placed.full_overlap_ratios();
+  const auto worst = std::max_element(ratio.begin(), ratio.end());
+  if (worst == ratio.end() || !(*worst > scene.max_overlap_ratio)) return;
+  const std::size_t i = static_cast<std::size_t>(worst - ratio.begin());
+  const ParticleStore& p = placed.particles();
+  std::ostringstream what;
+  what.precision(6);
+  what << scene.source << ": key 'particles': particle " << p.id[i] << " at (" << p.position[i].x() << ", "
+       << p.position[i].y() << ", " << p.position[i].z() << ") m overlaps " << *worst
+       << " of the smaller radius as placed (t = 0), the most of any, beyond [guard] max_overlap_ratio "
+       << scene.max_overlap_ratio << (scene.max_overlap_ratio_given ? " (given)" : " (derived)")
+       << "; expected particles placed apart from each other and from the walls";
+  throw InputError(what.str());
+}
+
 }  // namespace
 
 void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
@@ -296,6 +316,8 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
       options.restart ? read_checkpoint(*options.restart, scene) : Simulation(scene, scene_particles(scene));
   if (options.restart)
     check_restart_directory(*options.restart, written_under, origin, out, whole.steps(), whole.time_step());
+  else
+    check_placed_overlaps(whole, scene);
   std::unique_ptr<Domain> domain = comm.parallel() ? std::make_unique<Domain>(comm, whole) : nullptr;
   if (domain && !root)  // only rank 0 gathers the whole system again; the others keep their domain
     whole = Simulation(scene, ParticleStore{}, SimulationOptions{false, false, whole.system_max_radius()});

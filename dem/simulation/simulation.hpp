@@ -162,6 +162,9 @@ class Simulation {
   ModelChoice models() const { return {pair_params_.normal, rolling_, cohesion_, lubrication_}; }
 
   EnergyBreakdown energy() const;
+  // Each owned particle's largest overlap / smaller radius over its walls and pairs, as the last
+  // force evaluation saw them.
+  std::vector<double> full_overlap_ratios() const;
   // The particles and, with `with_contacts`, their contacts (else contacts_recorded is false).
   Frame frame(bool with_contacts = true) const;
   // Rebuilds the neighbour list as it was built at `build_positions` (restart).
@@ -239,7 +242,6 @@ class Simulation {
   void mark_used_wall_slots();  // wall_used_ from the slots' keys
   void move_wall_slots(const std::vector<std::size_t>& order);
   void report_instability();
-  std::vector<double> full_overlap_ratios() const;
   struct PairState {
     double elastic_energy = 0.0, bridge_energy = 0.0, capillary = 0.0;
   };

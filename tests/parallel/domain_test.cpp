@@ -245,16 +245,24 @@ TEST(Migration, BridgedSpinningPairsCrossTheCutWithTheirHistories) {
   }
 }
 
+// Four soft beads in a row; the second 0.1 mm from the first, or, with `closing`, 1.1 mm away and
+// coming at 100 m/s.
+std::string bead_row(bool closing) {
+  std::ostringstream s;
+  s << "name = \"row\"\n[material]\nyoungs_modulus = 1e7\n[particles]\n"
+    << "[[particles.list]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-3\n"
+    << "[[particles.list]]\nposition = [" << (closing ? "2.1e-3" : "1.0e-3") << ", 0.0, 0.0]\nradius = 1e-3\n"
+    << (closing ? "velocity = [-100.0, 0.0, 0.0]\n" : "")
+    << "[[particles.list]]\nposition = [5.0e-3, 0.0, 0.0]\nradius = 1e-3\n"
+    << "[[particles.list]]\nposition = [8.0e-3, 0.0, 0.0]\nradius = 1e-3\n[time]\nduration = 0.01\n";
+  return s.str();
+}
+
 TEST(Failure, AnUnstableRunStopsEveryRankWithOneMessageAndExit1) {
   const fs::path dir = scratch("unstable");
-  std::ofstream(dir / "overlapping.toml")
-      << "name = \"overlapping\"\n[material]\nyoungs_modulus = 1e7\n[particles]\n"
-      << "[[particles.list]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-3\n"
-      << "[[particles.list]]\nposition = [1.0e-3, 0.0, 0.0]\nradius = 1e-3\n"
-      << "[[particles.list]]\nposition = [5.0e-3, 0.0, 0.0]\nradius = 1e-3\n"
-      << "[[particles.list]]\nposition = [8.0e-3, 0.0, 0.0]\nradius = 1e-3\n[time]\nduration = 0.01\n";
+  std::ofstream(dir / "closing.toml") << bead_row(true);
   const fs::path log = dir / "log.txt";
-  EXPECT_EQ(program::mpirun(2, "run " + q(dir / "overlapping.toml") + " --out " + q(dir / "run"), log), 1);
+  EXPECT_EQ(program::mpirun(2, "run " + q(dir / "closing.toml") + " --out " + q(dir / "run"), log), 1);
   const std::string text = program::read(log);
   const auto first = text.find("grainbridge: run failed: stopped: particle 0 overlap");
   ASSERT_NE(first, std::string::npos) << text;
@@ -262,6 +270,26 @@ TEST(Failure, AnUnstableRunStopsEveryRankWithOneMessageAndExit1) {
   EXPECT_NE(text.find("at step 1"), std::string::npos) << text;
   EXPECT_NE(text.find("(on rank 0)"), std::string::npos) << text;
   EXPECT_TRUE(fs::exists(dir / "run" / "summary.json"));
+}
+
+// Two beads placed a whole radius into each other: the placement, not a step, is at fault. It had run step 1
+// and stopped there as "time step too large, or particles too fast or inserted overlapping", exit 1.
+TEST(Failure, ParticlesPlacedOverlappingAreBadInputOnEveryRankBeforeAnyOutput) {
+  const fs::path dir = scratch("placed_overlapping");
+  std::ofstream(dir / "overlapping.toml") << bead_row(false);
+  for (const int ranks : {0, 2}) {
+    const fs::path log = dir / ("log" + std::to_string(ranks) + ".txt");
+    const std::string args = "run " + q(dir / "overlapping.toml") + " --out " + q(dir / "run");
+    EXPECT_EQ(ranks == 0 ? program::run(args, log) : program::mpirun(ranks, args, log), 2) << ranks;
+    const std::string text = program::read(log);
+    const auto first = text.find("grainbridge: error: " + (dir / "overlapping.toml").string() +
+                                 ": key 'particles': particle 0 at (0, 0, 0) m overlaps 1 of the smaller "
+                                 "radius as placed (t = 0), the most of any, beyond [guard] "
+                                 "max_overlap_ratio 0.05 (derived)");
+    ASSERT_NE(first, std::string::npos) << text;
+    EXPECT_EQ(text.find("grainbridge:", first + 1), std::string::npos) << "one message\n" << text;
+    EXPECT_FALSE(fs::exists(dir / "run")) << ranks;
+  }
 }
 
 TEST(Failure, RankZeroUnableToWriteEndsEveryRank) {
