@@ -173,11 +173,17 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   check_distinct_names(*grid, "test_rpm", test_rpm, rpm_name);
   check_distinct_names(*grid, "test_surface_tension", test_gamma, gamma_name);
   // A held-out value the grid does not have would hold out nothing, silently.
-  for (const auto& [key, held_out, values] :
-       {std::tuple{"test_rpm", &test_rpm, &rpm}, std::tuple{"test_surface_tension", &test_gamma, &gamma}})
+  // Both values are written out in full: a case's name rounds them to 6 digits.
+  for (const auto& [key, held_out, grid_key, values] :
+       {std::tuple{"test_rpm", &test_rpm, "rpm", &rpm},
+        std::tuple{"test_surface_tension", &test_gamma, "surface_tension", &gamma}}) {
+    std::string list;
+    for (double g : *values) list += (list.empty() ? "" : ", ") + exact_text(g);
     for (double v : *held_out)
       if (!contains(*values, v))
-        grid->fail(key, "values of the grid's own list; " + number_text(v) + " is not in it");
+        grid->fail(key, "values of the grid's own list; " + exact_text(v) + " is not in it (" + grid_key +
+                            " = [" + list + "])");
+  }
   spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
   read_pipeline_tables(root, spec);
   root.finish();

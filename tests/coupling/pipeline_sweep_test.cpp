@@ -152,7 +152,12 @@ TEST(SweepSpecFile, RefusesRepeatedGridValuesAndHeldOutValuesOffTheGrid) {
           "key 'grid.surface_tension': expected values of distinct names; 0.073 and 0.0730000001");
   refused("surface_tension = [0.0]\nrpm = [10.0, 20.0]\ntest_rpm = [15.0]\n", "key 'grid.test_rpm'");
   refused("surface_tension = [0.0, 0.05]\nrpm = [10.0]\ntest_surface_tension = [0.073]\n",
-          "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073");
+          "key 'grid.test_surface_tension': expected values of the grid's own list; 0.073 is not in it "
+          "(surface_tension = [0, 0.05])");
+  // Rounded to 6 digits, both would read 10 (the case is named rpm10).
+  refused("surface_tension = [0.0]\nrpm = [10.0000001, 20.0]\ntest_rpm = [10.0]\n",
+          "key 'grid.test_rpm': expected values of the grid's own list; 10 is not in it (rpm = [10.0000001, "
+          "20])");
 }
 
 // A case whose scene `run` refuses (here the wet case of a base scene whose own surface tension
