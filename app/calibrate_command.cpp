@@ -114,15 +114,15 @@ void print_summary(const cal::CalibrationResult& r, const std::string& out, cons
 void add_options(CLI::App* sub, CalibrateArgs& a) {
   sub->add_option("fields", a.fields, "coarse-grained fields files (xy)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a fields file"));
   sub->add_option("--out", a.out, "rheology TOML to write")->required();
   sub->add_option("--json", a.json, "calibration report (default: calibration.json beside --out)");
   sub->add_option("--dry", a.dry, "fields of a dry case (surface tension 0) for the mu(I) fit")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a fields file"));
   sub->add_option("--dry-rpm", a.dry_rpm, "drum speed of the --dry case (default: that of the first file)")
       ->check(positive());
   sub->add_option("--mu-from", a.mu_from, "hold mu_s, mu_2, I_0 from this rheology file when no case is dry")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a rheology TOML file"));
   sub->add_option("--surface-tension", a.surface_tension,
                   "N/m, one or one per file (default: the file's attribute)")
       ->check(non_negative());

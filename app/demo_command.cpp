@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/pipeline_command.hpp"
 
 namespace grainbridge::cli {
@@ -37,10 +38,10 @@ void add_demo_command(CLI::App& app, int& exit_code) {
                                  "cases, prediction of 2 held out");
   pipeline::add_pipeline_options(sub, args->options, false);
   sub->add_option("--scene", args->scene, "scene (default: that of cases/sweeps/demo.toml)")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a scene TOML file"));
   sub->add_option("--rheology", args->rheology,
                   "rheology file for the fallbacks of what calibration cannot measure")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a rheology TOML file"));
   sub->callback([args, &exit_code] {
     exit_code = pipeline::run_and_report(demo_spec(args->scene, args->rheology), args->options);
   });

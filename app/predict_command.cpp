@@ -340,7 +340,7 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
                                  "further arguments such as -snes_monitor are passed to PETSc");
   sub->add_option("--rheology", options->rheology, "rheology TOML file")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a rheology TOML file"));
   auto* rpm = sub->add_option("--rpm", options->rpm, "drum rotation rate (rpm)")->check(positive());
   auto* gamma =
       sub->add_option("--surface-tension", options->surface_tension, "liquid surface tension gamma (N/m)")

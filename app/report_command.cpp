@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "common/input_path.hpp"
 #include "common/output_path.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/report/figures.hpp"
 #include "coupling/report/run_report.hpp"
 
@@ -70,7 +71,7 @@ void add_report_command(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingPath);
   sub->add_option("--out", o->out, "directory for report.csv, report.json and the PNG figures")->required();
   sub->add_option("--fields", o->fields, "a fields file for the eps_dot_s map with surface and interface")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a fields file"));
   sub->add_flag("--no-figures", o->no_figures, "write the tables only");
   sub->add_option("--python", o->python, "Python with matplotlib for the figures")->capture_default_str();
   sub->callback([o, &exit_code] {

@@ -22,7 +22,9 @@ void add_study_command(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand(
       "study",
       "accuracy against cost: run each knob's levels (modulus, time step, window, CG, grid) and advise");
-  sub->add_option("SPEC", args->spec, "study spec (TOML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("SPEC", args->spec, "study spec (TOML)")
+      ->required()
+      ->check(input_file("a study spec (TOML)"));
   sub->add_option("--out", args->out,
                   "output directory (study.csv, study.json, advice.txt, pareto_*.png, levels/)")
       ->required();
@@ -33,7 +35,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--resume", args->resume, "keep the steps whose outputs already exist in --out");
   sub->add_option("--reuse", args->reuse,
                   "a study.csv of this spec: its levels are taken as measured, only the others run")
-      ->check(CLI::ExistingFile);
+      ->check(input_file("a study.csv"));
   sub->add_option("--exe", args->executable,
                   "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
   sub->callback([args, &exit_code] {

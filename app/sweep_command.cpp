@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
+#include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/cluster_scripts.hpp"
 #include "coupling/pipeline/pipeline_command.hpp"
@@ -20,7 +21,9 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<Args>();
   auto* sub = app.add_subcommand(
       "sweep", "run a (surface tension x rpm) sweep: DEM, CG, analysis, calibration, prediction, report");
-  sub->add_option("SPEC", args->spec, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("SPEC", args->spec, "sweep spec (TOML)")
+      ->required()
+      ->check(input_file("a sweep spec (TOML)"));
   pipeline::add_pipeline_options(sub, args->options, true);
   pipeline::add_cluster_options(sub, args->options);
   sub->callback([args, &exit_code] {

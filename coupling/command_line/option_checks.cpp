@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/scales.hpp"
 
 namespace grainbridge::cli {
@@ -40,6 +42,19 @@ CLI::Validator contact_angle_degrees() { return number_in(contact_angle_deg_boun
 
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi) {
   return whole_number_check(lo, hi, whole_range(lo, hi));
+}
+
+CLI::Validator input_file(const std::string& expected) {
+  return CLI::Validator(
+      [expected](std::string& input) {
+        try {
+          check_input_file(input, expected);
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      },
+      "FILE");
 }
 
 CLI::Validator thread_count() {

@@ -24,6 +24,11 @@ CLI::Validator contact_angle_degrees();
 // A whole number in [lo, hi]: "--cells: expected a whole number in [4, 1000000], got 2.5".
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);
 
+// An input file an option names: what check_input_file accepts (common/input_path.hpp), its
+// message naming what is there ("a symbolic link loop, not a regular file") rather than CLI11's
+// "File does not exist" for a path that is there. `expected` says what the option reads.
+CLI::Validator input_file(const std::string& expected);
+
 // --threads of every command: a whole number in [1, max_threads] (common/thread_limit.hpp). 0 and
 // negative counts are refused rather than read as "all cores": leaving the option out says that.
 CLI::Validator thread_count();

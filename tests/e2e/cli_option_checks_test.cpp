@@ -210,3 +210,29 @@ TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
   expect_refused("report " + fields() + " --no-figures --out " + out("afile"),
                  {"--out " + file + ": exists and is not a directory"});
 }
+
+// Every option that names a file to read says what is there: CLI11's own check had said "File does
+// not exist" for a symbolic link loop and "File is actually a directory" without saying what the
+// option reads.
+TEST_F(CliOptionChecks, AnInputFileOptionSaysWhatIsThereAndWhatItReads) {
+  fs::create_symlink(dir_ / "loop_b", dir_ / "loop_a");
+  fs::create_symlink(dir_ / "loop_a", dir_ / "loop_b");
+  const std::string loop = out("loop_a"), folder = "'" + dir_.string() + "'";
+  const std::string link_loop = "a symbolic link loop, not a regular file";
+  expect_refused("predict --rheology " + loop + " --rpm 15 --surface-tension 0",
+                 {"--rheology", link_loop, "(a rheology TOML file was expected)"});
+  expect_refused("calibrate " + folder + " --out " + out("r.toml"),
+                 {"a directory, not a regular file", "(a fields file was expected)"});
+  expect_refused("calibrate " + fields() + " --dry " + loop + " --out " + out("r.toml"),
+                 {"--dry", link_loop, "(a fields file was expected)"});
+  expect_refused("calibrate " + fields() + " --mu-from " + out("none.toml") + " --out " + out("r.toml"),
+                 {"--mu-from", "no such file (a rheology TOML file was expected)"});
+  expect_refused("report " + fields() + " --fields " + loop + " --out " + out("rep"),
+                 {"--fields", link_loop, "(a fields file was expected)"});
+  expect_refused("sweep " + loop + " --out " + out("s"), {link_loop, "(a sweep spec (TOML) was expected)"});
+  expect_refused("study " + loop + " --out " + out("s"), {link_loop, "(a study spec (TOML) was expected)"});
+  expect_refused("demo --scene " + loop + " --out " + out("d"),
+                 {"--scene", link_loop, "(a scene TOML file was expected)"});
+  expect_refused("demo --rheology " + folder + " --out " + out("d"),
+                 {"--rheology", "a directory, not a regular file (a rheology TOML file was expected)"});
+}
