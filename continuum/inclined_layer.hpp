@@ -33,7 +33,12 @@ class InclinedLayer {
   // Range of stress ratios that carry a flux in (0, inf) for depth h.
   double stop_ratio(double h) const { return rheology_.yield_ratio(pressure(h)); }
   double limit_ratio(double h) const { return rheology_.limit_ratio(pressure(h)); }
-  // T(q, h): the stress ratio t with Q(h, t) = q; stop_ratio(h) for q <= 0.
+  // The largest ratio T(q, h) answers: the limit less 1e-13 of it. At the limit itself a cohesive
+  // layer's shear rate is infinite at the base (and its flux and surface velocity with it); 1e-13
+  // stays clear of the round-off in the local friction there, 1e-16.
+  double resolved_limit_ratio(double h) const { return limit_ratio(h) * (1.0 - 1e-13); }
+  // T(q, h): the stress ratio t with Q(h, t) = q; stop_ratio(h) for q <= 0, resolved_limit_ratio(h)
+  // where even that carries less than q.
   double friction_for_flux(double q, double h) const;
 
   const Rheology& rheology() const { return rheology_; }

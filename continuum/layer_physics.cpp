@@ -148,7 +148,7 @@ std::optional<double> LayerPhysics::capped_flux_fraction(double s, double h) con
   const double q = flux(s, h);
   if (problem_.closure != FrictionClosure::T1 || !(q > 0.0)) return std::nullopt;
   const double t = layer_->friction_for_flux(q, h);
-  if (t < layer_->limit_ratio(h)) return std::nullopt;
+  if (t < layer_->resolved_limit_ratio(h)) return std::nullopt;
   return layer_->flux(h, t) / q;
 }
 

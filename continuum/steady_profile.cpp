@@ -171,11 +171,10 @@ void check_lower_bound_inactive(const LayerProblem& problem, const Grid& grid, c
   throw RunError(msg.str());
 }
 
-// Where T_b stopped at the limit ratio without carrying the flux, the reported u_surface and plug
-// depth come from a uniform-layer profile that carries less than u_mean h: u_surface can fall below
-// u_mean. T_b itself is close (the flux diverges logarithmically at the limit: at the demo's toe
-// nodes the finely resolved root lies 1e-4 below the limit), so h is little affected; the profile
-// there is not to be read, and where the layer carries a small part of q the closure is past its use.
+// Where T_b stopped at the (resolved) limit ratio without carrying the flux, its root lies closer to
+// the limit than 1e-13: the reported u_surface and plug depth come from a uniform-layer profile that
+// carries less than u_mean h, and u_surface can fall below u_mean. The profile there is not to be
+// read, and where the layer carries a small part of q the closure is past its use (docs/continuum.md).
 void capped_closure_warning(const LayerPhysics& physics, const Grid& grid, const std::vector<double>& h,
                             std::vector<std::string>& warnings) {
   int capped = 0;

@@ -96,6 +96,36 @@ TEST_P(CohesivePlug, PlugDepthEqualsFormulaAndHasNoShear) {
 INSTANTIATE_TEST_SUITE_P(Section43Examples, CohesivePlug,
                          testing::Values(CohesiveCase{0.0365, 17.0, 3.75}, CohesiveCase{0.146, 68.1, 15.0}));
 
+// Near the limit ratio mu_2 + c / P(h) a cohesive layer shears hardest at its base. With t = limit -
+// delta and P = G zeta, mu_2 - (t - c / P) = c (h - zeta) / (G zeta h) + delta, so towards the base
+// the flux integrand zeta gamma_dot tends to h I_0 (mu_2 - mu_s) sqrt(P_h / rho_p) / d / (alpha x +
+// delta), x = h - zeta, alpha = c / (G h^2): Q grows as B ln(1 / delta) with B = h I_0 (mu_2 - mu_s)
+// sqrt(P_h / rho_p) / (d alpha). The 16-point rule alone had stopped growing at delta ~ 1e-3 t, so
+// that T1 held such layers at the limit ratio and u_surface fell below u_mean.
+TEST(CohesiveLayer, FluxGrowsAsTheLogarithmOfTheGapToTheLimitRatio) {
+  const double d = 2.02e-3, rho_p = 2460.0, phi = 0.55, theta = 30.0 * deg;
+  const MuICoefficients mu{0.382, 0.643, 0.279};
+  const RheologySpec spec = form_a(mu, 0.3);
+  const double c = spec.kappa_c * capillary_stress_scale(0.0365, d);
+  const auto rheology = make_rheology(spec, {d, rho_p}, capillary_stress_scale(0.0365, d));
+  const InclinedLayer layer(*rheology, phi, rho_p, g * std::cos(theta));
+  const double G = phi * rho_p * g * std::cos(theta);
+  for (const double h_d : {8.0, 20.0}) {
+    const double h = h_d * d, P_h = G * h, limit = mu.mu_2 + c / P_h;
+    ASSERT_NEAR(layer.limit_ratio(h), limit, 1e-15);
+    const double alpha = c / (G * h * h);
+    const double B = h * mu.I_0 * (mu.mu_2 - mu.mu_s) * std::sqrt(P_h / rho_p) / (d * alpha);
+    for (const double delta : {1e-6, 1e-8, 1e-10}) {
+      const double closer = 1e-2 * delta;
+      const double growth = layer.flux(h, limit - closer) - layer.flux(h, limit - delta);
+      EXPECT_NEAR(growth / (B * std::log(delta / closer)), 1.0, 1e-3) << "h/d " << h_d << " delta " << delta;
+      const double t = limit - delta;
+      EXPECT_GT(layer.surface_velocity(h, t), layer.flux(h, t) / h) << "h/d " << h_d << " delta " << delta;
+      EXPECT_NEAR(layer.friction_for_flux(layer.flux(h, t), h), t, 1e-3 * delta) << h_d << " " << delta;
+    }
+  }
+}
+
 TEST(FrictionForFlux, InvertsTheFluxOnAGridOfDepthsAndSlopes) {
   const double d = 2.02e-3, rho_p = 2460.0, phi = 0.55;
   RheologySpec spec = form_a({0.382, 0.643, 0.279});

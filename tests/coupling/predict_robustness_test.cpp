@@ -83,7 +83,11 @@ TEST(PredictRobustness, ASurfaceVelocityBelowTheMeanIsWarnedOf) {
     p.cells = 100;
     const auto s = model.solve(p);
     int below = 0;
-    for (std::size_t i = 0; i < s.h.size(); ++i) below += s.u_surface[i] < s.u_mean[i] ? 1 : 0;
+    for (std::size_t i = 0; i < s.h.size(); ++i) {
+      below += s.u_surface[i] < s.u_mean[i] ? 1 : 0;
+      // At the limit ratio itself the base shear rate is infinite: T_b stops short of it.
+      EXPECT_TRUE(std::isfinite(s.u_surface[i])) << theta_deg << " deg, node " << i;
+    }
     int warned = 0;
     for (const auto& warning : s.warnings)
       if (warning.find("the basal friction is held at its limit ratio") != std::string::npos)
