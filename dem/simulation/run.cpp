@@ -289,8 +289,9 @@ void check_placed_overlaps(const Simulation& placed, const Scene& scene) {
   const ParticleStore& p = placed.particles();
   std::ostringstream what;
   what.precision(6);
-  what << scene.source << ": key 'particles': particle " << p.id[i] << " at (" << p.position[i].x() << ", "
-       << p.position[i].y() << ", " << p.position[i].z() << ") m overlaps " << *worst
+  what << (scene.source.empty() ? std::string("scene") : scene.source) << ": key 'particles': particle "
+       << p.id[i] << " at (" << p.position[i].x() << ", " << p.position[i].y() << ", " << p.position[i].z()
+       << ") m overlaps " << *worst
        << " of the smaller radius as placed (t = 0), the most of any, beyond [guard] max_overlap_ratio "
        << scene.max_overlap_ratio << (scene.max_overlap_ratio_given ? " (given)" : " (derived)")
        << "; expected particles placed apart from each other and from the walls";

@@ -145,14 +145,23 @@ TEST_F(RunOutput, AFreshRunReplacesTheEarlierRunInItsDirectory) {
 }
 
 // A run the guard stops before its first checkpoint leaves none: the earlier run's checkpoint,
-// which the stop message would point the user to, is gone with the rest of that run.
+// which the stop message would point the user to, is gone with the rest of that run. A scene
+// refused before it runs (a bead placed inside the plane) leaves the earlier run as it was.
 TEST_F(RunOutput, AStoppedRunLeavesNoCheckpointOfTheEarlierRun) {
   run(dropped_beads(dir, 0.1));
   ASSERT_TRUE(fs::exists(dir / "checkpoint.h5"));
+  const auto earlier = lines(dir / "energy.csv");
   Scene buried = dropped_beads(dir, 0.1);
   buried.particles[0].position.y() = 0.1e-3;  // 90 % of its radius inside the plane
   buried.max_overlap_ratio = 0.5;
-  EXPECT_THROW(run(buried), RunError);
+  EXPECT_THROW(run(buried), InputError);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
+  EXPECT_EQ(lines(dir / "energy.csv"), earlier);
+  Scene thrown = dropped_beads(dir, 0.1);
+  thrown.particles[0].position.y() = 1.05e-3;  // 0.05 mm above the plane, at 50 m/s: 1 mm a step
+  thrown.particles[0].velocity.y() = -50.0;
+  thrown.max_overlap_ratio = 0.5;
+  EXPECT_THROW(run(thrown), RunError);
   EXPECT_FALSE(fs::exists(dir / "checkpoint.h5"));
   EXPECT_TRUE(fs::exists(dir / "summary.json"));  // the stopped run's own, written at the stop
 }
