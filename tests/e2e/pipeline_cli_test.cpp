@@ -323,6 +323,28 @@ TEST(SweepCommand, EmittedCaseCommandsAndTheReportCommandGiveTheLocalReport) {
   }
 }
 
+// Steps that end before the drum turns leave nothing to analyse: a local sweep refuses them before
+// any DEM runs, and so must --emit, before it writes tasks that would each be refused on the cluster.
+TEST(SweepCommand, EmitRefusesStepsThatEndBeforeTheDrumTurns) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string();
+  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [20.0]\n";
+  for (const std::string kind : {"commands", "slurm"}) {
+    const auto dir = w.dir / kind;
+    EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + (w.dir / "out").string() +
+                            "' --steps 10 --emit " + kind + " '" + dir.string() + "'"),
+              2)
+        << kind;
+    EXPECT_NE(w.output().find("--steps 10: the runs would end at"), std::string::npos) << w.output();
+    EXPECT_FALSE(fs::exists(dir)) << kind;
+  }
+  std::ofstream(spec, std::ios::app) << "[run]\nsteps = 10\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + (w.dir / "out").string() + "' --emit commands '" +
+                          (w.dir / "jobs").string() + "'"),
+            2);
+  EXPECT_NE(w.output().find("nothing to analyse"), std::string::npos) << w.output();
+}
+
 TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
   Workspace w;
   const auto spec = (w.dir / "spec.toml").string();
