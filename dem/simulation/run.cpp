@@ -272,6 +272,11 @@ void on_rank_0_for_all(const Communicator& comm, F&& open) {
   throw AgreedError(comm.rank() == 0 ? what : "rank 0 could not open its outputs", static_cast<int>(code));
 }
 
+// The steps from t = 0 to `end_time`, the last one reaching it (1e-9 of a step short counts as there).
+std::int64_t steps_to(double end_time, double dt) {
+  return static_cast<std::int64_t>(std::ceil(end_time / dt - 1e-9));
+}
+
 bool state_is_finite(const Simulation& sim) {
   for (const Vec3& x : sim.particles().position)
     if (!x.allFinite()) return false;
@@ -337,7 +342,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
 
   const double dt = sim.time_step();
   const double end_time = scene.time.settle + scene.time.duration;
-  const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(end_time / dt - 1e-9));
+  const std::int64_t total_steps = steps_to(end_time, dt);
   // A restart past its scene's end would run nothing and leave a resolved.toml whose duration
   // ends before the frames do.
   if (resumed && !options.steps && total_steps < sim.steps())
@@ -476,9 +481,9 @@ void print_derived_numbers(const Scene& scene, std::ostream& out) {
           << h.duration / scene.time_step() << " steps\n";
     }
   }
-  const double steps = (scene.time.settle + scene.time.duration) / scene.time_step();
-  out << "steps = " << std::llround(std::ceil(steps))
-      << "\nparticle_steps = " << steps * static_cast<double>(count) << "\n";
+  const std::int64_t steps = steps_to(scene.time.settle + scene.time.duration, scene.time_step());
+  out << "steps = " << steps
+      << "\nparticle_steps = " << static_cast<double>(steps) * static_cast<double>(count) << "\n";
   if (scene.drum) {
     const DrumWalls& w = scene.drum->walls;
     out << "fill_solid_volume_fraction = " << scene.solid_volume() / (M_PI * w.radius * w.radius * w.depth)

@@ -53,13 +53,23 @@ TEST(AutomaticTimeStep, AnExplicitStepAboveTheLimitIsRefused) {
 
 // check's time_step line, e.g. "time_step = 1.97e-07  # s = 0.00077 Rayleigh times, 0.1
 // (rayleigh_fraction) x the lubrication limit 1.97e-06 s (...), shorter than the Rayleigh time".
-std::string time_step_line(const Scene& s) {
+std::string derived_line(const Scene& s, const std::string& key) {
   std::ostringstream out;
   print_derived_numbers(s, out);
   std::istringstream lines(out.str());
   for (std::string line; std::getline(lines, line);)
-    if (line.starts_with("time_step = ")) return line;
+    if (line.starts_with(key + " = ")) return line;
   return "";
+}
+
+std::string time_step_line(const Scene& s) { return derived_line(s, "time_step"); }
+
+// 1e-3 s at 3e-7 s a step is 3333.3 steps: the run takes 3334, and check had printed
+// particle_steps = 6666.67 for the two beads beside steps = 3334.
+TEST(DerivedNumbers, ParticleStepsAreTheStepsTheRunTakesTimesTheParticles) {
+  const Scene s = parse_scene_text(viscous_pair(6e10, 8.9e-4, "3.0e-7") + "settle = 0.0\n", "water.toml");
+  EXPECT_EQ(derived_line(s, "steps"), "steps = 3334");
+  EXPECT_EQ(derived_line(s, "particle_steps"), "particle_steps = 6668");
 }
 
 TEST(AutomaticTimeStep, CheckNamesTheLimitThatSetTheStep) {
