@@ -80,7 +80,10 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
   if (!a.line_direction.empty()) s.line.direction = planar_vector(a.line_direction, "--line-direction");
   if (a.strip_width) s.line.strip_width = *a.strip_width;
   if (s.coordinates == cg::CoordinateKind::line && !(s.line.strip_width > 0.0))
-    throw InputError("--coordinates line: needs --strip-width W (m) and --line-origin/--line-direction");
+    throw InputError(
+        "--coordinates line: expected --strip-width W > 0 (m; strip_width in a --config file), the width "
+        "across the line that is averaged (the line itself has defaults: --line-origin 0 0, "
+        "--line-direction 0 1)");
   read.format = cg::parse_dump_format(a.format);
   read.density = a.density;
   read.time_step = a.time_step;

@@ -236,3 +236,11 @@ TEST_F(CliOptionChecks, AnInputFileOptionSaysWhatIsThereAndWhatItReads) {
   expect_refused("demo --rheology " + folder + " --out " + out("d"),
                  {"--rheology", "a directory, not a regular file (a rheology TOML file was expected)"});
 }
+
+// A line profile needs only its strip width: the message had asked for --line-origin and
+// --line-direction too, which have defaults.
+TEST_F(CliOptionChecks, ALineProfileWithoutAStripWidthAsksForThatAlone) {
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --coordinates line",
+                 {"--coordinates line: expected --strip-width W > 0 (m; strip_width in a --config file)",
+                  "defaults: --line-origin 0 0, --line-direction 0 1"});
+}
