@@ -306,7 +306,14 @@ Simulation read_checkpoint(const std::filesystem::path& path, const Scene& scene
   c.initial_energy = f.double_attribute("initial_energy");
   c.max_overlap_ratio = f.double_attribute("max_overlap_ratio");
   check_clock(f, c, sim.time_step());
-  sim.rebuild_neighbours_at(read_vectors(f.group("particles"), "build_position", sim.particles().size()));
+  // At the saved build positions the list is the one the run had, and the run continues bit for
+  // bit. Under another [neighbour] skin that list may miss a pair touching now (the particles moved
+  // up to half the old skin since): it is built at the particles' positions, holding every such pair.
+  const std::vector<Vec3> build =
+      neighbour_settings_changed(f.string_attribute("scene"), resolved_toml(scene))
+          ? sim.particles().position
+          : read_vectors(f.group("particles"), "build_position", sim.particles().size());
+  sim.rebuild_neighbours_at(build);
   restore_losses(f.group("particles"), sim);
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t i = 0; i < sim.particles().size(); ++i)

@@ -673,7 +673,7 @@ namespace {
 // The keys behind restart_may_change_text(); time.step and rayleigh_fraction may be spelt another
 // way as long as the step itself stays, which read_checkpoint checks.
 bool restart_may_change(const std::string& key) {
-  static const char* const tables[] = {"liquid.", "output.", "guard.", "checks."};
+  static const char* const tables[] = {"liquid.", "output.", "guard.", "checks.", "neighbour."};
   static const char* const keys[] = {"name",        "contact.cohesion", "time.duration",
                                      "time.settle", "time.step",        "time.rayleigh_fraction"};
   return std::ranges::any_of(tables, [&](const char* t) { return key.starts_with(t); }) ||
@@ -689,8 +689,8 @@ std::string described(const std::string& key, const std::string& value) {
 }  // namespace
 
 std::string restart_may_change_text() {
-  return "[liquid] (with [contact] cohesion), [output], [guard], [checks], the name and [time] duration and "
-         "settle";
+  return "[liquid] (with [contact] cohesion), [output], [guard], [checks], [neighbour], the name and [time] "
+         "duration and settle";
 }
 
 namespace {
@@ -718,6 +718,12 @@ std::vector<std::string> differences(const std::string& checkpoint_scene, const 
 
 std::vector<std::string> restart_changes(const std::string& checkpoint_scene, const std::string& scene) {
   return differences(checkpoint_scene, scene, restart_may_change);
+}
+
+bool neighbour_settings_changed(const std::string& checkpoint_scene, const std::string& scene) {
+  return !differences(checkpoint_scene, scene, [](const std::string& key) {
+            return !key.starts_with("neighbour.");
+          }).empty();
 }
 
 std::vector<std::string> trajectory_changes(const std::string& before, const std::string& now) {

@@ -169,6 +169,9 @@ std::vector<std::string> restart_changes(const std::string& checkpoint_scene, co
 // them: all but the name, [output], [guard], [checks] and [time] duration (two runs that differ
 // only in these are one run, stopped at other times or written otherwise).
 std::vector<std::string> trajectory_changes(const std::string& before, const std::string& now);
+// Whether the two resolved scenes differ in [neighbour] (skin, bin_size, sort), which a restart may
+// change: the list is then built afresh.
+bool neighbour_settings_changed(const std::string& checkpoint_scene, const std::string& scene);
 // What restart_changes lets through, in words for messages.
 std::string restart_may_change_text();
 

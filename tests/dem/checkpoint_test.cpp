@@ -84,6 +84,37 @@ TEST(Checkpoint, ASortedWetRestartContinuesBitForBit) {
   expect_restart_continues_bit_for_bit(s, 2400, "sorted_checkpoint.h5");
 }
 
+// A restart may change [neighbour]. Two beads listed 0.05 mm apart at the start touch, sliding,
+// when the checkpoint is written. Under a skin of 1 nm the list at the saved build positions (2.05
+// mm apart, beyond 2 r + skin) misses them, and their history had been refused ("a touching pair
+// the neighbour list does not hold"); built at the particles' positions the list holds them, and
+// the steps after match the run continued in memory to round-off.
+TEST(Checkpoint, ARestartUnderAnotherSkinKeepsEveryTouchingPair) {
+  const double r = 1e-3;
+  Scene s = bare_scene(material(1e7, 0.25, 2460.0, 0.9, 0.5), 1e-5);
+  s.particles.push_back(sphere(Vec3(-r - 2.5e-5, 0, 0), Vec3(0.05, 0.02, 0), r));
+  s.particles.push_back(sphere(Vec3(r + 2.5e-5, 0, 0), Vec3(-0.05, -0.02, 0), r));
+  Simulation first = make(s);
+  first.advance(60);
+  ASSERT_EQ(first.frame().contacts.size(), 1u);
+  ASSERT_GT(first.neighbours().history(0).tangential.norm(), 0.0);
+  const auto path = temp_file("skin_checkpoint.h5");
+  write_checkpoint(path, first);
+  Scene thin = s;
+  thin.skin = 1e-9;
+  thin.bin_size = 4.0 * r;
+  Simulation second = read_checkpoint(path, thin);
+  ASSERT_EQ(second.neighbours().pairs(), 1u);
+  EXPECT_EQ(second.neighbours().history(0).tangential, first.neighbours().history(0).tangential);
+  first.advance(50);
+  second.advance(50);
+  ASSERT_FALSE(second.instability());
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_LT((first.particles().position[i] - second.particles().position[i]).norm(), 1e-15) << i;
+    EXPECT_LT((first.particles().velocity[i] - second.particles().velocity[i]).norm(), 1e-12) << i;
+  }
+}
+
 TEST(Checkpoint, ForeignFileIsAnInputError) {
   const auto path = temp_file("not_a_checkpoint.h5");
   std::ofstream(path) << "hello";
