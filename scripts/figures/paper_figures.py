@@ -30,6 +30,17 @@ def note(text):
     print(f"paper_figures: {text}", file=sys.stderr)
 
 
+def skip(out_dir, name, text=None):
+    """A figure without data is not drawn, and one left by an earlier report into the same
+    directory is removed: it would show runs this report does not hold."""
+    if text:
+        note(text)
+    try:
+        os.remove(os.path.join(out_dir, name))
+    except FileNotFoundError:
+        pass
+
+
 def label(run):
     gamma, rpm = run.get("gamma"), run.get("omega_rpm")
     if gamma is None or rpm is None:
@@ -59,7 +70,7 @@ def lines_figure(runs, analyses, key, ylabel, name, out_dir):
             drawn += 1
     if not drawn:
         plt.close(fig)
-        return note(f"{name}: no '{key}' in the analyses")
+        return skip(out_dir, name, f"{name}: no '{key}' in the analyses")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=7)
@@ -71,7 +82,7 @@ def lines_figure(runs, analyses, key, ylabel, name, out_dir):
 def scatter_figure(xs, ys, labels, xlabel, ylabel, name, out_dir, line=None, text=None):
     pairs = [(x, y, l) for x, y, l in zip(xs, ys, labels) if x is not None and y is not None]
     if not pairs:
-        return note(f"{name}: no runs with both values")
+        return skip(out_dir, name, f"{name}: no runs with both values")
     fig, ax = plt.subplots(figsize=(5, 4))
     for x, y, l in pairs:
         ax.plot(x, y, "o", label=l)
@@ -110,7 +121,7 @@ def cluster_figure(runs, analyses, out_dir):
         drawn += 1
     if not drawn:
         plt.close(fig)
-        return note("cluster_sizes.png: no cluster sizes in the analyses")
+        return skip(out_dir, "cluster_sizes.png", "cluster_sizes.png: no cluster sizes in the analyses")
     ax.set_xlabel("cluster size N")
     ax.set_ylabel("P(N)")
     ax.legend(fontsize=6)
@@ -121,7 +132,7 @@ def field_figure(fields_path, runs, analyses, out_dir):
     try:
         import h5py
     except ImportError:
-        return note("eps_field.png: h5py missing")
+        return skip(out_dir, "eps_field.png", "eps_field.png: h5py missing")
     match = [a for a in analyses if os.path.abspath(a.get("input", "")) == os.path.abspath(fields_path)]
     a = match[0] if match else (analyses[0] if analyses else {})
     frame = a.get("parameters", {}).get("shear_frame", "lab")
@@ -130,7 +141,7 @@ def field_figure(fields_path, runs, analyses, out_dir):
         g = f["fields"]
         x, y = g["grid/x"][:], g["grid/y"][:]
         if dataset not in g:
-            return note(f"eps_field.png: {fields_path} has no {dataset}")
+            return skip(out_dir, "eps_field.png", f"eps_field.png: {fields_path} has no {dataset}")
         eps = scale * np.abs(g[dataset][:])
     fig, ax = plt.subplots(figsize=(6, 5))
     mesh = ax.pcolormesh(x * 1e3, y * 1e3, eps, shading="nearest", cmap="viridis")
@@ -172,7 +183,8 @@ def layer_profiles_figure(report_dir, cases, out_dir):
                 if json.load(f).get("flow_depth"):  # a run too short to flow has none
                     shown.append((c, analysis_path, profile_path))
     if not shown:
-        return note("layer_profiles.png skipped: no case has a flow depth in analysis.json and predict/profile.csv")
+        return skip(out_dir, "layer_profiles.png",
+                    "layer_profiles.png skipped: no case has a flow depth in analysis.json and predict/profile.csv")
     columns = min(3, len(shown))
     rows = math.ceil(len(shown) / columns)
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows), squeeze=False)
@@ -203,7 +215,8 @@ def h_max_pair_figure(cases, out_dir):
     """h_max of the DEM and of the continuum (theta from the line) against C_E."""
     rows = [c for c in cases if c.get("h_max_dem") is not None and c.get("C_E") is not None]
     if not rows:
-        return note("h_max_dem_and_continuum_vs_C_E.png skipped: no case with h_max and C_E")
+        return skip(out_dir, "h_max_dem_and_continuum_vs_C_E.png",
+                    "h_max_dem_and_continuum_vs_C_E.png skipped: no case with h_max and C_E")
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for role, marker in (("train", "o"), ("test", "s")):
         sel = [c for c in rows if c["role"] == role]
@@ -246,9 +259,14 @@ def main():
                    text=None if r is None else f"Pearson r = {r:.2f}")
     if args.fields:
         field_figure(args.fields, runs, analyses, args.out)
+    else:
+        skip(args.out, "eps_field.png")
     if "cases" in report:
         layer_profiles_figure(os.path.dirname(os.path.abspath(args.report)), report["cases"], args.out)
         h_max_pair_figure(report["cases"], args.out)
+    else:
+        for name in ("layer_profiles.png", "h_max_dem_and_continuum_vs_C_E.png"):
+            skip(args.out, name)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """layer_profiles.png of scripts/figures/paper_figures.py: a case whose analysis has no flow depth
 (a run too short to flow) is left out, not an IndexError that ends the script, and the figure of
-the others is drawn; --out is created when missing. Run by ctest (tests/CMakeLists.txt)."""
+the others is drawn; --out is created when missing. A report into a directory that holds an earlier
+report's figures leaves none of those it cannot draw itself. Run by ctest (tests/CMakeLists.txt)."""
 import json
 import os
 import shutil
@@ -31,6 +32,24 @@ def write_case(root, name, flow_depth):
     return {"directory": os.path.join("cases", name), "surface_tension": 0.0, "rpm": 10.0, "role": "train"}
 
 
+def stale_figures_are_removed(root):
+    """A wet report, then a dry one into the same directory: the 1/We figures of the wet runs
+    must go, not stay beside a report.json that no longer holds them."""
+    run = {"source": analysis, "omega_rpm": 10.0, "C_E": 1.2, "theta": 30.0, "h_max": 0.004, "h_max_d": 2.0,
+           "alpha": None}
+    out = os.path.join(root, "reports")
+    for we_paper in (36.0, None):
+        with open(os.path.join(root, "runs.json"), "w") as f:
+            json.dump({"runs": [dict(run, gamma=0.0 if we_paper is None else 0.0365, We_paper=we_paper)],
+                       "fits": {}}, f)
+        done = subprocess.run([sys.executable, script, os.path.join(root, "runs.json"), "--out", out],
+                              capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        for name in ("theta_vs_inverse_We.png", "h_max_vs_We.png"):
+            assert os.path.exists(os.path.join(out, name)) == (we_paper is not None), (name, we_paper, done.stderr)
+    assert os.path.exists(os.path.join(out, "theta_vs_C_E.png"))  # drawn both times
+
+
 def main():
     root = tempfile.mkdtemp(prefix="gb_paper_figures_")
     try:
@@ -49,6 +68,7 @@ def main():
         assert image.shape[1] < 1.5 * image.shape[0] * 4.2 / 3.2, image.shape
         assert image[..., :3].std() > 0.01, "a blank image"
         print("layer_profiles.png drawn with one panel;", run.stderr.strip().replace("\n", "; "))
+        stale_figures_are_removed(root)
     finally:
         shutil.rmtree(root)
 
