@@ -153,7 +153,7 @@ std::optional<double> base_value(const dem::Scene& scene, const StudySpec& spec,
 // once: the levels are compared with, and normalised against, these.
 void read_base(StudySpec& spec) {
   const auto scene = dem::parse_scene(spec.pipeline.base_scene);
-  spec.steady = steady_window(spec.pipeline.base_scene);
+  spec.steady = steady_window(spec.pipeline.base_scene, spec.pipeline.steps);
   const auto& cg = spec.pipeline.coarse_grain_options;
   spec.window.from = option_value(cg, "--from").value_or(spec.steady.from);
   spec.window.to = std::min(spec.steady.to, option_value(cg, "--to").value_or(spec.steady.to));
@@ -179,6 +179,19 @@ void check_levels_against_scene(const StudySpec& spec, const std::vector<TomlTab
                                             level_edit(spec, {{knob.name, level}})))
         tables[k].fail("levels", "levels the scene accepts; at " + knob.name + " = " + number_text(level) +
                                      ", " + *refused);
+      // [run] steps count steps, and a level's knob may change the step: its run must still reach
+      // the end of the window every level averages.
+      if (!spec.pipeline.steps) continue;
+      const auto scene = dem::parse_scene_text(
+          edited_scene(spec.pipeline.base_scene, level_edit(spec, {{knob.name, level}}), knob.name),
+          spec.pipeline.base_scene.string());
+      const double end = static_cast<double>(*spec.pipeline.steps) * scene.time_step();
+      if (end < window.to * (1.0 - 1e-9))
+        tables[k].fail("levels", "levels whose [run] steps = " + std::to_string(*spec.pipeline.steps) +
+                                     " reach the end of the window, t = " + number_text(window.to) +
+                                     " s; at " + knob.name + " = " + number_text(level) + " the step is " +
+                                     number_text(scene.time_step()) +
+                                     " s and the runs end at t = " + number_text(end) + " s");
     }
   }
 }

@@ -178,6 +178,24 @@ TEST_F(StudySpecTest, TheBaseOfTheCoarseGrainingAndContinuumKnobsIsTheSpecsOwn) 
     EXPECT_FALSE(defaults.base_values.count(knob)) << knob;
 }
 
+// [run] steps shorten every run, as in a sweep: the window is the second half of the rotation the
+// steps reach, not the scene's own steady part, which the runs would end before (coarse-graining
+// every level over a window without frames, after all the DEM had run). A DEM level whose step
+// is shorter, so that its runs would end before the window does, is refused before anything runs.
+TEST_F(StudySpecTest, RunStepsShortenTheWindowAsInASweep) {
+  const double dt = grainbridge::dem::parse_scene(dir_ / "tiny.toml").time_step();
+  const long steps = std::lround(0.15 / dt);  // settle 0.05 s, then 0.1 s of turning
+  const auto s = read_study_spec(spec("[run]\nsteps = " + std::to_string(steps) +
+                                      "\n[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\n"));
+  EXPECT_NEAR(s.steady.to, static_cast<double>(steps) * dt, 1e-12);
+  EXPECT_NEAR(s.window.from, 0.05 + 0.5 * (s.steady.to - 0.05), 1e-12);
+  EXPECT_NEAR(s.window.to, s.steady.to, 1e-12);
+  const auto error = error_of("[run]\nsteps = " + std::to_string(steps) +
+                              "\n[[knob]]\nname = \"rayleigh_fraction\"\nlevels = [0.1, 0.2]\n");
+  EXPECT_NE(error.find("key 'knob[0].levels'"), std::string::npos) << error;
+  EXPECT_NE(error.find("at rayleigh_fraction = 0.1 the step is"), std::string::npos) << error;
+}
+
 // The levels of a study whose base is no knob's level, run with the fake steps: the base was not
 // run but was reported as reused ("rows reused from " with no file), and a level said it ran its
 // own DEM though the levels shared one. A level equal to the spec's own width is the base.
