@@ -137,8 +137,11 @@ class CaseRunner {
     args.insert(args.begin(), run_.executable.string());
     const fs::path done = outcome_.dir / "logs" / (name + ".done");
     const bool shared_dem = name == "run" && run_.reuse_dem;
-    if ((run_.resume || !run_missing_ || shared_dem) && fs::exists(product) && fs::exists(done) &&
-        (shared_dem || !run_missing_ || still_valid(done, fingerprint))) {
+    const bool succeeded_before = fs::exists(product) && fs::exists(done);
+    // Gathering keeps a step only if its task ran it on what this spec gives: a spec or scene
+    // changed since the tasks ran would otherwise be reported with results it never produced.
+    const bool gathered = !run_missing_ && succeeded_before && same_inputs(done, fingerprint);
+    if (gathered || (succeeded_before && (shared_dem || (run_.resume && still_valid(done, fingerprint))))) {
       commands_.push_back(command_line(args));
       outcome_.step_costs[name] = read_step_cost(done);
       return true;
@@ -148,8 +151,11 @@ class CaseRunner {
     if (restart) args.insert(args.end(), {"--restart", checkpoint.string()});
     commands_.push_back(command_line(args));
     if (!run_missing_) {
-      outcome_.status =
-          "not finished at " + name + ": no " + done.string() + " (its task failed or has not run)";
+      outcome_.status = "not finished at " + name + ": " +
+                        (succeeded_before ? done.string() +
+                                                " records other inputs than this spec gives (the spec or "
+                                                "scene changed since its task ran)"
+                                          : "no " + done.string() + " (its task failed or has not run)");
       return false;
     }
     fs::remove(done);
@@ -175,9 +181,12 @@ class CaseRunner {
 
  private:
   // Done files from before fingerprints were recorded are kept as they were.
-  bool still_valid(const fs::path& done, const std::string& fingerprint) const {
+  static bool same_inputs(const fs::path& done, const std::string& fingerprint) {
     const auto recorded = recorded_fingerprint(done);
-    return !ran_ && (!recorded || *recorded == fingerprint);
+    return !recorded || *recorded == fingerprint;
+  }
+  bool still_valid(const fs::path& done, const std::string& fingerprint) const {
+    return !ran_ && same_inputs(done, fingerprint);
   }
 
   const SweepRun& run_;
@@ -192,6 +201,12 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   fs::create_directories(c.dir);
   const std::string scene_text = derived_scene(spec.base_scene, c.spec);
   const bool same_scene = file_text_or_empty(c.dir / "scene.toml") == scene_text;
+  // Gathering runs nothing, so the scene beside a case's run stays the one it ran.
+  if (run.gather && !same_scene && fs::exists(c.dir / "scene.toml")) {
+    c.status = "not finished at run: " + (c.dir / "scene.toml").string() +
+               " is not the scene this spec derives (the spec or base scene changed since its task ran)";
+    return;
+  }
   write_text_atomically(c.dir / "scene.toml", scene_text);
   CaseRunner runner(run, c, commands, !run.gather);
   std::vector<std::string> run_args{"run", (c.dir / "scene.toml").string(), "--out",

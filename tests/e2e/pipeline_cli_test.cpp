@@ -345,6 +345,45 @@ TEST(SweepCommand, EmitRefusesStepsThatEndBeforeTheDrumTurns) {
   EXPECT_NE(w.output().find("nothing to analyse"), std::string::npos) << w.output();
 }
 
+// The report job gathers what the tasks left: after the spec or the base scene changed, a task's
+// steps are of other inputs, and reporting them as this spec's results would mix two specs.
+TEST(SweepCommand, GatherRefusesStepsOfAnotherSpecOrScene) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string(), out = (w.dir / "out").string();
+  const std::string grid =
+      "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [20.0, 30.0]\n";
+  std::ofstream(spec) << grid;
+  ASSERT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --emit commands '" +
+                          (w.dir / "cmd").string() + "'"),
+            0)
+      << w.output();
+  for (const auto& line : file_lines(w.dir / "cmd" / "commands.txt"))
+    ASSERT_EQ(std::system(("FAKE_LOG_DIR='" + w.dir.string() + "' " + line + " > /dev/null 2>&1").c_str()),
+              0);
+  const auto gather = "sweep '" + spec + "' --out '" + out + "' --resume --gather";
+  ASSERT_EQ(w.grainbridge(gather), 0) << w.output();  // as the tasks ran it
+  const auto statuses = [&] {
+    std::ifstream in(w.dir / "out" / "report.json");
+    const auto report = nlohmann::json::parse(in);
+    std::vector<std::string> out;
+    for (const auto& c : report["cases"]) out.push_back(c["status"].get<std::string>());
+    return out;
+  };
+  std::ofstream(spec) << grid << "[coarse_grain]\nwidth_d = 2.0\n";
+  EXPECT_EQ(w.grainbridge(gather), 1) << w.output();
+  for (const auto& status : statuses())
+    EXPECT_NE(status.find("not finished at coarse-grain: "), std::string::npos) << status;
+  EXPECT_NE(statuses()[0].find("records other inputs"), std::string::npos) << statuses()[0];
+  std::ofstream(spec) << grid;
+  const fs::path scene = w.dir / "out" / "cases" / "gamma0_rpm20" / "scene.toml";
+  const auto scene_before = file_lines(scene);
+  std::ofstream(w.dir / "scene.toml", std::ios::app) << "[time]\nduration = 3.0\n";
+  EXPECT_EQ(w.grainbridge(gather), 1) << w.output();
+  for (const auto& status : statuses())
+    EXPECT_NE(status.find("not finished at run: "), std::string::npos) << status;
+  EXPECT_EQ(file_lines(scene), scene_before) << "the scene beside the run is the one it ran";
+}
+
 TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
   Workspace w;
   const auto spec = (w.dir / "spec.toml").string();
