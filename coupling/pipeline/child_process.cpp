@@ -6,9 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 
 #include "common/error.hpp"
 
@@ -47,6 +51,44 @@ std::string message_line(const fs::path& log) {
   return last;
 }
 
+// The steps running now (0: a free slot), for the signal handler below: a pipeline stopped by
+// SIGTERM, SIGINT or SIGHUP (kill, a scheduler's time limit, a closed terminal) stops its steps
+// too. Without this a DEM step went on running alone, writing into the case that a resumed
+// pipeline was then running again.
+std::array<std::atomic<pid_t>, 256> running_steps{};
+constexpr std::array<int, 3> stopping_signals{SIGTERM, SIGINT, SIGHUP};
+
+extern "C" void stop_steps_and_exit(int signal) {
+  for (auto& step : running_steps)
+    if (const pid_t pid = step.load(); pid > 0) ::kill(pid, signal);
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
+void stop_steps_with_the_pipeline() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const int signal : stopping_signals) {
+      struct sigaction old {};
+      ::sigaction(signal, nullptr, &old);
+      if (old.sa_handler == SIG_IGN) continue;  // nohup: the steps ignore it as well
+      struct sigaction action {};
+      action.sa_handler = stop_steps_and_exit;
+      sigemptyset(&action.sa_mask);
+      ::sigaction(signal, &action, nullptr);
+    }
+  });
+}
+
+// The slot a started step holds until it has ended (none when all are taken: it is not stopped).
+std::atomic<pid_t>* hold_slot(pid_t pid) {
+  for (auto& step : running_steps) {
+    pid_t free = 0;
+    if (step.compare_exchange_strong(free, pid)) return &step;
+  }
+  return nullptr;
+}
+
 int wait_for(pid_t pid, StepResult& result) {
   int status = 0;
   rusage usage{};
@@ -80,13 +122,16 @@ StepResult run_step(const std::vector<std::string>& argv, const fs::path& log, L
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  stop_steps_with_the_pipeline();
   pid_t pid = 0;
   const auto start = std::chrono::steady_clock::now();
   const int spawned = posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fd);
   StepResult result;
+  auto* slot = spawned == 0 ? hold_slot(pid) : nullptr;
   result.exit_code = spawned == 0 ? wait_for(pid, result) : 127;
+  if (slot) slot->store(0);
   result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (spawned != 0)
     result.last_error = "cannot start " + argv.front();

@@ -6,10 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -204,6 +207,48 @@ TEST(SweepCommand, ARunAgainStartsEachLogAnew) {
       }
   EXPECT_GE(logs, 3);  // run, coarse-grain, analyze, predict
   EXPECT_EQ(commands_in_log(w.dir / "out" / "logs" / "calibrate.log"), 1);
+}
+
+// Whether a process is gone (or a zombie whose parent has not reaped it).
+bool process_gone(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  const auto close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+}
+
+// A sweep stopped by SIGTERM (kill, a scheduler's time limit) stops the step it is running: left
+// alone, a DEM step ran on into the case directory that a resumed sweep then ran again.
+TEST(SweepCommand, ASweepStoppedBySigtermStopsItsRunningStep) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [30.0]\n";
+  const std::string start = "(FAKE_RUN_SECONDS=20 GRAINBRIDGE_PIPELINE_EXE='" + (w.dir / "fake").string() +
+                            "' FAKE_LOG_DIR='" + w.dir.string() + "' '" + GRAINBRIDGE_BINARY + "' sweep '" +
+                            (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() +
+                            "' > /dev/null 2>&1 & echo $! > '" + (w.dir / "sweep.pid").string() + "')";
+  ASSERT_EQ(std::system(start.c_str()), 0);
+  pid_t step = 0;
+  for (int k = 0; k < 200 && step == 0; ++k) {  // the fake run marks itself alive.PID
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& e : fs::directory_iterator(w.dir))
+      if (e.path().filename().string().rfind("alive.", 0) == 0)
+        step = static_cast<pid_t>(std::stol(e.path().extension().string().substr(1)));
+  }
+  ASSERT_GT(step, 0) << "the run step did not start";
+  pid_t sweep = 0;
+  std::ifstream(w.dir / "sweep.pid") >> sweep;
+  ASSERT_GT(sweep, 0);
+  ASSERT_EQ(::kill(sweep, SIGTERM), 0);
+  bool gone = false;
+  for (int k = 0; k < 100 && !gone; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    gone = process_gone(step);
+  }
+  EXPECT_TRUE(gone) << "the run step " << step << " goes on without its sweep";
+  if (!gone) ::kill(step, SIGKILL);
+  EXPECT_TRUE(process_gone(sweep));
 }
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
