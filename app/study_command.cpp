@@ -8,6 +8,7 @@
 #include "common/output_path.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
+#include "coupling/pipeline/output_lock.hpp"
 #include "coupling/pipeline/study.hpp"
 
 namespace grainbridge::cli {
@@ -51,7 +52,7 @@ void add_study_command(CLI::App& app, int& exit_code) {
     run.resume = args->resume;
     run.jobs = args->jobs;
     if (!args->reuse.empty()) run.reuse = std::filesystem::absolute(args->reuse);
-    std::filesystem::create_directories(run.out);
+    const pipeline::OutputLock lock(run.out);
     const auto levels = pipeline::study_settings(spec).size();
     std::cout << "grainbridge study " << spec.name << ": up to " << levels << " level(s) of "
               << spec.pipeline.cases.size() << " case(s) into " << run.out.string() << std::endl;

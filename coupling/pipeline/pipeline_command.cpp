@@ -1,15 +1,18 @@
 #include "coupling/pipeline/pipeline_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/error.hpp"
 #include "common/output_path.hpp"
 #include "coupling/command_line/option_checks.hpp"
 #include "coupling/pipeline/child_process.hpp"
+#include "coupling/pipeline/output_lock.hpp"
 #include "coupling/pipeline/sweep.hpp"
 
 namespace grainbridge::pipeline {
@@ -95,7 +98,15 @@ int run_and_report(SweepSpec spec, const PipelineOptions& o) {
   run.only_case = o.only_case;
   run.gather = o.gather;
   run.jobs = o.jobs;
-  fs::create_directories(run.out);
+  // A name that is no case is refused by run_sweep, with the list of cases, and locks nothing.
+  std::optional<OutputLock> lock;
+  if (o.only_case.empty())
+    lock.emplace(run.out);
+  else if (std::any_of(spec.cases.begin(), spec.cases.end(),
+                       [&](const SweepCase& c) { return c.name() == o.only_case; }))
+    lock.emplace(run.out, o.only_case);
+  else
+    fs::create_directories(run.out);
   if (!o.only_case.empty()) {
     const auto outcome = run_sweep(spec, run);
     const auto& c = outcome.cases.front();

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -218,37 +219,90 @@ bool process_gone(pid_t pid) {
   return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
 }
 
-// A sweep stopped by SIGTERM (kill, a scheduler's time limit) stops the step it is running: left
-// alone, a DEM step ran on into the case directory that a resumed sweep then ran again.
-TEST(SweepCommand, ASweepStoppedBySigtermStopsItsRunningStep) {
-  Workspace w;
-  std::ofstream(w.dir / "spec.toml")
-      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [30.0]\n";
+// Starts `grainbridge ARGS` in the background with fake run steps that take 20 s, and returns its
+// pid once its first run step is alive (0 if none started), with that step's pid in `step`.
+pid_t start_slow_pipeline(const Workspace& w, const std::string& args, pid_t& step) {
+  const std::string pid_file = (w.dir / ("pipeline." + std::to_string(std::rand()) + ".pid")).string();
   const std::string start = "(FAKE_RUN_SECONDS=20 GRAINBRIDGE_PIPELINE_EXE='" + (w.dir / "fake").string() +
-                            "' FAKE_LOG_DIR='" + w.dir.string() + "' '" + GRAINBRIDGE_BINARY + "' sweep '" +
-                            (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() +
-                            "' > /dev/null 2>&1 & echo $! > '" + (w.dir / "sweep.pid").string() + "')";
-  ASSERT_EQ(std::system(start.c_str()), 0);
-  pid_t step = 0;
+                            "' FAKE_LOG_DIR='" + w.dir.string() + "' '" + GRAINBRIDGE_BINARY + "' " + args +
+                            " > /dev/null 2>&1 & echo $! > '" + pid_file + "')";
+  if (std::system(start.c_str()) != 0) return 0;
+  step = 0;
   for (int k = 0; k < 200 && step == 0; ++k) {  // the fake run marks itself alive.PID
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (const auto& e : fs::directory_iterator(w.dir))
       if (e.path().filename().string().rfind("alive.", 0) == 0)
         step = static_cast<pid_t>(std::stol(e.path().extension().string().substr(1)));
   }
-  ASSERT_GT(step, 0) << "the run step did not start";
-  pid_t sweep = 0;
-  std::ifstream(w.dir / "sweep.pid") >> sweep;
-  ASSERT_GT(sweep, 0);
-  ASSERT_EQ(::kill(sweep, SIGTERM), 0);
+  pid_t pipeline = 0;
+  std::ifstream(pid_file) >> pipeline;
+  return step > 0 ? pipeline : 0;
+}
+
+// Stops a pipeline started by start_slow_pipeline; whether its run step ended with it.
+bool stop_pipeline(pid_t pipeline, pid_t step) {
+  ::kill(pipeline, SIGTERM);
   bool gone = false;
   for (int k = 0; k < 100 && !gone; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     gone = process_gone(step);
   }
-  EXPECT_TRUE(gone) << "the run step " << step << " goes on without its sweep";
   if (!gone) ::kill(step, SIGKILL);
+  return gone;
+}
+
+// A sweep stopped by SIGTERM (kill, a scheduler's time limit) stops the step it is running: left
+// alone, a DEM step ran on into the case directory that a resumed sweep then ran again.
+TEST(SweepCommand, ASweepStoppedBySigtermStopsItsRunningStep) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [30.0]\n";
+  pid_t step = 0;
+  const pid_t sweep = start_slow_pipeline(
+      w, "sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'", step);
+  ASSERT_GT(sweep, 0) << "the run step did not start";
+  EXPECT_TRUE(stop_pipeline(sweep, step)) << "the run step " << step << " goes on without its sweep";
   EXPECT_TRUE(process_gone(sweep));
+}
+
+// Two pipelines writing into one directory at once mixed their cases, calibrations and reports,
+// each ending with exit 0: while one runs, another sweep or study into the same --out is refused,
+// naming the directory. The --only-case tasks of a sweep run side by side, one task per case.
+TEST(SweepCommand, OneDirectoryTakesOnePipelineAtATime) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string(), out = (w.dir / "out").string();
+  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [20.0, 30.0]\n";
+  std::ofstream(w.dir / "study.toml") << "base_scene = \"scene.toml\"\n[[knob]]\nname = \"cg_width_d\"\n"
+                                         "levels = [1.0, 2.0]\n";
+  pid_t step = 0;
+  const pid_t sweep = start_slow_pipeline(w, "sweep '" + spec + "' --out '" + out + "'", step);
+  ASSERT_GT(sweep, 0) << "the run step did not start";
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "'"), 2) << w.output();
+  EXPECT_NE(w.output().find("option --out: " + out + ": another grainbridge"), std::string::npos)
+      << w.output();
+  EXPECT_EQ(w.grainbridge("study '" + (w.dir / "study.toml").string() + "' --out '" + out + "'"), 2)
+      << w.output();
+  EXPECT_NE(w.output().find("another grainbridge"), std::string::npos) << w.output();
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume --only-case gamma0_rpm30"), 2)
+      << w.output();
+  EXPECT_TRUE(stop_pipeline(sweep, step));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // A task beside another case's task runs; a second task of the same case does not.
+  for (auto& e : fs::directory_iterator(w.dir))
+    if (e.path().filename().string().rfind("alive.", 0) == 0) fs::remove(e.path());
+  const pid_t task = start_slow_pipeline(
+      w, "sweep '" + spec + "' --out '" + out + "' --resume --only-case gamma0_rpm20", step);
+  ASSERT_GT(task, 0) << "the task's run step did not start";
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume --only-case gamma0_rpm30"), 0)
+      << w.output();
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume --only-case gamma0_rpm20"), 2)
+      << w.output();
+  EXPECT_NE(w.output().find("another task of this case"), std::string::npos) << w.output();
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume --gather"), 2) << w.output();
+  EXPECT_NE(w.output().find("another grainbridge"), std::string::npos) << w.output();
+  EXPECT_TRUE(stop_pipeline(task, step));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume"), 0) << w.output();
 }
 
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
