@@ -176,6 +176,9 @@ def layer_profiles_figure(report_dir, cases, out_dir):
     """Per case: DEM flow depth and the continuum h along the chord, both in d."""
     shown = []
     for c in cases:
+        # a case that failed this time may still hold an earlier run's analysis and profile
+        if c.get("status", "ok") != "ok":
+            continue
         directory = os.path.join(report_dir, c["directory"])
         analysis_path, profile_path = os.path.join(directory, "analysis.json"), os.path.join(directory, "predict", "profile.csv")
         if os.path.exists(analysis_path) and os.path.exists(profile_path):

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """layer_profiles.png of scripts/figures/paper_figures.py: a case whose analysis has no flow depth
-(a run too short to flow) is left out, not an IndexError that ends the script, and the figure of
-the others is drawn; --out is created when missing. A report into a directory that holds an earlier
+(a run too short to flow) is left out, not an IndexError that ends the script, and so is a case
+that failed (its files may be an earlier run's), and the figure of the others is drawn; --out is created when missing. A report into a directory that holds an earlier
 report's figures leaves none of those it cannot draw itself. Run by ctest (tests/CMakeLists.txt)."""
 import json
 import os
@@ -53,7 +53,9 @@ def stale_figures_are_removed(root):
 def main():
     root = tempfile.mkdtemp(prefix="gb_paper_figures_")
     try:
-        cases = [write_case(root, "flowing", True), write_case(root, "still", False)]
+        # a case that failed this time, beside the analysis and profile of an earlier run
+        failed = dict(write_case(root, "failed", True), status="failed at analyze (exit 1): no surface")
+        cases = [write_case(root, "flowing", True), write_case(root, "still", False), failed]
         with open(os.path.join(root, "report.json"), "w") as f:
             json.dump({"runs": [], "cases": cases}, f)
         out = os.path.join(root, "figures", "new")  # does not exist yet
@@ -64,7 +66,7 @@ def main():
         assert os.path.getsize(png) > 1000, run.stderr
         import matplotlib.image
         image = matplotlib.image.imread(png)
-        # one panel: the still case is left out, so the figure is one panel wide (4.2 in)
+        # one panel: the still and the failed case are left out, so the figure is one panel wide (4.2 in)
         assert image.shape[1] < 1.5 * image.shape[0] * 4.2 / 3.2, image.shape
         assert image[..., :3].std() > 0.01, "a blank image"
         print("layer_profiles.png drawn with one panel;", run.stderr.strip().replace("\n", "; "))
