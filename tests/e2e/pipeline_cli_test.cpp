@@ -162,7 +162,8 @@ TEST(SweepCommand, ResumeContinuesAKilledRunFromItsCheckpoint) {
       << runs[0];  // its cost is the last segment's scaled to the whole run: 12.5 s for a quarter of the
                    // steps
   std::ifstream in(w.dir / "out" / "report.json");
-  for (const auto& c : nlohmann::json::parse(in)["cases"])
+  const auto report = nlohmann::json::parse(in);  // a loop over parse(in)["cases"] reads a destroyed value
+  for (const auto& c : report["cases"])
     EXPECT_DOUBLE_EQ(c["dem_wall_time"].get<double>(), c["surface_tension"].get<double>() > 0 ? 50.0 : 12.5)
         << c;
   std::ifstream done(killed / "logs" / "run.done");
