@@ -281,7 +281,15 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
   std::vector<const CaseOutcome*> train;
   for (const auto& c : out.cases)
     if (c.spec.role == "train" && c.ok()) train.push_back(&c);
-  const bool calibratable = !train.empty() && (has_dry_train_case(train) || spec.rheology);
+  // calibrate takes an h_max > 0 of every case: one without a flowing layer in its window
+  // failed the whole calibration with "--h-max: expected a number > 0, got 0", naming no case.
+  std::string without_layer;
+  for (const auto* c : train)
+    if (!(*c->h_max_dem > 0.0))
+      without_layer += (without_layer.empty() ? "" : ", ") + c->spec.name() + " (" +
+                       (c->dir / "analysis.json").string() + ")";
+  const bool calibratable =
+      !train.empty() && (has_dry_train_case(train) || spec.rheology) && without_layer.empty();
   if (calibratable) {
     std::vector<std::string> args{run.executable.string(), "calibrate"};
     std::vector<std::string> gamma{"--surface-tension"}, rpm{"--rpm"}, theta{"--theta-deg"}, h_max{"--h-max"};
@@ -313,6 +321,10 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
       return;
     }
     out.calibration_status = "failed (exit " + std::to_string(result.exit_code) + "): " + result.last_error;
+  } else if (!without_layer.empty()) {
+    out.calibration_status = "not run: the train case(s) " + without_layer +
+                             " have h_max = 0, no flowing layer in the analysed window (calibrate needs "
+                             "h_max > 0 of each; a longer run, or test_rpm / test_surface_tension for them)";
   } else {
     out.calibration_status =
         train.empty() ? "no successful train case" : "no dry train case and no rheology file to hold mu(I)";

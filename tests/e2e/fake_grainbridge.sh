@@ -3,7 +3,8 @@
 # subcommand writes the files the pipeline reads, with h_max depending on gamma so that the
 # report's bookkeeping can be checked (model = 1.1 x DEM; no accuracy is tested here); `run` fails for scenes at 25 rpm, and with FAKE_PREDICT_FAILS
 # set `predict` fails at gamma = 0.073 after writing its failure record, as the real one does; with
-# FAKE_ANALYZE_FAILS=GAMMA `analyze` fails at that surface tension; `run --restart`
+# FAKE_ANALYZE_FAILS=GAMMA `analyze` fails at that surface tension, and with FAKE_NO_LAYER=GAMMA
+# it finds no flowing layer there (h_max 0); `run --restart`
 # reports the last quarter of the steps; with FAKE_RUN_SECONDS set `run` takes that long and logs
 # how many runs are alive in running.log. Calls go to calls.log
 # in the directory named by $FAKE_LOG_DIR (default: beside this script).
@@ -28,8 +29,10 @@ case $cmd in
   analyze)
     g=$(arg --surface-tension "$@")
     if [ -n "$FAKE_ANALYZE_FAILS" ] && [ "$g" = "$FAKE_ANALYZE_FAILS" ]; then echo "run failed: no surface" >&2; exit 1; fi
-    awk -v g="$g" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"surface_slope_deg\": %g, \"h_max\": %g, \"h_max_d\": %g, \"C_E\": %g, \"alpha\": 2.1, \"alpha_interval\": [2.0, 2.2]}\n", 32 + 100 * g, 30 + 100 * g, 0.01 + 0.1 * g, 5 + 50 * g, 2 + 10 * g }' > "$out";;
+    layer=1; [ -n "$FAKE_NO_LAYER" ] && [ "$g" = "$FAKE_NO_LAYER" ] && layer=0
+    awk -v g="$g" -v l="$layer" 'BEGIN { printf "{\"repose_angle_deg\": %g, \"surface_slope_deg\": %g, \"h_max\": %g, \"h_max_d\": %g, \"C_E\": %g, \"alpha\": 2.1, \"alpha_interval\": [2.0, 2.2]}\n", 32 + 100 * g, 30 + 100 * g, l * (0.01 + 0.1 * g), l * (5 + 50 * g), 2 + 10 * g }' > "$out";;
   calibrate)  # the rheology names how many fields files it was fitted to, as the real one does
+    if echo " $* " | grep -qE -- ' --h-max( [0-9.e+-]+)* 0 '; then echo "--h-max: expected a number > 0, got 0" >&2; exit 2; fi
     printf '# from %d case(s)\n[rheology]\nmodel = "mu_i"\n' "$(echo "$@" | tr ' ' '\n' | grep -c 'fields.h5$')" > "$out"
     echo '{"mu_s": {"value": 0.38, "interval95": [0.37, 0.39]}}' > "$(arg --json "$@")";;
   predict)

@@ -306,6 +306,27 @@ TEST(SweepCommand, OneDirectoryTakesOnePipelineAtATime) {
   EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out '" + out + "' --resume"), 0) << w.output();
 }
 
+// A train case whose analysis found no flowing layer (h_max 0: a run too short, a slipping bed)
+// cannot be calibrated on. It failed the calibration of every case with calibrate's
+// "--h-max: expected a number > 0, got 0", which named no case; the status now names it.
+TEST(SweepCommand, ATrainCaseWithoutAFlowingLayerIsNamed) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml")
+      << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.073]\nrpm = [30.0]\n";
+  EXPECT_EQ(
+      w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" + (w.dir / "out").string() + "'",
+                    "FAKE_NO_LAYER=0.073"),
+      1)
+      << w.output();  // not predicted: no rheology file to fall back on
+  std::ifstream in(w.dir / "out" / "report.json");
+  const auto report = nlohmann::json::parse(in);
+  const auto status = report["calibration"]["status"].get<std::string>();
+  EXPECT_NE(status.find("gamma0.073_rpm30"), std::string::npos) << status;
+  EXPECT_NE(status.find("h_max = 0"), std::string::npos) << status;
+  EXPECT_EQ(status.find("gamma0_rpm30"), std::string::npos) << status;
+  EXPECT_NE(w.output().find("gamma0.073_rpm30"), std::string::npos) << w.output();
+}
+
 TEST(SweepCommand, ABadSpecIsExitTwoNamingTheKey) {
   Workspace w;
   std::ofstream(w.dir / "spec.toml")
