@@ -235,7 +235,9 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
                                       ? *(from + 1)
                                       : argument_text(steady_window(spec.base_scene, spec.steps).from);
   if (from == cg.end()) cg.insert(cg.end(), {"--from", steady_from});
-  runner.step("coarse-grain", cg, c.dir / "fields.h5");
+  // The run's done file differs for every DEM run, so fields of a run since replaced are not kept
+  // even where the run is another's (a study's levels and blocks share one) and so was not run here.
+  runner.step("coarse-grain", cg, c.dir / "fields.h5", false, {}, {c.dir / "logs" / "run.done"});
   std::vector<std::string> analyze{"analyze",
                                    (c.dir / "fields.h5").string(),
                                    "--out",

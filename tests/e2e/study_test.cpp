@@ -223,6 +223,43 @@ TEST_F(StudySpecTest, ABaseThatIsNoLevelIsNotRunAndNotCalledReused) {
             (std::set<std::string>{"base", "cg_width_d=1"}));
 }
 
+// A study resumed after its scene changed runs the base level's DEM again; the levels and blocks
+// that share that run must coarse-grain it again too. They kept the fields and analyses of the
+// replaced run (their steps' own arguments had not changed) and were compared with the new one.
+TEST_F(StudySpecTest, AResumeAfterTheSceneChangedCoarseGrainsTheSharedRunAgain) {
+  fs::copy_file(fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "e2e" / "fake_grainbridge.sh", dir_ / "fake");
+  fs::permissions(dir_ / "fake", fs::perms::owner_all);
+  const std::string study = "study '" +
+                            spec(
+                                "blocks = 2\n[coarse_grain]\nwidth_d = 1.0\n"
+                                "[[knob]]\nname = \"cg_width_d\"\nlevels = [1.0, 2.0]\n")
+                                .string() +
+                            "' --out '" + (dir_ / "out").string() + "' --exe '" + (dir_ / "fake").string() +
+                            "'";
+  ASSERT_LE(program::run(study, dir_ / "log.txt"), 1) << program::read(dir_ / "log.txt");
+  auto scene = toml::parse_file((dir_ / "tiny.toml").string());
+  scene["particles"].as_table()->insert_or_assign("count", 301);
+  {
+    std::ofstream out(dir_ / "tiny.toml");
+    out << toml::toml_formatter(scene) << "\n";
+  }
+  fs::remove(dir_ / "calls.log");
+  ASSERT_LE(program::run(study + " --resume", dir_ / "log.txt"), 1) << program::read(dir_ / "log.txt");
+  std::set<std::string> coarse_grained;  // the fields files made again
+  std::ifstream calls(dir_ / "calls.log");
+  for (std::string line; std::getline(calls, line);)
+    if (line.rfind("coarse-grain ", 0) == 0) {
+      const auto out = line.find(" --out ");
+      coarse_grained.insert(
+          fs::relative(line.substr(out + 7, line.find(' ', out + 7) - out - 7), dir_ / "out" / "levels"));
+    }
+  for (const char* fields :
+       {"base/cases/gamma0_rpm15/fields.h5", "base/blocks/block0/cases/gamma0_rpm15/fields.h5",
+        "base/blocks/block1/cases/gamma0_rpm15/fields.h5", "cg_width_d=2/cases/gamma0_rpm15/fields.h5",
+        "cg_width_d=2/blocks/block0/cases/gamma0_rpm15/fields.h5"})
+    EXPECT_TRUE(coarse_grained.count(fields)) << fields << " is of the replaced run";
+}
+
 TEST(StudySpecFile, TheShippedStudiesParse) {
   const fs::path studies = fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "studies";
   const auto accuracy = read_study_spec(studies / "accuracy_cost.toml");
