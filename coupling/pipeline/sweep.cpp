@@ -252,6 +252,9 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   // (dry ones have no bridge-force threshold).
   analyze.insert(analyze.end(), {"--frames", (c.dir / "run" / "snapshots.h5").string(), "--from", steady_from,
                                  c.spec.surface_tension > 0.0 ? "--clusters-optional" : "--no-clusters"});
+  // ... and over the fields' window: [coarse_grain] to had ended the fields only.
+  if (const auto to = std::find(cg.begin(), cg.end(), "--to"); to != cg.end() && to + 1 != cg.end())
+    analyze.insert(analyze.end(), {"--to", *(to + 1)});
   analyze.insert(analyze.end(), spec.analyze_options.begin(), spec.analyze_options.end());
   runner.step("analyze", analyze, c.dir / "analysis.json");
   const auto summary = read_json_file(c.dir / "run" / "summary.json");

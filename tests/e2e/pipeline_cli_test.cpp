@@ -108,6 +108,27 @@ std::vector<std::string> called_steps(const Workspace& w) {
   return steps;
 }
 
+// The per-frame angles take the fields' window: with [coarse_grain] to, analyze had read the frames
+// to the end of the run.
+TEST(SweepCommand, TheAnalysisTakesTheCoarseGrainingWindow) {
+  Workspace w;
+  std::ofstream(w.dir / "spec.toml") << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\n"
+                                        "rpm = [30.0]\n[coarse_grain]\nfrom = 0.5\nto = 0.75\n";
+  EXPECT_EQ(w.grainbridge("sweep '" + (w.dir / "spec.toml").string() + "' --out '" +
+                          (w.dir / "out").string() + "'"),
+            0)
+      << w.output();
+  std::ifstream calls(w.dir / "calls.log");
+  int analyses = 0;
+  for (std::string line; std::getline(calls, line);) {
+    if (!line.starts_with("analyze ")) continue;
+    ++analyses;
+    EXPECT_NE(line.find(" --from 0.5 "), std::string::npos) << line;
+    EXPECT_NE(line.find(" --to 0.75"), std::string::npos) << line;
+  }
+  EXPECT_EQ(analyses, 1);
+}
+
 // A prediction made with an earlier calibration is not kept: once the cases that failed analyse
 // on --resume, the calibration is fitted to more cases and every case is predicted with it. Had
 // the other cases kept theirs, the report would mix two rheologies under one file name.

@@ -32,7 +32,12 @@ TEST(WetDrumSlow, StrongLiquidOnSoftGrainsInACentrifugingDrum) {
       "[drum]\nradius = 0.015\ndepth = 0.006\nspeed_rpm = 500.0\nlifters = 4\n"
       "[time]\nsettle = 0.05\n[gravity]\n[guard]\nmax_overlap_ratio = 0.3\n"
       "[liquid]\nsurface_tension = 1.0\n";
-  expect_completed_or_diagnosed(run_drum("drum-gamma-1-E-1e6-Fr-4", toml, 0.5), 1e-2);
+  // A hard case to run, not to refuse: it had passed whether it completed or stopped. It completes
+  // with the bridges squeezing the soft grains to about a fifth of their radius (0.21 on 2026-12-25).
+  const RunReport r = run_drum("drum-gamma-1-E-1e6-Fr-4", toml, 0.5);
+  ASSERT_TRUE(r.completed) << r.diagnostic;
+  expect_completed_or_diagnosed(r, 1e-2);
+  EXPECT_GT(r.max_overlap_ratio, 0.05);
 }
 
 }  // namespace
