@@ -38,3 +38,25 @@ TEST(CalibrateThenPredict, TheCalibratedRheologyFileIsAcceptedByPredict) {
   EXPECT_TRUE(predict == 0 || predict == 1) << "exit " << predict << ": " << read(dir / "predict.txt");
   fs::remove_all(dir);
 }
+
+// A dry case's fields carry no surface_tension attribute (coarse-grain writes one only when given a
+// surface tension): the error says so and what to give, where it had said only "give
+// --surface-tension".
+TEST(CalibrateThenPredict, ADryFieldsFileWithoutSurfaceTensionAsksForZero) {
+  const fs::path dir = fs::temp_directory_path() / ("gb_e2e_calnogamma_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path dry =
+      fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data" / "quick" / "gamma0_rpm10" / "fields.h5";
+  EXPECT_EQ(run("calibrate '" + dry.string() + "' --rpm 10 --theta-deg 32 --out '" +
+                    (dir / "rheology.toml").string() + "'",
+                dir / "calibrate.txt"),
+            2);
+  EXPECT_NE(
+      read(dir / "calibrate.txt")
+          .find("no surface_tension attribute (coarse-grain writes one only with --surface-tension, so a "
+                "dry case's fields have none): give --surface-tension, 0 for a dry case"),
+      std::string::npos)
+      << read(dir / "calibrate.txt");
+  fs::remove_all(dir);
+}
