@@ -40,6 +40,7 @@ void add_check_command(CLI::App& app, int& exit_code) {
   sub->callback([scene_path, &exit_code] {
     const dem::Scene scene = dem::parse_scene(*scene_path);
     for (const auto& w : scene.warnings) std::cerr << "grainbridge: warning: " << w << "\n";
+    dem::check_listed_particles(scene);
     std::cout << dem::resolved_toml(scene) << "\n";
     dem::print_derived_numbers(scene, std::cout);
     std::cout << dem::describe_overlap_guard(scene, !scene.max_overlap_ratio_given) << "\n";

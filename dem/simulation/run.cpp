@@ -455,6 +455,11 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
         << " particle-steps/s\n";
 }
 
+void check_listed_particles(const Scene& scene) {
+  if (scene.packing) return;
+  check_placed_overlaps(Simulation(scene, scene_particles(scene)), scene);
+}
+
 void print_derived_numbers(const Scene& scene, std::ostream& out) {
   const double r_min = scene.min_radius(), r_max = scene.max_radius();
   const Material& m = scene.material;

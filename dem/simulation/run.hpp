@@ -22,6 +22,10 @@ struct RunOptions {
 // summary.json) when it became unstable.
 void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log);
 
+// For `grainbridge check`: listed particles ([[particles.list]]) placed overlapping beyond the guard
+// are the InputError a fresh run gives at t = 0. A generated packing is not built here.
+void check_listed_particles(const Scene& scene);
+
 // Derived numbers printed by `grainbridge check`.
 void print_derived_numbers(const Scene& scene, std::ostream& out);
 

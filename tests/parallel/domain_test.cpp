@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/hdf5.hpp"
@@ -272,15 +273,18 @@ TEST(Failure, AnUnstableRunStopsEveryRankWithOneMessageAndExit1) {
   EXPECT_TRUE(fs::exists(dir / "run" / "summary.json"));
 }
 
-// Two beads placed a whole radius into each other: the placement, not a step, is at fault. It had run step 1
+// Two beads placed a whole radius into each other: the placement, not a step, is at fault, and
+// check says so too. It had run step 1
 // and stopped there as "time step too large, or particles too fast or inserted overlapping", exit 1.
 TEST(Failure, ParticlesPlacedOverlappingAreBadInputOnEveryRankBeforeAnyOutput) {
   const fs::path dir = scratch("placed_overlapping");
   std::ofstream(dir / "overlapping.toml") << bead_row(false);
-  for (const int ranks : {0, 2}) {
-    const fs::path log = dir / ("log" + std::to_string(ranks) + ".txt");
-    const std::string args = "run " + q(dir / "overlapping.toml") + " --out " + q(dir / "run");
-    EXPECT_EQ(ranks == 0 ? program::run(args, log) : program::mpirun(ranks, args, log), 2) << ranks;
+  for (const auto& [ranks, command] : {std::pair{0, "run"}, std::pair{2, "run"}, std::pair{0, "check"}}) {
+    const fs::path log = dir / ("log" + std::to_string(ranks) + command + ".txt");
+    const std::string args = std::string(command) + " " + q(dir / "overlapping.toml") +
+                             (std::string(command) == "run" ? " --out " + q(dir / "run") : "");
+    EXPECT_EQ(ranks == 0 ? program::run(args, log) : program::mpirun(ranks, args, log), 2)
+        << command << ranks;
     const std::string text = program::read(log);
     const auto first = text.find("grainbridge: error: " + (dir / "overlapping.toml").string() +
                                  ": key 'particles': particle 0 at (0, 0, 0) m overlaps 1 of the smaller "
