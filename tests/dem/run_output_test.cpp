@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
+#include "common/file_lock.hpp"
 #include "common/snapshot_layout.hpp"
 #include "dem/simulation/run.hpp"
 #include "dem_test_support.hpp"
@@ -142,6 +144,31 @@ TEST_F(RunOutput, AFreshRunReplacesTheEarlierRunInItsDirectory) {
   EXPECT_EQ(files_starting(dir / "vtk", "particles_"), 2);  // t = 0 and the end
   EXPECT_EQ(lines(dir / "energy.csv").size(), 1u + 3u);
   EXPECT_EQ(h5::File::open(dir / "checkpoint.h5").int_attribute("step"), 1000);  // the end, 0.02 s / 2e-5 s
+}
+
+// A second run into a directory that a run is writing had cleared the first one's files while it
+// ran, both exiting 0. The directory's lock (DIR/.lock, held here as the first run would hold it)
+// refuses it before it touches anything; once the lock is free the run goes ahead.
+TEST_F(RunOutput, ARunIntoADirectoryAnotherRunIsWritingIsRefused) {
+  run(dropped_beads(dir, 0.02));
+  const auto earlier = lines(dir / "energy.csv");
+  {
+    const auto held = FileLock::try_acquire(dir / ".lock", true);
+    ASSERT_TRUE(held);
+    try {
+      run(dropped_beads(dir, 0.04));
+      ADD_FAILURE() << "a run into a locked directory went ahead";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("option --out: " + dir.string() +
+                                           ": another grainbridge run, sweep or study is writing into it"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
+    EXPECT_EQ(lines(dir / "energy.csv"), earlier);
+  }
+  run(dropped_beads(dir, 0.04));
+  EXPECT_GT(lines(dir / "energy.csv").size(), earlier.size());
 }
 
 // A run the guard stops before its first checkpoint leaves none: the earlier run's checkpoint,
