@@ -239,3 +239,36 @@ TEST(ContactStress, FramesWithoutRecordedContactsLeaveTheContactMeansToTheOthers
   EXPECT_EQ(all.parameters.at("blocks"), 3.0);  // one frame per block
   EXPECT_EQ(all.parameters.at("contact_blocks"), 2.0);
 }
+
+// The contact point divides the branch in the ratio of the radii, so for unequal grains the share
+// of a cut contact that stays in the slab is r_i / (r_i + r_j) of the branch, not a half: a small
+// grain inside touching a large one outside keeps f (x) 0.3 branch for radii 0.3 d and 0.7 d,
+// whichever of the two the contact is listed from. A split at the midpoint, or with the radii
+// exchanged, had passed the equal-radii test above.
+TEST(ContactStress, ACutContactBetweenUnequalGrainsKeepsTheInsideGrainsShareOfTheBranch) {
+  const double r_in = 0.3 * d, r_out = 0.7 * d;
+  const Vec3 x_in(2e-3, 2e-3, 3.0e-3), x_out(2.1e-3, 2.2e-3, 0.5e-3);  // only x_in in the core slab
+  const Vec3 force = 0.4 * (x_in - x_out).normalized();                // on the inside grain
+  const Eigen::Matrix3d expected = force * (r_in / (r_in + r_out) * (x_in - x_out)).transpose();
+  for (const bool listed_from_inside : {true, false}) {
+    Frame f;
+    add_particle(f, x_in, r_in, rho_p);
+    add_particle(f, x_out, r_out, rho_p);
+    if (listed_from_inside)
+      add_contact(f, 0, 1, x_in - x_out, force);
+    else
+      add_contact(f, 1, 0, x_out - x_in, -force);
+    cg::CoarseGrainSettings s;
+    s.kernel = cg::KernelType::heaviside;
+    s.width_d = 0.5;
+    s.depth = 6e-3;
+    s.slab = "core";
+    s.fields = {"stress_contact", "boundary_force_outside"};
+    const auto fields = coarse_grain(f, config_for(f, s));
+    for (int a = 0; a < 9; ++a)
+      EXPECT_NEAR(grid_integral(fields, "stress_contact", a), expected(a / 3, a % 3), 1e-15)
+          << "component " << a << (listed_from_inside ? ", listed from inside" : ", listed from outside");
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(grid_integral(fields, "boundary_force_outside", a), force[a], 1e-15) << a;
+  }
+}
