@@ -493,3 +493,36 @@ TEST(Settings, TomlTableIsCheckedKeyByKey) {
       grainbridge::TomlDocument::parse("[coarse_grain]\ncontact_angle_deg = 90.0\n", "a.toml");
   EXPECT_THROW(cg::read_settings(*right_angle.root().table("coarse_grain"), t), grainbridge::InputError);
 }
+
+// The inertial number I = gamma_dot d / sqrt(P / rho_p) and the granular temperature
+// T = tr(sigma_k) / (3 rho) at every point of a random packing, with d the frame's mean diameter
+// and rho_p its grains' density (2500 kg/m^3): the calibration reads mu(I) from these fields, and
+// an I with sqrt(P rho_p), or a T per two directions, had passed every other test.
+TEST(DerivedFields, InertialNumberAndGranularTemperatureFollowTheirDefinitions) {
+  const Frame f = packing_with_contacts(5);
+  double diameter_sum = 0.0;
+  for (const double r : f.radius) diameter_sum += 2.0 * r;
+  const double mean_d = diameter_sum / static_cast<double>(f.size()), rho_p = 2500.0;
+  cg::CoarseGrainSettings s;
+  s.fields = {"density",  "stress_kinetic",  "shear_rate",
+              "pressure", "inertial_number", "granular_temperature"};
+  const auto fields = coarse_grain_frames({f}, config_for(f, s));
+  int inertial = 0, temperature = 0;
+  for (std::size_t g = 0; g < fields.grid.size(); ++g) {
+    const double P = fields.at("pressure").at(g), rate = fields.at("shear_rate").at(g);
+    if (P > 0.0 && std::isfinite(rate)) {
+      const double I = rate * mean_d / std::sqrt(P / rho_p);
+      EXPECT_NEAR(fields.at("inertial_number").at(g), I, 1e-9 * I + 1e-300) << g;
+      ++inertial;
+    }
+    const double rho = fields.at("density").at(g);
+    if (rho > 1e-6 * rho_p) {
+      const auto& k = fields.at("stress_kinetic");
+      const double T = (k.at(g, 0) + k.at(g, 4) + k.at(g, 8)) / (3.0 * rho);
+      EXPECT_NEAR(fields.at("granular_temperature").at(g), T, 1e-9 * std::abs(T) + 1e-15) << g;
+      temperature += T > 1e-3;  // velocities uniform in [-1, 1]^3 m/s: T ~ 1/3 m^2/s^2 where several reach
+    }
+  }
+  EXPECT_GT(inertial, 100);
+  EXPECT_GT(temperature, 100);
+}
