@@ -191,3 +191,36 @@ TEST(PowerLaw, RejectsTooFewOrIdenticalSizes) {
   EXPECT_THROW(fit_power_law(std::vector<std::int64_t>{2, 3, 4}), grainbridge::InputError);
   EXPECT_THROW(fit_power_law(std::vector<std::int64_t>(20, 4)), grainbridge::InputError);
 }
+
+// The force threshold is force_factor gamma r_p with the radius: a contact of 9.9 gamma r_p is left
+// out and one of 10.1 gamma r_p joins. Chains held at 20 gamma r_p alone had not told the radius
+// from the diameter.
+TEST(Clusters, TheForceThresholdIsTenGammaTimesTheRadius) {
+  for (const double factor : {9.9, 10.1}) {
+    PlantedFrame planted;
+    planted.add_particle(0.05 * direction_deg(0.0));
+    planted.add_particle(0.05 * direction_deg(10.0));
+    planted.add_particle(0.05 * direction_deg(20.0));
+    planted.add_contact(0, 1, factor * gamma_liquid * r_p);
+    planted.add_contact(1, 2, factor * gamma_liquid * r_p);
+    const ClusterOptions options{.surface_tension = gamma_liquid, .particle_radius = r_p};
+    const auto clusters = find_clusters(planted.frame, steady_flow(planted.frame, 100), options);
+    EXPECT_EQ(sizes(clusters), factor > 10.0 ? std::vector<std::size_t>{3} : std::vector<std::size_t>{})
+        << factor << " gamma r_p";
+  }
+}
+
+// The standard error of alpha is 1 / sqrt(n_tail I(alpha)), I = d^2 ln zeta(alpha, n_min) / d alpha^2
+// the Fisher information of one size in the tail: the sizes below n_min carry none. An error over
+// all the sizes had passed the test of the interval, whose fit kept them all.
+TEST(PowerLaw, ErrorOfAlphaCountsTheTailAlone) {
+  auto sample = power_law_sample(2.2, 6, 1500, 11);
+  for (int k = 0; k < 600; ++k) sample.push_back(1 + k % 5);  // flat below n_min = 6: off the law
+  const auto fit = fit_power_law(sample);
+  ASSERT_LT(fit.tail_count, fit.sample_count);
+  const double h = 1e-3, q = static_cast<double>(fit.n_min);
+  const auto ln_zeta = [&](double s) { return std::log(hurwitz_zeta(s, q)); };
+  const double fisher =
+      (ln_zeta(fit.alpha + h) - 2.0 * ln_zeta(fit.alpha) + ln_zeta(fit.alpha - h)) / (h * h);
+  EXPECT_NEAR(fit.alpha_error * std::sqrt(static_cast<double>(fit.tail_count) * fisher), 1.0, 1e-6);
+}
