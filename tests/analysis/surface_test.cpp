@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -225,4 +226,28 @@ TEST(FlowRegions, ALayerUnderAPlugThatSlidesDownhillCountsAndOneUnderTheTurningB
   EXPECT_TRUE(find_flow_regions(g, surface, eps, options).interface.empty());  // no velocity: no plug test
   EXPECT_THROW(find_flow_regions(g, surface, eps, options, std::vector<double>(g.size())),
                grainbridge::InputError);
+}
+
+// The bed's solid fraction is the given percentile of the non-empty cells, ranked from 0 (the
+// least) to 1 (the most): the 0.9 percentile of eleven values 0.1 .. 1.1 is the tenth, 1.0; empty
+// and non-finite cells do not count. A rank over half the cells had passed, the tests giving the
+// bed value explicitly.
+TEST(FreeSurface, BedSolidFractionIsThePercentileOfTheFilledCells) {
+  std::vector<double> phi{0.0, std::numeric_limits<double>::quiet_NaN(), 0.0};
+  for (int k = 11; k >= 1; --k) phi.push_back(0.1 * k);
+  EXPECT_NEAR(bed_solid_fraction(phi, 0.9), 1.0, 1e-15);
+  EXPECT_NEAR(bed_solid_fraction(phi, 0.5), 0.6, 1e-15);
+  EXPECT_NEAR(bed_solid_fraction(phi, 0.0), 0.1, 1e-15);
+  EXPECT_NEAR(bed_solid_fraction(phi, 1.0), 1.1, 1e-15);
+}
+
+// Along the interface normal the flow depth runs to the first crossing of the surface: where the
+// normal meets the surface polyline twice (a surface that folds over, or a piece of it above the
+// layer), the nearer one counts. The farther one had passed, the tests' surfaces being straight.
+TEST(FlowDepth, RunsToTheNearestCrossingOfTheSurface) {
+  const Polyline folded{{-1.0, 1.0}, {1.0, 1.0}, {1.0, 3.0}, {-1.0, 3.0}};
+  const auto h = ray_crossing(folded, Point2(0.0, 0.0), Point2(0.0, 1.0));
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(*h, 1.0, 1e-15);
+  EXPECT_FALSE(ray_crossing(folded, Point2(0.0, 0.0), Point2(0.0, -1.0)));  // nothing below
 }
