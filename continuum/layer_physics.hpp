@@ -22,6 +22,8 @@ class LayerPhysics {
  public:
   // cohesion_fraction scales kappa (continuation 0 -> 1); chi as given (continuation 0 -> chi).
   LayerPhysics(const LayerProblem& problem, double cohesion_fraction, double chi);
+  // It keeps a reference to the problem: a temporary would leave it dangling.
+  LayerPhysics(LayerProblem&& problem, double cohesion_fraction, double chi) = delete;
 
   double flux(double s, double h) const { return bed_.layer_flux(s, h); }
   double basal_friction_for_flux(double q, double h) const;
