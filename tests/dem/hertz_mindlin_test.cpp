@@ -246,6 +246,18 @@ TEST(RollingResistance, EpsdDampingActsBelowTheCapOnly) {
   EXPECT_NEAR(-at_cap.y(), 0.001 * k.r_eff * h.force, 1e-12 * 0.001 * k.r_eff * h.force);
 }
 
+// EPSD's I_r = 1.4 I'_i I'_j / (I'_i + I'_j), I' = m r^2 (section 5): an equal pair turns
+// against each other with half a wall contact's 1.4 m r^2, and a partner far heavier than the
+// grain is a wall. The dashpot eta_r 2 sqrt(I_r k_r) scales with it; the unit test above takes
+// I_r as given, so a wrong constant here would change every pair's rolling damping unseen.
+TEST(RollingResistance, EpsdInertiaOfAPairIsHalfAWallsAndAHeavyPartnerIsAWall) {
+  const double m = bead_mass, i_wall = 1.4 * m * r1 * r1;
+  EXPECT_NEAR(rolling_inertia(m, r1, m, r1), 0.5 * i_wall, 1e-14 * i_wall);
+  EXPECT_NEAR(rolling_inertia(m, r1, 1e12 * m, r1), i_wall, 1e-10 * i_wall);
+  // A partner of twice the radius and eight times the mass: I'_j = 32 I'_i.
+  EXPECT_NEAR(rolling_inertia(m, r1, 8.0 * m, 2.0 * r1), 32.0 / 33.0 * i_wall, 1e-14 * i_wall);
+}
+
 TEST(RollingResistance, SpringThenCapAndNoTwistingTorqueRR3) {
   const Material rough = material(6e10, 0.25, 2460, 0.9, 0.5, 0.001);
   const ContactParameters p = contact_parameters(rough, rough);
