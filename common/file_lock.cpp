@@ -37,4 +37,13 @@ FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+FileLock lock_output_directory(const std::filesystem::path& out, bool exclusive, const std::string& holders,
+                               const std::string& hint) {
+  const std::filesystem::path file = out / ".lock";
+  if (auto lock = FileLock::try_acquire(file, exclusive)) return std::move(*lock);
+  throw InputError("option --out: " + out.string() + ": another grainbridge " + holders +
+                   " is writing into it (it holds " + file.string() +
+                   "); wait until it has ended, or give another --out" + hint);
+}
+
 }  // namespace grainbridge

@@ -3,6 +3,7 @@
 // process ends: what keeps two processes from writing into one output directory at once.
 #include <filesystem>
 #include <optional>
+#include <string>
 
 namespace grainbridge {
 
@@ -22,5 +23,12 @@ class FileLock {
   explicit FileLock(int fd) : fd_(fd) {}
   int fd_ = -1;
 };
+
+// The lock of a process writing into the output directory `out` (which must exist), on
+// `out`/.lock: exclusive, or shared with the other shared holders (a sweep's case tasks). An
+// InputError naming `out` when `holders` ("run, sweep or study") hold it in the way; `hint` ends
+// the message.
+FileLock lock_output_directory(const std::filesystem::path& out, bool exclusive, const std::string& holders,
+                               const std::string& hint = "");
 
 }  // namespace grainbridge

@@ -9,13 +9,9 @@ namespace fs = std::filesystem;
 OutputLock::OutputLock(const fs::path& out, const std::string& only_case) {
   fs::create_directories(out);
   const bool task = !only_case.empty();
-  directory_ = FileLock::try_acquire(out / ".lock", !task);
-  if (!directory_)
-    throw InputError("option --out: " + out.string() + ": another grainbridge " +
-                     (task ? std::string("run, sweep or study") : "run, sweep, study or case task") +
-                     " is writing into it (it holds " + (out / ".lock").string() +
-                     "); wait until it has ended, or give another --out" +
-                     (task ? "" : " (the --only-case tasks of one sweep run side by side)"));
+  directory_ =
+      lock_output_directory(out, !task, task ? "run, sweep or study" : "run, sweep, study or case task",
+                            task ? "" : " (the --only-case tasks of one sweep run side by side)");
   if (!task) return;
   const fs::path case_lock = out / "cases" / only_case / ".lock";
   fs::create_directories(case_lock.parent_path());

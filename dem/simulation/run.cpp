@@ -359,12 +359,7 @@ void run_scene(const Scene& scene, const RunOptions& options, std::ostream& log)
   std::optional<FileLock> lock;  // held to the end: a second run into `out` would clear this one's files
   on_rank_0_for_all(comm, [&] {
     std::filesystem::create_directories(out);
-    lock = FileLock::try_acquire(out / ".lock", true);
-    if (!lock)
-      throw InputError("option --out: " + out.string() +
-                       ": another grainbridge run, sweep or study is writing "
-                       "into it (it holds " +
-                       (out / ".lock").string() + "); wait until it has ended, or give another --out");
+    lock = lock_output_directory(out, true, "run, sweep or study");
     if (!resumed) clear_earlier_run(out, log);
     write_text_atomically(out / "resolved.toml", resolved);
     snapshots.emplace(out / "snapshots.h5", resolved, resumed, resumed ? sim.steps() : -1, origin);
