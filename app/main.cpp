@@ -1,11 +1,28 @@
 // grainbridge: wet granular flow in rotating drums, from DEM to a continuum prediction.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "dem/parallel/communicator.hpp"
+
+namespace {
+
+// CLI11 reads a first word that names no command as a stray argument and asks for a subcommand.
+std::optional<std::string> unknown_command(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  const std::string word = argv[1];
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == word) return std::nullopt;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return "'" + word + "' is not a command; the commands are " + names + " (grainbridge --help)";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace grainbridge;
@@ -48,6 +65,10 @@ int main(int argc, char** argv) {
                    "start other commands without mpirun\n";
     return 2;
   }
+  if (const auto unknown = unknown_command(app, argc, argv)) {
+    if (comm.rank() == 0) std::cerr << "grainbridge: error: " << *unknown << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +84,11 @@ int main(int argc, char** argv) {
     return fail("run failed: ", e, 1);
   } catch (const std::exception& e) {
     return fail("internal error: ", e, 1);
+  }
+  // A result printed into a full disk or a closed pipe is lost: that is a failed run, not a success.
+  if (!(std::cout << std::flush)) {
+    std::cerr << "grainbridge: run failed: could not write to standard output\n";
+    return 1;
   }
   return exit_code;
 }
