@@ -115,14 +115,31 @@ FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& su
   return regions;
 }
 
+namespace {
+
+// The index of the first point of each piece: a step steeper than max_step_slope starts a new one.
+std::vector<std::size_t> piece_of_each_point(const Polyline& interface, double max_step_slope) {
+  std::vector<std::size_t> piece(interface.size(), 0);
+  for (std::size_t k = 1; k < interface.size(); ++k) {
+    const Point2 step = interface[k] - interface[k - 1];
+    piece[k] = std::abs(step.y()) > max_step_slope * std::abs(step.x()) ? k : piece[k - 1];
+  }
+  return piece;
+}
+
+}  // namespace
+
 FlowDepth measure_flow_depth(const Polyline& interface, const Polyline& surface, double mean_diameter,
                              const FlowDepthOptions& options) {
   FlowDepth depth;
   const double half_segment = 0.5 * options.segment_length_d * mean_diameter;
-  for (const auto& station : interface) {
+  const auto piece = piece_of_each_point(interface, options.max_step_slope);
+  for (std::size_t s = 0; s < interface.size(); ++s) {
+    const Point2& station = interface[s];
     Polyline segment;
-    for (const auto& p : interface)
-      if (std::abs(p.x() - station.x()) <= half_segment) segment.push_back(p);
+    for (std::size_t k = 0; k < interface.size(); ++k)
+      if (piece[k] == piece[s] && std::abs(interface[k].x() - station.x()) <= half_segment)
+        segment.push_back(interface[k]);
     const auto tangent = fit_line(segment);
     if (!tangent) continue;
     const Point2 normal = Point2(-tangent->slope, 1.0).normalized();  // points up, into the layer

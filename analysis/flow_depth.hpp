@@ -52,6 +52,11 @@ FlowRegions find_flow_regions(const coarse_grain::Grid& grid, const Polyline& su
 
 struct FlowDepthOptions {
   double segment_length_d = 10.0;  // local interface segment, in mean diameters
+  // A step between neighbouring interface points steeper than this (|dy| / |dx|; 6 is 80.5 deg, the
+  // free surface's bound, FreeSurfaceOptions::max_jump_cells) separates two pieces of the interface:
+  // a segment fitted across it tilts the normal towards the horizontal, and the ray then runs far
+  // along the layer (a wet medium drum read h = 63 d in a 48 d drum).
+  double max_step_slope = 6.0;
 };
 
 struct FlowDepth {
@@ -61,7 +66,8 @@ struct FlowDepth {
 };
 
 // h at each interface station: distance from the interface to the free surface along the normal
-// of the least-squares line through the interface points within +- segment/2 of the station.
+// of the least-squares line through the interface points within +- segment/2 of the station, on
+// the station's piece of the interface.
 FlowDepth measure_flow_depth(const Polyline& interface, const Polyline& surface, double mean_diameter,
                              const FlowDepthOptions& options = {});
 

@@ -101,7 +101,8 @@ json parameters_json(const analysis::DrumAnalysisOptions& o) {
           {"shear_frame", analysis::shear_frame_name(o.shear_frame)},
           {"shear_band_fraction", o.interface.shear_band_fraction},
           {"max_skin_depth_d", o.max_skin_depth_d},
-          {"segment_length_d", o.depth.segment_length_d}};
+          {"segment_length_d", o.depth.segment_length_d},
+          {"max_step_slope", o.depth.max_step_slope}};
 }
 
 // The report's numbers within what a drum analysis can give: an angle in [0, 90] deg, depths,

@@ -155,6 +155,27 @@ TEST(FlowDepth, IsMeasuredPerpendicularToTheLocalInterface) {
   EXPECT_NEAR(depth.h_max, h_max, 0.1 * d);
 }
 
+// An interface that drops (a column run where the layer was read one diameter thick, beside
+// columns 15 d deeper) is two pieces: a normal fitted across the jump leans towards the horizontal
+// and its ray runs far along a steep surface. Each station measures its own piece's depth.
+TEST(FlowDepth, AnInterfaceThatJumpsIsMeasuredPieceByPiece) {
+  const double slope = std::tan(rad(55.0)), shallow = 1 * d, deep = 16 * d;
+  Polyline surface, interface;
+  for (int k = -80; k <= 80; ++k) surface.emplace_back(0.5 * d * k, slope * 0.5 * d * k);
+  for (int k = -40; k <= 40; ++k) {  // the surface reaches past each station's normal
+    const double x = 0.5 * d * k;
+    const double depth = k < 0 ? shallow : deep;
+    interface.emplace_back(x, slope * x - depth / std::cos(rad(55.0)));
+  }
+  const auto depth = measure_flow_depth(interface, surface, d);
+  ASSERT_EQ(depth.profile.size(), interface.size());
+  for (const auto& p : depth.profile) EXPECT_NEAR(p.y(), p.x() < 0.0 ? shallow : deep, 1e-9 * d) << p.x();
+  EXPECT_NEAR(depth.h_max, deep, 1e-9 * d);
+  // With the pieces joined the stations near the jump lean and read the layer many times deeper.
+  const auto joined = measure_flow_depth(interface, surface, d, {.max_step_slope = 1e9});
+  EXPECT_GT(joined.h_max, 2.0 * deep);
+}
+
 TEST(FlowRegions, SplitsThePlugFromTheShearBand) {
   const Grid g = drum_section();
   const Curve surface_line = [](double) { return 0.0; };
