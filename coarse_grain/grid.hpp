@@ -10,6 +10,10 @@ namespace grainbridge::coarse_grain {
 
 using Vec3 = Eigen::Vector3d;
 
+// The most points a grid may have (1.6 GB a field of doubles): beyond it a grid is refused as bad
+// input before any memory is taken.
+inline constexpr double max_grid_points = 2e8;
+
 struct Grid {
   Vec3 origin = Vec3::Zero();   // lower corner (m)
   Vec3 spacing = Vec3::Ones();  // cell size (m)

@@ -13,8 +13,6 @@ namespace grainbridge::coarse_grain {
 
 namespace {
 
-constexpr double max_grid_points = 2e8;
-
 double default_width_d(KernelType kernel) {
   switch (kernel) {
     case KernelType::gauss:

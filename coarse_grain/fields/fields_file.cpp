@@ -63,6 +63,25 @@ void read_axis(const h5::Location& grid_group, int axis, Grid& grid) {
   grid.origin[axis] = x.front() - 0.5 * spacing;
 }
 
+// A spacing of zero or below, or an origin that is not finite, had passed to the analysis, which
+// then crashed fitting a surface that ran backwards (spacing < 0) or named the wrong cause (= 0).
+double grid_attribute(const h5::Location& root, const std::string& name, bool positive) {
+  const double v = root.double_attribute(name);
+  if (std::isfinite(v) && (!positive || v > 0.0)) return v;
+  std::ostringstream what;
+  what << "attribute '" << name << "' = " << v << ": expected a finite number" << (positive ? " > 0" : "");
+  root.fail(what.str());
+}
+
+// Bounded as a 64-bit number before it becomes an int, whose cast beyond INT_MAX is undefined.
+int cell_count(const h5::Location& root, int axis) {
+  const std::string name = std::string("n_") + axis_names[axis];
+  const std::int64_t n = root.int_attribute(name);
+  if (n < 1 || static_cast<double>(n) > max_grid_points)
+    root.fail("attribute '" + name + "' = " + std::to_string(n) + ": expected a count from 1 to 2e8");
+  return static_cast<int>(n);
+}
+
 // The grid from the attributes this project writes, or else from the cell-centre coordinates
 // alone (files written by other tools, e.g. h5py): as many resolved dimensions as axis datasets.
 Grid read_grid(const h5::Location& root) {
@@ -79,13 +98,17 @@ Grid read_grid(const h5::Location& root) {
   grid.resolved_dimensions = static_cast<int>(root.int_attribute("resolved_dimensions"));
   if (grid.resolved_dimensions < 1 || grid.resolved_dimensions > 3)
     root.fail("attribute 'resolved_dimensions': expected 1, 2 or 3");
+  double points = 1.0;
   for (int a = 0; a < 3; ++a) {
-    grid.origin[a] = root.double_attribute(std::string("origin_") + axis_names[a]);
-    grid.spacing[a] = root.double_attribute(std::string("spacing_") + axis_names[a]);
-    grid.n[a] = static_cast<int>(root.int_attribute(std::string("n_") + axis_names[a]));
-    if (grid.n[a] < 1)
-      root.fail(std::string("attribute 'n_") + axis_names[a] + "': expected a positive count");
+    grid.origin[a] = grid_attribute(root, std::string("origin_") + axis_names[a], false);
+    grid.spacing[a] = grid_attribute(root, std::string("spacing_") + axis_names[a], true);
+    grid.n[a] = cell_count(root, a);
+    points *= grid.n[a];
   }
+  if (points > max_grid_points)
+    root.fail("attributes 'n_x', 'n_y', 'n_z': " + std::to_string(grid.n[0]) + " x " +
+              std::to_string(grid.n[1]) + " x " + std::to_string(grid.n[2]) +
+              " points; expected at most 2e8, as the coarse-grainer writes");
   return grid;
 }
 

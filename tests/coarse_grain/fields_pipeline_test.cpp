@@ -316,6 +316,41 @@ TEST(FieldsFile, AttributesOutOfTheirRangeAreRefusedNamingThem) {
   EXPECT_EQ(refusal("z_min", -1.0), "read without an error");
 }
 
+// The grid attributes: a spacing of zero or below or an origin that is not finite is refused
+// naming the attribute, as are counts that are not ones a grid can have. A negative spacing_x had
+// crashed the analysis, which fitted its slopes over a surface running backwards.
+TEST(FieldsFile, GridAttributesOutOfTheirRangeAreRefusedNamingThem) {
+  const Frame f = packing_with_contacts(6);
+  const auto good = coarse_grain_frames({f}, config_for(f, cg::CoarseGrainSettings{}));
+  const auto refusal = [&](const std::function<void(cg::Grid&)>& spoil) {
+    auto fields = good;
+    spoil(fields.grid);
+    const auto path = temp_path("spoilt_grid.h5");
+    cg::write_fields(fields, path);
+    std::string outcome = "read without an error";
+    try {
+      cg::read_fields(path);
+    } catch (const grainbridge::InputError& e) {
+      outcome = e.what();
+    }
+    std::filesystem::remove(path);
+    return outcome;
+  };
+  EXPECT_EQ(refusal([](cg::Grid&) {}), "read without an error");
+  const std::string negative = refusal([](cg::Grid& g) { g.spacing.x() = -g.spacing.x(); });
+  EXPECT_NE(negative.find("spoilt_grid.h5: /fields: attribute 'spacing_x' = -"), std::string::npos)
+      << negative;
+  EXPECT_NE(negative.find("expected a finite number > 0"), std::string::npos) << negative;
+  EXPECT_NE(refusal([](cg::Grid& g) { g.spacing.y() = 0.0; }).find("attribute 'spacing_y' = 0: expected"),
+            std::string::npos);
+  EXPECT_NE(refusal([](cg::Grid& g) { g.spacing.z() = std::nan(""); }).find("'spacing_z' = nan"),
+            std::string::npos);
+  EXPECT_NE(refusal([](cg::Grid& g) { g.origin.x() = INFINITY; }).find("'origin_x' = inf: expected a finite"),
+            std::string::npos);
+  EXPECT_NE(refusal([](cg::Grid& g) { g.n[2] = 0; }).find("attribute 'n_z' = 0: expected a count from 1"),
+            std::string::npos);
+}
+
 // The contact_angle attribute (rad) takes the range of every contact angle, [0, 90) degrees: a
 // file edited or written elsewhere with 90 degrees or more had been read as it was.
 TEST(FieldsFile, AContactAngleOutsideZeroToNinetyDegreesIsRefusedOnRead) {
