@@ -1,22 +1,30 @@
 #include "analysis/clusters.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 
+#include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
 
 namespace grainbridge::analysis {
 
 coarse_grain::Grid mean_velocity_grid(const coarse_grain::Grid& area, double cell) {
   if (!(cell > 0.0)) throw InputError("mean velocity grid: expected a cell size > 0 m");
+  std::array<double, 2> count{};
+  for (int a = 0; a < 2; ++a) count[a] = std::max(1.0, std::round(area.spacing[a] * area.n[a] / cell));
+  std::ostringstream then;
+  then << " of " << cell << " m over the fields' " << area.spacing[0] * area.n[0] << " x "
+       << area.spacing[1] * area.n[1] << " m; expected a larger --velocity-cell-d";
+  coarse_grain::check_grid_points(count, "--velocity-cell-d: the local mean velocity grid ", then.str());
   coarse_grain::Grid g = area;
   for (int a = 0; a < 2; ++a) {
-    const double length = area.spacing[a] * area.n[a];
-    g.n[a] = std::max(1, static_cast<int>(std::round(length / cell)));
-    g.spacing[a] = length / g.n[a];
+    g.n[a] = static_cast<int>(count[a]);
+    g.spacing[a] = area.spacing[a] * area.n[a] / g.n[a];
   }
   return g;
 }

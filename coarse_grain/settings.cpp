@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 
@@ -84,27 +85,17 @@ Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& h
   } else {
     r_lo = coordinates.resolve_point(lo), r_hi = coordinates.resolve_point(hi);
   }
-  // The counts are bounded in floating point before they become ints: the cast of a count beyond
-  // INT_MAX (a spacing far below the extent, or a coordinate of 1e300) is undefined and came out
-  // as a single cell, a grid of garbage instead of this error. A NaN count fails the bound too.
   std::array<double, 3> count{1.0, 1.0, 1.0};
-  double points = 1.0;
   for (int a = 0; a < dim; ++a) {
     const double cells = std::ceil((r_hi[a] - r_lo[a] + 2.0 * margin) / spacing);
     count[a] = cells < 1.0 ? 1.0 : cells;
-    points *= count[a];
   }
-  if (!(points <= max_grid_points)) {
-    std::ostringstream what;
-    what << "grid spacing: the grid would have more than 2e8 points: " << count[0];
-    for (int a = 1; a < dim; ++a) what << " x " << count[a];
-    what << " cells of " << spacing << " m over";
-    for (int a = 0; a < dim; ++a) what << (a ? ", " : " ") << r_lo[a] << " .. " << r_hi[a] << " m";
-    what << " (the particles' bounding box) plus " << margin
-         << " m on each side; give a coarser --spacing or --width, or look for particles far away in "
-            "the input";
-    throw InputError(what.str());
-  }
+  std::ostringstream then;
+  then << " of " << spacing << " m over";
+  for (int a = 0; a < dim; ++a) then << (a ? ", " : " ") << r_lo[a] << " .. " << r_hi[a] << " m";
+  then << " (the particles' bounding box) plus " << margin
+       << " m on each side; give a coarser --spacing or --width, or look for particles far away in the input";
+  check_grid_points({count.data(), static_cast<std::size_t>(dim)}, "grid spacing: the grid ", then.str());
   for (int a = 0; a < dim; ++a) {
     grid.origin[a] = r_lo[a] - margin;
     grid.spacing[a] = spacing;
@@ -116,6 +107,23 @@ Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& h
     grid.origin.y() = -0.5 * coordinates.line().strip_width,
     grid.spacing.y() = coordinates.line().strip_width;
   return grid;
+}
+
+void check_grid_points(std::span<const double> counts, const std::string& what, const std::string& then) {
+  double points = 1.0;
+  for (const double n : counts) points *= n;
+  if (points <= max_grid_points) return;
+  const auto whole = [](double n) {  // counts in full, not as 2e+07; a count of 1e300 in exponent form
+    std::ostringstream s;
+    if (n < 1e15) s << std::fixed << std::setprecision(0);
+    s << n;
+    return s.str();
+  };
+  std::ostringstream message;
+  message << what << "would have more than 2e8 points: " << whole(counts[0]);
+  for (std::size_t a = 1; a < counts.size(); ++a) message << " x " << whole(counts[a]);
+  message << " cells" << then;
+  throw InputError(message.str());
 }
 
 CoarseGrainConfig resolve(const CoarseGrainSettings& s, const FrameSummary& summary) {

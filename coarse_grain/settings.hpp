@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,13 @@ CoarseGrainConfig resolve(const CoarseGrainSettings& settings, const FrameSummar
 // A grid of the given spacing for the coordinates, covering [lo, hi] (space) widened by margin.
 Grid covering_grid(const Coordinates& coordinates, const Vec3& lo, const Vec3& hi, double margin,
                    double spacing);
+
+// Throws InputError(`what` + "would have more than 2e8 points: N x M cells" + `then`)
+// unless a grid of these cell counts per axis has at most max_grid_points points. The counts stay
+// in floating point until they are bounded: the cast of a count beyond INT_MAX (a spacing far below
+// the extent, or a coordinate of 1e300) is undefined and came out as a single cell, a grid of
+// garbage instead of this error. A NaN count fails the bound too.
+void check_grid_points(std::span<const double> counts, const std::string& what, const std::string& then);
 
 // Reads the keys of a [coarse_grain] table into settings (unknown keys are errors).
 void read_settings(const TomlTable& table, CoarseGrainSettings& settings);

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "analysis/power_law.hpp"
@@ -107,6 +109,26 @@ TEST(Clusters, NeedTheMeanVelocityOverAtLeastTheRequiredFrames) {
   EXPECT_THROW(find_clusters(planted.frame, steady_flow(planted.frame, 99), options),
                grainbridge::InputError);
   EXPECT_NO_THROW(find_clusters(planted.frame, steady_flow(planted.frame, 100), options));
+}
+
+// A cell far below the fields' extent is refused as the coarse-grainer refuses a grid beyond 2e8
+// points, naming the option and the counts: --velocity-cell-d 1e-6 had ended analyze in bad_alloc.
+TEST(CellMeanVelocity, AGridOfMoreThan2e8CellsIsRefusedNamingTheOption) {
+  grainbridge::coarse_grain::Grid area;
+  area.n = {40, 20, 1};
+  area.spacing = Vec3(1e-3, 1e-3, 5e-3);
+  const auto coarse = mean_velocity_grid(area, 2e-3);
+  EXPECT_EQ(coarse.n, (std::array<int, 3>{20, 10, 1}));
+  try {
+    mean_velocity_grid(area, 2e-9);
+    ADD_FAILURE() << "a grid of 2e7 x 1e7 cells accepted";
+  } catch (const grainbridge::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--velocity-cell-d: the local mean velocity grid would have more than 2e8 points: "
+                        "20000000 x 10000000 cells"),
+              std::string::npos)
+        << what;
+  }
 }
 
 TEST(Clusters, AreLocatedBelowTheSurfaceAndInTheShearBand) {
