@@ -154,6 +154,9 @@ Frame to_frame(const DumpBlock& b, TextLines& lines, const ReadOptions& options)
       throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) + ": column '" +
                        (c.radius ? "radius" : "diameter") + "': expected a positive value");
     f.radius.push_back(radius);
+    if (c.mass && !(b.at(r, *c.mass) > 0))
+      throw InputError(lines.file() + ":" + std::to_string(b.first_row_line + r) +
+                       ": column 'mass': expected a positive value");
     f.mass.push_back(c.mass ? b.at(r, *c.mass)
                             : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * *options.density);
   }

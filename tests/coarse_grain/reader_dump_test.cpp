@@ -172,6 +172,13 @@ TEST(DumpReader, BadValuesNameTheRowLine) {
   expect_input_error("negative.dump",
                      header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 -1 1\n",
                      ":6: column 'radius': expected a positive value");
+  // A mass of zero or below had been coarse-grained into a density of zero or below.
+  expect_input_error("zero_mass.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 0\n",
+                     ":6: column 'mass': expected a positive value");
+  expect_input_error("negative_mass.dump",
+                     header + "ITEM: ATOMS id x y z vx vy vz radius mass\n1 0 0 0 0 0 0 1 -2e-6\n",
+                     ":6: column 'mass': expected a positive value");
   expect_input_error("truncated.dump", header + "ITEM: ATOMS id x y z vx vy vz radius mass\n", "truncated");
   expect_input_error(
       "duplicate.dump",
