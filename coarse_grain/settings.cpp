@@ -34,6 +34,18 @@ double in_metres(const std::optional<double>& metres, const std::optional<double
   return *diameters * d;
 }
 
+// The averaging slab z0 .. z1 and the settings it came from, for a message.
+std::string slab_from(const CoarseGrainSettings& s, double z0, double z1) {
+  std::string from = s.z_min && s.z_max ? "--z-min/--z-max"
+                     : s.z_min          ? "--z-min"
+                     : s.z_max          ? "--z-max"
+                     : s.slab == "core" ? "--slab core"
+                     : s.depth          ? "--depth"
+                                        : "the particles' z extent";
+  if (s.z_min || s.z_max) from += " (z_min/z_max in a --config file)";
+  return from + ": the averaging slab z = " + format_number(z0) + " .. " + format_number(z1) + " m";
+}
+
 Coordinates make_coordinates(const CoarseGrainSettings& s, const FrameSummary& summary, double d) {
   double z0 = s.depth ? 0.0 : summary.extent_lo.z(), z1 = s.depth ? *s.depth : summary.extent_hi.z();
   if (s.slab == "core")
@@ -43,7 +55,15 @@ Coordinates make_coordinates(const CoarseGrainSettings& s, const FrameSummary& s
   if (s.z_min) z0 = *s.z_min;
   if (s.z_max) z1 = *s.z_max;
   if (!(z1 > z0))
-    throw InputError("averaging slab: z_max must exceed z_min (the core slab needs a depth above 4 d)");
+    throw InputError(slab_from(s, z0, z1) + ": expected " +
+                     (s.z_min || s.z_max ? std::string("z_max above z_min")
+                                         : "a depth T above 4 d = " + format_number(4.0 * d) +
+                                               " m for the core slab |z - T/2| < T/2 - 2 d"));
+  // Selected by their centres: a slab that misses every centre gave a fields file of empty cells.
+  if (s.coordinates != CoordinateKind::xyz && (z0 > summary.hi.z() || z1 < summary.lo.z()))
+    throw InputError(slab_from(s, z0, z1) +
+                     " holds no particle centre, which lie at z = " + format_number(summary.lo.z()) + " .. " +
+                     format_number(summary.hi.z()) + " m; expected a slab that overlaps them");
   return Coordinates(s.coordinates, z0, z1, s.line);
 }
 

@@ -493,6 +493,42 @@ TEST(Settings, DefaultsFollowTheMeanDiameter) {
   EXPECT_DOUBLE_EQ(c2.coordinates.z_max(), 15 * d - 2 * mean_d);
 }
 
+// A slab that misses every particle centre is refused naming the options and the centres' z
+// range (it had written a fields file of empty cells); an inverted slab names its options too.
+TEST(Settings, ASlabWithoutParticlesOrInvertedIsRefusedNamingItsOptions) {
+  const Frame f = random_frame(50, Vec3::Zero(), Vec3(10 * d, 8 * d, 4 * d), 9, d / 2);
+  const auto refusal = [&](const cg::CoarseGrainSettings& s) {
+    try {
+      config_for(f, s);
+    } catch (const grainbridge::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  cg::CoarseGrainSettings above;
+  above.z_min = 1.0, above.z_max = 2.0;
+  const std::string empty = refusal(above);
+  EXPECT_NE(empty.find("--z-min/--z-max (z_min/z_max in a --config file): the averaging slab z = 1 .. 2 m "
+                       "holds no particle centre, which lie at z = "),
+            std::string::npos)
+      << empty;
+  cg::CoarseGrainSettings inverted;
+  inverted.z_min = 0.01, inverted.z_max = 0.0;
+  EXPECT_NE(refusal(inverted).find("--z-min/--z-max (z_min/z_max in a --config file): the averaging slab "
+                                   "z = 0.01 .. 0 m: expected z_max above z_min"),
+            std::string::npos)
+      << refusal(inverted);
+  cg::CoarseGrainSettings shallow;
+  shallow.depth = 3 * d, shallow.slab = "core";
+  EXPECT_NE(refusal(shallow).find("--slab core: the averaging slab"), std::string::npos) << refusal(shallow);
+  cg::CoarseGrainSettings below;
+  below.z_max = 2 * d;  // part of the packing
+  EXPECT_EQ(refusal(below), "accepted");
+  cg::CoarseGrainSettings everywhere = above;
+  everywhere.coordinates = cg::CoordinateKind::xyz;  // no slab selection in 3D
+  EXPECT_EQ(refusal(everywhere), "accepted");
+}
+
 // A grid too fine for the extent, or an extent of 1e300 m, has a point count far beyond int:
 // both are refused as too many points, not wrapped into a one-cell grid of garbage.
 TEST(Settings, GridCountsBeyondIntAreRefusedNotWrapped) {
