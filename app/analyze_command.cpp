@@ -480,7 +480,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
       ->check(positive());
   add_analysis_options(sub, *o);
   sub->callback([o, &exit_code] {
-    check_file_path(o->out, "--out");
+    prepare_file_path(o->out, "--out");
     const auto result = analyze(*o);
     write_text_atomically(o->out, result.dump(1) + "\n");
     exit_code = 0;

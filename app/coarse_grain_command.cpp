@@ -131,10 +131,10 @@ void run(CoarseGrainArguments& a) {
   std::vector<NamedPath> read_paths;
   for (const auto& p : inputs) read_paths.push_back({p, "the input"});
   for (const auto& p : read.contact_dumps) read_paths.push_back({p, "the --contacts input"});
-  check_file_path(a.out, "--out");
+  prepare_file_path(a.out, "--out");
   check_writes_apart(a.out, "--out", read_paths);
   if (!a.vti.empty()) {
-    check_file_path(a.vti, "--vti");
+    prepare_file_path(a.vti, "--vti");
     read_paths.push_back({a.out, "--out"});
     check_writes_apart(a.vti, "--vti", read_paths);
   }

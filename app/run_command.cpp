@@ -42,7 +42,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     for (const auto& w : scene.warnings) std::cerr << "grainbridge: warning: " << w << "\n";
     dem::RunOptions o;
     o.output_directory = a->out.empty() ? scene.output.directory : a->out;
-    check_directory_path(o.output_directory, a->out.empty() ? a->scene + ": output.directory" : "--out");
+    prepare_directory(o.output_directory, a->out.empty() ? a->scene + ": output.directory" : "--out");
     o.threads = a->threads;
     if (a->steps >= 0) o.steps = a->steps;
     if (!a->restart.empty()) o.restart = a->restart;

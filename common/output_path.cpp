@@ -1,5 +1,11 @@
 #include "common/output_path.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "common/error.hpp"
 
 namespace grainbridge {
@@ -34,6 +40,34 @@ void check_file_path(const fs::path& file, const std::string& what) {
   if (fs::is_directory(file, ec))
     throw InputError(what + " " + file.string() + ": is a directory, expected a file to write");
   if (file.has_parent_path()) check_nearest_is_directory(file.parent_path(), what, file);
+}
+
+namespace {
+
+// As prepare_directory, for `dir` that holds or is `path`, the path as given.
+void make_writable_directory(const fs::path& dir, const std::string& what, const fs::path& path) {
+  const std::string where = what + " " + path.string() + ": ";
+  const std::string which = dir == path ? "" : " " + dir.string();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(where + "cannot create the directory" + which + ": " + ec.message());
+  const fs::path probe = dir / (".grainbridge-probe." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) throw InputError(where + "cannot write in the directory" + which + ": " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+}  // namespace
+
+void prepare_directory(const fs::path& dir, const std::string& what) {
+  check_directory_path(dir, what);
+  make_writable_directory(dir, what, dir);
+}
+
+void prepare_file_path(const fs::path& file, const std::string& what) {
+  check_file_path(file, what);
+  make_writable_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), what, file);
 }
 
 namespace {

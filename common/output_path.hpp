@@ -15,6 +15,14 @@ void check_directory_path(const std::filesystem::path& dir, const std::string& w
 // `file` can be written: it is not a directory, and its parent can be a directory.
 void check_file_path(const std::filesystem::path& file, const std::string& what);
 
+// `dir` and its missing parents created, and a file can be made in it: a directory that cannot be
+// created or written is bad input naming `what` and the path as given, before any work (it had been
+// a filesystem error, or named a temporary file, once the work was done).
+void prepare_directory(const std::filesystem::path& dir, const std::string& what);
+
+// check_file_path, then `file`'s directory as prepare_directory.
+void prepare_file_path(const std::filesystem::path& file, const std::string& what);
+
 // A path the command reads, or another it writes, with how the message names it ("the input").
 struct NamedPath {
   std::filesystem::path path;

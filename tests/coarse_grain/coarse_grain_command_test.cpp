@@ -73,6 +73,17 @@ TEST_F(CoarseGrainCommand, WritesBinnedFieldsThatHoldTheTotalMass) {
   EXPECT_TRUE(fs::exists(dir / "f.vti"));
 }
 
+// The directories of --out and --vti are created when missing, as calibrate's and report's are:
+// --vti's had failed after --out was written, --out's naming a temporary file.
+TEST_F(CoarseGrainCommand, CreatesTheMissingDirectoriesOfBothOutputs) {
+  const fs::path out = dir / "nd" / "sub" / "f.h5", vti = dir / "nv" / "sub" / "f.vti";
+  ASSERT_EQ(run("coarse-grain " + dump.string() + " --density 2500 --time-step 1e-5 --fields density --out " +
+                out.string() + " --vti " + vti.string()),
+            0);
+  EXPECT_TRUE(fs::is_regular_file(out));
+  EXPECT_TRUE(fs::is_regular_file(vti));
+}
+
 TEST_F(CoarseGrainCommand, BadInputExitsWithStatusTwo) {
   const std::string out = " --out " + (dir / "x.h5").string();
   EXPECT_EQ(run("coarse-grain " + dump.string() + " --density 2500 --fields velocity,presure" + out), 2);

@@ -211,6 +211,36 @@ TEST_F(CliOptionChecks, OutThatIsAFileWhereADirectoryMustBeIsRefused) {
                  {"--out " + file + ": exists and is not a directory"});
 }
 
+// analyze and coarse-grain create the missing directories of their outputs, as calibrate, predict
+// and report do; a directory that cannot be created or written is refused before any work, naming
+// the option and the path given. analyze had failed naming its temporary file, coarse-grain's
+// --vti after writing --out, and run --out /proc/x with a raw filesystem error.
+TEST_F(CliOptionChecks, OutputsInDirectoriesThatCannotBeMadeAreRefusedNamingTheOption) {
+  expect_refused("analyze " + fields() + " --rpm 15 --out /proc/gb_no/a.json",
+                 {"--out /proc/gb_no/a.json: cannot create the directory /proc/gb_no"});
+  expect_refused("analyze " + fields() + " --rpm 15 --out /proc/gb_a.json",
+                 {"--out /proc/gb_a.json: cannot write in the directory /proc"});
+  expect_refused("coarse-grain " + fields() + " --out /proc/gb_no/f.h5",
+                 {"--out /proc/gb_no/f.h5: cannot create the directory /proc/gb_no"});
+  expect_refused("coarse-grain " + fields() + " --out " + out("f.h5") + " --vti /proc/gb_no/f.vti",
+                 {"--vti /proc/gb_no/f.vti: cannot create the directory /proc/gb_no"});
+  EXPECT_FALSE(fs::exists(dir_ / "f.h5"));
+  const std::string scene =
+      "'" + (fs::path(GRAINBRIDGE_SOURCE_DIR) / "cases" / "drum_quick_dry.toml").string() + "'";
+  expect_refused("run " + scene + " --threads 1 --steps 1 --out /proc/gb_run",
+                 {"--out /proc/gb_run: cannot create the directory"});
+}
+
+TEST_F(CliOptionChecks, AnalyzeCreatesTheMissingDirectoriesOfItsOutput) {
+  const std::string input =
+      "'" + (fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests/data/quick/gamma0_rpm10/fields.h5").string() + "'";
+  const fs::path json = dir_ / "new" / "sub" / "a.json";
+  const int status = program::run(
+      "analyze " + input + " --rpm 10 --drum-radius 0.04 --out '" + json.string() + "'", dir_ / "log.txt");
+  EXPECT_EQ(status, 0) << program::read(dir_ / "log.txt");
+  EXPECT_TRUE(fs::is_regular_file(json));
+}
+
 // Every option that names a file to read says what is there: CLI11's own check had said "File does
 // not exist" for a symbolic link loop and "File is actually a directory" without saying what the
 // option reads.
