@@ -1,5 +1,6 @@
 #include "coarse_grain/readers/snapshot_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -47,6 +48,25 @@ void check_values(const h5::Location& file, std::size_t f, const Frame& frame) {
     check_vectors(*contact_vectors[k], layout::contact_vector(layout::contact_vectors[k]), contact);
 }
 
+// A contact naming a particle the frame does not hold had been refused only while coarse-graining,
+// without the file or the frame. The second id of a wall contact names the wall.
+void check_contact_ids(const h5::Location& file, std::size_t f, const Frame& frame) {
+  std::vector<std::int64_t> sorted;
+  if (!std::is_sorted(frame.id.begin(), frame.id.end())) {
+    sorted = frame.id;
+    std::sort(sorted.begin(), sorted.end());
+  }
+  const auto& ids = sorted.empty() ? frame.id : sorted;
+  const auto& pairs = frame.contacts.pairs;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    for (int side = 0; side < 2; ++side) {
+      const std::int64_t id = pairs[k][side];
+      if ((side == 1 && wall_id::is_wall(id)) || std::binary_search(ids.begin(), ids.end(), id)) continue;
+      file.fail(where(f, frame) + ", contact " + std::to_string(k) + " of the frame: names particle id " +
+                std::to_string(id) + ", which is not in the frame");
+    }
+}
+
 }  // namespace
 
 std::size_t for_each_snapshot_frame(const std::filesystem::path& path, const ReadOptions& options,
@@ -63,6 +83,7 @@ std::size_t for_each_snapshot_frame(const std::filesystem::path& path, const Rea
     if (times[f] >= options.time_from && times[f] <= options.time_to) {
       const Frame frame = layout::read_frame(file, f);
       check_values(file, f, frame);
+      check_contact_ids(file, f, frame);
       visit(frame);
     }
   return frames;

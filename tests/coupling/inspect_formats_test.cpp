@@ -112,6 +112,11 @@ TEST(Readers, SnapshotFramesWithNonFiniteOrNonPositiveValuesAreRefused) {
   EXPECT_THAT(
       refusal("contact", [&](Frame& f) { f.contacts.force_tangential.at(1).x() = nan; }),
       AllOf(HasSubstr("contact 1 of the frame"), HasSubstr("/contacts/force_tangential' is not finite")));
+  // It had been refused only in the coarse-graining, with neither the file nor the frame.
+  EXPECT_THAT(refusal("contact_id", [](Frame& f) { f.contacts.pairs.at(1)[1] = 999999; }),
+              AllOf(HasSubstr("spoilt_contact_id.h5"),
+                    HasSubstr("frame 1 (t = 0.01 s), contact 1 of the frame: names particle id 999999, "
+                              "which is not in the frame")));
 }
 
 struct Output {
