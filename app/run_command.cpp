@@ -42,7 +42,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
     for (const auto& w : scene.warnings) std::cerr << "grainbridge: warning: " << w << "\n";
     dem::RunOptions o;
     o.output_directory = a->out.empty() ? scene.output.directory : a->out;
-    prepare_directory(o.output_directory, a->out.empty() ? a->scene + ": output.directory" : "--out");
+    check_directory_can_be_made(o.output_directory,
+                                a->out.empty() ? a->scene + ": output.directory" : "--out");
     o.threads = a->threads;
     if (a->steps >= 0) o.steps = a->steps;
     if (!a->restart.empty()) o.restart = a->restart;

@@ -1,6 +1,7 @@
 #include "common/output_path.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -63,6 +64,18 @@ void make_writable_directory(const fs::path& dir, const std::string& what, const
 void prepare_directory(const fs::path& dir, const std::string& what) {
   check_directory_path(dir, what);
   make_writable_directory(dir, what, dir);
+}
+
+void check_directory_can_be_made(const fs::path& dir, const std::string& what) {
+  check_directory_path(dir, what);
+  fs::path existing = dir;
+  std::error_code ec;
+  while (!existing.empty() && !fs::exists(existing, ec)) existing = existing.parent_path();
+  const fs::path probe =
+      (existing.empty() ? fs::path(".") : existing) / (".grainbridge-probe." + std::to_string(::getpid()));
+  if (::mkdir(probe.c_str(), 0700) != 0)
+    throw InputError(what + " " + dir.string() + ": cannot create the directory: " + std::strerror(errno));
+  ::rmdir(probe.c_str());
 }
 
 void prepare_file_path(const fs::path& file, const std::string& what) {

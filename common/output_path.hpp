@@ -20,6 +20,10 @@ void check_file_path(const std::filesystem::path& file, const std::string& what)
 // a filesystem error, or named a temporary file, once the work was done).
 void prepare_directory(const std::filesystem::path& dir, const std::string& what);
 
+// As prepare_directory, making nothing: a probe made and removed in the nearest part of `dir` that
+// exists, for a command that must write nothing before its other checks (a run's scene).
+void check_directory_can_be_made(const std::filesystem::path& dir, const std::string& what);
+
 // check_file_path, then `file`'s directory as prepare_directory.
 void prepare_file_path(const std::filesystem::path& file, const std::string& what);
 
