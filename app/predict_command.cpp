@@ -28,8 +28,15 @@ namespace {
 using nlohmann::json;
 constexpr double deg = std::numbers::pi / 180.0;
 
+// Values that replace the rheology file's [drum] ones: a sweep predicts every case in its own drum,
+// whatever drum a given rheology file describes.
+struct DrumOverrides {
+  std::optional<double> radius, depth, fill_fraction, particle_diameter, density, contact_angle_deg;
+};
+
 struct PredictOptions {
   std::string rheology;
+  DrumOverrides drum;
   double rpm = 0.0;
   double surface_tension = 0.0;
   std::optional<double> theta_deg;
@@ -137,9 +144,17 @@ void check_theta_source(const continuum::RheologyFile& file, const PredictOption
     throw InputError(o.rheology + ": no [theta] table (intercept_deg, slope_deg) and no --theta-deg given");
 }
 
-// The problem with the file's setup and the grid, before any point's values.
+// The problem with the file's setup, its [drum] as the options replace it, and the grid, before any
+// point's values.
 continuum::LayerProblem setup_problem(const continuum::RheologyFile& file, const PredictOptions& o) {
   continuum::LayerProblem p = file.problem;
+  const auto& d = o.drum;
+  p.drum_radius = d.radius.value_or(p.drum_radius);
+  p.drum_depth = d.depth.value_or(p.drum_depth);
+  p.fill_fraction = d.fill_fraction.value_or(p.fill_fraction);
+  p.grains.diameter = d.particle_diameter.value_or(p.grains.diameter);
+  p.grains.density = d.density.value_or(p.grains.density);
+  if (d.contact_angle_deg) p.contact_angle = *d.contact_angle_deg * deg;
   p.cells = o.cells;
   return p;
 }
@@ -331,6 +346,21 @@ void predict_map(PredictOptions o, const std::vector<std::string>& petsc_options
                    " points solved (map.csv gives each point's reason); the first: " + first_error);
 }
 
+void add_drum_options(CLI::App* sub, DrumOverrides& d) {
+  const std::string instead = " instead of the rheology file's [drum] ";
+  sub->add_option("--drum-radius", d.radius, "m" + instead + "radius")->check(positive());
+  sub->add_option("--drum-depth", d.depth, "m" + instead + "depth")->check(positive());
+  sub->add_option("--fill-fraction", d.fill_fraction,
+                  "bulk volume over drum volume" + instead + "fill_fraction")
+      ->check(number_in(continuum::fill_fraction_bounds));
+  sub->add_option("--particle-diameter", d.particle_diameter, "m" + instead + "particle_diameter")
+      ->check(positive());
+  sub->add_option("--density", d.density, "particle density, kg/m^3" + instead + "density")
+      ->check(positive());
+  sub->add_option("--contact-angle-deg", d.contact_angle_deg, "theta_C" + instead + "contact_angle_deg")
+      ->check(contact_angle_degrees());
+}
+
 }  // namespace
 
 void add_predict_command(CLI::App& app, int& /*exit_code*/) {
@@ -350,6 +380,7 @@ void add_predict_command(CLI::App& app, int& /*exit_code*/) {
       ->check(number_in(Bounds::open(0.0, 90.0)));
   sub->add_option("--cells", options->cells, "grid cells N along the surface (default 200)")
       ->check(whole_number_in(continuum::min_cells, continuum::max_cells));
+  add_drum_options(sub, options->drum);
   sub->add_option("--out", options->out,
                   "output directory (prediction.json, profile.csv; with --map map.csv, map.png)")
       ->required();

@@ -70,9 +70,9 @@ void read_drum(const TomlTable& t, LayerProblem& p) {
   p.drum_radius = t.number("radius", p.drum_radius, Bounds::positive());
   p.drum_depth = t.number("depth", p.drum_depth, Bounds::positive());
   p.fill_fraction = t.number("fill_fraction", p.fill_fraction, Bounds::positive());
-  if (p.fill_fraction > 0.5)
-    t.fail("fill_fraction",
-           "a fill fraction <= 0.5 (above one half the flat-surface layer model has a critical point)");
+  if (!fill_fraction_bounds.contains(p.fill_fraction))
+    t.fail("fill_fraction", fill_fraction_bounds.describe() +
+                                " (above one half the flat-surface layer model has a critical point)");
   p.grains.diameter = t.number("particle_diameter", p.grains.diameter, Bounds::positive());
   p.grains.density = t.number("density", p.grains.density, Bounds::positive());
   p.contact_angle = t.number("contact_angle_deg", 0.0, contact_angle_deg_bounds) * deg;

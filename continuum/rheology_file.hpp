@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/toml_input.hpp"
 #include "continuum/drum_layer_model.hpp"
 
 namespace grainbridge::continuum {
@@ -20,6 +21,10 @@ struct ThetaFit {
   double lambda = 12.0;
   double theta_deg(double C_E) const { return intercept_deg + slope_deg * C_E; }
 };
+
+// [drum] fill_fraction, and every option that gives one (predict's, calibrate's): above one half
+// the flat-surface layer model has a critical point.
+inline constexpr Bounds fill_fraction_bounds{0.0, 0.5, true, false};
 
 struct RheologyFile {
   LayerProblem problem;  // everything but omega, surface tension and theta

@@ -278,6 +278,29 @@ void run_dem_and_analysis(const SweepSpec& spec, const SweepRun& run, CaseOutcom
   if (c.ok() && !c.analysed()) c.status = "failed at analyze: analysis.json lacks surface_slope_deg";
 }
 
+// The base scene's drum as calibrate and predict take it: the rheology file's [drum] is written
+// from these, and predict replaces a given file's (another drum's) with them.
+std::vector<std::string> drum_arguments(const SweepSpec& spec) {
+  const auto drum = drum_description(spec.base_scene);
+  return {"--drum-radius",           argument_text(drum.radius), "--drum-depth",
+          argument_text(drum.depth), "--fill-fraction",          argument_text(drum.fill_fraction)};
+}
+
+// A case's own drum for predict, which otherwise takes the rheology file's [drum]: a given file
+// describes another drum (jop_glass_beads.toml the paper's, R = 0.097 m) and other grains. A
+// calibrated file keeps its grains: the fields measured them, and kappa_c, the slope deficit and
+// the theta line were fitted with them.
+std::vector<std::string> predict_drum_arguments(const SweepSpec& spec, const SweepOutcome& out,
+                                                const SweepCase& c) {
+  auto args = drum_arguments(spec);
+  if (out.rheology_source == "calibrated") return args;
+  const auto state = drum_state(spec.base_scene, c);
+  args.insert(args.end(),
+              {"--particle-diameter", argument_text(2.0 * state.particle_radius), "--density",
+               argument_text(state.density), "--contact-angle-deg", argument_text(state.contact_angle_deg)});
+  return args;
+}
+
 bool has_dry_train_case(const std::vector<const CaseOutcome*>& train) {
   return std::any_of(train.begin(), train.end(),
                      [](const CaseOutcome* c) { return c->spec.surface_tension == 0.0; });
@@ -308,12 +331,12 @@ void calibrate_on_train_cases(const SweepSpec& spec, const SweepRun& run, SweepO
     }
     for (const auto* list : {&gamma, &rpm, &theta, &h_max})
       args.insert(args.end(), list->begin(), list->end());
-    const auto drum = drum_description(spec.base_scene);
-    args.insert(args.end(),
-                {"--drum-radius", argument_text(drum.radius), "--drum-depth", argument_text(drum.depth),
-                 "--fill-fraction", argument_text(drum.fill_fraction), "--lifter-diameter",
-                 argument_text(drum.lifter_diameter), "--out", (run.out / "rheology.toml").string(), "--json",
-                 (run.out / "calibration.json").string()});
+    const auto drum = drum_arguments(spec);
+    args.insert(args.end(), drum.begin(), drum.end());
+    args.insert(
+        args.end(),
+        {"--lifter-diameter", argument_text(drum_description(spec.base_scene).lifter_diameter), "--out",
+         (run.out / "rheology.toml").string(), "--json", (run.out / "calibration.json").string()});
     if (spec.rheology) args.insert(args.end(), {"--mu-from", spec.rheology->string()});
     args.insert(args.end(), spec.calibrate_options.begin(), spec.calibrate_options.end());
     out.commands.push_back(command_line(args));
@@ -366,6 +389,7 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
     return;
   }
   CaseRunner runner(run, c, commands);
+  const auto drum = predict_drum_arguments(spec, out, c.spec);
   const auto predict = [&](const std::string& name, const fs::path& dir, std::optional<double> theta,
                            bool optional) {
     std::vector<std::string> args{"predict",
@@ -378,6 +402,7 @@ void predict_case(const SweepRun& run, const SweepOutcome& out, CaseOutcome& c, 
                                   "--out",
                                   dir.string()};
     if (theta) args.insert(args.end(), {"--theta-deg", argument_text(*theta)});
+    args.insert(args.end(), drum.begin(), drum.end());
     args.insert(args.end(), spec.predict_options.begin(), spec.predict_options.end());
     runner.step(name, args, dir / "prediction.json", optional, {}, {out.rheology});
     return read_prediction(dir / "prediction.json");

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/error.hpp"
 #include "common/toml_input.hpp"
@@ -326,6 +328,44 @@ TEST(Sweep, WithoutADryTrainCaseMuIIsHeldFromTheGivenRheology) {
   EXPECT_EQ(outcome.rheology_source, "calibrated");
   EXPECT_NE(read(p.dir.path / "calls.log").find("--mu-from " + (p.dir.path / "given.toml").string()),
             std::string::npos);
+}
+
+// The predict command lines of a sweep's cases (the fake program logs every call).
+std::vector<std::string> predict_calls(const fs::path& log) {
+  std::ifstream in(log);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("predict ", 0) == 0) out.push_back(line);
+  return out;
+}
+
+// Predicted with a given rheology file (no train case: calibration not run), a case had taken that
+// file's drum, R = 0.097 m for the paper's drum, where the scene's is 0.05 m: every predict gets
+// the scene's drum and grains. A calibrated file keeps the grains its fields measured.
+TEST(Sweep, EveryPredictTakesTheScenesDrum) {
+  FakePipeline p;
+  p.spec.cases = grid_cases({0.05}, {15.0}, {15.0}, {});
+  write(p.dir.path / "given.toml",
+        "[rheology]\nmu_s = 0.38\nmu_2 = 0.64\nI_0 = 0.279\n[drum]\nradius = 0.09696\n");
+  p.spec.rheology = p.dir.path / "given.toml";
+  const auto given = run_sweep(p.spec, p.run);
+  EXPECT_EQ(given.rheology_source, "given");
+  const std::string drum = "--drum-radius 0.05 --drum-depth 0.01 --fill-fraction " +
+                           argument_text(drum_description(p.spec.base_scene).fill_fraction);
+  const auto calls = predict_calls(p.dir.path / "calls.log");
+  ASSERT_EQ(calls.size(), 2u);  // with the DEM's theta, and with the line's
+  for (const auto& call : calls)
+    EXPECT_NE(call.find(drum + " --particle-diameter 0.002 --density 2500 --contact-angle-deg 0"),
+              std::string::npos)
+        << call;
+
+  FakePipeline calibrated("sweep_calibrated_drum");
+  calibrated.spec.cases = grid_cases({0.0}, {15.0}, {}, {});
+  EXPECT_EQ(run_sweep(calibrated.spec, calibrated.run).rheology_source, "calibrated");
+  for (const auto& call : predict_calls(calibrated.dir.path / "calls.log")) {
+    EXPECT_NE(call.find(drum), std::string::npos) << call;
+    EXPECT_EQ(call.find("--particle-diameter"), std::string::npos) << call;
+  }
 }
 
 TEST(Sweep, WithoutAnyRheologyCasesAreMarkedNotPredicted) {

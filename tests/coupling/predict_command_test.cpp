@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/scales.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -134,6 +136,46 @@ TEST(PredictCommand, UnknownRheologyKeyExitsWithTwoNamingTheKey) {
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("rheology.I_zero"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("bad.toml:"), std::string::npos) << run.err;
+}
+
+// A sweep's case predicted with a given rheology file had taken that file's drum (R = 0.097 m for a
+// 0.04 m drum): its C_E, theta and h_max were the other drum's. The options replace [drum]: C_E is
+// common/scales' for the drum given, and the smaller drum, whose bed feeds less flux, has the
+// thinner layer.
+TEST(PredictCommand, DrumOptionsReplaceTheFilesDrum) {
+  const fs::path dir = fs::temp_directory_path() / "grainbridge_predict_drum";
+  fs::remove_all(dir);
+  const std::string point = "--rheology " + case_file + " --rpm 15 --surface-tension 0.01";
+  ASSERT_EQ(predict(point, dir / "file").status, 0);
+  const auto own = nlohmann::json::parse(read_text(dir / "file" / "out" / "prediction.json"));
+  const CommandResult run = predict(point +
+                                        " --drum-radius 0.04 --drum-depth 0.01 --fill-fraction 0.28 "
+                                        "--particle-diameter 0.002 --density 2500 --contact-angle-deg 20",
+                                    dir / "quick");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto quick = nlohmann::json::parse(read_text(dir / "quick" / "out" / "prediction.json"));
+  const auto& drum = quick["parameters"]["drum"];
+  EXPECT_EQ(drum["radius"], 0.04);
+  EXPECT_EQ(drum["depth"], 0.01);
+  EXPECT_EQ(drum["fill_fraction"], 0.28);
+  EXPECT_EQ(drum["particle_diameter"], 0.002);
+  EXPECT_EQ(drum["density"], 2500.0);
+  EXPECT_NEAR(drum["contact_angle_deg"].get<double>(), 20.0, 1e-12);
+  grainbridge::DrumState state;
+  state.omega_rpm = 15.0;
+  state.surface_tension = 0.01;
+  state.drum_radius = 0.04;
+  state.particle_radius = 0.001;
+  state.density = 2500.0;
+  state.contact_angle_deg = 20.0;
+  const auto numbers = grainbridge::dimensionless_numbers(state);  // the file's lambda: the paper's 12
+  EXPECT_NEAR(quick["C_E"].get<double>(), numbers.C_E, 1e-12 * numbers.C_E);
+  EXPECT_NEAR(quick["Fr"].get<double>(), numbers.Fr, 1e-12 * numbers.Fr);
+  EXPECT_NEAR(quick["theta_deg"].get<double>(), 30.0 + 1.5 * numbers.C_E, 1e-9);
+  EXPECT_NE(quick["C_E"].get<double>(), own["C_E"].get<double>());
+  EXPECT_NEAR(quick["h_max_d"].get<double>(), quick["h_max"].get<double>() / 0.002, 1e-9);
+  EXPECT_LT(quick["h_max"].get<double>(), 0.6 * own["h_max"].get<double>());
+  EXPECT_EQ(predict(point + " --fill-fraction 0.7", dir / "full").status, 2);
 }
 
 TEST(PredictCommand, FillAboveOneHalfIsABadInputSayingSo) {
