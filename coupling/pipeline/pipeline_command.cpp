@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "coupling/pipeline/child_process.hpp"
 #include "coupling/pipeline/output_lock.hpp"
 #include "coupling/pipeline/sweep.hpp"
+#include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
 
@@ -29,7 +29,7 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
                   "cases run at once, each with --threads (e.g. --jobs 2 --threads 1 on 2 cores)")
       ->check(cli::whole_number_in(1, 1000000));
   sub->add_option("--steps", o.steps, "DEM steps per case instead of the scene's duration (a shortened run)")
-      ->check(cli::whole_number_in(1, std::numeric_limits<long>::max()));
+      ->check(cli::whole_number_in(1, static_cast<std::int64_t>(dem::max_steps)));  // run's --steps
   sub->add_flag("--resume", o.resume, "keep the steps whose outputs already exist in --out");
   sub->add_option("--exe", o.executable,
                   "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");

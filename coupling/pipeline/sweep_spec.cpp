@@ -15,7 +15,9 @@
 #include "common/thread_limit.hpp"
 #include "common/toml_input.hpp"
 #include "continuum/drum_layer_model.hpp"
+#include "continuum/rheology_file.hpp"
 #include "coupling/calibration/cell_selection.hpp"
+#include "coupling/pipeline/sweep.hpp"
 #include "dem/scene/scene.hpp"
 
 namespace grainbridge::pipeline {
@@ -116,7 +118,9 @@ std::vector<SweepCase> grid_cases(const std::vector<double>& gamma, const std::v
 void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   if (const auto run = root.table("run")) {
     spec.threads = static_cast<int>(run->integer("threads", 0, 0, max_threads));
-    if (run->has("steps")) spec.steps = run->integer("steps", 1, 1, std::numeric_limits<std::int64_t>::max());
+    // run's --steps range: a larger count failed every case's run after the spec was accepted.
+    if (run->has("steps"))
+      spec.steps = run->integer("steps", 1, 1, static_cast<std::int64_t>(dem::max_steps));
     if (run->has("duration")) spec.duration = run->required_number("duration", Bounds::positive());
     run->finish();
   }
@@ -141,6 +145,40 @@ void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   }
 }
 
+namespace {
+
+// The rheology file read as predict and calibrate --mu-from read it.
+void check_rheology_file(const TomlTable& root, const fs::path& rheology) {
+  if (!fs::is_regular_file(rheology))
+    root.fail("rheology", "a rheology file (" + rheology.string() +
+                              (fs::exists(rheology) ? " is not a regular file)" : " not found)"));
+  try {
+    (void)continuum::read_rheology_file(rheology);
+  } catch (const InputError& e) {
+    root.fail("rheology",
+              std::string("a rheology file as predict reads it (docs/continuum.md); ") + e.what());
+  }
+}
+
+// [coarse_grain] from and to within the runs: a window that ends before it starts, or starts after
+// the runs end, failed every case at coarse-grain after its DEM run.
+void check_window(const TomlTable& t, const SweepSpec& spec) {
+  const auto from = optional_number(t, "from"), to = optional_number(t, "to");
+  if (!from && !to) return;
+  const auto steady = steady_window(spec.base_scene, spec.steps, spec.duration);
+  if (from && !(*from < steady.to))
+    t.fail("from", "a time before the runs end at t = " + number_text(steady.to) + " s (" +
+                       spec.base_scene.string() + ": [time] settle + duration" +
+                       (spec.steps ? ", or [run] steps" : "") + "), got " + number_text(*from));
+  if (to && !(*to > from.value_or(steady.from)))
+    t.fail("to", "a time after " +
+                     (from ? "from = " + number_text(*from)
+                           : "the default from, settle + duration / 2 = " + number_text(steady.from)) +
+                     " s, got " + number_text(*to));
+}
+
+}  // namespace
+
 SweepSpec read_sweep_spec(const fs::path& path) {
   const auto doc = TomlDocument::load(path);
   const auto root = doc.root();
@@ -154,8 +192,7 @@ SweepSpec read_sweep_spec(const fs::path& path) {
     root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
   if (root.has("rheology")) {
     spec.rheology = dir / root.string("rheology", "");
-    if (!fs::exists(*spec.rheology))
-      root.fail("rheology", "an existing rheology file (" + spec.rheology->string() + " not found)");
+    check_rheology_file(root, *spec.rheology);
   }
   const auto grid = root.table("grid");
   if (!grid) root.fail("grid", "a [grid] table with surface_tension and rpm arrays");
@@ -191,6 +228,7 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   // A case whose scene `run` refuses would fail only after the cases before it had run.
   if (const auto refused = refused_case(spec.base_scene, spec.cases, {}, spec.duration))
     grid->fail("surface_tension", "cases the base scene accepts; " + *refused);
+  if (const auto t = root.table("coarse_grain")) check_window(*t, spec);
   return spec;
 }
 

@@ -237,6 +237,43 @@ TEST(SweepSpecFile, TakesWhatCalibrateAndPredictTake) {
   EXPECT_NE(error_of(grid + "[predict]\ncells = 3\n").find("key 'predict.cells'"), std::string::npos);
 }
 
+// Each of these was accepted and failed every case only after its DEM run: a step count run
+// refuses, a scene given as the rheology file, a window that ends before it starts or starts after
+// the runs end.
+TEST(SweepSpecFile, RefusesWhatWouldFailEveryCaseAfterItsDem) {
+  TempDir tmp("after_dem");
+  write(tmp.path / "scene.toml", base_scene);
+  const auto error_of = [&](const std::string& head, const std::string& tables) -> std::string {
+    write(tmp.path / "spec.toml", "base_scene = \"scene.toml\"\n" + head +
+                                      "[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n" + tables);
+    try {
+      read_sweep_spec(tmp.path / "spec.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string spec = (tmp.path / "spec.toml").string();
+  EXPECT_NE(error_of("", "[run]\nsteps = 100000000000000\n").find(spec + ":6: key 'run.steps'"),
+            std::string::npos);
+  EXPECT_EQ(error_of("", "[run]\nsteps = 10000000000000\n"), "");
+  const auto scene_as_rheology = error_of("rheology = \"scene.toml\"\n", "");
+  EXPECT_NE(scene_as_rheology.find(spec + ":2: key 'rheology': expected a rheology file as predict reads it"),
+            std::string::npos)
+      << scene_as_rheology;
+  EXPECT_NE(scene_as_rheology.find("expected a [rheology] table"), std::string::npos) << scene_as_rheology;
+  const auto backwards = error_of("", "[coarse_grain]\nfrom = 0.03\nto = 0.01\n");
+  EXPECT_NE(backwards.find(spec + ":7: key 'coarse_grain.to': expected a time after from = 0.03 s, got 0.01"),
+            std::string::npos)
+      << backwards;
+  const auto late = error_of("", "[coarse_grain]\nfrom = 100\n");
+  EXPECT_NE(late.find(spec + ":6: key 'coarse_grain.from': expected a time before the runs end at t = "),
+            std::string::npos)
+      << late;
+  EXPECT_NE(error_of("", "[coarse_grain]\nto = 0.01\n").find("key 'coarse_grain.to'"), std::string::npos);
+  EXPECT_EQ(error_of("", "[coarse_grain]\nfrom = 0.03\nto = 100\n"), "");
+}
+
 TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   FakePipeline p;
   auto outcome = run_sweep(p.spec, p.run);

@@ -91,6 +91,13 @@ TEST_F(CliOptionChecks, CalibrateRefusesBadSpeedsAndSurfaceTensionsUpFront) {
                  {"--max-fit-iterations", "expected a whole number in [1, 1000000], got 2.5"});
 }
 
+// Every case's run refused more steps than 1e13, after the sweep had accepted them (the spec
+// file is never read: the option is refused while parsing).
+TEST_F(CliOptionChecks, SweepRefusesMoreStepsThanRunTakes) {
+  expect_refused("sweep " + rheology() + " --out " + out("s") + " --steps 100000000000000",
+                 {"--steps", "expected a whole number in [1, 10000000000000]"});
+}
+
 // At 90 degrees cos(theta_C) is 6e-17, not 0: numbers gave We = 1.3e16 and calibrate a kappa_c of
 // 2.2e15, exit 0. Every command takes the scenes' [0, 90).
 TEST_F(CliOptionChecks, AContactAngleOf90DegreesIsRefusedByEveryCommand) {
