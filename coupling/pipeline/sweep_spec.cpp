@@ -145,7 +145,65 @@ void read_pipeline_tables(const TomlTable& root, SweepSpec& spec) {
   }
 }
 
+std::string edited_scene(const fs::path& base_scene, const std::function<void(TomlEditor&)>& edit,
+                         const std::string& change) {
+  TomlEditor scene = TomlEditor::load(base_scene);
+  edit(scene);
+  return "# Derived by the grainbridge pipeline from " + base_scene.string() + ": " + change + "\n" +
+         scene.text() + "\n";
+}
+
 namespace {
+
+void derive_liquid(TomlEditor& scene, double surface_tension, std::optional<double> duration) {
+  if (surface_tension == 0.0)
+    scene.erase_table("liquid");
+  else
+    scene.set_number("liquid", "surface_tension", surface_tension);
+  if (duration) scene.set_number("time", "duration", *duration);
+}
+
+void derive_case(TomlEditor& scene, const fs::path& base_scene, const SweepCase& c,
+                 std::optional<double> duration) {
+  if (!scene.has_table("drum"))
+    throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
+  scene.set_number("drum", "speed_rpm", c.omega_rpm);
+  derive_liquid(scene, c.surface_tension, duration);
+}
+
+// Why `run` would refuse the base scene after `edit`, if it would.
+std::optional<std::string> scene_error(const fs::path& base_scene, const std::string& case_name,
+                                       const std::function<void(TomlEditor&)>& edit) {
+  // The line numbers are those of the derived text, so the name says it is not the base file.
+  const std::string name = base_scene.string() + " as case " + case_name + " derives it";
+  try {
+    (void)dem::parse_scene_text(edited_scene(base_scene, edit, case_name), name);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> refused_scene(const fs::path& base_scene, const SweepCase& c,
+                                         const std::function<void(TomlEditor&)>& edit,
+                                         std::optional<double> duration) {
+  return scene_error(base_scene, c.name(), [&](TomlEditor& scene) {
+    if (edit) edit(scene);
+    derive_case(scene, base_scene, c, duration);
+  });
+}
+
+// A file the spec names that does not hold what the steps read failed every case, after the DEM.
+void check_base_scene(const TomlTable& root, const fs::path& scene) {
+  if (!fs::is_regular_file(scene))
+    root.fail("base_scene", "a scene file (" + scene.string() +
+                                (fs::exists(scene) ? " is not a regular file)" : " not found)"));
+  try {
+    (void)TomlEditor::load(scene);
+  } catch (const InputError& e) {
+    root.fail("base_scene", std::string("a scene file in TOML; ") + e.what());
+  }
+}
 
 // The rheology file read as predict and calibrate --mu-from read it.
 void check_rheology_file(const TomlTable& root, const fs::path& rheology) {
@@ -157,6 +215,20 @@ void check_rheology_file(const TomlTable& root, const fs::path& rheology) {
   } catch (const InputError& e) {
     root.fail("rheology",
               std::string("a rheology file as predict reads it (docs/continuum.md); ") + e.what());
+  }
+}
+
+// A case whose scene `run` refuses would fail only after the cases before it had run. The grid key
+// named is the value the scene refuses: the speed when the case's surface tension alone (at the
+// base scene's own speed) is accepted, else the surface tension.
+void check_cases_scenes(const TomlTable& grid, const SweepSpec& spec) {
+  for (const auto& c : spec.cases) {
+    const auto refused = refused_scene(spec.base_scene, c, {}, spec.duration);
+    if (!refused) continue;
+    const bool by_speed = !scene_error(spec.base_scene, c.name(), [&](TomlEditor& scene) {
+      derive_liquid(scene, c.surface_tension, spec.duration);
+    });
+    grid.fail(by_speed ? "rpm" : "surface_tension", "cases the base scene accepts; " + *refused);
   }
 }
 
@@ -188,8 +260,7 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   spec.description = root.string("description", "");
   if (!root.has("base_scene")) root.fail("base_scene", "the scene file the cases derive from");
   spec.base_scene = dir / root.string("base_scene", "");
-  if (!fs::exists(spec.base_scene))
-    root.fail("base_scene", "an existing scene file (" + spec.base_scene.string() + " not found)");
+  check_base_scene(root, spec.base_scene);
   if (root.has("rheology")) {
     spec.rheology = dir / root.string("rheology", "");
     check_rheology_file(root, *spec.rheology);
@@ -225,36 +296,10 @@ SweepSpec read_sweep_spec(const fs::path& path) {
   spec.cases = grid_cases(gamma, rpm, test_rpm, test_gamma);
   read_pipeline_tables(root, spec);
   root.finish();
-  // A case whose scene `run` refuses would fail only after the cases before it had run.
-  if (const auto refused = refused_case(spec.base_scene, spec.cases, {}, spec.duration))
-    grid->fail("surface_tension", "cases the base scene accepts; " + *refused);
+  check_cases_scenes(*grid, spec);
   if (const auto t = root.table("coarse_grain")) check_window(*t, spec);
   return spec;
 }
-
-std::string edited_scene(const fs::path& base_scene, const std::function<void(TomlEditor&)>& edit,
-                         const std::string& change) {
-  TomlEditor scene = TomlEditor::load(base_scene);
-  edit(scene);
-  return "# Derived by the grainbridge pipeline from " + base_scene.string() + ": " + change + "\n" +
-         scene.text() + "\n";
-}
-
-namespace {
-
-void derive_case(TomlEditor& scene, const fs::path& base_scene, const SweepCase& c,
-                 std::optional<double> duration) {
-  if (!scene.has_table("drum"))
-    throw InputError(base_scene.string() + ": table [drum]: expected, a sweep varies its speed_rpm");
-  scene.set_number("drum", "speed_rpm", c.omega_rpm);
-  if (c.surface_tension == 0.0)
-    scene.erase_table("liquid");
-  else
-    scene.set_number("liquid", "surface_tension", c.surface_tension);
-  if (duration) scene.set_number("time", "duration", *duration);
-}
-
-}  // namespace
 
 std::string derived_scene(const fs::path& base_scene, const SweepCase& c, std::optional<double> duration) {
   return edited_scene(
@@ -267,19 +312,8 @@ std::string derived_scene(const fs::path& base_scene, const SweepCase& c, std::o
 std::optional<std::string> refused_case(const fs::path& base_scene, const std::vector<SweepCase>& cases,
                                         const std::function<void(TomlEditor&)>& edit,
                                         std::optional<double> duration) {
-  for (const auto& c : cases) {
-    const auto derive = [&](TomlEditor& scene) {
-      if (edit) edit(scene);
-      derive_case(scene, base_scene, c, duration);
-    };
-    // The line numbers are those of the derived text, so the name says it is not the base file.
-    const std::string name = base_scene.string() + " as case " + c.name() + " derives it";
-    try {
-      (void)dem::parse_scene_text(edited_scene(base_scene, derive, c.name()), name);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-  }
+  for (const auto& c : cases)
+    if (auto refused = refused_scene(base_scene, c, edit, duration)) return refused;
   return std::nullopt;
 }
 

@@ -274,6 +274,34 @@ TEST(SweepSpecFile, RefusesWhatWouldFailEveryCaseAfterItsDem) {
   EXPECT_EQ(error_of("", "[coarse_grain]\nfrom = 0.03\nto = 100\n"), "");
 }
 
+// A case's scene refused by run was always reported at grid.surface_tension: the key is the value
+// the scene refuses, or the base scene when it is no scene file.
+TEST(SweepSpecFile, NamesTheKeyThatMadeACasesSceneRefused) {
+  TempDir tmp("refused_key");
+  // Under gravity, so that the scene refuses a drum that centrifuges.
+  write(tmp.path / "scene.toml", std::string(base_scene) + "[gravity]\nacceleration = [0.0, -9.81, 0.0]\n");
+  const auto error_of = [&](const std::string& text) -> std::string {
+    write(tmp.path / "spec.toml", text);
+    try {
+      read_sweep_spec(tmp.path / "spec.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string spec = (tmp.path / "spec.toml").string();
+  const auto fast = error_of(
+      "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\nrpm = [10.0, 20.0, 1e6]\n");
+  EXPECT_NE(fast.find(spec + ":4: key 'grid.rpm': expected cases the base scene accepts; "),
+            std::string::npos)
+      << fast;
+  EXPECT_NE(fast.find("rpm1e+06"), std::string::npos) << fast;
+  const auto directory = error_of("base_scene = \".\"\n[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n");
+  EXPECT_NE(directory.find(spec + ":1: key 'base_scene': expected a scene file ("), std::string::npos)
+      << directory;
+  EXPECT_NE(directory.find("is not a regular file"), std::string::npos) << directory;
+}
+
 TEST(Sweep, AFailedCaseIsReportedAndTheOthersGoOn) {
   FakePipeline p;
   auto outcome = run_sweep(p.spec, p.run);
