@@ -175,9 +175,10 @@ void add_options(CLI::App* sub, CalibrateArgs& a) {
       ->check(contact_angle_degrees());
   sub->add_option("--drum-radius", o.drum.radius, "m")->capture_default_str()->check(positive());
   sub->add_option("--drum-depth", o.drum.depth, "m")->capture_default_str()->check(positive());
-  sub->add_option("--fill-fraction", o.drum.fill_fraction, "")
+  // The rheology file's bound: a larger fill fraction failed only after the fit, at writing the file.
+  sub->add_option("--fill-fraction", o.drum.fill_fraction, "bulk volume over drum volume")
       ->capture_default_str()
-      ->check(number_in(Bounds::open(0.0, 1.0)));
+      ->check(number_in(continuum::fill_fraction_bounds));
   sub->add_option("--lifter-diameter", o.drum.lifter_diameter, "m")
       ->capture_default_str()
       ->check(non_negative());

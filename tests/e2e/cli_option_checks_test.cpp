@@ -87,6 +87,12 @@ TEST_F(CliOptionChecks, CalibrateRefusesBadSpeedsAndSurfaceTensionsUpFront) {
     expect_refused(calibrate + " --surface-tension 0.0365 --rpm " + rpm,
                    {"--rpm", std::string("expected a number > 0, got ") + rpm});
   expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --fill-fraction 1.5", {"--fill-fraction"});
+  // 0.7 had passed and failed only after the fit, at the rheology file's bound, with a hint at --rpm.
+  for (const std::string& command :
+       {calibrate + " --surface-tension 0.0365 --rpm 15",
+        "predict --rheology " + rheology() + " --rpm 15 --surface-tension 0 --out " + out("p")})
+    expect_refused(command + " --fill-fraction 0.7",
+                   {"--fill-fraction", "expected a number in (0, 0.5], got 0.7"});
   expect_refused(calibrate + " --surface-tension 0.0365 --rpm 15 --max-fit-iterations 2.5",
                  {"--max-fit-iterations", "expected a whole number in [1, 1000000], got 2.5"});
 }
