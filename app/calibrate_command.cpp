@@ -92,8 +92,8 @@ std::vector<cal::CaseInput> case_inputs(const CalibrateArgs& a) {
     cases.push_back(c);
   }
   if (!a.dry.empty())
-    cases.push_back(
-        {a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt, std::nullopt});
+    cases.push_back({a.dry, 0.0, a.dry_rpm > 0.0 ? a.dry_rpm : cases.front().omega_rpm, std::nullopt,
+                     std::nullopt, "--dry (the fields of a dry case)"});
   std::vector<std::filesystem::path> fields;
   for (const auto& c : cases) fields.push_back(c.fields);
   check_distinct_inputs(fields, "case");

@@ -43,8 +43,8 @@ void check_capillary_scale(const CaseInput& input, const FieldsCells& fields, do
   std::ostringstream what;
   what << input.fields.string() << ": ";
   if (fields.surface_tension && differ(*fields.surface_tension, input.surface_tension)) {
-    what << "coarse-grained with surface tension " << *fields.surface_tension
-         << " N/m, --surface-tension gives " << input.surface_tension
+    what << "coarse-grained with surface tension " << *fields.surface_tension << " N/m, "
+         << input.surface_tension_given_by << " gives " << input.surface_tension
          << " N/m; expected the fields' own value";
     throw InputError(what.str());
   }

@@ -22,6 +22,7 @@ struct CaseInput {
   double omega_rpm = 15.0;
   std::optional<double> theta_deg;  // surface slope measured on this case (the layer model's theta)
   std::optional<double> h_max;      // the DEM's flow depth h_max (m), for the slope deficit
+  std::string surface_tension_given_by = "--surface-tension";  // the option it came from, for messages
 };
 
 struct DrumDescription {  // the [drum] table of the rheology file

@@ -92,3 +92,25 @@ TEST(CalibrateThenPredict, CoarseGrainRecordsTheRunsOwnSurfaceTension) {
   EXPECT_EQ(recorded("drum_quick_wet.toml", "--surface-tension 0.073"), 0.073);
   fs::remove_all(dir);
 }
+
+// --dry takes its file as a dry case's fields: wet fields given there were refused with
+// "--surface-tension gives 0 N/m", an option nobody had given.
+TEST(CalibrateThenPredict, WetFieldsGivenAsDryNameDry) {
+  const fs::path dir = fs::temp_directory_path() / ("gb_e2e_calwetdry_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path quick = fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data" / "quick";
+  const fs::path wet = quick / "gamma0.0365_rpm10" / "fields.h5",
+                 wet2 = quick / "gamma0.0365_rpm20" / "fields.h5";
+  EXPECT_EQ(run("calibrate '" + wet.string() + "' --rpm 10 --dry '" + wet2.string() + "' --out '" +
+                    (dir / "rheology.toml").string() + "'",
+                dir / "calibrate.txt"),
+            2);
+  const std::string log = read(dir / "calibrate.txt");
+  EXPECT_NE(log.find(wet2.string() + ": coarse-grained with surface tension 0.0365 N/m, --dry (the fields of "
+                                     "a dry case) gives 0 N/m"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("--surface-tension gives"), std::string::npos) << log;
+  fs::remove_all(dir);
+}
