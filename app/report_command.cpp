@@ -38,9 +38,21 @@ fs::path analysis_file(const fs::path& run) {
   return run / "analysis.json";
 }
 
+// The eps_dot_s map is drawn over (x, y): a 3D or line fields file had died in the figure script
+// with a traceback, after the tables were written. A file that is not one is bad input too.
+void check_map_fields(const fs::path& path) {
+  const auto fields = cg::read_fields(path);
+  if (fields.grid.resolved_dimensions == 2) return;
+  const auto label = fields.labels.find("coordinates");
+  const std::string coordinates =
+      label != fields.labels.end() ? label->second : std::to_string(fields.grid.resolved_dimensions) + "D";
+  throw InputError("option --fields: " + path.string() + " holds " + coordinates +
+                   " fields; expected xy fields (coarse-grain --coordinates xy) for the eps_dot_s map");
+}
+
 void make_report(const ReportOptions& o) {
   check_directory_path(o.out, "--out");
-  if (o.fields) cg::read_fields_parameters(*o.fields);  // a file that is not one: bad input, before any work
+  if (o.fields) check_map_fields(*o.fields);  // before any work
   std::vector<fs::path> analyses;
   for (const auto& run : o.runs) analyses.push_back(analysis_file(run));
   check_distinct_inputs(analyses, "run");

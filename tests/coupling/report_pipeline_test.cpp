@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "analysis/plane_fields.hpp"
+#include "coarse_grain/fields/fields.hpp"
 #include "common/error.hpp"
 #include "common/hdf5.hpp"
 #include "coupling/report/run_report.hpp"
@@ -274,6 +275,38 @@ TEST(ReportCommand, RefusesRepeatedRunsImpossibleValuesAndABadFieldsFile) {
       run("report " + a + " --out " + scratch("refused_fields").string() + " --fields " + junk.string());
   EXPECT_EQ(fields.status, 2) << fields.output;
   EXPECT_FALSE(fs::exists(scratch("refused_fields") / "report.json"));
+}
+
+// The eps_dot_s map is drawn over (x, y): fields of xyz or of a line had died in the figure script
+// with a traceback, and report had exited 0 with "figures skipped".
+TEST(ReportCommand, RefusesAFieldsFileThatIsNotXy) {
+  const nlohmann::json analysis = {{"repose_angle_deg", 35.0},
+                                   {"h_max", 0.01},
+                                   {"h_max_d", 5.0},
+                                   {"omega_rpm", 15.0},
+                                   {"surface_tension", 0.073}};
+  const auto a = scratch("not_xy_analysis.json");
+  std::ofstream(a) << analysis.dump();
+  for (const auto& [coordinates, n, dimensions] :
+       {std::tuple{"xyz", std::array{4, 4, 4}, 3}, std::tuple{"line", std::array{8, 1, 1}, 1}}) {
+    coarse_grain::Fields fields;
+    fields.grid.n = n;
+    fields.grid.spacing = Vec3::Constant(d);
+    fields.grid.resolved_dimensions = dimensions;
+    fields.labels["coordinates"] = coordinates;
+    fields.parameters["mean_diameter"] = d;
+    fields.arrays["shear_rate"].values.assign(fields.grid.size(), 1.0);
+    const auto path = scratch(std::string(coordinates) + "_fields.h5");
+    coarse_grain::write_fields(fields, path);
+    const auto out = scratch(std::string("refused_") + coordinates);
+    const auto refused =
+        run("report " + a.string() + " --out " + out.string() + " --fields " + path.string());
+    EXPECT_EQ(refused.status, 2) << refused.output;
+    EXPECT_NE(refused.output.find("option --fields: " + path.string() + " holds " + coordinates + " fields"),
+              std::string::npos)
+        << refused.output;
+    EXPECT_FALSE(fs::exists(out / "report.json"));
+  }
 }
 
 TEST(ReportCommand, DrawsThePapersFiguresOrSaysWhyNot) {
