@@ -35,16 +35,23 @@ void add_pipeline_options(CLI::App* sub, PipelineOptions& o, bool out_required) 
                   "program that runs the steps (default: $GRAINBRIDGE_PIPELINE_EXE or this one)");
 }
 
+// One task, the gathering after the tasks, and writing the tasks' scripts are three ways to run:
+// --gather with --only-case had run the task alone, and --emit ignored --only-case.
 void add_cluster_options(CLI::App* sub, PipelineOptions& o) {
-  sub->add_option("--only-case", o.only_case,
-                  "run this case's DEM, coarse-graining and analysis alone (one cluster task)");
-  sub->add_flag("--gather", o.gather,
-                "calibrate, predict and report from the cases' finished steps, running none of "
-                "their DEM or analysis (the last job after the --only-case tasks)");
+  auto* only_case =
+      sub->add_option("--only-case", o.only_case,
+                      "run this case's DEM, coarse-graining and analysis alone (one cluster task)");
+  auto* gather =
+      sub->add_flag("--gather", o.gather,
+                    "calibrate, predict and report from the cases' finished steps, running none of "
+                    "their DEM or analysis (the last job after the --only-case tasks)");
   sub->add_option("--emit", o.emit,
                   "KIND DIR: write the cluster scripts into DIR instead of running; KIND slurm "
                   "(a job array and a dependent report job) or commands (one line per case)")
-      ->expected(2);
+      ->expected(2)
+      ->excludes(only_case)
+      ->excludes(gather);
+  only_case->excludes(gather);
 }
 
 std::optional<fs::path> find_case_file(const fs::path& relative) {

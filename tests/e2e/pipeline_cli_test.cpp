@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -555,4 +556,25 @@ TEST(SweepCommand, EmitsASlurmArrayAndADependentReportJob) {
   EXPECT_NE(w.output().find("option --emit"), std::string::npos) << w.output();
   EXPECT_EQ(w.grainbridge("sweep '" + spec + "' --out x --only-case gamma1_rpm1"), 2);
   EXPECT_NE(w.output().find("its cases: gamma0_rpm20"), std::string::npos) << w.output();
+}
+
+// One task, the gathering and the tasks' scripts are three ways to run a sweep: --only-case with
+// --gather had run the task and exited 1, and --emit had written every case's task, ignoring
+// --only-case.
+TEST(SweepCommand, OnlyCaseGatherAndEmitExcludeEachOther) {
+  Workspace w;
+  const auto spec = (w.dir / "spec.toml").string();
+  std::ofstream(spec) << "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0]\nrpm = [20.0, 30.0]\n";
+  const std::string sweep = "sweep '" + spec + "' --out '" + (w.dir / "out").string() + "' ";
+  const std::string emit = "--emit commands '" + (w.dir / "jobs").string() + "'";
+  using Refused = std::pair<std::string, std::string>;  // options, the option the message names
+  for (const auto& [options, named] :
+       {Refused{"--only-case gamma0_rpm20 --gather", "--only-case"},
+        Refused{"--only-case gamma0_rpm20 " + emit, "--emit"}, Refused{"--gather " + emit, "--emit"}}) {
+    EXPECT_EQ(w.grainbridge(sweep + options), 2) << options << "\n" << w.output();
+    EXPECT_NE(w.output().find("excludes"), std::string::npos) << w.output();
+    EXPECT_NE(w.output().find(named), std::string::npos) << w.output();
+  }
+  EXPECT_FALSE(fs::exists(w.dir / "jobs")) << "--emit wrote the scripts";
+  EXPECT_FALSE(fs::exists(w.dir / "calls.log")) << "a step ran";
 }
