@@ -89,9 +89,10 @@ RheologyFile read(const TomlDocument& doc) {
   if (const auto layer = root.table("layer")) read_layer(*layer, out.problem);
   if (const auto drum = root.table("drum")) read_drum(*drum, out.problem);
   if (const auto theta = root.table("theta")) {
-    out.theta_fit = ThetaFit{theta->required_number("intercept_deg", Bounds::open(0.0, 90.0)),
-                             theta->required_number("slope_deg", Bounds::any()),
-                             theta->number("lambda", 12.0, Bounds::non_negative())};
+    out.theta_fit =
+        ThetaFit{theta->required_number("intercept_deg", Bounds::any()),  // an angle only where used
+                 theta->required_number("slope_deg", Bounds::any()),
+                 theta->number("lambda", 12.0, Bounds::non_negative())};
     theta->finish();
   }
   root.finish();

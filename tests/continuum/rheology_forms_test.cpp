@@ -124,6 +124,19 @@ TEST(RheologyFile, ReadsEveryTable) {
   EXPECT_DOUBLE_EQ(file.theta_fit->theta_deg(2.0), 34.0);
 }
 
+// The theta line is an angle only where it is used: C_E > 0 always, and a steep line fitted far
+// from C_E = 0 crosses zero there (calibrate's --theta-deg 5 20 60 85 gave -17.5 deg). predict
+// checks the angle at each point it solves.
+TEST(RheologyFile, AThetaLineMayCrossZeroBelowTheCeItIsUsedAt) {
+  const auto file =
+      parse_rheology_file("[rheology]\n[theta]\nintercept_deg = -17.5\nslope_deg = 20.0\n", "r.toml");
+  ASSERT_TRUE(file.theta_fit);
+  EXPECT_DOUBLE_EQ(file.theta_fit->theta_deg(2.0), 22.5);
+  EXPECT_THAT(
+      [] { parse_rheology_file("[rheology]\n[theta]\nintercept_deg = nan\nslope_deg = 1.0\n", "r.toml"); },
+      testing::ThrowsMessage<InputError>(testing::HasSubstr("theta.intercept_deg")));
+}
+
 // Every value the file carries, none of them a default, and numbers that 6 digits would round.
 RheologyFile unusual_file(const std::string& model) {
   RheologyFile f;
