@@ -346,6 +346,11 @@ Scene parse_document(const TomlDocument& doc, const std::string& source) {
   Scene s;
   s.source = source;
   s.name = root.string("name", std::filesystem::path(source).stem().string());
+  // The name labels the run and makes its default directory out/NAME, which must stay in out/.
+  if (s.name.empty() || s.name == "." || s.name == ".." || s.name.find('/') != std::string::npos)
+    root.fail("name",
+              "a name without '/' that is not empty, \".\" or \"..\" (the default output "
+              "directory is out/NAME; [output] directory sets another)");
   if (auto t = root.table("material")) s.material = parse_material(*t);
   if (auto t = root.table("walls_material")) s.walls_material = parse_material(*t);
   with_table(root, "contact", [&](const TomlTable& t) { s.contact = parse_contact(t); });

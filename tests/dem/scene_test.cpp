@@ -56,6 +56,8 @@ struct Malformed {
 
 const Malformed malformed[] = {
     {"unknown top-level key", "name = \"base\"", "nmae = \"base\"", "unknown key 'nmae'"},
+    {"a name that leaves out/", "name = \"base\"", "name = \"../../base\"", "key 'name'"},
+    {"an empty name", "name = \"base\"", "name = \"\"", "key 'name'"},
     {"misspelt material key", "youngs_modulus = 1.0e7", "youngs_modulu = 1.0e7",
      "unknown key 'material.youngs_modulu'"},
     {"zero restitution", "restitution = 0.9", "restitution = 0.0", "key 'material.restitution'"},
