@@ -12,6 +12,7 @@
 #include "coarse_grain/readers/read_frames.hpp"
 #include "coarse_grain/settings.hpp"
 #include "common/error.hpp"
+#include "common/input_path.hpp"
 #include "common/output_path.hpp"
 #include "common/toml_input.hpp"
 #include "coupling/command_line/option_checks.hpp"
@@ -125,9 +126,11 @@ cg::CoarseGrainSettings make_settings(CoarseGrainArguments& a, cg::ReadOptions& 
 }
 
 void run(CoarseGrainArguments& a) {
+  const std::vector<std::filesystem::path> inputs(a.inputs.begin(), a.inputs.end());
+  check_distinct_inputs(inputs, "input");  // one file given twice would count its frames twice
+  check_distinct_inputs({a.contact_dumps.begin(), a.contact_dumps.end()}, "--contacts file");
   cg::ReadOptions read;
   const cg::CoarseGrainSettings settings = make_settings(a, read);
-  const std::vector<std::filesystem::path> inputs(a.inputs.begin(), a.inputs.end());
   std::vector<NamedPath> read_paths;
   for (const auto& p : inputs) read_paths.push_back({p, "the input"});
   for (const auto& p : read.contact_dumps) read_paths.push_back({p, "the --contacts input"});

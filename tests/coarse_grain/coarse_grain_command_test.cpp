@@ -96,3 +96,13 @@ TEST_F(CoarseGrainCommand, BadInputExitsWithStatusTwo) {
       2);
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
+
+// One dump given twice (or under another spelling of its path) would have counted each frame twice.
+TEST_F(CoarseGrainCommand, AnInputGivenTwiceIsRefused) {
+  const std::string again = (dump.parent_path() / "." / dump.filename()).string();
+  const std::string rest =
+      " --density 2500 --time-step 1e-5 --fields density --out " + (dir / "x.h5").string();
+  EXPECT_EQ(run("coarse-grain " + dump.string() + " " + again + rest), 2);
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+  EXPECT_EQ(run("coarse-grain " + dump.string() + rest), 0);
+}
