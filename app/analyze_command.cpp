@@ -14,6 +14,7 @@
 #include "analysis/plane_fields.hpp"
 #include "app/commands.hpp"
 #include "app/shear_frame_option.hpp"
+#include "coarse_grain/fields/derived_fields.hpp"
 #include "coarse_grain/readers/read_frames.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -335,6 +336,9 @@ nlohmann::json analyze(AnalyzeOptions o) {
     if (o.frames.empty()) o.frames.push_back(o.input), o.clusters_optional = true;
   }
   if (!o.mean_diameter) o.mean_diameter = summary ? summary->mean_diameter() : fields.mean_diameter;
+  if (o.surface_tension)  // Bo, We and C_E would be another liquid's
+    coarse_grain::check_recorded_surface_tension(o.input.string(), fields.surface_tension, *o.surface_tension,
+                                                 "--surface-tension");
   if (!o.surface_tension) o.surface_tension = fields.surface_tension;
   if (!o.mean_diameter)
     throw InputError("--mean-diameter: expected the mean particle diameter (m); the fields file has none");

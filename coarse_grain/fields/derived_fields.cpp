@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include "common/error.hpp"
 
@@ -295,6 +296,16 @@ void require_capillary_scale(const std::optional<double>& surface_tension) {
     throw InputError("field 'reduced_pressure': needs the surface tension (--surface-tension)");
   if (!has_capillary_scale(surface_tension))
     throw InputError("field 'reduced_pressure': needs a surface tension above 0, and the fields' is 0 (dry)");
+}
+
+void check_recorded_surface_tension(const std::string& file, const std::optional<double>& recorded,
+                                    double given, const std::string& given_by) {
+  if (!recorded || std::abs(*recorded - given) <= 1e-6 * std::max(std::abs(*recorded), std::abs(given)))
+    return;
+  std::ostringstream what;
+  what << file << ": coarse-grained with surface tension " << *recorded << " N/m, " << given_by << " gives "
+       << given << " N/m; expected the fields' own value";
+  throw InputError(what.str());
 }
 
 double shear_rate_of(const double* strain_rate, int plane) {

@@ -37,6 +37,11 @@ bool needs_capillary(const std::string& name);
 // above 0 gives (0 is recorded for a dry run); the second throws the InputError that says so.
 bool has_capillary_scale(const std::optional<double>& surface_tension);
 void require_capillary_scale(const std::optional<double>& surface_tension);
+// A surface tension given (by `given_by`, an option) for fields that record the one they were
+// coarse-grained with must be that one: InputError naming `file` when they differ by more than 1e-6
+// relative. Fields that record none take the one given.
+void check_recorded_surface_tension(const std::string& file, const std::optional<double>& recorded,
+                                    double given, const std::string& given_by);
 
 // gamma_dot = 2 sqrt(1/2 d':d') of a strain-rate tensor (9 values, row-major), the deviator taken in
 // the stress plane (plane = 2: the xy plane of a drum's cross-section; 3: all three axes). The one

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "coarse_grain/fields/derived_fields.hpp"
 #include "common/error.hpp"
 #include "common/scales.hpp"
 #include "continuum/rheology_file.hpp"
@@ -40,14 +41,10 @@ void check_capillary_scale(const CaseInput& input, const FieldsCells& fields, do
   const auto differ = [](double a, double b) {
     return std::abs(a - b) > 1e-6 * std::max(std::abs(a), std::abs(b));
   };
+  coarse_grain::check_recorded_surface_tension(input.fields.string(), fields.surface_tension,
+                                               input.surface_tension, input.surface_tension_given_by);
   std::ostringstream what;
   what << input.fields.string() << ": ";
-  if (fields.surface_tension && differ(*fields.surface_tension, input.surface_tension)) {
-    what << "coarse-grained with surface tension " << *fields.surface_tension << " N/m, "
-         << input.surface_tension_given_by << " gives " << input.surface_tension
-         << " N/m; expected the fields' own value";
-    throw InputError(what.str());
-  }
   if (!fields.capillary_force_scale || input.surface_tension <= 0.0) return;
   const double f0 = capillary_force_scale(input.surface_tension, fields.particle_diameter, contact_angle);
   if (differ(f0, *fields.capillary_force_scale)) {

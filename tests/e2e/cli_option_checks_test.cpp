@@ -287,3 +287,22 @@ TEST_F(CliOptionChecks, ALineProfileWithoutAStripWidthAsksForThatAlone) {
                  {"--coordinates line: expected --strip-width W > 0 (m; strip_width in a --config file)",
                   "defaults: --line-origin 0 0, --line-direction 0 1"});
 }
+
+// analyze's Bo, We and C_E take the surface tension given; for fields that record their own, another
+// one would describe another liquid's drum, as calibrate already refused.
+TEST_F(CliOptionChecks, AnalyzeRefusesASurfaceTensionTheFieldsContradict) {
+  const std::string wet =
+      "'" +
+      (fs::path(GRAINBRIDGE_SOURCE_DIR) / "tests" / "data" / "quick" / "gamma0.0365_rpm10" / "fields.h5")
+          .string() +
+      "'";
+  expect_refused(
+      "analyze " + wet + " --out " + out("a.json") + " --rpm 10 --drum-radius 0.04 --surface-tension 0.073",
+      {"coarse-grained with surface tension 0.0365 N/m", "--surface-tension gives 0.073 N/m"});
+  EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+  EXPECT_EQ(program::run("analyze " + wet + " --out " + out("a.json") +
+                             " --rpm 10 --drum-radius 0.04 --surface-tension 0.0365",
+                         dir_ / "ok.txt"),
+            0)
+      << program::read(dir_ / "ok.txt");
+}
