@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <numbers>
 #include <set>
@@ -193,29 +194,29 @@ std::optional<std::string> refused_scene(const fs::path& base_scene, const Sweep
   });
 }
 
-// A file the spec names that does not hold what the steps read failed every case, after the DEM.
-void check_base_scene(const TomlTable& root, const fs::path& scene) {
-  if (!fs::is_regular_file(scene))
-    root.fail("base_scene", "a scene file (" + scene.string() +
-                                (fs::exists(scene) ? " is not a regular file)" : " not found)"));
+// A file the spec names that does not hold what the steps read failed every case, after the DEM:
+// `file`, under `key`, must be a regular file that `read` reads; `what` names it, `read_as` says how.
+void check_named_file(const TomlTable& root, const std::string& key, const fs::path& file,
+                      const std::string& what, const std::string& read_as,
+                      const std::function<void(const fs::path&)>& read) {
+  if (!fs::is_regular_file(file))
+    root.fail(key,
+              what + " (" + file.string() + (fs::exists(file) ? " is not a regular file)" : " not found)"));
   try {
-    (void)TomlEditor::load(scene);
+    read(file);
   } catch (const InputError& e) {
-    root.fail("base_scene", std::string("a scene file in TOML; ") + e.what());
+    root.fail(key, what + " " + read_as + "; " + e.what());
   }
 }
 
-// The rheology file read as predict and calibrate --mu-from read it.
+void check_base_scene(const TomlTable& root, const fs::path& scene) {
+  check_named_file(root, "base_scene", scene, "a scene file", "in TOML",
+                   [](const fs::path& f) { (void)TomlEditor::load(f); });
+}
+
 void check_rheology_file(const TomlTable& root, const fs::path& rheology) {
-  if (!fs::is_regular_file(rheology))
-    root.fail("rheology", "a rheology file (" + rheology.string() +
-                              (fs::exists(rheology) ? " is not a regular file)" : " not found)"));
-  try {
-    (void)continuum::read_rheology_file(rheology);
-  } catch (const InputError& e) {
-    root.fail("rheology",
-              std::string("a rheology file as predict reads it (docs/continuum.md); ") + e.what());
-  }
+  check_named_file(root, "rheology", rheology, "a rheology file", "as predict reads it (docs/continuum.md)",
+                   [](const fs::path& f) { (void)continuum::read_rheology_file(f); });
 }
 
 // A case whose scene `run` refuses would fail only after the cases before it had run. The grid key

@@ -287,6 +287,25 @@ TEST(FieldsFile, RoundTripKeepsGridFieldsAndParameters) {
   std::filesystem::remove(path), std::filesystem::remove(vti);
 }
 
+namespace {
+
+// What `read` says of `fields` written to a file `name`: its InputError, or "read without an error".
+std::string read_back(const cg::Fields& fields, const std::string& name,
+                      const std::function<void(const std::filesystem::path&)>& read) {
+  const auto path = temp_path(name);
+  cg::write_fields(fields, path);
+  std::string outcome = "read without an error";
+  try {
+    read(path);
+  } catch (const grainbridge::InputError& e) {
+    outcome = e.what();
+  }
+  std::filesystem::remove(path);
+  return outcome;
+}
+
+}  // namespace
+
 // A file written by another tool (h5py) holds only the cell-centre coordinates: the grid comes
 // from them, and coordinates that are not evenly spaced are refused with the dataset named.
 // An attribute that is there but not a number it can be (a zero or nan diameter, a negative
@@ -297,14 +316,7 @@ TEST(FieldsFile, AttributesOutOfTheirRangeAreRefusedNamingThem) {
   const auto refusal = [&](const std::string& name, double value) {
     auto fields = good;
     fields.parameters[name] = value;
-    const auto path = temp_path("spoilt_" + name + ".h5");
-    cg::write_fields(fields, path);
-    try {
-      cg::read_fields(path);
-    } catch (const grainbridge::InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("read without an error");
+    return read_back(fields, "spoilt_" + name + ".h5", [](const auto& path) { cg::read_fields(path); });
   };
   EXPECT_NE(
       refusal("mean_diameter", 0.0).find("attribute 'mean_diameter' = 0: expected a finite positive number"),
@@ -325,16 +337,7 @@ TEST(FieldsFile, GridAttributesOutOfTheirRangeAreRefusedNamingThem) {
   const auto refusal = [&](const std::function<void(cg::Grid&)>& spoil) {
     auto fields = good;
     spoil(fields.grid);
-    const auto path = temp_path("spoilt_grid.h5");
-    cg::write_fields(fields, path);
-    std::string outcome = "read without an error";
-    try {
-      cg::read_fields(path);
-    } catch (const grainbridge::InputError& e) {
-      outcome = e.what();
-    }
-    std::filesystem::remove(path);
-    return outcome;
+    return read_back(fields, "spoilt_grid.h5", [](const auto& path) { cg::read_fields(path); });
   };
   EXPECT_EQ(refusal([](cg::Grid&) {}), "read without an error");
   const std::string negative = refusal([](cg::Grid& g) { g.spacing.x() = -g.spacing.x(); });
@@ -359,21 +362,11 @@ TEST(FieldsFile, AContactAngleOutsideZeroToNinetyDegreesIsRefusedOnRead) {
   const auto read_with = [&](double contact_angle) {
     auto fields = good;
     fields.parameters["contact_angle"] = contact_angle;
-    const auto path = temp_path("contact_angle.h5");
-    cg::write_fields(fields, path);
-    std::string outcome = "read without an error";
-    try {
-      cg::read_fields(path);
-    } catch (const grainbridge::InputError& e) {
-      outcome = e.what();
-    }
-    try {
-      cg::read_fields_parameters(path);
-      EXPECT_EQ(outcome, "read without an error");
-    } catch (const grainbridge::InputError& e) {
-      EXPECT_EQ(outcome, e.what());
-    }
-    std::filesystem::remove(path);
+    const auto outcome =
+        read_back(fields, "contact_angle.h5", [](const auto& path) { cg::read_fields(path); });
+    EXPECT_EQ(
+        read_back(fields, "contact_angle.h5", [](const auto& path) { cg::read_fields_parameters(path); }),
+        outcome);
     return outcome;
   };
   EXPECT_EQ(read_with(0.0), "read without an error");

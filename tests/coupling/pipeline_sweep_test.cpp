@@ -237,21 +237,30 @@ TEST(SweepSpecFile, TakesWhatCalibrateAndPredictTake) {
   EXPECT_NE(error_of(grid + "[predict]\ncells = 3\n").find("key 'predict.cells'"), std::string::npos);
 }
 
+namespace {
+
+// What read_sweep_spec says of a spec file `text`: its InputError, or "" when it reads.
+std::string spec_error(const fs::path& spec, const std::string& text) {
+  write(spec, text);
+  try {
+    read_sweep_spec(spec);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
 // Each of these was accepted and failed every case only after its DEM run: a step count run
 // refuses, a scene given as the rheology file, a window that ends before it starts or starts after
 // the runs end.
 TEST(SweepSpecFile, RefusesWhatWouldFailEveryCaseAfterItsDem) {
   TempDir tmp("after_dem");
   write(tmp.path / "scene.toml", base_scene);
-  const auto error_of = [&](const std::string& head, const std::string& tables) -> std::string {
-    write(tmp.path / "spec.toml", "base_scene = \"scene.toml\"\n" + head +
-                                      "[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n" + tables);
-    try {
-      read_sweep_spec(tmp.path / "spec.toml");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+  const auto error_of = [&](const std::string& head, const std::string& tables) {
+    return spec_error(tmp.path / "spec.toml", "base_scene = \"scene.toml\"\n" + head +
+                                                  "[grid]\nsurface_tension = [0.0]\nrpm = [10.0]\n" + tables);
   };
   const std::string spec = (tmp.path / "spec.toml").string();
   EXPECT_NE(error_of("", "[run]\nsteps = 100000000000000\n").find(spec + ":6: key 'run.steps'"),
@@ -280,15 +289,7 @@ TEST(SweepSpecFile, NamesTheKeyThatMadeACasesSceneRefused) {
   TempDir tmp("refused_key");
   // Under gravity, so that the scene refuses a drum that centrifuges.
   write(tmp.path / "scene.toml", std::string(base_scene) + "[gravity]\nacceleration = [0.0, -9.81, 0.0]\n");
-  const auto error_of = [&](const std::string& text) -> std::string {
-    write(tmp.path / "spec.toml", text);
-    try {
-      read_sweep_spec(tmp.path / "spec.toml");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto error_of = [&](const std::string& text) { return spec_error(tmp.path / "spec.toml", text); };
   const std::string spec = (tmp.path / "spec.toml").string();
   const auto fast = error_of(
       "base_scene = \"scene.toml\"\n[grid]\nsurface_tension = [0.0, 0.05]\nrpm = [10.0, 20.0, 1e6]\n");
